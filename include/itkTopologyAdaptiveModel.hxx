@@ -1,0 +1,1431 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         https://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#ifndef itkTopologyAdaptiveModel_hxx
+#define itkTopologyAdaptiveModel_hxx
+
+#include "itkSimplicialGridSweptRegion.h"
+
+#include <algorithm>
+#include <cmath>
+#include <new>
+#include <sstream>
+#include <unistd.h>
+
+namespace itk
+{
+
+namespace TopologyAdaptiveModelDetail
+{
+/** Bytes of physical memory, or 0 when the system does not say. */
+inline double
+PhysicalMemoryBytes()
+{
+  const long pages = sysconf(_SC_PHYS_PAGES);
+  const long pageSize = sysconf(_SC_PAGE_SIZE);
+  return (pages > 0 && pageSize > 0) ? static_cast<double>(pages) * static_cast<double>(pageSize) : 0.0;
+}
+
+/** Calls `visit(index)` for every grid index in the box [lower, upper] (inclusive). */
+template <unsigned int VDimension, typename TVisitor>
+void
+ForEachIndexInBox(const std::array<std::int64_t, VDimension> & lower,
+                  const std::array<std::int64_t, VDimension> & upper,
+                  TVisitor &&                                  visit)
+{
+  for (unsigned int axis = 0; axis < VDimension; ++axis)
+  {
+    if (lower[axis] > upper[axis])
+    {
+      return;
+    }
+  }
+  std::array<std::int64_t, VDimension> index = lower;
+  while (true)
+  {
+    visit(index);
+    unsigned int axis = 0;
+    while (axis < VDimension)
+    {
+      if (++index[axis] <= upper[axis])
+      {
+        break;
+      }
+      index[axis] = lower[axis];
+      ++axis;
+    }
+    if (axis == VDimension)
+    {
+      return;
+    }
+  }
+}
+
+template <unsigned int VDimension>
+double
+Dot(const std::array<double, VDimension> & a, const std::array<double, VDimension> & b)
+{
+  double sum = 0.0;
+  for (unsigned int axis = 0; axis < VDimension; ++axis)
+  {
+    sum += a[axis] * b[axis];
+  }
+  return sum;
+}
+
+template <unsigned int VDimension>
+std::array<double, VDimension>
+Difference(const std::array<double, VDimension> & a, const std::array<double, VDimension> & b)
+{
+  std::array<double, VDimension> result{};
+  for (unsigned int axis = 0; axis < VDimension; ++axis)
+  {
+    result[axis] = a[axis] - b[axis];
+  }
+  return result;
+}
+
+inline std::array<double, 3>
+Cross(const std::array<double, 3> & a, const std::array<double, 3> & b)
+{
+  return { a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0] };
+}
+
+/** Tolerance that lets an edge through a shared side of two elements be found by both. */
+constexpr double IntersectionSlack = 1e-9;
+
+/** Parameter t in [0, 1] along u -> w where the segment a -> b crosses it, or a negative value. */
+inline double
+SegmentCrossing(const std::array<double, 2> & a,
+                const std::array<double, 2> & b,
+                const std::array<double, 2> & u,
+                const std::array<double, 2> & w)
+{
+  const double rx = b[0] - a[0], ry = b[1] - a[1];
+  const double sx = w[0] - u[0], sy = w[1] - u[1];
+  const double denominator = rx * sy - ry * sx;
+  if (std::abs(denominator) < 1e-300)
+  {
+    return -1.0;
+  }
+  const double qx = u[0] - a[0], qy = u[1] - a[1];
+  const double alongElement = (qx * sy - qy * sx) / denominator;
+  const double alongEdge = (qx * ry - qy * rx) / denominator;
+  if (alongElement < -IntersectionSlack || alongElement > 1.0 + IntersectionSlack || alongEdge < 0.0 ||
+      alongEdge > 1.0)
+  {
+    return -1.0;
+  }
+  return alongEdge;
+}
+
+/** Parameter t in [0, 1] along u -> w where the triangle (a, b, c) crosses it, or a negative value. */
+inline double
+TriangleCrossing(const std::array<double, 3> & a,
+                 const std::array<double, 3> & b,
+                 const std::array<double, 3> & c,
+                 const std::array<double, 3> & u,
+                 const std::array<double, 3> & w)
+{
+  const std::array<double, 3> edge1 = Difference<3>(b, a);
+  const std::array<double, 3> edge2 = Difference<3>(c, a);
+  const std::array<double, 3> direction = Difference<3>(w, u);
+  const std::array<double, 3> p = Cross(direction, edge2);
+  const double                determinant = Dot<3>(edge1, p);
+  if (std::abs(determinant) < 1e-300)
+  {
+    return -1.0;
+  }
+  const double                inverse = 1.0 / determinant;
+  const std::array<double, 3> s = Difference<3>(u, a);
+  const double                beta = Dot<3>(s, p) * inverse;
+  if (beta < -IntersectionSlack || beta > 1.0 + IntersectionSlack)
+  {
+    return -1.0;
+  }
+  const std::array<double, 3> q = Cross(s, edge1);
+  const double                gamma = Dot<3>(direction, q) * inverse;
+  if (gamma < -IntersectionSlack || beta + gamma > 1.0 + IntersectionSlack)
+  {
+    return -1.0;
+  }
+  const double t = Dot<3>(edge2, q) * inverse;
+  return (t >= 0.0 && t <= 1.0) ? t : -1.0;
+}
+} // namespace TopologyAdaptiveModelDetail
+
+template <unsigned int VDimension>
+TopologyAdaptiveModel<VDimension>::TopologyAdaptiveModel() = default;
+
+template <unsigned int VDimension>
+void
+TopologyAdaptiveModel<VDimension>::SetGrid(const GridType & grid)
+{
+  const double vertices = static_cast<double>(grid.GetTotalNumberOfVertices());
+  const double bytesNeeded = 2.0 * vertices;
+  const double physicalMemory = TopologyAdaptiveModelDetail::PhysicalMemoryBytes();
+  if (physicalMemory > 0.0 && bytesNeeded > 0.5 * physicalMemory)
+  {
+    itkExceptionMacro("a grid of " << vertices << " vertices needs " << bytesNeeded / 1e9
+                                   << " GB of per-vertex state, more than half of this machine's "
+                                   << physicalMemory / 1e9 << " GB; use a larger cell size");
+  }
+  m_Grid = grid;
+  try
+  {
+    m_VertexLabel.assign(grid.GetTotalNumberOfVertices(), 0);
+    m_VertexFrozen.assign(grid.GetTotalNumberOfVertices(), 0);
+  }
+  catch (const std::bad_alloc &)
+  {
+    m_VertexLabel.clear();
+    m_VertexFrozen.clear();
+    itkExceptionMacro("cannot allocate the per-vertex state of a grid of " << vertices << " vertices");
+  }
+  m_NumberOfBurnedVertices = 0;
+  m_Nodes.clear();
+  m_FreeNodes.clear();
+  m_NodeOfKey.clear();
+  m_Elements.clear();
+  m_FreeElements.clear();
+  m_Simplices.clear();
+  m_ActiveSimplices.clear();
+  m_DeformationStepsDone = 0;
+  this->Modified();
+}
+
+template <unsigned int VDimension>
+void
+TopologyAdaptiveModel<VDimension>::SetPropagationMode(PropagationMode mode)
+{
+  if (m_NumberOfBurnedVertices != 0 && mode != m_PropagationMode)
+  {
+    itkExceptionMacro("the propagation mode must be chosen before seeding");
+  }
+  m_PropagationMode = mode;
+  this->Modified();
+}
+
+template <unsigned int VDimension>
+auto
+TopologyAdaptiveModel<VDimension>::GetVertexModel(const GridIndexType & vertex) const -> ModelIdentifier
+{
+  const ModelIdentifier label = m_VertexLabel[m_Grid.VertexKeyOf(vertex)];
+  if (m_PropagationMode == PropagationMode::Expand)
+  {
+    return label;
+  }
+  return label == 0 ? 1 : 0;
+}
+
+template <unsigned int VDimension>
+void
+TopologyAdaptiveModel<VDimension>::FreezeVertex(const GridIndexType & vertex)
+{
+  if (!m_Grid.IsInside(vertex))
+  {
+    itkExceptionMacro("cannot freeze a vertex outside the grid");
+  }
+  m_VertexFrozen[m_Grid.VertexKeyOf(vertex)] = 1;
+}
+
+template <unsigned int VDimension>
+unsigned int
+TopologyAdaptiveModel<VDimension>::GetElementAge(ElementIdentifier element) const
+{
+  const auto found = m_Simplices.find(m_Elements[element].simplex);
+  return found == m_Simplices.end() ? 0u : found->second.age;
+}
+
+template <unsigned int VDimension>
+bool
+TopologyAdaptiveModel<VDimension>::CanBurn(const GridIndexType & vertex, VertexKey key) const
+{
+  if (m_VertexLabel[key] != 0 || m_VertexFrozen[key] != 0)
+  {
+    return false;
+  }
+  // In Expand mode the border stays unburned so that models close inside the domain; in Shrink mode the
+  // border is burned from the start.
+  return !m_Grid.IsOnBorder(vertex);
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// Seeding
+
+template <unsigned int VDimension>
+void
+TopologyAdaptiveModel<VDimension>::SeedFromImplicitFunction(const ImplicitFunctionType & function,
+                                                            ModelIdentifier              model)
+{
+  if (m_VertexLabel.empty())
+  {
+    itkExceptionMacro("SetGrid must be called before seeding");
+  }
+  if (model == 0 || model > MaximumModelIdentifier)
+  {
+    itkExceptionMacro("model identifiers run from 1 to " << int{ MaximumModelIdentifier } << ", got " << int{ model });
+  }
+  const bool shrinking = m_PropagationMode == PropagationMode::Shrink;
+  if (shrinking && (model != 1 || m_NumberOfBurnedVertices != 0))
+  {
+    itkExceptionMacro("Shrink mode evolves a single model with identifier 1, seeded once");
+  }
+  // In Shrink mode the burned set is the outside of the model, so the function's sign is flipped.
+  const double                                       sign = shrinking ? -1.0 : 1.0;
+  std::vector<std::pair<VertexKey, ModelIdentifier>> burns;
+  std::size_t                                        insideVertices = 0;
+  for (VertexKey key = 0; key < m_Grid.GetTotalNumberOfVertices(); ++key)
+  {
+    const GridIndexType vertex = m_Grid.VertexIndexOf(key);
+    const double        value = function(m_Grid.GridToPhysical(GridType::ToGridPoint(vertex)));
+    if (!std::isfinite(value))
+    {
+      itkExceptionMacro("the seed's implicit function is not finite at grid vertex " << key);
+    }
+    const bool onBorder = m_Grid.IsOnBorder(vertex);
+    if (value < 0.0 && !onBorder && m_VertexFrozen[key] == 0)
+    {
+      ++insideVertices;
+    }
+    if (shrinking ? (value >= 0.0 || onBorder) : (value < 0.0 && CanBurn(vertex, key)))
+    {
+      burns.emplace_back(key, model);
+    }
+  }
+  if (insideVertices == 0)
+  {
+    itkExceptionMacro("the seed region contains no free grid vertex: make the seed larger than a cell or the "
+                      "cell size smaller");
+  }
+  const std::vector<NodeIdentifier> newNodes = BurnAndRebuild(burns).first;
+  // Place each new node at the zero crossing of f along its edge (bisection on the physical segment).
+  for (const NodeIdentifier id : newNodes)
+  {
+    Node & node = m_Nodes[id];
+    if (!node.alive)
+    {
+      continue;
+    }
+    const auto   ends = InsideAndOutsideEnds(node);
+    const auto   inside = m_Grid.GridToPhysical(ends.first);
+    const auto   outside = m_Grid.GridToPhysical(ends.second);
+    double       low = 0.0, high = 1.0;
+    const double lowValue = sign * function(inside);
+    for (unsigned int iteration = 0; iteration < 48; ++iteration)
+    {
+      const double middle = 0.5 * (low + high);
+      PointType    point = inside + (outside - inside) * middle;
+      const double value = sign * function(point);
+      if ((value < 0.0) == (lowValue < 0.0))
+      {
+        low = middle;
+      }
+      else
+      {
+        high = middle;
+      }
+    }
+    PlaceNodeOnEdge(node, 0.5 * (low + high));
+  }
+  this->Modified();
+}
+
+template <unsigned int VDimension>
+void
+TopologyAdaptiveModel<VDimension>::SeedFromSpheres(const std::vector<PointType> & centres,
+                                                   const std::vector<double> &    radii,
+                                                   ModelIdentifier                model)
+{
+  if (centres.empty() || centres.size() != radii.size())
+  {
+    itkExceptionMacro("SeedFromSpheres needs one radius per centre and at least one centre");
+  }
+  for (std::size_t i = 0; i < centres.size(); ++i)
+  {
+    if (!(radii[i] > 0.0) || !std::isfinite(radii[i]))
+    {
+      itkExceptionMacro("seed radius " << radii[i] << " must be positive");
+    }
+    const GridPointType g = m_Grid.PhysicalToGrid(centres[i]);
+    for (unsigned int axis = 0; axis < VDimension; ++axis)
+    {
+      if (!(g[axis] >= 0.0 && g[axis] <= static_cast<double>(m_Grid.GetNumberOfVertices()[axis] - 1)))
+      {
+        itkExceptionMacro("seed centre " << centres[i] << " lies outside the grid's domain");
+      }
+    }
+  }
+  SeedFromImplicitFunction(
+    [&centres, &radii](const PointType & point) {
+      double value = std::numeric_limits<double>::infinity();
+      for (std::size_t i = 0; i < centres.size(); ++i)
+      {
+        value = std::min(value, point.EuclideanDistanceTo(centres[i]) - radii[i]);
+      }
+      return value;
+    },
+    model);
+}
+
+template <unsigned int VDimension>
+void
+TopologyAdaptiveModel<VDimension>::SeedEnclosingDomain()
+{
+  if (m_PropagationMode != PropagationMode::Shrink)
+  {
+    itkExceptionMacro("SeedEnclosingDomain starts a Shrink-mode model");
+  }
+  // Only the border is outside; nodes start half a cell in from it.
+  SeedFromImplicitFunction([](const PointType &) { return -1.0; }, 1);
+}
+
+template <unsigned int VDimension>
+void
+TopologyAdaptiveModel<VDimension>::SeedFromVertexLabels(const std::function<ModelIdentifier(const PointType &)> & labelAtPoint)
+{
+  if (m_VertexLabel.empty())
+  {
+    itkExceptionMacro("SetGrid must be called before seeding");
+  }
+  const bool                                         shrinking = m_PropagationMode == PropagationMode::Shrink;
+  std::vector<std::pair<VertexKey, ModelIdentifier>> burns;
+  for (VertexKey key = 0; key < m_Grid.GetTotalNumberOfVertices(); ++key)
+  {
+    const GridIndexType   vertex = m_Grid.VertexIndexOf(key);
+    const ModelIdentifier label = labelAtPoint(m_Grid.GridToPhysical(GridType::ToGridPoint(vertex)));
+    if (label > MaximumModelIdentifier)
+    {
+      itkExceptionMacro("label " << int{ label } << " exceeds the largest model identifier "
+                                 << int{ MaximumModelIdentifier });
+    }
+    if (shrinking ? (label == 0 || m_Grid.IsOnBorder(vertex)) : (label != 0 && CanBurn(vertex, key)))
+    {
+      burns.emplace_back(key, shrinking ? ModelIdentifier{ 1 } : label);
+    }
+  }
+  if (burns.empty())
+  {
+    itkExceptionMacro("the seed labels contain no free grid vertex");
+  }
+  const std::vector<NodeIdentifier> newNodes = BurnAndRebuild(burns).first;
+  for (const NodeIdentifier id : newNodes)
+  {
+    if (m_Nodes[id].alive)
+    {
+      PlaceNodeOnEdge(m_Nodes[id], 0.5);
+    }
+  }
+  this->Modified();
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// Boundary structures
+
+template <unsigned int VDimension>
+auto
+TopologyAdaptiveModel<VDimension>::BurnAndRebuild(const std::vector<std::pair<VertexKey, ModelIdentifier>> & burns)
+  -> std::pair<std::vector<NodeIdentifier>, std::vector<SimplexKey>>
+{
+  std::vector<SimplexKey> affected;
+  std::vector<SimplexKey> around;
+  affected.reserve(burns.size() * GridType::SimplicesPerVertex);
+  for (const auto & burn : burns)
+  {
+    if (m_VertexLabel[burn.first] == 0)
+    {
+      ++m_NumberOfBurnedVertices;
+    }
+    m_VertexLabel[burn.first] = burn.second;
+    m_Grid.SimplicesAroundVertex(m_Grid.VertexIndexOf(burn.first), around);
+    affected.insert(affected.end(), around.begin(), around.end());
+  }
+  std::sort(affected.begin(), affected.end());
+  affected.erase(std::unique(affected.begin(), affected.end()), affected.end());
+
+  std::vector<NodeIdentifier> newNodes;
+  m_PossiblyUnusedNodes.clear();
+  for (const SimplexKey simplex : affected)
+  {
+    RebuildSimplex(simplex, newNodes);
+  }
+  for (const NodeIdentifier node : m_PossiblyUnusedNodes)
+  {
+    DestroyNodeIfUnused(node);
+  }
+  m_PossiblyUnusedNodes.clear();
+  return { std::move(newNodes), std::move(affected) };
+}
+
+template <unsigned int VDimension>
+void
+TopologyAdaptiveModel<VDimension>::RebuildSimplex(SimplexKey simplex, std::vector<NodeIdentifier> & newNodes)
+{
+  RemoveElementsOf(simplex);
+
+  GridIndexType corner{};
+  unsigned int  permutation = 0;
+  m_Grid.DecodeSimplex(simplex, corner, permutation);
+  const auto                                         vertices = m_Grid.SimplexVerticesOf(simplex);
+  std::array<ModelIdentifier, VDimension + 1>        labels{};
+  for (unsigned int v = 0; v <= VDimension; ++v)
+  {
+    labels[v] = m_VertexLabel[m_Grid.VertexKeyOf(vertices[v])];
+  }
+
+  SimplexRecord record;
+  for (unsigned int v = 0; v <= VDimension; ++v)
+  {
+    const ModelIdentifier model = labels[v];
+    if (model == 0 || std::find(labels.begin(), labels.begin() + v, model) != labels.begin() + v)
+    {
+      continue; // unburned, or this model's piece was built from an earlier vertex
+    }
+    unsigned int insideMask = 0;
+    for (unsigned int w = 0; w <= VDimension; ++w)
+    {
+      insideMask |= (labels[w] == model ? 1u : 0u) << w;
+    }
+    if (insideMask == (1u << (VDimension + 1)) - 1)
+    {
+      continue; // wholly inside
+    }
+    const auto & piece = IsoContourType::GetPiece(permutation, insideMask);
+    for (unsigned int e = 0; e < piece.numberOfElements; ++e)
+    {
+      std::array<NodeIdentifier, VDimension> nodes{};
+      for (unsigned int n = 0; n < VDimension; ++n)
+      {
+        const auto & localEdge = piece.elements[e][n];
+        nodes[n] = FindOrCreateNode(vertices[localEdge.inside], vertices[localEdge.outside], model, newNodes);
+      }
+      record.elements[record.numberOfElements++] = CreateElement(simplex, model, nodes);
+    }
+  }
+  if (record.numberOfElements == 0)
+  {
+    return;
+  }
+  SimplexRecord & stored = m_Simplices[simplex];
+  stored = record;
+  stored.age = 0;
+  stored.activeSlot = NotInFront;
+  Activate(simplex, stored);
+}
+
+template <unsigned int VDimension>
+void
+TopologyAdaptiveModel<VDimension>::RemoveElementsOf(SimplexKey simplex)
+{
+  const auto found = m_Simplices.find(simplex);
+  if (found == m_Simplices.end())
+  {
+    return;
+  }
+  SimplexRecord & record = found->second;
+  for (unsigned int e = 0; e < record.numberOfElements; ++e)
+  {
+    DestroyElement(record.elements[e]);
+  }
+  Deactivate(record);
+  m_Simplices.erase(found);
+}
+
+template <unsigned int VDimension>
+auto
+TopologyAdaptiveModel<VDimension>::FindOrCreateNode(const GridIndexType &         inside,
+                                                    const GridIndexType &         outside,
+                                                    ModelIdentifier               model,
+                                                    std::vector<NodeIdentifier> & newNodes) -> NodeIdentifier
+{
+  const EdgeKey edge = m_Grid.EdgeKeyOf(inside, outside);
+  const bool    insideEndIsLower = (m_Grid.EdgeVertices(edge).first == inside);
+  const NodeKey key = NodeKeyOf(edge, insideEndIsLower);
+  const auto    found = m_NodeOfKey.find(key);
+  if (found != m_NodeOfKey.end())
+  {
+    return found->second;
+  }
+  NodeIdentifier id;
+  if (!m_FreeNodes.empty())
+  {
+    id = m_FreeNodes.back();
+    m_FreeNodes.pop_back();
+  }
+  else
+  {
+    id = static_cast<NodeIdentifier>(m_Nodes.size());
+    m_Nodes.emplace_back();
+  }
+  Node & node = m_Nodes[id];
+  node.edge = edge;
+  node.insideEndIsLower = insideEndIsLower;
+  node.model = model;
+  node.elements.clear();
+  node.frontIndex = NotInFront;
+  node.alive = true;
+  for (unsigned int axis = 0; axis < VDimension; ++axis)
+  {
+    node.position[axis] = 0.5 * static_cast<double>(inside[axis] + outside[axis]);
+  }
+  m_NodeOfKey.emplace(key, id);
+  newNodes.push_back(id);
+  return id;
+}
+
+template <unsigned int VDimension>
+auto
+TopologyAdaptiveModel<VDimension>::CreateElement(SimplexKey                                     simplex,
+                                                 ModelIdentifier                                model,
+                                                 const std::array<NodeIdentifier, VDimension> & nodes)
+  -> ElementIdentifier
+{
+  ElementIdentifier id;
+  if (!m_FreeElements.empty())
+  {
+    id = m_FreeElements.back();
+    m_FreeElements.pop_back();
+  }
+  else
+  {
+    id = static_cast<ElementIdentifier>(m_Elements.size());
+    m_Elements.emplace_back();
+    m_ElementFrontIndex.push_back(NotInFront);
+  }
+  Element & element = m_Elements[id];
+  element.simplex = simplex;
+  element.model = model;
+  element.nodes = nodes;
+  element.alive = true;
+  m_ElementFrontIndex[id] = NotInFront;
+  for (const NodeIdentifier node : nodes)
+  {
+    m_Nodes[node].elements.push_back(id);
+  }
+  return id;
+}
+
+template <unsigned int VDimension>
+void
+TopologyAdaptiveModel<VDimension>::DestroyElement(ElementIdentifier id)
+{
+  Element & element = m_Elements[id];
+  for (const NodeIdentifier nodeId : element.nodes)
+  {
+    auto &     incident = m_Nodes[nodeId].elements;
+    const auto position = std::find(incident.begin(), incident.end(), id);
+    if (position != incident.end())
+    {
+      *position = incident.back();
+      incident.pop_back();
+    }
+    if (incident.empty())
+    {
+      m_PossiblyUnusedNodes.push_back(nodeId);
+    }
+  }
+  element.alive = false;
+  m_FreeElements.push_back(id);
+}
+
+template <unsigned int VDimension>
+void
+TopologyAdaptiveModel<VDimension>::DestroyNodeIfUnused(NodeIdentifier id)
+{
+  Node & node = m_Nodes[id];
+  if (!node.alive || !node.elements.empty())
+  {
+    return;
+  }
+  m_NodeOfKey.erase(NodeKeyOf(node.edge, node.insideEndIsLower));
+  node.alive = false;
+  node.frontIndex = NotInFront;
+  m_FreeNodes.push_back(id);
+}
+
+template <unsigned int VDimension>
+void
+TopologyAdaptiveModel<VDimension>::Activate(SimplexKey simplex, SimplexRecord & record)
+{
+  if (record.activeSlot == NotInFront)
+  {
+    record.activeSlot = static_cast<std::uint32_t>(m_ActiveSimplices.size());
+    m_ActiveSimplices.push_back(simplex);
+  }
+}
+
+template <unsigned int VDimension>
+void
+TopologyAdaptiveModel<VDimension>::Deactivate(SimplexRecord & record)
+{
+  if (record.activeSlot == NotInFront)
+  {
+    return;
+  }
+  const std::uint32_t slot = record.activeSlot;
+  const SimplexKey    moved = m_ActiveSimplices.back();
+  m_ActiveSimplices[slot] = moved;
+  m_ActiveSimplices.pop_back();
+  if (slot < m_ActiveSimplices.size())
+  {
+    m_Simplices[moved].activeSlot = slot;
+  }
+  record.activeSlot = NotInFront;
+}
+
+template <unsigned int VDimension>
+auto
+TopologyAdaptiveModel<VDimension>::InsideAndOutsideEnds(const Node & node) const
+  -> std::pair<GridPointType, GridPointType>
+{
+  const auto ends = m_Grid.EdgeVertices(node.edge);
+  const auto lower = GridType::ToGridPoint(ends.first);
+  const auto upper = GridType::ToGridPoint(ends.second);
+  return node.insideEndIsLower ? std::make_pair(lower, upper) : std::make_pair(upper, lower);
+}
+
+template <unsigned int VDimension>
+double
+TopologyAdaptiveModel<VDimension>::LargestParameter(const Node & node) const
+{
+  const auto            ends = m_Grid.EdgeVertices(node.edge);
+  const ModelIdentifier farLabel = m_VertexLabel[m_Grid.VertexKeyOf(node.insideEndIsLower ? ends.second : ends.first)];
+  // Two models meeting on an edge split it at its middle, so their contours never cross.
+  return (farLabel != 0 && farLabel != node.model) ? 0.5 : 1.0;
+}
+
+template <unsigned int VDimension>
+void
+TopologyAdaptiveModel<VDimension>::PlaceNodeOnEdge(Node & node, double parameterFromInside)
+{
+  const double largest = LargestParameter(node);
+  double       t = std::isfinite(parameterFromInside) ? parameterFromInside : 0.5 * largest;
+  t = std::min(std::max(t, m_EdgeMargin), largest - m_EdgeMargin);
+  const auto ends = InsideAndOutsideEnds(node);
+  for (unsigned int axis = 0; axis < VDimension; ++axis)
+  {
+    node.position[axis] = ends.first[axis] + t * (ends.second[axis] - ends.first[axis]);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// The deformation step
+
+template <unsigned int VDimension>
+auto
+TopologyAdaptiveModel<VDimension>::Deform(const VelocityFunctionType & velocity,
+                                          double                       timeStep,
+                                          unsigned int                 numberOfTimeSteps) -> DeformationStatistics
+{
+  if (!(timeStep > 0.0) || !std::isfinite(timeStep))
+  {
+    itkExceptionMacro("the time step must be positive and finite, got " << timeStep);
+  }
+  if (numberOfTimeSteps == 0)
+  {
+    itkExceptionMacro("a deformation step needs at least one time step");
+  }
+  if (!velocity)
+  {
+    itkExceptionMacro("no velocity function");
+  }
+  DeformationStatistics statistics;
+  GatherActiveFront();
+  statistics.movingNodes = m_Front.NumberOfMovingNodes;
+  statistics.sweptElements = m_SweptElements.size();
+
+  std::vector<VectorType> velocities;
+  m_Clamped.assign(m_Front.NumberOfMovingNodes, 0);
+  try
+  {
+    for (unsigned int step = 0; step < numberOfTimeSteps && m_Front.NumberOfMovingNodes > 0; ++step)
+    {
+      ComputeFrontNormals();
+      velocities.assign(m_Front.NumberOfMovingNodes, VectorType(0.0));
+      velocity(m_Front, velocities);
+      AdvanceFront(velocities, timeStep);
+    }
+  }
+  catch (...)
+  {
+    ReleaseFront();
+    throw;
+  }
+  statistics.clampedNodes = static_cast<std::size_t>(std::count(m_Clamped.begin(), m_Clamped.end(), 1));
+
+  // The moved positions become the nodes' positions; m_FrontStartGridPositions keeps the old ones.
+  for (std::size_t i = 0; i < m_Front.NumberOfMovingNodes; ++i)
+  {
+    m_Nodes[m_Front.NodeIdentifiers[i]].position = m_Grid.PhysicalToGrid(m_Front.Positions[i]);
+  }
+  RecordGridEdgeCrossings();
+  const auto burns = FindSweptVertices();
+  statistics.newlyBurnedVertices = burns.size();
+  UpdateTemperatures();
+  const auto rebuild = BurnAndRebuild(burns);
+  statistics.rebuiltSimplices = rebuild.second.size();
+  statistics.fallbackNodes = ReattachNodesToEdges(rebuild.first);
+  ReleaseFront();
+  statistics.activeElements = 0;
+  for (const SimplexKey simplex : m_ActiveSimplices)
+  {
+    statistics.activeElements += m_Simplices.find(simplex)->second.numberOfElements;
+  }
+  ++m_DeformationStepsDone;
+  this->Modified();
+  return statistics;
+}
+
+template <unsigned int VDimension>
+void
+TopologyAdaptiveModel<VDimension>::GatherActiveFront()
+{
+  ActiveFront & front = m_Front;
+  front.NodeIdentifiers.clear();
+  m_SweptElements.clear();
+  auto enterFront = [this, &front](NodeIdentifier id) {
+    Node & node = m_Nodes[id];
+    if (node.frontIndex == NotInFront)
+    {
+      node.frontIndex = static_cast<std::uint32_t>(front.NodeIdentifiers.size());
+      front.NodeIdentifiers.push_back(id);
+    }
+  };
+  // Moving nodes: those of the elements in active simplices.
+  for (const SimplexKey simplex : m_ActiveSimplices)
+  {
+    const SimplexRecord & record = m_Simplices.find(simplex)->second;
+    for (unsigned int e = 0; e < record.numberOfElements; ++e)
+    {
+      for (const NodeIdentifier id : m_Elements[record.elements[e]].nodes)
+      {
+        enterFront(id);
+      }
+    }
+  }
+  front.NumberOfMovingNodes = front.NodeIdentifiers.size();
+  // Every element touching a moving node sweeps; its other nodes join the front as fixed neighbours.
+  for (std::size_t i = 0; i < front.NumberOfMovingNodes; ++i)
+  {
+    for (const ElementIdentifier element : m_Nodes[front.NodeIdentifiers[i]].elements)
+    {
+      if (m_ElementFrontIndex[element] == NotInFront)
+      {
+        m_ElementFrontIndex[element] = static_cast<std::uint32_t>(m_SweptElements.size());
+        m_SweptElements.push_back(element);
+        for (const NodeIdentifier id : m_Elements[element].nodes)
+        {
+          enterFront(id);
+        }
+      }
+    }
+  }
+  const std::size_t frontSize = front.NodeIdentifiers.size();
+  front.Positions.resize(frontSize);
+  front.StartPositions.resize(frontSize);
+  front.Models.resize(frontSize);
+  m_FrontStartGridPositions.resize(frontSize);
+  for (std::size_t i = 0; i < frontSize; ++i)
+  {
+    const Node & node = m_Nodes[front.NodeIdentifiers[i]];
+    m_FrontStartGridPositions[i] = node.position;
+    front.Positions[i] = m_Grid.GridToPhysical(node.position);
+    front.StartPositions[i] = front.Positions[i];
+    front.Models[i] = node.model;
+  }
+  front.Elements.resize(m_SweptElements.size());
+  for (std::size_t e = 0; e < m_SweptElements.size(); ++e)
+  {
+    const Element & element = m_Elements[m_SweptElements[e]];
+    for (unsigned int n = 0; n < VDimension; ++n)
+    {
+      front.Elements[e][n] = m_Nodes[element.nodes[n]].frontIndex;
+    }
+  }
+  // Incident elements and neighbours of each moving node.
+  front.ElementOffsets.assign(1, 0);
+  front.NodeElements.clear();
+  front.NeighbourOffsets.assign(1, 0);
+  front.Neighbours.clear();
+  std::vector<std::uint32_t> neighbours;
+  for (std::size_t i = 0; i < front.NumberOfMovingNodes; ++i)
+  {
+    const Node & node = m_Nodes[front.NodeIdentifiers[i]];
+    neighbours.clear();
+    std::uint32_t previous = NotInFront, next = NotInFront;
+    for (const ElementIdentifier element : node.elements)
+    {
+      const std::uint32_t local = m_ElementFrontIndex[element];
+      front.NodeElements.push_back(local);
+      const auto & nodes = front.Elements[local];
+      for (unsigned int n = 0; n < VDimension; ++n)
+      {
+        if (nodes[n] != i)
+        {
+          neighbours.push_back(nodes[n]);
+        }
+        else if (VDimension == 2)
+        {
+          (n == 0 ? next : previous) = nodes[1 - n];
+        }
+      }
+    }
+    front.ElementOffsets.push_back(static_cast<std::uint32_t>(front.NodeElements.size()));
+    if (VDimension == 2 && previous != NotInFront && next != NotInFront)
+    {
+      front.Neighbours.push_back(previous);
+      front.Neighbours.push_back(next);
+    }
+    else
+    {
+      std::sort(neighbours.begin(), neighbours.end());
+      neighbours.erase(std::unique(neighbours.begin(), neighbours.end()), neighbours.end());
+      front.Neighbours.insert(front.Neighbours.end(), neighbours.begin(), neighbours.end());
+    }
+    front.NeighbourOffsets.push_back(static_cast<std::uint32_t>(front.Neighbours.size()));
+  }
+  front.Normals.resize(front.NumberOfMovingNodes);
+}
+
+template <unsigned int VDimension>
+void
+TopologyAdaptiveModel<VDimension>::ComputeFrontNormals()
+{
+  ActiveFront & front = m_Front;
+  // Elements are oriented towards the unburned side in grid space; the map to physical space may reflect,
+  // and in Shrink mode the unburned side is the model's inside.
+  const double sign =
+    static_cast<double>(m_Grid.GetHandedness()) * (m_PropagationMode == PropagationMode::Expand ? 1.0 : -1.0);
+  for (std::size_t i = 0; i < front.NumberOfMovingNodes; ++i)
+  {
+    VectorType sum(0.0);
+    for (std::uint32_t k = front.ElementOffsets[i]; k < front.ElementOffsets[i + 1]; ++k)
+    {
+      const auto & nodes = front.Elements[front.NodeElements[k]];
+      const auto   first = front.Positions[nodes[1]] - front.Positions[nodes[0]];
+      if constexpr (VDimension == 2)
+      {
+        sum[0] += first[1];
+        sum[1] -= first[0];
+      }
+      else
+      {
+        const auto second = front.Positions[nodes[2]] - front.Positions[nodes[0]];
+        sum += CrossProduct(first, second);
+      }
+    }
+    const double length = sum.GetNorm();
+    front.Normals[i] = (length > 0.0) ? sum * (sign / length) : VectorType(0.0);
+  }
+}
+
+template <unsigned int VDimension>
+std::size_t
+TopologyAdaptiveModel<VDimension>::AdvanceFront(const std::vector<VectorType> & velocities, double timeStep)
+{
+  ActiveFront & front = m_Front;
+  if (velocities.size() != front.NumberOfMovingNodes)
+  {
+    itkExceptionMacro("the velocity function returned " << velocities.size() << " velocities for "
+                                                        << front.NumberOfMovingNodes << " moving nodes");
+  }
+  std::size_t clamped = 0;
+  for (std::size_t i = 0; i < front.NumberOfMovingNodes; ++i)
+  {
+    for (unsigned int axis = 0; axis < VDimension; ++axis)
+    {
+      if (!std::isfinite(velocities[i][axis]))
+      {
+        itkExceptionMacro("the velocity function returned a non-finite velocity at "
+                          << front.Positions[i] << "; check the force weights and the time step");
+      }
+    }
+    const PointType moved = front.Positions[i] + velocities[i] * timeStep;
+    // The CFL-like bound: no node moves more than one cell (per axis) in one deformation step, so the
+    // region an element sweeps stays well formed and within the neighbouring cells.
+    const GridPointType displacement = m_Grid.PhysicalToGridVector(moved - front.StartPositions[i]);
+    double              largest = 0.0;
+    for (unsigned int axis = 0; axis < VDimension; ++axis)
+    {
+      largest = std::max(largest, std::abs(displacement[axis]));
+    }
+    if (largest > 1.0)
+    {
+      GridPointType limited{};
+      for (unsigned int axis = 0; axis < VDimension; ++axis)
+      {
+        limited[axis] = displacement[axis] / largest;
+      }
+      front.Positions[i] = front.StartPositions[i] + m_Grid.GridToPhysicalVector(limited);
+      m_Clamped[i] = 1;
+      ++clamped;
+    }
+    else
+    {
+      front.Positions[i] = moved;
+    }
+  }
+  return clamped;
+}
+
+template <unsigned int VDimension>
+void
+TopologyAdaptiveModel<VDimension>::RecordGridEdgeCrossings()
+{
+  using namespace TopologyAdaptiveModelDetail;
+  m_Crossings.clear();
+  const auto & counts = m_Grid.GetNumberOfVertices();
+  for (const ElementIdentifier id : m_SweptElements)
+  {
+    const Element &                            element = m_Elements[id];
+    std::array<GridPointType, VDimension>      corners{};
+    GridIndexType                              lower{}, upper{};
+    for (unsigned int n = 0; n < VDimension; ++n)
+    {
+      corners[n] = m_Nodes[element.nodes[n]].position;
+    }
+    for (unsigned int axis = 0; axis < VDimension; ++axis)
+    {
+      double smallest = corners[0][axis], largest = corners[0][axis];
+      for (unsigned int n = 1; n < VDimension; ++n)
+      {
+        smallest = std::min(smallest, corners[n][axis]);
+        largest = std::max(largest, corners[n][axis]);
+      }
+      // An edge from k to k + offset meets the box only if k lies in [floor(min) - 1, floor(max)].
+      lower[axis] = std::max<std::int64_t>(0, static_cast<std::int64_t>(std::floor(smallest)) - 1);
+      upper[axis] = std::min<std::int64_t>(static_cast<std::int64_t>(counts[axis]) - 1,
+                                           static_cast<std::int64_t>(std::floor(largest)));
+    }
+    ForEachIndexInBox<VDimension>(lower, upper, [&](const GridIndexType & vertex) {
+      const GridPointType from = GridType::ToGridPoint(vertex);
+      for (unsigned int mask = 1; mask <= GridType::EdgeDirectionsPerVertex; ++mask)
+      {
+        GridIndexType to = vertex;
+        GridPointType toPoint = from;
+        bool          inside = true;
+        for (unsigned int axis = 0; axis < VDimension; ++axis)
+        {
+          const unsigned int step = (mask >> axis) & 1u;
+          to[axis] += step;
+          toPoint[axis] += step;
+          inside = inside && to[axis] < static_cast<std::int64_t>(counts[axis]);
+        }
+        if (!inside)
+        {
+          continue;
+        }
+        double t;
+        if constexpr (VDimension == 2)
+        {
+          t = SegmentCrossing(corners[0], corners[1], from, toPoint);
+        }
+        else
+        {
+          t = TriangleCrossing(corners[0], corners[1], corners[2], from, toPoint);
+        }
+        if (t < 0.0)
+        {
+          continue;
+        }
+        const std::uint64_t key = ((m_Grid.VertexKeyOf(vertex) << VDimension | mask) << 8) | element.model;
+        EdgeCrossings &     crossings = m_Crossings[key];
+        crossings.lowest = std::min(crossings.lowest, t);
+        crossings.highest = std::max(crossings.highest, t);
+      }
+    });
+  }
+}
+
+template <unsigned int VDimension>
+auto
+TopologyAdaptiveModel<VDimension>::FindSweptVertices() const -> std::vector<std::pair<VertexKey, ModelIdentifier>>
+{
+  using SweptRegion = SimplicialGridSweptRegion<VDimension>;
+  std::vector<std::pair<VertexKey, ModelIdentifier>> burns;
+  const auto &                                       counts = m_Grid.GetNumberOfVertices();
+  for (const ElementIdentifier id : m_SweptElements)
+  {
+    const Element &                         element = m_Elements[id];
+    std::array<FixedPointType, VDimension> oldNodes{}, newNodes{};
+    GridIndexType                           lower{}, upper{};
+    lower.fill(std::numeric_limits<std::int64_t>::max());
+    upper.fill(std::numeric_limits<std::int64_t>::min());
+    for (unsigned int n = 0; n < VDimension; ++n)
+    {
+      const Node &          node = m_Nodes[element.nodes[n]];
+      const GridPointType & start = m_FrontStartGridPositions[node.frontIndex];
+      oldNodes[n] = Predicates::Snap(start);
+      newNodes[n] = Predicates::Snap(node.position);
+      for (unsigned int axis = 0; axis < VDimension; ++axis)
+      {
+        const double smallest = std::min(start[axis], node.position[axis]);
+        const double largest = std::max(start[axis], node.position[axis]);
+        lower[axis] = std::min(lower[axis], static_cast<std::int64_t>(std::ceil(smallest)));
+        upper[axis] = std::max(upper[axis], static_cast<std::int64_t>(std::floor(largest)));
+      }
+    }
+    for (unsigned int axis = 0; axis < VDimension; ++axis)
+    {
+      lower[axis] = std::max<std::int64_t>(lower[axis], 1);
+      upper[axis] = std::min<std::int64_t>(upper[axis], static_cast<std::int64_t>(counts[axis]) - 2);
+    }
+    std::array<bool, 3> diagonalFromFirst{};
+    if constexpr (VDimension == 3)
+    {
+      for (unsigned int side = 0; side < 3; ++side)
+      {
+        diagonalFromFirst[side] = element.nodes[side] < element.nodes[(side + 1) % 3];
+      }
+    }
+    TopologyAdaptiveModelDetail::ForEachIndexInBox<VDimension>(lower, upper, [&](const GridIndexType & vertex) {
+      const VertexKey key = m_Grid.VertexKeyOf(vertex);
+      if (!CanBurn(vertex, key))
+      {
+        return;
+      }
+      const FixedPointType query = Predicates::SnapIndex(vertex);
+      int                  winding;
+      if constexpr (VDimension == 2)
+      {
+        winding = SweptRegion::SegmentWinding(oldNodes[0], oldNodes[1], newNodes[0], newNodes[1], query);
+      }
+      else
+      {
+        winding = SweptRegion::TriangleWinding(oldNodes, newNodes, diagonalFromFirst, query);
+      }
+      if (winding > 0)
+      {
+        burns.emplace_back(key, element.model);
+      }
+    });
+  }
+  // A vertex swept by several models goes to the smallest identifier, whatever the order of the sweep.
+  std::sort(burns.begin(), burns.end());
+  burns.erase(std::unique(burns.begin(),
+                          burns.end(),
+                          [](const auto & a, const auto & b) { return a.first == b.first; }),
+              burns.end());
+  return burns;
+}
+
+template <unsigned int VDimension>
+std::size_t
+TopologyAdaptiveModel<VDimension>::ReattachNodesToEdges(const std::vector<NodeIdentifier> & newNodes)
+{
+  std::size_t fallbacks = 0;
+  auto        reattach = [this, &fallbacks](Node & node, bool isNew) {
+    const std::uint64_t key = (node.edge << 8) | node.model;
+    const auto          found = m_Crossings.find(key);
+    if (found != m_Crossings.end())
+    {
+      // Of several crossings keep the one nearest the unburned end (thesis 4.3.2, phase 1).
+      const double t = node.insideEndIsLower ? found->second.highest : 1.0 - found->second.lowest;
+      PlaceNodeOnEdge(node, t);
+      return;
+    }
+    const auto ends = InsideAndOutsideEnds(node);
+    if (isNew)
+    {
+      ++fallbacks;
+      PlaceNodeOnEdge(node, 0.5);
+      return;
+    }
+    // No crossing on its edge: the node moved back into the model or along it; keep its projection.
+    const GridPointType along = TopologyAdaptiveModelDetail::Difference<VDimension>(ends.second, ends.first);
+    const GridPointType offset = TopologyAdaptiveModelDetail::Difference<VDimension>(node.position, ends.first);
+    PlaceNodeOnEdge(node,
+                    TopologyAdaptiveModelDetail::Dot<VDimension>(offset, along) /
+                      TopologyAdaptiveModelDetail::Dot<VDimension>(along, along));
+  };
+  for (std::size_t i = 0; i < m_Front.NumberOfMovingNodes; ++i)
+  {
+    Node & node = m_Nodes[m_Front.NodeIdentifiers[i]];
+    if (node.alive && node.frontIndex == i)
+    {
+      reattach(node, false);
+    }
+  }
+  for (const NodeIdentifier id : newNodes)
+  {
+    if (m_Nodes[id].alive)
+    {
+      reattach(m_Nodes[id], true);
+    }
+  }
+  return fallbacks;
+}
+
+template <unsigned int VDimension>
+void
+TopologyAdaptiveModel<VDimension>::UpdateTemperatures()
+{
+  // Every active simplex ages by one step; those rebuilt afterwards restart at zero.
+  for (std::size_t slot = m_ActiveSimplices.size(); slot-- > 0;)
+  {
+    SimplexRecord & record = m_Simplices.find(m_ActiveSimplices[slot])->second;
+    ++record.age;
+    if (m_FreezingTemperature > 0 && record.age >= m_FreezingTemperature)
+    {
+      Deactivate(record);
+    }
+  }
+}
+
+template <unsigned int VDimension>
+void
+TopologyAdaptiveModel<VDimension>::ReleaseFront()
+{
+  for (const NodeIdentifier id : m_Front.NodeIdentifiers)
+  {
+    m_Nodes[id].frontIndex = NotInFront;
+  }
+  for (const ElementIdentifier id : m_SweptElements)
+  {
+    m_ElementFrontIndex[id] = NotInFront;
+  }
+  m_Front.NodeIdentifiers.clear();
+  m_Front.NumberOfMovingNodes = 0;
+  m_SweptElements.clear();
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// Queries
+
+template <unsigned int VDimension>
+auto
+TopologyAdaptiveModel<VDimension>::ModelAtPoint(const PointType & point) const -> ModelIdentifier
+{
+  SimplexKey simplex = 0;
+  if (m_VertexLabel.empty() || !m_Grid.LocateSimplex(m_Grid.PhysicalToGrid(point), simplex))
+  {
+    return 0;
+  }
+  const auto found = m_Simplices.find(simplex);
+  if (found == m_Simplices.end())
+  {
+    // Not a boundary simplex: all its vertices share one state.
+    return GetVertexModel(m_Grid.SimplexVerticesOf(simplex)[0]);
+  }
+  const FixedPointType query = Predicates::Snap(m_Grid.PhysicalToGrid(point));
+  const SimplexRecord & record = found->second;
+  auto snappedNodes = [this](const Element & element) {
+    std::array<FixedPointType, VDimension> nodes{};
+    for (unsigned int n = 0; n < VDimension; ++n)
+    {
+      nodes[n] = Predicates::Snap(m_Nodes[element.nodes[n]].position);
+    }
+    return nodes;
+  };
+  // Is the point on the burned side of a model's piece? Elements of one model's piece are consecutive.
+  ModelIdentifier burnedBy = 0;
+  for (unsigned int e = 0; e < record.numberOfElements && burnedBy == 0; ++e)
+  {
+    const Element & element = m_Elements[record.elements[e]];
+    const auto      nodes = snappedNodes(element);
+    bool            burnedSide;
+    if constexpr (VDimension == 2)
+    {
+      burnedSide = Predicates::PerturbedOrientation(nodes[0], nodes[1], query) > 0;
+    }
+    else
+    {
+      burnedSide = Predicates::PerturbedOrientation(nodes[0], nodes[1], nodes[2], query) < 0;
+      const bool quad = e + 1 < record.numberOfElements && m_Elements[record.elements[e + 1]].model == element.model;
+      if (quad)
+      {
+        // The two triangles of a quadrilateral fold along their shared diagonal: the burned part of the
+        // simplex is the union of their burned half-spaces when the fold is convex towards the unburned side,
+        // else their intersection.
+        const Element & second = m_Elements[record.elements[e + 1]];
+        const auto      secondNodes = snappedNodes(second);
+        unsigned int    apart = 0;
+        while (std::find(element.nodes.begin(), element.nodes.end(), second.nodes[apart]) != element.nodes.end())
+        {
+          ++apart;
+        }
+        const bool foldsOutward = Predicates::Orientation(nodes[0], nodes[1], nodes[2], secondNodes[apart]) > 0;
+        const bool secondBurnedSide =
+          Predicates::PerturbedOrientation(secondNodes[0], secondNodes[1], secondNodes[2], query) < 0;
+        burnedSide = foldsOutward ? (burnedSide || secondBurnedSide) : (burnedSide && secondBurnedSide);
+        ++e;
+      }
+    }
+    if (burnedSide)
+    {
+      burnedBy = element.model;
+    }
+  }
+  if (m_PropagationMode == PropagationMode::Expand)
+  {
+    return burnedBy;
+  }
+  return burnedBy == 0 ? 1 : 0;
+}
+
+template <unsigned int VDimension>
+std::string
+TopologyAdaptiveModel<VDimension>::CheckInvariants() const
+{
+  std::ostringstream problems;
+  unsigned int       reported = 0;
+  auto               report = [&problems, &reported](const std::string & text) {
+    if (reported++ < 8)
+    {
+      problems << text << "\n";
+    }
+  };
+  // Boundary simplices expected from the labels.
+  std::vector<SimplexKey> expected, around;
+  for (VertexKey key = 0; key < m_Grid.GetTotalNumberOfVertices(); ++key)
+  {
+    if (m_VertexLabel[key] == 0)
+    {
+      continue;
+    }
+    const GridIndexType vertex = m_Grid.VertexIndexOf(key);
+    m_Grid.SimplicesAroundVertex(vertex, around);
+    for (const SimplexKey simplex : around)
+    {
+      for (const auto & other : m_Grid.SimplexVerticesOf(simplex))
+      {
+        if (m_VertexLabel[m_Grid.VertexKeyOf(other)] != m_VertexLabel[key])
+        {
+          expected.push_back(simplex);
+          break;
+        }
+      }
+    }
+  }
+  std::sort(expected.begin(), expected.end());
+  expected.erase(std::unique(expected.begin(), expected.end()), expected.end());
+  if (expected.size() != m_Simplices.size())
+  {
+    report("boundary simplices: " + std::to_string(m_Simplices.size()) + " recorded, " +
+           std::to_string(expected.size()) + " expected from the labels");
+  }
+  for (const SimplexKey simplex : expected)
+  {
+    const auto found = m_Simplices.find(simplex);
+    if (found == m_Simplices.end())
+    {
+      report("boundary simplex " + std::to_string(simplex) + " has no elements");
+      continue;
+    }
+    GridIndexType corner{};
+    unsigned int  permutation = 0;
+    m_Grid.DecodeSimplex(simplex, corner, permutation);
+    if (!m_Grid.IsCubeInside(corner))
+    {
+      report("element outside the domain in simplex " + std::to_string(simplex));
+    }
+    const auto   vertices = m_Grid.SimplexVerticesOf(simplex);
+    unsigned int expectedElements = 0;
+    std::array<ModelIdentifier, VDimension + 1> labels{};
+    for (unsigned int v = 0; v <= VDimension; ++v)
+    {
+      labels[v] = m_VertexLabel[m_Grid.VertexKeyOf(vertices[v])];
+    }
+    for (unsigned int v = 0; v <= VDimension; ++v)
+    {
+      if (labels[v] == 0 || std::find(labels.begin(), labels.begin() + v, labels[v]) != labels.begin() + v)
+      {
+        continue;
+      }
+      unsigned int mask = 0;
+      for (unsigned int w = 0; w <= VDimension; ++w)
+      {
+        mask |= (labels[w] == labels[v] ? 1u : 0u) << w;
+      }
+      if (mask != (1u << (VDimension + 1)) - 1)
+      {
+        expectedElements += IsoContourType::GetPiece(permutation, mask).numberOfElements;
+      }
+    }
+    if (expectedElements != found->second.numberOfElements)
+    {
+      report("simplex " + std::to_string(simplex) + " holds " + std::to_string(found->second.numberOfElements) +
+             " elements, its labels give " + std::to_string(expectedElements));
+    }
+    for (unsigned int e = 0; e < found->second.numberOfElements; ++e)
+    {
+      const Element & element = m_Elements[found->second.elements[e]];
+      if (!element.alive || element.simplex != simplex)
+      {
+        report("simplex " + std::to_string(simplex) + " lists a dead or foreign element");
+      }
+    }
+  }
+  // Nodes strictly inside their crossing edges.
+  for (const Node & node : m_Nodes)
+  {
+    if (!node.alive)
+    {
+      continue;
+    }
+    const auto            ends = m_Grid.EdgeVertices(node.edge);
+    const ModelIdentifier insideLabel = m_VertexLabel[m_Grid.VertexKeyOf(node.insideEndIsLower ? ends.first : ends.second)];
+    const ModelIdentifier outsideLabel = m_VertexLabel[m_Grid.VertexKeyOf(node.insideEndIsLower ? ends.second : ends.first)];
+    if (insideLabel != node.model || outsideLabel == node.model)
+    {
+      report("node on an edge that does not cross its model's boundary");
+    }
+    if (node.elements.empty())
+    {
+      report("node without elements");
+    }
+    const auto   inOut = InsideAndOutsideEnds(node);
+    const auto   along = TopologyAdaptiveModelDetail::Difference<VDimension>(inOut.second, inOut.first);
+    const auto   offset = TopologyAdaptiveModelDetail::Difference<VDimension>(node.position, inOut.first);
+    const double t = TopologyAdaptiveModelDetail::Dot<VDimension>(offset, along) /
+                     TopologyAdaptiveModelDetail::Dot<VDimension>(along, along);
+    double off = 0.0;
+    for (unsigned int axis = 0; axis < VDimension; ++axis)
+    {
+      off = std::max(off, std::abs(offset[axis] - t * along[axis]));
+    }
+    if (off > 1e-9 || t < m_EdgeMargin * 0.5 || t > 1.0 - m_EdgeMargin * 0.5)
+    {
+      report("node off its grid edge (distance " + std::to_string(off) + ", parameter " + std::to_string(t) + ")");
+    }
+  }
+  return problems.str();
+}
+
+template <unsigned int VDimension>
+void
+TopologyAdaptiveModel<VDimension>::PrintSelf(std::ostream & os, Indent indent) const
+{
+  Superclass::PrintSelf(os, indent);
+  os << indent << "Grid:" << std::endl;
+  m_Grid.Print(os, indent.GetNextIndent());
+  os << indent << "PropagationMode: "
+     << (m_PropagationMode == PropagationMode::Expand ? "Expand" : "Shrink") << std::endl;
+  os << indent << "FreezingTemperature: " << m_FreezingTemperature << std::endl;
+  os << indent << "EdgeMargin: " << m_EdgeMargin << std::endl;
+  os << indent << "NumberOfBurnedVertices: " << m_NumberOfBurnedVertices << std::endl;
+  os << indent << "FrozenVertices: " << std::count(m_VertexFrozen.begin(), m_VertexFrozen.end(), 1) << std::endl;
+  os << indent << "Nodes: " << GetNumberOfNodes() << " (" << m_FreeNodes.size() << " free slots)" << std::endl;
+  os << indent << "Elements: " << GetNumberOfElements() << " (" << m_FreeElements.size() << " free slots)" << std::endl;
+  os << indent << "BoundarySimplices: " << m_Simplices.size() << std::endl;
+  os << indent << "ActiveSimplices: " << m_ActiveSimplices.size() << std::endl;
+  os << indent << "DeformationStepsDone: " << m_DeformationStepsDone << std::endl;
+}
+
+} // end namespace itk
+
+#endif
