@@ -19,7 +19,6 @@
 #define itkSimplicialGrid_hxx
 
 #include "itkMacro.h"
-#include "vnl/vnl_det.h"
 
 #include <algorithm>
 #include <cmath>
@@ -72,6 +71,21 @@ struct PermutationTable
     return table;
   }
 };
+
+template <unsigned int VDimension>
+double
+Determinant(const Matrix<double, VDimension, VDimension> & m)
+{
+  if constexpr (VDimension == 2)
+  {
+    return m[0][0] * m[1][1] - m[0][1] * m[1][0];
+  }
+  else
+  {
+    return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+           m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+  }
+}
 
 /** Keys must stay below 2^56 so that an edge key shifted by 8 bits for a model id still fits. */
 constexpr std::uint64_t MaximumTotalVertices = std::uint64_t{ 1 } << 44;
@@ -162,7 +176,7 @@ SimplicialGrid<VDimension>::SetGeometry(const PointType &                       
                                                 << SimplicialGridDetail::MaximumTotalVertices
                                                 << "; use a larger cell size");
   }
-  const double determinant = vnl_det(direction.GetVnlMatrix().as_ref());
+  const double determinant = SimplicialGridDetail::Determinant<VDimension>(direction);
   if (!(std::abs(determinant) > 1e-12))
   {
     itkGenericExceptionMacro("SimplicialGrid: the direction matrix is singular");
@@ -192,7 +206,7 @@ SimplicialGrid<VDimension>::UpdateDerivedGeometry()
       m_GridToPhysical[row][column] = m_Direction[row][column] * m_CellSize[column];
     }
   }
-  const double determinant = vnl_det(m_GridToPhysical.GetVnlMatrix().as_ref());
+  const double determinant = SimplicialGridDetail::Determinant<VDimension>(m_GridToPhysical);
   m_Handedness = (determinant < 0.0) ? -1 : 1;
   if (std::abs(determinant) > 0.0)
   {

@@ -183,7 +183,7 @@ private:
       }
       piece.numberOfElements = 1;
     }
-    else
+    else if constexpr (VDimension == 3)
     {
       // 3D, two inside and two outside vertices: the quadrilateral i0o0, i0o1, i1o1, i1o0 split along
       // its first diagonal.

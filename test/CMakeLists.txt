@@ -15,6 +15,7 @@
 # GoogleTest files (one executable; tests are discovered at ctest time).
 set(TSurfaces_GTESTS
   itkTSurfacesSmokeGTest.cxx
+  itkSimplicialGridGTest.cxx
   )
 
 # ITK-style test files (one executable; each file's base name is its function name).
