@@ -146,6 +146,10 @@ private:
   static PointType
   Place(const Frame & frame, const double * unitCoordinates, size_t count);
 
+  /** A direction, which the uniform scaling of the frame leaves unchanged. */
+  static VectorType
+  Direction(std::initializer_list<double> components);
+
   static double
   Scale(const Frame & frame, double unitLength)
   {
@@ -375,10 +379,7 @@ PhantomShapeCatalogue<VDimension>::Torus(const PointType & origin, const VectorT
   const Frame frame = MakeFrame(origin, extent);
   // Tilted so that no grid axis is special; whatever the tilt, the torus stays within R + r = 0.35 of
   // its centre along every axis.
-  VectorType axis;
-  axis[0] = 0.25;
-  axis[1] = -0.15;
-  axis[2] = 1.0;
+  const VectorType   axis = Direction({ 0.25, -0.15, 1.0 });
   const ShapePointer torus =
     ShapeType::Torus(Place(frame, { 0.5, 0.5, 0.5 }), Scale(frame, 0.25), Scale(frame, 0.10), axis);
   return Describe("Torus", torus, 1, 1);
@@ -397,12 +398,8 @@ PhantomShapeCatalogue<VDimension>::LinkedRings(const PointType & origin, const V
   // between the tubes. The whole link spans 3R + 2r = 0.72 along x.
   constexpr double majorRadius = 0.20;
   constexpr double minorRadius = 0.06;
-  VectorType       axisA;
-  axisA.Fill(0.0);
-  axisA[2] = 1.0;
-  VectorType axisB;
-  axisB.Fill(0.0);
-  axisB[1] = 1.0;
+  const VectorType axisA = Direction({ 0.0, 0.0, 1.0 });
+  const VectorType axisB = Direction({ 0.0, 1.0, 0.0 });
   const ShapePointer ringA = ShapeType::Torus(
     Place(frame, { 0.40, 0.5, 0.5 }), Scale(frame, majorRadius), Scale(frame, minorRadius), axisA);
   const ShapePointer ringB = ShapeType::Torus(
@@ -479,6 +476,16 @@ PhantomShapeCatalogue<VDimension>::Place(const Frame & frame, const double * uni
     point[axis] = frame.origin[axis] + frame.offset[axis] + frame.scale * unitCoordinates[axis];
   }
   return point;
+}
+
+
+template <unsigned int VDimension>
+auto
+PhantomShapeCatalogue<VDimension>::Direction(std::initializer_list<double> components) -> VectorType
+{
+  Frame unitFrame;
+  unitFrame.scale = 1.0;
+  return Place(unitFrame, components).GetVectorFromOrigin();
 }
 
 

@@ -285,8 +285,8 @@ TopologyAdaptiveModel<VDimension>::SeedFromImplicitFunction(const ImplicitFuncti
   {
     itkExceptionMacro("Shrink mode evolves a single model with identifier 1, seeded once");
   }
-  // In Shrink mode the burned set is the outside of the model, so the function's sign is flipped.
-  const double                                       sign = shrinking ? -1.0 : 1.0;
+  // In Shrink mode the burned set is the outside of the model: f >= 0.
+  const auto burnedSide = [shrinking](double value) { return shrinking ? value >= 0.0 : value < 0.0; };
   std::vector<std::pair<VertexKey, ModelIdentifier>> burns;
   std::size_t                                        insideVertices = 0;
   for (VertexKey key = 0; key < m_Grid.GetTotalNumberOfVertices(); ++key)
@@ -302,7 +302,7 @@ TopologyAdaptiveModel<VDimension>::SeedFromImplicitFunction(const ImplicitFuncti
     {
       ++insideVertices;
     }
-    if (shrinking ? (value >= 0.0 || onBorder) : (value < 0.0 && CanBurn(vertex, key)))
+    if (shrinking ? (burnedSide(value) || onBorder) : (burnedSide(value) && CanBurn(vertex, key)))
     {
       burns.emplace_back(key, model);
     }
@@ -324,14 +324,11 @@ TopologyAdaptiveModel<VDimension>::SeedFromImplicitFunction(const ImplicitFuncti
     const auto   ends = InsideAndOutsideEnds(node);
     const auto   inside = m_Grid.GridToPhysical(ends.first);
     const auto   outside = m_Grid.GridToPhysical(ends.second);
-    double       low = 0.0, high = 1.0;
-    const double lowValue = sign * function(inside);
+    double low = 0.0, high = 1.0;
     for (unsigned int iteration = 0; iteration < 48; ++iteration)
     {
       const double middle = 0.5 * (low + high);
-      PointType    point = inside + (outside - inside) * middle;
-      const double value = sign * function(point);
-      if ((value < 0.0) == (lowValue < 0.0))
+      if (burnedSide(function(inside + (outside - inside) * middle)))
       {
         low = middle;
       }

@@ -16,6 +16,7 @@
 set(TSurfaces_GTESTS
   itkTSurfacesSmokeGTest.cxx
   itkSimplicialGridGTest.cxx
+  itkTopologyAdaptiveModel2DGTest.cxx
   )
 
 # ITK-style test files (one executable; each file's base name is its function name).

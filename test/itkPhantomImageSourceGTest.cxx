@@ -955,7 +955,7 @@ TEST(PhantomShapeCatalogue, ExactMeasuresAgreeWithTheMasks)
     }
   }
   EXPECT_EQ(known, (std::set<std::string>{ "Annulus", "ShapeWithHoles" }));
-  for (const std::string & name : { "Sphere", "Torus" })
+  for (const char * name : { "Sphere", "Torus" })
   {
     const auto phantom = Catalogue3::ByName(name, boxOrigin3, boxExtent3);
     const auto mask = RasterizeInBox<3>(phantom.shape, boxOrigin3, boxExtent3, 80);

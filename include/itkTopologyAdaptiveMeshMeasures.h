@@ -1,0 +1,330 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         https://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#ifndef itkTopologyAdaptiveMeshMeasures_h
+#define itkTopologyAdaptiveMeshMeasures_h
+
+#include "itkMesh.h"
+
+#include <map>
+#include <numeric>
+#include <string>
+#include <vector>
+
+namespace itk
+{
+
+/** \class TopologyAdaptiveMeshMeasures
+ * \brief Topology and size of a model's mesh: closed, manifold, oriented; components, Euler characteristic,
+ * holes or genus; area and perimeter (2D) or volume and surface area (3D).
+ *
+ * Works on the meshes TopologyAdaptiveModelMesh builds (2D: oriented line cells; 3D: triangles) and on any
+ * other mesh of that form. These are the invariants the deformation step must keep (DESIGN section 2) and
+ * the topology numbers of every report (DESIGN section 4).
+ *
+ * \ingroup TSurfaces
+ */
+template <unsigned int VDimension>
+class TopologyAdaptiveMeshMeasures
+{
+public:
+  using MeshType = Mesh<double, VDimension>;
+
+  struct Measures
+  {
+    /** Every node in exactly two segments (2D) / every edge in exactly two triangles (3D). */
+    bool closed{ false };
+    /** 3D: the triangles around every node form a single fan; 2D: as closed. */
+    bool manifold{ false };
+    /** Neighbouring cells agree on orientation (each directed edge used once). */
+    bool oriented{ false };
+    /** Connected components (2D: closed contours). */
+    unsigned int components{ 0 };
+    /** 3D: V - E + F of the whole mesh; 2D: 0 for closed contours. */
+    long eulerCharacteristic{ 0 };
+    /** 2D: contours with negative signed area (the boundaries of holes). 3D: total genus, sum of (2 - chi)/2. */
+    unsigned int holes{ 0 };
+    /** Signed area (2D) or volume (3D) enclosed, summed over components. */
+    double measure{ 0.0 };
+    /** Perimeter (2D) or surface area (3D). */
+    double boundaryMeasure{ 0.0 };
+    /** Signed area / volume of each component. */
+    std::vector<double> componentMeasures;
+    /** Empty when closed, manifold and oriented, else the first problem found. */
+    std::string problem;
+  };
+
+  TopologyAdaptiveMeshMeasures() = delete;
+
+  static Measures
+  Compute(const MeshType * mesh)
+  {
+    Measures                  result;
+    const std::size_t         numberOfPoints = mesh->GetNumberOfPoints();
+    std::vector<std::size_t>  parent(numberOfPoints);
+    std::iota(parent.begin(), parent.end(), std::size_t{ 0 });
+    std::vector<std::vector<std::size_t>> cells;
+    for (auto it = mesh->GetCells()->Begin(); it != mesh->GetCells()->End(); ++it)
+    {
+      const auto *             cell = it.Value();
+      std::vector<std::size_t> ids(cell->PointIdsBegin(), cell->PointIdsEnd());
+      if (ids.size() != VDimension)
+      {
+        result.problem = "a cell with " + std::to_string(ids.size()) + " points";
+        return result;
+      }
+      for (std::size_t k = 1; k < ids.size(); ++k)
+      {
+        Unite(parent, ids[0], ids[k]);
+      }
+      cells.push_back(std::move(ids));
+    }
+    std::vector<PointType> points(numberOfPoints);
+    for (std::size_t i = 0; i < numberOfPoints; ++i)
+    {
+      points[i] = mesh->GetPoint(i);
+    }
+    // Components over the points used by cells.
+    std::map<std::size_t, unsigned int> componentOfRoot;
+    std::vector<bool>                   used(numberOfPoints, false);
+    for (const auto & cell : cells)
+    {
+      for (const auto id : cell)
+      {
+        used[id] = true;
+      }
+    }
+    for (std::size_t i = 0; i < numberOfPoints; ++i)
+    {
+      if (used[i] && componentOfRoot.count(Find(parent, i)) == 0)
+      {
+        const auto next = static_cast<unsigned int>(componentOfRoot.size());
+        componentOfRoot[Find(parent, i)] = next;
+      }
+    }
+    result.components = static_cast<unsigned int>(componentOfRoot.size());
+    result.componentMeasures.assign(result.components, 0.0);
+
+    std::map<std::pair<std::size_t, std::size_t>, unsigned int> directedEdges;
+    for (const auto & cell : cells)
+    {
+      const unsigned int component = componentOfRoot[Find(parent, cell[0])];
+      for (std::size_t k = 0; k < cell.size(); ++k)
+      {
+        if (VDimension == 3 || k == 0)
+        {
+          ++directedEdges[{ cell[k], cell[(k + 1) % cell.size()] }];
+        }
+      }
+      if constexpr (VDimension == 2)
+      {
+        const auto & a = points[cell[0]];
+        const auto & b = points[cell[1]];
+        result.componentMeasures[component] += 0.5 * (a[0] * b[1] - a[1] * b[0]);
+        result.boundaryMeasure += a.EuclideanDistanceTo(b);
+      }
+      else
+      {
+        const auto & a = points[cell[0]];
+        const auto & b = points[cell[1]];
+        const auto & c = points[cell[2]];
+        const auto   normal = CrossProduct(b - a, c - a);
+        result.componentMeasures[component] +=
+          (a[0] * normal[0] + a[1] * normal[1] + a[2] * normal[2]) / 6.0;
+        result.boundaryMeasure += 0.5 * normal.GetNorm();
+      }
+    }
+    result.measure = std::accumulate(result.componentMeasures.begin(), result.componentMeasures.end(), 0.0);
+    CheckClosedAndOriented(result, cells, directedEdges, numberOfPoints, used);
+    if constexpr (VDimension == 2)
+    {
+      for (const double area : result.componentMeasures)
+      {
+        result.holes += area < 0.0 ? 1u : 0u;
+      }
+      result.manifold = result.closed;
+    }
+    else
+    {
+      ComputeEulerAndGenus(result, cells, directedEdges, used, parent, componentOfRoot);
+      result.manifold = result.closed && FansAreSingle(cells, numberOfPoints, result);
+    }
+    return result;
+  }
+
+private:
+  using PointType = typename MeshType::PointType;
+
+  static std::size_t
+  Find(std::vector<std::size_t> & parent, std::size_t i)
+  {
+    while (parent[i] != i)
+    {
+      parent[i] = parent[parent[i]];
+      i = parent[i];
+    }
+    return i;
+  }
+
+  static void
+  Unite(std::vector<std::size_t> & parent, std::size_t a, std::size_t b)
+  {
+    parent[Find(parent, a)] = Find(parent, b);
+  }
+
+  static void
+  CheckClosedAndOriented(Measures &                                                          result,
+                         const std::vector<std::vector<std::size_t>> &                       cells,
+                         const std::map<std::pair<std::size_t, std::size_t>, unsigned int> & directedEdges,
+                         std::size_t                                                         numberOfPoints,
+                         const std::vector<bool> &                                           used)
+  {
+    result.closed = true;
+    result.oriented = true;
+    if constexpr (VDimension == 2)
+    {
+      std::vector<unsigned int> outgoing(numberOfPoints, 0), incoming(numberOfPoints, 0);
+      for (const auto & cell : cells)
+      {
+        ++outgoing[cell[0]];
+        ++incoming[cell[1]];
+      }
+      for (std::size_t i = 0; i < numberOfPoints; ++i)
+      {
+        if (!used[i])
+        {
+          continue;
+        }
+        if (outgoing[i] + incoming[i] != 2)
+        {
+          result.closed = false;
+          result.problem = "node " + std::to_string(i) + " lies in " + std::to_string(outgoing[i] + incoming[i]) +
+                           " segments";
+          return;
+        }
+        if (outgoing[i] != 1)
+        {
+          result.oriented = false;
+          result.problem = "segments at node " + std::to_string(i) + " disagree on orientation";
+          return;
+        }
+      }
+    }
+    else
+    {
+      for (const auto & edge : directedEdges)
+      {
+        if (edge.second != 1)
+        {
+          result.oriented = false;
+          result.problem = "a directed edge is used " + std::to_string(edge.second) + " times";
+          return;
+        }
+        const auto reverse = directedEdges.find({ edge.first.second, edge.first.first });
+        if (reverse == directedEdges.end())
+        {
+          // An open boundary, or a neighbour of the opposite orientation.
+          result.closed = false;
+          result.problem = "edge (" + std::to_string(edge.first.first) + ", " + std::to_string(edge.first.second) +
+                           ") has no opposite half";
+          return;
+        }
+      }
+    }
+  }
+
+  static void
+  ComputeEulerAndGenus(Measures &                                                          result,
+                       const std::vector<std::vector<std::size_t>> &                       cells,
+                       const std::map<std::pair<std::size_t, std::size_t>, unsigned int> & directedEdges,
+                       const std::vector<bool> &                                           used,
+                       std::vector<std::size_t> &                                          parent,
+                       std::map<std::size_t, unsigned int> &                               componentOfRoot)
+  {
+    std::vector<long> euler(result.components, 0);
+    for (std::size_t i = 0; i < used.size(); ++i)
+    {
+      if (used[i])
+      {
+        ++euler[componentOfRoot[Find(parent, i)]];
+      }
+    }
+    for (const auto & edge : directedEdges)
+    {
+      if (edge.first.first < edge.first.second ||
+          directedEdges.count({ edge.first.second, edge.first.first }) == 0)
+      {
+        --euler[componentOfRoot[Find(parent, edge.first.first)]];
+      }
+    }
+    for (const auto & cell : cells)
+    {
+      ++euler[componentOfRoot[Find(parent, cell[0])]];
+    }
+    result.eulerCharacteristic = std::accumulate(euler.begin(), euler.end(), 0L);
+    for (const long chi : euler)
+    {
+      result.holes += static_cast<unsigned int>(std::max(0L, (2 - chi) / 2));
+    }
+  }
+
+  /** The triangles around each node, linked through their shared edges, form one cycle (no pinch). */
+  static bool
+  FansAreSingle(const std::vector<std::vector<std::size_t>> & cells, std::size_t numberOfPoints, Measures & result)
+  {
+    // For node v and triangle (v, a, b) in cyclic order, a -> b is a step around v's fan.
+    std::vector<std::map<std::size_t, std::size_t>> fan(numberOfPoints);
+    for (const auto & cell : cells)
+    {
+      for (unsigned int k = 0; k < 3; ++k)
+      {
+        fan[cell[k]][cell[(k + 1) % 3]] = cell[(k + 2) % 3];
+      }
+    }
+    for (std::size_t v = 0; v < numberOfPoints; ++v)
+    {
+      if (fan[v].empty())
+      {
+        continue;
+      }
+      const std::size_t start = fan[v].begin()->first;
+      std::size_t       current = start;
+      std::size_t       steps = 0;
+      do
+      {
+        const auto next = fan[v].find(current);
+        if (next == fan[v].end())
+        {
+          result.problem = "the fan around node " + std::to_string(v) + " is open";
+          return false;
+        }
+        current = next->second;
+        ++steps;
+      } while (current != start && steps <= fan[v].size());
+      if (steps != fan[v].size())
+      {
+        result.problem = "node " + std::to_string(v) + " joins " + "several fans (a pinch)";
+        return false;
+      }
+    }
+    return true;
+  }
+};
+
+} // end namespace itk
+
+#endif

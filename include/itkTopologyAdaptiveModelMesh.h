@@ -1,0 +1,189 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         https://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#ifndef itkTopologyAdaptiveModelMesh_h
+#define itkTopologyAdaptiveModelMesh_h
+
+#include "itkImage.h"
+#include "itkImageRegionIteratorWithIndex.h"
+#include "itkLineCell.h"
+#include "itkMesh.h"
+#include "itkTopologyAdaptiveModel.h"
+#include "itkTriangleCell.h"
+
+#include <algorithm>
+#include <unordered_map>
+
+namespace itk
+{
+
+/** \class TopologyAdaptiveModelMesh
+ * \brief Turns the state of a TopologyAdaptiveModel into its outputs: an itk::Mesh and a label image.
+ *
+ * DESIGN section 4 and thesis section 4.3.4 (the model as a boundary plus its interior grid vertices).
+ * The mesh has one point per model node, in physical space, with the model identifier as point data. In 3D
+ * its cells are triangles with outward normals by the right-hand rule in physical space (the orientation
+ * accounts for reflecting image directions and for Shrink mode); in 2D they are line cells that follow each
+ * closed contour counter-clockwise around the model's inside, one contour after another. Cell data is the
+ * model identifier.
+ *
+ * The label image takes the grid of any image: a voxel is labelled with the model containing its centre,
+ * decided exactly against the model's elements (TopologyAdaptiveModel::ModelAtPoint).
+ *
+ * \ingroup TSurfaces
+ */
+template <unsigned int VDimension>
+class TopologyAdaptiveModelMesh
+{
+public:
+  using ModelType = TopologyAdaptiveModel<VDimension>;
+  using MeshType = Mesh<double, VDimension>;
+  using MeshPointer = typename MeshType::Pointer;
+  using ModelIdentifier = typename ModelType::ModelIdentifier;
+
+  TopologyAdaptiveModelMesh() = delete;
+
+  /** The model's mesh; all models when `model` is 0, else only that one. */
+  static MeshPointer
+  Build(const ModelType & model, ModelIdentifier only = 0)
+  {
+    auto                                                          mesh = MeshType::New();
+    std::unordered_map<typename ModelType::NodeIdentifier, typename MeshType::PointIdentifier> pointOfNode;
+    const auto &                                                  nodes = model.GetNodes();
+    for (typename ModelType::NodeIdentifier id = 0; id < nodes.size(); ++id)
+    {
+      if (nodes[id].alive && (only == 0 || nodes[id].model == only))
+      {
+        const auto point = static_cast<typename MeshType::PointIdentifier>(pointOfNode.size());
+        pointOfNode.emplace(id, point);
+        mesh->SetPoint(point, model.GetNodePosition(id));
+        mesh->SetPointData(point, static_cast<double>(nodes[id].model));
+      }
+    }
+    // Elements face the unburned side in grid space: flip when physical space is reflected, and in
+    // Shrink mode, where the unburned side is the inside.
+    const bool flip = (model.GetGrid().GetHandedness() < 0) !=
+                      (model.GetPropagationMode() == ModelType::PropagationMode::Shrink);
+    if constexpr (VDimension == 3)
+    {
+      AddTriangles(model, only, flip, pointOfNode, *mesh);
+    }
+    else
+    {
+      AddContours(model, only, flip, pointOfNode, *mesh);
+    }
+    return mesh;
+  }
+
+  /** Fills `labels` (already allocated, any geometry) with the model containing each voxel centre. */
+  template <typename TLabelImage>
+  static void
+  Rasterize(const ModelType & model, TLabelImage * labels)
+  {
+    ImageRegionIteratorWithIndex<TLabelImage> it(labels, labels->GetBufferedRegion());
+    typename ModelType::PointType             point;
+    for (; !it.IsAtEnd(); ++it)
+    {
+      labels->TransformIndexToPhysicalPoint(it.GetIndex(), point);
+      it.Set(static_cast<typename TLabelImage::PixelType>(model.ModelAtPoint(point)));
+    }
+  }
+
+private:
+  using PointMap = std::unordered_map<typename ModelType::NodeIdentifier, typename MeshType::PointIdentifier>;
+
+  static void
+  AddTriangles(const ModelType & model, ModelIdentifier only, bool flip, const PointMap & pointOfNode, MeshType & mesh)
+  {
+    using TriangleType = TriangleCell<typename MeshType::CellType>;
+    typename MeshType::CellIdentifier cellId = 0;
+    for (const auto & element : model.GetElements())
+    {
+      if (!element.alive || (only != 0 && element.model != only))
+      {
+        continue;
+      }
+      typename MeshType::CellAutoPointer cell;
+      cell.TakeOwnership(new TriangleType);
+      cell->SetPointId(0, pointOfNode.at(element.nodes[0]));
+      cell->SetPointId(1, pointOfNode.at(element.nodes[flip ? 2 : 1]));
+      cell->SetPointId(2, pointOfNode.at(element.nodes[flip ? 1 : 2]));
+      mesh.SetCell(cellId, cell);
+      mesh.SetCellData(cellId, static_cast<double>(element.model));
+      ++cellId;
+    }
+  }
+
+  static void
+  AddContours(const ModelType & model, ModelIdentifier only, bool flip, const PointMap & pointOfNode, MeshType & mesh)
+  {
+    using LineType = LineCell<typename MeshType::CellType>;
+    const auto & elements = model.GetElements();
+    const auto & nodes = model.GetNodes();
+    // Each node starts exactly one element: walk element to element to emit closed loops in order.
+    std::unordered_map<typename ModelType::NodeIdentifier, typename ModelType::ElementIdentifier> startingAt;
+    for (typename ModelType::ElementIdentifier id = 0; id < elements.size(); ++id)
+    {
+      if (elements[id].alive && (only == 0 || elements[id].model == only))
+      {
+        startingAt[elements[id].nodes[0]] = id;
+      }
+    }
+    std::vector<bool>                 emitted(elements.size(), false);
+    typename MeshType::CellIdentifier cellId = 0;
+    for (typename ModelType::ElementIdentifier first = 0; first < elements.size(); ++first)
+    {
+      if (!elements[first].alive || emitted[first] || (only != 0 && elements[first].model != only))
+      {
+        continue;
+      }
+      std::vector<typename ModelType::ElementIdentifier> loop;
+      auto                                               current = first;
+      while (!emitted[current])
+      {
+        emitted[current] = true;
+        loop.push_back(current);
+        const auto next = startingAt.find(elements[current].nodes[1]);
+        if (next == startingAt.end() || !nodes[elements[current].nodes[1]].alive)
+        {
+          break;
+        }
+        current = next->second;
+      }
+      if (flip)
+      {
+        // Walk the loop backwards so that consecutive cells still join head to tail.
+        std::reverse(loop.begin(), loop.end());
+      }
+      for (const auto id : loop)
+      {
+        const auto &                       element = elements[id];
+        typename MeshType::CellAutoPointer cell;
+        cell.TakeOwnership(new LineType);
+        cell->SetPointId(0, pointOfNode.at(element.nodes[flip ? 1 : 0]));
+        cell->SetPointId(1, pointOfNode.at(element.nodes[flip ? 0 : 1]));
+        mesh.SetCell(cellId, cell);
+        mesh.SetCellData(cellId, static_cast<double>(element.model));
+        ++cellId;
+      }
+    }
+  }
+};
+
+} // end namespace itk
+
+#endif

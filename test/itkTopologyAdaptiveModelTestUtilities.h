@@ -1,0 +1,186 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         https://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#ifndef itkTopologyAdaptiveModelTestUtilities_h
+#define itkTopologyAdaptiveModelTestUtilities_h
+
+// Shared by the engine tests: grids, velocity fields, the invariant check run after every step, and an
+// independent point-in-mesh test.
+
+#include "itkTopologyAdaptiveMeshMeasures.h"
+#include "itkTopologyAdaptiveModel.h"
+#include "itkTopologyAdaptiveModelMesh.h"
+
+#include "gtest/gtest.h"
+
+#include <cmath>
+
+namespace TopologyAdaptiveTest
+{
+
+template <unsigned int D>
+using Model = itk::TopologyAdaptiveModel<D>;
+template <unsigned int D>
+using Front = typename Model<D>::ActiveFront;
+template <unsigned int D>
+using Vectors = std::vector<typename Model<D>::VectorType>;
+
+/** A grid of `vertices` per axis and cell size `cell`, optionally rotated about the origin. */
+template <unsigned int D>
+itk::SimplicialGrid<D>
+MakeGrid(std::uint64_t vertices, double cell = 1.0, double rotation = 0.0, std::array<double, D> cellPerAxis = {})
+{
+  itk::SimplicialGrid<D>                     grid;
+  typename itk::SimplicialGrid<D>::PointType origin;
+  origin.Fill(0.0);
+  typename itk::SimplicialGrid<D>::DirectionType direction;
+  direction.SetIdentity();
+  direction[0][0] = std::cos(rotation);
+  direction[0][1] = -std::sin(rotation);
+  direction[1][0] = std::sin(rotation);
+  direction[1][1] = std::cos(rotation);
+  typename itk::SimplicialGrid<D>::VectorType cellSize;
+  for (unsigned int axis = 0; axis < D; ++axis)
+  {
+    cellSize[axis] = cellPerAxis[axis] > 0.0 ? cellPerAxis[axis] : cell;
+  }
+  std::array<std::uint64_t, D> counts{};
+  counts.fill(vertices);
+  grid.SetGeometry(origin, direction, cellSize, counts);
+  return grid;
+}
+
+/** Velocity = speed * outward normal. */
+template <unsigned int D>
+typename Model<D>::VelocityFunctionType
+NormalSpeed(double speed)
+{
+  return [speed](const Front<D> & front, Vectors<D> & velocities) {
+    for (std::size_t i = 0; i < front.NumberOfMovingNodes; ++i)
+    {
+      velocities[i] = front.Normals[i] * speed;
+    }
+  };
+}
+
+/** Velocity = speed(x) * outward normal. */
+template <unsigned int D, typename TSpeed>
+typename Model<D>::VelocityFunctionType
+NormalSpeedField(TSpeed speed)
+{
+  return [speed](const Front<D> & front, Vectors<D> & velocities) {
+    for (std::size_t i = 0; i < front.NumberOfMovingNodes; ++i)
+    {
+      velocities[i] = front.Normals[i] * speed(front.Positions[i]);
+    }
+  };
+}
+
+template <unsigned int D>
+typename itk::TopologyAdaptiveMeshMeasures<D>::Measures
+MeasuresOf(const Model<D> & model)
+{
+  const auto mesh = itk::TopologyAdaptiveModelMesh<D>::Build(model);
+  return itk::TopologyAdaptiveMeshMeasures<D>::Compute(mesh.GetPointer());
+}
+
+/** The invariants of DESIGN section 2, checked after every deformation step. */
+template <unsigned int D>
+::testing::AssertionResult
+InvariantsHold(const Model<D> & model)
+{
+  const std::string engineProblems = model.CheckInvariants();
+  if (!engineProblems.empty())
+  {
+    return ::testing::AssertionFailure() << "engine: " << engineProblems;
+  }
+  const auto measures = MeasuresOf(model);
+  if (!measures.problem.empty() || !measures.closed || !measures.manifold || !measures.oriented)
+  {
+    return ::testing::AssertionFailure() << "mesh: " << measures.problem;
+  }
+  if (model.GetNumberOfElements() > 0 && !(measures.measure > 0.0))
+  {
+    return ::testing::AssertionFailure() << "mesh encloses a non-positive measure " << measures.measure;
+  }
+  return ::testing::AssertionSuccess();
+}
+
+/** Independent point-in-mesh test: even-odd ray casting along +x against the mesh's cells. Returns -1
+ * when the point is too close to the mesh to decide with floating point. */
+template <unsigned int D>
+int
+RayCastInside(const typename itk::TopologyAdaptiveModelMesh<D>::MeshType * mesh,
+              const typename Model<D>::PointType &                         point)
+{
+  unsigned int crossings = 0;
+  for (auto it = mesh->GetCells()->Begin(); it != mesh->GetCells()->End(); ++it)
+  {
+    const auto * ids = it.Value()->GetPointIds();
+    if constexpr (D == 2)
+    {
+      const auto a = mesh->GetPoint(ids[0]);
+      const auto b = mesh->GetPoint(ids[1]);
+      if ((a[1] > point[1]) == (b[1] > point[1]))
+      {
+        continue;
+      }
+      const double x = a[0] + (point[1] - a[1]) * (b[0] - a[0]) / (b[1] - a[1]);
+      if (std::abs(x - point[0]) < 1e-7)
+      {
+        return -1;
+      }
+      crossings += x > point[0] ? 1u : 0u;
+    }
+    else
+    {
+      const auto a = mesh->GetPoint(ids[0]);
+      const auto b = mesh->GetPoint(ids[1]);
+      const auto c = mesh->GetPoint(ids[2]);
+      // Project onto the (y, z) plane: does the ray's foot lie in the projected triangle?
+      auto edge = [&point](const auto & p, const auto & q) {
+        return (q[1] - p[1]) * (point[2] - p[2]) - (q[2] - p[2]) * (point[1] - p[1]);
+      };
+      const double e0 = edge(a, b), e1 = edge(b, c), e2 = edge(c, a);
+      if (std::abs(e0) < 1e-12 || std::abs(e1) < 1e-12 || std::abs(e2) < 1e-12)
+      {
+        if ((e0 >= 0) == (e1 >= 0) && (e1 >= 0) == (e2 >= 0))
+        {
+          return -1;
+        }
+        continue;
+      }
+      if (!((e0 > 0 && e1 > 0 && e2 > 0) || (e0 < 0 && e1 < 0 && e2 < 0)))
+      {
+        continue;
+      }
+      const auto   normal = itk::CrossProduct(b - a, c - a);
+      // The plane n . (x - a) = 0 solved for x along the ray.
+      const double x = a[0] - (normal[1] * (point[1] - a[1]) + normal[2] * (point[2] - a[2])) / normal[0];
+      if (std::abs(x - point[0]) < 1e-7)
+      {
+        return -1;
+      }
+      crossings += x > point[0] ? 1u : 0u;
+    }
+  }
+  return static_cast<int>(crossings % 2);
+}
+
+} // namespace TopologyAdaptiveTest
+
+#endif
