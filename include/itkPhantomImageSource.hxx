@@ -193,8 +193,8 @@ PhantomImageSource<TOutputImage>::MakeCleanIntensities(const MaskImageType * mas
   clean->SetRegions(mask->GetBufferedRegion());
   clean->Allocate();
 
-  const auto inside = static_cast<float>(m_InsideValue);
-  const auto outside = static_cast<float>(m_OutsideValue);
+  const auto                              inside = static_cast<float>(m_InsideValue);
+  const auto                              outside = static_cast<float>(m_OutsideValue);
   ImageRegionConstIterator<MaskImageType> maskIt(mask, mask->GetBufferedRegion());
   ImageRegionIterator<RealImageType>      cleanIt(clean, clean->GetBufferedRegion());
   for (; !maskIt.IsAtEnd(); ++maskIt, ++cleanIt)

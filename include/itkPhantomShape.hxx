@@ -68,9 +68,9 @@ PhantomShape<VDimension>::Box(const PointType & minCorner, const PointType & max
 
 template <unsigned int VDimension>
 auto
-PhantomShape<VDimension>::Torus(const PointType & center,
-                                double            majorRadius,
-                                double            minorRadius,
+PhantomShape<VDimension>::Torus(const PointType &  center,
+                                double             majorRadius,
+                                double             minorRadius,
                                 const VectorType & axis) -> Pointer
 {
   if (VDimension != 3)
@@ -79,8 +79,8 @@ PhantomShape<VDimension>::Torus(const PointType & center,
   }
   if (!(minorRadius > 0.0) || !(majorRadius > 0.0))
   {
-    itkGenericExceptionMacro(<< "PhantomShape::Torus: both radii must be > 0, got major " << majorRadius << " and minor "
-                             << minorRadius);
+    itkGenericExceptionMacro(<< "PhantomShape::Torus: both radii must be > 0, got major " << majorRadius
+                             << " and minor " << minorRadius);
   }
   if (!(minorRadius < majorRadius))
   {
@@ -368,7 +368,7 @@ template <unsigned int VDimension>
 double
 PhantomShape<VDimension>::TubeMeasure(MeasureEnum which) const
 {
-  const bool boundary = (which == MeasureEnum::Boundary);
+  const bool   boundary = (which == MeasureEnum::Boundary);
   const double ballPart = boundary ? SphereMeasure(VDimension, m_Radius) : BallMeasure(VDimension, m_Radius);
   if (m_Polyline.size() == 1)
   {

@@ -293,19 +293,18 @@ PhantomShapeCatalogue<VDimension>::Annulus(const PointType & origin, const Vecto
 
 template <unsigned int VDimension>
 auto
-PhantomShapeCatalogue<VDimension>::SpiralTube(const PointType & origin, const VectorType & extent)
-  -> PhantomDescription
+PhantomShapeCatalogue<VDimension>::SpiralTube(const PointType & origin, const VectorType & extent) -> PhantomDescription
 {
   RequireDimension(2, "SpiralTube");
   const Frame frame = MakeFrame(origin, extent);
   // r(theta) = 0.06 + b theta over 1.5 turns ends at r = 0.36; successive turns are 2 pi b = 0.2 apart,
   // which leaves 0.14 between the walls of a tube of radius 0.03.
-  constexpr double    startRadius = 0.06;
-  constexpr double    endRadius = 0.36;
-  constexpr double    turns = 1.5;
-  constexpr unsigned  segments = 180;
-  const double        endAngle = 2.0 * Math::pi * turns;
-  const double        growthPerRadian = (endRadius - startRadius) / endAngle;
+  constexpr double                 startRadius = 0.06;
+  constexpr double                 endRadius = 0.36;
+  constexpr double                 turns = 1.5;
+  constexpr unsigned               segments = 180;
+  const double                     endAngle = 2.0 * Math::pi * turns;
+  const double                     growthPerRadian = (endRadius - startRadius) / endAngle;
   std::vector<std::vector<double>> polyline;
   for (unsigned int step = 0; step <= segments; ++step)
   {
@@ -329,9 +328,9 @@ PhantomShapeCatalogue<VDimension>::ShapeWithHoles(const PointType & origin, cons
   constexpr double holeCircleRadius = 0.18;
   for (unsigned int hole = 0; hole < 3; ++hole)
   {
-    const double angle = 0.5 * Math::pi + 2.0 * Math::pi * static_cast<double>(hole) / 3.0;
-    const ShapePointer removed = UnitBall(
-      frame, { 0.5 + holeCircleRadius * std::cos(angle), 0.5 + holeCircleRadius * std::sin(angle) }, 0.07);
+    const double       angle = 0.5 * Math::pi + 2.0 * Math::pi * static_cast<double>(hole) / 3.0;
+    const ShapePointer removed =
+      UnitBall(frame, { 0.5 + holeCircleRadius * std::cos(angle), 0.5 + holeCircleRadius * std::sin(angle) }, 0.07);
     shape = ShapeType::Difference(shape, removed);
   }
   return Describe("ShapeWithHoles", shape, 1, 3);
@@ -347,8 +346,8 @@ PhantomShapeCatalogue<VDimension>::NarrowProtrusions(const PointType & origin, c
   const Frame  frame = MakeFrame(origin, extent);
   ShapePointer shape = UnitBall(frame, { 0.5, 0.5 }, 0.20);
   // Fingers from the centre out to 0.1 from the border, along +x, -x, +y, -y.
-  constexpr double halfWidth = 0.5 * MinimumThicknessFraction;
-  constexpr double reach = 0.40;
+  constexpr double   halfWidth = 0.5 * MinimumThicknessFraction;
+  constexpr double   reach = 0.40;
   const ShapePointer fingers[] = { UnitBox(frame, { 0.5, 0.5 - halfWidth }, { 0.5 + reach, 0.5 + halfWidth }),
                                    UnitBox(frame, { 0.5 - reach, 0.5 - halfWidth }, { 0.5, 0.5 + halfWidth }),
                                    UnitBox(frame, { 0.5 - halfWidth, 0.5 }, { 0.5 + halfWidth, 0.5 + reach }),
@@ -396,12 +395,12 @@ PhantomShapeCatalogue<VDimension>::LinkedRings(const PointType & origin, const V
   // A Hopf link: ring A lies in the xy-plane, ring B in the xz-plane through A's hole, its centre on A's
   // core circle. The two core circles are then exactly R apart at their closest, leaving R - 2r = 0.08
   // between the tubes. The whole link spans 3R + 2r = 0.72 along x.
-  constexpr double majorRadius = 0.20;
-  constexpr double minorRadius = 0.06;
-  const VectorType axisA = Direction({ 0.0, 0.0, 1.0 });
-  const VectorType axisB = Direction({ 0.0, 1.0, 0.0 });
-  const ShapePointer ringA = ShapeType::Torus(
-    Place(frame, { 0.40, 0.5, 0.5 }), Scale(frame, majorRadius), Scale(frame, minorRadius), axisA);
+  constexpr double   majorRadius = 0.20;
+  constexpr double   minorRadius = 0.06;
+  const VectorType   axisA = Direction({ 0.0, 0.0, 1.0 });
+  const VectorType   axisB = Direction({ 0.0, 1.0, 0.0 });
+  const ShapePointer ringA =
+    ShapeType::Torus(Place(frame, { 0.40, 0.5, 0.5 }), Scale(frame, majorRadius), Scale(frame, minorRadius), axisA);
   const ShapePointer ringB = ShapeType::Torus(
     Place(frame, { 0.40 + majorRadius, 0.5, 0.5 }), Scale(frame, majorRadius), Scale(frame, minorRadius), axisB);
   return Describe("LinkedRings", ShapeType::Union(ringA, ringB), 2, 2);
@@ -461,8 +460,7 @@ PhantomShapeCatalogue<VDimension>::Place(const Frame & frame, std::initializer_l
 
 template <unsigned int VDimension>
 auto
-PhantomShapeCatalogue<VDimension>::Place(const Frame & frame, const double * unitCoordinates, size_t count)
-  -> PointType
+PhantomShapeCatalogue<VDimension>::Place(const Frame & frame, const double * unitCoordinates, size_t count) -> PointType
 {
   // The designs are written per dimension; a wrong count is a bug in this file, not a user error.
   if (count != VDimension)

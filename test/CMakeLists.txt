@@ -17,6 +17,7 @@ set(TSurfaces_GTESTS
   itkTSurfacesSmokeGTest.cxx
   itkSimplicialGridGTest.cxx
   itkTopologyAdaptiveModel2DGTest.cxx
+  itkTopologyAdaptiveModel3DGTest.cxx
   )
 
 # ITK-style test files (one executable; each file's base name is its function name).

@@ -136,7 +136,7 @@ Rotation3D(Vector3 axis, double angle)
  * pixels along its shortest axis and square pixels. */
 template <unsigned int VDimension>
 typename FloatSource<VDimension>::Pointer
-MakeSourceCoveringBox(const itk::PhantomShape<VDimension> *  shape,
+MakeSourceCoveringBox(const itk::PhantomShape<VDimension> *   shape,
                       const itk::Point<double, VDimension> &  origin,
                       const itk::Vector<double, VDimension> & extent,
                       unsigned int                            pixelsOnShortestAxis)
@@ -166,7 +166,7 @@ MakeSourceCoveringBox(const itk::PhantomShape<VDimension> *  shape,
 
 template <unsigned int VDimension>
 typename MaskImage<VDimension>::Pointer
-RasterizeInBox(const itk::PhantomShape<VDimension> *  shape,
+RasterizeInBox(const itk::PhantomShape<VDimension> *   shape,
                const itk::Point<double, VDimension> &  origin,
                const itk::Vector<double, VDimension> & extent,
                unsigned int                            pixelsOnShortestAxis)
@@ -246,9 +246,9 @@ template <unsigned int VDimension>
 unsigned int
 CountEnclosedBackgroundComponents(const MaskImage<VDimension> * mask)
 {
-  unsigned int count = 0;
-  const auto   labels = LabelComponents<VDimension>(Invert<VDimension>(mask), false, count);
-  const auto   region = labels->GetBufferedRegion();
+  unsigned int           count = 0;
+  const auto             labels = LabelComponents<VDimension>(Invert<VDimension>(mask), false, count);
+  const auto             region = labels->GetBufferedRegion();
   std::set<unsigned int> touchingBorder;
   for (itk::ImageRegionConstIteratorWithIndex<itk::Image<unsigned int, VDimension>> it(labels, region); !it.IsAtEnd();
        ++it)
@@ -397,8 +397,8 @@ TEST(PhantomShape, TorusDistanceIsExactOnAndOffItsTube)
   constexpr double minorRadius = 1.5;
   const Point3     center = P3(1.0, 2.0, -1.0);
   // A tilted, unnormalised axis: the factory must normalise it.
-  Vector3 axis = MakeVector<3>({ 1.0, 2.0, 2.0 }); // length 3
-  const auto torus = Shape3::Torus(center, majorRadius, minorRadius, axis);
+  Vector3       axis = MakeVector<3>({ 1.0, 2.0, 2.0 }); // length 3
+  const auto    torus = Shape3::Torus(center, majorRadius, minorRadius, axis);
   const Vector3 unitAxis = axis / 3.0;
   // Two unit vectors perpendicular to the axis span the torus's plane.
   const Vector3 first = MakeVector<3>({ 2.0, -1.0, 0.0 }) / std::sqrt(5.0);
@@ -428,17 +428,17 @@ TEST(PhantomShape, TubeDistanceToTwoSegmentPolylineIsExact)
 {
   // An L: from (0,0) to (10,0), then up to (10,6).
   const auto tube = Shape2::Tube({ P2(0.0, 0.0), P2(10.0, 0.0), P2(10.0, 6.0) }, 1.0);
-  EXPECT_DOUBLE_EQ(tube->Evaluate(P2(5.0, 0.0)), -1.0);        // on the first segment
-  EXPECT_DOUBLE_EQ(tube->Evaluate(P2(5.0, 3.0)), 2.0);         // nearer the first segment (3) than the second (5)
-  EXPECT_DOUBLE_EQ(tube->Evaluate(P2(8.0, 3.0)), 1.0);         // nearer the second segment (2) than the first (3)
-  EXPECT_DOUBLE_EQ(tube->Evaluate(P2(-3.0, 4.0)), 4.0);        // beyond the first end: distance 5 to (0,0)
-  EXPECT_DOUBLE_EQ(tube->Evaluate(P2(13.0, 10.0)), 4.0);       // beyond the last end: distance 5 to (10,6)
-  EXPECT_DOUBLE_EQ(tube->Evaluate(P2(13.0, -4.0)), 4.0);       // outside the corner: distance 5 to (10,0)
-  EXPECT_DOUBLE_EQ(tube->Evaluate(P2(10.5, 0.25)), -0.5);      // inside the joint, nearest the second segment
+  EXPECT_DOUBLE_EQ(tube->Evaluate(P2(5.0, 0.0)), -1.0);   // on the first segment
+  EXPECT_DOUBLE_EQ(tube->Evaluate(P2(5.0, 3.0)), 2.0);    // nearer the first segment (3) than the second (5)
+  EXPECT_DOUBLE_EQ(tube->Evaluate(P2(8.0, 3.0)), 1.0);    // nearer the second segment (2) than the first (3)
+  EXPECT_DOUBLE_EQ(tube->Evaluate(P2(-3.0, 4.0)), 4.0);   // beyond the first end: distance 5 to (0,0)
+  EXPECT_DOUBLE_EQ(tube->Evaluate(P2(13.0, 10.0)), 4.0);  // beyond the last end: distance 5 to (10,6)
+  EXPECT_DOUBLE_EQ(tube->Evaluate(P2(13.0, -4.0)), 4.0);  // outside the corner: distance 5 to (10,0)
+  EXPECT_DOUBLE_EQ(tube->Evaluate(P2(10.5, 0.25)), -0.5); // inside the joint, nearest the second segment
   EXPECT_DOUBLE_EQ(tube->Evaluate(P2(10.0, 6.0)), -1.0);
 
   const auto tube3 = Shape3::Tube({ P3(0.0, 0.0, 0.0), P3(0.0, 0.0, 4.0), P3(3.0, 0.0, 8.0) }, 0.5);
-  EXPECT_NEAR(tube3->Evaluate(P3(1.5, 0.0, 6.0)), -0.5, 1e-12); // on the oblique segment
+  EXPECT_NEAR(tube3->Evaluate(P3(1.5, 0.0, 6.0)), -0.5, 1e-12);                        // on the oblique segment
   EXPECT_NEAR(tube3->Evaluate(P3(1.5 + 0.8 * 2.0, 0.0, 6.0 - 0.6 * 2.0)), 1.5, 1e-12); // its normal (0.8, 0, -0.6)
   EXPECT_NEAR(tube3->Evaluate(P3(0.0, 3.0, 2.0)), 2.5, 1e-12);
 
@@ -449,11 +449,11 @@ TEST(PhantomShape, TubeDistanceToTwoSegmentPolylineIsExact)
 
 TEST(PhantomShape, BooleansAndTranslationCombineValues)
 {
-  const auto a = Shape2::Ball(P2(0.0, 0.0), 2.0);
-  const auto b = Shape2::Ball(P2(3.0, 0.0), 2.0);
-  const auto both = Shape2::Union(a, b);
-  const auto common = Shape2::Intersection(a, b);
-  const auto aOnly = Shape2::Difference(a, b);
+  const auto   a = Shape2::Ball(P2(0.0, 0.0), 2.0);
+  const auto   b = Shape2::Ball(P2(3.0, 0.0), 2.0);
+  const auto   both = Shape2::Union(a, b);
+  const auto   common = Shape2::Intersection(a, b);
+  const auto   aOnly = Shape2::Difference(a, b);
   const Point2 probe = P2(1.0, 0.0); // a: -1, b: 0
   EXPECT_DOUBLE_EQ(both->Evaluate(probe), -1.0);
   EXPECT_DOUBLE_EQ(common->Evaluate(probe), 0.0);
@@ -508,7 +508,8 @@ TEST(PhantomShape, ExactMeasuresWhereKnown)
   EXPECT_TRUE(std::isnan(Shape2::Union(Shape2::Ball(P2(0, 0), 1.0), Shape2::Ball(P2(1, 0), 1.0))->ExactMeasure()));
   EXPECT_TRUE(std::isnan(Shape2::Tube({ P2(0, 0), P2(4, 0), P2(4, 4) }, 1.0)->ExactMeasure()));
   // A hole that crosses the boundary is not a simple subtraction.
-  EXPECT_TRUE(std::isnan(Shape2::Difference(Shape2::Ball(P2(0, 0), 3.0), Shape2::Ball(P2(2.5, 0), 1.0))->ExactMeasure()));
+  EXPECT_TRUE(
+    std::isnan(Shape2::Difference(Shape2::Ball(P2(0, 0), 3.0), Shape2::Ball(P2(2.5, 0), 1.0))->ExactMeasure()));
 }
 
 TEST(PhantomShape, BadParametersThrow)
@@ -582,8 +583,8 @@ TEST(PhantomImageSource, CleanImageIsTwoValuedAndMatchesTheMask)
   source->Update();
   EXPECT_EQ(source->GetInsideValue(), 200.0);
   EXPECT_EQ(source->GetOutsideValue(), 50.0);
-  const ImageType *                                  image = source->GetOutput();
-  const ImageType *                                  mask = source->GetMask();
+  const ImageType *                                 image = source->GetOutput();
+  const ImageType *                                 mask = source->GetMask();
   itk::ImageRegionConstIteratorWithIndex<ImageType> it(image, image->GetLargestPossibleRegion());
   for (; !it.IsAtEnd(); ++it)
   {
@@ -679,6 +680,10 @@ TEST(PhantomImageSource, MaskCentroidMatchesTheShapeUnderRotationAndAnisotropy2D
   CenterSourceAt<2>(source, P2(1.0, -0.5));
   source->Update();
   const MaskImage<2> * mask = source->GetMask();
+  // The centroid is computed with the mask's own geometry, which must be the one asked for.
+  ASSERT_EQ(mask->GetDirection(), Rotation2D(0.52));
+  ASSERT_EQ(mask->GetSpacing(), source->GetSpacing());
+  ASSERT_EQ(mask->GetOrigin(), source->GetOrigin());
 
   const Point2 centroid = PhysicalCentroid<2>(mask);
   EXPECT_LT(centroid.EuclideanDistanceTo(expected), 0.5 * 0.35);
@@ -705,6 +710,9 @@ TEST(PhantomImageSource, MaskCentroidMatchesTheShapeUnderRotationAndAnisotropy3D
   CenterSourceAt<3>(source, P3(1.0, 0.5, -0.5));
   source->Update();
   const MaskImage<3> * mask = source->GetMask();
+  ASSERT_EQ(mask->GetDirection(), Rotation3D(MakeVector<3>({ 1.0, 2.0, 3.0 }), 0.7));
+  ASSERT_EQ(mask->GetSpacing(), source->GetSpacing());
+  ASSERT_EQ(mask->GetOrigin(), source->GetOrigin());
 
   const Point3 centroid = PhysicalCentroid<3>(mask);
   EXPECT_LT(centroid.EuclideanDistanceTo(expected), 0.5 * SmallestSpacing(mask));
@@ -768,13 +776,13 @@ TEST(PhantomImageSource, NoiseIsReproducibleAndHasTheRequestedDeviation)
   const auto again = makeSource(7);
   const auto other = makeSource(8);
 
-  const FloatImage<2> *                             image = first->GetOutput();
-  const MaskImage<2> *                              mask = first->GetMask();
+  const FloatImage<2> *                                 image = first->GetOutput();
+  const MaskImage<2> *                                  mask = first->GetMask();
   itk::ImageRegionConstIteratorWithIndex<FloatImage<2>> it(image, image->GetBufferedRegion());
-  size_t                                            differences = 0;
-  double                                            sum = 0.0;
-  double                                            sumOfSquares = 0.0;
-  size_t                                            count = 0;
+  size_t                                                differences = 0;
+  double                                                sum = 0.0;
+  double                                                sumOfSquares = 0.0;
+  size_t                                                count = 0;
   for (; !it.IsAtEnd(); ++it)
   {
     ASSERT_EQ(it.Get(), again->GetOutput()->GetPixel(it.GetIndex()));
@@ -803,8 +811,8 @@ TEST(PhantomImageSource, IntegerOutputIsRoundedAndClampedNotWrapped)
   source->SetNoiseStandardDeviation(10.0);
   source->SetRandomSeed(3);
   source->Update();
-  size_t saturatedHigh = 0;
-  size_t saturatedLow = 0;
+  size_t                                            saturatedHigh = 0;
+  size_t                                            saturatedLow = 0;
   itk::ImageRegionConstIteratorWithIndex<ImageType> it(source->GetOutput(), source->GetOutput()->GetBufferedRegion());
   for (; !it.IsAtEnd(); ++it)
   {
@@ -868,8 +876,17 @@ TEST(PhantomImageSource, PrintSelfShowsTheParameters)
   source->SetBlurSigma(1.5);
   std::ostringstream printed;
   source->Print(printed);
-  for (const char * word : { "Size", "Spacing", "Origin", "Direction", "Shape", "Ball", "InsideValue",
-                             "OutsideValue", "BlurSigma: 1.5", "NoiseStandardDeviation", "RandomSeed" })
+  for (const char * word : { "Size",
+                             "Spacing",
+                             "Origin",
+                             "Direction",
+                             "Shape",
+                             "Ball",
+                             "InsideValue",
+                             "OutsideValue",
+                             "BlurSigma: 1.5",
+                             "NoiseStandardDeviation",
+                             "RandomSeed" })
   {
     EXPECT_NE(printed.str().find(word), std::string::npos) << word;
   }
@@ -929,8 +946,8 @@ TEST(PhantomShapeCatalogue, TopologyOf3DPhantomsMatchesTheirDescription)
 {
   for (const std::string & name : Catalogue3::Names())
   {
-    const auto phantom = Catalogue3::ByName(name, boxOrigin3, boxExtent3);
-    const auto mask = RasterizeInBox<3>(phantom.shape, boxOrigin3, boxExtent3, 80);
+    const auto         phantom = Catalogue3::ByName(name, boxOrigin3, boxExtent3);
+    const auto         mask = RasterizeInBox<3>(phantom.shape, boxOrigin3, boxExtent3, 80);
     const unsigned int components = CountForegroundComponents<3>(mask);
     EXPECT_EQ(components, phantom.components) << name;
     EXPECT_EQ(CountEnclosedBackgroundComponents<3>(mask), 0u) << name << " has a cavity";
@@ -949,7 +966,8 @@ TEST(PhantomShapeCatalogue, ExactMeasuresAgreeWithTheMasks)
     {
       known.insert(name);
       const auto mask = RasterizeInBox<2>(phantom.shape, boxOrigin2, boxExtent2, 200);
-      EXPECT_NEAR(CountInside<2>(mask) * PixelMeasure<2>(mask), phantom.shape->ExactMeasure(),
+      EXPECT_NEAR(CountInside<2>(mask) * PixelMeasure<2>(mask),
+                  phantom.shape->ExactMeasure(),
                   0.01 * phantom.shape->ExactMeasure())
         << name;
     }
@@ -959,8 +977,8 @@ TEST(PhantomShapeCatalogue, ExactMeasuresAgreeWithTheMasks)
   {
     const auto phantom = Catalogue3::ByName(name, boxOrigin3, boxExtent3);
     const auto mask = RasterizeInBox<3>(phantom.shape, boxOrigin3, boxExtent3, 80);
-    EXPECT_NEAR(CountInside<3>(mask) * PixelMeasure<3>(mask), phantom.shape->ExactMeasure(),
-                0.01 * phantom.shape->ExactMeasure())
+    EXPECT_NEAR(
+      CountInside<3>(mask) * PixelMeasure<3>(mask), phantom.shape->ExactMeasure(), 0.01 * phantom.shape->ExactMeasure())
       << name;
   }
 }

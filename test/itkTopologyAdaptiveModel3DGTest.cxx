@@ -1,0 +1,338 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         https://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+
+// The ACD engine in 3D (T-surfaces): exact solutions, topology changes, invariants, outputs.
+
+#include "itkTopologyAdaptiveModelTestUtilities.h"
+
+#include <random>
+
+using namespace TopologyAdaptiveTest;
+using Model3 = Model<3>;
+using Point3 = Model3::PointType;
+
+namespace
+{
+Point3
+MakePoint(double x, double y, double z)
+{
+  Point3 p;
+  p[0] = x;
+  p[1] = y;
+  p[2] = z;
+  return p;
+}
+
+double
+EquivalentRadius(const Model3 & model)
+{
+  return std::cbrt(MeasuresOf(model).measure * 3.0 / (4.0 * M_PI));
+}
+
+double
+Torus(const Point3 & p, const Point3 & centre, double major, double minor)
+{
+  const double dx = p[0] - centre[0], dy = p[1] - centre[1], dz = p[2] - centre[2];
+  return std::hypot(std::hypot(dx, dy) - major, dz) - minor;
+}
+} // namespace
+
+TEST(TopologyAdaptiveModel3D, SphereUnderUnitNormalSpeedKeepsRadiusR0PlusT)
+{
+  auto model = Model3::New();
+  model->SetGrid(MakeGrid<3>(41));
+  model->SeedFromSpheres({ MakePoint(20.2, 19.9, 20.1) }, { 5.0 });
+  const auto velocity = NormalSpeed<3>(1.0);
+  double     worst = std::abs(EquivalentRadius(*model) - 5.0);
+  for (int step = 1; step <= 20; ++step)
+  {
+    model->Deform(velocity, 0.1, 5);
+    ASSERT_TRUE(InvariantsHold(*model)) << "step " << step;
+    worst = std::max(worst, std::abs(EquivalentRadius(*model) - (5.0 + 0.5 * step)));
+  }
+  std::cout << "[ figure ] sphere r0 + t: largest radius error " << worst << " cells" << std::endl;
+  EXPECT_LT(worst, 0.2);
+  const auto measures = MeasuresOf(*model);
+  EXPECT_EQ(measures.components, 1u);
+  EXPECT_EQ(measures.eulerCharacteristic, 2);
+}
+
+TEST(TopologyAdaptiveModel3D, SphereVolumeAndAreaConverge)
+{
+  const double r = 6.0;
+  double       previousVolumeError = 0.0, previousAreaError = 0.0;
+  for (const double cell : { 2.0, 1.0, 0.5 })
+  {
+    auto model = Model3::New();
+    model->SetGrid(MakeGrid<3>(static_cast<std::uint64_t>(16.0 / cell) + 1, cell));
+    model->SeedFromSpheres({ MakePoint(8.0 + 0.123, 8.0 - 0.277, 8.0 + 0.05) }, { r });
+    ASSERT_TRUE(InvariantsHold(*model));
+    const auto   measures = MeasuresOf(*model);
+    const double volumeError = std::abs(measures.measure - 4.0 / 3.0 * M_PI * r * r * r) / (4.0 / 3.0 * M_PI * r * r * r);
+    const double areaError = std::abs(measures.boundaryMeasure - 4.0 * M_PI * r * r) / (4.0 * M_PI * r * r);
+    std::cout << "[ figure ] sphere r=6 cell " << cell << ": volume error " << volumeError << ", area error "
+              << areaError << std::endl;
+    if (previousVolumeError > 0.0)
+    {
+      EXPECT_GT(std::log2(previousVolumeError / volumeError), 1.7) << "volume order at cell " << cell;
+      EXPECT_GT(std::log2(previousAreaError / areaError), 1.7) << "area order at cell " << cell;
+    }
+    previousVolumeError = volumeError;
+    previousAreaError = areaError;
+  }
+}
+
+TEST(TopologyAdaptiveModel3D, TwoSpheresGrowingIntoEachOtherMerge)
+{
+  auto model = Model3::New();
+  model->SetGrid(MakeGrid<3>(33));
+  model->SeedFromSpheres({ MakePoint(10.0, 16.0, 16.0), MakePoint(22.0, 16.0, 16.0) }, { 3.0, 3.0 });
+  EXPECT_EQ(MeasuresOf(*model).components, 2u);
+  for (int step = 0; step < 10; ++step)
+  {
+    model->Deform(NormalSpeed<3>(1.0), 0.1, 5);
+    ASSERT_TRUE(InvariantsHold(*model)) << "step " << step;
+  }
+  const auto measures = MeasuresOf(*model);
+  EXPECT_EQ(measures.components, 1u);
+  EXPECT_EQ(measures.eulerCharacteristic, 2);
+}
+
+TEST(TopologyAdaptiveModel3D, ShrinkingDumbbellSplits)
+{
+  auto model = Model3::New();
+  model->SetGrid(MakeGrid<3>(41));
+  model->SetPropagationMode(Model3::PropagationMode::Shrink);
+  model->SeedFromImplicitFunction([](const Point3 & p) {
+    const double left = p.EuclideanDistanceTo(MakePoint(12, 20, 20)) - 7.0;
+    const double right = p.EuclideanDistanceTo(MakePoint(28, 20, 20)) - 7.0;
+    const double bar = std::hypot(p[1] - 20.0, p[2] - 20.0) - 2.2;
+    return std::min(std::min(left, right), std::max(bar, std::abs(p[0] - 20.0) - 9.0));
+  });
+  ASSERT_TRUE(InvariantsHold(*model));
+  EXPECT_EQ(MeasuresOf(*model).components, 1u);
+  for (int step = 0; step < 8; ++step)
+  {
+    model->Deform(NormalSpeed<3>(-1.0), 0.1, 5);
+    ASSERT_TRUE(InvariantsHold(*model)) << "step " << step;
+  }
+  const auto measures = MeasuresOf(*model);
+  EXPECT_EQ(measures.components, 2u);
+  EXPECT_EQ(measures.eulerCharacteristic, 4) << "two spheres";
+  for (const double volume : measures.componentMeasures)
+  {
+    EXPECT_NEAR(std::cbrt(volume * 3.0 / (4.0 * M_PI)), 3.0, 0.4);
+  }
+}
+
+TEST(TopologyAdaptiveModel3D, TorusHasEulerCharacteristicZeroWhileGrowing)
+{
+  auto         model = Model3::New();
+  const Point3 centre = MakePoint(20.3, 19.8, 20.1);
+  model->SetGrid(MakeGrid<3>(41));
+  model->SeedFromImplicitFunction([centre](const Point3 & p) { return Torus(p, centre, 10.0, 3.0); });
+  ASSERT_TRUE(InvariantsHold(*model));
+  auto measures = MeasuresOf(*model);
+  EXPECT_EQ(measures.eulerCharacteristic, 0);
+  EXPECT_EQ(measures.holes, 1u);
+  EXPECT_NEAR(measures.measure, 2.0 * M_PI * M_PI * 10.0 * 9.0, 0.02 * 2.0 * M_PI * M_PI * 10.0 * 9.0);
+  for (int step = 0; step < 6; ++step)
+  {
+    model->Deform(NormalSpeed<3>(1.0), 0.1, 5);
+    ASSERT_TRUE(InvariantsHold(*model)) << "step " << step;
+    EXPECT_EQ(MeasuresOf(*model).eulerCharacteristic, 0) << "the hole of radius 7 - t stays open";
+  }
+  // Growing on, the hole closes: the torus becomes a sphere (Euler characteristic 2).
+  for (int step = 0; step < 12; ++step)
+  {
+    model->Deform(NormalSpeed<3>(1.0), 0.1, 5);
+    ASSERT_TRUE(InvariantsHold(*model)) << "step " << step;
+  }
+  measures = MeasuresOf(*model);
+  EXPECT_EQ(measures.eulerCharacteristic, 2);
+  EXPECT_EQ(measures.components, 1u);
+}
+
+TEST(TopologyAdaptiveModel3D, RandomSeedsAndSmoothVelocityFieldsNeverBreakAnInvariant)
+{
+  std::mt19937                           random(77);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::size_t                            totalSteps = 0;
+  for (int run = 0; run < 6; ++run)
+  {
+    auto model = Model3::New();
+    model->SetGrid(MakeGrid<3>(21));
+    std::vector<Point3> centres;
+    std::vector<double> radii;
+    for (int s = 0; s < 1 + run % 3; ++s)
+    {
+      centres.push_back(MakePoint(5.0 + 10.0 * unit(random), 5.0 + 10.0 * unit(random), 5.0 + 10.0 * unit(random)));
+      radii.push_back(1.5 + 2.0 * unit(random));
+    }
+    model->SeedFromSpheres(centres, radii);
+    std::array<double, 10> c{};
+    for (double & value : c)
+    {
+      value = 2.0 * unit(random) - 1.0;
+    }
+    const auto velocity = [c](const Front<3> & front, Vectors<3> & velocities) {
+      for (std::size_t i = 0; i < front.NumberOfMovingNodes; ++i)
+      {
+        const auto &       p = front.Positions[i];
+        Model3::VectorType v;
+        v[0] = c[0] * std::sin(0.5 * p[1] + c[1]);
+        v[1] = c[2] * std::sin(0.5 * p[2] + c[3]);
+        v[2] = c[4] * std::sin(0.5 * p[0] + c[5]);
+        velocities[i] = v * 1.5 + front.Normals[i] * (c[6] + 0.6 * std::sin(c[7] * p[0] + c[8] * p[1] + c[9]));
+      }
+    };
+    for (int step = 0; step < 100; ++step, ++totalSteps)
+    {
+      model->Deform(velocity, 0.2, 3);
+      ASSERT_TRUE(InvariantsHold(*model)) << "run " << run << " step " << step;
+    }
+  }
+  EXPECT_EQ(totalSteps, 600u);
+}
+
+TEST(TopologyAdaptiveModel3D, LabelImageAgreesWithIndependentPointInModelTest)
+{
+  auto model = Model3::New();
+  model->SetGrid(MakeGrid<3>(25));
+  model->SeedFromSpheres({ MakePoint(9.0, 12.0, 12.0), MakePoint(15.5, 12.5, 11.0) }, { 4.2, 3.1 });
+  for (int step = 0; step < 4; ++step)
+  {
+    model->Deform(NormalSpeed<3>(1.0), 0.11, 5);
+  }
+  using LabelImage = itk::Image<unsigned char, 3>;
+  auto                   labels = LabelImage::New();
+  LabelImage::RegionType region;
+  region.SetSize({ { 40, 34, 28 } });
+  labels->SetRegions(region);
+  LabelImage::SpacingType spacing;
+  spacing[0] = 0.55;
+  spacing[1] = 0.61;
+  spacing[2] = 0.79;
+  labels->SetSpacing(spacing);
+  LabelImage::PointType origin;
+  origin[0] = 1.0;
+  origin[1] = 2.0;
+  origin[2] = 1.5;
+  labels->SetOrigin(origin);
+  LabelImage::DirectionType direction;
+  direction.SetIdentity();
+  direction[0][0] = std::cos(0.2);
+  direction[0][2] = -std::sin(0.2);
+  direction[2][0] = std::sin(0.2);
+  direction[2][2] = std::cos(0.2);
+  labels->SetDirection(direction);
+  labels->Allocate();
+  itk::TopologyAdaptiveModelMesh<3>::Rasterize(*model, labels.GetPointer());
+  const auto  mesh = itk::TopologyAdaptiveModelMesh<3>::Build(*model);
+  std::size_t compared = 0, inside = 0;
+  for (itk::ImageRegionConstIteratorWithIndex<LabelImage> it(labels, region); !it.IsAtEnd(); ++it)
+  {
+    Point3 point;
+    labels->TransformIndexToPhysicalPoint(it.GetIndex(), point);
+    const int expected = RayCastInside<3>(mesh.GetPointer(), point);
+    if (expected < 0)
+    {
+      continue;
+    }
+    ASSERT_EQ(it.Get() != 0, expected == 1) << "at " << point;
+    ++compared;
+    inside += expected;
+  }
+  EXPECT_GT(compared, 30000u);
+  EXPECT_GT(inside, 3000u);
+}
+
+TEST(TopologyAdaptiveModel3D, AnisotropicCellsAndRotatedDirectionGiveTheSamePhysicalResult)
+{
+  auto run = [](const itk::SimplicialGrid<3> & grid) {
+    auto model = Model3::New();
+    model->SetGrid(grid);
+    model->SeedFromSpheres({ MakePoint(12.0, 12.0, 12.0) }, { 4.0 });
+    for (int step = 0; step < 8; ++step)
+    {
+      model->Deform(NormalSpeed<3>(1.0), 0.1, 4);
+      EXPECT_TRUE(InvariantsHold(*model));
+    }
+    const auto mesh = itk::TopologyAdaptiveModelMesh<3>::Build(*model);
+    Point3     centroid = MakePoint(0, 0, 0);
+    for (auto it = mesh->GetPoints()->Begin(); it != mesh->GetPoints()->End(); ++it)
+    {
+      for (unsigned int axis = 0; axis < 3; ++axis)
+      {
+        centroid[axis] += it.Value()[axis] / mesh->GetNumberOfPoints();
+      }
+    }
+    return std::make_pair(EquivalentRadius(*model), centroid);
+  };
+  const auto isotropic = run(MakeGrid<3>(25));
+  // A rotated, reflected grid with cells 0.8 x 1.2 x 1.0 laid so that the sphere is inside.
+  auto                            base = MakeGrid<3>(33, 1.0, 0.5, { 0.8, 1.2, 1.0 });
+  itk::SimplicialGrid<3>::DirectionType direction = base.GetDirection();
+  for (unsigned int row = 0; row < 3; ++row)
+  {
+    direction[row][2] = -direction[row][2];
+  }
+  // Place the grid so that its middle vertex (16, 16, 16) is at the sphere's centre.
+  Point3 origin = MakePoint(12.0, 12.0, 12.0);
+  for (unsigned int row = 0; row < 3; ++row)
+  {
+    for (unsigned int column = 0; column < 3; ++column)
+    {
+      origin[row] -= direction[row][column] * base.GetCellSize()[column] * 16.0;
+    }
+  }
+  itk::SimplicialGrid<3> rotatedGrid;
+  rotatedGrid.SetGeometry(origin, direction, base.GetCellSize(), base.GetNumberOfVertices());
+  ASSERT_EQ(rotatedGrid.GetHandedness(), -1);
+  const auto rotated = run(rotatedGrid);
+  std::cout << "[ figure ] sphere radius isotropic " << isotropic.first << ", anisotropic rotated reflected "
+            << rotated.first << std::endl;
+  EXPECT_NEAR(isotropic.first, 4.0 + 3.2, 0.2);
+  EXPECT_NEAR(rotated.first, 4.0 + 3.2, 0.2);
+  for (unsigned int axis = 0; axis < 3; ++axis)
+  {
+    EXPECT_NEAR(rotated.second[axis], 12.0, 0.15);
+  }
+}
+
+TEST(TopologyAdaptiveModel3D, SeveralModelsCollideWithoutMerging)
+{
+  auto model = Model3::New();
+  model->SetGrid(MakeGrid<3>(25));
+  model->SeedFromSpheres({ MakePoint(8.0, 12.0, 12.0) }, { 3.0 }, 1);
+  model->SeedFromSpheres({ MakePoint(16.0, 12.0, 12.0) }, { 3.0 }, 2);
+  for (int step = 0; step < 8; ++step)
+  {
+    model->Deform(NormalSpeed<3>(1.0), 0.1, 5);
+    ASSERT_TRUE(InvariantsHold(*model));
+  }
+  EXPECT_EQ(MeasuresOf(*model).components, 2u);
+  const auto first = itk::TopologyAdaptiveModelMesh<3>::Build(*model, 1);
+  const auto second = itk::TopologyAdaptiveModelMesh<3>::Build(*model, 2);
+  EXPECT_EQ(itk::TopologyAdaptiveMeshMeasures<3>::Compute(first.GetPointer()).eulerCharacteristic, 2);
+  EXPECT_EQ(itk::TopologyAdaptiveMeshMeasures<3>::Compute(second.GetPointer()).eulerCharacteristic, 2);
+  for (auto it = second->GetPoints()->Begin(); it != second->GetPoints()->End(); ++it)
+  {
+    EXPECT_NE(RayCastInside<3>(first.GetPointer(), it.Value()), 1) << "a node of model 2 inside model 1";
+  }
+}
