@@ -18,6 +18,7 @@
 
 // The ACD engine in 3D (T-surfaces): exact solutions, topology changes, invariants, outputs.
 
+#include "itkTopologyAdaptiveModelSeeding.h"
 #include "itkTopologyAdaptiveModelTestUtilities.h"
 
 #include <random>
@@ -335,4 +336,43 @@ TEST(TopologyAdaptiveModel3D, SeveralModelsCollideWithoutMerging)
   {
     EXPECT_NE(RayCastInside<3>(first.GetPointer(), it.Value()), 1) << "a node of model 2 inside model 1";
   }
+}
+
+TEST(TopologyAdaptiveModel3D, SeedsFromALabelImageAndFromAClosedMeshReproduceTheModel)
+{
+  auto model = Model3::New();
+  model->SetGrid(MakeGrid<3>(25));
+  model->SeedFromSpheres({ MakePoint(9.0, 12.0, 12.0), MakePoint(15.5, 12.5, 11.0) }, { 4.2, 3.1 });
+  for (int step = 0; step < 3; ++step)
+  {
+    model->Deform(NormalSpeed<3>(1.0), 0.12, 5);
+  }
+  // The label image's voxel centres are the grid vertices.
+  using LabelImage = itk::Image<unsigned char, 3>;
+  auto                   labels = LabelImage::New();
+  typename LabelImage::RegionType region;
+  region.SetSize({ { 25, 25, 25 } });
+  labels->SetRegions(region);
+  labels->Allocate();
+  itk::TopologyAdaptiveModelMesh<3>::Rasterize(*model, labels.GetPointer());
+  auto fromLabels = Model3::New();
+  fromLabels->SetGrid(model->GetGrid());
+  itk::TopologyAdaptiveModelSeeding<3>::FromLabelImage(*fromLabels, labels.GetPointer());
+  ASSERT_TRUE(InvariantsHold(*fromLabels));
+  auto fromMesh = Model3::New();
+  fromMesh->SetGrid(model->GetGrid());
+  const auto mesh = itk::TopologyAdaptiveModelMesh<3>::Build(*model);
+  itk::TopologyAdaptiveModelSeeding<3>::FromMesh(*fromMesh, mesh.GetPointer(), 3);
+  ASSERT_TRUE(InvariantsHold(*fromMesh));
+  std::size_t inside = 0;
+  for (std::uint64_t key = 0; key < model->GetGrid().GetTotalNumberOfVertices(); ++key)
+  {
+    const auto vertex = model->GetGrid().VertexIndexOf(key);
+    const bool expected = model->GetVertexModel(vertex) != 0;
+    ASSERT_EQ(fromLabels->GetVertexModel(vertex) != 0, expected);
+    ASSERT_EQ(fromMesh->GetVertexModel(vertex), expected ? 3 : 0);
+    inside += expected ? 1u : 0u;
+  }
+  EXPECT_GT(inside, 100u);
+  EXPECT_EQ(MeasuresOf(*fromMesh).components, MeasuresOf(*model).components);
 }
