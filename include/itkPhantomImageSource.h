@@ -24,6 +24,8 @@
 #include "itkMersenneTwisterRandomVariateGenerator.h"
 #include "itkTSurfacesCompatibility.h"
 
+#include <type_traits>
+
 namespace itk
 {
 
@@ -43,7 +45,10 @@ namespace itk
  * Output 0 (GetOutput()) is that intensity image. Output 1 (GetMask()) is an Image<unsigned char> with 1
  * inside and 0 outside by the centre rule, untouched by blur and noise: the exact ground truth.
  *
- * The blur needs the whole image, so any requested region is enlarged to the largest possible region.
+ * The blur (itk::DiscreteGaussianImageFilter with the image spacing) needs the whole image, so any
+ * requested region is enlarged to the largest possible region.
+ *
+ * \tparam TOutputImage an image of a scalar pixel type (integer or floating point).
  *
  * \ingroup TSurfaces
  */
@@ -70,6 +75,7 @@ public:
   using OutputImageType = TOutputImage;
   using OutputImagePointer = typename OutputImageType::Pointer;
   using OutputPixelType = typename OutputImageType::PixelType;
+  static_assert(std::is_arithmetic<OutputPixelType>::value, "PhantomImageSource makes images of scalar pixels");
   using SizeType = typename OutputImageType::SizeType;
   using SpacingType = typename OutputImageType::SpacingType;
   using PointType = typename OutputImageType::PointType;

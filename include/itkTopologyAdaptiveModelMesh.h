@@ -89,6 +89,40 @@ public:
     return mesh;
   }
 
+  /** 2D only: the contours as a mesh in 3D with z = 0. ITK 5.2 writes a 2D mesh to `.vtk` with two
+   * coordinates per point, which VTK, ParaView and Slicer misread; this form is read correctly. */
+  static typename Mesh<double, 3>::Pointer
+  BuildPlanar(const ModelType & model, ModelIdentifier only = 0)
+  {
+    static_assert(VDimension == 2, "BuildPlanar embeds 2D contours in 3D");
+    using PlanarMesh = Mesh<double, 3>;
+    const MeshPointer contours = Build(model, only);
+    auto              planar = PlanarMesh::New();
+    for (auto it = contours->GetPoints()->Begin(); it != contours->GetPoints()->End(); ++it)
+    {
+      typename PlanarMesh::PointType point;
+      point[0] = it.Value()[0];
+      point[1] = it.Value()[1];
+      point[2] = 0.0;
+      planar->SetPoint(it.Index(), point);
+      double value = 0.0;
+      contours->GetPointData(it.Index(), &value);
+      planar->SetPointData(it.Index(), value);
+    }
+    for (auto it = contours->GetCells()->Begin(); it != contours->GetCells()->End(); ++it)
+    {
+      typename PlanarMesh::CellAutoPointer cell;
+      cell.TakeOwnership(new LineCell<typename PlanarMesh::CellType>);
+      cell->SetPointId(0, it.Value()->GetPointIds()[0]);
+      cell->SetPointId(1, it.Value()->GetPointIds()[1]);
+      planar->SetCell(it.Index(), cell);
+      double value = 0.0;
+      contours->GetCellData(it.Index(), &value);
+      planar->SetCellData(it.Index(), value);
+    }
+    return planar;
+  }
+
   /** Fills `labels` (already allocated, any geometry) with the model containing each voxel centre. */
   template <typename TLabelImage>
   static void
