@@ -166,6 +166,28 @@ TriangleCrossing(const std::array<double, 3> & a,
   const double t = Dot<3>(edge2, q) * inverse;
   return (t >= 0.0 && t <= 1.0) ? t : -1.0;
 }
+/** A function giving a point's signed offset from the element's line (2D) or plane (3D), with a slack
+ * that keeps points on it (within rounding) at zero, so that no crossing is pruned by mistake. */
+template <unsigned int VDimension>
+auto
+ElementSideFunction(const std::array<std::array<double, VDimension>, VDimension> & corners)
+{
+  std::array<double, VDimension> normal{};
+  if constexpr (VDimension == 2)
+  {
+    normal = { corners[0][1] - corners[1][1], corners[1][0] - corners[0][0] };
+  }
+  else
+  {
+    normal = Cross(Difference<3>(corners[1], corners[0]), Difference<3>(corners[2], corners[0]));
+  }
+  const double slack = 1e-9 * std::sqrt(Dot<VDimension>(normal, normal));
+  const auto   origin = corners[0];
+  return [normal, slack, origin](const std::array<double, VDimension> & point) {
+    const double offset = Dot<VDimension>(normal, Difference<VDimension>(point, origin));
+    return std::abs(offset) <= slack ? 0.0 : offset;
+  };
+}
 } // namespace TopologyAdaptiveModelDetail
 
 template <unsigned int VDimension>
@@ -1003,13 +1025,16 @@ TopologyAdaptiveModel<VDimension>::RecordGridEdgeCrossings()
         smallest = std::min(smallest, corners[n][axis]);
         largest = std::max(largest, corners[n][axis]);
       }
-      // An edge from k to k + offset meets the box only if k lies in [floor(min) - 1, floor(max)].
-      lower[axis] = std::max<std::int64_t>(0, static_cast<std::int64_t>(std::floor(smallest)) - 1);
+      // An edge from k to k + offset meets the box only if k lies in [ceil(min) - 1, floor(max)].
+      lower[axis] = std::max<std::int64_t>(0, static_cast<std::int64_t>(std::ceil(smallest)) - 1);
       upper[axis] = std::min<std::int64_t>(static_cast<std::int64_t>(counts[axis]) - 1,
                                            static_cast<std::int64_t>(std::floor(largest)));
     }
+    // Only edges whose ends are not strictly on one side of the element's line (plane) can cross it.
+    const auto side = ElementSideFunction<VDimension>(corners);
     ForEachIndexInBox<VDimension>(lower, upper, [&](const GridIndexType & vertex) {
       const GridPointType from = GridType::ToGridPoint(vertex);
+      const double        fromSide = side(from);
       for (unsigned int mask = 1; mask <= GridType::EdgeDirectionsPerVertex; ++mask)
       {
         GridIndexType to = vertex;
@@ -1023,6 +1048,11 @@ TopologyAdaptiveModel<VDimension>::RecordGridEdgeCrossings()
           inside = inside && to[axis] < static_cast<std::int64_t>(counts[axis]);
         }
         if (!inside)
+        {
+          continue;
+        }
+        const double toSide = side(toPoint);
+        if ((fromSide > 0.0 && toSide > 0.0) || (fromSide < 0.0 && toSide < 0.0))
         {
           continue;
         }

@@ -18,6 +18,7 @@ set(TSurfaces_GTESTS
   itkSimplicialGridGTest.cxx
   itkTopologyAdaptiveModel2DGTest.cxx
   itkTopologyAdaptiveModel3DGTest.cxx
+  itkPhantomImageSourceGTest.cxx
   )
 
 # ITK-style test files (one executable; each file's base name is its function name).
