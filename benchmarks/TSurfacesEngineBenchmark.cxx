@@ -34,10 +34,10 @@ using Model = itk::TopologyAdaptiveModel<3>;
 Model::Pointer
 SeedSphere(std::uint64_t verticesPerAxis, double radius)
 {
-  itk::SimplicialGrid<3>                 grid;
-  itk::SimplicialGrid<3>::PointType      origin;
-  itk::SimplicialGrid<3>::DirectionType  direction;
-  itk::SimplicialGrid<3>::VectorType     cell;
+  itk::SimplicialGrid<3>                grid;
+  itk::SimplicialGrid<3>::PointType     origin;
+  itk::SimplicialGrid<3>::DirectionType direction;
+  itk::SimplicialGrid<3>::VectorType    cell;
   origin.Fill(0.0);
   direction.SetIdentity();
   cell.Fill(1.0);

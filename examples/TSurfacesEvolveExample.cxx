@@ -56,7 +56,7 @@ template <unsigned int D, typename TSpeed>
 typename itk::TopologyAdaptiveModel<D>::VelocityFunctionType
 NormalSpeedField(TSpeed speed)
 {
-  return [speed](const typename itk::TopologyAdaptiveModel<D>::ActiveFront & front,
+  return [speed](const typename itk::TopologyAdaptiveModel<D>::ActiveFront &       front,
                  std::vector<typename itk::TopologyAdaptiveModel<D>::VectorType> & velocities) {
     for (std::size_t i = 0; i < front.NumberOfMovingNodes; ++i)
     {
@@ -73,14 +73,14 @@ Report(const char * label, unsigned int step, const itk::TopologyAdaptiveModel<D
   const auto measures = itk::TopologyAdaptiveMeshMeasures<D>::Compute(mesh.GetPointer());
   std::cout << std::setw(4) << label << " step " << std::setw(3) << step << ": " << std::setw(6)
             << model.GetNumberOfElements() << " elements, " << std::setw(5) << model.GetNumberOfActiveSimplices()
-            << " active simplices, components " << measures.components
-            << (D == 2 ? ", holes " : ", genus ") << measures.holes;
+            << " active simplices, components " << measures.components << (D == 2 ? ", holes " : ", genus ")
+            << measures.holes;
   if (D == 3)
   {
     std::cout << ", Euler characteristic " << measures.eulerCharacteristic;
   }
-  std::cout << (D == 2 ? ", area " : ", volume ") << measures.measure
-            << (measures.problem.empty() ? "" : "  PROBLEM: ") << measures.problem << std::endl;
+  std::cout << (D == 2 ? ", area " : ", volume ") << measures.measure << (measures.problem.empty() ? "" : "  PROBLEM: ")
+            << measures.problem << std::endl;
 }
 
 /** An RGB picture of the 2D result: model interiors tinted, contours in yellow. */

@@ -76,18 +76,18 @@ public:
    * with the given cell size. Throws itk::ExceptionObject for a non-positive cell size, a
    * singular direction, fewer than three vertices along an axis, or a grid too large to index. */
   void
-  SetFromImageGeometry(const PointType &                      origin,
-                       const VectorType &                     spacing,
-                       const DirectionType &                  direction,
+  SetFromImageGeometry(const PointType &                             origin,
+                       const VectorType &                            spacing,
+                       const DirectionType &                         direction,
                        const std::array<std::uint64_t, VDimension> & size,
-                       const VectorType &                     cellSize);
+                       const VectorType &                            cellSize);
 
   /** Sets the grid directly: vertex counts per axis, the physical position of vertex 0, the direction
    * cosines and the cell size per axis. */
   void
-  SetGeometry(const PointType &                              origin,
-              const DirectionType &                          direction,
-              const VectorType &                             cellSize,
+  SetGeometry(const PointType &                             origin,
+              const DirectionType &                         direction,
+              const VectorType &                            cellSize,
               const std::array<std::uint64_t, VDimension> & numberOfVertices);
 
   const std::array<std::uint64_t, VDimension> &

@@ -33,7 +33,7 @@ namespace SimplicialGridDetail
 template <unsigned int VDimension>
 struct PermutationTable
 {
-  static constexpr unsigned int Count = SimplicialGrid<VDimension>::SimplicesPerCube;
+  static constexpr unsigned int                           Count = SimplicialGrid<VDimension>::SimplicesPerCube;
   std::array<std::array<unsigned int, VDimension>, Count> permutations{};
   std::array<int, Count>                                  parities{};
 
@@ -353,8 +353,7 @@ SimplicialGrid<VDimension>::PermutationParity(unsigned int p)
 
 template <unsigned int VDimension>
 auto
-SimplicialGrid<VDimension>::SimplexKeyOf(const GridIndexType & cubeCorner, unsigned int permutation) const
-  -> SimplexKey
+SimplicialGrid<VDimension>::SimplexKeyOf(const GridIndexType & cubeCorner, unsigned int permutation) const -> SimplexKey
 {
   return VertexKeyOf(cubeCorner) * SimplicesPerCube + permutation;
 }
@@ -439,8 +438,8 @@ template <unsigned int VDimension>
 bool
 SimplicialGrid<VDimension>::LocateSimplex(const GridPointType & point, SimplexKey & simplex) const
 {
-  GridIndexType                   corner{};
-  std::array<double, VDimension>  fraction{};
+  GridIndexType                  corner{};
+  std::array<double, VDimension> fraction{};
   for (unsigned int axis = 0; axis < VDimension; ++axis)
   {
     const double upperLimit = static_cast<double>(m_NumberOfVertices[axis] - 1);

@@ -58,7 +58,7 @@ public:
 
   struct Piece
   {
-    unsigned int                                                                 numberOfElements{ 0 };
+    unsigned int                                                                numberOfElements{ 0 };
     std::array<std::array<LocalEdge, NodesPerElement>, MaximumElementsPerPiece> elements{};
   };
 

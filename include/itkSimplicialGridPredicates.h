@@ -129,8 +129,8 @@ public:
   {
     static_assert(VDimension == 3, "three-dimensional orientation");
     const std::array<Wide, 3> normal = Normal(a, b, c);
-    const Wide                exact = normal[0] * Wide(query[0] - a[0]) + normal[1] * Wide(query[1] - a[1]) +
-                       normal[2] * Wide(query[2] - a[2]);
+    const Wide                exact =
+      normal[0] * Wide(query[0] - a[0]) + normal[1] * Wide(query[1] - a[1]) + normal[2] * Wide(query[2] - a[2]);
     if (exact != 0)
     {
       return SignOf(exact);

@@ -73,9 +73,9 @@ public:
   static Measures
   Compute(const MeshType * mesh)
   {
-    Measures                  result;
-    const std::size_t         numberOfPoints = mesh->GetNumberOfPoints();
-    std::vector<std::size_t>  parent(numberOfPoints);
+    Measures                 result;
+    const std::size_t        numberOfPoints = mesh->GetNumberOfPoints();
+    std::vector<std::size_t> parent(numberOfPoints);
     std::iota(parent.begin(), parent.end(), std::size_t{ 0 });
     std::vector<std::vector<std::size_t>> cells;
     for (auto it = mesh->GetCells()->Begin(); it != mesh->GetCells()->End(); ++it)
@@ -143,8 +143,7 @@ public:
         const auto & b = points[cell[1]];
         const auto & c = points[cell[2]];
         const auto   normal = CrossProduct(b - a, c - a);
-        result.componentMeasures[component] +=
-          (a[0] * normal[0] + a[1] * normal[1] + a[2] * normal[2]) / 6.0;
+        result.componentMeasures[component] += (a[0] * normal[0] + a[1] * normal[1] + a[2] * normal[2]) / 6.0;
         result.boundaryMeasure += 0.5 * normal.GetNorm();
       }
     }
@@ -212,8 +211,8 @@ private:
         if (outgoing[i] + incoming[i] != 2)
         {
           result.closed = false;
-          result.problem = "node " + std::to_string(i) + " lies in " + std::to_string(outgoing[i] + incoming[i]) +
-                           " segments";
+          result.problem =
+            "node " + std::to_string(i) + " lies in " + std::to_string(outgoing[i] + incoming[i]) + " segments";
           return;
         }
         if (outgoing[i] != 1)
@@ -265,8 +264,7 @@ private:
     }
     for (const auto & edge : directedEdges)
     {
-      if (edge.first.first < edge.first.second ||
-          directedEdges.count({ edge.first.second, edge.first.first }) == 0)
+      if (edge.first.first < edge.first.second || directedEdges.count({ edge.first.second, edge.first.first }) == 0)
       {
         --euler[componentOfRoot[Find(parent, edge.first.first)]];
       }

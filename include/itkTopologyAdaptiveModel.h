@@ -122,10 +122,10 @@ public:
    * burned side is on the left (2D) or behind the normal (3D) in grid space. */
   struct Element
   {
-    SimplexKey                                simplex{ 0 };
-    ModelIdentifier                           model{ 0 };
-    std::array<NodeIdentifier, VDimension>    nodes{};
-    bool                                      alive{ false };
+    SimplexKey                             simplex{ 0 };
+    ModelIdentifier                        model{ 0 };
+    std::array<NodeIdentifier, VDimension> nodes{};
+    bool                                   alive{ false };
   };
 
   /** What the velocity function sees: the nodes that move in this deformation step, then the fixed nodes
@@ -133,10 +133,10 @@ public:
   struct ActiveFront
   {
     /** Moving nodes are 0 .. NumberOfMovingNodes-1; fixed neighbours follow. */
-    std::size_t NumberOfMovingNodes{ 0 };
-    std::vector<PointType>       Positions;
+    std::size_t            NumberOfMovingNodes{ 0 };
+    std::vector<PointType> Positions;
     /** Positions at the start of the deformation step (rest positions for viscoelastic tension). */
-    std::vector<PointType>       StartPositions;
+    std::vector<PointType> StartPositions;
     /** Outward unit normals of the model (moving nodes only). */
     std::vector<VectorType>      Normals;
     std::vector<ModelIdentifier> Models;
@@ -345,9 +345,9 @@ private:
   void
   RemoveElementsOf(SimplexKey simplex);
   NodeIdentifier
-  FindOrCreateNode(const GridIndexType & inside,
-                   const GridIndexType & outside,
-                   ModelIdentifier       model,
+  FindOrCreateNode(const GridIndexType &         inside,
+                   const GridIndexType &         outside,
+                   ModelIdentifier               model,
                    std::vector<NodeIdentifier> & newNodes);
   ElementIdentifier
   CreateElement(SimplexKey simplex, ModelIdentifier model, const std::array<NodeIdentifier, VDimension> & nodes);
@@ -389,31 +389,31 @@ private:
   ReleaseFront();
   ///@}
 
-  GridType                           m_Grid{};
-  PropagationMode                    m_PropagationMode{ PropagationMode::Expand };
-  unsigned int                       m_FreezingTemperature{ 0 };
-  double                             m_EdgeMargin{ 1e-3 };
-  std::vector<ModelIdentifier>       m_VertexLabel{};
-  std::vector<std::uint8_t>          m_VertexFrozen{};
-  std::size_t                        m_NumberOfBurnedVertices{ 0 };
-  std::vector<Node>                  m_Nodes{};
-  std::vector<NodeIdentifier>        m_FreeNodes{};
-  std::unordered_map<NodeKey, NodeIdentifier> m_NodeOfKey{};
-  std::vector<Element>               m_Elements{};
-  std::vector<ElementIdentifier>     m_FreeElements{};
+  GridType                                      m_Grid{};
+  PropagationMode                               m_PropagationMode{ PropagationMode::Expand };
+  unsigned int                                  m_FreezingTemperature{ 0 };
+  double                                        m_EdgeMargin{ 1e-3 };
+  std::vector<ModelIdentifier>                  m_VertexLabel{};
+  std::vector<std::uint8_t>                     m_VertexFrozen{};
+  std::size_t                                   m_NumberOfBurnedVertices{ 0 };
+  std::vector<Node>                             m_Nodes{};
+  std::vector<NodeIdentifier>                   m_FreeNodes{};
+  std::unordered_map<NodeKey, NodeIdentifier>   m_NodeOfKey{};
+  std::vector<Element>                          m_Elements{};
+  std::vector<ElementIdentifier>                m_FreeElements{};
   std::unordered_map<SimplexKey, SimplexRecord> m_Simplices{};
-  std::vector<SimplexKey>            m_ActiveSimplices{};
+  std::vector<SimplexKey>                       m_ActiveSimplices{};
 
   /** Working state of the current deformation step. */
-  ActiveFront                                   m_Front{};
-  std::vector<GridPointType>                    m_FrontStartGridPositions{};
-  std::vector<ElementIdentifier>                m_SweptElements{};
+  ActiveFront                    m_Front{};
+  std::vector<GridPointType>     m_FrontStartGridPositions{};
+  std::vector<ElementIdentifier> m_SweptElements{};
   /** Per element: its index among the swept elements of the current step, else NotInFront. */
-  std::vector<std::uint32_t>                    m_ElementFrontIndex{};
-  std::vector<std::uint8_t>                     m_Clamped{};
-  std::vector<NodeIdentifier>                   m_PossiblyUnusedNodes{};
+  std::vector<std::uint32_t>                       m_ElementFrontIndex{};
+  std::vector<std::uint8_t>                        m_Clamped{};
+  std::vector<NodeIdentifier>                      m_PossiblyUnusedNodes{};
   std::unordered_map<std::uint64_t, EdgeCrossings> m_Crossings{};
-  std::size_t                                   m_DeformationStepsDone{ 0 };
+  std::size_t                                      m_DeformationStepsDone{ 0 };
 };
 
 } // end namespace itk

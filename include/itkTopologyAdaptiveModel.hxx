@@ -125,8 +125,7 @@ SegmentCrossing(const std::array<double, 2> & a,
   const double qx = u[0] - a[0], qy = u[1] - a[1];
   const double alongElement = (qx * sy - qy * sx) / denominator;
   const double alongEdge = (qx * ry - qy * rx) / denominator;
-  if (alongElement < -IntersectionSlack || alongElement > 1.0 + IntersectionSlack || alongEdge < 0.0 ||
-      alongEdge > 1.0)
+  if (alongElement < -IntersectionSlack || alongElement > 1.0 + IntersectionSlack || alongEdge < 0.0 || alongEdge > 1.0)
   {
     return -1.0;
   }
@@ -343,10 +342,10 @@ TopologyAdaptiveModel<VDimension>::SeedFromImplicitFunction(const ImplicitFuncti
     {
       continue;
     }
-    const auto   ends = InsideAndOutsideEnds(node);
-    const auto   inside = m_Grid.GridToPhysical(ends.first);
-    const auto   outside = m_Grid.GridToPhysical(ends.second);
-    double low = 0.0, high = 1.0;
+    const auto ends = InsideAndOutsideEnds(node);
+    const auto inside = m_Grid.GridToPhysical(ends.first);
+    const auto outside = m_Grid.GridToPhysical(ends.second);
+    double     low = 0.0, high = 1.0;
     for (unsigned int iteration = 0; iteration < 48; ++iteration)
     {
       const double middle = 0.5 * (low + high);
@@ -415,7 +414,8 @@ TopologyAdaptiveModel<VDimension>::SeedEnclosingDomain()
 
 template <unsigned int VDimension>
 void
-TopologyAdaptiveModel<VDimension>::SeedFromVertexLabels(const std::function<ModelIdentifier(const PointType &)> & labelAtPoint)
+TopologyAdaptiveModel<VDimension>::SeedFromVertexLabels(
+  const std::function<ModelIdentifier(const PointType &)> & labelAtPoint)
 {
   if (m_VertexLabel.empty())
   {
@@ -499,8 +499,8 @@ TopologyAdaptiveModel<VDimension>::RebuildSimplex(SimplexKey simplex, std::vecto
   GridIndexType corner{};
   unsigned int  permutation = 0;
   m_Grid.DecodeSimplex(simplex, corner, permutation);
-  const auto                                         vertices = m_Grid.SimplexVerticesOf(simplex);
-  std::array<ModelIdentifier, VDimension + 1>        labels{};
+  const auto                                  vertices = m_Grid.SimplexVerticesOf(simplex);
+  std::array<ModelIdentifier, VDimension + 1> labels{};
   for (unsigned int v = 0; v <= VDimension; ++v)
   {
     labels[v] = m_VertexLabel[m_Grid.VertexKeyOf(vertices[v])];
@@ -1010,9 +1010,9 @@ TopologyAdaptiveModel<VDimension>::RecordGridEdgeCrossings()
   const auto & counts = m_Grid.GetNumberOfVertices();
   for (const ElementIdentifier id : m_SweptElements)
   {
-    const Element &                            element = m_Elements[id];
-    std::array<GridPointType, VDimension>      corners{};
-    GridIndexType                              lower{}, upper{};
+    const Element &                       element = m_Elements[id];
+    std::array<GridPointType, VDimension> corners{};
+    GridIndexType                         lower{}, upper{};
     for (unsigned int n = 0; n < VDimension; ++n)
     {
       corners[n] = m_Nodes[element.nodes[n]].position;
@@ -1087,9 +1087,9 @@ TopologyAdaptiveModel<VDimension>::FindSweptVertices() const -> std::vector<std:
   const auto &                                       counts = m_Grid.GetNumberOfVertices();
   for (const ElementIdentifier id : m_SweptElements)
   {
-    const Element &                         element = m_Elements[id];
+    const Element &                        element = m_Elements[id];
     std::array<FixedPointType, VDimension> oldNodes{}, newNodes{};
-    GridIndexType                           lower{}, upper{};
+    GridIndexType                          lower{}, upper{};
     lower.fill(std::numeric_limits<std::int64_t>::max());
     upper.fill(std::numeric_limits<std::int64_t>::min());
     for (unsigned int n = 0; n < VDimension; ++n)
@@ -1143,10 +1143,9 @@ TopologyAdaptiveModel<VDimension>::FindSweptVertices() const -> std::vector<std:
   }
   // A vertex swept by several models goes to the smallest identifier, whatever the order of the sweep.
   std::sort(burns.begin(), burns.end());
-  burns.erase(std::unique(burns.begin(),
-                          burns.end(),
-                          [](const auto & a, const auto & b) { return a.first == b.first; }),
-              burns.end());
+  burns.erase(
+    std::unique(burns.begin(), burns.end(), [](const auto & a, const auto & b) { return a.first == b.first; }),
+    burns.end());
   return burns;
 }
 
@@ -1248,9 +1247,9 @@ TopologyAdaptiveModel<VDimension>::ModelAtPoint(const PointType & point) const -
     // Not a boundary simplex: all its vertices share one state.
     return GetVertexModel(m_Grid.SimplexVerticesOf(simplex)[0]);
   }
-  const FixedPointType query = Predicates::Snap(m_Grid.PhysicalToGrid(point));
+  const FixedPointType  query = Predicates::Snap(m_Grid.PhysicalToGrid(point));
   const SimplexRecord & record = found->second;
-  auto snappedNodes = [this](const Element & element) {
+  auto                  snappedNodes = [this](const Element & element) {
     std::array<FixedPointType, VDimension> nodes{};
     for (unsigned int n = 0; n < VDimension; ++n)
     {
@@ -1360,8 +1359,8 @@ TopologyAdaptiveModel<VDimension>::CheckInvariants() const
     {
       report("element outside the domain in simplex " + std::to_string(simplex));
     }
-    const auto   vertices = m_Grid.SimplexVerticesOf(simplex);
-    unsigned int expectedElements = 0;
+    const auto                                  vertices = m_Grid.SimplexVerticesOf(simplex);
+    unsigned int                                expectedElements = 0;
     std::array<ModelIdentifier, VDimension + 1> labels{};
     for (unsigned int v = 0; v <= VDimension; ++v)
     {
@@ -1405,8 +1404,10 @@ TopologyAdaptiveModel<VDimension>::CheckInvariants() const
       continue;
     }
     const auto            ends = m_Grid.EdgeVertices(node.edge);
-    const ModelIdentifier insideLabel = m_VertexLabel[m_Grid.VertexKeyOf(node.insideEndIsLower ? ends.first : ends.second)];
-    const ModelIdentifier outsideLabel = m_VertexLabel[m_Grid.VertexKeyOf(node.insideEndIsLower ? ends.second : ends.first)];
+    const ModelIdentifier insideLabel =
+      m_VertexLabel[m_Grid.VertexKeyOf(node.insideEndIsLower ? ends.first : ends.second)];
+    const ModelIdentifier outsideLabel =
+      m_VertexLabel[m_Grid.VertexKeyOf(node.insideEndIsLower ? ends.second : ends.first)];
     if (insideLabel != node.model || outsideLabel == node.model)
     {
       report("node on an edge that does not cross its model's boundary");
@@ -1440,8 +1441,8 @@ TopologyAdaptiveModel<VDimension>::PrintSelf(std::ostream & os, Indent indent) c
   Superclass::PrintSelf(os, indent);
   os << indent << "Grid:" << std::endl;
   m_Grid.Print(os, indent.GetNextIndent());
-  os << indent << "PropagationMode: "
-     << (m_PropagationMode == PropagationMode::Expand ? "Expand" : "Shrink") << std::endl;
+  os << indent << "PropagationMode: " << (m_PropagationMode == PropagationMode::Expand ? "Expand" : "Shrink")
+     << std::endl;
   os << indent << "FreezingTemperature: " << m_FreezingTemperature << std::endl;
   os << indent << "EdgeMargin: " << m_EdgeMargin << std::endl;
   os << indent << "NumberOfBurnedVertices: " << m_NumberOfBurnedVertices << std::endl;

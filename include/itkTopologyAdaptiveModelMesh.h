@@ -61,9 +61,9 @@ public:
   static MeshPointer
   Build(const ModelType & model, ModelIdentifier only = 0)
   {
-    auto                                                          mesh = MeshType::New();
+    auto                                                                                       mesh = MeshType::New();
     std::unordered_map<typename ModelType::NodeIdentifier, typename MeshType::PointIdentifier> pointOfNode;
-    const auto &                                                  nodes = model.GetNodes();
+    const auto &                                                                               nodes = model.GetNodes();
     for (typename ModelType::NodeIdentifier id = 0; id < nodes.size(); ++id)
     {
       if (nodes[id].alive && (only == 0 || nodes[id].model == only))
@@ -76,8 +76,8 @@ public:
     }
     // Elements face the unburned side in grid space: flip when physical space is reflected, and in
     // Shrink mode, where the unburned side is the inside.
-    const bool flip = (model.GetGrid().GetHandedness() < 0) !=
-                      (model.GetPropagationMode() == ModelType::PropagationMode::Shrink);
+    const bool flip =
+      (model.GetGrid().GetHandedness() < 0) != (model.GetPropagationMode() == ModelType::PropagationMode::Shrink);
     if constexpr (VDimension == 3)
     {
       AddTriangles(model, only, flip, pointOfNode, *mesh);

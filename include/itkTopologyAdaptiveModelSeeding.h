@@ -69,10 +69,9 @@ public:
       const auto value = labels->GetPixel(index);
       if (value < 0 || value > ModelType::MaximumModelIdentifier)
       {
-        itkGenericExceptionMacro("TopologyAdaptiveModelSeeding: label " << static_cast<double>(value)
-                                                                          << " is not a model identifier (1.."
-                                                                          << int{ ModelType::MaximumModelIdentifier }
-                                                                          << ")");
+        itkGenericExceptionMacro("TopologyAdaptiveModelSeeding: label "
+                                 << static_cast<double>(value) << " is not a model identifier (1.."
+                                 << int{ ModelType::MaximumModelIdentifier } << ")");
       }
       return static_cast<ModelIdentifier>(value);
     });
@@ -92,7 +91,7 @@ public:
     const std::size_t rows = grid.GetTotalNumberOfVertices() / counts[0];
     // For every grid row along axis 0 (indexed by its other coordinates), the axis-0 positions where the
     // mesh crosses it.
-    std::vector<std::vector<double>> crossings(rows);
+    std::vector<std::vector<double>>               crossings(rows);
     std::vector<typename ModelType::GridPointType> points(mesh->GetNumberOfPoints());
     for (std::size_t i = 0; i < points.size(); ++i)
     {
@@ -103,8 +102,7 @@ public:
       const auto * cell = it.Value();
       if (cell->GetNumberOfPoints() != VDimension)
       {
-        itkGenericExceptionMacro("TopologyAdaptiveModelSeeding: seed mesh cells must have " << VDimension
-                                                                                           << " points");
+        itkGenericExceptionMacro("TopologyAdaptiveModelSeeding: seed mesh cells must have " << VDimension << " points");
       }
       std::array<typename ModelType::GridPointType, VDimension> corners{};
       for (unsigned int k = 0; k < VDimension; ++k)
@@ -134,8 +132,8 @@ private:
    * axis 0; ties are broken by symbolic perturbation so that shared edges count once. */
   static void
   AddRowCrossings(const std::array<typename ModelType::GridPointType, VDimension> & corners,
-                  const std::array<std::uint64_t, VDimension> &                      counts,
-                  std::vector<std::vector<double>> &                                 crossings)
+                  const std::array<std::uint64_t, VDimension> &                     counts,
+                  std::vector<std::vector<double>> &                                crossings)
   {
     std::array<std::int64_t, VDimension> lower{}, upper{};
     for (unsigned int axis = 1; axis < VDimension; ++axis)

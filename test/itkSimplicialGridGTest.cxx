@@ -38,7 +38,7 @@ template <unsigned int D>
 itk::SimplicialGrid<D>
 MakeUnitGrid(std::uint64_t verticesPerAxis)
 {
-  itk::SimplicialGrid<D>                grid;
+  itk::SimplicialGrid<D>                     grid;
   typename itk::SimplicialGrid<D>::PointType origin;
   origin.Fill(0.0);
   typename itk::SimplicialGrid<D>::DirectionType direction;
@@ -102,7 +102,7 @@ void
 ExpectSimplicesTileTheCube()
 {
   using GridType = itk::SimplicialGrid<D>;
-  const GridType grid = MakeUnitGrid<D>(4);
+  const GridType                   grid = MakeUnitGrid<D>(4);
   typename GridType::GridIndexType corner{};
   corner.fill(1);
   std::mt19937                           random(7);
@@ -209,20 +209,14 @@ TEST(SimplicialGrid, SixTetrahedraTileEachCube)
   ExpectSimplicesTileTheCube<3>();
 }
 
-TEST(SimplicialGrid, VertexNeighbourhood2D)
-{
-  ExpectVertexNeighbourhood<2>(6, 6);
-}
+TEST(SimplicialGrid, VertexNeighbourhood2D) { ExpectVertexNeighbourhood<2>(6, 6); }
 
-TEST(SimplicialGrid, VertexNeighbourhood3D)
-{
-  ExpectVertexNeighbourhood<3>(14, 24);
-}
+TEST(SimplicialGrid, VertexNeighbourhood3D) { ExpectVertexNeighbourhood<3>(14, 24); }
 
 TEST(SimplicialGrid, PhysicalMapHonoursOriginSpacingAndDirection)
 {
-  Grid3                 grid;
-  Grid3::PointType      origin;
+  Grid3            grid;
+  Grid3::PointType origin;
   origin[0] = 10.0;
   origin[1] = -4.0;
   origin[2] = 2.5;
@@ -263,8 +257,8 @@ TEST(SimplicialGrid, PhysicalMapHonoursOriginSpacingAndDirection)
 
 TEST(SimplicialGrid, BadGeometryThrows)
 {
-  Grid2                origin2;
-  Grid2::PointType     origin;
+  Grid2            origin2;
+  Grid2::PointType origin;
   origin.Fill(0.0);
   Grid2::DirectionType direction;
   direction.SetIdentity();
@@ -303,8 +297,8 @@ AngleWinding(const std::vector<P2> & polygon, const P2 & point)
   double total = 0.0;
   for (std::size_t i = 0; i < polygon.size(); ++i)
   {
-    const P2 & a = polygon[i];
-    const P2 & b = polygon[(i + 1) % polygon.size()];
+    const P2 &   a = polygon[i];
+    const P2 &   b = polygon[(i + 1) % polygon.size()];
     const double ax = a[0] - point[0], ay = a[1] - point[1];
     const double bx = b[0] - point[0], by = b[1] - point[1];
     total += std::atan2(ax * by - ay * bx, ax * bx + ay * by);
@@ -326,8 +320,8 @@ SolidAngleWinding(const std::vector<std::array<P3, 3>> & triangles, const P3 & p
       b[k] = triangle[1][k] - point[k];
       c[k] = triangle[2][k] - point[k];
     }
-    auto norm = [](const P3 & v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); };
-    auto dot = [](const P3 & u, const P3 & v) { return u[0] * v[0] + u[1] * v[1] + u[2] * v[2]; };
+    auto         norm = [](const P3 & v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); };
+    auto         dot = [](const P3 & u, const P3 & v) { return u[0] * v[0] + u[1] * v[1] + u[2] * v[2]; };
     const double triple =
       a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0]);
     const double la = norm(a), lb = norm(b), lc = norm(c);
@@ -368,7 +362,7 @@ PrismFaces(const std::array<P3, 3> & oldNodes, const std::array<P3, 3> & newNode
   for (unsigned int side = 0; side < 3; ++side)
   {
     const unsigned int next = (side + 1) % 3;
-    const P3 &a = oldNodes[side], &b = oldNodes[next], &an = newNodes[side], &bn = newNodes[next];
+    const P3 &         a = oldNodes[side], &b = oldNodes[next], &an = newNodes[side], &bn = newNodes[next];
     if (diagonal[side])
     {
       faces.push_back({ a, b, bn });
@@ -403,10 +397,10 @@ TEST(SweptRegion, AllSixteenSubspaceCombinationsOfFigure4_8AgreeWithBruteForce)
   const P2                               v{ 0.0, 0.0 };
   for (int trial = 0; trial < 200000; ++trial)
   {
-    const P2 p1{ around(random), around(random) };
-    const P2 p2{ around(random), around(random) };
-    const P2 q1{ p1[0] + around(random), p1[1] + around(random) };
-    const P2 q2{ p2[0] + around(random), p2[1] + around(random) };
+    const P2              p1{ around(random), around(random) };
+    const P2              p2{ around(random), around(random) };
+    const P2              q1{ p1[0] + around(random), p1[1] + around(random) };
+    const P2              q2{ p2[0] + around(random), p2[1] + around(random) };
     const std::vector<P2> polygon{ p1, q1, q2, p2 };
     bool                  nearBoundary = false;
     for (std::size_t i = 0; i < 4; ++i)
@@ -562,19 +556,16 @@ TEST(SweptRegion, ClosedSurfaceSweepsTileExactly)
 {
   // An octahedron (outward oriented) moved at random: the sum of its triangles' swept windings equals
   // inside(new) - inside(old) at every lattice point, with shared sides split alike by node identifier.
-  const std::array<std::array<unsigned int, 3>, 8> faces{ { { 0, 2, 4 },
-                                                            { 2, 1, 4 },
-                                                            { 1, 3, 4 },
-                                                            { 3, 0, 4 },
-                                                            { 2, 0, 5 },
-                                                            { 1, 2, 5 },
-                                                            { 3, 1, 5 },
-                                                            { 0, 3, 5 } } };
-  std::mt19937                                       random(9);
-  std::uniform_real_distribution<double>             unit(-0.5, 0.5);
+  const std::array<std::array<unsigned int, 3>, 8> faces{
+    { { 0, 2, 4 }, { 2, 1, 4 }, { 1, 3, 4 }, { 3, 0, 4 }, { 2, 0, 5 }, { 1, 2, 5 }, { 3, 1, 5 }, { 0, 3, 5 } }
+  };
+  std::mt19937                           random(9);
+  std::uniform_real_distribution<double> unit(-0.5, 0.5);
   for (int trial = 0; trial < 100; ++trial)
   {
-    std::array<P3, 6> oldNodes{ { { 2.5, 0, 0 }, { -2.5, 0, 0 }, { 0, 2.5, 0 }, { 0, -2.5, 0 }, { 0, 0, 2.5 }, { 0, 0, -2.5 } } };
+    std::array<P3, 6> oldNodes{
+      { { 2.5, 0, 0 }, { -2.5, 0, 0 }, { 0, 2.5, 0 }, { 0, -2.5, 0 }, { 0, 0, 2.5 }, { 0, 0, -2.5 } }
+    };
     std::array<P3, 6> newNodes{};
     for (unsigned int n = 0; n < 6; ++n)
     {
@@ -610,7 +601,8 @@ TEST(SweptRegion, ClosedSurfaceSweepsTileExactly)
             }
             sum += Swept3::TriangleWinding(before, after, diagonal, Predicates3::Snap(v));
           }
-          const double expected = SolidAngleWinding(newSurface, Perturbed(v)) - SolidAngleWinding(oldSurface, Perturbed(v));
+          const double expected =
+            SolidAngleWinding(newSurface, Perturbed(v)) - SolidAngleWinding(oldSurface, Perturbed(v));
           ASSERT_EQ(sum, static_cast<int>(std::lround(expected))) << "trial " << trial;
         }
       }

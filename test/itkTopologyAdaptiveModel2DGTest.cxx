@@ -52,9 +52,9 @@ CircleRadiusError(double cell, double r0, double duration, double timeStep, unsi
   auto model = Model2::New();
   model->SetGrid(MakeGrid<2>(static_cast<std::uint64_t>(std::ceil(64.0 / cell)) + 1, cell));
   model->SeedFromSpheres({ MakePoint(32.0, 32.0) }, { r0 });
-  double       worst = std::abs(EquivalentRadius(*model) - r0);
-  const auto   velocity = NormalSpeed<2>(1.0);
-  double       time = 0.0;
+  double     worst = std::abs(EquivalentRadius(*model) - r0);
+  const auto velocity = NormalSpeed<2>(1.0);
+  double     time = 0.0;
   while (time + 1e-9 < duration)
   {
     model->Deform(velocity, timeStep, steps);
@@ -180,7 +180,7 @@ TEST(TopologyAdaptiveModel2D, RingGrownInsideAnAnnulusClosesIntoTwoLoops)
     const double r = p.EuclideanDistanceTo(centre);
     return std::max(-0.2, std::min(1.0, std::min(r - 10.0, 16.0 - r)));
   });
-  int step = 0;
+  int        step = 0;
   for (; step < 200 && !model->IsAtEquilibrium(); ++step)
   {
     model->Deform(velocity, 0.1, 5);
@@ -219,7 +219,7 @@ TEST(TopologyAdaptiveModel2D, RandomSeedsAndSmoothVelocityFieldsNeverBreakAnInva
     const auto velocity = [c](const Front<2> & front, Vectors<2> & velocities) {
       for (std::size_t i = 0; i < front.NumberOfMovingNodes; ++i)
       {
-        const auto & p = front.Positions[i];
+        const auto &       p = front.Positions[i];
         Model2::VectorType v;
         v[0] = c[0] * std::sin(c[1] * p[0] * 0.4 + c[2]) + c[3] * std::cos(c[4] * p[1] * 0.4);
         v[1] = c[5] * std::sin(c[6] * p[1] * 0.4 + c[7]) + c[8] * std::cos(c[9] * p[0] * 0.4);
@@ -311,10 +311,11 @@ TEST(TopologyAdaptiveModel2D, AnisotropicCellsAndRotatedDirectionGiveTheSamePhys
   const auto isotropic = run(MakeGrid<2>(41), MakePoint(20.0, 20.0));
   // Cells of 0.7 x 1.3 and a grid rotated by 35 degrees about the origin; the disk sits at the same
   // physical place relative to a grid origin moved so that the disk is inside.
-  auto anisotropicGrid = MakeGrid<2>(61, 1.0, 35.0 * M_PI / 180.0, { 0.7, 1.3 });
-  auto shifted = anisotropicGrid;
+  auto   anisotropicGrid = MakeGrid<2>(61, 1.0, 35.0 * M_PI / 180.0, { 0.7, 1.3 });
+  auto   shifted = anisotropicGrid;
   Point2 gridOrigin = MakePoint(20.0, -12.0);
-  shifted.SetGeometry(gridOrigin, anisotropicGrid.GetDirection(), anisotropicGrid.GetCellSize(), anisotropicGrid.GetNumberOfVertices());
+  shifted.SetGeometry(
+    gridOrigin, anisotropicGrid.GetDirection(), anisotropicGrid.GetCellSize(), anisotropicGrid.GetNumberOfVertices());
   const Point2 centre = MakePoint(20.0, 20.0);
   const auto   rotated = run(shifted, centre);
   std::cout << "[ figure ] radius isotropic " << isotropic[0] << ", anisotropic rotated " << rotated[0] << std::endl;
@@ -382,8 +383,8 @@ TEST(TopologyAdaptiveModel2D, BadCallsThrow)
   EXPECT_THROW(model->Deform(NormalSpeed<2>(1.0), 0.1, 0), itk::ExceptionObject);
   EXPECT_THROW(model->Deform(NormalSpeed<2>(std::nan("")), 0.1, 1), itk::ExceptionObject);
   EXPECT_TRUE(InvariantsHold(*model)) << "a failed step leaves the model intact";
-  itk::SimplicialGrid<2> huge;
-  Point2                 origin = MakePoint(0, 0);
+  itk::SimplicialGrid<2>                huge;
+  Point2                                origin = MakePoint(0, 0);
   itk::SimplicialGrid<2>::DirectionType direction;
   direction.SetIdentity();
   itk::SimplicialGrid<2>::VectorType cell;
@@ -403,7 +404,7 @@ TEST(TopologyAdaptiveModel2D, SeedsFromALabelImageAndFromAClosedMeshReproduceThe
   }
   // The label image's voxel centres are the grid vertices.
   using LabelImage = itk::Image<unsigned char, 2>;
-  auto                   labels = LabelImage::New();
+  auto                            labels = LabelImage::New();
   typename LabelImage::RegionType region;
   region.SetSize({ { 41, 41 } });
   labels->SetRegions(region);

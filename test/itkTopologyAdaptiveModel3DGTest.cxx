@@ -84,7 +84,8 @@ TEST(TopologyAdaptiveModel3D, SphereVolumeAndAreaConverge)
     model->SeedFromSpheres({ MakePoint(8.0 + 0.123, 8.0 - 0.277, 8.0 + 0.05) }, { r });
     ASSERT_TRUE(InvariantsHold(*model));
     const auto   measures = MeasuresOf(*model);
-    const double volumeError = std::abs(measures.measure - 4.0 / 3.0 * M_PI * r * r * r) / (4.0 / 3.0 * M_PI * r * r * r);
+    const double volumeError =
+      std::abs(measures.measure - 4.0 / 3.0 * M_PI * r * r * r) / (4.0 / 3.0 * M_PI * r * r * r);
     const double areaError = std::abs(measures.boundaryMeasure - 4.0 * M_PI * r * r) / (4.0 * M_PI * r * r);
     std::cout << "[ figure ] sphere r=6 cell " << cell << ": volume error " << volumeError << ", area error "
               << areaError << std::endl;
@@ -287,7 +288,7 @@ TEST(TopologyAdaptiveModel3D, AnisotropicCellsAndRotatedDirectionGiveTheSamePhys
   };
   const auto isotropic = run(MakeGrid<3>(25));
   // A rotated, reflected grid with cells 0.8 x 1.2 x 1.0 laid so that the sphere is inside.
-  auto                            base = MakeGrid<3>(33, 1.0, 0.5, { 0.8, 1.2, 1.0 });
+  auto                                  base = MakeGrid<3>(33, 1.0, 0.5, { 0.8, 1.2, 1.0 });
   itk::SimplicialGrid<3>::DirectionType direction = base.GetDirection();
   for (unsigned int row = 0; row < 3; ++row)
   {
@@ -349,7 +350,7 @@ TEST(TopologyAdaptiveModel3D, SeedsFromALabelImageAndFromAClosedMeshReproduceThe
   }
   // The label image's voxel centres are the grid vertices.
   using LabelImage = itk::Image<unsigned char, 3>;
-  auto                   labels = LabelImage::New();
+  auto                            labels = LabelImage::New();
   typename LabelImage::RegionType region;
   region.SetSize({ { 25, 25, 25 } });
   labels->SetRegions(region);

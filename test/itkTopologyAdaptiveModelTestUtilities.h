@@ -168,7 +168,7 @@ RayCastInside(const typename itk::TopologyAdaptiveModelMesh<D>::MeshType * mesh,
       {
         continue;
       }
-      const auto   normal = itk::CrossProduct(b - a, c - a);
+      const auto normal = itk::CrossProduct(b - a, c - a);
       // The plane n . (x - a) = 0 solved for x along the ray.
       const double x = a[0] - (normal[1] * (point[1] - a[1]) + normal[2] * (point[2] - a[2])) / normal[0];
       if (std::abs(x - point[0]) < 1e-7)
