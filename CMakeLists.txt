@@ -98,6 +98,7 @@ endif()
 
 option(TSurfaces_BUILD_TESTING "Build the TSurfaces tests" ON)
 option(TSurfaces_BUILD_EXAMPLES "Build the TSurfaces examples" ON)
+option(TSurfaces_BUILD_TOOLS "Build the tsurfaces command-line tool" ON)
 option(TSurfaces_BUILD_BENCHMARKS "Build the TSurfaces benchmarks (needs Google Benchmark)" ON)
 option(TSurfaces_USE_VTK "Use VTK in examples and tools (never in the library target)" OFF)
 
@@ -190,6 +191,11 @@ configure_package_config_file(
 # Tests, examples, benchmarks.
 #--------------------------------------------------------------------------
 enable_testing()
+
+# The command-line tool comes first: tests run it.
+if(TSurfaces_BUILD_TOOLS)
+  add_subdirectory(tools/tsurfaces)
+endif()
 
 if(TSurfaces_BUILD_TESTING)
   add_subdirectory(test)

@@ -195,6 +195,13 @@ public:
   itkSetMacro(FreezingTemperature, unsigned int);
   itkGetConstMacro(FreezingTemperature, unsigned int);
 
+  /** Topology-preserving deformation (thesis 5.2.3, 6.3.1): a vertex is burned only when it is a simple
+   * point of its model's burned set (the burned part of its link is one contractible piece), so models
+   * meet themselves and each other without merging, splitting or closing holes. Default off. */
+  itkSetMacro(PreserveTopology, bool);
+  itkGetConstMacro(PreserveTopology, bool);
+  itkBooleanMacro(PreserveTopology);
+
   /** Smallest distance, in cells, a node keeps from the ends of its grid edge; avoids zero-length
    * elements. Range (0, 0.25]. Default 1e-3. */
   itkSetClampMacro(EdgeMargin, double, 1e-9, 0.25);
@@ -383,6 +390,11 @@ private:
   FindSweptVertices() const;
   std::size_t
   ReattachNodesToEdges(const std::vector<NodeIdentifier> & newNodes);
+  /** Keeps the burns that leave every model's topology unchanged, deciding them one after another. */
+  std::vector<std::pair<VertexKey, ModelIdentifier>>
+  KeepSimplePoints(const std::vector<std::pair<VertexKey, ModelIdentifier>> & burns);
+  bool
+  IsSimplePoint(const GridIndexType & vertex, ModelIdentifier model) const;
   void
   UpdateTemperatures();
   void
@@ -393,6 +405,7 @@ private:
   PropagationMode                               m_PropagationMode{ PropagationMode::Expand };
   unsigned int                                  m_FreezingTemperature{ 0 };
   double                                        m_EdgeMargin{ 1e-3 };
+  bool                                          m_PreserveTopology{ false };
   std::vector<ModelIdentifier>                  m_VertexLabel{};
   std::vector<std::uint8_t>                     m_VertexFrozen{};
   std::size_t                                   m_NumberOfBurnedVertices{ 0 };

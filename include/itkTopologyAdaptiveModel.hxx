@@ -792,7 +792,11 @@ TopologyAdaptiveModel<VDimension>::Deform(const VelocityFunctionType & velocity,
     m_Nodes[m_Front.NodeIdentifiers[i]].position = m_Grid.PhysicalToGrid(m_Front.Positions[i]);
   }
   RecordGridEdgeCrossings();
-  const auto burns = FindSweptVertices();
+  auto burns = FindSweptVertices();
+  if (m_PreserveTopology)
+  {
+    burns = KeepSimplePoints(burns);
+  }
   statistics.newlyBurnedVertices = burns.size();
   UpdateTemperatures();
   const auto rebuild = BurnAndRebuild(burns);
@@ -1196,6 +1200,161 @@ TopologyAdaptiveModel<VDimension>::ReattachNodesToEdges(const std::vector<NodeId
   return fallbacks;
 }
 
+namespace TopologyAdaptiveModelDetail
+{
+/** The link of a grid vertex in the Freudenthal triangulation: its 6 (2D) or 14 (3D) edge neighbours and
+ * the edges (and, in 3D, triangles) among them that the simplices around the vertex contribute. */
+template <unsigned int VDimension>
+struct VertexLink
+{
+  using GridType = SimplicialGrid<VDimension>;
+  std::array<typename GridType::GridIndexType, 2 * GridType::EdgeDirectionsPerVertex> offsets{};
+  std::vector<std::array<unsigned int, 2>>                                            edges;
+  std::vector<std::array<unsigned int, 3>>                                            triangles;
+
+  VertexLink()
+  {
+    offsets = GridType::NeighbourOffsets();
+    GridType                              grid;
+    typename GridType::PointType          origin;
+    typename GridType::DirectionType      direction;
+    typename GridType::VectorType         cell;
+    std::array<std::uint64_t, VDimension> counts{};
+    origin.Fill(0.0);
+    direction.SetIdentity();
+    cell.Fill(1.0);
+    counts.fill(3);
+    grid.SetGeometry(origin, direction, cell, counts);
+    typename GridType::GridIndexType centre{};
+    centre.fill(1);
+    std::vector<typename GridType::SimplexKey> around;
+    grid.SimplicesAroundVertex(centre, around);
+    for (const auto simplex : around)
+    {
+      std::vector<unsigned int> opposite;
+      for (const auto & vertex : grid.SimplexVerticesOf(simplex))
+      {
+        if (vertex == centre)
+        {
+          continue;
+        }
+        typename GridType::GridIndexType offset{};
+        for (unsigned int axis = 0; axis < VDimension; ++axis)
+        {
+          offset[axis] = vertex[axis] - centre[axis];
+        }
+        opposite.push_back(
+          static_cast<unsigned int>(std::find(offsets.begin(), offsets.end(), offset) - offsets.begin()));
+      }
+      std::sort(opposite.begin(), opposite.end());
+      for (std::size_t a = 0; a < opposite.size(); ++a)
+      {
+        for (std::size_t b = a + 1; b < opposite.size(); ++b)
+        {
+          edges.push_back({ opposite[a], opposite[b] });
+        }
+      }
+      if (VDimension == 3)
+      {
+        triangles.push_back({ opposite[0], opposite[1], opposite[VDimension - 1] });
+      }
+    }
+    std::sort(edges.begin(), edges.end());
+    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  }
+
+  static const VertexLink &
+  Get()
+  {
+    static const VertexLink link;
+    return link;
+  }
+};
+} // namespace TopologyAdaptiveModelDetail
+
+template <unsigned int VDimension>
+bool
+TopologyAdaptiveModel<VDimension>::IsSimplePoint(const GridIndexType & vertex, ModelIdentifier model) const
+{
+  const auto &                       link = TopologyAdaptiveModelDetail::VertexLink<VDimension>::Get();
+  constexpr unsigned int             LinkSize = 2 * GridType::EdgeDirectionsPerVertex;
+  std::array<bool, LinkSize>         inside{};
+  std::array<unsigned int, LinkSize> parent{};
+  long                               euler = 0;
+  for (unsigned int k = 0; k < LinkSize; ++k)
+  {
+    GridIndexType neighbour = vertex;
+    for (unsigned int axis = 0; axis < VDimension; ++axis)
+    {
+      neighbour[axis] += link.offsets[k][axis];
+    }
+    inside[k] = m_Grid.IsInside(neighbour) && m_VertexLabel[m_Grid.VertexKeyOf(neighbour)] == model;
+    parent[k] = k;
+    euler += inside[k] ? 1 : 0;
+  }
+  if (euler == 0 || euler == static_cast<long>(LinkSize))
+  {
+    return false; // an isolated new piece, or a filled cavity
+  }
+  auto find = [&parent](unsigned int k) {
+    while (parent[k] != k)
+    {
+      k = parent[k] = parent[parent[k]];
+    }
+    return k;
+  };
+  unsigned int pieces = static_cast<unsigned int>(euler);
+  for (const auto & edge : link.edges)
+  {
+    if (inside[edge[0]] && inside[edge[1]])
+    {
+      --euler;
+      const unsigned int a = find(edge[0]), b = find(edge[1]);
+      if (a != b)
+      {
+        parent[a] = b;
+        --pieces;
+      }
+    }
+  }
+  for (const auto & triangle : link.triangles)
+  {
+    euler += (inside[triangle[0]] && inside[triangle[1]] && inside[triangle[2]]) ? 1 : 0;
+  }
+  // The burned part of the link is contractible: one piece with Euler characteristic 1.
+  return pieces == 1 && euler == 1;
+}
+
+template <unsigned int VDimension>
+auto
+TopologyAdaptiveModel<VDimension>::KeepSimplePoints(const std::vector<std::pair<VertexKey, ModelIdentifier>> & burns)
+  -> std::vector<std::pair<VertexKey, ModelIdentifier>>
+{
+  std::vector<std::pair<VertexKey, ModelIdentifier>> kept;
+  std::vector<bool>                                  taken(burns.size(), false);
+  // A burn can become simple once a neighbour is burned: sweep until nothing changes.
+  for (bool changed = true; changed;)
+  {
+    changed = false;
+    for (std::size_t i = 0; i < burns.size(); ++i)
+    {
+      if (!taken[i] && IsSimplePoint(m_Grid.VertexIndexOf(burns[i].first), burns[i].second))
+      {
+        m_VertexLabel[burns[i].first] = burns[i].second;
+        kept.push_back(burns[i]);
+        taken[i] = true;
+        changed = true;
+      }
+    }
+  }
+  // Undo the tentative labels: BurnAndRebuild applies them with the boundary update.
+  for (const auto & burn : kept)
+  {
+    m_VertexLabel[burn.first] = 0;
+  }
+  return kept;
+}
+
 template <unsigned int VDimension>
 void
 TopologyAdaptiveModel<VDimension>::UpdateTemperatures()
@@ -1445,6 +1604,7 @@ TopologyAdaptiveModel<VDimension>::PrintSelf(std::ostream & os, Indent indent) c
      << std::endl;
   os << indent << "FreezingTemperature: " << m_FreezingTemperature << std::endl;
   os << indent << "EdgeMargin: " << m_EdgeMargin << std::endl;
+  os << indent << "PreserveTopology: " << (m_PreserveTopology ? "On" : "Off") << std::endl;
   os << indent << "NumberOfBurnedVertices: " << m_NumberOfBurnedVertices << std::endl;
   os << indent << "FrozenVertices: " << std::count(m_VertexFrozen.begin(), m_VertexFrozen.end(), 1) << std::endl;
   os << indent << "Nodes: " << GetNumberOfNodes() << " (" << m_FreeNodes.size() << " free slots)" << std::endl;

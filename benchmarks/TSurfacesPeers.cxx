@@ -1,0 +1,730 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         https://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+
+// The ITK peers of the side-by-side comparison (benchmarks/compare_peers.py), run on the same input,
+// the same seeds and the same intensity model as the `tsurfaces` tool:
+//
+//   TSurfacesPeers threshold-levelset INPUT LABEL --seed X,Y[,Z] [--seed ...] --seed-radius R
+//       (--lower L --upper U | --mean M --stddev S [--k K])
+//       [--propagation 1] [--curvature 1] [--iterations N] [--max-rms E] [--threads T]
+//   TSurfacesPeers geodesic-levelset INPUT LABEL --seed ... --seed-radius R --sigma S
+//       (--alpha A --beta B | --edge-gradient K1) [--propagation 2] [--curvature 1] [--advection 1]
+//       [--diffusion-iterations 5] [--iterations N] [--max-rms E] [--threads T]
+//   TSurfacesPeers info INPUT [--seed ...]
+//
+// threshold-levelset: itk::ThresholdSegmentationLevelSetImageFilter with thresholds [L, U] (or
+//   M -/+ K S), the scalings of the ITK Software Guide's example (propagation 1, curvature 1).
+// geodesic-levelset: the ITK Software Guide's geodesic active contour pipeline:
+//   CurvatureAnisotropicDiffusionImageFilter (5 iterations, conductance 9; 0 iterations skips it) ->
+//   GradientMagnitudeRecursiveGaussianImageFilter (sigma, physical units) -> SigmoidImageFilter (alpha,
+//   beta, output [0, 1]) -> GeodesicActiveContourLevelSetImageFilter (propagation 2, curvature 1,
+//   advection 1 by default, as in the Guide). With --edge-gradient K1 instead of --alpha/--beta, the
+//   sigmoid follows the Guide's rule alpha = -(K1 - K2) / 6, beta = (K1 + K2) / 2, with K2 the mean
+//   gradient magnitude inside the seed balls.
+// Both start from the signed distance to the seed balls, computed exactly in physical space
+// (phi(x) = min_s |x - s| - R, negative inside), and run until the RMS change of an iteration falls
+// below --max-rms or --iterations is reached. The label is 1 where the final level set is <= 0, on the
+// input image's grid (same size, origin, spacing and direction).
+// info: prints the geometry of INPUT and the continuous indices of the seeds (for the Python peers).
+//
+// The last line of stdout is one JSON object: seconds (wall time of the segmentation, from the initial
+// level set to the thresholded output; reading and writing excluded), iterations, the final RMS change
+// and whether the run stopped on the RMS rule (converged) rather than on the iteration cap.
+// Errors: one line on stderr, exit code 2 for usage errors, 1 for failures.
+
+#include "itkBinaryThresholdImageFilter.h"
+#include "itkCurvatureAnisotropicDiffusionImageFilter.h"
+#include "itkGeodesicActiveContourLevelSetImageFilter.h"
+#include "itkGradientMagnitudeRecursiveGaussianImageFilter.h"
+#include "itkImage.h"
+#include "itkImageFileReader.h"
+#include "itkImageFileWriter.h"
+#include "itkImageIOFactory.h"
+#include "itkImageRegionConstIterator.h"
+#include "itkImageRegionIteratorWithIndex.h"
+#include "itkMultiThreaderBase.h"
+#include "itkSigmoidImageFilter.h"
+#include "itkThresholdSegmentationLevelSetImageFilter.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <iomanip>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace
+{
+
+/** A usage error: reported with exit code 2. */
+class UsageError : public std::runtime_error
+{
+public:
+  using std::runtime_error::runtime_error;
+};
+
+constexpr const char * UsageText =
+  "usage:\n"
+  "  TSurfacesPeers threshold-levelset INPUT LABEL --seed X,Y[,Z] [--seed ...] --seed-radius R\n"
+  "      (--lower L --upper U | --mean M --stddev S [--k K])\n"
+  "      [--propagation 1] [--curvature 1] [--iterations N] [--max-rms E] [--threads T]\n"
+  "  TSurfacesPeers geodesic-levelset INPUT LABEL --seed ... --seed-radius R [--sigma 1]\n"
+  "      (--alpha A --beta B | --edge-gradient K1) [--propagation 2] [--curvature 1] [--advection 1]\n"
+  "      [--diffusion-iterations 5] [--iterations N] [--max-rms E] [--threads T]\n"
+  "  TSurfacesPeers info INPUT [--seed X,Y[,Z] ...]\n";
+
+/** The command line after the subcommand: positional arguments, repeatable seeds, and `--name value`. */
+struct Arguments
+{
+  std::string                        command;
+  std::vector<std::string>           positional;
+  std::vector<std::vector<double>>   seeds;
+  std::map<std::string, std::string> options;
+
+  bool
+  Has(const std::string & name) const
+  {
+    return options.count(name) != 0;
+  }
+
+  double
+  Number(const std::string & name) const
+  {
+    const auto found = options.find(name);
+    if (found == options.end())
+    {
+      throw UsageError("missing --" + name);
+    }
+    return ParseNumber(found->second, "--" + name);
+  }
+
+  double
+  Number(const std::string & name, double fallback) const
+  {
+    return this->Has(name) ? this->Number(name) : fallback;
+  }
+
+  static double
+  ParseNumber(const std::string & text, const std::string & what)
+  {
+    char *       end = nullptr;
+    const double value = std::strtod(text.c_str(), &end);
+    if (text.empty() || end == nullptr || *end != '\0' || !std::isfinite(value))
+    {
+      throw UsageError(what + ": not a number: \"" + text + "\"");
+    }
+    return value;
+  }
+};
+
+std::vector<double>
+ParseSeed(const std::string & text)
+{
+  std::vector<double> coordinates;
+  std::stringstream   stream(text);
+  std::string         item;
+  while (std::getline(stream, item, ','))
+  {
+    coordinates.push_back(Arguments::ParseNumber(item, "--seed"));
+  }
+  if (coordinates.size() < 2 || coordinates.size() > 3)
+  {
+    throw UsageError("--seed needs 2 or 3 comma-separated coordinates, got \"" + text + "\"");
+  }
+  return coordinates;
+}
+
+Arguments
+ParseArguments(int argc, char * argv[])
+{
+  if (argc < 2)
+  {
+    throw UsageError("missing subcommand");
+  }
+  Arguments arguments;
+  arguments.command = argv[1];
+  for (int i = 2; i < argc; ++i)
+  {
+    const std::string word = argv[i];
+    if (word.size() > 2 && word.compare(0, 2, "--") == 0)
+    {
+      if (i + 1 >= argc)
+      {
+        throw UsageError(word + " needs a value");
+      }
+      const std::string name = word.substr(2);
+      const std::string value = argv[++i];
+      if (name == "seed")
+      {
+        arguments.seeds.push_back(ParseSeed(value));
+      }
+      else
+      {
+        arguments.options[name] = value;
+      }
+    }
+    else
+    {
+      arguments.positional.push_back(word);
+    }
+  }
+  return arguments;
+}
+
+/** Numbers in JSON: finite values with enough digits, `null` otherwise. */
+std::string
+JsonNumber(double value)
+{
+  if (!std::isfinite(value))
+  {
+    return "null";
+  }
+  std::ostringstream stream;
+  stream << std::setprecision(10) << value;
+  return stream.str();
+}
+
+std::string
+JsonString(const std::string & text)
+{
+  std::string quoted = "\"";
+  for (const char c : text)
+  {
+    if (c == '"' || c == '\\')
+    {
+      quoted += '\\';
+    }
+    quoted += c;
+  }
+  return quoted + "\"";
+}
+
+using Clock = std::chrono::steady_clock;
+
+double
+SecondsSince(Clock::time_point start)
+{
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+/** Everything one run produces, printed as the JSON line. */
+struct RunRecord
+{
+  std::vector<std::pair<std::string, std::string>> fields;
+
+  void
+  Add(const std::string & key, double value)
+  {
+    fields.emplace_back(key, JsonNumber(value));
+  }
+  void
+  AddText(const std::string & key, const std::string & value)
+  {
+    fields.emplace_back(key, JsonString(value));
+  }
+  void
+  AddBool(const std::string & key, bool value)
+  {
+    fields.emplace_back(key, value ? "true" : "false");
+  }
+  void
+  AddRaw(const std::string & key, const std::string & json)
+  {
+    fields.emplace_back(key, json);
+  }
+
+  std::string
+  Json() const
+  {
+    std::string line = "{";
+    for (size_t i = 0; i < fields.size(); ++i)
+    {
+      line += (i == 0 ? "" : ", ") + JsonString(fields[i].first) + ": " + fields[i].second;
+    }
+    return line + "}";
+  }
+};
+
+template <unsigned int VDimension>
+class PeerRunner
+{
+public:
+  using RealImageType = itk::Image<float, VDimension>;
+  using LabelImageType = itk::Image<unsigned char, VDimension>;
+  using PointType = typename RealImageType::PointType;
+
+  explicit PeerRunner(const Arguments & arguments) : m_Arguments(arguments)
+  {
+    if (m_Arguments.Has("threads"))
+    {
+      const auto threads = static_cast<itk::ThreadIdType>(m_Arguments.Number("threads"));
+      if (threads < 1)
+      {
+        throw UsageError("--threads must be >= 1");
+      }
+      itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(threads);
+      itk::MultiThreaderBase::SetGlobalMaximumNumberOfThreads(threads);
+    }
+    for (const std::vector<double> & seed : m_Arguments.seeds)
+    {
+      if (seed.size() != VDimension)
+      {
+        throw UsageError("a seed has " + std::to_string(seed.size()) + " coordinates, the image is " +
+                         std::to_string(VDimension) + "D");
+      }
+      PointType point;
+      for (unsigned int axis = 0; axis < VDimension; ++axis)
+      {
+        point[axis] = seed[axis];
+      }
+      m_Seeds.push_back(point);
+    }
+  }
+
+  int
+  Run()
+  {
+    const std::string & command = m_Arguments.command;
+    if (command == "info")
+    {
+      return this->Info();
+    }
+    if (m_Arguments.positional.size() != 2)
+    {
+      throw UsageError(command + " needs INPUT and LABEL");
+    }
+    if (m_Seeds.empty())
+    {
+      throw UsageError(command + " needs at least one --seed");
+    }
+    m_Radius = m_Arguments.Number("seed-radius");
+    if (!(m_Radius > 0.0))
+    {
+      throw UsageError("--seed-radius must be > 0");
+    }
+    this->ReadInput();
+    this->CheckSeedsInside();
+    m_Record.AddText("method", command);
+    m_Record.Add("dimension", VDimension);
+    m_Record.Add("threads", itk::MultiThreaderBase::GetGlobalDefaultNumberOfThreads());
+    if (command == "threshold-levelset")
+    {
+      this->ThresholdLevelSet();
+    }
+    else if (command == "geodesic-levelset")
+    {
+      this->GeodesicLevelSet();
+    }
+    else
+    {
+      throw UsageError("unknown subcommand \"" + command + "\"");
+    }
+    this->WriteLabel(m_Arguments.positional[1]);
+    std::cout << m_Record.Json() << std::endl;
+    return EXIT_SUCCESS;
+  }
+
+private:
+  void
+  ReadInput()
+  {
+    auto reader = itk::ImageFileReader<RealImageType>::New();
+    reader->SetFileName(m_Arguments.positional[0]);
+    reader->Update();
+    m_Input = reader->GetOutput();
+    m_Input->DisconnectPipeline();
+  }
+
+  void
+  CheckSeedsInside() const
+  {
+    for (const PointType & seed : m_Seeds)
+    {
+      typename RealImageType::IndexType index;
+      if (!m_Input->TransformPhysicalPointToIndex(seed, index))
+      {
+        std::ostringstream message;
+        message << "seed " << seed << " lies outside the image";
+        throw std::runtime_error(message.str());
+      }
+    }
+  }
+
+  /** phi(x) = min over seeds of |x - s| - R, in physical units, on the input's grid. */
+  typename RealImageType::Pointer
+  SeedLevelSet() const
+  {
+    auto levelSet = RealImageType::New();
+    levelSet->CopyInformation(m_Input);
+    levelSet->SetRegions(m_Input->GetLargestPossibleRegion());
+    levelSet->Allocate();
+    itk::ImageRegionIteratorWithIndex<RealImageType> it(levelSet, levelSet->GetLargestPossibleRegion());
+    PointType                                        point;
+    for (; !it.IsAtEnd(); ++it)
+    {
+      levelSet->TransformIndexToPhysicalPoint(it.GetIndex(), point);
+      double nearest = std::numeric_limits<double>::infinity();
+      for (const PointType & seed : m_Seeds)
+      {
+        nearest = std::min(nearest, point.EuclideanDistanceTo(seed));
+      }
+      it.Set(static_cast<float>(nearest - m_Radius));
+    }
+    return levelSet;
+  }
+
+  /** Common settings of both level-set filters, then Update() and the record of the run. */
+  template <typename TFilter>
+  void
+  Evolve(TFilter * filter, Clock::time_point start)
+  {
+    const auto   iterations = static_cast<itk::IdentifierType>(m_Arguments.Number("iterations", 20000));
+    const double maximumRMS = m_Arguments.Number("max-rms", 0.002);
+    filter->SetNumberOfIterations(iterations);
+    filter->SetMaximumRMSError(maximumRMS);
+    filter->SetIsoSurfaceValue(0.0);
+    const Clock::time_point evolutionStart = Clock::now();
+    filter->Update();
+    const double evolutionSeconds = SecondsSince(evolutionStart);
+
+    auto inside = itk::BinaryThresholdImageFilter<RealImageType, LabelImageType>::New();
+    inside->SetInput(filter->GetOutput());
+    inside->SetLowerThreshold(itk::NumericTraits<float>::NonpositiveMin());
+    inside->SetUpperThreshold(0.0f);
+    inside->SetInsideValue(1);
+    inside->SetOutsideValue(0);
+    inside->Update();
+    m_Label = inside->GetOutput();
+    m_Label->DisconnectPipeline();
+    const double seconds = SecondsSince(start);
+
+    const itk::IdentifierType used = filter->GetElapsedIterations();
+    m_Record.Add("seconds", seconds);
+    m_Record.Add("seconds_evolution", evolutionSeconds);
+    m_Record.Add("iterations", static_cast<double>(used));
+    m_Record.Add("max_iterations", static_cast<double>(iterations));
+    m_Record.Add("rms_change", filter->GetRMSChange());
+    m_Record.Add("max_rms_error", maximumRMS);
+    // The filter stops either on the RMS rule or on the cap; only the first is convergence.
+    m_Record.AddBool("converged", used < iterations);
+    m_Record.Add("propagation_scaling", filter->GetPropagationScaling());
+    m_Record.Add("curvature_scaling", filter->GetCurvatureScaling());
+    m_Record.Add("advection_scaling", filter->GetAdvectionScaling());
+    size_t                                        insideCount = 0;
+    itk::ImageRegionConstIterator<LabelImageType> it(m_Label, m_Label->GetLargestPossibleRegion());
+    for (; !it.IsAtEnd(); ++it)
+    {
+      insideCount += it.Get() != 0 ? 1 : 0;
+    }
+    m_Record.Add("inside_voxels", static_cast<double>(insideCount));
+  }
+
+  void
+  ThresholdLevelSet()
+  {
+    double lower = 0.0;
+    double upper = 0.0;
+    if (m_Arguments.Has("lower") || m_Arguments.Has("upper"))
+    {
+      lower = m_Arguments.Number("lower");
+      upper = m_Arguments.Number("upper");
+    }
+    else if (m_Arguments.Has("mean"))
+    {
+      const double mean = m_Arguments.Number("mean");
+      const double spread = m_Arguments.Number("k", 2.5) * m_Arguments.Number("stddev");
+      lower = mean - spread;
+      upper = mean + spread;
+    }
+    else
+    {
+      throw UsageError("threshold-levelset needs --lower/--upper or --mean/--stddev");
+    }
+    if (!(lower < upper))
+    {
+      throw UsageError("the lower threshold must be below the upper one");
+    }
+
+    using FilterType = itk::ThresholdSegmentationLevelSetImageFilter<RealImageType, RealImageType>;
+    const Clock::time_point start = Clock::now();
+    auto                    filter = FilterType::New();
+    filter->SetInput(this->SeedLevelSet());
+    filter->SetFeatureImage(m_Input);
+    filter->SetLowerThreshold(lower);
+    filter->SetUpperThreshold(upper);
+    filter->SetPropagationScaling(m_Arguments.Number("propagation", 1.0));
+    filter->SetCurvatureScaling(m_Arguments.Number("curvature", 1.0));
+    this->Evolve(filter.GetPointer(), start);
+    m_Record.Add("lower_threshold", lower);
+    m_Record.Add("upper_threshold", upper);
+  }
+
+  void
+  GeodesicLevelSet()
+  {
+    const double sigma = m_Arguments.Number("sigma", 1.0);
+    const auto   diffusionIterations = static_cast<unsigned int>(m_Arguments.Number("diffusion-iterations", 5));
+    const bool   fromEdgeGradient = m_Arguments.Has("edge-gradient");
+    if (!fromEdgeGradient && !(m_Arguments.Has("alpha") && m_Arguments.Has("beta")))
+    {
+      throw UsageError("geodesic-levelset needs --alpha and --beta, or --edge-gradient");
+    }
+
+    const Clock::time_point start = Clock::now();
+    auto                    levelSet = this->SeedLevelSet();
+
+    typename RealImageType::Pointer smoothed = m_Input;
+    if (diffusionIterations > 0)
+    {
+      // The Guide's smoothing: 5 iterations, conductance 9, time step 0.125 in 2D; halved per extra
+      // dimension and scaled by the smallest spacing to stay within the filter's stability bound.
+      auto   diffusion = itk::CurvatureAnisotropicDiffusionImageFilter<RealImageType, RealImageType>::New();
+      double minimumSpacing = m_Input->GetSpacing()[0];
+      for (unsigned int axis = 1; axis < VDimension; ++axis)
+      {
+        minimumSpacing = std::min(minimumSpacing, m_Input->GetSpacing()[axis]);
+      }
+      diffusion->SetInput(m_Input);
+      diffusion->SetNumberOfIterations(diffusionIterations);
+      diffusion->SetConductanceParameter(m_Arguments.Number("conductance", 9.0));
+      diffusion->SetTimeStep(minimumSpacing / std::pow(2.0, VDimension + 1.0));
+      diffusion->Update();
+      smoothed = diffusion->GetOutput();
+    }
+
+    auto gradient = itk::GradientMagnitudeRecursiveGaussianImageFilter<RealImageType, RealImageType>::New();
+    gradient->SetInput(smoothed);
+    gradient->SetSigma(sigma);
+    gradient->Update();
+
+    double alpha = 0.0;
+    double beta = 0.0;
+    if (fromEdgeGradient)
+    {
+      // The Guide's rule: K1 is the gradient on the edges to stop at, K2 the gradient inside the object.
+      const double                                 edgeGradient = m_Arguments.Number("edge-gradient");
+      double                                       sum = 0.0;
+      size_t                                       count = 0;
+      itk::ImageRegionConstIterator<RealImageType> git(gradient->GetOutput(), levelSet->GetLargestPossibleRegion());
+      itk::ImageRegionConstIterator<RealImageType> lit(levelSet, levelSet->GetLargestPossibleRegion());
+      for (; !git.IsAtEnd(); ++git, ++lit)
+      {
+        if (lit.Get() <= 0.0f)
+        {
+          sum += git.Get();
+          ++count;
+        }
+      }
+      const double insideGradient = count > 0 ? sum / static_cast<double>(count) : 0.0;
+      alpha = -(edgeGradient - insideGradient) / 6.0;
+      beta = 0.5 * (edgeGradient + insideGradient);
+      if (!(alpha < 0.0))
+      {
+        throw std::runtime_error("--edge-gradient " + JsonNumber(edgeGradient) +
+                                 " is not above the gradient inside the seeds (" + JsonNumber(insideGradient) + ")");
+      }
+      m_Record.Add("edge_gradient", edgeGradient);
+      m_Record.Add("inside_gradient", insideGradient);
+    }
+    else
+    {
+      alpha = m_Arguments.Number("alpha");
+      beta = m_Arguments.Number("beta");
+    }
+
+    auto sigmoid = itk::SigmoidImageFilter<RealImageType, RealImageType>::New();
+    sigmoid->SetInput(gradient->GetOutput());
+    sigmoid->SetOutputMinimum(0.0f);
+    sigmoid->SetOutputMaximum(1.0f);
+    sigmoid->SetAlpha(alpha);
+    sigmoid->SetBeta(beta);
+    sigmoid->Update();
+    const double preprocessingSeconds = SecondsSince(start);
+    if (m_Arguments.Has("feature-output"))
+    {
+      // The speed image, for inspecting the choice of alpha and beta (written outside the timing).
+      auto writer = itk::ImageFileWriter<RealImageType>::New();
+      writer->SetInput(sigmoid->GetOutput());
+      writer->SetFileName(m_Arguments.options.at("feature-output"));
+      writer->Update();
+    }
+
+    using FilterType = itk::GeodesicActiveContourLevelSetImageFilter<RealImageType, RealImageType>;
+    auto filter = FilterType::New();
+    filter->SetInput(levelSet);
+    filter->SetFeatureImage(sigmoid->GetOutput());
+    filter->SetPropagationScaling(m_Arguments.Number("propagation", 2.0));
+    filter->SetCurvatureScaling(m_Arguments.Number("curvature", 1.0));
+    filter->SetAdvectionScaling(m_Arguments.Number("advection", 1.0));
+    this->Evolve(filter.GetPointer(), start);
+    m_Record.Add("seconds_preprocessing", preprocessingSeconds);
+    m_Record.Add("sigma", sigma);
+    m_Record.Add("alpha", alpha);
+    m_Record.Add("beta", beta);
+    m_Record.Add("diffusion_iterations", diffusionIterations);
+  }
+
+  void
+  WriteLabel(const std::string & fileName) const
+  {
+    auto writer = itk::ImageFileWriter<LabelImageType>::New();
+    writer->SetInput(m_Label);
+    writer->SetFileName(fileName);
+    writer->UseCompressionOn();
+    writer->Update();
+  }
+
+  /** Geometry and the seeds' continuous indices, for the peers that work on the voxel array. */
+  int
+  Info()
+  {
+    if (m_Arguments.positional.size() != 1)
+    {
+      throw UsageError("info needs INPUT");
+    }
+    auto io =
+      itk::ImageIOFactory::CreateImageIO(m_Arguments.positional[0].c_str(), itk::CommonEnums::IOFileMode::ReadMode);
+    io->SetFileName(m_Arguments.positional[0]);
+    io->ReadImageInformation();
+    auto                                  image = RealImageType::New();
+    typename RealImageType::RegionType    region;
+    typename RealImageType::SpacingType   spacing;
+    typename RealImageType::PointType     origin;
+    typename RealImageType::DirectionType direction;
+    for (unsigned int axis = 0; axis < VDimension; ++axis)
+    {
+      region.SetSize(axis, io->GetDimensions(axis));
+      spacing[axis] = io->GetSpacing(axis);
+      origin[axis] = io->GetOrigin(axis);
+      const std::vector<double> column = io->GetDirection(axis);
+      for (unsigned int row = 0; row < VDimension; ++row)
+      {
+        direction[row][axis] = column[row];
+      }
+    }
+    image->SetRegions(region);
+    image->SetSpacing(spacing);
+    image->SetOrigin(origin);
+    image->SetDirection(direction);
+
+    auto vector = [](auto get, unsigned int n) {
+      std::string text = "[";
+      for (unsigned int i = 0; i < n; ++i)
+      {
+        text += (i == 0 ? "" : ", ") + JsonNumber(get(i));
+      }
+      return text + "]";
+    };
+    RunRecord record;
+    record.Add("dimension", VDimension);
+    record.AddRaw("size", vector([&](unsigned int i) { return static_cast<double>(region.GetSize(i)); }, VDimension));
+    record.AddRaw("spacing", vector([&](unsigned int i) { return spacing[i]; }, VDimension));
+    record.AddRaw("origin", vector([&](unsigned int i) { return origin[i]; }, VDimension));
+    // Row-major: direction[row][column], the columns being the image axes in physical space.
+    record.AddRaw(
+      "direction",
+      vector([&](unsigned int i) { return direction[i / VDimension][i % VDimension]; }, VDimension * VDimension));
+    std::string seeds = "[";
+    for (size_t s = 0; s < m_Seeds.size(); ++s)
+    {
+      itk::ContinuousIndex<double, VDimension> index;
+      image->TransformPhysicalPointToContinuousIndex(m_Seeds[s], index);
+      seeds += (s == 0 ? "" : ", ") + vector([&](unsigned int i) { return index[i]; }, VDimension);
+    }
+    record.AddRaw("seed_indices", seeds + "]");
+    std::cout << record.Json() << std::endl;
+    return EXIT_SUCCESS;
+  }
+
+  const Arguments &                m_Arguments;
+  std::vector<PointType>           m_Seeds;
+  double                           m_Radius{ 0.0 };
+  typename RealImageType::Pointer  m_Input;
+  typename LabelImageType::Pointer m_Label;
+  RunRecord                        m_Record;
+};
+
+unsigned int
+ImageDimension(const std::string & fileName)
+{
+  auto io = itk::ImageIOFactory::CreateImageIO(fileName.c_str(), itk::CommonEnums::IOFileMode::ReadMode);
+  if (!io)
+  {
+    throw std::runtime_error("cannot read \"" + fileName + "\": no ImageIO recognises it");
+  }
+  io->SetFileName(fileName);
+  io->ReadImageInformation();
+  unsigned int dimension = io->GetNumberOfDimensions();
+  // Some formats store a 2D image as 3D with one slice.
+  while (dimension > 2 && io->GetDimensions(dimension - 1) == 1)
+  {
+    --dimension;
+  }
+  return dimension;
+}
+
+} // namespace
+
+int
+main(int argc, char * argv[])
+{
+  try
+  {
+    const Arguments arguments = ParseArguments(argc, argv);
+    if (arguments.command == "-h" || arguments.command == "--help" || arguments.command == "help")
+    {
+      std::cout << UsageText;
+      return EXIT_SUCCESS;
+    }
+    if (arguments.positional.empty())
+    {
+      throw UsageError(arguments.command + " needs INPUT");
+    }
+    const unsigned int dimension = ImageDimension(arguments.positional[0]);
+    if (dimension == 2)
+    {
+      return PeerRunner<2>(arguments).Run();
+    }
+    if (dimension == 3)
+    {
+      return PeerRunner<3>(arguments).Run();
+    }
+    throw std::runtime_error("only 2D and 3D images are supported, \"" + arguments.positional[0] + "\" is " +
+                             std::to_string(dimension) + "D");
+  }
+  catch (const UsageError & error)
+  {
+    std::cerr << "TSurfacesPeers: " << error.what() << "\n" << UsageText;
+    return 2;
+  }
+  catch (const itk::ExceptionObject & error)
+  {
+    std::cerr << "TSurfacesPeers: " << error.GetDescription() << std::endl;
+    return 1;
+  }
+  catch (const std::exception & error)
+  {
+    std::cerr << "TSurfacesPeers: " << error.what() << std::endl;
+    return 1;
+  }
+}

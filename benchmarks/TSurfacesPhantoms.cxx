@@ -1,0 +1,523 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         https://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+
+// Writes the phantom cases of the side-by-side comparison (benchmarks/compare_peers.py):
+//
+//   TSurfacesPhantoms OUTPUT_DIR [--size2 256] [--size3 96] [--noise 20] [--blur 1] [--k 2.5]
+//                     [--oblique Torus|none] [--only CASE,CASE,...]
+//
+// For every name of itk::PhantomShapeCatalogue<2>::Names() and <3>::Names() (the case is the name with
+// "2D" or "3D" appended), and for one extra 3D case "<Name>3DOblique" on an anisotropic grid (spacing
+// 1 x 1 x 1.5) with a rotated direction (30 degrees about (1, 2, 2) / 3) and a non-zero origin:
+//
+//   CASE.nii.gz        float image: 200 inside, 50 outside, Gaussian blur of --blur (physical units),
+//                      additive Gaussian noise of --noise (a fixed random seed per case);
+//   CASE_truth.nii.gz  the exact mask (unsigned char, 1 where the voxel centre is inside the shape);
+//   CASE.json          the sidecar: geometry, seeds, seed radius, intensity model, true topology.
+//
+// Seeds: one per connected component of the exact mask (26- / 8-connected), at the voxel centre where
+// the shape's signed distance is most negative (the deepest point of that component). The seed radius,
+// shared by all seeds, is half the smallest of those depths, capped at 4 times the largest spacing, so
+// every seed ball lies well inside its component. The intensity model is mean = inside value,
+// stddev = the noise, k as given: thresholds mean -/+ k stddev.
+// The last line of stdout is a JSON list of the cases written.
+
+#include "itkConnectedComponentImageFilter.h"
+#include "itkImageFileWriter.h"
+#include "itkImageRegionConstIteratorWithIndex.h"
+#include "itkPhantomImageSource.h"
+#include "itkPhantomShapeCatalogue.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace
+{
+
+constexpr const char * UsageText =
+  "usage: TSurfacesPhantoms OUTPUT_DIR [--size2 256] [--size3 96] [--noise 20] [--blur 1] [--k 2.5]\n"
+  "                         [--oblique Torus|none] [--only CASE,CASE,...]\n";
+
+class UsageError : public std::runtime_error
+{
+public:
+  using std::runtime_error::runtime_error;
+};
+
+struct Settings
+{
+  std::string           outputDirectory;
+  unsigned int          size2{ 256 };
+  unsigned int          size3{ 96 };
+  double                noise{ 20.0 };
+  double                blur{ 1.0 };
+  double                k{ 2.5 };
+  std::string           oblique{ "Torus" };
+  std::set<std::string> only;
+  double                insideValue{ 200.0 };
+  double                outsideValue{ 50.0 };
+};
+
+double
+ParseNumber(const std::string & text, const std::string & what)
+{
+  char *       end = nullptr;
+  const double value = std::strtod(text.c_str(), &end);
+  if (text.empty() || end == nullptr || *end != '\0' || !std::isfinite(value))
+  {
+    throw UsageError(what + ": not a number: \"" + text + "\"");
+  }
+  return value;
+}
+
+Settings
+ParseSettings(int argc, char * argv[])
+{
+  Settings settings;
+  for (int i = 1; i < argc; ++i)
+  {
+    const std::string word = argv[i];
+    if (word == "-h" || word == "--help")
+    {
+      std::cout << UsageText;
+      std::exit(EXIT_SUCCESS);
+    }
+    if (word.compare(0, 2, "--") != 0)
+    {
+      if (!settings.outputDirectory.empty())
+      {
+        throw UsageError("only one OUTPUT_DIR, got \"" + word + "\" too");
+      }
+      settings.outputDirectory = word;
+      continue;
+    }
+    if (i + 1 >= argc)
+    {
+      throw UsageError(word + " needs a value");
+    }
+    const std::string value = argv[++i];
+    if (word == "--size2")
+    {
+      settings.size2 = static_cast<unsigned int>(ParseNumber(value, word));
+    }
+    else if (word == "--size3")
+    {
+      settings.size3 = static_cast<unsigned int>(ParseNumber(value, word));
+    }
+    else if (word == "--noise")
+    {
+      settings.noise = ParseNumber(value, word);
+    }
+    else if (word == "--blur")
+    {
+      settings.blur = ParseNumber(value, word);
+    }
+    else if (word == "--k")
+    {
+      settings.k = ParseNumber(value, word);
+    }
+    else if (word == "--oblique")
+    {
+      settings.oblique = value;
+    }
+    else if (word == "--only")
+    {
+      std::stringstream stream(value);
+      std::string       item;
+      while (std::getline(stream, item, ','))
+      {
+        if (!item.empty())
+        {
+          settings.only.insert(item);
+        }
+      }
+    }
+    else
+    {
+      throw UsageError("unknown option " + word);
+    }
+  }
+  if (settings.outputDirectory.empty())
+  {
+    throw UsageError("missing OUTPUT_DIR");
+  }
+  if (settings.size2 < 16 || settings.size3 < 16)
+  {
+    throw UsageError("--size2 and --size3 must be at least 16");
+  }
+  return settings;
+}
+
+std::string
+JsonNumber(double value)
+{
+  if (!std::isfinite(value))
+  {
+    return "null";
+  }
+  std::ostringstream stream;
+  stream << std::setprecision(10) << value;
+  return stream.str();
+}
+
+template <typename TVector>
+std::string
+JsonVector(const TVector & vector, unsigned int count)
+{
+  std::string text = "[";
+  for (unsigned int i = 0; i < count; ++i)
+  {
+    text += (i == 0 ? "" : ", ") + JsonNumber(static_cast<double>(vector[i]));
+  }
+  return text + "]";
+}
+
+/** The geometry of one case. */
+template <unsigned int VDimension>
+struct Geometry
+{
+  using ImageType = itk::Image<float, VDimension>;
+  typename ImageType::SizeType      size;
+  typename ImageType::SpacingType   spacing;
+  typename ImageType::PointType     origin;
+  typename ImageType::DirectionType direction;
+};
+
+/** The rotation by `degrees` about `axis` (Rodrigues' formula). */
+itk::Matrix<double, 3, 3>
+Rotation(itk::Vector<double, 3> axis, double degrees)
+{
+  axis.Normalize();
+  const double              angle = degrees * itk::Math::pi / 180.0;
+  const double              c = std::cos(angle);
+  const double              s = std::sin(angle);
+  itk::Matrix<double, 3, 3> rotation;
+  for (unsigned int row = 0; row < 3; ++row)
+  {
+    for (unsigned int column = 0; column < 3; ++column)
+    {
+      rotation[row][column] = (1.0 - c) * axis[row] * axis[column] + (row == column ? c : 0.0);
+    }
+  }
+  rotation[0][1] -= s * axis[2];
+  rotation[0][2] += s * axis[1];
+  rotation[1][0] += s * axis[2];
+  rotation[1][2] -= s * axis[0];
+  rotation[2][0] -= s * axis[1];
+  rotation[2][1] += s * axis[0];
+  return rotation;
+}
+
+/** The largest axis-aligned physical cube, centred on the image domain, that the (possibly rotated)
+ * image domain contains: its lowest corner and its extent. */
+template <unsigned int VDimension>
+void
+InscribedBox(const Geometry<VDimension> &                         geometry,
+             typename itk::PhantomShape<VDimension>::PointType &  lowest,
+             typename itk::PhantomShape<VDimension>::VectorType & extent)
+{
+  // The domain is the set of continuous indices in [-0.5, N - 0.5] on every axis.
+  typename itk::PhantomShape<VDimension>::PointType centre;
+  double                                            halfSide = std::numeric_limits<double>::infinity();
+  for (unsigned int row = 0; row < VDimension; ++row)
+  {
+    centre[row] = geometry.origin[row];
+    for (unsigned int column = 0; column < VDimension; ++column)
+    {
+      centre[row] += geometry.direction[row][column] * geometry.spacing[column] * 0.5 *
+                     (static_cast<double>(geometry.size[column]) - 1.0);
+    }
+  }
+  for (unsigned int axis = 0; axis < VDimension; ++axis)
+  {
+    // A cube offset v (|v_j| <= a) has the coordinate sum_j D[j][axis] v_j along image axis `axis`.
+    double spread = 0.0;
+    for (unsigned int j = 0; j < VDimension; ++j)
+    {
+      spread += std::abs(geometry.direction[j][axis]);
+    }
+    const double halfLength = 0.5 * static_cast<double>(geometry.size[axis]) * geometry.spacing[axis];
+    halfSide = std::min(halfSide, halfLength / spread);
+  }
+  for (unsigned int axis = 0; axis < VDimension; ++axis)
+  {
+    lowest[axis] = centre[axis] - halfSide;
+    extent[axis] = 2.0 * halfSide;
+  }
+}
+
+template <unsigned int VDimension>
+void
+WriteCase(const Settings &                                                            settings,
+          const std::string &                                                         caseName,
+          const typename itk::PhantomShapeCatalogue<VDimension>::PhantomDescription & description,
+          const Geometry<VDimension> &                                                geometry,
+          unsigned int                                                                randomSeed)
+{
+  using ImageType = itk::Image<float, VDimension>;
+  using SourceType = itk::PhantomImageSource<ImageType>;
+  using MaskType = typename SourceType::MaskImageType;
+  using LabelType = itk::Image<unsigned int, VDimension>;
+
+  auto source = SourceType::New();
+  source->SetShape(description.shape);
+  source->SetSize(geometry.size);
+  source->SetSpacing(geometry.spacing);
+  source->SetOrigin(geometry.origin);
+  source->SetDirection(geometry.direction);
+  source->SetInsideValue(settings.insideValue);
+  source->SetOutsideValue(settings.outsideValue);
+  source->SetBlurSigma(settings.blur);
+  source->SetNoiseStandardDeviation(settings.noise);
+  source->SetRandomSeed(randomSeed);
+  source->Update();
+  typename MaskType::Pointer mask = source->GetMask();
+
+  const std::string base = settings.outputDirectory + "/" + caseName;
+  {
+    auto writer = itk::ImageFileWriter<ImageType>::New();
+    writer->SetInput(source->GetOutput());
+    writer->SetFileName(base + ".nii.gz");
+    writer->UseCompressionOn();
+    writer->Update();
+  }
+  {
+    auto writer = itk::ImageFileWriter<MaskType>::New();
+    writer->SetInput(mask);
+    writer->SetFileName(base + "_truth.nii.gz");
+    writer->UseCompressionOn();
+    writer->Update();
+  }
+
+  // One seed per connected component of the exact mask, at its deepest voxel centre.
+  auto components = itk::ConnectedComponentImageFilter<MaskType, LabelType>::New();
+  components->SetInput(mask);
+  components->SetFullyConnected(true);
+  components->Update();
+  struct Deepest
+  {
+    double                        depth{ -std::numeric_limits<double>::infinity() };
+    typename ImageType::PointType point{};
+    size_t                        voxels{ 0 };
+  };
+  std::map<unsigned int, Deepest>                   deepest;
+  itk::ImageRegionConstIteratorWithIndex<LabelType> it(components->GetOutput(),
+                                                       components->GetOutput()->GetLargestPossibleRegion());
+  typename ImageType::PointType                     point;
+  size_t                                            truthVoxels = 0;
+  for (; !it.IsAtEnd(); ++it)
+  {
+    if (it.Get() == 0)
+    {
+      continue;
+    }
+    ++truthVoxels;
+    mask->TransformIndexToPhysicalPoint(it.GetIndex(), point);
+    const double depth = -description.shape->Evaluate(point);
+    Deepest &    record = deepest[it.Get()];
+    ++record.voxels;
+    if (depth > record.depth)
+    {
+      record.depth = depth;
+      record.point = point;
+    }
+  }
+  double smallestDepth = std::numeric_limits<double>::infinity();
+  double largestSpacing = 0.0;
+  for (const auto & entry : deepest)
+  {
+    smallestDepth = std::min(smallestDepth, entry.second.depth);
+  }
+  for (unsigned int axis = 0; axis < VDimension; ++axis)
+  {
+    largestSpacing = std::max(largestSpacing, geometry.spacing[axis]);
+  }
+  const double seedRadius = std::min(0.5 * smallestDepth, 4.0 * largestSpacing);
+
+  std::string seeds = "[";
+  std::string depths = "[";
+  bool        first = true;
+  for (const auto & entry : deepest)
+  {
+    seeds += (first ? "" : ", ") + JsonVector(entry.second.point, VDimension);
+    depths += (first ? "" : ", ") + JsonNumber(entry.second.depth);
+    first = false;
+  }
+  seeds += "]";
+  depths += "]";
+
+  std::string direction = "[";
+  for (unsigned int row = 0; row < VDimension; ++row)
+  {
+    direction += (row == 0 ? "" : ", ") + JsonVector(geometry.direction[row], VDimension);
+  }
+  direction += "]";
+
+  const double  mean = settings.insideValue;
+  const double  stddev = settings.noise;
+  std::ofstream json(base + ".json");
+  json << "{\n"
+       << "  \"case\": \"" << caseName << "\",\n"
+       << "  \"phantom\": \"" << description.name << "\",\n"
+       << "  \"dimension\": " << VDimension << ",\n"
+       << "  \"image\": \"" << caseName << ".nii.gz\",\n"
+       << "  \"truth\": \"" << caseName << "_truth.nii.gz\",\n"
+       << "  \"size\": " << JsonVector(geometry.size, VDimension) << ",\n"
+       << "  \"spacing\": " << JsonVector(geometry.spacing, VDimension) << ",\n"
+       << "  \"origin\": " << JsonVector(geometry.origin, VDimension) << ",\n"
+       << "  \"direction\": " << direction << ",\n"
+       << "  \"seeds\": " << seeds << ",\n"
+       << "  \"seed_depths\": " << depths << ",\n"
+       << "  \"seed_radius\": " << JsonNumber(seedRadius) << ",\n"
+       << "  \"intensity\": {\"inside\": " << JsonNumber(settings.insideValue)
+       << ", \"outside\": " << JsonNumber(settings.outsideValue) << ", \"mean\": " << JsonNumber(mean)
+       << ", \"stddev\": " << JsonNumber(stddev) << ", \"k\": " << JsonNumber(settings.k)
+       << ", \"lower\": " << JsonNumber(mean - settings.k * stddev)
+       << ", \"upper\": " << JsonNumber(mean + settings.k * stddev) << "},\n"
+       << "  \"noise_stddev\": " << JsonNumber(settings.noise) << ",\n"
+       << "  \"blur_sigma\": " << JsonNumber(settings.blur) << ",\n"
+       << "  \"random_seed\": " << randomSeed << ",\n"
+       << "  \"components\": " << description.components << ",\n"
+       << "  \"holes\": " << description.holes << ",\n"
+       << "  \"mask_components\": " << deepest.size() << ",\n"
+       << "  \"truth_voxels\": " << truthVoxels << ",\n"
+       << "  \"exact_measure\": " << JsonNumber(description.shape->ExactMeasure()) << "\n"
+       << "}\n";
+  if (!json)
+  {
+    throw std::runtime_error("cannot write " + base + ".json");
+  }
+  if (deepest.size() != description.components)
+  {
+    std::cerr << "TSurfacesPhantoms: warning: " << caseName << ": the mask has " << deepest.size()
+              << " components, the shape " << description.components << std::endl;
+  }
+}
+
+template <unsigned int VDimension>
+void
+WriteDimension(const Settings & settings, std::vector<std::string> & written, unsigned int & randomSeed)
+{
+  using CatalogueType = itk::PhantomShapeCatalogue<VDimension>;
+  const unsigned int   side = VDimension == 2 ? settings.size2 : settings.size3;
+  Geometry<VDimension> geometry;
+  geometry.size.Fill(side);
+  geometry.spacing.Fill(1.0);
+  geometry.origin.Fill(0.0);
+  geometry.direction.SetIdentity();
+  typename CatalogueType::PointType  lowest;
+  typename CatalogueType::VectorType extent;
+  InscribedBox(geometry, lowest, extent);
+  const std::string suffix = std::to_string(VDimension) + "D";
+  for (const std::string & name : CatalogueType::Names())
+  {
+    ++randomSeed;
+    const std::string caseName = name + suffix;
+    if (!settings.only.empty() && settings.only.count(caseName) == 0)
+    {
+      continue;
+    }
+    WriteCase<VDimension>(settings, caseName, CatalogueType::ByName(name, lowest, extent), geometry, randomSeed);
+    written.push_back(caseName);
+  }
+}
+
+void
+WriteOblique(const Settings & settings, std::vector<std::string> & written, unsigned int & randomSeed)
+{
+  ++randomSeed;
+  if (settings.oblique == "none")
+  {
+    return;
+  }
+  const std::string caseName = settings.oblique + "3DOblique";
+  if (!settings.only.empty() && settings.only.count(caseName) == 0)
+  {
+    return;
+  }
+  using CatalogueType = itk::PhantomShapeCatalogue<3>;
+  Geometry<3> geometry;
+  geometry.size[0] = settings.size3;
+  geometry.size[1] = settings.size3;
+  geometry.size[2] = static_cast<itk::SizeValueType>(std::lround(settings.size3 / 1.5));
+  geometry.spacing[0] = 1.0;
+  geometry.spacing[1] = 1.0;
+  geometry.spacing[2] = 1.5;
+  geometry.origin[0] = 10.0;
+  geometry.origin[1] = -20.0;
+  geometry.origin[2] = 5.0;
+  itk::Vector<double, 3> axis;
+  axis[0] = 1.0;
+  axis[1] = 2.0;
+  axis[2] = 2.0;
+  geometry.direction = Rotation(axis, 30.0);
+  CatalogueType::PointType  lowest;
+  CatalogueType::VectorType extent;
+  InscribedBox(geometry, lowest, extent);
+  WriteCase<3>(settings, caseName, CatalogueType::ByName(settings.oblique, lowest, extent), geometry, randomSeed);
+  written.push_back(caseName);
+}
+
+} // namespace
+
+int
+main(int argc, char * argv[])
+{
+  try
+  {
+    const Settings           settings = ParseSettings(argc, argv);
+    std::vector<std::string> written;
+    unsigned int             randomSeed = 20240;
+    WriteDimension<2>(settings, written, randomSeed);
+    WriteDimension<3>(settings, written, randomSeed);
+    WriteOblique(settings, written, randomSeed);
+    std::string list = "[";
+    for (size_t i = 0; i < written.size(); ++i)
+    {
+      list += (i == 0 ? "\"" : ", \"") + written[i] + "\"";
+    }
+    std::cout << list << "]" << std::endl;
+    return EXIT_SUCCESS;
+  }
+  catch (const UsageError & error)
+  {
+    std::cerr << "TSurfacesPhantoms: " << error.what() << "\n" << UsageText;
+    return 2;
+  }
+  catch (const itk::ExceptionObject & error)
+  {
+    std::cerr << "TSurfacesPhantoms: " << error.GetDescription() << std::endl;
+    return 1;
+  }
+  catch (const std::exception & error)
+  {
+    std::cerr << "TSurfacesPhantoms: " << error.what() << std::endl;
+    return 1;
+  }
+}

@@ -1,0 +1,114 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         https://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#ifndef itkTSurfaceEdgePotentialImageFilter_h
+#define itkTSurfaceEdgePotentialImageFilter_h
+
+#include "itkCovariantVector.h"
+#include "itkImageToImageFilter.h"
+#include "itkTSurfacesCompatibility.h"
+
+namespace itk
+{
+
+/** \class TSurfaceEdgePotentialImageFilter
+ * \brief The edge force field of a T-snake / T-surface: the gradient of the potential P = -c |grad(G_sigma * I)|^2.
+ *
+ * Thesis eq. 2.5 and 4.6 (section 2.1 and 4.2.2). The potential is lowest on strong edges, so the force
+ * p grad P on a model node pulls it towards the nearest gradient maximum. The Gaussian scale `Sigma` is in
+ * physical units. Two normalisations make the default weights work on any intensity range:
+ * c = 1 / max |grad(G_sigma * I)|^2, so that P lies in [-1, 0], and the force field is divided by its
+ * largest magnitude, so that |grad P| <= 1 everywhere and the edge weight p compares directly with the
+ * inflation weight q: with p slightly larger than q a strong edge stops the inflation and a weak one does
+ * not.
+ *
+ * The output is a covariant-vector image in physical space (origin, spacing and direction honoured), the
+ * input of TSurfaceImageToMeshFilter's edge force. The potential itself is available from GetPotential()
+ * after an update.
+ *
+ * Not the same as itk::EdgePotentialImageFilter, which maps a gradient image to exp(-|G|).
+ *
+ * \ingroup TSurfaces
+ */
+template <typename TInputImage,
+          typename TOutputImage =
+            Image<CovariantVector<float, TInputImage::ImageDimension>, TInputImage::ImageDimension>>
+class TSurfaceEdgePotentialImageFilter : public ImageToImageFilter<TInputImage, TOutputImage>
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(TSurfaceEdgePotentialImageFilter);
+
+  using Self = TSurfaceEdgePotentialImageFilter;
+  using Superclass = ImageToImageFilter<TInputImage, TOutputImage>;
+  using Pointer = SmartPointer<Self>;
+  using ConstPointer = SmartPointer<const Self>;
+
+  itkNewMacro(Self);
+  itkTSurfacesTypeMacro(TSurfaceEdgePotentialImageFilter, ImageToImageFilter);
+
+  static constexpr unsigned int ImageDimension = TInputImage::ImageDimension;
+  using InputImageType = TInputImage;
+  using OutputImageType = TOutputImage;
+  using PotentialImageType = Image<float, ImageDimension>;
+
+  /** Gaussian scale sigma of G_sigma, physical units (thesis eq. 2.5). Default 1. */
+  itkSetMacro(Sigma, double);
+  itkGetConstMacro(Sigma, double);
+
+  /** Divide the force field by its largest magnitude (default true). When false the field is grad P with
+   * P normalised to [-1, 0], in units of 1 / physical length. */
+  itkSetMacro(NormalizeForce, bool);
+  itkGetConstMacro(NormalizeForce, bool);
+  itkBooleanMacro(NormalizeForce);
+
+  /** P = -c |grad(G_sigma * I)|^2 after the last update. */
+  const PotentialImageType *
+  GetPotential() const
+  {
+    return m_Potential.GetPointer();
+  }
+
+  /** The largest |grad(G_sigma * I)| found, in intensity per physical length (for reports). */
+  itkGetConstMacro(LargestGradientMagnitude, double);
+
+protected:
+  TSurfaceEdgePotentialImageFilter() = default;
+  ~TSurfaceEdgePotentialImageFilter() override = default;
+
+  void
+  GenerateInputRequestedRegion() override;
+  void
+  EnlargeOutputRequestedRegion(DataObject * output) override;
+  void
+  GenerateData() override;
+  void
+  PrintSelf(std::ostream & os, Indent indent) const override;
+
+private:
+  double                               m_Sigma{ 1.0 };
+  bool                                 m_NormalizeForce{ true };
+  double                               m_LargestGradientMagnitude{ 0.0 };
+  typename PotentialImageType::Pointer m_Potential{};
+};
+
+} // end namespace itk
+
+#ifndef ITK_MANUAL_INSTANTIATION
+#  include "itkTSurfaceEdgePotentialImageFilter.hxx"
+#endif
+
+#endif

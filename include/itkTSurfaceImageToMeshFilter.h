@@ -1,0 +1,246 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         https://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#ifndef itkTSurfaceImageToMeshFilter_h
+#define itkTSurfaceImageToMeshFilter_h
+
+#include "itkCovariantVector.h"
+#include "itkImageToMeshFilter.h"
+#include "itkMesh.h"
+#include "itkTSurfacesCompatibility.h"
+#include "itkTopologyAdaptiveModel.h"
+
+namespace itk
+{
+
+/** \class TSurfaceImageToMeshFilter
+ * \brief Segments an image with T-snakes (2D) or T-surfaces (3D): evolves topology-adaptive models from
+ * seeds under image forces and outputs their mesh and label image.
+ *
+ * Thesis chapter 4 (eq. 4.1-4.7, section 4.3.4), section 5.2.2 and 6.1; DESIGN section 1. Each model node i
+ * moves by explicit Euler steps of
+ *
+ *   gamma dx_i/dt = q F(I(x_i)) n_i + p grad P(x_i) + a (tension) + b (rigidity)
+ *
+ * where F is the inflation speed image (input 0, e.g. from TSurfaceInflationSpeedImageFilter), grad P the
+ * edge force field (named input "EdgeForce", e.g. from TSurfaceEdgePotentialImageFilter; optional), n_i
+ * the outward unit normal, the tension springs have as rest lengths the element lengths at the start of
+ * the deformation step (viscoelastic), and rigidity pulls each node towards its neighbours' centroid. Both
+ * images are sampled by (bi/tri)linear interpolation in physical space. The affine cell decomposition
+ * (TopologyAdaptiveModel) re-parameterises the models after every StepsPerDeformation time steps, changes
+ * their topology as they meet or split, freezes the elements that stop, and declares equilibrium when none
+ * is active.
+ *
+ * Seeds: points with a radius (SetSeedPoints), or the nonzero voxels of a seed mask (named input
+ * "SeedMask"); in Shrink mode the model starts from the seed mask or, without one, encloses the domain.
+ *
+ * Outputs: 0, the mesh (2D: closed loops of line cells; 3D: outward triangles), in physical space, with
+ * the model identifier as point and cell data; 1, the label image on the speed image's grid (a voxel is
+ * inside when its centre is inside the mesh). An IterationEvent is invoked after each deformation step and
+ * the progress advances with the deformation steps.
+ *
+ * \ingroup TSurfaces
+ */
+template <typename TSpeedImage,
+          typename TForceImage =
+            Image<CovariantVector<float, TSpeedImage::ImageDimension>, TSpeedImage::ImageDimension>>
+class TSurfaceImageToMeshFilter : public ImageToMeshFilter<TSpeedImage, Mesh<double, TSpeedImage::ImageDimension>>
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(TSurfaceImageToMeshFilter);
+
+  static constexpr unsigned int ImageDimension = TSpeedImage::ImageDimension;
+  using OutputMeshType = Mesh<double, ImageDimension>;
+  using Self = TSurfaceImageToMeshFilter;
+  using Superclass = ImageToMeshFilter<TSpeedImage, OutputMeshType>;
+  using Pointer = SmartPointer<Self>;
+  using ConstPointer = SmartPointer<const Self>;
+
+  itkNewMacro(Self);
+  itkTSurfacesTypeMacro(TSurfaceImageToMeshFilter, ImageToMeshFilter);
+
+  using SpeedImageType = TSpeedImage;
+  using ForceImageType = TForceImage;
+  using LabelImageType = Image<unsigned char, ImageDimension>;
+  using ModelType = TopologyAdaptiveModel<ImageDimension>;
+  using PointType = typename ModelType::PointType;
+  using VectorType = typename ModelType::VectorType;
+  using PropagationMode = typename ModelType::PropagationMode;
+
+  /** The edge force field grad P (optional). */
+  void
+  SetEdgeForceImage(const ForceImageType * force);
+  const ForceImageType *
+  GetEdgeForceImage() const;
+  /** Nonzero voxels start the model (optional; replaces seed points when given). */
+  void
+  SetSeedMask(const LabelImageType * mask);
+  const LabelImageType *
+  GetSeedMask() const;
+
+  /** Seed points in physical coordinates, all grown as model 1 with radius SeedRadius. */
+  void
+  SetSeedPoints(const std::vector<PointType> & points);
+  const std::vector<PointType> &
+  GetSeedPoints() const
+  {
+    return m_SeedPoints;
+  }
+  /** Radius of the seed discs / balls, physical units. Default 0 = two cells. */
+  itkSetMacro(SeedRadius, double);
+  itkGetConstMacro(SeedRadius, double);
+
+  /** p: weight of the edge force p grad P (thesis eq. 4.6). Range [0, 10]; default 1.2, slightly larger than
+   * the inflation weight so that strong edges stop the model. */
+  itkSetMacro(EdgeWeight, double);
+  itkGetConstMacro(EdgeWeight, double);
+  /** q: weight of the inflation q F n (thesis eq. 4.5). Range (0, 10]; default 1. */
+  itkSetMacro(InflationWeight, double);
+  itkGetConstMacro(InflationWeight, double);
+  /** a: spring constant of the tension (thesis eq. 4.2), per physical length. Range [0, 10]; default 0.2. */
+  itkSetMacro(Tension, double);
+  itkGetConstMacro(Tension, double);
+  /** b: rigidity, the pull towards the neighbours' centroid (thesis eq. 4.3, 6.1). Range [0, 10]; default 0.4. */
+  itkSetMacro(Rigidity, double);
+  itkGetConstMacro(Rigidity, double);
+  /** Divide the rigidity displacement by the mean neighbour distance (scale invariant, thesis 6.1). Default on. */
+  itkSetMacro(ScaleInvariantRigidity, bool);
+  itkGetConstMacro(ScaleInvariantRigidity, bool);
+  itkBooleanMacro(ScaleInvariantRigidity);
+  /** gamma: damping (thesis eq. 4.7). Range (0, 100]; default 1. */
+  itkSetMacro(Damping, double);
+  itkGetConstMacro(Damping, double);
+  /** Delta t: the time step. 0 (default) picks the step at which the largest possible force moves a node
+   * half a cell per deformation step. */
+  itkSetMacro(TimeStep, double);
+  itkGetConstMacro(TimeStep, double);
+  /** N: time steps per deformation step (thesis 4.3.2). Range [1, 100]; default 4. */
+  itkSetMacro(StepsPerDeformation, unsigned int);
+  itkGetConstMacro(StepsPerDeformation, unsigned int);
+  /** Grid cell size, physical units, the same along every axis. 0 (default) = the smallest image spacing. */
+  itkSetMacro(CellSize, double);
+  itkGetConstMacro(CellSize, double);
+  /** F: deformation steps after which an unchanged boundary element freezes (thesis 4.3.4). Default 10. */
+  itkSetMacro(FreezingTemperature, unsigned int);
+  itkGetConstMacro(FreezingTemperature, unsigned int);
+  /** M: the most deformation steps run; the result is reported as not converged when reached. Default 2000. */
+  itkSetMacro(MaximumDeformations, unsigned int);
+  itkGetConstMacro(MaximumDeformations, unsigned int);
+  /** Keep each model's topology (thesis 5.2.3, 6.3.1): models meet themselves without merging or splitting.
+   * Default off (free topology). */
+  itkSetMacro(PreserveTopology, bool);
+  itkGetConstMacro(PreserveTopology, bool);
+  itkBooleanMacro(PreserveTopology);
+  /** Expand (grow from seeds, default) or Shrink (shrink-wrap from the seed mask or the domain). */
+  void
+  SetPropagationMode(PropagationMode mode)
+  {
+    if (mode != m_PropagationMode)
+    {
+      m_PropagationMode = mode;
+      this->Modified();
+    }
+  }
+  PropagationMode
+  GetPropagationMode() const
+  {
+    return m_PropagationMode;
+  }
+
+  /** \name Results of the last update */
+  ///@{
+  LabelImageType *
+  GetLabelImage();
+  itkGetConstMacro(DeformationSteps, unsigned int);
+  itkGetConstMacro(Converged, bool);
+  itkGetConstMacro(ClampedNodeSteps, std::size_t);
+  /** The engine of the last run (its grid, nodes and elements). */
+  const ModelType *
+  GetModel() const
+  {
+    return m_Model.GetPointer();
+  }
+  ///@}
+
+  using Superclass::MakeOutput;
+  DataObject::Pointer
+  MakeOutput(ProcessObject::DataObjectPointerArraySizeType index) override;
+
+protected:
+  TSurfaceImageToMeshFilter();
+  ~TSurfaceImageToMeshFilter() override = default;
+
+  void
+  GenerateOutputInformation() override;
+  void
+  GenerateData() override;
+  void
+  PrintSelf(std::ostream & os, Indent indent) const override;
+
+private:
+  const SpeedImageType *
+  SpeedImage() const;
+  void
+  VerifyParameters() const;
+  typename ModelType::Pointer
+  CreateModel() const;
+  void
+  SeedModel(ModelType & model) const;
+  /** The model vanishes when the intensity model rejects every node of the seed. */
+  void
+  CheckSeedIsAccepted(const ModelType & model) const;
+  double
+  ChooseTimeStep(const ModelType & model) const;
+  /** The velocity of every moving node: the forces of thesis eq. 4.1 divided by the damping. */
+  void
+  ComputeVelocities(const typename ModelType::ActiveFront & front, std::vector<VectorType> & velocities) const;
+  VectorType
+  InternalForce(const typename ModelType::ActiveFront & front, std::size_t node) const;
+  void
+  Evolve(ModelType & model);
+  void
+  WriteOutputs(const ModelType & model);
+
+  std::vector<PointType> m_SeedPoints{};
+  double                 m_SeedRadius{ 0.0 };
+  double                 m_EdgeWeight{ 1.2 };
+  double                 m_InflationWeight{ 1.0 };
+  double                 m_Tension{ 0.2 };
+  double                 m_Rigidity{ 0.4 };
+  bool                   m_ScaleInvariantRigidity{ true };
+  double                 m_Damping{ 1.0 };
+  double                 m_TimeStep{ 0.0 };
+  unsigned int           m_StepsPerDeformation{ 4 };
+  double                 m_CellSize{ 0.0 };
+  unsigned int           m_FreezingTemperature{ 10 };
+  unsigned int           m_MaximumDeformations{ 2000 };
+  PropagationMode        m_PropagationMode{ PropagationMode::Expand };
+  bool                   m_PreserveTopology{ false };
+
+  unsigned int                m_DeformationSteps{ 0 };
+  bool                        m_Converged{ false };
+  std::size_t                 m_ClampedNodeSteps{ 0 };
+  typename ModelType::Pointer m_Model{};
+};
+
+} // end namespace itk
+
+#ifndef ITK_MANUAL_INSTANTIATION
+#  include "itkTSurfaceImageToMeshFilter.hxx"
+#endif
+
+#endif

@@ -1,0 +1,479 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         https://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#ifndef itkTSurfaceImageToMeshFilter_hxx
+#define itkTSurfaceImageToMeshFilter_hxx
+
+#include "itkMultiThreaderBase.h"
+#include "itkTopologyAdaptiveModelMesh.h"
+#include "itkTopologyAdaptiveModelSeeding.h"
+
+#include <cmath>
+
+namespace itk
+{
+
+namespace TSurfaceImageToMeshFilterDetail
+{
+/** (Bi/tri)linear interpolation at a physical point; `outside` beyond the image. Works for scalar pixels
+ * (TValue = double) and for vector pixels (TValue = a Vector of the image dimension). */
+template <typename TImage, typename TValue, typename TConvert>
+TValue
+SampleLinear(const TImage * image, const typename TImage::PointType & point, const TValue & outside, TConvert convert)
+{
+  constexpr unsigned int     D = TImage::ImageDimension;
+  ContinuousIndex<double, D> index;
+  image->TransformPhysicalPointToContinuousIndex(point, index);
+  const auto &               region = image->GetBufferedRegion();
+  typename TImage::IndexType base;
+  std::array<double, D>      fraction{};
+  for (unsigned int axis = 0; axis < D; ++axis)
+  {
+    const double lowest = static_cast<double>(region.GetIndex(axis));
+    const double highest = lowest + static_cast<double>(region.GetSize(axis)) - 1.0;
+    if (!(index[axis] >= lowest - 0.5 && index[axis] <= highest + 0.5))
+    {
+      return outside;
+    }
+    // Within half a voxel of the border the value is held constant.
+    const double clamped = std::min(std::max(index[axis], lowest), highest);
+    const double cell = std::min(std::floor(clamped), std::max(lowest, highest - 1.0));
+    base[axis] = static_cast<IndexValueType>(cell);
+    fraction[axis] = region.GetSize(axis) > 1 ? clamped - cell : 0.0;
+  }
+  TValue sum = outside * 0.0;
+  for (unsigned int corner = 0; corner < (1u << D); ++corner)
+  {
+    double                     weight = 1.0;
+    typename TImage::IndexType at = base;
+    for (unsigned int axis = 0; axis < D; ++axis)
+    {
+      const bool upper = (corner >> axis) & 1u;
+      weight *= upper ? fraction[axis] : 1.0 - fraction[axis];
+      at[axis] += (upper && region.GetSize(axis) > 1) ? 1 : 0;
+    }
+    if (weight > 0.0)
+    {
+      sum += convert(image->GetPixel(at)) * weight;
+    }
+  }
+  return sum;
+}
+} // namespace TSurfaceImageToMeshFilterDetail
+
+template <typename TSpeedImage, typename TForceImage>
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::TSurfaceImageToMeshFilter()
+{
+  this->SetNumberOfRequiredOutputs(2);
+  this->SetNthOutput(1, this->MakeOutput(1));
+}
+
+template <typename TSpeedImage, typename TForceImage>
+DataObject::Pointer
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::MakeOutput(ProcessObject::DataObjectPointerArraySizeType index)
+{
+  if (index == 1)
+  {
+    return LabelImageType::New().GetPointer();
+  }
+  return Superclass::MakeOutput(index);
+}
+
+template <typename TSpeedImage, typename TForceImage>
+void
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SetEdgeForceImage(const ForceImageType * force)
+{
+  this->ProcessObject::SetInput("EdgeForce", const_cast<ForceImageType *>(force));
+}
+
+template <typename TSpeedImage, typename TForceImage>
+auto
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::GetEdgeForceImage() const -> const ForceImageType *
+{
+  return dynamic_cast<const ForceImageType *>(this->ProcessObject::GetInput("EdgeForce"));
+}
+
+template <typename TSpeedImage, typename TForceImage>
+void
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SetSeedMask(const LabelImageType * mask)
+{
+  this->ProcessObject::SetInput("SeedMask", const_cast<LabelImageType *>(mask));
+}
+
+template <typename TSpeedImage, typename TForceImage>
+auto
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::GetSeedMask() const -> const LabelImageType *
+{
+  return dynamic_cast<const LabelImageType *>(this->ProcessObject::GetInput("SeedMask"));
+}
+
+template <typename TSpeedImage, typename TForceImage>
+auto
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SpeedImage() const -> const SpeedImageType *
+{
+  return dynamic_cast<const SpeedImageType *>(this->ProcessObject::GetInput(0));
+}
+
+template <typename TSpeedImage, typename TForceImage>
+void
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SetSeedPoints(const std::vector<PointType> & points)
+{
+  m_SeedPoints = points;
+  this->Modified();
+}
+
+template <typename TSpeedImage, typename TForceImage>
+auto
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::GetLabelImage() -> LabelImageType *
+{
+  return dynamic_cast<LabelImageType *>(this->ProcessObject::GetOutput(1));
+}
+
+template <typename TSpeedImage, typename TForceImage>
+void
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::GenerateOutputInformation()
+{
+  // The label image has the speed image's grid; the mesh has no information to propagate.
+  const SpeedImageType * speed = SpeedImage();
+  LabelImageType *       labels = this->GetLabelImage();
+  if (speed != nullptr && labels != nullptr)
+  {
+    labels->CopyInformation(speed);
+    labels->SetLargestPossibleRegion(speed->GetLargestPossibleRegion());
+  }
+}
+
+template <typename TSpeedImage, typename TForceImage>
+void
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::VerifyParameters() const
+{
+  auto inRange = [](double value, double lowest, double highest) {
+    return std::isfinite(value) && value >= lowest && value <= highest;
+  };
+  if (!inRange(m_EdgeWeight, 0.0, 10.0) || !inRange(m_InflationWeight, 0.0, 10.0) || !(m_InflationWeight > 0.0))
+  {
+    itkExceptionMacro("the edge weight p must lie in [0, 10] and the inflation q in (0, 10]; got p = "
+                      << m_EdgeWeight << ", q = " << m_InflationWeight);
+  }
+  if (!inRange(m_Tension, 0.0, 10.0) || !inRange(m_Rigidity, 0.0, 10.0))
+  {
+    itkExceptionMacro("tension a and rigidity b must lie in [0, 10]; got a = " << m_Tension << ", b = " << m_Rigidity);
+  }
+  if (!inRange(m_Damping, 1e-6, 100.0))
+  {
+    itkExceptionMacro("the damping gamma must lie in (0, 100]; got " << m_Damping);
+  }
+  if (!inRange(m_TimeStep, 0.0, 1e6))
+  {
+    itkExceptionMacro("the time step must be 0 (automatic) or positive; got " << m_TimeStep);
+  }
+  if (m_StepsPerDeformation < 1 || m_StepsPerDeformation > 100)
+  {
+    itkExceptionMacro("the time steps per deformation step N must lie in [1, 100]; got " << m_StepsPerDeformation);
+  }
+  if (!inRange(m_CellSize, 0.0, 1e9) || !inRange(m_SeedRadius, 0.0, 1e9))
+  {
+    itkExceptionMacro("the cell size and the seed radius must be 0 (automatic) or positive");
+  }
+  if (m_MaximumDeformations < 1)
+  {
+    itkExceptionMacro("the maximum number of deformation steps must be at least 1");
+  }
+}
+
+template <typename TSpeedImage, typename TForceImage>
+auto
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::CreateModel() const -> typename ModelType::Pointer
+{
+  const SpeedImageType * speed = SpeedImage();
+  const auto             spacing = speed->GetSpacing();
+  double                 cell = m_CellSize;
+  if (cell == 0.0)
+  {
+    cell = spacing[0];
+    for (unsigned int axis = 1; axis < ImageDimension; ++axis)
+    {
+      cell = std::min(cell, spacing[axis]);
+    }
+  }
+  VectorType cellSize;
+  cellSize.Fill(cell);
+  std::array<std::uint64_t, ImageDimension> size{};
+  for (unsigned int axis = 0; axis < ImageDimension; ++axis)
+  {
+    size[axis] = speed->GetLargestPossibleRegion().GetSize(axis);
+  }
+  // The grid starts at the first voxel centre of the largest region.
+  PointType origin;
+  speed->TransformIndexToPhysicalPoint(speed->GetLargestPossibleRegion().GetIndex(), origin);
+  typename ModelType::GridType grid;
+  grid.SetFromImageGeometry(origin, spacing, speed->GetDirection(), size, cellSize);
+  auto model = ModelType::New();
+  model->SetGrid(grid);
+  model->SetPropagationMode(m_PropagationMode);
+  model->SetFreezingTemperature(m_FreezingTemperature);
+  model->SetPreserveTopology(m_PreserveTopology);
+  return model;
+}
+
+template <typename TSpeedImage, typename TForceImage>
+void
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SeedModel(ModelType & model) const
+{
+  const LabelImageType * mask = this->GetSeedMask();
+  if (mask != nullptr)
+  {
+    TopologyAdaptiveModelSeeding<ImageDimension>::FromLabelImage(model, mask);
+    return;
+  }
+  if (m_PropagationMode == PropagationMode::Shrink)
+  {
+    model.SeedEnclosingDomain();
+    return;
+  }
+  if (m_SeedPoints.empty())
+  {
+    itkExceptionMacro("no seed: give seed points or a seed mask");
+  }
+  const double radius = m_SeedRadius > 0.0 ? m_SeedRadius : 2.0 * model.GetGrid().GetCellSize()[0];
+  model.SeedFromSpheres(m_SeedPoints, std::vector<double>(m_SeedPoints.size(), radius));
+}
+
+template <typename TSpeedImage, typename TForceImage>
+void
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::CheckSeedIsAccepted(const ModelType & model) const
+{
+  if (model.GetNumberOfElements() == 0)
+  {
+    itkExceptionMacro("the model vanished: the seed covers no part of the image");
+  }
+  const SpeedImageType * speed = SpeedImage();
+  const auto &           nodes = model.GetNodes();
+  for (typename ModelType::NodeIdentifier id = 0; id < nodes.size(); ++id)
+  {
+    if (!nodes[id].alive)
+    {
+      continue;
+    }
+    const double value = TSurfaceImageToMeshFilterDetail::SampleLinear(
+      speed, model.GetNodePosition(id), -1.0, [](const auto & pixel) { return static_cast<double>(pixel); });
+    // In Expand mode a seed node with F > 0 will grow; in Shrink mode one with F < 0 will shrink.
+    if ((m_PropagationMode == PropagationMode::Expand) == (value > 0.0))
+    {
+      return;
+    }
+  }
+  itkExceptionMacro("the model vanished: the intensity model makes every seed retreat (F "
+                    << (m_PropagationMode == PropagationMode::Expand ? "< 0" : "> 0")
+                    << " at every node of the seed); check the mean / standard deviation or threshold");
+}
+
+template <typename TSpeedImage, typename TForceImage>
+double
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::ChooseTimeStep(const ModelType & model) const
+{
+  if (m_TimeStep > 0.0)
+  {
+    return m_TimeStep;
+  }
+  // The inflation and the normalised edge force are bounded by q and p; half a cell per deformation step.
+  const double cell = model.GetGrid().GetCellSize()[0];
+  return 0.5 * cell * m_Damping / (m_StepsPerDeformation * (m_InflationWeight + m_EdgeWeight + 1e-12));
+}
+
+template <typename TSpeedImage, typename TForceImage>
+auto
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::InternalForce(const typename ModelType::ActiveFront & front,
+                                                                   std::size_t node) const -> VectorType
+{
+  VectorType      force(0.0);
+  const PointType x = front.Positions[node];
+  const PointType rest = front.StartPositions[node];
+  VectorType      centroidOffset(0.0);
+  double          distanceSum = 0.0;
+  const auto      first = front.NeighbourOffsets[node], last = front.NeighbourOffsets[node + 1];
+  if (first == last)
+  {
+    return force;
+  }
+  for (auto k = first; k < last; ++k)
+  {
+    const auto       j = front.Neighbours[k];
+    const VectorType r = front.Positions[j] - x;
+    const double     length = r.GetNorm();
+    // Tension: a spring whose rest length is the element length at the start of the deformation step.
+    const double restLength = (front.StartPositions[j] - rest).GetNorm();
+    if (length > 0.0)
+    {
+      force += r * (m_Tension * (length - restLength) / length);
+    }
+    centroidOffset += r;
+    distanceSum += length;
+  }
+  const double count = static_cast<double>(last - first);
+  // Rigidity: d_i = x_i - centroid = -centroidOffset / n.
+  VectorType displacementToCentroid = centroidOffset / count;
+  if (m_ScaleInvariantRigidity && distanceSum > 0.0)
+  {
+    displacementToCentroid /= (distanceSum / count);
+  }
+  force += displacementToCentroid * m_Rigidity;
+  return force;
+}
+
+template <typename TSpeedImage, typename TForceImage>
+void
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::ComputeVelocities(const typename ModelType::ActiveFront & front,
+                                                                       std::vector<VectorType> & velocities) const
+{
+  const SpeedImageType * speed = SpeedImage();
+  const ForceImageType * edgeForce = this->GetEdgeForceImage();
+  const double           inverseDamping = 1.0 / m_Damping;
+  const VectorType       zero(0.0);
+  auto                   velocityOf = [&](SizeValueType i) {
+    const PointType & x = front.Positions[i];
+    const double      inflation = TSurfaceImageToMeshFilterDetail::SampleLinear(
+      speed, x, -1.0, [](const auto & pixel) { return static_cast<double>(pixel); });
+    VectorType force = front.Normals[i] * (m_InflationWeight * inflation);
+    if (edgeForce != nullptr && m_EdgeWeight > 0.0)
+    {
+      force +=
+        TSurfaceImageToMeshFilterDetail::SampleLinear(edgeForce,
+                                                      x,
+                                                      zero,
+                                                      [](const auto & pixel) {
+                                                        VectorType v;
+                                                        for (unsigned int axis = 0; axis < ImageDimension; ++axis)
+                                                        {
+                                                          v[axis] = pixel[axis];
+                                                        }
+                                                        return v;
+                                                      }) *
+        m_EdgeWeight;
+    }
+    force += InternalForce(front, i);
+    velocities[i] = force * inverseDamping;
+  };
+  const SizeValueType count = front.NumberOfMovingNodes;
+  if (count < 2048)
+  {
+    for (SizeValueType i = 0; i < count; ++i)
+    {
+      velocityOf(i);
+    }
+    return;
+  }
+  // Every node's velocity is independent: the same result on any number of threads.
+  MultiThreaderBase::New()->ParallelizeArray(0, count, velocityOf, nullptr);
+}
+
+template <typename TSpeedImage, typename TForceImage>
+void
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::Evolve(ModelType & model)
+{
+  const double timeStep = ChooseTimeStep(model);
+  auto         velocity = [this](const typename ModelType::ActiveFront & front, std::vector<VectorType> & velocities) {
+    ComputeVelocities(front, velocities);
+  };
+  m_DeformationSteps = 0;
+  m_ClampedNodeSteps = 0;
+  m_Converged = false;
+  while (m_DeformationSteps < m_MaximumDeformations)
+  {
+    if (model.IsAtEquilibrium())
+    {
+      m_Converged = true;
+      break;
+    }
+    const auto statistics = model.Deform(velocity, timeStep, m_StepsPerDeformation);
+    m_ClampedNodeSteps += statistics.clampedNodes;
+    ++m_DeformationSteps;
+    if (model.GetNumberOfElements() == 0)
+    {
+      itkExceptionMacro("the model vanished after " << m_DeformationSteps << " deformation steps");
+    }
+    this->UpdateProgress(static_cast<float>(m_DeformationSteps) / static_cast<float>(m_MaximumDeformations));
+    this->InvokeEvent(IterationEvent());
+  }
+  m_Converged = m_Converged || model.IsAtEquilibrium();
+}
+
+template <typename TSpeedImage, typename TForceImage>
+void
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::WriteOutputs(const ModelType & model)
+{
+  auto built = TopologyAdaptiveModelMesh<ImageDimension>::Build(model);
+  this->GetOutput()->Graft(built);
+  LabelImageType * labels = this->GetLabelImage();
+  labels->SetBufferedRegion(labels->GetLargestPossibleRegion());
+  labels->SetRequestedRegion(labels->GetLargestPossibleRegion());
+  labels->Allocate();
+  TopologyAdaptiveModelMesh<ImageDimension>::Rasterize(model, labels);
+}
+
+template <typename TSpeedImage, typename TForceImage>
+void
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::GenerateData()
+{
+  if (SpeedImage() == nullptr)
+  {
+    itkExceptionMacro("no speed image");
+  }
+  VerifyParameters();
+  const ForceImageType * edgeForce = this->GetEdgeForceImage();
+  if (edgeForce != nullptr &&
+      edgeForce->GetLargestPossibleRegion().GetSize() != SpeedImage()->GetLargestPossibleRegion().GetSize())
+  {
+    itkExceptionMacro("the edge force image must have the speed image's size");
+  }
+  m_Model = CreateModel();
+  SeedModel(*m_Model);
+  CheckSeedIsAccepted(*m_Model);
+  Evolve(*m_Model);
+  WriteOutputs(*m_Model);
+}
+
+template <typename TSpeedImage, typename TForceImage>
+void
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::PrintSelf(std::ostream & os, Indent indent) const
+{
+  Superclass::PrintSelf(os, indent);
+  os << indent << "SeedPoints: " << m_SeedPoints.size() << std::endl;
+  os << indent << "SeedRadius: " << m_SeedRadius << std::endl;
+  os << indent << "EdgeWeight (p): " << m_EdgeWeight << std::endl;
+  os << indent << "InflationWeight (q): " << m_InflationWeight << std::endl;
+  os << indent << "Tension (a): " << m_Tension << std::endl;
+  os << indent << "Rigidity (b): " << m_Rigidity << std::endl;
+  os << indent << "ScaleInvariantRigidity: " << (m_ScaleInvariantRigidity ? "On" : "Off") << std::endl;
+  os << indent << "Damping (gamma): " << m_Damping << std::endl;
+  os << indent << "TimeStep (Delta t): " << m_TimeStep << std::endl;
+  os << indent << "StepsPerDeformation (N): " << m_StepsPerDeformation << std::endl;
+  os << indent << "CellSize: " << m_CellSize << std::endl;
+  os << indent << "FreezingTemperature (F): " << m_FreezingTemperature << std::endl;
+  os << indent << "MaximumDeformations (M): " << m_MaximumDeformations << std::endl;
+  os << indent << "PropagationMode: " << (m_PropagationMode == PropagationMode::Expand ? "Expand" : "Shrink")
+     << std::endl;
+  os << indent << "PreserveTopology: " << (m_PreserveTopology ? "On" : "Off") << std::endl;
+  os << indent << "DeformationSteps: " << m_DeformationSteps << std::endl;
+  os << indent << "Converged: " << (m_Converged ? "true" : "false") << std::endl;
+  os << indent << "ClampedNodeSteps: " << m_ClampedNodeSteps << std::endl;
+  os << indent << "Model: " << m_Model.GetPointer() << std::endl;
+}
+
+} // end namespace itk
+
+#endif

@@ -1,0 +1,133 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         https://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#ifndef itkTSurfaceInflationSpeedImageFilter_h
+#define itkTSurfaceInflationSpeedImageFilter_h
+
+#include "itkImageToImageFilter.h"
+#include "itkTSurfacesCompatibility.h"
+
+namespace itk
+{
+
+/** \class TSurfaceInflationSpeedImageFilter
+ * \brief The statistics-weighted inflation F(I) of a T-snake / T-surface: +1 where the intensity fits the
+ * object's intensity model, -1 elsewhere.
+ *
+ * Thesis section 4.2.2 (eq. 4.5) and 5.2.2. Two intensity models:
+ * - Statistics (default): F = +1 where |I - Mean| <= K * StandardDeviation, else -1 (mu, sigma and k of the
+ *   thesis). Mean and StandardDeviation may be given or estimated from the pixels of a seed mask with
+ *   EstimateStatistics().
+ * - Threshold: F = +1 where I >= Threshold (T), else -1.
+ * A node moves out where F = +1 and back where F = -1, so the model grows over the object and stops, with
+ * the help of the edge force, at its boundary.
+ *
+ * With `SmoothWidth` w > 0 the step becomes tanh(distance-to-threshold / w), a smooth variant; the default
+ * 0 keeps the thesis's binary form. The output is a float image of the input's geometry.
+ *
+ * \ingroup TSurfaces
+ */
+template <typename TInputImage, typename TOutputImage = Image<float, TInputImage::ImageDimension>>
+class TSurfaceInflationSpeedImageFilter : public ImageToImageFilter<TInputImage, TOutputImage>
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(TSurfaceInflationSpeedImageFilter);
+
+  using Self = TSurfaceInflationSpeedImageFilter;
+  using Superclass = ImageToImageFilter<TInputImage, TOutputImage>;
+  using Pointer = SmartPointer<Self>;
+  using ConstPointer = SmartPointer<const Self>;
+
+  itkNewMacro(Self);
+  itkTSurfacesTypeMacro(TSurfaceInflationSpeedImageFilter, ImageToImageFilter);
+
+  static constexpr unsigned int ImageDimension = TInputImage::ImageDimension;
+  using InputImageType = TInputImage;
+  using OutputImageType = TOutputImage;
+  using OutputImageRegionType = typename TOutputImage::RegionType;
+  using MaskImageType = Image<unsigned char, ImageDimension>;
+
+  enum class IntensityModel : std::uint8_t
+  {
+    Statistics,
+    Threshold
+  };
+
+  itkSetEnumMacro(IntensityModel, IntensityModel);
+  itkGetEnumMacro(IntensityModel, IntensityModel);
+
+  /** mu: the object's mean intensity. Default 0. */
+  itkSetMacro(Mean, double);
+  itkGetConstMacro(Mean, double);
+  /** sigma: the object's intensity standard deviation, > 0. Default 1. */
+  itkSetMacro(StandardDeviation, double);
+  itkGetConstMacro(StandardDeviation, double);
+  /** k: how many standard deviations from the mean still count as object. Default 2. */
+  itkSetMacro(K, double);
+  itkGetConstMacro(K, double);
+  /** T: intensity at and above which the Threshold model counts as object. Default 0. */
+  itkSetMacro(Threshold, double);
+  itkGetConstMacro(Threshold, double);
+  /** Gaussian scale, physical units, of a smoothing applied to the image before the intensity test, so
+   * that isolated noisy pixels do not punch holes in the model. 0 (default) tests the raw intensities. */
+  itkSetMacro(SmoothingSigma, double);
+  itkGetConstMacro(SmoothingSigma, double);
+  /** Width w of the optional tanh transition, intensity units; 0 (default) is the binary step. */
+  itkSetMacro(SmoothWidth, double);
+  itkGetConstMacro(SmoothWidth, double);
+
+  /** Sets Mean and StandardDeviation from the input pixels where `mask` is nonzero (the mask must have the
+   * input's geometry). Switches to the Statistics model. Throws when the mask selects no pixel. */
+  void
+  EstimateStatistics(const InputImageType * image, const MaskImageType * mask);
+
+protected:
+  TSurfaceInflationSpeedImageFilter() = default;
+  ~TSurfaceInflationSpeedImageFilter() override = default;
+
+  void
+  GenerateInputRequestedRegion() override;
+  void
+  BeforeThreadedGenerateData() override;
+  void
+  DynamicThreadedGenerateData(const OutputImageRegionType & region) override;
+  void
+  PrintSelf(std::ostream & os, Indent indent) const override;
+
+private:
+  /** Signed distance, in intensity units, from the model's boundary: positive inside the object's range. */
+  double
+  SignedMargin(double intensity) const;
+
+  IntensityModel m_IntensityModel{ IntensityModel::Statistics };
+  double         m_Mean{ 0.0 };
+  double         m_StandardDeviation{ 1.0 };
+  double         m_K{ 2.0 };
+  double         m_Threshold{ 0.0 };
+  double         m_SmoothWidth{ 0.0 };
+  double         m_SmoothingSigma{ 0.0 };
+  /** The image the test reads: the input, or its smoothed copy. */
+  typename Image<float, ImageDimension>::Pointer m_Tested{};
+};
+
+} // end namespace itk
+
+#ifndef ITK_MANUAL_INSTANTIATION
+#  include "itkTSurfaceInflationSpeedImageFilter.hxx"
+#endif
+
+#endif

@@ -1,0 +1,175 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         https://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#ifndef itkTSurfaceInflationSpeedImageFilter_hxx
+#define itkTSurfaceInflationSpeedImageFilter_hxx
+
+#include "itkImageRegionConstIterator.h"
+#include "itkImageRegionIterator.h"
+#include "itkCastImageFilter.h"
+#include "itkSmoothingRecursiveGaussianImageFilter.h"
+
+#include <cmath>
+
+namespace itk
+{
+
+template <typename TInputImage, typename TOutputImage>
+void
+TSurfaceInflationSpeedImageFilter<TInputImage, TOutputImage>::EstimateStatistics(const InputImageType * image,
+                                                                                 const MaskImageType *  mask)
+{
+  if (image == nullptr || mask == nullptr)
+  {
+    itkExceptionMacro("EstimateStatistics needs an image and a mask");
+  }
+  if (image->GetLargestPossibleRegion() != mask->GetLargestPossibleRegion())
+  {
+    itkExceptionMacro("the statistics mask must have the image's size");
+  }
+  double                                   sum = 0.0, sumOfSquares = 0.0;
+  std::size_t                              count = 0;
+  ImageRegionConstIterator<InputImageType> pixel(image, image->GetLargestPossibleRegion());
+  ImageRegionConstIterator<MaskImageType>  inside(mask, mask->GetLargestPossibleRegion());
+  for (; !pixel.IsAtEnd(); ++pixel, ++inside)
+  {
+    if (inside.Get() != 0)
+    {
+      const double value = static_cast<double>(pixel.Get());
+      sum += value;
+      sumOfSquares += value * value;
+      ++count;
+    }
+  }
+  if (count == 0)
+  {
+    itkExceptionMacro("the seed region covers no pixel: cannot estimate the intensity statistics");
+  }
+  m_Mean = sum / static_cast<double>(count);
+  const double variance = count > 1 ? (sumOfSquares - sum * m_Mean) / static_cast<double>(count - 1) : 0.0;
+  // A flat seed region would give sigma = 0 and reject all noise: keep a floor of 1% of the mean's size.
+  m_StandardDeviation = std::max(std::sqrt(std::max(variance, 0.0)), 0.01 * std::max(1.0, std::abs(m_Mean)));
+  m_IntensityModel = IntensityModel::Statistics;
+  this->Modified();
+}
+
+template <typename TInputImage, typename TOutputImage>
+void
+TSurfaceInflationSpeedImageFilter<TInputImage, TOutputImage>::GenerateInputRequestedRegion()
+{
+  Superclass::GenerateInputRequestedRegion();
+  // The smoothing reads the whole image; without it the test is pixel by pixel.
+  if (auto * input = const_cast<TInputImage *>(this->GetInput()); input != nullptr && m_SmoothingSigma > 0.0)
+  {
+    input->SetRequestedRegionToLargestPossibleRegion();
+  }
+}
+
+template <typename TInputImage, typename TOutputImage>
+void
+TSurfaceInflationSpeedImageFilter<TInputImage, TOutputImage>::BeforeThreadedGenerateData()
+{
+  using FloatImage = Image<float, ImageDimension>;
+  if (!(m_SmoothingSigma >= 0.0) || !std::isfinite(m_SmoothingSigma))
+  {
+    itkExceptionMacro("the smoothing sigma must be 0 or positive, got " << m_SmoothingSigma);
+  }
+  auto cast = CastImageFilter<TInputImage, FloatImage>::New();
+  cast->SetInput(this->GetInput());
+  if (m_SmoothingSigma > 0.0)
+  {
+    auto smoothing = SmoothingRecursiveGaussianImageFilter<FloatImage, FloatImage>::New();
+    smoothing->SetInput(cast->GetOutput());
+    smoothing->SetSigma(m_SmoothingSigma);
+    smoothing->Update();
+    m_Tested = smoothing->GetOutput();
+  }
+  else
+  {
+    cast->Update();
+    m_Tested = cast->GetOutput();
+  }
+  m_Tested->DisconnectPipeline();
+  if (m_IntensityModel == IntensityModel::Statistics && !(m_StandardDeviation > 0.0))
+  {
+    itkExceptionMacro("the standard deviation must be positive, got " << m_StandardDeviation);
+  }
+  if (m_IntensityModel == IntensityModel::Statistics && !(m_K > 0.0))
+  {
+    itkExceptionMacro("k must be positive, got " << m_K);
+  }
+  if (!(m_SmoothWidth >= 0.0) || !std::isfinite(m_Mean) || !std::isfinite(m_Threshold))
+  {
+    itkExceptionMacro("the intensity model's parameters must be finite and the smooth width non-negative");
+  }
+}
+
+template <typename TInputImage, typename TOutputImage>
+double
+TSurfaceInflationSpeedImageFilter<TInputImage, TOutputImage>::SignedMargin(double intensity) const
+{
+  if (m_IntensityModel == IntensityModel::Threshold)
+  {
+    return intensity - m_Threshold;
+  }
+  return m_K * m_StandardDeviation - std::abs(intensity - m_Mean);
+}
+
+template <typename TInputImage, typename TOutputImage>
+void
+TSurfaceInflationSpeedImageFilter<TInputImage, TOutputImage>::DynamicThreadedGenerateData(
+  const OutputImageRegionType & region)
+{
+  using OutputPixelType = typename TOutputImage::PixelType;
+  ImageRegionConstIterator<Image<float, ImageDimension>> in(m_Tested, region);
+  ImageRegionIterator<TOutputImage>                      out(this->GetOutput(), region);
+  for (; !in.IsAtEnd(); ++in, ++out)
+  {
+    const double margin = SignedMargin(static_cast<double>(in.Get()));
+    double       speed;
+    if (m_SmoothWidth > 0.0)
+    {
+      speed = std::tanh(margin / m_SmoothWidth);
+    }
+    else
+    {
+      // NaN intensities fail both tests and push the model back.
+      speed = margin >= 0.0 ? 1.0 : -1.0;
+    }
+    out.Set(static_cast<OutputPixelType>(speed));
+  }
+}
+
+template <typename TInputImage, typename TOutputImage>
+void
+TSurfaceInflationSpeedImageFilter<TInputImage, TOutputImage>::PrintSelf(std::ostream & os, Indent indent) const
+{
+  Superclass::PrintSelf(os, indent);
+  os << indent << "IntensityModel: " << (m_IntensityModel == IntensityModel::Statistics ? "Statistics" : "Threshold")
+     << std::endl;
+  os << indent << "Mean: " << m_Mean << std::endl;
+  os << indent << "StandardDeviation: " << m_StandardDeviation << std::endl;
+  os << indent << "K: " << m_K << std::endl;
+  os << indent << "Threshold: " << m_Threshold << std::endl;
+  os << indent << "SmoothWidth: " << m_SmoothWidth << std::endl;
+  os << indent << "SmoothingSigma: " << m_SmoothingSigma << std::endl;
+  os << indent << "Tested: " << m_Tested.GetPointer() << std::endl;
+}
+
+} // end namespace itk
+
+#endif

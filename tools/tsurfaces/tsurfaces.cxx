@@ -1,0 +1,619 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         https://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+
+// tsurfaces: segment a 2D or 3D image with T-snakes / T-surfaces (DESIGN.md section 4).
+//
+//   tsurfaces segment INPUT -o MESH [--label LABEL] [--report REPORT.json] [--overlay PICTURE.png] ...
+//
+// Exit codes: 0 success, 1 failure (unreadable input, bad image, a model that vanishes, ...), 2 usage.
+
+#include "TSurfacesCommandLine.h"
+#include "TSurfacesOutputs.h"
+
+#include "itkCommand.h"
+#include "itkImageFileReader.h"
+#include "itkImageIOFactory.h"
+#include "itkImageRegionConstIteratorWithIndex.h"
+#include "itkMultiThreaderBase.h"
+#include "itkTSurfaceEdgePotentialImageFilter.h"
+#include "itkTSurfaceImageToMeshFilter.h"
+#include "itkTSurfaceInflationSpeedImageFilter.h"
+#include "itkTopologyAdaptiveMeshMeasures.h"
+#include "itkTopologyAdaptiveModelMesh.h"
+
+#include <chrono>
+#include <cstdio>
+#include <iomanip>
+#include <iostream>
+#include <unistd.h>
+
+namespace tsurfaces
+{
+
+/** A progress bar on stderr, redrawn after each deformation step. */
+class ProgressBar : public itk::Command
+{
+public:
+  using Self = ProgressBar;
+  using Pointer = itk::SmartPointer<Self>;
+  itkNewMacro(Self);
+
+  void
+  Execute(itk::Object * caller, const itk::EventObject & event) override
+  {
+    Execute(static_cast<const itk::Object *>(caller), event);
+  }
+  void
+  Execute(const itk::Object * caller, const itk::EventObject &) override
+  {
+    const auto * process = dynamic_cast<const itk::ProcessObject *>(caller);
+    if (++m_Calls % 5 != 0 || process == nullptr)
+    {
+      return;
+    }
+    const int width = 40;
+    const int filled = static_cast<int>(process->GetProgress() * width);
+    std::cerr << "\r[" << std::string(filled, '#') << std::string(width - filled, '.') << "] " << m_Calls
+              << " deformation steps" << std::flush;
+  }
+  void
+  Finish() const
+  {
+    if (m_Calls >= 5)
+    {
+      std::cerr << "\r" << std::string(72, ' ') << "\r" << std::flush;
+    }
+  }
+
+private:
+  unsigned int m_Calls{ 0 };
+};
+
+std::string
+JsonNumber(double value)
+{
+  if (!std::isfinite(value))
+  {
+    return "null";
+  }
+  std::ostringstream text;
+  text << std::setprecision(10) << value;
+  return text.str();
+}
+
+template <unsigned int D>
+class Segmentation
+{
+public:
+  using ImageType = itk::Image<float, D>;
+  using LabelImageType = itk::Image<unsigned char, D>;
+  using PointType = itk::Point<double, D>;
+  using SpeedFilterType = itk::TSurfaceInflationSpeedImageFilter<ImageType>;
+  using EdgeFilterType = itk::TSurfaceEdgePotentialImageFilter<ImageType>;
+  using EvolutionFilterType = itk::TSurfaceImageToMeshFilter<ImageType>;
+  using Measures = typename itk::TopologyAdaptiveMeshMeasures<D>::Measures;
+
+  explicit Segmentation(const Options & options) : m_Options(options) {}
+
+  void
+  Run()
+  {
+    const auto start = std::chrono::steady_clock::now();
+    ReadAndCheckImage();
+    PrepareSeeds();
+    BuildPipeline();
+    const auto evolutionStart = std::chrono::steady_clock::now();
+    auto       progress = ProgressBar::New();
+    if (!m_Options.quiet && isatty(STDERR_FILENO))
+    {
+      m_Evolution->AddObserver(itk::IterationEvent(), progress);
+    }
+    m_Evolution->Update();
+    progress->Finish();
+    m_EvolutionSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - evolutionStart).count();
+    const auto mesh = m_Evolution->GetOutput();
+    m_Measures = itk::TopologyAdaptiveMeshMeasures<D>::Compute(mesh);
+    WriteOutputs(start);
+  }
+
+private:
+  void
+  ReadAndCheckImage()
+  {
+    auto reader = itk::ImageFileReader<ImageType>::New();
+    reader->SetFileName(m_Options.input);
+    reader->Update();
+    m_Image = reader->GetOutput();
+    const auto size = m_Image->GetLargestPossibleRegion().GetSize();
+    for (unsigned int axis = 0; axis < D; ++axis)
+    {
+      if (size[axis] < 2)
+      {
+        throw std::runtime_error("the image " + m_Options.input + " is empty or too small (" +
+                                 std::to_string(size[axis]) + " pixels along axis " + std::to_string(axis) + ")");
+      }
+    }
+    double lowest = std::numeric_limits<double>::infinity(), highest = -lowest;
+    for (itk::ImageRegionConstIterator<ImageType> it(m_Image, m_Image->GetBufferedRegion()); !it.IsAtEnd(); ++it)
+    {
+      const double value = it.Get();
+      if (!std::isfinite(value))
+      {
+        throw std::runtime_error("the image " + m_Options.input + " has NaN or infinite pixels");
+      }
+      lowest = std::min(lowest, value);
+      highest = std::max(highest, value);
+    }
+    if (lowest == highest)
+    {
+      throw std::runtime_error("the image " + m_Options.input + " is empty: every pixel is " + JsonNumber(lowest));
+    }
+  }
+
+  void
+  PrepareSeeds()
+  {
+    for (const auto & coordinates : m_Options.seeds)
+    {
+      if (coordinates.size() != D)
+      {
+        throw UsageError("a seed has " + std::to_string(coordinates.size()) + " coordinates; the image is " +
+                         std::to_string(D) + "D");
+      }
+      PointType point;
+      for (unsigned int axis = 0; axis < D; ++axis)
+      {
+        point[axis] = coordinates[axis];
+      }
+      itk::ContinuousIndex<double, D> index;
+      m_Image->TransformPhysicalPointToContinuousIndex(point, index);
+      const auto region = m_Image->GetLargestPossibleRegion();
+      for (unsigned int axis = 0; axis < D; ++axis)
+      {
+        if (!(index[axis] >= region.GetIndex(axis) &&
+              index[axis] <= region.GetIndex(axis) + region.GetSize(axis) - 1.0))
+        {
+          std::ostringstream message;
+          message << "the seed " << point << " lies outside the image (physical extent of " << m_Options.input << ")";
+          throw std::runtime_error(message.str());
+        }
+      }
+      m_Seeds.push_back(point);
+    }
+    if (!m_Options.seedMask.empty())
+    {
+      auto reader = itk::ImageFileReader<LabelImageType>::New();
+      reader->SetFileName(m_Options.seedMask);
+      reader->Update();
+      m_SeedMask = reader->GetOutput();
+    }
+    const auto spacing = m_Image->GetSpacing();
+    m_SmallestSpacing = spacing[0];
+    for (unsigned int axis = 1; axis < D; ++axis)
+    {
+      m_SmallestSpacing = std::min(m_SmallestSpacing, spacing[axis]);
+    }
+    m_CellSize = m_Options.cellSize > 0.0 ? m_Options.cellSize : m_SmallestSpacing;
+    m_SeedRadius = m_Options.seedRadius > 0.0 ? m_Options.seedRadius : 2.0 * m_CellSize;
+  }
+
+  /** Pixels of the seed region on the image grid: the seed mask, or the seed balls. */
+  typename LabelImageType::Pointer
+  SeedRegion() const
+  {
+    auto region = LabelImageType::New();
+    region->CopyInformation(m_Image);
+    region->SetRegions(m_Image->GetLargestPossibleRegion());
+    region->Allocate();
+    region->FillBuffer(0);
+    for (itk::ImageRegionIteratorWithIndex<LabelImageType> it(region, region->GetBufferedRegion()); !it.IsAtEnd(); ++it)
+    {
+      PointType point;
+      region->TransformIndexToPhysicalPoint(it.GetIndex(), point);
+      bool inside = false;
+      if (m_SeedMask)
+      {
+        typename LabelImageType::IndexType index;
+        inside = m_SeedMask->TransformPhysicalPointToIndex(point, index) && m_SeedMask->GetPixel(index) != 0;
+      }
+      for (const auto & seed : m_Seeds)
+      {
+        inside = inside || point.EuclideanDistanceTo(seed) <= m_SeedRadius;
+      }
+      it.Set(inside ? 1 : 0);
+    }
+    return region;
+  }
+
+  void
+  BuildPipeline()
+  {
+    m_Speed = SpeedFilterType::New();
+    m_Speed->SetInput(m_Image);
+    m_Speed->SetK(m_Options.k);
+    m_IntensitySigma = m_Options.intensitySigma ? *m_Options.intensitySigma : m_SmallestSpacing;
+    m_Speed->SetSmoothingSigma(m_IntensitySigma);
+    if (m_Options.threshold)
+    {
+      m_Speed->SetIntensityModel(SpeedFilterType::IntensityModel::Threshold);
+      m_Speed->SetThreshold(*m_Options.threshold);
+    }
+    else if (m_Options.estimateStatistics)
+    {
+      m_Speed->EstimateStatistics(m_Image, SeedRegion());
+    }
+    else
+    {
+      m_Speed->SetMean(*m_Options.mean);
+      m_Speed->SetStandardDeviation(*m_Options.stddev);
+    }
+    m_Edge = EdgeFilterType::New();
+    m_Edge->SetInput(m_Image);
+    m_EdgeSigma = m_Options.edgeSigma > 0.0 ? m_Options.edgeSigma : m_SmallestSpacing;
+    m_Edge->SetSigma(m_EdgeSigma);
+
+    m_Evolution = EvolutionFilterType::New();
+    m_Evolution->SetInput(m_Speed->GetOutput());
+    m_Evolution->SetEdgeForceImage(m_Edge->GetOutput());
+    m_Evolution->SetSeedPoints(m_Seeds);
+    m_Evolution->SetSeedRadius(m_SeedRadius);
+    if (m_SeedMask)
+    {
+      m_Evolution->SetSeedMask(m_SeedMask);
+    }
+    m_Evolution->SetPropagationMode(m_Options.shrink ? EvolutionFilterType::PropagationMode::Shrink
+                                                     : EvolutionFilterType::PropagationMode::Expand);
+    m_Evolution->SetEdgeWeight(m_Options.edgeWeight);
+    m_Evolution->SetInflationWeight(m_Options.inflation);
+    m_Evolution->SetTension(m_Options.tension);
+    m_Evolution->SetRigidity(m_Options.rigidity);
+    m_Evolution->SetDamping(m_Options.damping);
+    m_Evolution->SetTimeStep(m_Options.timeStep);
+    m_Evolution->SetStepsPerDeformation(m_Options.steps);
+    m_Evolution->SetCellSize(m_CellSize);
+    m_Evolution->SetFreezingTemperature(m_Options.freeze);
+    m_Evolution->SetMaximumDeformations(m_Options.maxDeformations);
+    m_Evolution->SetPreserveTopology(m_Options.topology == "preserve");
+  }
+
+  void
+  WriteOutputs(std::chrono::steady_clock::time_point start)
+  {
+    PendingFiles pending;
+    const auto * model = m_Evolution->GetModel();
+    if constexpr (D == 2)
+    {
+      WriteMesh(
+        itk::TopologyAdaptiveModelMesh<2>::BuildPlanar(*model), true, m_Options.mesh, pending.Reserve(m_Options.mesh));
+    }
+    else
+    {
+      WriteMesh(m_Evolution->GetOutput(), false, m_Options.mesh, pending.Reserve(m_Options.mesh));
+    }
+    if (!m_Options.label.empty())
+    {
+      auto writer = itk::ImageFileWriter<LabelImageType>::New();
+      writer->SetInput(m_Evolution->GetLabelImage());
+      writer->SetFileName(pending.Reserve(m_Options.label));
+      writer->UseCompressionOn();
+      writer->Update();
+    }
+    if (!m_Options.overlay.empty())
+    {
+      WritePicture(Overlay(), pending.Reserve(m_Options.overlay));
+    }
+    const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (!m_Options.report.empty())
+    {
+      std::ofstream out(pending.Reserve(m_Options.report));
+      out << Report(total);
+      if (!out)
+      {
+        throw std::runtime_error("cannot write " + m_Options.report);
+      }
+    }
+    pending.Commit();
+    if (!m_Options.quiet)
+    {
+      std::cerr << "tsurfaces: " << m_Evolution->GetDeformationSteps() << " deformation steps"
+                << (m_Evolution->GetConverged() ? " (converged)" : " (stopped at --max-deformations)") << ", "
+                << m_Measures.components << (D == 2 ? " contours" : " surfaces") << ", " << std::fixed
+                << std::setprecision(2) << total << " s" << std::endl;
+    }
+  }
+
+  std::string
+  Report(double totalSeconds) const
+  {
+    const auto *       model = m_Evolution->GetModel();
+    std::ostringstream json;
+    json << "{\n";
+    json << "  \"dimension\": " << D << ",\n";
+    json << "  \"input\": \"" << m_Options.input << "\",\n";
+    json << "  \"cell_size\": " << JsonNumber(m_CellSize) << ",\n";
+    json << "  \"deformation_steps\": " << m_Evolution->GetDeformationSteps() << ",\n";
+    json << "  \"converged\": " << (m_Evolution->GetConverged() ? "true" : "false") << ",\n";
+    json << "  \"seconds\": { \"total\": " << JsonNumber(totalSeconds)
+         << ", \"evolution\": " << JsonNumber(m_EvolutionSeconds) << " },\n";
+    json << "  \"nodes\": " << model->GetNumberOfNodes() << ",\n";
+    json << "  \"elements\": " << model->GetNumberOfElements() << ",\n";
+    json << "  \"components\": " << m_Measures.components << ",\n";
+    if constexpr (D == 2)
+    {
+      json << "  \"contours\": " << m_Measures.components << ",\n";
+      json << "  \"holes\": " << m_Measures.holes << ",\n";
+      json << "  \"area\": " << JsonNumber(m_Measures.measure) << ",\n";
+      json << "  \"perimeter\": " << JsonNumber(m_Measures.boundaryMeasure) << ",\n";
+    }
+    else
+    {
+      json << "  \"euler_characteristic\": " << m_Measures.eulerCharacteristic << ",\n";
+      json << "  \"genus\": " << m_Measures.holes << ",\n";
+      json << "  \"volume\": " << JsonNumber(m_Measures.measure) << ",\n";
+      json << "  \"surface_area\": " << JsonNumber(m_Measures.boundaryMeasure) << ",\n";
+    }
+    json << "  \"closed_manifold_oriented\": "
+         << (m_Measures.closed && m_Measures.manifold && m_Measures.oriented ? "true" : "false") << ",\n";
+    json << "  \"clamped_node_steps\": " << m_Evolution->GetClampedNodeSteps() << ",\n";
+    json << "  \"intensity_model\": { ";
+    if (m_Options.threshold)
+    {
+      json << "\"type\": \"threshold\", \"threshold\": " << JsonNumber(*m_Options.threshold);
+    }
+    else
+    {
+      json << "\"type\": \"statistics\", \"mean\": " << JsonNumber(m_Speed->GetMean())
+           << ", \"stddev\": " << JsonNumber(m_Speed->GetStandardDeviation()) << ", \"k\": " << JsonNumber(m_Options.k)
+           << ", \"estimated\": " << (m_Options.estimateStatistics ? "true" : "false");
+    }
+    json << " },\n";
+    json << "  \"parameters\": { \"edge_weight\": " << JsonNumber(m_Options.edgeWeight)
+         << ", \"inflation\": " << JsonNumber(m_Options.inflation) << ", \"tension\": " << JsonNumber(m_Options.tension)
+         << ", \"rigidity\": " << JsonNumber(m_Options.rigidity) << ", \"damping\": " << JsonNumber(m_Options.damping)
+         << ", \"time_step\": " << JsonNumber(m_Options.timeStep) << ", \"steps\": " << m_Options.steps
+         << ", \"edge_sigma\": " << JsonNumber(m_EdgeSigma) << ", \"intensity_sigma\": " << JsonNumber(m_IntensitySigma)
+         << ", \"seed_radius\": " << JsonNumber(m_SeedRadius) << ", \"max_deformations\": " << m_Options.maxDeformations
+         << ", \"freeze\": " << m_Options.freeze << ", \"topology\": \"" << m_Options.topology
+         << "\", \"shrink\": " << (m_Options.shrink ? "true" : "false") << ", \"seeds\": " << m_Seeds.size() << " }\n";
+    json << "}\n";
+    return json.str();
+  }
+
+  /** Grey values of the image mapped to 0..255 between its 1st and 99th percentile. */
+  std::pair<double, double>
+  DisplayRange() const
+  {
+    std::vector<float> values(m_Image->GetBufferPointer(),
+                              m_Image->GetBufferPointer() + m_Image->GetBufferedRegion().GetNumberOfPixels());
+    std::nth_element(values.begin(), values.begin() + values.size() / 100, values.end());
+    const double low = values[values.size() / 100];
+    std::nth_element(values.begin(), values.begin() + values.size() * 99 / 100, values.end());
+    const double high = values[values.size() * 99 / 100];
+    return { low, high > low ? high : low + 1.0 };
+  }
+
+  /** 2D: the contours over the image. 3D: three orthogonal slices through the model's centre, side by
+   * side, with the model's cross-sections outlined. Pixels are resampled to square physical size. */
+  RGBImage::Pointer
+  Overlay() const
+  {
+    const auto                    range = DisplayRange();
+    const auto                    labels = m_Evolution->GetLabelImage();
+    const auto                    size = m_Image->GetLargestPossibleRegion().GetSize();
+    typename ImageType::IndexType centre;
+    ModelCentre(centre);
+    // Each panel shows two axes (u, v) of the volume at the centre's index on the third.
+    std::vector<std::array<unsigned int, 2>> panels;
+    if (D == 2)
+    {
+      panels.push_back({ 0, 1 });
+    }
+    else
+    {
+      panels = { { 0, 1 }, { 0, 2 }, { 1, 2 } };
+    }
+    const auto   spacing = m_Image->GetSpacing();
+    const double pixel = m_SmallestSpacing;
+    unsigned int width = 0, height = 0;
+    for (const auto & axes : panels)
+    {
+      width += static_cast<unsigned int>(std::ceil(size[axes[0]] * spacing[axes[0]] / pixel)) + 4;
+      height = std::max(height, static_cast<unsigned int>(std::ceil(size[axes[1]] * spacing[axes[1]] / pixel)));
+    }
+    auto               picture = RGBImage::New();
+    RGBImage::SizeType pictureSize = { { width, height } };
+    picture->SetRegions(pictureSize);
+    picture->Allocate();
+    RGBPixel black;
+    black.Fill(0);
+    picture->FillBuffer(black);
+    unsigned int left = 0;
+    for (const auto & axes : panels)
+    {
+      const unsigned int panelWidth = static_cast<unsigned int>(std::ceil(size[axes[0]] * spacing[axes[0]] / pixel));
+      const unsigned int panelHeight = static_cast<unsigned int>(std::ceil(size[axes[1]] * spacing[axes[1]] / pixel));
+      for (unsigned int y = 0; y < panelHeight; ++y)
+      {
+        for (unsigned int x = 0; x < panelWidth; ++x)
+        {
+          typename ImageType::IndexType index = centre;
+          index[axes[0]] = std::min<long>(size[axes[0]] - 1, static_cast<long>(x * pixel / spacing[axes[0]]));
+          index[axes[1]] = std::min<long>(size[axes[1]] - 1, static_cast<long>(y * pixel / spacing[axes[1]]));
+          const double grey = std::min(
+            255.0, std::max(0.0, 255.0 * (m_Image->GetPixel(index) - range.first) / (range.second - range.first)));
+          RGBPixel colour;
+          colour.Fill(static_cast<unsigned char>(grey));
+          const unsigned char label = labels->GetPixel(index);
+          if (label != 0 && IsLabelBoundary(labels, index, axes))
+          {
+            colour.Set(255, 220, 0);
+          }
+          else if (label != 0)
+          {
+            colour.Set(static_cast<unsigned char>(0.7 * grey),
+                       static_cast<unsigned char>(0.7 * grey + 50),
+                       static_cast<unsigned char>(0.7 * grey + 76));
+          }
+          picture->SetPixel({ { static_cast<long>(left + x), static_cast<long>(panelHeight - 1 - y) } }, colour);
+        }
+      }
+      left += panelWidth + 4;
+    }
+    return picture;
+  }
+
+  static bool
+  IsLabelBoundary(const LabelImageType *                     labels,
+                  const typename LabelImageType::IndexType & index,
+                  const std::array<unsigned int, 2> &        axes)
+  {
+    const auto region = labels->GetLargestPossibleRegion();
+    for (const unsigned int axis : axes)
+    {
+      for (const int step : { -1, 1 })
+      {
+        auto neighbour = index;
+        neighbour[axis] += step;
+        if (!region.IsInside(neighbour) || labels->GetPixel(neighbour) != labels->GetPixel(index))
+        {
+          return true;
+        }
+      }
+    }
+    return false;
+  }
+
+  /** The voxel nearest the centroid of the model's nodes. */
+  void
+  ModelCentre(typename ImageType::IndexType & centre) const
+  {
+    const auto * mesh = m_Evolution->GetOutput();
+    PointType    centroid;
+    centroid.Fill(0.0);
+    for (auto it = mesh->GetPoints()->Begin(); it != mesh->GetPoints()->End(); ++it)
+    {
+      for (unsigned int axis = 0; axis < D; ++axis)
+      {
+        centroid[axis] += it.Value()[axis] / mesh->GetNumberOfPoints();
+      }
+    }
+    m_Image->TransformPhysicalPointToIndex(centroid, centre);
+    const auto region = m_Image->GetLargestPossibleRegion();
+    for (unsigned int axis = 0; axis < D; ++axis)
+    {
+      centre[axis] = std::min<long>(std::max<long>(centre[axis], region.GetIndex(axis)),
+                                    region.GetIndex(axis) + region.GetSize(axis) - 1);
+    }
+  }
+
+  const Options &                       m_Options;
+  typename ImageType::Pointer           m_Image;
+  typename LabelImageType::Pointer      m_SeedMask;
+  std::vector<PointType>                m_Seeds;
+  double                                m_SmallestSpacing{ 1.0 };
+  double                                m_CellSize{ 1.0 };
+  double                                m_SeedRadius{ 2.0 };
+  double                                m_EdgeSigma{ 1.0 };
+  double                                m_IntensitySigma{ 0.0 };
+  double                                m_EvolutionSeconds{ 0.0 };
+  typename SpeedFilterType::Pointer     m_Speed;
+  typename EdgeFilterType::Pointer      m_Edge;
+  typename EvolutionFilterType::Pointer m_Evolution;
+  Measures                              m_Measures;
+};
+
+unsigned int
+ImageDimensionOf(const std::string & path)
+{
+  auto io = itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::ImageIOFactory::IOFileModeEnum::ReadMode);
+  if (!io)
+  {
+    std::ifstream probe(path);
+    throw std::runtime_error(probe ? "cannot read " + path + ": not an image format ITK knows"
+                                   : "cannot open " + path + ": no such readable file");
+  }
+  io->SetFileName(path);
+  io->ReadImageInformation();
+  unsigned int dimension = io->GetNumberOfDimensions();
+  // Trailing axes of length 1 (a 2D slice stored as 3D) do not count.
+  while (dimension > 2 && io->GetDimensions(dimension - 1) == 1)
+  {
+    --dimension;
+  }
+  return dimension;
+}
+
+} // namespace tsurfaces
+
+int
+main(int argc, char * argv[])
+{
+  using namespace tsurfaces;
+  Options options;
+  try
+  {
+    options = ParseCommandLine(argc, argv);
+  }
+  catch (const UsageError & error)
+  {
+    if (std::string(error.what()).empty())
+    {
+      std::cout << UsageText();
+      return argc > 1 ? 0 : 2;
+    }
+    std::cerr << "tsurfaces: " << error.what() << "\n" << UsageText();
+    return 2;
+  }
+  try
+  {
+    if (options.threads > 0)
+    {
+      itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(options.threads);
+    }
+    const unsigned int dimension = ImageDimensionOf(options.input);
+    if (dimension == 2)
+    {
+      Segmentation<2>(options).Run();
+    }
+    else if (dimension == 3)
+    {
+      Segmentation<3>(options).Run();
+    }
+    else
+    {
+      throw std::runtime_error("the image " + options.input + " is " + std::to_string(dimension) +
+                               "D; tsurfaces segments 2D and 3D images");
+    }
+  }
+  catch (const UsageError & error)
+  {
+    std::cerr << "tsurfaces: " << error.what() << std::endl;
+    return 2;
+  }
+  catch (const itk::ExceptionObject & error)
+  {
+    std::cerr << "tsurfaces: " << error.GetDescription() << std::endl;
+    return 1;
+  }
+  catch (const std::exception & error)
+  {
+    std::cerr << "tsurfaces: " << error.what() << std::endl;
+    return 1;
+  }
+  return 0;
+}
