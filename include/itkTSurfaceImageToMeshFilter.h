@@ -124,8 +124,8 @@ public:
   /** gamma: damping (thesis eq. 4.7). Range (0, 100]; default 1. */
   itkSetMacro(Damping, double);
   itkGetConstMacro(Damping, double);
-  /** Delta t: the time step. 0 (default) picks the step at which the largest possible force moves a node
-   * half a cell per deformation step. */
+  /** Delta t: the time step. 0 (default) picks the step at which the larger of inflation and edge force
+   * moves a node 0.9 cell per deformation step. */
   itkSetMacro(TimeStep, double);
   itkGetConstMacro(TimeStep, double);
   /** N: time steps per deformation step (thesis 4.3.2). Range [1, 100]; default 4. */

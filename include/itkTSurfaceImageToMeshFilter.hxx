@@ -290,9 +290,10 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::ChooseTimeStep(const ModelT
   {
     return m_TimeStep;
   }
-  // The inflation and the normalised edge force are bounded by q and p; half a cell per deformation step.
+  // The inflation and the normalised edge force are bounded by q and p: the larger of the two moves a node
+  // 0.9 cell per deformation step; the engine clamps the rare sum of both to one cell.
   const double cell = model.GetGrid().GetCellSize()[0];
-  return 0.5 * cell * m_Damping / (m_StepsPerDeformation * (m_InflationWeight + m_EdgeWeight + 1e-12));
+  return 0.9 * cell * m_Damping / (m_StepsPerDeformation * std::max(m_InflationWeight, m_EdgeWeight));
 }
 
 template <typename TSpeedImage, typename TForceImage>

@@ -326,6 +326,86 @@ private:
   };
   using NodeKey = std::uint64_t;
 
+  /** Phase 1 results: an open-addressing table from (edge, model) to the extreme crossing parameters,
+   * reused from step to step; a step's work is proportional to the crossings it records. */
+  class CrossingTable
+  {
+  public:
+    EdgeCrossings &
+    operator[](std::uint64_t key)
+    {
+      if (2 * (m_Used.size() + 1) > m_Keys.size())
+      {
+        Grow();
+      }
+      std::size_t slot = Slot(key);
+      while (m_Keys[slot] != Empty && m_Keys[slot] != key)
+      {
+        slot = (slot + 1) & (m_Keys.size() - 1);
+      }
+      if (m_Keys[slot] == Empty)
+      {
+        m_Keys[slot] = key;
+        m_Values[slot] = EdgeCrossings{};
+        m_Used.push_back(slot);
+      }
+      return m_Values[slot];
+    }
+    const EdgeCrossings *
+    Find(std::uint64_t key) const
+    {
+      if (m_Keys.empty())
+      {
+        return nullptr;
+      }
+      for (std::size_t slot = Slot(key); m_Keys[slot] != Empty; slot = (slot + 1) & (m_Keys.size() - 1))
+      {
+        if (m_Keys[slot] == key)
+        {
+          return &m_Values[slot];
+        }
+      }
+      return nullptr;
+    }
+    void
+    Clear()
+    {
+      for (const std::size_t slot : m_Used)
+      {
+        m_Keys[slot] = Empty;
+      }
+      m_Used.clear();
+    }
+
+  private:
+    static constexpr std::uint64_t Empty = ~std::uint64_t{ 0 };
+    std::size_t
+    Slot(std::uint64_t key) const
+    {
+      // Fibonacci hashing spreads the packed edge keys, whose low bits are structured.
+      return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> 20) & (m_Keys.size() - 1);
+    }
+    void
+    Grow()
+    {
+      std::vector<std::uint64_t> keys;
+      std::vector<EdgeCrossings> values;
+      keys.swap(m_Keys);
+      values.swap(m_Values);
+      m_Keys.assign(std::max<std::size_t>(1024, 2 * keys.size()), Empty);
+      m_Values.resize(m_Keys.size());
+      const std::vector<std::size_t> used = std::move(m_Used);
+      m_Used.clear();
+      for (const std::size_t slot : used)
+      {
+        (*this)[keys[slot]] = values[slot];
+      }
+    }
+    std::vector<std::uint64_t> m_Keys;
+    std::vector<EdgeCrossings> m_Values;
+    std::vector<std::size_t>   m_Used;
+  };
+
   /** \name Labels */
   ///@{
   bool
@@ -363,7 +443,7 @@ private:
   void
   DestroyNodeIfUnused(NodeIdentifier node);
   void
-  Activate(SimplexKey simplex, SimplexRecord & record);
+  Activate(SimplexRecord & record);
   void
   Deactivate(SimplexRecord & record);
   /** Places a node at parameter t (from the inside end) along its edge, within the edge margin. */
@@ -415,18 +495,18 @@ private:
   std::vector<Element>                          m_Elements{};
   std::vector<ElementIdentifier>                m_FreeElements{};
   std::unordered_map<SimplexKey, SimplexRecord> m_Simplices{};
-  std::vector<SimplexKey>                       m_ActiveSimplices{};
+  std::vector<SimplexRecord *>                  m_ActiveSimplices{};
 
   /** Working state of the current deformation step. */
   ActiveFront                    m_Front{};
   std::vector<GridPointType>     m_FrontStartGridPositions{};
   std::vector<ElementIdentifier> m_SweptElements{};
   /** Per element: its index among the swept elements of the current step, else NotInFront. */
-  std::vector<std::uint32_t>                       m_ElementFrontIndex{};
-  std::vector<std::uint8_t>                        m_Clamped{};
-  std::vector<NodeIdentifier>                      m_PossiblyUnusedNodes{};
-  std::unordered_map<std::uint64_t, EdgeCrossings> m_Crossings{};
-  std::size_t                                      m_DeformationStepsDone{ 0 };
+  std::vector<std::uint32_t>  m_ElementFrontIndex{};
+  std::vector<std::uint8_t>   m_Clamped{};
+  std::vector<NodeIdentifier> m_PossiblyUnusedNodes{};
+  CrossingTable               m_Crossings{};
+  std::size_t                 m_DeformationStepsDone{ 0 };
 };
 
 } // end namespace itk

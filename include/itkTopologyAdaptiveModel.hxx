@@ -543,7 +543,7 @@ TopologyAdaptiveModel<VDimension>::RebuildSimplex(SimplexKey simplex, std::vecto
   stored = record;
   stored.age = 0;
   stored.activeSlot = NotInFront;
-  Activate(simplex, stored);
+  Activate(stored);
 }
 
 template <unsigned int VDimension>
@@ -678,12 +678,13 @@ TopologyAdaptiveModel<VDimension>::DestroyNodeIfUnused(NodeIdentifier id)
 
 template <unsigned int VDimension>
 void
-TopologyAdaptiveModel<VDimension>::Activate(SimplexKey simplex, SimplexRecord & record)
+TopologyAdaptiveModel<VDimension>::Activate(SimplexRecord & record)
 {
+  // Records live in an unordered_map, whose elements keep their addresses.
   if (record.activeSlot == NotInFront)
   {
     record.activeSlot = static_cast<std::uint32_t>(m_ActiveSimplices.size());
-    m_ActiveSimplices.push_back(simplex);
+    m_ActiveSimplices.push_back(&record);
   }
 }
 
@@ -696,12 +697,12 @@ TopologyAdaptiveModel<VDimension>::Deactivate(SimplexRecord & record)
     return;
   }
   const std::uint32_t slot = record.activeSlot;
-  const SimplexKey    moved = m_ActiveSimplices.back();
+  SimplexRecord *     moved = m_ActiveSimplices.back();
   m_ActiveSimplices[slot] = moved;
   m_ActiveSimplices.pop_back();
   if (slot < m_ActiveSimplices.size())
   {
-    m_Simplices[moved].activeSlot = slot;
+    moved->activeSlot = slot;
   }
   record.activeSlot = NotInFront;
 }
@@ -804,9 +805,9 @@ TopologyAdaptiveModel<VDimension>::Deform(const VelocityFunctionType & velocity,
   statistics.fallbackNodes = ReattachNodesToEdges(rebuild.first);
   ReleaseFront();
   statistics.activeElements = 0;
-  for (const SimplexKey simplex : m_ActiveSimplices)
+  for (const SimplexRecord * record : m_ActiveSimplices)
   {
-    statistics.activeElements += m_Simplices.find(simplex)->second.numberOfElements;
+    statistics.activeElements += record->numberOfElements;
   }
   ++m_DeformationStepsDone;
   this->Modified();
@@ -829,9 +830,9 @@ TopologyAdaptiveModel<VDimension>::GatherActiveFront()
     }
   };
   // Moving nodes: those of the elements in active simplices.
-  for (const SimplexKey simplex : m_ActiveSimplices)
+  for (const SimplexRecord * active : m_ActiveSimplices)
   {
-    const SimplexRecord & record = m_Simplices.find(simplex)->second;
+    const SimplexRecord & record = *active;
     for (unsigned int e = 0; e < record.numberOfElements; ++e)
     {
       for (const NodeIdentifier id : m_Elements[record.elements[e]].nodes)
@@ -948,7 +949,9 @@ TopologyAdaptiveModel<VDimension>::ComputeFrontNormals()
       else
       {
         const auto second = front.Positions[nodes[2]] - front.Positions[nodes[0]];
-        sum += CrossProduct(first, second);
+        sum[0] += first[1] * second[2] - first[2] * second[1];
+        sum[1] += first[2] * second[0] - first[0] * second[2];
+        sum[2] += first[0] * second[1] - first[1] * second[0];
       }
     }
     const double length = sum.GetNorm();
@@ -1010,7 +1013,7 @@ void
 TopologyAdaptiveModel<VDimension>::RecordGridEdgeCrossings()
 {
   using namespace TopologyAdaptiveModelDetail;
-  m_Crossings.clear();
+  m_Crossings.Clear();
   const auto & counts = m_Grid.GetNumberOfVertices();
   for (const ElementIdentifier id : m_SweptElements)
   {
@@ -1159,12 +1162,12 @@ TopologyAdaptiveModel<VDimension>::ReattachNodesToEdges(const std::vector<NodeId
 {
   std::size_t fallbacks = 0;
   auto        reattach = [this, &fallbacks](Node & node, bool isNew) {
-    const std::uint64_t key = (node.edge << 8) | node.model;
-    const auto          found = m_Crossings.find(key);
-    if (found != m_Crossings.end())
+    const std::uint64_t   key = (node.edge << 8) | node.model;
+    const EdgeCrossings * found = m_Crossings.Find(key);
+    if (found != nullptr)
     {
       // Of several crossings keep the one nearest the unburned end (thesis 4.3.2, phase 1).
-      const double t = node.insideEndIsLower ? found->second.highest : 1.0 - found->second.lowest;
+      const double t = node.insideEndIsLower ? found->highest : 1.0 - found->lowest;
       PlaceNodeOnEdge(node, t);
       return;
     }
@@ -1362,7 +1365,7 @@ TopologyAdaptiveModel<VDimension>::UpdateTemperatures()
   // Every active simplex ages by one step; those rebuilt afterwards restart at zero.
   for (std::size_t slot = m_ActiveSimplices.size(); slot-- > 0;)
   {
-    SimplexRecord & record = m_Simplices.find(m_ActiveSimplices[slot])->second;
+    SimplexRecord & record = *m_ActiveSimplices[slot];
     ++record.age;
     if (m_FreezingTemperature > 0 && record.age >= m_FreezingTemperature)
     {

@@ -191,6 +191,53 @@ WriteVtp(const SurfaceMesh * mesh, const std::string & path)
   }
 }
 
+/** Legacy VTK PolyData (ASCII): ITK 5.2's mesh writer takes seconds for a brain-sized surface. */
+inline void
+WriteVtkLegacy(const SurfaceMesh * mesh, const std::string & path)
+{
+  std::ofstream out(path);
+  const bool    lines = mesh->GetNumberOfCells() > 0 && mesh->GetCells()->Begin().Value()->GetNumberOfPoints() == 2;
+  const auto    points = mesh->GetNumberOfPoints();
+  const auto    cells = mesh->GetNumberOfCells();
+  const unsigned int perCell = lines ? 2 : 3;
+  out << "# vtk DataFile Version 3.0\ntsurfaces " << (lines ? "T-snake contours" : "T-surface")
+      << "\nASCII\nDATASET POLYDATA\nPOINTS " << points << " double\n";
+  out.precision(12);
+  for (std::size_t i = 0; i < points; ++i)
+  {
+    const auto p = mesh->GetPoint(i);
+    out << p[0] << " " << p[1] << " " << p[2] << "\n";
+  }
+  out << (lines ? "LINES " : "POLYGONS ") << cells << " " << cells * (perCell + 1) << "\n";
+  for (auto it = mesh->GetCells()->Begin(); it != mesh->GetCells()->End(); ++it)
+  {
+    out << perCell;
+    for (auto id = it.Value()->PointIdsBegin(); id != it.Value()->PointIdsEnd(); ++id)
+    {
+      out << " " << *id;
+    }
+    out << "\n";
+  }
+  out << "POINT_DATA " << points << "\nSCALARS model double 1\nLOOKUP_TABLE default\n";
+  for (std::size_t i = 0; i < points; ++i)
+  {
+    double value = 0.0;
+    mesh->GetPointData(i, &value);
+    out << value << "\n";
+  }
+  out << "CELL_DATA " << cells << "\nSCALARS model double 1\nLOOKUP_TABLE default\n";
+  for (std::size_t i = 0; i < cells; ++i)
+  {
+    double value = 0.0;
+    mesh->GetCellData(i, &value);
+    out << value << "\n";
+  }
+  if (!out)
+  {
+    throw std::runtime_error("cannot write " + path);
+  }
+}
+
 /** Writes a surface (3D) or planar-contour (2D, z = 0) mesh by the extension of `destination`. */
 inline void
 WriteMesh(const SurfaceMesh * mesh, bool contours, const std::string & destination, const std::string & path)
@@ -210,7 +257,12 @@ WriteMesh(const SurfaceMesh * mesh, bool contours, const std::string & destinati
     WriteVtp(mesh, path);
     return;
   }
-  if (extension != ".vtk" && (contours || (extension != ".obj" && extension != ".off" && extension != ".gii")))
+  if (extension == ".vtk")
+  {
+    WriteVtkLegacy(mesh, path);
+    return;
+  }
+  if (contours || (extension != ".obj" && extension != ".off" && extension != ".gii"))
   {
     throw std::runtime_error("cannot write a " + std::string(contours ? "contour" : "surface") + " mesh as '" +
                              extension + "'; use " + (contours ? ".vtk or .vtp" : ".vtk, .vtp, .stl, .obj, .off"));

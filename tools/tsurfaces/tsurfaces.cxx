@@ -96,6 +96,14 @@ JsonNumber(double value)
   return text.str();
 }
 
+using Clock = std::chrono::steady_clock;
+
+inline double
+SecondsSince(Clock::time_point start)
+{
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
 template <unsigned int D>
 class Segmentation
 {
@@ -113,11 +121,16 @@ public:
   void
   Run()
   {
-    const auto start = std::chrono::steady_clock::now();
+    const auto start = Clock::now();
     ReadAndCheckImage();
     PrepareSeeds();
     BuildPipeline();
-    const auto evolutionStart = std::chrono::steady_clock::now();
+    m_ReadSeconds = SecondsSince(start);
+    const auto filtersStart = Clock::now();
+    m_Speed->Update();
+    m_Edge->Update();
+    m_FiltersSeconds = SecondsSince(filtersStart);
+    const auto evolutionStart = Clock::now();
     auto       progress = ProgressBar::New();
     if (!m_Options.quiet && isatty(STDERR_FILENO))
     {
@@ -125,9 +138,8 @@ public:
     }
     m_Evolution->Update();
     progress->Finish();
-    m_EvolutionSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - evolutionStart).count();
-    const auto mesh = m_Evolution->GetOutput();
-    m_Measures = itk::TopologyAdaptiveMeshMeasures<D>::Compute(mesh);
+    m_EvolutionSeconds = SecondsSince(evolutionStart);
+    m_Measures = itk::TopologyAdaptiveMeshMeasures<D>::Compute(m_Evolution->GetOutput());
     WriteOutputs(start);
   }
 
@@ -292,7 +304,7 @@ private:
   }
 
   void
-  WriteOutputs(std::chrono::steady_clock::time_point start)
+  WriteOutputs(Clock::time_point start)
   {
     PendingFiles pending;
     const auto * model = m_Evolution->GetModel();
@@ -317,7 +329,7 @@ private:
     {
       WritePicture(Overlay(), pending.Reserve(m_Options.overlay));
     }
-    const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double total = SecondsSince(start);
     if (!m_Options.report.empty())
     {
       std::ofstream out(pending.Reserve(m_Options.report));
@@ -349,7 +361,10 @@ private:
     json << "  \"deformation_steps\": " << m_Evolution->GetDeformationSteps() << ",\n";
     json << "  \"converged\": " << (m_Evolution->GetConverged() ? "true" : "false") << ",\n";
     json << "  \"seconds\": { \"total\": " << JsonNumber(totalSeconds)
-         << ", \"evolution\": " << JsonNumber(m_EvolutionSeconds) << " },\n";
+         << ", \"evolution\": " << JsonNumber(m_EvolutionSeconds) << ", \"reading\": " << JsonNumber(m_ReadSeconds)
+         << ", \"force_images\": " << JsonNumber(m_FiltersSeconds)
+         << ", \"outputs\": " << JsonNumber(totalSeconds - m_ReadSeconds - m_FiltersSeconds - m_EvolutionSeconds)
+         << " },\n";
     json << "  \"nodes\": " << model->GetNumberOfNodes() << ",\n";
     json << "  \"elements\": " << model->GetNumberOfElements() << ",\n";
     json << "  \"components\": " << m_Measures.components << ",\n";
@@ -531,6 +546,8 @@ private:
   double                                m_EdgeSigma{ 1.0 };
   double                                m_IntensitySigma{ 0.0 };
   double                                m_EvolutionSeconds{ 0.0 };
+  double                                m_ReadSeconds{ 0.0 };
+  double                                m_FiltersSeconds{ 0.0 };
   typename SpeedFilterType::Pointer     m_Speed;
   typename EdgeFilterType::Pointer      m_Edge;
   typename EvolutionFilterType::Pointer m_Evolution;
