@@ -22,9 +22,11 @@
 //   TSurfacesPeers threshold-levelset INPUT LABEL --seed X,Y[,Z] [--seed ...] --seed-radius R
 //       (--lower L --upper U | --mean M --stddev S [--k K])
 //       [--propagation 1] [--curvature 1] [--iterations N] [--max-rms E] [--threads T]
+//       [--stall-interval 50] [--stall-tolerance 2] [--stall-fraction 1e-4]
 //   TSurfacesPeers geodesic-levelset INPUT LABEL --seed ... --seed-radius R --sigma S
 //       (--alpha A --beta B | --edge-gradient K1) [--propagation 2] [--curvature 1] [--advection 1]
-//       [--diffusion-iterations 5] [--iterations N] [--max-rms E] [--threads T]
+//       [--diffusion-iterations 5] [--iterations N] [--max-rms E] [--threads T] [--stall-...]
+//       [--feature-output SPEED_IMAGE]
 //   TSurfacesPeers info INPUT [--seed ...]
 //
 // threshold-levelset: itk::ThresholdSegmentationLevelSetImageFilter with thresholds [L, U] (or
@@ -44,7 +46,11 @@
 //
 // The last line of stdout is one JSON object: seconds (wall time of the segmentation, from the initial
 // level set to the thresholded output; reading and writing excluded), iterations, the final RMS change
-// and whether the run stopped on the RMS rule (converged) rather than on the iteration cap.
+// and how the run stopped: "rms" (ITK's rule, the RMS change of an iteration below --max-rms),
+// "stalled" (every --stall-interval iterations the inside set is compared with the previous check; it
+// stops when at most max(--stall-tolerance, --stall-fraction x inside voxels) voxels changed at two
+// checks in a row; on noisy images the RMS change of the active layer stays well above any small
+// --max-rms after the front has stopped) or "iterations" (the cap: not converged).
 // Errors: one line on stderr, exit code 2 for usage errors, 1 for failures.
 
 #include "itkBinaryThresholdImageFilter.h"
@@ -88,9 +94,11 @@ constexpr const char * UsageText =
   "  TSurfacesPeers threshold-levelset INPUT LABEL --seed X,Y[,Z] [--seed ...] --seed-radius R\n"
   "      (--lower L --upper U | --mean M --stddev S [--k K])\n"
   "      [--propagation 1] [--curvature 1] [--iterations N] [--max-rms E] [--threads T]\n"
+  "      [--stall-interval 50] [--stall-tolerance 2] [--stall-fraction 1e-4]\n"
   "  TSurfacesPeers geodesic-levelset INPUT LABEL --seed ... --seed-radius R [--sigma 1]\n"
   "      (--alpha A --beta B | --edge-gradient K1) [--propagation 2] [--curvature 1] [--advection 1]\n"
-  "      [--diffusion-iterations 5] [--iterations N] [--max-rms E] [--threads T]\n"
+  "      [--diffusion-iterations 5] [--conductance 9] [--iterations N] [--max-rms E] [--threads T]\n"
+  "      [--stall-interval 50] [--stall-tolerance 2] [--stall-fraction 1e-4] [--feature-output IMAGE]\n"
   "  TSurfacesPeers info INPUT [--seed X,Y[,Z] ...]\n";
 
 /** The command line after the subcommand: positional arguments, repeatable seeds, and `--name value`. */
@@ -226,6 +234,84 @@ SecondsSince(Clock::time_point start)
 {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
+
+/** A level-set filter that also stops when its segmentation has stalled.
+ *
+ * ITK's filters stop when the RMS change of the level set in an iteration falls below
+ * MaximumRMSError, or at NumberOfIterations. On noisy images the RMS change of the sparse field's
+ * active layer does not fall to a small value once the front has stopped: values keep oscillating
+ * around a fixed zero set. This adds a third rule: every StallInterval iterations the inside set
+ * (level set <= 0) is compared with the one of the previous check; when at most
+ * max(StallTolerance, StallFraction x inside voxels) voxels changed, twice in a row, the evolution has
+ * stalled. The check costs one pass over the
+ * output per interval (well under 1% of an iteration's cost per iteration). */
+template <typename TBase>
+class StallAwareLevelSet : public TBase
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(StallAwareLevelSet);
+  using Self = StallAwareLevelSet;
+  using Superclass = TBase;
+  using Pointer = itk::SmartPointer<Self>;
+  itkNewMacro(Self);
+
+  unsigned int StallInterval{ 50 };
+  double       StallTolerance{ 2.0 };
+  double       StallFraction{ 1e-4 };
+  /** "rms", "iterations" or "stalled" once the evolution has stopped. */
+  std::string         StopReason{};
+  std::vector<size_t> ChangedVoxels{};
+  size_t              InsideVoxels{ 0 };
+
+protected:
+  StallAwareLevelSet() = default;
+  ~StallAwareLevelSet() override = default;
+
+  bool
+  Halt() override
+  {
+    const itk::IdentifierType elapsed = this->GetElapsedIterations();
+    if (Superclass::Halt())
+    {
+      StopReason = elapsed >= this->GetNumberOfIterations() ? "iterations" : "rms";
+      return true;
+    }
+    if (StallInterval == 0 || elapsed == 0 || elapsed % StallInterval != 0)
+    {
+      return false;
+    }
+    const auto * output = this->GetOutput();
+    const size_t count = output->GetBufferedRegion().GetNumberOfPixels();
+    const auto * values = output->GetBufferPointer();
+    if (m_Inside.size() != count)
+    {
+      m_Inside.assign(count, 2); // 2: no previous check yet, every voxel counts as changed
+    }
+    size_t changed = 0;
+    size_t inside = 0;
+    for (size_t i = 0; i < count; ++i)
+    {
+      const unsigned char now = values[i] <= 0 ? 1 : 0;
+      changed += now != m_Inside[i] ? 1 : 0;
+      inside += now;
+      m_Inside[i] = now;
+    }
+    ChangedVoxels.push_back(changed);
+    InsideVoxels = inside;
+    const double tolerance = std::max(StallTolerance, StallFraction * static_cast<double>(inside));
+    m_QuietChecks = static_cast<double>(changed) <= tolerance ? m_QuietChecks + 1 : 0;
+    if (m_QuietChecks >= 2)
+    {
+      StopReason = "stalled";
+      return true;
+    }
+    return false;
+  }
+
+private:
+  std::vector<unsigned char> m_Inside{};
+  unsigned int               m_QuietChecks{ 0 };
+};
 
 /** Everything one run produces, printed as the JSON line. */
 struct RunRecord
@@ -403,6 +489,9 @@ private:
     filter->SetNumberOfIterations(iterations);
     filter->SetMaximumRMSError(maximumRMS);
     filter->SetIsoSurfaceValue(0.0);
+    filter->StallInterval = static_cast<unsigned int>(m_Arguments.Number("stall-interval", 50));
+    filter->StallTolerance = m_Arguments.Number("stall-tolerance", 2.0);
+    filter->StallFraction = m_Arguments.Number("stall-fraction", 1e-4);
     const Clock::time_point evolutionStart = Clock::now();
     filter->Update();
     const double evolutionSeconds = SecondsSince(evolutionStart);
@@ -427,6 +516,16 @@ private:
     m_Record.Add("max_rms_error", maximumRMS);
     // The filter stops either on the RMS rule or on the cap; only the first is convergence.
     m_Record.AddBool("converged", used < iterations);
+    m_Record.AddText("stopped_by", filter->StopReason);
+    m_Record.Add("stall_interval", filter->StallInterval);
+    m_Record.Add("stall_tolerance", filter->StallTolerance);
+    m_Record.Add("stall_fraction", filter->StallFraction);
+    std::string history = "[";
+    for (size_t i = 0; i < filter->ChangedVoxels.size(); ++i)
+    {
+      history += (i == 0 ? "" : ", ") + std::to_string(filter->ChangedVoxels[i]);
+    }
+    m_Record.AddRaw("changed_voxels_per_interval", history + "]");
     m_Record.Add("propagation_scaling", filter->GetPropagationScaling());
     m_Record.Add("curvature_scaling", filter->GetCurvatureScaling());
     m_Record.Add("advection_scaling", filter->GetAdvectionScaling());
@@ -465,7 +564,7 @@ private:
       throw UsageError("the lower threshold must be below the upper one");
     }
 
-    using FilterType = itk::ThresholdSegmentationLevelSetImageFilter<RealImageType, RealImageType>;
+    using FilterType = StallAwareLevelSet<itk::ThresholdSegmentationLevelSetImageFilter<RealImageType, RealImageType>>;
     const Clock::time_point start = Clock::now();
     auto                    filter = FilterType::New();
     filter->SetInput(this->SeedLevelSet());
@@ -496,18 +595,18 @@ private:
     typename RealImageType::Pointer smoothed = m_Input;
     if (diffusionIterations > 0)
     {
-      // The Guide's smoothing: 5 iterations, conductance 9, time step 0.125 in 2D; halved per extra
-      // dimension and scaled by the smallest spacing to stay within the filter's stability bound.
-      auto   diffusion = itk::CurvatureAnisotropicDiffusionImageFilter<RealImageType, RealImageType>::New();
+      // The Guide's smoothing: 5 iterations, conductance 9, time step 0.125 in 2D. The filter warns
+      // above 0.5 / 2^D whatever the spacing; spacings below 1 lower the stable step further.
       double minimumSpacing = m_Input->GetSpacing()[0];
       for (unsigned int axis = 1; axis < VDimension; ++axis)
       {
         minimumSpacing = std::min(minimumSpacing, m_Input->GetSpacing()[axis]);
       }
+      auto diffusion = itk::CurvatureAnisotropicDiffusionImageFilter<RealImageType, RealImageType>::New();
       diffusion->SetInput(m_Input);
       diffusion->SetNumberOfIterations(diffusionIterations);
       diffusion->SetConductanceParameter(m_Arguments.Number("conductance", 9.0));
-      diffusion->SetTimeStep(minimumSpacing / std::pow(2.0, VDimension + 1.0));
+      diffusion->SetTimeStep(std::min(1.0, minimumSpacing) * 0.5 / std::pow(2.0, VDimension));
       diffusion->Update();
       smoothed = diffusion->GetOutput();
     }
@@ -569,7 +668,7 @@ private:
       writer->Update();
     }
 
-    using FilterType = itk::GeodesicActiveContourLevelSetImageFilter<RealImageType, RealImageType>;
+    using FilterType = StallAwareLevelSet<itk::GeodesicActiveContourLevelSetImageFilter<RealImageType, RealImageType>>;
     auto filter = FilterType::New();
     filter->SetInput(levelSet);
     filter->SetFeatureImage(sigmoid->GetOutput());

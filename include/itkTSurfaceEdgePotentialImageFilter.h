@@ -26,15 +26,15 @@ namespace itk
 {
 
 /** \class TSurfaceEdgePotentialImageFilter
- * \brief The edge force field of a T-snake / T-surface: the gradient of the potential P = -c |grad(G_sigma * I)|^2.
+ * \brief The edge force field of a T-snake / T-surface: -grad P for the potential P = -c |grad(G_sigma * I)|^2.
  *
- * Thesis eq. 2.5 and 4.6 (section 2.1 and 4.2.2). The potential is lowest on strong edges, so the force
- * p grad P on a model node pulls it towards the nearest gradient maximum. The Gaussian scale `Sigma` is in
- * physical units. Two normalisations make the default weights work on any intensity range:
- * c = 1 / max |grad(G_sigma * I)|^2, so that P lies in [-1, 0], and the force field is divided by its
- * largest magnitude, so that |grad P| <= 1 everywhere and the edge weight p compares directly with the
- * inflation weight q: with p slightly larger than q a strong edge stops the inflation and a weak one does
- * not.
+ * Thesis eq. 2.5 and 4.6 (section 2.1 and 4.2.2). The potential is lowest on strong edges; the force that
+ * descends it, -grad P = c grad |grad(G_sigma * I)|^2, pulls a node towards the nearest gradient maximum.
+ * (The OCR of eq. 4.6 loses the sign; attraction to edges needs the minus, which a test checks.) The Gaussian scale
+ * `Sigma` is in physical units. Two normalisations make the default weights work on any intensity range: c = 1 / max
+ * |grad(G_sigma * I)|^2, so that P lies in [-1, 0], and the force field is divided by its largest magnitude, so that
+ * its magnitude is at most 1 everywhere and the edge weight p compares directly with the inflation weight q: with p
+ * slightly larger than q a strong edge stops the inflation and a weak one does not.
  *
  * The output is a covariant-vector image in physical space (origin, spacing and direction honoured), the
  * input of TSurfaceImageToMeshFilter's edge force. The potential itself is available from GetPotential()
@@ -69,7 +69,7 @@ public:
   itkSetMacro(Sigma, double);
   itkGetConstMacro(Sigma, double);
 
-  /** Divide the force field by its largest magnitude (default true). When false the field is grad P with
+  /** Divide the force field by its largest magnitude (default true). When false the field is -grad P with
    * P normalised to [-1, 0], in units of 1 / physical length. */
   itkSetMacro(NormalizeForce, bool);
   itkGetConstMacro(NormalizeForce, bool);

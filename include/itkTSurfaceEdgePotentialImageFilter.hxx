@@ -95,8 +95,8 @@ TSurfaceEdgePotentialImageFilter<TInputImage, TOutputImage>::GenerateData()
   gradient->Update();
   typename TOutputImage::Pointer force = gradient->GetOutput();
 
-  // Step 4: scale so that the largest force has unit magnitude.
-  if (m_NormalizeForce)
+  // Step 4: the force is -grad P, which points up the gradient magnitude, towards the edges; scaled so that
+  // the largest force has unit magnitude.
   {
     double largestForce = 0.0;
     for (ImageRegionConstIterator<TOutputImage> it(force, force->GetBufferedRegion()); !it.IsAtEnd(); ++it)
@@ -105,7 +105,8 @@ TSurfaceEdgePotentialImageFilter<TInputImage, TOutputImage>::GenerateData()
     }
     if (largestForce > 0.0)
     {
-      const auto scale = static_cast<typename TOutputImage::PixelType::ValueType>(1.0 / largestForce);
+      const double magnitude = m_NormalizeForce ? 1.0 / largestForce : 1.0;
+      const auto   scale = static_cast<typename TOutputImage::PixelType::ValueType>(-magnitude);
       for (ImageRegionIterator<TOutputImage> it(force, force->GetBufferedRegion()); !it.IsAtEnd(); ++it)
       {
         it.Set(it.Get() * scale);

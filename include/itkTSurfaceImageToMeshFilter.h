@@ -34,9 +34,9 @@ namespace itk
  * Thesis chapter 4 (eq. 4.1-4.7, section 4.3.4), section 5.2.2 and 6.1; DESIGN section 1. Each model node i
  * moves by explicit Euler steps of
  *
- *   gamma dx_i/dt = q F(I(x_i)) n_i + p grad P(x_i) + a (tension) + b (rigidity)
+ *   gamma dx_i/dt = q F(I(x_i)) n_i - p grad P(x_i) + a (tension) + b (rigidity)
  *
- * where F is the inflation speed image (input 0, e.g. from TSurfaceInflationSpeedImageFilter), grad P the
+ * where F is the inflation speed image (input 0, e.g. from TSurfaceInflationSpeedImageFilter), -grad P the
  * edge force field (named input "EdgeForce", e.g. from TSurfaceEdgePotentialImageFilter; optional), n_i
  * the outward unit normal, the tension springs have as rest lengths the element lengths at the start of
  * the deformation step (viscoelastic), and rigidity pulls each node towards its neighbours' centroid. Both
@@ -81,11 +81,18 @@ public:
   using VectorType = typename ModelType::VectorType;
   using PropagationMode = typename ModelType::PropagationMode;
 
-  /** The edge force field grad P (optional). */
+  /** The edge force field -grad P (optional). */
   void
   SetEdgeForceImage(const ForceImageType * force);
   const ForceImageType *
   GetEdgeForceImage() const;
+  /** The edge potential P in [-1, 0] (optional; TSurfaceEdgePotentialImageFilter::GetPotential()). With it a
+   * retreating node (F < 0) is pushed back with q F (1 + P) instead of q F (see EdgeStoppedRetreat). */
+  using PotentialImageType = Image<float, ImageDimension>;
+  void
+  SetEdgePotentialImage(const PotentialImageType * potential);
+  const PotentialImageType *
+  GetEdgePotentialImage() const;
   /** Nonzero voxels start the model (optional; replaces seed points when given). */
   void
   SetSeedMask(const LabelImageType * mask);
@@ -104,7 +111,7 @@ public:
   itkSetMacro(SeedRadius, double);
   itkGetConstMacro(SeedRadius, double);
 
-  /** p: weight of the edge force p grad P (thesis eq. 4.6). Range [0, 10]; default 1.2, slightly larger than
+  /** p: weight of the edge force -p grad P (thesis eq. 4.6). Range [0, 10]; default 1.2, slightly larger than
    * the inflation weight so that strong edges stop the model. */
   itkSetMacro(EdgeWeight, double);
   itkGetConstMacro(EdgeWeight, double);
@@ -117,6 +124,12 @@ public:
   /** b: rigidity, the pull towards the neighbours' centroid (thesis eq. 4.3, 6.1). Range [0, 10]; default 0.4. */
   itkSetMacro(Rigidity, double);
   itkGetConstMacro(Rigidity, double);
+  /** Scale the retreat by 1 + P (needs the edge potential input). The threshold mu - k sigma of a blurred
+   * edge lies inside the edge; without this the model stops there, with it the edge force carries the node to
+   * the gradient maximum, as an edge-driven model would. Default on. */
+  itkSetMacro(EdgeStoppedRetreat, bool);
+  itkGetConstMacro(EdgeStoppedRetreat, bool);
+  itkBooleanMacro(EdgeStoppedRetreat);
   /** Divide the rigidity displacement by the mean neighbour distance (scale invariant, thesis 6.1). Default on. */
   itkSetMacro(ScaleInvariantRigidity, bool);
   itkGetConstMacro(ScaleInvariantRigidity, bool);
@@ -222,6 +235,7 @@ private:
   double                 m_Tension{ 0.2 };
   double                 m_Rigidity{ 0.4 };
   bool                   m_ScaleInvariantRigidity{ true };
+  bool                   m_EdgeStoppedRetreat{ true };
   double                 m_Damping{ 1.0 };
   double                 m_TimeStep{ 0.0 };
   unsigned int           m_StepsPerDeformation{ 4 };

@@ -109,6 +109,20 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::GetEdgeForceImage() const -
 
 template <typename TSpeedImage, typename TForceImage>
 void
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SetEdgePotentialImage(const PotentialImageType * potential)
+{
+  this->ProcessObject::SetInput("EdgePotential", const_cast<PotentialImageType *>(potential));
+}
+
+template <typename TSpeedImage, typename TForceImage>
+auto
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::GetEdgePotentialImage() const -> const PotentialImageType *
+{
+  return dynamic_cast<const PotentialImageType *>(this->ProcessObject::GetInput("EdgePotential"));
+}
+
+template <typename TSpeedImage, typename TForceImage>
+void
 TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SetSeedMask(const LabelImageType * mask)
 {
   this->ProcessObject::SetInput("SeedMask", const_cast<LabelImageType *>(mask));
@@ -341,14 +355,22 @@ void
 TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::ComputeVelocities(const typename ModelType::ActiveFront & front,
                                                                        std::vector<VectorType> & velocities) const
 {
-  const SpeedImageType * speed = SpeedImage();
-  const ForceImageType * edgeForce = this->GetEdgeForceImage();
-  const double           inverseDamping = 1.0 / m_Damping;
-  const VectorType       zero(0.0);
-  auto                   velocityOf = [&](SizeValueType i) {
+  const SpeedImageType *     speed = SpeedImage();
+  const ForceImageType *     edgeForce = this->GetEdgeForceImage();
+  const PotentialImageType * potential = this->GetEdgePotentialImage();
+  const double               inverseDamping = 1.0 / m_Damping;
+  const VectorType           zero(0.0);
+  auto                       velocityOf = [&](SizeValueType i) {
     const PointType & x = front.Positions[i];
-    const double      inflation = TSurfaceImageToMeshFilterDetail::SampleLinear(
+    double            inflation = TSurfaceImageToMeshFilterDetail::SampleLinear(
       speed, x, -1.0, [](const auto & pixel) { return static_cast<double>(pixel); });
+    // Near a strong edge the retreat fades with 1 + P, so the edge force can pull a node that crossed the
+    // intensity threshold on to the gradient maximum rather than leave it where the threshold falls.
+    if (potential != nullptr && inflation < 0.0 && m_EdgeStoppedRetreat)
+    {
+      inflation *= 1.0 + TSurfaceImageToMeshFilterDetail::SampleLinear(
+                           potential, x, 0.0, [](const auto & pixel) { return static_cast<double>(pixel); });
+    }
     VectorType force = front.Normals[i] * (m_InflationWeight * inflation);
     if (edgeForce != nullptr && m_EdgeWeight > 0.0)
     {
@@ -417,8 +439,13 @@ template <typename TSpeedImage, typename TForceImage>
 void
 TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::WriteOutputs(const ModelType & model)
 {
-  auto built = TopologyAdaptiveModelMesh<ImageDimension>::Build(model);
-  this->GetOutput()->Graft(built);
+  auto             built = TopologyAdaptiveModelMesh<ImageDimension>::Build(model);
+  OutputMeshType * output = this->GetOutput();
+  // A freshly built mesh knows nothing of the region the pipeline asked for; without it the pipeline would
+  // find the output out of date and re-execute on every Update.
+  built->SetRequestedRegion(output);
+  built->SetBufferedRegion(built->GetRequestedRegion());
+  output->Graft(built);
   LabelImageType * labels = this->GetLabelImage();
   labels->SetBufferedRegion(labels->GetLargestPossibleRegion());
   labels->SetRequestedRegion(labels->GetLargestPossibleRegion());
@@ -446,6 +473,7 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::GenerateData()
   CheckSeedIsAccepted(*m_Model);
   Evolve(*m_Model);
   WriteOutputs(*m_Model);
+  this->UpdateProgress(1.0f);
 }
 
 template <typename TSpeedImage, typename TForceImage>
@@ -459,6 +487,7 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::PrintSelf(std::ostream & os
   os << indent << "InflationWeight (q): " << m_InflationWeight << std::endl;
   os << indent << "Tension (a): " << m_Tension << std::endl;
   os << indent << "Rigidity (b): " << m_Rigidity << std::endl;
+  os << indent << "EdgeStoppedRetreat: " << (m_EdgeStoppedRetreat ? "On" : "Off") << std::endl;
   os << indent << "ScaleInvariantRigidity: " << (m_ScaleInvariantRigidity ? "On" : "Off") << std::endl;
   os << indent << "Damping (gamma): " << m_Damping << std::endl;
   os << indent << "TimeStep (Delta t): " << m_TimeStep << std::endl;

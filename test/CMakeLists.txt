@@ -19,6 +19,7 @@ set(TSurfaces_GTESTS
   itkTopologyAdaptiveModel2DGTest.cxx
   itkTopologyAdaptiveModel3DGTest.cxx
   itkPhantomImageSourceGTest.cxx
+  itkTSurfaceFiltersGTest.cxx
   )
 
 # ITK-style test files (one executable; each file's base name is its function name).
@@ -117,6 +118,19 @@ else()
       set_tests_properties(${_ts_NAME} PROPERTIES TIMEOUT ${_ts_TIMEOUT})
     endif()
   endfunction()
+
+  #------------------------------------------------------------------------
+  # BEGIN Python wrapping checks (standalone build: no ITK with wrapping here).
+  #   TSurfacesWrappingInstantiationTest  compiles, in C++, the template
+  #       instantiations wrapping/*.wrap declare, generated from them at
+  #       configure time (re-generated when a .wrap file changes);
+  #   TSurfacesWrappingCoverageTest  fails when a public filter header has no
+  #       .wrap file.
+  # See test/wrapping/TSurfacesWrappingTests.cmake.
+  #------------------------------------------------------------------------
+  include("${CMAKE_CURRENT_SOURCE_DIR}/wrapping/TSurfacesWrappingTests.cmake")
+  tsurfaces_add_wrapping_tests()
+  # END Python wrapping checks
 endif()
 
 file(MAKE_DIRECTORY "${TSurfaces_TEST_OUTPUT_DIR}")

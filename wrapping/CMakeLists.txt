@@ -1,6 +1,24 @@
 # Python wrapping of TSurfaces. Only used inside an ITK build with wrapping on
 # (ITK_WRAP_PYTHON): ITK's wrapping infrastructure adds this directory itself.
-# The *.wrap files placed next to this file are picked up automatically.
+# The *.wrap files placed next to this file are picked up automatically, one
+# submodule per file (named like the header of the class it wraps).
+#
+# The standalone build cannot run SWIG; instead test/wrapping/ compiles, in C++,
+# the template instantiations these .wrap files declare
+# (TSurfacesWrappingInstantiationTest) and checks that every public filter header
+# has a .wrap file (TSurfacesWrappingCoverageTest).
+option(TSurfaces_WRAP_TopologyAdaptiveModel
+  "Wrap the TopologyAdaptiveModel engine (its std::function members are not callable from Python)" ON)
+mark_as_advanced(TSurfaces_WRAP_TopologyAdaptiveModel)
+
 itk_wrap_module(TSurfaces)
+
+# Classes used by others first: the phantom shapes (PhantomImageSource::SetShape) and
+# the engine (TSurfaceImageToMeshFilter::GetModel); the remaining .wrap files follow
+# in alphabetical order.
+set(WRAPPER_SUBMODULE_ORDER
+  itkPhantomShape
+  itkTopologyAdaptiveModel
+  )
 itk_auto_load_submodules()
 itk_end_wrap_module()

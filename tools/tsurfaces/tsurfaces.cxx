@@ -129,6 +129,7 @@ public:
     const auto filtersStart = Clock::now();
     m_Speed->Update();
     m_Edge->Update();
+    m_Evolution->SetEdgePotentialImage(m_Edge->GetPotential()); // computed with the force field
     m_FiltersSeconds = SecondsSince(filtersStart);
     const auto evolutionStart = Clock::now();
     auto       progress = ProgressBar::New();

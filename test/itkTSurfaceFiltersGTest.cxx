@@ -1,0 +1,451 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         https://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+
+// The image-driven filters: edge potential, inflation speed, and the T-snake / T-surface evolution on
+// phantoms with exact masks.
+
+#include "itkBinaryBallStructuringElement.h"
+#include "itkBinaryErodeImageFilter.h"
+#include "itkCommand.h"
+#include "itkImageRegionConstIterator.h"
+#include "itkPhantomImageSource.h"
+#include "itkPhantomShapeCatalogue.h"
+#include "itkTSurfaceEdgePotentialImageFilter.h"
+#include "itkTSurfaceImageToMeshFilter.h"
+#include "itkTSurfaceInflationSpeedImageFilter.h"
+#include "itkTopologyAdaptiveMeshMeasures.h"
+
+#include "gtest/gtest.h"
+
+#include <cmath>
+
+namespace
+{
+template <unsigned int D>
+using FloatImage = itk::Image<float, D>;
+template <unsigned int D>
+using MaskImage = itk::Image<unsigned char, D>;
+
+template <unsigned int D>
+struct Phantom
+{
+  typename FloatImage<D>::Pointer image;
+  typename MaskImage<D>::Pointer  truth;
+  unsigned int                    components{ 0 };
+  unsigned int                    holes{ 0 };
+};
+
+/** A catalogue phantom on a grid of `size` voxels per axis, blurred and noisy, with its exact mask. */
+template <unsigned int D>
+Phantom<D>
+MakePhantom(const std::string & name, unsigned int size, double noise, double rotation = 0.0, double anisotropy = 1.0)
+{
+  using Source = itk::PhantomImageSource<FloatImage<D>>;
+  typename itk::PhantomShape<D>::PointType  origin;
+  typename itk::PhantomShape<D>::VectorType extent;
+  origin.Fill(0.0);
+  extent.Fill(static_cast<double>(size - 1));
+  const auto                       description = itk::PhantomShapeCatalogue<D>::ByName(name, origin, extent);
+  auto                             source = Source::New();
+  typename FloatImage<D>::SizeType imageSize;
+  imageSize.Fill(size);
+  typename FloatImage<D>::SpacingType spacing;
+  spacing.Fill(1.0);
+  spacing[0] = anisotropy;
+  imageSize[0] = static_cast<unsigned int>(std::ceil((size - 1) / anisotropy)) + 1;
+  typename FloatImage<D>::DirectionType direction;
+  direction.SetIdentity();
+  typename FloatImage<D>::PointType imageOrigin;
+  imageOrigin.Fill(0.0);
+  if (rotation != 0.0)
+  {
+    // Rotate the grid about the centre of the box so the shape stays inside.
+    direction[0][0] = std::cos(rotation);
+    direction[0][1] = -std::sin(rotation);
+    direction[1][0] = std::sin(rotation);
+    direction[1][1] = std::cos(rotation);
+    const double half = 0.5 * (size - 1);
+    imageOrigin[0] = half - (direction[0][0] * half + direction[0][1] * half);
+    imageOrigin[1] = half - (direction[1][0] * half + direction[1][1] * half);
+  }
+  source->SetSize(imageSize);
+  source->SetSpacing(spacing);
+  source->SetOrigin(imageOrigin);
+  source->SetDirection(direction);
+  source->SetShape(description.shape);
+  source->SetBlurSigma(1.0);
+  source->SetNoiseStandardDeviation(noise);
+  source->SetRandomSeed(17);
+  source->Update();
+  Phantom<D> phantom;
+  phantom.image = source->GetOutput();
+  phantom.truth = source->GetMask();
+  phantom.components = description.components;
+  phantom.holes = description.holes;
+  return phantom;
+}
+
+template <unsigned int D>
+double
+Dice(const MaskImage<D> * a, const MaskImage<D> * b)
+{
+  std::size_t                                 both = 0, sizeA = 0, sizeB = 0;
+  itk::ImageRegionConstIterator<MaskImage<D>> ia(a, a->GetBufferedRegion()), ib(b, b->GetBufferedRegion());
+  for (; !ia.IsAtEnd(); ++ia, ++ib)
+  {
+    const bool inA = ia.Get() != 0, inB = ib.Get() != 0;
+    both += (inA && inB) ? 1 : 0;
+    sizeA += inA ? 1 : 0;
+    sizeB += inB ? 1 : 0;
+  }
+  return 2.0 * both / static_cast<double>(sizeA + sizeB);
+}
+
+/** The truth eroded by a few voxels: a seed region inside every component. */
+template <unsigned int D>
+typename MaskImage<D>::Pointer
+ErodedSeed(const MaskImage<D> * truth, unsigned int radius)
+{
+  using Element = itk::BinaryBallStructuringElement<unsigned char, D>;
+  Element element;
+  element.SetRadius(radius);
+  element.CreateStructuringElement();
+  auto erode = itk::BinaryErodeImageFilter<MaskImage<D>, MaskImage<D>, Element>::New();
+  erode->SetInput(truth);
+  erode->SetKernel(element);
+  erode->SetForegroundValue(1);
+  erode->Update();
+  return erode->GetOutput();
+}
+
+template <unsigned int D>
+struct Segmented
+{
+  typename MaskImage<D>::Pointer                          labels;
+  typename itk::TopologyAdaptiveMeshMeasures<D>::Measures measures;
+  unsigned int                                            steps{ 0 };
+  bool                                                    converged{ false };
+};
+
+/** The pipeline with default weights: inflation from the phantom's intensity model, edge force, evolution. */
+template <unsigned int D>
+Segmented<D>
+Segment(const Phantom<D> & phantom, double noise, bool preserveTopology = false, bool shrink = false)
+{
+  auto speed = itk::TSurfaceInflationSpeedImageFilter<FloatImage<D>>::New();
+  speed->SetInput(phantom.image);
+  speed->SetMean(200.0);
+  speed->SetStandardDeviation(noise);
+  speed->SetK(2.5);
+  speed->SetSmoothingSigma(1.0);
+  auto edge = itk::TSurfaceEdgePotentialImageFilter<FloatImage<D>>::New();
+  edge->SetInput(phantom.image);
+  edge->SetSigma(1.0);
+  auto evolution = itk::TSurfaceImageToMeshFilter<FloatImage<D>>::New();
+  evolution->SetInput(speed->GetOutput());
+  evolution->SetEdgeForceImage(edge->GetOutput());
+  edge->Update();
+  evolution->SetEdgePotentialImage(edge->GetPotential());
+  if (shrink)
+  {
+    evolution->SetPropagationMode(itk::TSurfaceImageToMeshFilter<FloatImage<D>>::PropagationMode::Shrink);
+  }
+  else
+  {
+    evolution->SetSeedMask(ErodedSeed<D>(phantom.truth, 3));
+  }
+  evolution->SetPreserveTopology(preserveTopology);
+  evolution->Update();
+  Segmented<D> result;
+  result.labels = evolution->GetLabelImage();
+  result.measures = itk::TopologyAdaptiveMeshMeasures<D>::Compute(evolution->GetOutput());
+  result.steps = evolution->GetDeformationSteps();
+  result.converged = evolution->GetConverged();
+  return result;
+}
+} // namespace
+
+TEST(TSurfaceInflationSpeedImageFilter, StatisticsAndThresholdModelsGiveTheThesisStep)
+{
+  auto                    image = FloatImage<2>::New();
+  FloatImage<2>::SizeType size = { { 5, 1 } };
+  image->SetRegions(size);
+  image->Allocate();
+  const float values[5] = { 89.f, 100.f, 110.f, 120.f, std::nanf("") };
+  for (long i = 0; i < 5; ++i)
+  {
+    image->SetPixel({ { i, 0 } }, values[i]);
+  }
+  auto speed = itk::TSurfaceInflationSpeedImageFilter<FloatImage<2>>::New();
+  speed->SetInput(image);
+  speed->SetMean(100.0);
+  speed->SetStandardDeviation(5.0);
+  speed->SetK(2.0);
+  speed->Update();
+  const float expected[5] = { -1.f, 1.f, 1.f, -1.f, -1.f };
+  for (long i = 0; i < 5; ++i)
+  {
+    EXPECT_EQ(speed->GetOutput()->GetPixel({ { i, 0 } }), expected[i]) << "pixel " << i;
+  }
+  speed->SetIntensityModel(itk::TSurfaceInflationSpeedImageFilter<FloatImage<2>>::IntensityModel::Threshold);
+  speed->SetThreshold(105.0);
+  speed->Update();
+  EXPECT_EQ(speed->GetOutput()->GetPixel({ { 1, 0 } }), -1.f);
+  EXPECT_EQ(speed->GetOutput()->GetPixel({ { 2, 0 } }), 1.f);
+
+  auto mask = MaskImage<2>::New();
+  mask->SetRegions(size);
+  mask->Allocate();
+  mask->FillBuffer(0);
+  mask->SetPixel({ { 1, 0 } }, 1);
+  mask->SetPixel({ { 2, 0 } }, 1);
+  mask->SetPixel({ { 3, 0 } }, 1);
+  speed->EstimateStatistics(image, mask);
+  EXPECT_DOUBLE_EQ(speed->GetMean(), 110.0);
+  EXPECT_DOUBLE_EQ(speed->GetStandardDeviation(), 10.0);
+  mask->FillBuffer(0);
+  EXPECT_THROW(speed->EstimateStatistics(image, mask), itk::ExceptionObject);
+  speed->SetStandardDeviation(0.0);
+  EXPECT_THROW(speed->Update(), itk::ExceptionObject);
+}
+
+TEST(TSurfaceEdgePotentialImageFilter, ForcePointsToTheEdgeInPhysicalSpace)
+{
+  // A rotated, anisotropic image of a disk: the force just inside points out, just outside points in.
+  const auto phantom = MakePhantom<2>("Blobs", 96, 0.0, 0.5, 0.7);
+  auto       edge = itk::TSurfaceEdgePotentialImageFilter<FloatImage<2>>::New();
+  edge->SetInput(phantom.image);
+  edge->SetSigma(1.5);
+  edge->Update();
+  const auto * potential = edge->GetPotential();
+  double       lowest = 0.0, highest = -2.0, largestForce = 0.0;
+  for (itk::ImageRegionConstIterator<FloatImage<2>> it(potential, potential->GetBufferedRegion()); !it.IsAtEnd(); ++it)
+  {
+    lowest = std::min(lowest, static_cast<double>(it.Get()));
+    highest = std::max(highest, static_cast<double>(it.Get()));
+  }
+  const auto * force = edge->GetOutput();
+  for (itk::ImageRegionConstIterator<typename decltype(edge)::ObjectType::OutputImageType> it(
+         force, force->GetBufferedRegion());
+       !it.IsAtEnd();
+       ++it)
+  {
+    largestForce = std::max(largestForce, static_cast<double>(it.Get().GetNorm()));
+  }
+  EXPECT_NEAR(lowest, -1.0, 1e-6);
+  EXPECT_LE(highest, 0.0);
+  EXPECT_NEAR(largestForce, 1.0, 1e-5);
+  // Along the mask boundary: step from each boundary voxel along the outward direction.
+  const auto * truth = phantom.truth.GetPointer();
+  unsigned int agree = 0, checked = 0;
+  for (itk::ImageRegionConstIteratorWithIndex<MaskImage<2>> it(truth, truth->GetBufferedRegion()); !it.IsAtEnd(); ++it)
+  {
+    auto index = it.GetIndex();
+    if (it.Get() == 0 || index[0] < 3 || index[1] < 3 || index[0] > 130 || index[1] > 90)
+    {
+      continue;
+    }
+    auto outer = index;
+    outer[0] += 3;
+    if (!truth->GetLargestPossibleRegion().IsInside(outer) || truth->GetPixel(outer) != 0)
+    {
+      continue;
+    }
+    // Inside near the edge, the force points towards +index[0] in physical terms.
+    FloatImage<2>::PointType here, there;
+    phantom.image->TransformIndexToPhysicalPoint(index, here);
+    phantom.image->TransformIndexToPhysicalPoint(outer, there);
+    const auto towardsEdge = there - here;
+    const auto f = force->GetPixel(index);
+    ++checked;
+    agree += (f[0] * towardsEdge[0] + f[1] * towardsEdge[1] > 0.0) ? 1 : 0;
+  }
+  EXPECT_GT(checked, 20u);
+  EXPECT_GE(agree, checked * 9 / 10);
+}
+
+TEST(TSurfaceImageToMeshFilter, SegmentsNoisy2DPhantomsWithTheirTopology)
+{
+  const double noise = 25.0;
+  for (const std::string name : { "Blobs", "Annulus", "ShapeWithHoles", "SpiralTube", "NarrowProtrusions" })
+  {
+    const auto   phantom = MakePhantom<2>(name, 200, noise);
+    const auto   result = Segment<2>(phantom, noise);
+    const double dice = Dice<2>(result.labels, phantom.truth);
+    std::cout << "[ figure ] 2D " << name << ": Dice " << dice << ", contours " << result.measures.components
+              << ", holes " << result.measures.holes << " (truth " << phantom.components << ", " << phantom.holes
+              << "), " << result.steps << " steps" << std::endl;
+    EXPECT_TRUE(result.converged) << name;
+    EXPECT_GT(dice, 0.97) << name;
+    EXPECT_EQ(result.measures.components - result.measures.holes, phantom.components) << name;
+    EXPECT_EQ(result.measures.holes, phantom.holes) << name;
+  }
+}
+
+TEST(TSurfaceImageToMeshFilter, RotatedAnisotropicImageGivesTheSameSegmentation)
+{
+  const double noise = 20.0;
+  const auto   plain = Segment<2>(MakePhantom<2>("Annulus", 160, noise), noise);
+  const auto   rotatedPhantom = MakePhantom<2>("Annulus", 160, noise, 0.6, 0.8);
+  const auto   rotated = Segment<2>(rotatedPhantom, noise);
+  const double dice = Dice<2>(rotated.labels, rotatedPhantom.truth);
+  std::cout << "[ figure ] 2D annulus, rotated 0.6 rad with spacing 0.8 x 1: Dice " << dice << ", area "
+            << rotated.measures.measure << " vs " << plain.measures.measure << std::endl;
+  EXPECT_GT(dice, 0.97);
+  EXPECT_NEAR(rotated.measures.measure, plain.measures.measure, 0.01 * plain.measures.measure);
+  EXPECT_EQ(rotated.measures.holes, 1u);
+}
+
+TEST(TSurfaceImageToMeshFilter, SegmentsNoisy3DPhantomsWithTheirTopology)
+{
+  const double noise = 20.0;
+  for (const std::string name : { "Sphere", "Torus" })
+  {
+    const auto   phantom = MakePhantom<3>(name, 64, noise);
+    const auto   result = Segment<3>(phantom, noise);
+    const double dice = Dice<3>(result.labels, phantom.truth);
+    std::size_t  inTruth = 0, inResult = 0;
+    for (itk::ImageRegionConstIterator<MaskImage<3>> t(phantom.truth, phantom.truth->GetBufferedRegion()),
+         r(result.labels, result.labels->GetBufferedRegion());
+         !t.IsAtEnd();
+         ++t, ++r)
+    {
+      inTruth += t.Get() != 0;
+      inResult += r.Get() != 0;
+    }
+    std::cout << "[ figure ] 3D " << name << ": voxels " << inResult << " vs truth " << inTruth << ", Dice " << dice
+              << ", surfaces " << result.measures.components << ", genus " << result.measures.holes << " (truth "
+              << phantom.components << ", " << phantom.holes << "), " << result.steps << " steps" << std::endl;
+    EXPECT_TRUE(result.converged) << name;
+    // 64^3 is small: the torus tube is about 5 voxels thick, and a third of a voxel costs 0.06 of Dice.
+    EXPECT_GT(dice, name == "Sphere" ? 0.96 : 0.92) << name;
+    EXPECT_EQ(result.measures.components, phantom.components) << name;
+    EXPECT_EQ(result.measures.holes, phantom.holes) << name;
+    EXPECT_TRUE(result.measures.closed && result.measures.manifold && result.measures.oriented);
+  }
+}
+
+TEST(TSurfaceImageToMeshFilter, ShrinkWrapsFromTheDomain)
+{
+  const double noise = 20.0;
+  const auto   phantom = MakePhantom<2>("Blobs", 128, noise);
+  const auto   result = Segment<2>(phantom, noise, false, true);
+  const double dice = Dice<2>(result.labels, phantom.truth);
+  std::cout << "[ figure ] 2D blobs shrink-wrapped: Dice " << dice << std::endl;
+  EXPECT_GT(dice, 0.97);
+  EXPECT_EQ(result.measures.components, phantom.components);
+}
+
+TEST(TSurfaceImageToMeshFilter, PreservedTopologyKeepsOneContourAroundTheAnnulus)
+{
+  // Seeded from one small disc in the ring: free topology closes the ring (a hole appears); preserved
+  // topology lets the front meet itself without merging, so the model stays a disc.
+  const double noise = 20.0;
+  auto         phantom = MakePhantom<2>("Annulus", 128, noise);
+  auto         speed = itk::TSurfaceInflationSpeedImageFilter<FloatImage<2>>::New();
+  speed->SetInput(phantom.image);
+  speed->SetMean(200.0);
+  speed->SetStandardDeviation(noise);
+  speed->SetK(2.5);
+  speed->SetSmoothingSigma(1.0);
+  // A seed inside the ring: the truth voxel farthest along +x from the centre row.
+  FloatImage<2>::IndexType seedIndex = { { 0, 64 } };
+  for (long x = 127; x >= 64; --x)
+  {
+    if (phantom.truth->GetPixel({ { x, 64 } }) != 0)
+    {
+      seedIndex[0] = x - 4;
+      break;
+    }
+  }
+  FloatImage<2>::PointType seed;
+  phantom.image->TransformIndexToPhysicalPoint(seedIndex, seed);
+  for (const bool preserve : { false, true })
+  {
+    auto evolution = itk::TSurfaceImageToMeshFilter<FloatImage<2>>::New();
+    evolution->SetInput(speed->GetOutput());
+    evolution->SetSeedPoints({ seed });
+    evolution->SetSeedRadius(2.0);
+    evolution->SetPreserveTopology(preserve);
+    evolution->Update();
+    const auto   measures = itk::TopologyAdaptiveMeshMeasures<2>::Compute(evolution->GetOutput());
+    const double dice = Dice<2>(evolution->GetLabelImage(), phantom.truth);
+    std::cout << "[ figure ] annulus from one seed, topology " << (preserve ? "preserved" : "free") << ": contours "
+              << measures.components << ", holes " << measures.holes << ", Dice " << dice << std::endl;
+    EXPECT_EQ(measures.components, preserve ? 1u : 2u);
+    EXPECT_EQ(measures.holes, preserve ? 0u : 1u);
+    EXPECT_GT(dice, 0.95);
+  }
+}
+
+TEST(TSurfaceImageToMeshFilter, UpdateReExecutesOnlyWhatChangedAndReportsIterations)
+{
+  const double noise = 20.0;
+  const auto   phantom = MakePhantom<2>("Blobs", 96, noise);
+  auto         speed = itk::TSurfaceInflationSpeedImageFilter<FloatImage<2>>::New();
+  speed->SetInput(phantom.image);
+  speed->SetMean(200.0);
+  speed->SetStandardDeviation(noise);
+  auto evolution = itk::TSurfaceImageToMeshFilter<FloatImage<2>>::New();
+  evolution->SetInput(speed->GetOutput());
+  evolution->SetSeedMask(ErodedSeed<2>(phantom.truth, 3));
+  unsigned int iterations = 0;
+  auto         counter = itk::CStyleCommand::New();
+  counter->SetClientData(&iterations);
+  counter->SetCallback(
+    [](itk::Object *, const itk::EventObject &, void * data) { ++*static_cast<unsigned int *>(data); });
+  evolution->AddObserver(itk::IterationEvent(), counter);
+  evolution->Update();
+  const unsigned int first = iterations;
+  EXPECT_EQ(first, evolution->GetDeformationSteps());
+  EXPECT_GT(first, 0u);
+  EXPECT_FLOAT_EQ(evolution->GetProgress(), 1.0f);
+  evolution->Update();
+  EXPECT_EQ(iterations, first) << "nothing changed: no new deformation step";
+  evolution->SetRigidity(0.5);
+  evolution->Update();
+  EXPECT_GT(iterations, first) << "a parameter changed: the evolution runs again";
+}
+
+TEST(TSurfaceImageToMeshFilter, ReportsAVanishingModelAndBadParameters)
+{
+  const double noise = 20.0;
+  const auto   phantom = MakePhantom<2>("Blobs", 96, noise);
+  auto         speed = itk::TSurfaceInflationSpeedImageFilter<FloatImage<2>>::New();
+  speed->SetInput(phantom.image);
+  speed->SetMean(1000.0); // no pixel is near this: every seed retreats
+  speed->SetStandardDeviation(noise);
+  auto evolution = itk::TSurfaceImageToMeshFilter<FloatImage<2>>::New();
+  evolution->SetInput(speed->GetOutput());
+  evolution->SetSeedMask(ErodedSeed<2>(phantom.truth, 3));
+  try
+  {
+    evolution->Update();
+    FAIL() << "a model whose every seed retreats must be reported";
+  }
+  catch (const itk::ExceptionObject & error)
+  {
+    EXPECT_NE(std::string(error.GetDescription()).find("vanished"), std::string::npos) << error.GetDescription();
+  }
+  speed->SetMean(200.0);
+  evolution->SetInflationWeight(-1.0);
+  EXPECT_THROW(evolution->Update(), itk::ExceptionObject);
+  evolution->SetInflationWeight(1.0);
+  evolution->SetStepsPerDeformation(0);
+  EXPECT_THROW(evolution->Update(), itk::ExceptionObject);
+}
