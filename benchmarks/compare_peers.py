@@ -31,8 +31,9 @@ of the seed balls. Convergence (the same for every case):
                  "not converged".
   ours           the tool's own rule (its report's `converged`).
 
-Times are the seconds of the segmentation alone, without reading or writing files: `seconds.total` of
-our report, the "seconds" of TSurfacesPeers (initial level set + preprocessing + evolution) and the
+Times are the seconds of the segmentation alone, without reading or writing files: for ours the
+report's `seconds.total` minus `seconds.reading` and `seconds.outputs` (the force images and the
+evolution; the total is kept in the JSON as seconds_total), the "seconds" of TSurfacesPeers (initial level set + preprocessing + evolution) and the
 wall time of skimage's preprocessing and evolution. Ratios are peer seconds / our seconds.
 
 Topology of a label image: 2D components are 8-connected, holes are the 4-connected background
@@ -84,6 +85,7 @@ import json
 import math
 import os
 import platform
+import shlex
 import shutil
 import subprocess
 import sys
@@ -102,7 +104,6 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(HERE)
 ITK_DATA = "/usr/share/doc/insighttoolkit5-examples/examples/Data"
 METHODS = ["ours", "itk-threshold", "itk-gac", "skimage-mgac"]
-PEERS = METHODS[1:]
 QUICK_CASES = ["Blobs2D", "Annulus2D", "Torus3D", "BrainPDWhiteMatter2D"]
 
 
@@ -336,11 +337,18 @@ def run_ours(case, tool, rundir, threads):
     with open(report) as handle:
         data = json.load(handle)
     seconds = data.get("seconds", {})
+    total = seconds.get("total")
+    if total is None:
+        raise CaseError("tsurfaces segment: the report has no seconds.total")
+    # The peers' seconds leave file I/O out; the report's total has reading and writing in it.
+    segmentation = total - seconds.get("reading", 0.0) - seconds.get("outputs", 0.0)
     return {
         "status": "ok",
-        "command": " ".join(shlex_quote(c) for c in command),
+        "command": " ".join(shlex.quote(c) for c in command),
         "label": label,
-        "seconds": seconds.get("total"),
+        "seconds": segmentation,
+        "seconds_total": total,
+        "seconds_breakdown": seconds,
         "seconds_evolution": seconds.get("evolution"),
         "seconds_process": wall,
         "iterations": data.get("deformation_steps"),
@@ -370,7 +378,7 @@ def run_itk(case, method, program, rundir, threads):
     data = json.loads(run_checked(command, method).strip().splitlines()[-1])
     record = {
         "status": "ok",
-        "command": " ".join(shlex_quote(c) for c in command),
+        "command": " ".join(shlex.quote(c) for c in command),
         "label": label,
         "seconds": data["seconds"],
         "seconds_evolution": data["seconds_evolution"],
@@ -458,12 +466,6 @@ def run_skimage(case, rundir):
         "alpha": alpha,
         "sigma_voxels": [float(s) for s in sigma],
     }
-
-
-def shlex_quote(text):
-    import shlex
-
-    return shlex.quote(text)
 
 
 # --------------------------------------------------------------------------------------------------

@@ -156,3 +156,9 @@ tsurfaces_add_regression_test(NAME itkTSurfacesSmokeTest
     --compare "${_ts_base}/itkTSurfacesSmokeTest.png" "${_ts_out}/itkTSurfacesSmokeTest.png"
     itkTSurfacesSmokeTest "${_ts_out}/itkTSurfacesSmokeTest.png"
   )
+
+#--------------------------------------------------------------------------
+# The command-line tool: contract tests and regression tests on ITK's example data.
+if(TARGET tsurfaces)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/cli/TSurfacesCommandLineTests.cmake)
+endif()

@@ -148,7 +148,11 @@ inline Options
 ParseCommandLine(int argc, char * argv[])
 {
   std::vector<std::string> arguments(argv + 1, argv + argc);
-  if (arguments.empty() || arguments[0] == "--help" || arguments[0] == "-h")
+  if (arguments.empty())
+  {
+    throw UsageError("no command given");
+  }
+  if (arguments[0] == "--help" || arguments[0] == "-h")
   {
     throw UsageError("");
   }

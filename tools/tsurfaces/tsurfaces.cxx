@@ -592,7 +592,7 @@ main(int argc, char * argv[])
     if (std::string(error.what()).empty())
     {
       std::cout << UsageText();
-      return argc > 1 ? 0 : 2;
+      return 0;
     }
     std::cerr << "tsurfaces: " << error.what() << "\n" << UsageText();
     return 2;

@@ -1,0 +1,62 @@
+# Tests of the `tsurfaces` command-line tool: the contract of DESIGN.md section 4 (exit codes, one clear
+# error line, no partial output) on good and bad input.
+set(_cli_dir "${TSurfaces_TEST_OUTPUT_DIR}/cli")
+file(MAKE_DIRECTORY "${_cli_dir}")
+set(_cli_in "${CMAKE_CURRENT_SOURCE_DIR}/Input")
+set(_cli_outputs "${_cli_dir}/out.vtk|${_cli_dir}/out.nii.gz|${_cli_dir}/out.json|${_cli_dir}/out.png")
+set(_cli_write -o ${_cli_dir}/out.vtk --label ${_cli_dir}/out.nii.gz --report ${_cli_dir}/out.json
+  --overlay ${_cli_dir}/out.png --quiet)
+
+# tsurfaces_add_cli_test(NAME n EXIT code [ERROR regex] [ABSENT files] [PRESENT files] ARGS args...)
+function(tsurfaces_add_cli_test)
+  cmake_parse_arguments(_t "" "NAME;EXIT;ERROR;ABSENT;PRESENT" "ARGS" ${ARGN})
+  string(REPLACE ";" "|" _command "$<TARGET_FILE:tsurfaces>;${_t_ARGS}")
+  set(_defines -DCOMMAND=${_command} -DEXPECTED_EXIT=${_t_EXIT} -DOUTPUT_DIR=${_cli_dir})
+  if(DEFINED _t_ERROR)
+    list(APPEND _defines "-DEXPECTED_ERROR=${_t_ERROR}")
+  endif()
+  if(DEFINED _t_ABSENT)
+    list(APPEND _defines "-DMUST_NOT_EXIST=${_t_ABSENT}")
+  endif()
+  if(DEFINED _t_PRESENT)
+    list(APPEND _defines "-DMUST_EXIST=${_t_PRESENT}")
+  endif()
+  add_test(NAME ${_t_NAME} COMMAND ${CMAKE_COMMAND} ${_defines} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/RunCommand.cmake)
+  set_tests_properties(${_t_NAME} PROPERTIES LABELS cli RUN_SERIAL TRUE)
+endfunction()
+
+tsurfaces_add_cli_test(NAME tsurfaces.SegmentsAndWritesEveryOutput EXIT 0 PRESENT ${_cli_outputs}
+  ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seed 24,24 --mean 200 --stddev 10)
+tsurfaces_add_cli_test(NAME tsurfaces.NoArgumentsIsAUsageError EXIT 2 ERROR "no command given" ARGS)
+tsurfaces_add_cli_test(NAME tsurfaces.HelpPrintsTheUsage EXIT 0 ARGS --help)
+tsurfaces_add_cli_test(NAME tsurfaces.UnknownOptionIsAUsageError EXIT 2 ERROR "unknown option '--bogus'"
+  ARGS segment ${_cli_in}/Disk2D.mha -o ${_cli_dir}/out.vtk --seed 24,24 --threshold 100 --bogus)
+tsurfaces_add_cli_test(NAME tsurfaces.AbsurdParameterIsAUsageError EXIT 2 ERROR "--edge-weight must lie in"
+  ARGS segment ${_cli_in}/Disk2D.mha -o ${_cli_dir}/out.vtk --seed 24,24 --threshold 100 --edge-weight 1e9)
+tsurfaces_add_cli_test(NAME tsurfaces.ZeroStepsIsAUsageError EXIT 2 ERROR "--steps expects a whole number"
+  ARGS segment ${_cli_in}/Disk2D.mha -o ${_cli_dir}/out.vtk --seed 24,24 --threshold 100 --steps 0)
+tsurfaces_add_cli_test(NAME tsurfaces.NotANumberIsAUsageError EXIT 2 ERROR "--mean expects a number"
+  ARGS segment ${_cli_in}/Disk2D.mha -o ${_cli_dir}/out.vtk --seed 24,24 --mean nan --stddev 3)
+tsurfaces_add_cli_test(NAME tsurfaces.TwoIntensityModelsIsAUsageError EXIT 2 ERROR "exactly one intensity model"
+  ARGS segment ${_cli_in}/Disk2D.mha -o ${_cli_dir}/out.vtk --seed 24,24 --threshold 100 --mean 1 --stddev 1)
+tsurfaces_add_cli_test(NAME tsurfaces.MissingFileFails EXIT 1 ERROR "cannot open .*NoSuchFile.png" ABSENT ${_cli_outputs}
+  ARGS segment ${_cli_in}/NoSuchFile.png ${_cli_write} --seed 24,24 --threshold 100)
+tsurfaces_add_cli_test(NAME tsurfaces.UnreadableFileFails EXIT 1 ERROR "NotAnImage.png" ABSENT ${_cli_outputs}
+  ARGS segment ${_cli_in}/NotAnImage.png ${_cli_write} --seed 24,24 --threshold 100)
+tsurfaces_add_cli_test(NAME tsurfaces.FourDimensionalImageFails EXIT 1 ERROR "is 4D" ABSENT ${_cli_outputs}
+  ARGS segment ${_cli_in}/FourDimensional.mha ${_cli_write} --seed 1,1,1 --threshold 100)
+tsurfaces_add_cli_test(NAME tsurfaces.EmptyImageFails EXIT 1 ERROR "is empty" ABSENT ${_cli_outputs}
+  ARGS segment ${_cli_in}/Constant.mha ${_cli_write} --seed 8,8 --threshold 100)
+tsurfaces_add_cli_test(NAME tsurfaces.NaNPixelsFail EXIT 1 ERROR "NaN" ABSENT ${_cli_outputs}
+  ARGS segment ${_cli_in}/NaNPixels.mha ${_cli_write} --seed 8,8 --threshold 100)
+tsurfaces_add_cli_test(NAME tsurfaces.SeedOutsideTheImageFails EXIT 1 ERROR "lies outside the image" ABSENT ${_cli_outputs}
+  ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seed 240,24 --threshold 100)
+tsurfaces_add_cli_test(NAME tsurfaces.SeedOfTheWrongDimensionIsAUsageError EXIT 2 ERROR "3 coordinates; the image is 2D"
+  ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seed 24,24,3 --threshold 100)
+tsurfaces_add_cli_test(NAME tsurfaces.RetreatingSeedReportsTheModelVanished EXIT 1 ERROR "vanished" ABSENT ${_cli_outputs}
+  ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seed 24,24 --mean 10 --stddev 2)
+tsurfaces_add_cli_test(NAME tsurfaces.UnwritableOutputFails EXIT 1 ERROR "tsurfaces: "
+  ARGS segment ${_cli_in}/Disk2D.mha -o /nonexistent-folder/out.vtk --seed 24,24 --threshold 100 --quiet)
+tsurfaces_add_cli_test(NAME tsurfaces.UnknownMeshFormatFails EXIT 1 ERROR "cannot write a contour mesh as '.xyz'"
+  ABSENT ${_cli_dir}/out.xyz
+  ARGS segment ${_cli_in}/Disk2D.mha -o ${_cli_dir}/out.xyz --seed 24,24 --threshold 100 --quiet)
