@@ -466,8 +466,12 @@ private:
   AdvanceFront(const std::vector<VectorType> & velocities, double timeStep);
   void
   RecordGridEdgeCrossings();
+  void
+  RecordCrossingsOfElement(const Element & element, std::vector<std::pair<std::uint64_t, double>> & found) const;
   std::vector<std::pair<VertexKey, ModelIdentifier>>
   FindSweptVertices() const;
+  void
+  FindVerticesSweptBy(const Element & element, std::vector<std::pair<VertexKey, ModelIdentifier>> & burns) const;
   std::size_t
   ReattachNodesToEdges(const std::vector<NodeIdentifier> & newNodes);
   /** Keeps the burns that leave every model's topology unchanged, deciding them one after another. */

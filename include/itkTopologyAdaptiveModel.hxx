@@ -18,6 +18,7 @@
 #ifndef itkTopologyAdaptiveModel_hxx
 #define itkTopologyAdaptiveModel_hxx
 
+#include "itkMultiThreaderBase.h"
 #include "itkSimplicialGridSweptRegion.h"
 
 #include <algorithm>
@@ -1012,141 +1013,163 @@ template <unsigned int VDimension>
 void
 TopologyAdaptiveModel<VDimension>::RecordGridEdgeCrossings()
 {
-  using namespace TopologyAdaptiveModelDetail;
-  m_Crossings.Clear();
-  const auto & counts = m_Grid.GetNumberOfVertices();
-  for (const ElementIdentifier id : m_SweptElements)
-  {
-    const Element &                       element = m_Elements[id];
-    std::array<GridPointType, VDimension> corners{};
-    GridIndexType                         lower{}, upper{};
-    for (unsigned int n = 0; n < VDimension; ++n)
+  // Elements are independent: chunks of them run on the threads, each into its own list, and the lists are
+  // merged in chunk order, so the result does not depend on the number of threads.
+  const std::size_t                                          count = m_SweptElements.size();
+  const std::size_t                                          chunks = count < 4096 ? 1 : 64;
+  std::vector<std::vector<std::pair<std::uint64_t, double>>> found(chunks);
+  auto recordChunk = [this, count, chunks, &found](SizeValueType chunk) {
+    for (std::size_t e = chunk * count / chunks; e < (chunk + 1) * count / chunks; ++e)
     {
-      corners[n] = m_Nodes[element.nodes[n]].position;
+      RecordCrossingsOfElement(m_Elements[m_SweptElements[e]], found[chunk]);
     }
+  };
+  if (chunks == 1)
+  {
+    recordChunk(0);
+  }
+  else
+  {
+    MultiThreaderBase::New()->ParallelizeArray(0, chunks, recordChunk, nullptr);
+  }
+  m_Crossings.Clear();
+  for (const auto & list : found)
+  {
+    for (const auto & crossing : list)
+    {
+      EdgeCrossings & crossings = m_Crossings[crossing.first];
+      crossings.lowest = std::min(crossings.lowest, crossing.second);
+      crossings.highest = std::max(crossings.highest, crossing.second);
+    }
+  }
+}
+
+template <unsigned int VDimension>
+void
+TopologyAdaptiveModel<VDimension>::RecordCrossingsOfElement(const Element &                                 element,
+                                                            std::vector<std::pair<std::uint64_t, double>> & found) const
+{
+  using namespace TopologyAdaptiveModelDetail;
+  const auto &                          counts = m_Grid.GetNumberOfVertices();
+  std::array<GridPointType, VDimension> corners{};
+  GridIndexType                         lower{}, upper{};
+  std::array<std::int64_t, VDimension>  extent{};
+  for (unsigned int n = 0; n < VDimension; ++n)
+  {
+    corners[n] = m_Nodes[element.nodes[n]].position;
+  }
+  std::int64_t cachedVertices = 1;
+  for (unsigned int axis = 0; axis < VDimension; ++axis)
+  {
+    double smallest = corners[0][axis], largest = corners[0][axis];
+    for (unsigned int n = 1; n < VDimension; ++n)
+    {
+      smallest = std::min(smallest, corners[n][axis]);
+      largest = std::max(largest, corners[n][axis]);
+    }
+    // An edge from k to k + offset meets the box only if k lies in [ceil(min) - 1, floor(max)].
+    lower[axis] = std::max<std::int64_t>(0, static_cast<std::int64_t>(std::ceil(smallest)) - 1);
+    upper[axis] = std::min<std::int64_t>(static_cast<std::int64_t>(counts[axis]) - 1,
+                                         static_cast<std::int64_t>(std::floor(largest)));
+    // Edge ends reach one vertex beyond `upper`.
+    extent[axis] =
+      std::min<std::int64_t>(upper[axis] + 1, static_cast<std::int64_t>(counts[axis]) - 1) - lower[axis] + 1;
+    cachedVertices *= std::max<std::int64_t>(extent[axis], 1);
+  }
+  // Only edges whose ends are not strictly on one side of the element's line (plane) can cross it; the side
+  // of each vertex of the box is computed once.
+  const auto                    side = ElementSideFunction<VDimension>(corners);
+  constexpr std::int64_t        CacheSize = 512;
+  std::array<double, CacheSize> sides{};
+  const bool                    cached = cachedVertices <= CacheSize;
+  auto                          cacheIndex = [&lower, &extent](const GridIndexType & vertex) {
+    std::int64_t index = 0, stride = 1;
     for (unsigned int axis = 0; axis < VDimension; ++axis)
     {
-      double smallest = corners[0][axis], largest = corners[0][axis];
-      for (unsigned int n = 1; n < VDimension; ++n)
-      {
-        smallest = std::min(smallest, corners[n][axis]);
-        largest = std::max(largest, corners[n][axis]);
-      }
-      // An edge from k to k + offset meets the box only if k lies in [ceil(min) - 1, floor(max)].
-      lower[axis] = std::max<std::int64_t>(0, static_cast<std::int64_t>(std::ceil(smallest)) - 1);
-      upper[axis] = std::min<std::int64_t>(static_cast<std::int64_t>(counts[axis]) - 1,
-                                           static_cast<std::int64_t>(std::floor(largest)));
+      index += (vertex[axis] - lower[axis]) * stride;
+      stride *= extent[axis];
     }
-    // Only edges whose ends are not strictly on one side of the element's line (plane) can cross it.
-    const auto side = ElementSideFunction<VDimension>(corners);
-    ForEachIndexInBox<VDimension>(lower, upper, [&](const GridIndexType & vertex) {
-      const GridPointType from = GridType::ToGridPoint(vertex);
-      const double        fromSide = side(from);
-      for (unsigned int mask = 1; mask <= GridType::EdgeDirectionsPerVertex; ++mask)
-      {
-        GridIndexType to = vertex;
-        GridPointType toPoint = from;
-        bool          inside = true;
-        for (unsigned int axis = 0; axis < VDimension; ++axis)
-        {
-          const unsigned int step = (mask >> axis) & 1u;
-          to[axis] += step;
-          toPoint[axis] += step;
-          inside = inside && to[axis] < static_cast<std::int64_t>(counts[axis]);
-        }
-        if (!inside)
-        {
-          continue;
-        }
-        const double toSide = side(toPoint);
-        if ((fromSide > 0.0 && toSide > 0.0) || (fromSide < 0.0 && toSide < 0.0))
-        {
-          continue;
-        }
-        double t;
-        if constexpr (VDimension == 2)
-        {
-          t = SegmentCrossing(corners[0], corners[1], from, toPoint);
-        }
-        else
-        {
-          t = TriangleCrossing(corners[0], corners[1], corners[2], from, toPoint);
-        }
-        if (t < 0.0)
-        {
-          continue;
-        }
-        const std::uint64_t key = ((m_Grid.VertexKeyOf(vertex) << VDimension | mask) << 8) | element.model;
-        EdgeCrossings &     crossings = m_Crossings[key];
-        crossings.lowest = std::min(crossings.lowest, t);
-        crossings.highest = std::max(crossings.highest, t);
-      }
+    return index;
+  };
+  if (cached)
+  {
+    GridIndexType last{};
+    for (unsigned int axis = 0; axis < VDimension; ++axis)
+    {
+      last[axis] = lower[axis] + extent[axis] - 1;
+    }
+    ForEachIndexInBox<VDimension>(lower, last, [&](const GridIndexType & vertex) {
+      sides[cacheIndex(vertex)] = side(GridType::ToGridPoint(vertex));
     });
   }
+  auto sideOf = [&](const GridIndexType & vertex) {
+    return cached ? sides[cacheIndex(vertex)] : side(GridType::ToGridPoint(vertex));
+  };
+  ForEachIndexInBox<VDimension>(lower, upper, [&](const GridIndexType & vertex) {
+    const double fromSide = sideOf(vertex);
+    for (unsigned int mask = 1; mask <= GridType::EdgeDirectionsPerVertex; ++mask)
+    {
+      GridIndexType to = vertex;
+      bool          inside = true;
+      for (unsigned int axis = 0; axis < VDimension; ++axis)
+      {
+        to[axis] += (mask >> axis) & 1u;
+        inside = inside && to[axis] < static_cast<std::int64_t>(counts[axis]);
+      }
+      if (!inside)
+      {
+        continue;
+      }
+      const double toSide = sideOf(to);
+      if ((fromSide > 0.0 && toSide > 0.0) || (fromSide < 0.0 && toSide < 0.0))
+      {
+        continue;
+      }
+      const GridPointType from = GridType::ToGridPoint(vertex);
+      const GridPointType toPoint = GridType::ToGridPoint(to);
+      double              t;
+      if constexpr (VDimension == 2)
+      {
+        t = SegmentCrossing(corners[0], corners[1], from, toPoint);
+      }
+      else
+      {
+        t = TriangleCrossing(corners[0], corners[1], corners[2], from, toPoint);
+      }
+      if (t >= 0.0)
+      {
+        found.emplace_back(((m_Grid.VertexKeyOf(vertex) << VDimension | mask) << 8) | element.model, t);
+      }
+    }
+  });
 }
 
 template <unsigned int VDimension>
 auto
 TopologyAdaptiveModel<VDimension>::FindSweptVertices() const -> std::vector<std::pair<VertexKey, ModelIdentifier>>
 {
-  using SweptRegion = SimplicialGridSweptRegion<VDimension>;
-  std::vector<std::pair<VertexKey, ModelIdentifier>> burns;
-  const auto &                                       counts = m_Grid.GetNumberOfVertices();
-  for (const ElementIdentifier id : m_SweptElements)
+  // As in phase 1: chunks of elements on the threads, lists joined in chunk order, then sorted.
+  const std::size_t                                               count = m_SweptElements.size();
+  const std::size_t                                               chunks = count < 4096 ? 1 : 64;
+  std::vector<std::vector<std::pair<VertexKey, ModelIdentifier>>> found(chunks);
+  auto sweepChunk = [this, count, chunks, &found](SizeValueType chunk) {
+    for (std::size_t e = chunk * count / chunks; e < (chunk + 1) * count / chunks; ++e)
+    {
+      FindVerticesSweptBy(m_Elements[m_SweptElements[e]], found[chunk]);
+    }
+  };
+  if (chunks == 1)
   {
-    const Element &                        element = m_Elements[id];
-    std::array<FixedPointType, VDimension> oldNodes{}, newNodes{};
-    GridIndexType                          lower{}, upper{};
-    lower.fill(std::numeric_limits<std::int64_t>::max());
-    upper.fill(std::numeric_limits<std::int64_t>::min());
-    for (unsigned int n = 0; n < VDimension; ++n)
-    {
-      const Node &          node = m_Nodes[element.nodes[n]];
-      const GridPointType & start = m_FrontStartGridPositions[node.frontIndex];
-      oldNodes[n] = Predicates::Snap(start);
-      newNodes[n] = Predicates::Snap(node.position);
-      for (unsigned int axis = 0; axis < VDimension; ++axis)
-      {
-        const double smallest = std::min(start[axis], node.position[axis]);
-        const double largest = std::max(start[axis], node.position[axis]);
-        lower[axis] = std::min(lower[axis], static_cast<std::int64_t>(std::ceil(smallest)));
-        upper[axis] = std::max(upper[axis], static_cast<std::int64_t>(std::floor(largest)));
-      }
-    }
-    for (unsigned int axis = 0; axis < VDimension; ++axis)
-    {
-      lower[axis] = std::max<std::int64_t>(lower[axis], 1);
-      upper[axis] = std::min<std::int64_t>(upper[axis], static_cast<std::int64_t>(counts[axis]) - 2);
-    }
-    std::array<bool, 3> diagonalFromFirst{};
-    if constexpr (VDimension == 3)
-    {
-      for (unsigned int side = 0; side < 3; ++side)
-      {
-        diagonalFromFirst[side] = element.nodes[side] < element.nodes[(side + 1) % 3];
-      }
-    }
-    TopologyAdaptiveModelDetail::ForEachIndexInBox<VDimension>(lower, upper, [&](const GridIndexType & vertex) {
-      const VertexKey key = m_Grid.VertexKeyOf(vertex);
-      if (!CanBurn(vertex, key))
-      {
-        return;
-      }
-      const FixedPointType query = Predicates::SnapIndex(vertex);
-      int                  winding;
-      if constexpr (VDimension == 2)
-      {
-        winding = SweptRegion::SegmentWinding(oldNodes[0], oldNodes[1], newNodes[0], newNodes[1], query);
-      }
-      else
-      {
-        winding = SweptRegion::TriangleWinding(oldNodes, newNodes, diagonalFromFirst, query);
-      }
-      if (winding > 0)
-      {
-        burns.emplace_back(key, element.model);
-      }
-    });
+    sweepChunk(0);
+  }
+  else
+  {
+    MultiThreaderBase::New()->ParallelizeArray(0, chunks, sweepChunk, nullptr);
+  }
+  std::vector<std::pair<VertexKey, ModelIdentifier>> burns;
+  for (const auto & list : found)
+  {
+    burns.insert(burns.end(), list.begin(), list.end());
   }
   // A vertex swept by several models goes to the smallest identifier, whatever the order of the sweep.
   std::sort(burns.begin(), burns.end());
@@ -1154,6 +1177,67 @@ TopologyAdaptiveModel<VDimension>::FindSweptVertices() const -> std::vector<std:
     std::unique(burns.begin(), burns.end(), [](const auto & a, const auto & b) { return a.first == b.first; }),
     burns.end());
   return burns;
+}
+
+template <unsigned int VDimension>
+void
+TopologyAdaptiveModel<VDimension>::FindVerticesSweptBy(const Element &                                      element,
+                                                       std::vector<std::pair<VertexKey, ModelIdentifier>> & burns) const
+{
+  using SweptRegion = SimplicialGridSweptRegion<VDimension>;
+  const auto &                           counts = m_Grid.GetNumberOfVertices();
+  std::array<FixedPointType, VDimension> oldNodes{}, newNodes{};
+  GridIndexType                          lower{}, upper{};
+  lower.fill(std::numeric_limits<std::int64_t>::max());
+  upper.fill(std::numeric_limits<std::int64_t>::min());
+  for (unsigned int n = 0; n < VDimension; ++n)
+  {
+    const Node &          node = m_Nodes[element.nodes[n]];
+    const GridPointType & start = m_FrontStartGridPositions[node.frontIndex];
+    oldNodes[n] = Predicates::Snap(start);
+    newNodes[n] = Predicates::Snap(node.position);
+    for (unsigned int axis = 0; axis < VDimension; ++axis)
+    {
+      const double smallest = std::min(start[axis], node.position[axis]);
+      const double largest = std::max(start[axis], node.position[axis]);
+      lower[axis] = std::min(lower[axis], static_cast<std::int64_t>(std::ceil(smallest)));
+      upper[axis] = std::max(upper[axis], static_cast<std::int64_t>(std::floor(largest)));
+    }
+  }
+  for (unsigned int axis = 0; axis < VDimension; ++axis)
+  {
+    lower[axis] = std::max<std::int64_t>(lower[axis], 1);
+    upper[axis] = std::min<std::int64_t>(upper[axis], static_cast<std::int64_t>(counts[axis]) - 2);
+  }
+  std::array<bool, 3> diagonalFromFirst{};
+  if constexpr (VDimension == 3)
+  {
+    for (unsigned int side = 0; side < 3; ++side)
+    {
+      diagonalFromFirst[side] = element.nodes[side] < element.nodes[(side + 1) % 3];
+    }
+  }
+  TopologyAdaptiveModelDetail::ForEachIndexInBox<VDimension>(lower, upper, [&](const GridIndexType & vertex) {
+    const VertexKey key = m_Grid.VertexKeyOf(vertex);
+    if (!CanBurn(vertex, key))
+    {
+      return;
+    }
+    const FixedPointType query = Predicates::SnapIndex(vertex);
+    int                  winding;
+    if constexpr (VDimension == 2)
+    {
+      winding = SweptRegion::SegmentWinding(oldNodes[0], oldNodes[1], newNodes[0], newNodes[1], query);
+    }
+    else
+    {
+      winding = SweptRegion::TriangleWinding(oldNodes, newNodes, diagonalFromFirst, query);
+    }
+    if (winding > 0)
+    {
+      burns.emplace_back(key, element.model);
+    }
+  });
 }
 
 template <unsigned int VDimension>
