@@ -22,7 +22,7 @@
 //   TSurfacesPeers threshold-levelset INPUT LABEL --seed X,Y[,Z] [--seed ...] --seed-radius R
 //       (--lower L --upper U | --mean M --stddev S [--k K])
 //       [--propagation 1] [--curvature 1] [--iterations N] [--max-rms E] [--threads T]
-//       [--stall-interval 50] [--stall-tolerance 2] [--stall-fraction 1e-4]
+//       [--stall-interval 25] [--stall-tolerance 2] [--stall-fraction 1e-4]
 //   TSurfacesPeers geodesic-levelset INPUT LABEL --seed ... --seed-radius R --sigma S
 //       (--alpha A --beta B | --edge-gradient K1) [--propagation 2] [--curvature 1] [--advection 1]
 //       [--diffusion-iterations 5] [--iterations N] [--max-rms E] [--threads T] [--stall-...]
@@ -94,11 +94,11 @@ constexpr const char * UsageText =
   "  TSurfacesPeers threshold-levelset INPUT LABEL --seed X,Y[,Z] [--seed ...] --seed-radius R\n"
   "      (--lower L --upper U | --mean M --stddev S [--k K])\n"
   "      [--propagation 1] [--curvature 1] [--iterations N] [--max-rms E] [--threads T]\n"
-  "      [--stall-interval 50] [--stall-tolerance 2] [--stall-fraction 1e-4]\n"
+  "      [--stall-interval 25] [--stall-tolerance 2] [--stall-fraction 1e-4]\n"
   "  TSurfacesPeers geodesic-levelset INPUT LABEL --seed ... --seed-radius R [--sigma 1]\n"
   "      (--alpha A --beta B | --edge-gradient K1) [--propagation 2] [--curvature 1] [--advection 1]\n"
   "      [--diffusion-iterations 5] [--conductance 9] [--iterations N] [--max-rms E] [--threads T]\n"
-  "      [--stall-interval 50] [--stall-tolerance 2] [--stall-fraction 1e-4] [--feature-output IMAGE]\n"
+  "      [--stall-interval 25] [--stall-tolerance 2] [--stall-fraction 1e-4] [--feature-output IMAGE]\n"
   "  TSurfacesPeers info INPUT [--seed X,Y[,Z] ...]\n";
 
 /** The command line after the subcommand: positional arguments, repeatable seeds, and `--name value`. */
@@ -255,7 +255,7 @@ public:
   using Pointer = itk::SmartPointer<Self>;
   itkNewMacro(Self);
 
-  unsigned int StallInterval{ 50 };
+  unsigned int StallInterval{ 25 };
   double       StallTolerance{ 2.0 };
   double       StallFraction{ 1e-4 };
   /** "rms", "iterations" or "stalled" once the evolution has stopped. */
@@ -489,7 +489,7 @@ private:
     filter->SetNumberOfIterations(iterations);
     filter->SetMaximumRMSError(maximumRMS);
     filter->SetIsoSurfaceValue(0.0);
-    filter->StallInterval = static_cast<unsigned int>(m_Arguments.Number("stall-interval", 50));
+    filter->StallInterval = static_cast<unsigned int>(m_Arguments.Number("stall-interval", 25));
     filter->StallTolerance = m_Arguments.Number("stall-tolerance", 2.0);
     filter->StallFraction = m_Arguments.Number("stall-fraction", 1e-4);
     const Clock::time_point evolutionStart = Clock::now();

@@ -20,11 +20,13 @@ Methods, all seeded alike (the same physical seed points and seed radius R):
 Both ITK level sets start from the signed distance to the seed balls; skimage starts from the union
 of the seed balls. Convergence (the same for every case):
 
-  itk-*          the filter's own rule (RMS change of an iteration < MAX_RMS) or, as on noisy images
+  itk-*          the filter's own rule (RMS change of an iteration < 0.002) or, as on noisy images
                  the RMS change of the active layer never gets small once the front has stopped, a
-                 stall rule: every 50 iterations the inside set is compared with the previous check,
+                 stall rule: every 25 iterations the inside set is compared with the previous check,
                  and the run stops when at most max(2, 1e-4 x inside voxels) voxels changed at two
-                 checks in a row. The iteration cap (10000 in 2D, 2000 in 3D) means "not converged".
+                 checks in a row (so a run goes on 25-50 iterations after its front has stopped: the
+                 price of noticing it). The iteration cap (10000 in 2D, 2000 in 3D) means "not
+                 converged".
   skimage-mgac   stops when the level set comes back to a state of the last 16 iterations: a fixed
                  point or a short cycle (the smoothing alternates SI.IS and IS.SI, so a stopped
                  front flickers between 2 or 4 states); the cap (3000 in 2D, 250 in 3D) means

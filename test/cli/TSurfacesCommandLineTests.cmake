@@ -60,3 +60,35 @@ tsurfaces_add_cli_test(NAME tsurfaces.UnwritableOutputFails EXIT 1 ERROR "tsurfa
 tsurfaces_add_cli_test(NAME tsurfaces.UnknownMeshFormatFails EXIT 1 ERROR "cannot write a contour mesh as '.xyz'"
   ABSENT ${_cli_dir}/out.xyz
   ARGS segment ${_cli_in}/Disk2D.mha -o ${_cli_dir}/out.xyz --seed 24,24 --threshold 100 --quiet)
+
+# Regression tests on ITK's example data: the label images against stored baselines. The tolerance allows a
+# few boundary pixels to differ (a different compiler or CPU may round a node differently).
+find_program(TSurfaces_ITK_TEST_DRIVER itkTestDriver)
+set(_data "${TSurfaces_DATA_ROOT}")
+if(TSurfaces_ITK_TEST_DRIVER AND EXISTS "${_data}/BrainProtonDensitySlice.png")
+  # tsurfaces_add_label_regression(NAME n BASELINE file PIXELS tolerance ARGS tool-args...)
+  function(tsurfaces_add_label_regression)
+    cmake_parse_arguments(_r "" "NAME;BASELINE;PIXELS" "ARGS" ${ARGN})
+    set(_output "${_cli_dir}/${_r_BASELINE}")
+    add_test(NAME ${_r_NAME}
+      COMMAND ${TSurfaces_ITK_TEST_DRIVER}
+        --compare "${_output}" "${CMAKE_CURRENT_SOURCE_DIR}/Baseline/${_r_BASELINE}"
+        --compareNumberOfPixelsTolerance ${_r_PIXELS}
+        $<TARGET_FILE:tsurfaces> segment ${_r_ARGS} -o "${_cli_dir}/${_r_NAME}.vtk" --label "${_output}" --quiet)
+    set_tests_properties(${_r_NAME} PROPERTIES LABELS regression)
+  endfunction()
+  tsurfaces_add_label_regression(NAME tsurfaces.BrainProtonDensityWhiteMatter
+    BASELINE BrainProtonDensityWhiteMatter.png PIXELS 60
+    ARGS ${_data}/BrainProtonDensitySlice.png --seed 60,116 --mean 165 --stddev 5 --k 3)
+  tsurfaces_add_label_regression(NAME tsurfaces.BrainProtonDensityVentricle
+    BASELINE BrainProtonDensityVentricle.png PIXELS 20
+    ARGS ${_data}/BrainProtonDensitySlice.png --seed 81,112 --mean 230 --stddev 10 --k 2)
+  tsurfaces_add_label_regression(NAME tsurfaces.RatLungShrinkWrap
+    BASELINE RatLungShrinkWrap.png PIXELS 40
+    ARGS ${_data}/RatLungSlice1.mha --shrink --threshold 30)
+  tsurfaces_add_label_regression(NAME tsurfaces.T1WhiteMatter3D
+    BASELINE T1WhiteMatter3D.nii.gz PIXELS 600
+    ARGS ${_data}/KmeansTest_T1UCharRaw.nii.gz --seed 90,197,122 --mean 108 --stddev 6 --k 2)
+else()
+  message(STATUS "TSurfaces: itkTestDriver or ITK's example data missing; label regression tests are not added")
+endif()
