@@ -62,7 +62,7 @@ tsurfaces_add_cli_test(NAME tsurfaces.UnknownMeshFormatFails EXIT 1 ERROR "canno
   ARGS segment ${_cli_in}/Disk2D.mha -o ${_cli_dir}/out.xyz --seed 24,24 --threshold 100 --quiet)
 
 # Regression tests on ITK's example data: the label images against stored baselines. The tolerance allows a
-# few boundary pixels to differ (a different compiler or CPU may round a node differently).
+# few boundary pixels to differ; label values differ by 1, so the intensity tolerance must be 0 (a different compiler or CPU may round a node differently).
 find_program(TSurfaces_ITK_TEST_DRIVER itkTestDriver)
 set(_data "${TSurfaces_DATA_ROOT}")
 if(TSurfaces_ITK_TEST_DRIVER AND EXISTS "${_data}/BrainProtonDensitySlice.png")
@@ -73,7 +73,7 @@ if(TSurfaces_ITK_TEST_DRIVER AND EXISTS "${_data}/BrainProtonDensitySlice.png")
     add_test(NAME ${_r_NAME}
       COMMAND ${TSurfaces_ITK_TEST_DRIVER}
         --compare "${_output}" "${CMAKE_CURRENT_SOURCE_DIR}/Baseline/${_r_BASELINE}"
-        --compareNumberOfPixelsTolerance ${_r_PIXELS}
+        --compareIntensityTolerance 0 --compareNumberOfPixelsTolerance ${_r_PIXELS}
         $<TARGET_FILE:tsurfaces> segment ${_r_ARGS} -o "${_cli_dir}/${_r_NAME}.vtk" --label "${_output}" --quiet)
     set_tests_properties(${_r_NAME} PROPERTIES LABELS regression)
   endfunction()
