@@ -3,7 +3,7 @@
 #
 #   ./setup.sh deps    install the Debian 12 packages that are missing
 #   ./setup.sh build   deps + configure (once) + build            (default)
-#   ./setup.sh demo    build + run the main example into build/demo/
+#   ./setup.sh demo    build + segment ITK's example MR images with tsurfaces into build/demo/
 #   ./setup.sh test    build + run every test with ctest
 #
 # Environment: BUILD_DIR (default: build), JOBS (default: nproc),
@@ -73,10 +73,29 @@ do_build() {
 do_demo() {
   do_build
   local out="$BUILD_DIR/demo"
+  local data=/usr/share/doc/insighttoolkit5-examples/examples/Data
+  local tool="$BUILD_DIR/tools/tsurfaces/tsurfaces"
   mkdir -p "$out"
-  log "running $BUILD_DIR/examples/TSurfacesEvolveExample $out/"
+  # The main job: T-snakes and a T-surface on ITK's example MR images (seeds and intensity models are the
+  # ITK Software Guide's for the proton-density slice; see README.md for the 3D volume's).
+  log "white matter of BrainProtonDensitySlice.png (T-snake)"
+  "$tool" segment "$data/BrainProtonDensitySlice.png" -o "$out/brain_white_matter.vtk" \
+    --label "$out/brain_white_matter_label.png" --report "$out/brain_white_matter.json" \
+    --overlay "$out/brain_white_matter_overlay.png" --seed 60,116 --mean 165 --stddev 5 --k 3
+  log "ventricle of BrainProtonDensitySlice.png (T-snake)"
+  "$tool" segment "$data/BrainProtonDensitySlice.png" -o "$out/brain_ventricle.vtk" \
+    --label "$out/brain_ventricle_label.png" --report "$out/brain_ventricle.json" \
+    --overlay "$out/brain_ventricle_overlay.png" --seed 81,112 --mean 230 --stddev 10 --k 2
+  log "body outline of RatLungSlice1.mha (shrink-wrapping T-snake)"
+  "$tool" segment "$data/RatLungSlice1.mha" -o "$out/rat_lung_body.vtk" --report "$out/rat_lung_body.json" \
+    --overlay "$out/rat_lung_body_overlay.png" --shrink --threshold 30
+  log "white matter of KmeansTest_T1UCharRaw.nii.gz (T-surface, 2 x 2 x 3 mm, rotated)"
+  "$tool" segment "$data/KmeansTest_T1UCharRaw.nii.gz" -o "$out/t1_white_matter.vtk" \
+    --label "$out/t1_white_matter_label.nii.gz" --report "$out/t1_white_matter.json" \
+    --overlay "$out/t1_white_matter_overlay.png" --seed 90,197,122 --mean 108 --stddev 6 --k 2
+  log "the engine alone: topology changes without an image"
   "$BUILD_DIR/examples/TSurfacesEvolveExample" "$out/"
-  log "demo outputs are in $ROOT/$out/"
+  log "demo outputs (meshes, label images, reports, overlay pictures) are in $ROOT/$out/"
 }
 
 do_test() {

@@ -243,8 +243,8 @@ SecondsSince(Clock::time_point start)
  * around a fixed zero set. This adds a third rule: every StallInterval iterations the inside set
  * (level set <= 0) is compared with the one of the previous check; when at most
  * max(StallTolerance, StallFraction x inside voxels) voxels changed, twice in a row, the evolution has
- * stalled. The check costs one pass over the
- * output per interval (well under 1% of an iteration's cost per iteration). */
+ * stalled. A check is one pass over the output, a small fraction of the cost of the StallInterval
+ * iterations between two checks. */
 template <typename TBase>
 class StallAwareLevelSet : public TBase
 {
@@ -514,8 +514,8 @@ private:
     m_Record.Add("max_iterations", static_cast<double>(iterations));
     m_Record.Add("rms_change", filter->GetRMSChange());
     m_Record.Add("max_rms_error", maximumRMS);
-    // The filter stops either on the RMS rule or on the cap; only the first is convergence.
-    m_Record.AddBool("converged", used < iterations);
+    // Stopping on the RMS rule or on the stall rule is convergence; stopping on the cap is not.
+    m_Record.AddBool("converged", filter->StopReason != "iterations");
     m_Record.AddText("stopped_by", filter->StopReason);
     m_Record.Add("stall_interval", filter->StallInterval);
     m_Record.Add("stall_tolerance", filter->StallTolerance);

@@ -323,7 +323,7 @@ def iteration_cap(case, method):
 
 def run_ours(case, tool, rundir, threads):
     if not os.path.exists(tool):
-        return {"status": "skipped", "reason": f"{os.path.relpath(tool, REPO)} not built yet"}
+        return {"status": "skipped", "reason": f"{tool} not built yet"}
     label = os.path.join(rundir, "ours_label.nii.gz")
     report = os.path.join(rundir, "ours_report.json")
     mesh = os.path.join(rundir, "ours_mesh.vtk")
