@@ -429,8 +429,6 @@ private:
   }
   void
   RebuildSimplex(SimplexKey simplex, std::vector<NodeIdentifier> & newNodes);
-  void
-  RemoveElementsOf(SimplexKey simplex);
   NodeIdentifier
   FindOrCreateNode(const GridIndexType &         inside,
                    const GridIndexType &         outside,

@@ -495,7 +495,16 @@ template <unsigned int VDimension>
 void
 TopologyAdaptiveModel<VDimension>::RebuildSimplex(SimplexKey simplex, std::vector<NodeIdentifier> & newNodes)
 {
-  RemoveElementsOf(simplex);
+  // The record, if any, is reused in place: most rebuilt simplices stay boundary simplices.
+  auto existing = m_Simplices.find(simplex);
+  if (existing != m_Simplices.end())
+  {
+    for (unsigned int e = 0; e < existing->second.numberOfElements; ++e)
+    {
+      DestroyElement(existing->second.elements[e]);
+    }
+    existing->second.numberOfElements = 0;
+  }
 
   GridIndexType corner{};
   unsigned int  permutation = 0;
@@ -538,31 +547,22 @@ TopologyAdaptiveModel<VDimension>::RebuildSimplex(SimplexKey simplex, std::vecto
   }
   if (record.numberOfElements == 0)
   {
+    if (existing != m_Simplices.end())
+    {
+      Deactivate(existing->second);
+      m_Simplices.erase(existing);
+    }
     return;
   }
-  SimplexRecord & stored = m_Simplices[simplex];
-  stored = record;
+  if (existing == m_Simplices.end())
+  {
+    existing = m_Simplices.emplace(simplex, SimplexRecord{}).first;
+  }
+  SimplexRecord & stored = existing->second;
+  stored.elements = record.elements;
+  stored.numberOfElements = record.numberOfElements;
   stored.age = 0;
-  stored.activeSlot = NotInFront;
   Activate(stored);
-}
-
-template <unsigned int VDimension>
-void
-TopologyAdaptiveModel<VDimension>::RemoveElementsOf(SimplexKey simplex)
-{
-  const auto found = m_Simplices.find(simplex);
-  if (found == m_Simplices.end())
-  {
-    return;
-  }
-  SimplexRecord & record = found->second;
-  for (unsigned int e = 0; e < record.numberOfElements; ++e)
-  {
-    DestroyElement(record.elements[e]);
-  }
-  Deactivate(record);
-  m_Simplices.erase(found);
 }
 
 template <unsigned int VDimension>
