@@ -304,10 +304,11 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::ChooseTimeStep(const ModelT
   {
     return m_TimeStep;
   }
-  // The inflation and the normalised edge force are bounded by q and p: the larger of the two moves a node
-  // 0.9 cell per deformation step; the engine clamps the rare sum of both to one cell.
+  // The inflation moves a node 0.9 cell per deformation step. The normalised edge force is at most p; explicit
+  // Euler stays stable near an edge for p up to about 2 / (0.9 / N) times the inflation, and the engine clamps
+  // any larger motion within a deformation step to one cell.
   const double cell = model.GetGrid().GetCellSize()[0];
-  return 0.9 * cell * m_Damping / (m_StepsPerDeformation * std::max(m_InflationWeight, m_EdgeWeight));
+  return 0.9 * cell * m_Damping / (m_StepsPerDeformation * m_InflationWeight);
 }
 
 template <typename TSpeedImage, typename TForceImage>

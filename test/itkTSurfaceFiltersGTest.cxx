@@ -291,7 +291,7 @@ TEST(TSurfaceImageToMeshFilter, SegmentsNoisy2DPhantomsWithTheirTopology)
               << ", holes " << result.measures.holes << " (truth " << phantom.components << ", " << phantom.holes
               << "), " << result.steps << " steps" << std::endl;
     EXPECT_TRUE(result.converged) << name;
-    EXPECT_GT(dice, 0.97) << name;
+    EXPECT_GT(dice, 0.98) << name;
     EXPECT_EQ(result.measures.components - result.measures.holes, phantom.components) << name;
     EXPECT_EQ(result.measures.holes, phantom.holes) << name;
   }
@@ -306,7 +306,7 @@ TEST(TSurfaceImageToMeshFilter, RotatedAnisotropicImageGivesTheSameSegmentation)
   const double dice = Dice<2>(rotated.labels, rotatedPhantom.truth);
   std::cout << "[ figure ] 2D annulus, rotated 0.6 rad with spacing 0.8 x 1: Dice " << dice << ", area "
             << rotated.measures.measure << " vs " << plain.measures.measure << std::endl;
-  EXPECT_GT(dice, 0.97);
+  EXPECT_GT(dice, 0.985);
   EXPECT_NEAR(rotated.measures.measure, plain.measures.measure, 0.01 * plain.measures.measure);
   EXPECT_EQ(rotated.measures.holes, 1u);
 }
@@ -333,7 +333,7 @@ TEST(TSurfaceImageToMeshFilter, SegmentsNoisy3DPhantomsWithTheirTopology)
               << phantom.components << ", " << phantom.holes << "), " << result.steps << " steps" << std::endl;
     EXPECT_TRUE(result.converged) << name;
     // 64^3 is small: the torus tube is about 5 voxels thick, and a third of a voxel costs 0.06 of Dice.
-    EXPECT_GT(dice, name == "Sphere" ? 0.96 : 0.92) << name;
+    EXPECT_GT(dice, name == "Sphere" ? 0.975 : 0.95) << name;
     EXPECT_EQ(result.measures.components, phantom.components) << name;
     EXPECT_EQ(result.measures.holes, phantom.holes) << name;
     EXPECT_TRUE(result.measures.closed && result.measures.manifold && result.measures.oriented);
@@ -347,7 +347,7 @@ TEST(TSurfaceImageToMeshFilter, ShrinkWrapsFromTheDomain)
   const auto   result = Segment<2>(phantom, noise, false, true);
   const double dice = Dice<2>(result.labels, phantom.truth);
   std::cout << "[ figure ] 2D blobs shrink-wrapped: Dice " << dice << std::endl;
-  EXPECT_GT(dice, 0.97);
+  EXPECT_GT(dice, 0.985);
   EXPECT_EQ(result.measures.components, phantom.components);
 }
 

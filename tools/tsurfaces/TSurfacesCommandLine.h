@@ -51,7 +51,7 @@ struct Options
   double                           k{ 2.0 };
   bool                             estimateStatistics{ false };
   double                           cellSize{ 0.0 };
-  double                           edgeWeight{ 1.2 };
+  double                           edgeWeight{ 3.0 };
   double                           inflation{ 1.0 };
   double                           tension{ 0.2 };
   double                           rigidity{ 0.4 };
@@ -74,7 +74,7 @@ UsageText()
          "  seeds:      --seed X,Y[,Z] (physical, repeatable) [--seed-radius R] | --seed-mask IMAGE | --shrink\n"
          "  intensity:  --mean M --stddev S [--k K] | --estimate-statistics [--k K] | --threshold T\n"
          "  grid:       --cell-size H (physical; default: the smallest spacing)\n"
-         "  forces:     --edge-weight P (1.2) --inflation Q (1) --tension A (0.2) --rigidity B (0.4)\n"
+         "  forces:     --edge-weight P (3) --inflation Q (1) --tension A (0.2) --rigidity B (0.4)\n"
          "              --damping G (1) --time-step DT (0 = automatic) --steps N (4) --edge-sigma S (smallest "
          "spacing)\n"
          "              --intensity-sigma S (smoothing before the intensity test; default: the smallest spacing)\n"
