@@ -1,10 +1,12 @@
-#== == == == == == == == == == == == == == == == == == == == == == == == == == == == == == == == == == == == ==
-#The `tsurfaces` command - line tool(DESIGN.md section 4) : build / tools / tsurfaces / tsurfaces
-#== == == == == == == == == == == == == == == == == == == == == == == == == == == == == == == == == == == == ==
+#==========================================================================
+# The `tsurfaces` command-line tool (DESIGN.md section 4): build/tools/tsurfaces/tsurfaces
+#==========================================================================
 add_executable(tsurfaces tsurfaces.cxx)
-  target_link_libraries(tsurfaces PRIVATE TSurfaces::TSurfaces) if (TSurfaces_USE_VTK)
-    find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOGeometry)
-      target_link_libraries(tsurfaces PRIVATE ${ VTK_LIBRARIES })
-        target_compile_definitions(tsurfaces PRIVATE TSurfaces_HAS_VTK = 1)
-          vtk_module_autoinit(TARGETS tsurfaces MODULES ${ VTK_LIBRARIES }) endif()
-            install(TARGETS tsurfaces RUNTIME DESTINATION bin)
+target_link_libraries(tsurfaces PRIVATE TSurfaces::TSurfaces)
+if(TSurfaces_USE_VTK)
+  find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOGeometry)
+  target_link_libraries(tsurfaces PRIVATE ${VTK_LIBRARIES})
+  target_compile_definitions(tsurfaces PRIVATE TSurfaces_HAS_VTK=1)
+  vtk_module_autoinit(TARGETS tsurfaces MODULES ${VTK_LIBRARIES})
+endif()
+install(TARGETS tsurfaces RUNTIME DESTINATION bin)
