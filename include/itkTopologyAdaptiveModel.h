@@ -462,6 +462,10 @@ private:
   ComputeFrontNormals();
   std::size_t
   AdvanceFront(const std::vector<VectorType> & velocities, double timeStep);
+  /** Runs `visit(element, list)` over the swept elements in chunks on the threads; one list per chunk. */
+  template <typename TResult, typename TVisit>
+  std::vector<std::vector<TResult>>
+  MapSweptElements(TVisit visit) const;
   void
   RecordGridEdgeCrossings();
   void

@@ -1010,28 +1010,38 @@ TopologyAdaptiveModel<VDimension>::AdvanceFront(const std::vector<VectorType> & 
 }
 
 template <unsigned int VDimension>
-void
-TopologyAdaptiveModel<VDimension>::RecordGridEdgeCrossings()
+template <typename TResult, typename TVisit>
+std::vector<std::vector<TResult>>
+TopologyAdaptiveModel<VDimension>::MapSweptElements(TVisit visit) const
 {
-  // Elements are independent: chunks of them run on the threads, each into its own list, and the lists are
-  // merged in chunk order, so the result does not depend on the number of threads.
-  const std::size_t                                          count = m_SweptElements.size();
-  const std::size_t                                          chunks = count < 4096 ? 1 : 64;
-  std::vector<std::vector<std::pair<std::uint64_t, double>>> found(chunks);
-  auto recordChunk = [this, count, chunks, &found](SizeValueType chunk) {
+  // Elements are independent: chunks of them run on the threads, each into its own list, and the caller
+  // merges the lists in chunk order, so the result does not depend on the number of threads.
+  const std::size_t                 count = m_SweptElements.size();
+  const std::size_t                 chunks = count < 4096 ? 1 : 64;
+  std::vector<std::vector<TResult>> found(chunks);
+  auto                              visitChunk = [this, count, chunks, &found, &visit](SizeValueType chunk) {
     for (std::size_t e = chunk * count / chunks; e < (chunk + 1) * count / chunks; ++e)
     {
-      RecordCrossingsOfElement(m_Elements[m_SweptElements[e]], found[chunk]);
+      visit(m_Elements[m_SweptElements[e]], found[chunk]);
     }
   };
   if (chunks == 1)
   {
-    recordChunk(0);
+    visitChunk(0);
   }
   else
   {
-    MultiThreaderBase::New()->ParallelizeArray(0, chunks, recordChunk, nullptr);
+    MultiThreaderBase::New()->ParallelizeArray(0, chunks, visitChunk, nullptr);
   }
+  return found;
+}
+
+template <unsigned int VDimension>
+void
+TopologyAdaptiveModel<VDimension>::RecordGridEdgeCrossings()
+{
+  const auto found = MapSweptElements<std::pair<std::uint64_t, double>>(
+    [this](const Element & element, auto & list) { RecordCrossingsOfElement(element, list); });
   m_Crossings.Clear();
   for (const auto & list : found)
   {
@@ -1148,24 +1158,8 @@ template <unsigned int VDimension>
 auto
 TopologyAdaptiveModel<VDimension>::FindSweptVertices() const -> std::vector<std::pair<VertexKey, ModelIdentifier>>
 {
-  // As in phase 1: chunks of elements on the threads, lists joined in chunk order, then sorted.
-  const std::size_t                                               count = m_SweptElements.size();
-  const std::size_t                                               chunks = count < 4096 ? 1 : 64;
-  std::vector<std::vector<std::pair<VertexKey, ModelIdentifier>>> found(chunks);
-  auto sweepChunk = [this, count, chunks, &found](SizeValueType chunk) {
-    for (std::size_t e = chunk * count / chunks; e < (chunk + 1) * count / chunks; ++e)
-    {
-      FindVerticesSweptBy(m_Elements[m_SweptElements[e]], found[chunk]);
-    }
-  };
-  if (chunks == 1)
-  {
-    sweepChunk(0);
-  }
-  else
-  {
-    MultiThreaderBase::New()->ParallelizeArray(0, chunks, sweepChunk, nullptr);
-  }
+  const auto found = MapSweptElements<std::pair<VertexKey, ModelIdentifier>>(
+    [this](const Element & element, auto & list) { FindVerticesSweptBy(element, list); });
   std::vector<std::pair<VertexKey, ModelIdentifier>> burns;
   for (const auto & list : found)
   {
