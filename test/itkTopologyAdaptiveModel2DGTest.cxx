@@ -18,7 +18,6 @@
 
 // The ACD engine in 2D (T-snakes): exact solutions, topology changes, invariants, outputs.
 
-#include "itkTopologyAdaptiveModelSeeding.h"
 #include "itkTopologyAdaptiveModelTestUtilities.h"
 
 #include <random>
@@ -402,32 +401,5 @@ TEST(TopologyAdaptiveModel2D, SeedsFromALabelImageAndFromAClosedMeshReproduceThe
   {
     model->Deform(NormalSpeed<2>(1.0), 0.12, 5);
   }
-  // The label image's voxel centres are the grid vertices.
-  using LabelImage = itk::Image<unsigned char, 2>;
-  auto                            labels = LabelImage::New();
-  typename LabelImage::RegionType region;
-  region.SetSize({ { 41, 41 } });
-  labels->SetRegions(region);
-  labels->Allocate();
-  itk::TopologyAdaptiveModelMesh<2>::Rasterize(*model, labels.GetPointer());
-  auto fromLabels = Model2::New();
-  fromLabels->SetGrid(model->GetGrid());
-  itk::TopologyAdaptiveModelSeeding<2>::FromLabelImage(*fromLabels, labels.GetPointer());
-  ASSERT_TRUE(InvariantsHold(*fromLabels));
-  auto fromMesh = Model2::New();
-  fromMesh->SetGrid(model->GetGrid());
-  const auto mesh = itk::TopologyAdaptiveModelMesh<2>::Build(*model);
-  itk::TopologyAdaptiveModelSeeding<2>::FromMesh(*fromMesh, mesh.GetPointer(), 3);
-  ASSERT_TRUE(InvariantsHold(*fromMesh));
-  std::size_t inside = 0;
-  for (std::uint64_t key = 0; key < model->GetGrid().GetTotalNumberOfVertices(); ++key)
-  {
-    const auto vertex = model->GetGrid().VertexIndexOf(key);
-    const bool expected = model->GetVertexModel(vertex) != 0;
-    ASSERT_EQ(fromLabels->GetVertexModel(vertex) != 0, expected);
-    ASSERT_EQ(fromMesh->GetVertexModel(vertex), expected ? 3 : 0);
-    inside += expected ? 1u : 0u;
-  }
-  EXPECT_GT(inside, 100u);
-  EXPECT_EQ(MeasuresOf(*fromMesh).components, MeasuresOf(*model).components);
+  ExpectSeedingReproducesTheModel<2>(*model);
 }

@@ -18,7 +18,6 @@
 
 // The ACD engine in 3D (T-surfaces): exact solutions, topology changes, invariants, outputs.
 
-#include "itkTopologyAdaptiveModelSeeding.h"
 #include "itkTopologyAdaptiveModelTestUtilities.h"
 
 #include <random>
@@ -348,32 +347,5 @@ TEST(TopologyAdaptiveModel3D, SeedsFromALabelImageAndFromAClosedMeshReproduceThe
   {
     model->Deform(NormalSpeed<3>(1.0), 0.12, 5);
   }
-  // The label image's voxel centres are the grid vertices.
-  using LabelImage = itk::Image<unsigned char, 3>;
-  auto                            labels = LabelImage::New();
-  typename LabelImage::RegionType region;
-  region.SetSize({ { 25, 25, 25 } });
-  labels->SetRegions(region);
-  labels->Allocate();
-  itk::TopologyAdaptiveModelMesh<3>::Rasterize(*model, labels.GetPointer());
-  auto fromLabels = Model3::New();
-  fromLabels->SetGrid(model->GetGrid());
-  itk::TopologyAdaptiveModelSeeding<3>::FromLabelImage(*fromLabels, labels.GetPointer());
-  ASSERT_TRUE(InvariantsHold(*fromLabels));
-  auto fromMesh = Model3::New();
-  fromMesh->SetGrid(model->GetGrid());
-  const auto mesh = itk::TopologyAdaptiveModelMesh<3>::Build(*model);
-  itk::TopologyAdaptiveModelSeeding<3>::FromMesh(*fromMesh, mesh.GetPointer(), 3);
-  ASSERT_TRUE(InvariantsHold(*fromMesh));
-  std::size_t inside = 0;
-  for (std::uint64_t key = 0; key < model->GetGrid().GetTotalNumberOfVertices(); ++key)
-  {
-    const auto vertex = model->GetGrid().VertexIndexOf(key);
-    const bool expected = model->GetVertexModel(vertex) != 0;
-    ASSERT_EQ(fromLabels->GetVertexModel(vertex) != 0, expected);
-    ASSERT_EQ(fromMesh->GetVertexModel(vertex), expected ? 3 : 0);
-    inside += expected ? 1u : 0u;
-  }
-  EXPECT_GT(inside, 100u);
-  EXPECT_EQ(MeasuresOf(*fromMesh).components, MeasuresOf(*model).components);
+  ExpectSeedingReproducesTheModel<3>(*model);
 }

@@ -24,6 +24,7 @@
 #include "itkTopologyAdaptiveMeshMeasures.h"
 #include "itkTopologyAdaptiveModel.h"
 #include "itkTopologyAdaptiveModelMesh.h"
+#include "itkTopologyAdaptiveModelSeeding.h"
 
 #include "gtest/gtest.h"
 
@@ -179,6 +180,46 @@ RayCastInside(const typename itk::TopologyAdaptiveModelMesh<D>::MeshType * mesh,
     }
   }
   return static_cast<int>(crossings % 2);
+}
+
+/** Seeds two new models from the model's label image (voxel centres on the grid vertices) and from its mesh,
+ * and checks that both reproduce its vertex labels exactly. */
+template <unsigned int D>
+void
+ExpectSeedingReproducesTheModel(const Model<D> & model)
+{
+  using LabelImage = itk::Image<unsigned char, D>;
+  auto                            labels = LabelImage::New();
+  typename LabelImage::RegionType region;
+  typename LabelImage::SizeType   size;
+  for (unsigned int axis = 0; axis < D; ++axis)
+  {
+    size[axis] = model.GetGrid().GetNumberOfVertices()[axis];
+  }
+  region.SetSize(size);
+  labels->SetRegions(region);
+  labels->Allocate();
+  itk::TopologyAdaptiveModelMesh<D>::Rasterize(model, labels.GetPointer());
+  auto fromLabels = Model<D>::New();
+  fromLabels->SetGrid(model.GetGrid());
+  itk::TopologyAdaptiveModelSeeding<D>::FromLabelImage(*fromLabels, labels.GetPointer());
+  ASSERT_TRUE(InvariantsHold(*fromLabels));
+  auto fromMesh = Model<D>::New();
+  fromMesh->SetGrid(model.GetGrid());
+  const auto mesh = itk::TopologyAdaptiveModelMesh<D>::Build(model);
+  itk::TopologyAdaptiveModelSeeding<D>::FromMesh(*fromMesh, mesh.GetPointer(), 3);
+  ASSERT_TRUE(InvariantsHold(*fromMesh));
+  std::size_t inside = 0;
+  for (std::uint64_t key = 0; key < model.GetGrid().GetTotalNumberOfVertices(); ++key)
+  {
+    const auto vertex = model.GetGrid().VertexIndexOf(key);
+    const bool expected = model.GetVertexModel(vertex) != 0;
+    ASSERT_EQ(fromLabels->GetVertexModel(vertex) != 0, expected);
+    ASSERT_EQ(fromMesh->GetVertexModel(vertex), expected ? 3 : 0);
+    inside += expected ? 1u : 0u;
+  }
+  EXPECT_GT(inside, 100u);
+  EXPECT_EQ(MeasuresOf(*fromMesh).components, MeasuresOf(model).components);
 }
 
 } // namespace TopologyAdaptiveTest
