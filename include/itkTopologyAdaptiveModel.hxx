@@ -1090,7 +1090,7 @@ TopologyAdaptiveModel<VDimension>::RecordCrossingsOfElement(const Element &     
   // of each vertex of the box is computed once.
   const auto                    side = ElementSideFunction<VDimension>(corners);
   constexpr std::int64_t        CacheSize = 512;
-  std::array<double, CacheSize> sides{};
+  std::array<double, CacheSize> sides; // not zeroed: only the box entries are written and read
   const bool                    cached = cachedVertices <= CacheSize;
   auto                          cacheIndex = [&lower, &extent](const GridIndexType & vertex) {
     std::int64_t index = 0, stride = 1;
