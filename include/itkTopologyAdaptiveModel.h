@@ -447,6 +447,9 @@ private:
   /** Places a node at parameter t (from the inside end) along its edge, within the edge margin. */
   void
   PlaceNodeOnEdge(Node & node, double parameterFromInside);
+  /** The parameter, from the inside end, of the point of the node's edge nearest the node. */
+  double
+  ParameterAlongEdge(const Node & node) const;
   std::pair<GridPointType, GridPointType>
   InsideAndOutsideEnds(const Node & node) const;
   /** The largest parameter a node may take from its inside end: 1/2 when another model owns the far end. */

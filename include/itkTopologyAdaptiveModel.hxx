@@ -19,7 +19,9 @@
 #define itkTopologyAdaptiveModel_hxx
 
 #include "itkMultiThreaderBase.h"
+#include "itkSimplicialGridEdgeCrossing.h"
 #include "itkSimplicialGridSweptRegion.h"
+#include "itkSimplicialGridVertexLink.h"
 
 #include <algorithm>
 #include <cmath>
@@ -41,153 +43,6 @@ PhysicalMemoryBytes()
   return (pages > 0 && pageSize > 0) ? static_cast<double>(pages) * static_cast<double>(pageSize) : 0.0;
 }
 
-/** Calls `visit(index)` for every grid index in the box [lower, upper] (inclusive). */
-template <unsigned int VDimension, typename TVisitor>
-void
-ForEachIndexInBox(const std::array<std::int64_t, VDimension> & lower,
-                  const std::array<std::int64_t, VDimension> & upper,
-                  TVisitor &&                                  visit)
-{
-  for (unsigned int axis = 0; axis < VDimension; ++axis)
-  {
-    if (lower[axis] > upper[axis])
-    {
-      return;
-    }
-  }
-  std::array<std::int64_t, VDimension> index = lower;
-  while (true)
-  {
-    visit(index);
-    unsigned int axis = 0;
-    while (axis < VDimension)
-    {
-      if (++index[axis] <= upper[axis])
-      {
-        break;
-      }
-      index[axis] = lower[axis];
-      ++axis;
-    }
-    if (axis == VDimension)
-    {
-      return;
-    }
-  }
-}
-
-template <unsigned int VDimension>
-double
-Dot(const std::array<double, VDimension> & a, const std::array<double, VDimension> & b)
-{
-  double sum = 0.0;
-  for (unsigned int axis = 0; axis < VDimension; ++axis)
-  {
-    sum += a[axis] * b[axis];
-  }
-  return sum;
-}
-
-template <unsigned int VDimension>
-std::array<double, VDimension>
-Difference(const std::array<double, VDimension> & a, const std::array<double, VDimension> & b)
-{
-  std::array<double, VDimension> result{};
-  for (unsigned int axis = 0; axis < VDimension; ++axis)
-  {
-    result[axis] = a[axis] - b[axis];
-  }
-  return result;
-}
-
-inline std::array<double, 3>
-Cross(const std::array<double, 3> & a, const std::array<double, 3> & b)
-{
-  return { a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0] };
-}
-
-/** Tolerance that lets an edge through a shared side of two elements be found by both. */
-constexpr double IntersectionSlack = 1e-9;
-
-/** Parameter t in [0, 1] along u -> w where the segment a -> b crosses it, or a negative value. */
-inline double
-SegmentCrossing(const std::array<double, 2> & a,
-                const std::array<double, 2> & b,
-                const std::array<double, 2> & u,
-                const std::array<double, 2> & w)
-{
-  const double rx = b[0] - a[0], ry = b[1] - a[1];
-  const double sx = w[0] - u[0], sy = w[1] - u[1];
-  const double denominator = rx * sy - ry * sx;
-  if (std::abs(denominator) < 1e-300)
-  {
-    return -1.0;
-  }
-  const double qx = u[0] - a[0], qy = u[1] - a[1];
-  const double alongElement = (qx * sy - qy * sx) / denominator;
-  const double alongEdge = (qx * ry - qy * rx) / denominator;
-  if (alongElement < -IntersectionSlack || alongElement > 1.0 + IntersectionSlack || alongEdge < 0.0 || alongEdge > 1.0)
-  {
-    return -1.0;
-  }
-  return alongEdge;
-}
-
-/** Parameter t in [0, 1] along u -> w where the triangle (a, b, c) crosses it, or a negative value. */
-inline double
-TriangleCrossing(const std::array<double, 3> & a,
-                 const std::array<double, 3> & b,
-                 const std::array<double, 3> & c,
-                 const std::array<double, 3> & u,
-                 const std::array<double, 3> & w)
-{
-  const std::array<double, 3> edge1 = Difference<3>(b, a);
-  const std::array<double, 3> edge2 = Difference<3>(c, a);
-  const std::array<double, 3> direction = Difference<3>(w, u);
-  const std::array<double, 3> p = Cross(direction, edge2);
-  const double                determinant = Dot<3>(edge1, p);
-  if (std::abs(determinant) < 1e-300)
-  {
-    return -1.0;
-  }
-  const double                inverse = 1.0 / determinant;
-  const std::array<double, 3> s = Difference<3>(u, a);
-  const double                beta = Dot<3>(s, p) * inverse;
-  if (beta < -IntersectionSlack || beta > 1.0 + IntersectionSlack)
-  {
-    return -1.0;
-  }
-  const std::array<double, 3> q = Cross(s, edge1);
-  const double                gamma = Dot<3>(direction, q) * inverse;
-  if (gamma < -IntersectionSlack || beta + gamma > 1.0 + IntersectionSlack)
-  {
-    return -1.0;
-  }
-  const double t = Dot<3>(edge2, q) * inverse;
-  return (t >= 0.0 && t <= 1.0) ? t : -1.0;
-}
-/** A function giving a point's signed offset from the element's line (2D) or plane (3D), with a slack
- * that keeps points on it (within rounding) at zero, so that no crossing is pruned by mistake. */
-template <unsigned int VDimension>
-auto
-ElementSideFunction(const std::array<std::array<double, VDimension>, VDimension> & corners)
-{
-  std::array<double, VDimension> normal{};
-  if constexpr (VDimension == 2)
-  {
-    normal = { corners[0][1] - corners[1][1], corners[1][0] - corners[0][0] };
-  }
-  else
-  {
-    normal = Cross(Difference<3>(corners[1], corners[0]), Difference<3>(corners[2], corners[0]));
-  }
-  const double slack = 1e-9 * std::sqrt(Dot<VDimension>(normal, normal));
-  const auto   origin = corners[0];
-  return [normal, slack, origin](const std::array<double, VDimension> & point) {
-    const double offset = Dot<VDimension>(normal, Difference<VDimension>(point, origin));
-    return std::abs(offset) <= slack ? 0.0 : offset;
-  };
-}
 } // namespace TopologyAdaptiveModelDetail
 
 template <unsigned int VDimension>
@@ -730,6 +585,16 @@ TopologyAdaptiveModel<VDimension>::LargestParameter(const Node & node) const
 }
 
 template <unsigned int VDimension>
+double
+TopologyAdaptiveModel<VDimension>::ParameterAlongEdge(const Node & node) const
+{
+  const auto ends = InsideAndOutsideEnds(node);
+  const auto along = SimplicialGridDetail::Difference<VDimension>(ends.second, ends.first);
+  const auto offset = SimplicialGridDetail::Difference<VDimension>(node.position, ends.first);
+  return SimplicialGridDetail::Dot<VDimension>(offset, along) / SimplicialGridDetail::Dot<VDimension>(along, along);
+}
+
+template <unsigned int VDimension>
 void
 TopologyAdaptiveModel<VDimension>::PlaceNodeOnEdge(Node & node, double parameterFromInside)
 {
@@ -1059,7 +924,7 @@ void
 TopologyAdaptiveModel<VDimension>::RecordCrossingsOfElement(const Element &                                 element,
                                                             std::vector<std::pair<std::uint64_t, double>> & found) const
 {
-  using namespace TopologyAdaptiveModelDetail;
+  using namespace SimplicialGridDetail;
   const auto &                          counts = m_Grid.GetNumberOfVertices();
   std::array<GridPointType, VDimension> corners{};
   GridIndexType                         lower{}, upper{};
@@ -1211,7 +1076,7 @@ TopologyAdaptiveModel<VDimension>::FindVerticesSweptBy(const Element &          
       diagonalFromFirst[side] = element.nodes[side] < element.nodes[(side + 1) % 3];
     }
   }
-  TopologyAdaptiveModelDetail::ForEachIndexInBox<VDimension>(lower, upper, [&](const GridIndexType & vertex) {
+  SimplicialGridDetail::ForEachIndexInBox<VDimension>(lower, upper, [&](const GridIndexType & vertex) {
     const VertexKey key = m_Grid.VertexKeyOf(vertex);
     if (!CanBurn(vertex, key))
     {
@@ -1257,11 +1122,7 @@ TopologyAdaptiveModel<VDimension>::ReattachNodesToEdges(const std::vector<NodeId
       return;
     }
     // No crossing on its edge: the node moved back into the model or along it; keep its projection.
-    const GridPointType along = TopologyAdaptiveModelDetail::Difference<VDimension>(ends.second, ends.first);
-    const GridPointType offset = TopologyAdaptiveModelDetail::Difference<VDimension>(node.position, ends.first);
-    PlaceNodeOnEdge(node,
-                    TopologyAdaptiveModelDetail::Dot<VDimension>(offset, along) /
-                      TopologyAdaptiveModelDetail::Dot<VDimension>(along, along));
+    PlaceNodeOnEdge(node, ParameterAlongEdge(node));
   };
   for (std::size_t i = 0; i < m_Front.NumberOfMovingNodes; ++i)
   {
@@ -1281,83 +1142,12 @@ TopologyAdaptiveModel<VDimension>::ReattachNodesToEdges(const std::vector<NodeId
   return fallbacks;
 }
 
-namespace TopologyAdaptiveModelDetail
-{
-/** The link of a grid vertex in the Freudenthal triangulation: its 6 (2D) or 14 (3D) edge neighbours and
- * the edges (and, in 3D, triangles) among them that the simplices around the vertex contribute. */
-template <unsigned int VDimension>
-struct VertexLink
-{
-  using GridType = SimplicialGrid<VDimension>;
-  std::array<typename GridType::GridIndexType, 2 * GridType::EdgeDirectionsPerVertex> offsets{};
-  std::vector<std::array<unsigned int, 2>>                                            edges;
-  std::vector<std::array<unsigned int, 3>>                                            triangles;
-
-  VertexLink()
-  {
-    offsets = GridType::NeighbourOffsets();
-    GridType                              grid;
-    typename GridType::PointType          origin;
-    typename GridType::DirectionType      direction;
-    typename GridType::VectorType         cell;
-    std::array<std::uint64_t, VDimension> counts{};
-    origin.Fill(0.0);
-    direction.SetIdentity();
-    cell.Fill(1.0);
-    counts.fill(3);
-    grid.SetGeometry(origin, direction, cell, counts);
-    typename GridType::GridIndexType centre{};
-    centre.fill(1);
-    std::vector<typename GridType::SimplexKey> around;
-    grid.SimplicesAroundVertex(centre, around);
-    for (const auto simplex : around)
-    {
-      std::vector<unsigned int> opposite;
-      for (const auto & vertex : grid.SimplexVerticesOf(simplex))
-      {
-        if (vertex == centre)
-        {
-          continue;
-        }
-        typename GridType::GridIndexType offset{};
-        for (unsigned int axis = 0; axis < VDimension; ++axis)
-        {
-          offset[axis] = vertex[axis] - centre[axis];
-        }
-        opposite.push_back(
-          static_cast<unsigned int>(std::find(offsets.begin(), offsets.end(), offset) - offsets.begin()));
-      }
-      std::sort(opposite.begin(), opposite.end());
-      for (std::size_t a = 0; a < opposite.size(); ++a)
-      {
-        for (std::size_t b = a + 1; b < opposite.size(); ++b)
-        {
-          edges.push_back({ opposite[a], opposite[b] });
-        }
-      }
-      if (VDimension == 3)
-      {
-        triangles.push_back({ opposite[0], opposite[1], opposite[VDimension - 1] });
-      }
-    }
-    std::sort(edges.begin(), edges.end());
-    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-  }
-
-  static const VertexLink &
-  Get()
-  {
-    static const VertexLink link;
-    return link;
-  }
-};
-} // namespace TopologyAdaptiveModelDetail
 
 template <unsigned int VDimension>
 bool
 TopologyAdaptiveModel<VDimension>::IsSimplePoint(const GridIndexType & vertex, ModelIdentifier model) const
 {
-  const auto &                       link = TopologyAdaptiveModelDetail::VertexLink<VDimension>::Get();
+  const auto &                       link = SimplicialGridVertexLink<VDimension>::Get();
   constexpr unsigned int             LinkSize = 2 * GridType::EdgeDirectionsPerVertex;
   std::array<bool, LinkSize>         inside{};
   std::array<unsigned int, LinkSize> parent{};
@@ -1657,11 +1447,10 @@ TopologyAdaptiveModel<VDimension>::CheckInvariants() const
       report("node without elements");
     }
     const auto   inOut = InsideAndOutsideEnds(node);
-    const auto   along = TopologyAdaptiveModelDetail::Difference<VDimension>(inOut.second, inOut.first);
-    const auto   offset = TopologyAdaptiveModelDetail::Difference<VDimension>(node.position, inOut.first);
-    const double t = TopologyAdaptiveModelDetail::Dot<VDimension>(offset, along) /
-                     TopologyAdaptiveModelDetail::Dot<VDimension>(along, along);
-    double off = 0.0;
+    const auto   along = SimplicialGridDetail::Difference<VDimension>(inOut.second, inOut.first);
+    const auto   offset = SimplicialGridDetail::Difference<VDimension>(node.position, inOut.first);
+    const double t = ParameterAlongEdge(node);
+    double       off = 0.0;
     for (unsigned int axis = 0; axis < VDimension; ++axis)
     {
       off = std::max(off, std::abs(offset[axis] - t * along[axis]));
