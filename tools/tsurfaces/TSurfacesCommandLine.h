@@ -61,7 +61,7 @@ struct Options
   double                           edgeSigma{ 0.0 };
   std::optional<double>            intensitySigma;
   unsigned int                     maxDeformations{ 2000 };
-  unsigned int                     freeze{ 10 };
+  unsigned int                     freeze{ 6 };
   std::string                      topology{ "free" };
   unsigned int                     threads{ 0 };
   bool                             quiet{ false };
@@ -78,7 +78,7 @@ UsageText()
          "              --damping G (1) --time-step DT (0 = automatic) --steps N (4) --edge-sigma S (smallest "
          "spacing)\n"
          "              --intensity-sigma S (smoothing before the intensity test; default: the smallest spacing)\n"
-         "  run:        --max-deformations M (2000) --freeze F (10) --topology free|preserve --threads T --quiet\n"
+         "  run:        --max-deformations M (2000) --freeze F (6) --topology free|preserve --threads T --quiet\n"
          "  MESH by extension: .vtk .obj .off .stl .vtp (2D contours: .vtk .vtp)\n";
 }
 
