@@ -37,8 +37,7 @@ namespace itk
  * slightly larger than q a strong edge stops the inflation and a weak one does not.
  *
  * The output is a covariant-vector image in physical space (origin, spacing and direction honoured), the
- * input of TSurfaceImageToMeshFilter's edge force. The potential itself is available from GetPotential()
- * after an update.
+ * input of TSurfaceImageToMeshFilter's edge force; the potential P is the second output (GetPotential()).
  *
  * Not the same as itk::EdgePotentialImageFilter, which maps a gradient image to exp(-|G|).
  *
@@ -75,18 +74,34 @@ public:
   itkGetConstMacro(NormalizeForce, bool);
   itkBooleanMacro(NormalizeForce);
 
-  /** P = -c |grad(G_sigma * I)|^2 after the last update. */
-  const PotentialImageType *
-  GetPotential() const
+  /** P = -c |grad(G_sigma * I)|^2: the filter's second output, ready to connect to
+   * TSurfaceImageToMeshFilter::SetEdgePotentialImage. */
+  PotentialImageType *
+  GetPotential()
   {
-    return m_Potential.GetPointer();
+    return dynamic_cast<PotentialImageType *>(this->ProcessObject::GetOutput(1));
+  }
+
+  using Superclass::MakeOutput;
+  DataObject::Pointer
+  MakeOutput(ProcessObject::DataObjectPointerArraySizeType index) override
+  {
+    if (index == 1)
+    {
+      return PotentialImageType::New().GetPointer();
+    }
+    return Superclass::MakeOutput(index);
   }
 
   /** The largest |grad(G_sigma * I)| found, in intensity per physical length (for reports). */
   itkGetConstMacro(LargestGradientMagnitude, double);
 
 protected:
-  TSurfaceEdgePotentialImageFilter() = default;
+  TSurfaceEdgePotentialImageFilter()
+  {
+    this->SetNumberOfRequiredOutputs(2);
+    this->SetNthOutput(1, this->MakeOutput(1));
+  }
   ~TSurfaceEdgePotentialImageFilter() override = default;
 
   void
@@ -99,10 +114,9 @@ protected:
   PrintSelf(std::ostream & os, Indent indent) const override;
 
 private:
-  double                               m_Sigma{ 1.0 };
-  bool                                 m_NormalizeForce{ true };
-  double                               m_LargestGradientMagnitude{ 0.0 };
-  typename PotentialImageType::Pointer m_Potential{};
+  double m_Sigma{ 1.0 };
+  bool   m_NormalizeForce{ true };
+  double m_LargestGradientMagnitude{ 0.0 };
 };
 
 } // end namespace itk

@@ -69,17 +69,16 @@ TSurfaceEdgePotentialImageFilter<TInputImage, TOutputImage>::GenerateData()
   magnitude->Update();
 
   // Step 2: P = -c |grad(G_sigma * I)|^2 with c = 1 / max |grad(G_sigma * I)|^2.
-  m_Potential = magnitude->GetOutput();
-  m_Potential->DisconnectPipeline();
+  typename PotentialImageType::Pointer potential = magnitude->GetOutput();
+  potential->DisconnectPipeline();
   double largest = 0.0;
-  for (ImageRegionConstIterator<PotentialImageType> it(m_Potential, m_Potential->GetBufferedRegion()); !it.IsAtEnd();
-       ++it)
+  for (ImageRegionConstIterator<PotentialImageType> it(potential, potential->GetBufferedRegion()); !it.IsAtEnd(); ++it)
   {
     largest = std::max(largest, static_cast<double>(it.Get()));
   }
   m_LargestGradientMagnitude = largest;
   const double c = largest > 0.0 ? 1.0 / (largest * largest) : 0.0;
-  for (ImageRegionIterator<PotentialImageType> it(m_Potential, m_Potential->GetBufferedRegion()); !it.IsAtEnd(); ++it)
+  for (ImageRegionIterator<PotentialImageType> it(potential, potential->GetBufferedRegion()); !it.IsAtEnd(); ++it)
   {
     const double g = it.Get();
     it.Set(static_cast<float>(-c * g * g));
@@ -88,7 +87,7 @@ TSurfaceEdgePotentialImageFilter<TInputImage, TOutputImage>::GenerateData()
   // Step 3: grad P in physical space (spacing and direction honoured).
   using GradientFilterType = GradientImageFilter<PotentialImageType, float, float, TOutputImage>;
   auto gradient = GradientFilterType::New();
-  gradient->SetInput(m_Potential);
+  gradient->SetInput(potential);
   gradient->SetUseImageSpacing(true);
   gradient->SetUseImageDirection(true);
   progress->RegisterInternalFilter(gradient, 0.3f);
@@ -114,6 +113,7 @@ TSurfaceEdgePotentialImageFilter<TInputImage, TOutputImage>::GenerateData()
     }
   }
   this->GraftOutput(force);
+  this->GetPotential()->Graft(potential);
 }
 
 template <typename TInputImage, typename TOutputImage>
@@ -124,7 +124,6 @@ TSurfaceEdgePotentialImageFilter<TInputImage, TOutputImage>::PrintSelf(std::ostr
   os << indent << "Sigma: " << m_Sigma << std::endl;
   os << indent << "NormalizeForce: " << (m_NormalizeForce ? "On" : "Off") << std::endl;
   os << indent << "LargestGradientMagnitude: " << m_LargestGradientMagnitude << std::endl;
-  os << indent << "Potential: " << m_Potential.GetPointer() << std::endl;
 }
 
 } // end namespace itk

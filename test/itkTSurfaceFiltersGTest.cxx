@@ -159,7 +159,6 @@ Segment(const Phantom<D> & phantom, double noise, bool preserveTopology = false,
   auto evolution = itk::TSurfaceImageToMeshFilter<FloatImage<D>>::New();
   evolution->SetInput(speed->GetOutput());
   evolution->SetEdgeForceImage(edge->GetOutput());
-  edge->Update();
   evolution->SetEdgePotentialImage(edge->GetPotential());
   if (shrink)
   {

@@ -129,7 +129,6 @@ public:
     const auto filtersStart = Clock::now();
     m_Speed->Update();
     m_Edge->Update();
-    m_Evolution->SetEdgePotentialImage(m_Edge->GetPotential()); // computed with the force field
     m_FiltersSeconds = SecondsSince(filtersStart);
     const auto evolutionStart = Clock::now();
     auto       progress = ProgressBar::New();
@@ -283,6 +282,7 @@ private:
     m_Evolution = EvolutionFilterType::New();
     m_Evolution->SetInput(m_Speed->GetOutput());
     m_Evolution->SetEdgeForceImage(m_Edge->GetOutput());
+    m_Evolution->SetEdgePotentialImage(m_Edge->GetPotential());
     m_Evolution->SetSeedPoints(m_Seeds);
     m_Evolution->SetSeedRadius(m_SeedRadius);
     if (m_SeedMask)
