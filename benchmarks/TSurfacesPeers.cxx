@@ -53,6 +53,7 @@
 // --max-rms after the front has stopped) or "iterations" (the cap: not converged).
 // Errors: one line on stderr, exit code 2 for usage errors, 1 for failures.
 
+#include "TSurfacesJson.h"
 #include "itkBinaryThresholdImageFilter.h"
 #include "itkCurvatureAnisotropicDiffusionImageFilter.h"
 #include "itkGeodesicActiveContourLevelSetImageFilter.h"
@@ -81,6 +82,7 @@
 
 namespace
 {
+using tsurfaces::JsonNumber;
 
 /** A usage error: reported with exit code 2. */
 class UsageError : public std::runtime_error
@@ -197,19 +199,6 @@ ParseArguments(int argc, char * argv[])
     }
   }
   return arguments;
-}
-
-/** Numbers in JSON: finite values with enough digits, `null` otherwise. */
-std::string
-JsonNumber(double value)
-{
-  if (!std::isfinite(value))
-  {
-    return "null";
-  }
-  std::ostringstream stream;
-  stream << std::setprecision(10) << value;
-  return stream.str();
 }
 
 std::string

@@ -37,6 +37,7 @@
 // stddev = the noise, k as given: thresholds mean -/+ k stddev.
 // The last line of stdout is a JSON list of the cases written.
 
+#include "TSurfacesJson.h"
 #include "itkConnectedComponentImageFilter.h"
 #include "itkImageFileWriter.h"
 #include "itkImageRegionConstIteratorWithIndex.h"
@@ -59,6 +60,7 @@
 
 namespace
 {
+using tsurfaces::JsonNumber;
 
 constexpr const char * UsageText =
   "usage: TSurfacesPhantoms OUTPUT_DIR [--size2 256] [--size3 96] [--noise 20] [--blur 1] [--k 2.5]\n"
@@ -172,18 +174,6 @@ ParseSettings(int argc, char * argv[])
     throw UsageError("--size2 and --size3 must be at least 16");
   }
   return settings;
-}
-
-std::string
-JsonNumber(double value)
-{
-  if (!std::isfinite(value))
-  {
-    return "null";
-  }
-  std::ostringstream stream;
-  stream << std::setprecision(10) << value;
-  return stream.str();
 }
 
 template <typename TVector>

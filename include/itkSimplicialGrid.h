@@ -141,6 +141,9 @@ public:
   EdgeOffset(unsigned int mask);
   EdgeKey
   EdgeKeyOf(const GridIndexType & a, const GridIndexType & b) const;
+  /** True when `a` is the lower end of the edge (a, b), the end its key is named by. */
+  static bool
+  IsLowerEnd(const GridIndexType & a, const GridIndexType & b);
   /** The lower (first) and upper (second) vertex of an edge. */
   std::pair<GridIndexType, GridIndexType>
   EdgeVertices(EdgeKey key) const;

@@ -284,15 +284,7 @@ auto
 SimplicialGrid<VDimension>::EdgeKeyOf(const GridIndexType & a, const GridIndexType & b) const -> EdgeKey
 {
   // The lower end is the one with the smaller coordinates; the offset between the ends is a 0/1 vector.
-  bool aIsLower = true;
-  for (unsigned int axis = 0; axis < VDimension; ++axis)
-  {
-    if (a[axis] != b[axis])
-    {
-      aIsLower = a[axis] < b[axis];
-      break;
-    }
-  }
+  const bool            aIsLower = IsLowerEnd(a, b);
   const GridIndexType & lower = aIsLower ? a : b;
   const GridIndexType & upper = aIsLower ? b : a;
   unsigned int          mask = 0;
@@ -301,6 +293,20 @@ SimplicialGrid<VDimension>::EdgeKeyOf(const GridIndexType & a, const GridIndexTy
     mask |= static_cast<unsigned int>(upper[axis] - lower[axis]) << axis;
   }
   return (VertexKeyOf(lower) << VDimension) | mask;
+}
+
+template <unsigned int VDimension>
+bool
+SimplicialGrid<VDimension>::IsLowerEnd(const GridIndexType & a, const GridIndexType & b)
+{
+  for (unsigned int axis = 0; axis < VDimension; ++axis)
+  {
+    if (a[axis] != b[axis])
+    {
+      return a[axis] < b[axis];
+    }
+  }
+  return true;
 }
 
 template <unsigned int VDimension>

@@ -428,7 +428,7 @@ TopologyAdaptiveModel<VDimension>::FindOrCreateNode(const GridIndexType &       
                                                     std::vector<NodeIdentifier> & newNodes) -> NodeIdentifier
 {
   const EdgeKey edge = m_Grid.EdgeKeyOf(inside, outside);
-  const bool    insideEndIsLower = (m_Grid.EdgeVertices(edge).first == inside);
+  const bool    insideEndIsLower = GridType::IsLowerEnd(inside, outside);
   const NodeKey key = NodeKeyOf(edge, insideEndIsLower);
   const auto    found = m_NodeOfKey.find(key);
   if (found != m_NodeOfKey.end())

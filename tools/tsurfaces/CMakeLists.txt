@@ -3,6 +3,7 @@
 #==========================================================================
 add_executable(tsurfaces tsurfaces.cxx)
 target_link_libraries(tsurfaces PRIVATE TSurfaces::TSurfaces)
+target_include_directories(tsurfaces PRIVATE ${PROJECT_SOURCE_DIR}/tools/common)
 if(TSurfaces_USE_VTK)
   find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOGeometry)
   target_link_libraries(tsurfaces PRIVATE ${VTK_LIBRARIES})

@@ -23,6 +23,7 @@
 // Exit codes: 0 success, 1 failure (unreadable input, bad image, a model that vanishes, ...), 2 usage.
 
 #include "TSurfacesCommandLine.h"
+#include "TSurfacesJson.h"
 #include "TSurfacesOutputs.h"
 
 #include "itkCommand.h"
@@ -83,18 +84,6 @@ public:
 private:
   unsigned int m_Calls{ 0 };
 };
-
-std::string
-JsonNumber(double value)
-{
-  if (!std::isfinite(value))
-  {
-    return "null";
-  }
-  std::ostringstream text;
-  text << std::setprecision(10) << value;
-  return text.str();
-}
 
 using Clock = std::chrono::steady_clock;
 

@@ -1,0 +1,46 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         https://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#ifndef TSurfacesJson_h
+#define TSurfacesJson_h
+
+// Shared by the command-line tool and the benchmark programs, which all write JSON reports.
+
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+#include <string>
+
+namespace tsurfaces
+{
+
+/** A number for JSON: finite values with ten significant digits, `null` otherwise. */
+inline std::string
+JsonNumber(double value)
+{
+  if (!std::isfinite(value))
+  {
+    return "null";
+  }
+  std::ostringstream text;
+  text << std::setprecision(10) << value;
+  return text.str();
+}
+
+} // namespace tsurfaces
+
+#endif
