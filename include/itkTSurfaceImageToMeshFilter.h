@@ -148,6 +148,19 @@ public:
   /** Grid cell size, physical units, the same along every axis. 0 (default) = the smallest image spacing. */
   itkSetMacro(CellSize, double);
   itkGetConstMacro(CellSize, double);
+  /** L: number of grid resolutions (thesis 5.1.3, 6.2.2, and the speed-up of section 7's conclusion). The
+   * model first evolves on a grid of cell 2^(L-1) CellSize, and each finer grid starts from the coarser
+   * result, copied exactly (the finer grid keeps the coarse nodes), and evolves on to equilibrium; the
+   * output is on the CellSize grid. Seeds too small for a coarse grid start on the finest grid that holds
+   * them. Topology preservation runs on one grid. Range [1, 8]; default 2 (see the README's figures). */
+  itkSetMacro(NumberOfResolutionLevels, unsigned int);
+  itkGetConstMacro(NumberOfResolutionLevels, unsigned int);
+  /** F on the levels after the first (the smaller of the two is used; F = 0 never freezes). A copied model
+   * starts at the coarser equilibrium, so two unchanged steps show that an element has stopped; where the
+   * model still moves it burns vertices, which resets the temperature. Default 2 (Dice within 0.0003 of 6 on
+   * the phantoms, the refinement 2.5 times cheaper). */
+  itkSetMacro(RefinedFreezingTemperature, unsigned int);
+  itkGetConstMacro(RefinedFreezingTemperature, unsigned int);
   /** F: deformation steps after which an unchanged boundary element freezes (thesis 4.3.4). Default 6 (the
    * front crosses a cell in about one step; 6 and 10 gave identical phantom results, 6 is 15% faster). */
   itkSetMacro(FreezingTemperature, unsigned int);
@@ -183,6 +196,8 @@ public:
   itkGetConstMacro(DeformationSteps, unsigned int);
   itkGetConstMacro(Converged, bool);
   itkGetConstMacro(ClampedNodeSteps, std::size_t);
+  /** The level the evolution started on: L - 1, or finer when the seeds did not fit the coarser grids. */
+  itkGetConstMacro(StartLevel, unsigned int);
   /** The engine of the last run (its grid, nodes and elements). */
   const ModelType *
   GetModel() const
@@ -211,10 +226,23 @@ private:
   SpeedImage() const;
   void
   VerifyParameters() const;
+  /** The finest grid cell: CellSize, or the smallest spacing when CellSize is 0. */
+  double
+  FinestCellSize() const;
+  /** A model on the grid of level `level` (cell 2^level times the finest). */
   typename ModelType::Pointer
-  CreateModel() const;
+  CreateModel(unsigned int level) const;
   void
   SeedModel(ModelType & model) const;
+  /** Whether every seed ball holds a free vertex of the model's grid. */
+  bool
+  SeedsFitGrid(const ModelType & model) const;
+  /** The seeded model on the coarsest level whose grid the seeds fit and accept; sets `level`. */
+  typename ModelType::Pointer
+  SeedCoarsestLevel(unsigned int & level) const;
+  /** The model of the next finer level, started from `coarse`. */
+  typename ModelType::Pointer
+  Refine(const ModelType & coarse, unsigned int fineLevel) const;
   /** The model vanishes when the intensity model rejects every node of the seed. */
   void
   CheckSeedIsAccepted(const ModelType & model) const;
@@ -242,6 +270,8 @@ private:
   double                 m_TimeStep{ 0.0 };
   unsigned int           m_StepsPerDeformation{ 4 };
   double                 m_CellSize{ 0.0 };
+  unsigned int           m_NumberOfResolutionLevels{ 2 };
+  unsigned int           m_RefinedFreezingTemperature{ 2 };
   unsigned int           m_FreezingTemperature{ 6 };
   unsigned int           m_MaximumDeformations{ 2000 };
   PropagationMode        m_PropagationMode{ PropagationMode::Expand };
@@ -250,6 +280,7 @@ private:
   unsigned int                m_DeformationSteps{ 0 };
   bool                        m_Converged{ false };
   std::size_t                 m_ClampedNodeSteps{ 0 };
+  unsigned int                m_StartLevel{ 0 };
   typename ModelType::Pointer m_Model{};
 };
 

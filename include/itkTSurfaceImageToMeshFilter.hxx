@@ -203,6 +203,14 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::VerifyParameters() const
   {
     itkExceptionMacro("the cell size and the seed radius must be 0 (automatic) or positive");
   }
+  if (m_NumberOfResolutionLevels < 1 || m_NumberOfResolutionLevels > 8)
+  {
+    itkExceptionMacro("the number of resolution levels L must lie in [1, 8]; got " << m_NumberOfResolutionLevels);
+  }
+  if (m_RefinedFreezingTemperature < 1)
+  {
+    itkExceptionMacro("the freezing temperature of the finer levels must be at least 1");
+  }
   if (m_MaximumDeformations < 1)
   {
     itkExceptionMacro("the maximum number of deformation steps must be at least 1");
@@ -210,32 +218,40 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::VerifyParameters() const
 }
 
 template <typename TSpeedImage, typename TForceImage>
+double
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::FinestCellSize() const
+{
+  if (m_CellSize > 0.0)
+  {
+    return m_CellSize;
+  }
+  const auto spacing = SpeedImage()->GetSpacing();
+  double     cell = spacing[0];
+  for (unsigned int axis = 1; axis < ImageDimension; ++axis)
+  {
+    cell = std::min(cell, spacing[axis]);
+  }
+  return cell;
+}
+
+template <typename TSpeedImage, typename TForceImage>
 auto
-TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::CreateModel() const -> typename ModelType::Pointer
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::CreateModel(unsigned int level) const ->
+  typename ModelType::Pointer
 {
   const SpeedImageType * speed = SpeedImage();
-  const auto             spacing = speed->GetSpacing();
-  double                 cell = m_CellSize;
-  if (cell == 0.0)
-  {
-    cell = spacing[0];
-    for (unsigned int axis = 1; axis < ImageDimension; ++axis)
-    {
-      cell = std::min(cell, spacing[axis]);
-    }
-  }
-  VectorType cellSize;
-  cellSize.Fill(cell);
+  VectorType             cellSize;
+  cellSize.Fill(FinestCellSize() * static_cast<double>(1u << level));
   std::array<std::uint64_t, ImageDimension> size{};
   for (unsigned int axis = 0; axis < ImageDimension; ++axis)
   {
     size[axis] = speed->GetLargestPossibleRegion().GetSize(axis);
   }
-  // The grid starts at the first voxel centre of the largest region.
+  // The grid starts at the first voxel centre of the largest region, on every level: the grids nest.
   PointType origin;
   speed->TransformIndexToPhysicalPoint(speed->GetLargestPossibleRegion().GetIndex(), origin);
   typename ModelType::GridType grid;
-  grid.SetFromImageGeometry(origin, spacing, speed->GetDirection(), size, cellSize);
+  grid.SetFromImageGeometry(origin, speed->GetSpacing(), speed->GetDirection(), size, cellSize);
   auto model = ModelType::New();
   model->SetGrid(grid);
   model->SetPropagationMode(m_PropagationMode);
@@ -263,8 +279,86 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SeedModel(ModelType & model
   {
     itkExceptionMacro("no seed: give seed points or a seed mask");
   }
-  const double radius = m_SeedRadius > 0.0 ? m_SeedRadius : 2.0 * model.GetGrid().GetCellSize()[0];
+  const double radius = m_SeedRadius > 0.0 ? m_SeedRadius : 2.0 * FinestCellSize();
   model.SeedFromSpheres(m_SeedPoints, std::vector<double>(m_SeedPoints.size(), radius));
+}
+
+template <typename TSpeedImage, typename TForceImage>
+bool
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SeedsFitGrid(const ModelType & model) const
+{
+  if (this->GetSeedMask() != nullptr || m_PropagationMode == PropagationMode::Shrink)
+  {
+    return true; // a mask's small pieces are added back on the finer levels; the domain fits every grid
+  }
+  const auto & grid = model.GetGrid();
+  const double radius = m_SeedRadius > 0.0 ? m_SeedRadius : 2.0 * FinestCellSize();
+  for (const PointType & seed : m_SeedPoints)
+  {
+    // The grid is isotropic, so the nearest vertex in grid space is the nearest in physical space.
+    const auto                        position = grid.PhysicalToGrid(seed);
+    typename ModelType::GridIndexType nearest{};
+    for (unsigned int axis = 0; axis < ImageDimension; ++axis)
+    {
+      nearest[axis] = static_cast<std::int64_t>(std::llround(position[axis]));
+    }
+    if (!grid.IsInside(nearest) || grid.IsOnBorder(nearest) ||
+        !(grid.GridToPhysical(ModelType::GridType::ToGridPoint(nearest)).EuclideanDistanceTo(seed) < radius))
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
+template <typename TSpeedImage, typename TForceImage>
+auto
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SeedCoarsestLevel(unsigned int & level) const ->
+  typename ModelType::Pointer
+{
+  const unsigned int coarsest = m_PreserveTopology ? 0u : m_NumberOfResolutionLevels - 1;
+  for (level = coarsest; level > 0; --level)
+  {
+    // A coarse grid that cannot hold the image or the seeds, or on whose nodes the seed would retreat, is
+    // skipped; the finest grid reports the error.
+    try
+    {
+      auto model = CreateModel(level);
+      if (SeedsFitGrid(*model))
+      {
+        SeedModel(*model);
+        CheckSeedIsAccepted(*model);
+        return model;
+      }
+    }
+    catch (const ExceptionObject &)
+    {
+    }
+  }
+  auto model = CreateModel(0);
+  SeedModel(*model);
+  CheckSeedIsAccepted(*model);
+  return model;
+}
+
+template <typename TSpeedImage, typename TForceImage>
+auto
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::Refine(const ModelType & coarse, unsigned int fineLevel) const
+  -> typename ModelType::Pointer
+{
+  auto fine = CreateModel(fineLevel);
+  if (m_FreezingTemperature > 0)
+  {
+    fine->SetFreezingTemperature(std::min(m_FreezingTemperature, m_RefinedFreezingTemperature));
+  }
+  fine->SeedFromCoarserModel(coarse);
+  const LabelImageType * mask = this->GetSeedMask();
+  if (mask != nullptr && m_PropagationMode == PropagationMode::Expand)
+  {
+    // Pieces of the mask smaller than a coarse cell were lost on the coarse grid.
+    TopologyAdaptiveModelSeeding<ImageDimension>::AddLabelImage(*fine, mask);
+  }
+  return fine;
 }
 
 template <typename TSpeedImage, typename TForceImage>
@@ -413,8 +507,6 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::Evolve(ModelType & model)
   auto         velocity = [this](const typename ModelType::ActiveFront & front, std::vector<VectorType> & velocities) {
     ComputeVelocities(front, velocities);
   };
-  m_DeformationSteps = 0;
-  m_ClampedNodeSteps = 0;
   m_Converged = false;
   while (m_DeformationSteps < m_MaximumDeformations)
   {
@@ -469,10 +561,17 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::GenerateData()
   {
     itkExceptionMacro("the edge force image must have the speed image's size");
   }
-  m_Model = CreateModel();
-  SeedModel(*m_Model);
-  CheckSeedIsAccepted(*m_Model);
+  m_DeformationSteps = 0;
+  m_ClampedNodeSteps = 0;
+  unsigned int level = 0;
+  m_Model = SeedCoarsestLevel(level);
+  m_StartLevel = level;
   Evolve(*m_Model);
+  while (level > 0)
+  {
+    m_Model = Refine(*m_Model, --level);
+    Evolve(*m_Model);
+  }
   WriteOutputs(*m_Model);
   this->UpdateProgress(1.0f);
 }
@@ -494,6 +593,8 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::PrintSelf(std::ostream & os
   os << indent << "TimeStep (Delta t): " << m_TimeStep << std::endl;
   os << indent << "StepsPerDeformation (N): " << m_StepsPerDeformation << std::endl;
   os << indent << "CellSize: " << m_CellSize << std::endl;
+  os << indent << "NumberOfResolutionLevels (L): " << m_NumberOfResolutionLevels << std::endl;
+  os << indent << "RefinedFreezingTemperature: " << m_RefinedFreezingTemperature << std::endl;
   os << indent << "FreezingTemperature (F): " << m_FreezingTemperature << std::endl;
   os << indent << "MaximumDeformations (M): " << m_MaximumDeformations << std::endl;
   os << indent << "PropagationMode: " << (m_PropagationMode == PropagationMode::Expand ? "Expand" : "Shrink")
@@ -502,6 +603,7 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::PrintSelf(std::ostream & os
   os << indent << "DeformationSteps: " << m_DeformationSteps << std::endl;
   os << indent << "Converged: " << (m_Converged ? "true" : "false") << std::endl;
   os << indent << "ClampedNodeSteps: " << m_ClampedNodeSteps << std::endl;
+  os << indent << "StartLevel: " << m_StartLevel << std::endl;
   os << indent << "Model: " << m_Model.GetPointer() << std::endl;
 }
 

@@ -225,6 +225,19 @@ public:
   /** Burns the listed grid vertices for a model; nodes at edge midpoints. For label images and meshes. */
   void
   SeedFromVertexLabels(const std::function<ModelIdentifier(const PointType &)> & labelAtPoint);
+  /** Adds the vertices a label function names to a seeded model (Expand mode), leaving burned vertices as
+   * they are; new nodes at edge midpoints. Returns the number of vertices burned. */
+  std::size_t
+  AddVertexLabels(const std::function<ModelIdentifier(const PointType &)> & labelAtPoint);
+  /** Multi-resolution (thesis 5.1.3, 6.2.2): starts this model as the copy of a model on a grid twice as
+   * coarse (same origin and direction, twice the cell size). Every vertex of this grid is a coarse vertex or
+   * the midpoint of a coarse edge, and every edge of this grid lies in one coarse simplex, so the copy is
+   * exact: a vertex takes its coarse vertex's label, a midpoint is inside when its coarse edge's node lies
+   * beyond it, and each node is placed where its edge meets the coarse model's elements. The coarse nodes
+   * are thereby preserved. Only the simplices inside coarse boundary simplices are built. Throws when the
+   * grids do not nest or this model is already seeded. */
+  void
+  SeedFromCoarserModel(const Self & coarse);
   ///@}
 
   /** \name Evolution */
@@ -422,8 +435,8 @@ private:
 
   /** \name Boundary structures */
   ///@{
-  NodeKey
-  NodeKeyOf(EdgeKey edge, bool insideEndIsLower) const
+  static NodeKey
+  NodeKeyOf(EdgeKey edge, bool insideEndIsLower)
   {
     return (edge << 1) | (insideEndIsLower ? 1u : 0u);
   }
@@ -452,6 +465,15 @@ private:
   ParameterAlongEdge(const Node & node) const;
   std::pair<GridPointType, GridPointType>
   InsideAndOutsideEnds(const Node & node) const;
+  /** Whether this grid is `coarse`'s grid refined once. */
+  bool
+  RefinesGridOf(const Self & coarse) const;
+  /** The label of a vertex of this grid copied from the coarser model (see SeedFromCoarserModel). */
+  ModelIdentifier
+  LabelFromCoarserModel(const Self & coarse, const GridIndexType & vertex) const;
+  /** Where a node's edge of this grid meets the coarser model, as a parameter from the inside end. */
+  double
+  ParameterFromCoarserModel(const Self & coarse, const Node & node) const;
   /** The largest parameter a node may take from its inside end: 1/2 when another model owns the far end. */
   double
   LargestParameter(const Node & node) const;

@@ -43,6 +43,81 @@ PhysicalMemoryBytes()
   return (pages > 0 && pageSize > 0) ? static_cast<double>(pages) * static_cast<double>(pageSize) : 0.0;
 }
 
+/** The lines u + t r and p + s q (coplanar in 3D) meet at this t; NaN when they are parallel. */
+template <unsigned int VDimension>
+double
+LineMeetingParameter(const std::array<double, VDimension> & u,
+                     const std::array<double, VDimension> & r,
+                     const std::array<double, VDimension> & p,
+                     const std::array<double, VDimension> & q)
+{
+  const auto toP = SimplicialGridDetail::Difference<VDimension>(p, u);
+  if constexpr (VDimension == 2)
+  {
+    const double denominator = r[0] * q[1] - r[1] * q[0];
+    return denominator != 0.0 ? (toP[0] * q[1] - toP[1] * q[0]) / denominator
+                              : std::numeric_limits<double>::quiet_NaN();
+  }
+  else
+  {
+    const auto   rq = SimplicialGridDetail::Cross(r, q);
+    const double denominator = SimplicialGridDetail::Dot<3>(rq, rq);
+    return denominator > 0.0 ? SimplicialGridDetail::Dot<3>(SimplicialGridDetail::Cross(toP, q), rq) / denominator
+                             : std::numeric_limits<double>::quiet_NaN();
+  }
+}
+
+/** For each simplex (permutation) of a cube, the 2^D simplices of the once-refined grid that fill it, as
+ * (corner offset of the fine cube in fine cells, fine permutation). Freudenthal's subdivision: found once by
+ * locating each fine simplex's centroid. */
+template <unsigned int VDimension>
+const std::vector<std::vector<std::pair<std::array<std::int64_t, VDimension>, unsigned int>>> &
+FineSimplicesOfCoarseSimplex()
+{
+  using GridType = SimplicialGrid<VDimension>;
+  static const auto table = [] {
+    std::vector<std::vector<std::pair<typename GridType::GridIndexType, unsigned int>>> children(
+      GridType::SimplicesPerCube);
+    typename GridType::DirectionType identity;
+    identity.SetIdentity();
+    typename GridType::VectorType unit;
+    unit.Fill(1.0);
+    std::array<std::uint64_t, VDimension> fineCount{}, coarseCount{};
+    fineCount.fill(5); // grids need three vertices per axis; only the first cube is used
+    coarseCount.fill(3);
+    GridType fine, coarse;
+    fine.SetGeometry(typename GridType::PointType(0.0), identity, unit, fineCount);
+    coarse.SetGeometry(typename GridType::PointType(0.0), identity, unit, coarseCount);
+    for (unsigned int cube = 0; cube < (1u << VDimension); ++cube)
+    {
+      typename GridType::GridIndexType offset{};
+      for (unsigned int axis = 0; axis < VDimension; ++axis)
+      {
+        offset[axis] = (cube >> axis) & 1u;
+      }
+      for (unsigned int permutation = 0; permutation < GridType::SimplicesPerCube; ++permutation)
+      {
+        typename GridType::GridPointType centroid{};
+        for (const auto & vertex : fine.SimplexVerticesOf(fine.SimplexKeyOf(offset, permutation)))
+        {
+          for (unsigned int axis = 0; axis < VDimension; ++axis)
+          {
+            centroid[axis] += static_cast<double>(vertex[axis]) / (2.0 * (VDimension + 1));
+          }
+        }
+        typename GridType::SimplexKey    key = 0;
+        typename GridType::GridIndexType corner{};
+        unsigned int                     coarsePermutation = 0;
+        coarse.LocateSimplex(centroid, key);
+        coarse.DecodeSimplex(key, corner, coarsePermutation);
+        children[coarsePermutation].emplace_back(offset, permutation);
+      }
+    }
+    return children;
+  }();
+  return table;
+}
+
 } // namespace TopologyAdaptiveModelDetail
 
 template <unsigned int VDimension>
@@ -304,6 +379,306 @@ TopologyAdaptiveModel<VDimension>::SeedFromVertexLabels(
     {
       PlaceNodeOnEdge(m_Nodes[id], 0.5);
     }
+  }
+  this->Modified();
+}
+
+template <unsigned int VDimension>
+std::size_t
+TopologyAdaptiveModel<VDimension>::AddVertexLabels(const std::function<ModelIdentifier(const PointType &)> & labelAtPoint)
+{
+  if (m_PropagationMode != PropagationMode::Expand)
+  {
+    itkExceptionMacro("vertex labels are added to Expand-mode models only");
+  }
+  std::vector<std::pair<VertexKey, ModelIdentifier>> burns;
+  for (VertexKey key = 0; key < m_Grid.GetTotalNumberOfVertices(); ++key)
+  {
+    const GridIndexType   vertex = m_Grid.VertexIndexOf(key);
+    const ModelIdentifier label = labelAtPoint(m_Grid.GridToPhysical(GridType::ToGridPoint(vertex)));
+    if (label != 0 && label <= MaximumModelIdentifier && CanBurn(vertex, key))
+    {
+      burns.emplace_back(key, label);
+    }
+  }
+  for (const NodeIdentifier id : BurnAndRebuild(burns).first)
+  {
+    if (m_Nodes[id].alive)
+    {
+      PlaceNodeOnEdge(m_Nodes[id], 0.5);
+    }
+  }
+  this->Modified();
+  return burns.size();
+}
+
+template <unsigned int VDimension>
+bool
+TopologyAdaptiveModel<VDimension>::RefinesGridOf(const Self & coarse) const
+{
+  const GridType & coarseGrid = coarse.m_Grid;
+  const double     tolerance = 1e-9 * m_Grid.GetCellSize().GetNorm();
+  if (m_Grid.GetOrigin().EuclideanDistanceTo(coarseGrid.GetOrigin()) > tolerance)
+  {
+    return false;
+  }
+  for (unsigned int row = 0; row < VDimension; ++row)
+  {
+    if (std::abs(coarseGrid.GetCellSize()[row] - 2.0 * m_Grid.GetCellSize()[row]) > tolerance ||
+        m_Grid.GetNumberOfVertices()[row] < 2 * coarseGrid.GetNumberOfVertices()[row] - 1)
+    {
+      return false;
+    }
+    for (unsigned int column = 0; column < VDimension; ++column)
+    {
+      if (std::abs(coarseGrid.GetDirection()[row][column] - m_Grid.GetDirection()[row][column]) > 1e-9)
+      {
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
+template <unsigned int VDimension>
+auto
+TopologyAdaptiveModel<VDimension>::LabelFromCoarserModel(const Self & coarse, const GridIndexType & vertex) const
+  -> ModelIdentifier
+{
+  // Beyond the coarse grid's reach a vertex belongs to no model: unburned when expanding, burned when shrinking.
+  const ModelIdentifier noModel = m_PropagationMode == PropagationMode::Expand ? 0 : 1;
+  GridIndexType         lower{}, upper{};
+  for (unsigned int axis = 0; axis < VDimension; ++axis)
+  {
+    lower[axis] = vertex[axis] / 2;
+    upper[axis] = lower[axis] + vertex[axis] % 2;
+    if (upper[axis] >= static_cast<std::int64_t>(coarse.m_Grid.GetNumberOfVertices()[axis]))
+    {
+      return noModel;
+    }
+  }
+  const ModelIdentifier lowerLabel = coarse.m_VertexLabel[coarse.m_Grid.VertexKeyOf(lower)];
+  const ModelIdentifier upperLabel = coarse.m_VertexLabel[coarse.m_Grid.VertexKeyOf(upper)];
+  if (lowerLabel == upperLabel)
+  {
+    return lowerLabel; // a coarse vertex, or the midpoint of an edge the coarse model does not cross
+  }
+  // The midpoint of a crossing coarse edge is burned when the node of the edge's burned end lies beyond it.
+  const EdgeKey edge = coarse.m_Grid.EdgeKeyOf(lower, upper);
+  for (const bool fromLower : { true, false })
+  {
+    if ((fromLower ? lowerLabel : upperLabel) == 0)
+    {
+      continue;
+    }
+    const auto found = coarse.m_NodeOfKey.find(NodeKeyOf(edge, fromLower));
+    if (found != coarse.m_NodeOfKey.end() && coarse.ParameterAlongEdge(coarse.m_Nodes[found->second]) > 0.5)
+    {
+      return fromLower ? lowerLabel : upperLabel;
+    }
+  }
+  return 0;
+}
+
+template <unsigned int VDimension>
+double
+TopologyAdaptiveModel<VDimension>::ParameterFromCoarserModel(const Self & coarse, const Node & node) const
+{
+  const auto ends = m_Grid.EdgeVertices(node.edge);
+  const auto inside = node.insideEndIsLower ? ends.first : ends.second;
+  const auto outside = node.insideEndIsLower ? ends.second : ends.first;
+  const auto u = GridType::ToGridPoint(inside);
+  const auto r = SimplicialGridDetail::Difference<VDimension>(GridType::ToGridPoint(outside), u);
+  // A node of this model in coarse grid space, doubled into this grid's space.
+  auto coarseNodeAt = [&coarse](const GridIndexType & from, const GridIndexType & to, GridPointType & position) {
+    const auto found = coarse.m_NodeOfKey.find(NodeKeyOf(coarse.m_Grid.EdgeKeyOf(from, to), GridType::IsLowerEnd(from, to)));
+    if (found == coarse.m_NodeOfKey.end())
+    {
+      return false;
+    }
+    for (unsigned int axis = 0; axis < VDimension; ++axis)
+    {
+      position[axis] = 2.0 * coarse.m_Nodes[found->second].position[axis];
+    }
+    return true;
+  };
+  auto projectOntoEdge = [&u, &r](const GridPointType & point) {
+    return SimplicialGridDetail::Dot<VDimension>(SimplicialGridDetail::Difference<VDimension>(point, u), r) /
+           SimplicialGridDetail::Dot<VDimension>(r, r);
+  };
+  // The coarse vertices spanned by the edge: its ends are coarse vertices or midpoints of coarse edges.
+  std::vector<GridIndexType> spanned;
+  for (const GridIndexType & end : { inside, outside })
+  {
+    GridIndexType lower{}, upper{};
+    for (unsigned int axis = 0; axis < VDimension; ++axis)
+    {
+      lower[axis] = end[axis] / 2;
+      upper[axis] = lower[axis] + end[axis] % 2;
+    }
+    for (const GridIndexType & vertex : { lower, upper })
+    {
+      if (std::find(spanned.begin(), spanned.end(), vertex) == spanned.end())
+      {
+        spanned.push_back(vertex);
+      }
+    }
+  }
+  const ModelIdentifier model = m_VertexLabel[m_Grid.VertexKeyOf(inside)];
+  auto coarseLabel = [&coarse](const GridIndexType & vertex) {
+    return coarse.m_Grid.IsInside(vertex) ? coarse.m_VertexLabel[coarse.m_Grid.VertexKeyOf(vertex)] : ModelIdentifier{ 0 };
+  };
+  GridPointType position{};
+  if (spanned.size() == 2)
+  {
+    // Half a coarse edge: the coarse node itself.
+    const bool insideFirst = coarseLabel(spanned[0]) == model;
+    if (coarseNodeAt(insideFirst ? spanned[0] : spanned[1], insideFirst ? spanned[1] : spanned[0], position))
+    {
+      return projectOntoEdge(position);
+    }
+  }
+  else if (spanned.size() == 3)
+  {
+    // Inside a coarse triangle (a face in 3D): the model's trace there joins the nodes of its two crossing edges.
+    std::vector<GridPointType> trace;
+    for (unsigned int a = 0; a < 3; ++a)
+    {
+      for (unsigned int b = 0; b < 3; ++b)
+      {
+        if (a != b && coarseLabel(spanned[a]) == model && coarseLabel(spanned[b]) != model &&
+            coarseNodeAt(spanned[a], spanned[b], position))
+        {
+          trace.push_back(position);
+        }
+      }
+    }
+    if (trace.size() == 2)
+    {
+      const double t = TopologyAdaptiveModelDetail::LineMeetingParameter<VDimension>(
+        u, r, trace[0], SimplicialGridDetail::Difference<VDimension>(trace[1], trace[0]));
+      if (std::isfinite(t))
+      {
+        return t;
+      }
+    }
+  }
+  else if constexpr (VDimension == 3)
+  {
+    // Through the inside of a coarse tetrahedron: the model's elements there.
+    GridPointType middle{};
+    for (unsigned int axis = 0; axis < VDimension; ++axis)
+    {
+      middle[axis] = 0.25 * (2.0 * u[axis] + r[axis]);
+    }
+    SimplexKey simplex = 0;
+    const auto found = coarse.m_Grid.LocateSimplex(middle, simplex) ? coarse.m_Simplices.find(simplex)
+                                                                    : coarse.m_Simplices.end();
+    double     best = -1.0;
+    if (found != coarse.m_Simplices.end())
+    {
+      for (unsigned int e = 0; e < found->second.numberOfElements; ++e)
+      {
+        const Element & element = coarse.m_Elements[found->second.elements[e]];
+        if (element.model != node.model)
+        {
+          continue;
+        }
+        std::array<GridPointType, 3> corners{};
+        for (unsigned int n = 0; n < 3; ++n)
+        {
+          for (unsigned int axis = 0; axis < 3; ++axis)
+          {
+            corners[n][axis] = 2.0 * coarse.m_Nodes[element.nodes[n]].position[axis];
+          }
+        }
+        best = std::max(best,
+                        SimplicialGridDetail::TriangleCrossing(
+                          corners[0], corners[1], corners[2], u, GridType::ToGridPoint(outside)));
+      }
+    }
+    if (best >= 0.0)
+    {
+      return best;
+    }
+  }
+  // Anything else (models meeting inside one coarse simplex, rounding at a vertex): bisect the coarse model's
+  // exact inside test.
+  const bool expanding = m_PropagationMode == PropagationMode::Expand;
+  auto       burnedAt = [&](double t) {
+    GridPointType point{};
+    for (unsigned int axis = 0; axis < VDimension; ++axis)
+    {
+      point[axis] = u[axis] + t * r[axis];
+    }
+    const ModelIdentifier owner = coarse.ModelAtPoint(m_Grid.GridToPhysical(point));
+    return expanding ? owner == node.model : owner == 0;
+  };
+  double low = 0.0, high = 1.0;
+  for (unsigned int iteration = 0; iteration < 30; ++iteration)
+  {
+    const double middle = 0.5 * (low + high);
+    (burnedAt(middle) ? low : high) = middle;
+  }
+  return 0.5 * (low + high);
+}
+
+template <unsigned int VDimension>
+void
+TopologyAdaptiveModel<VDimension>::SeedFromCoarserModel(const Self & coarse)
+{
+  if (m_VertexLabel.empty() || m_NumberOfBurnedVertices != 0)
+  {
+    itkExceptionMacro("SeedFromCoarserModel needs a grid and an unseeded model");
+  }
+  if (coarse.m_PropagationMode != m_PropagationMode || !RefinesGridOf(coarse))
+  {
+    itkExceptionMacro("SeedFromCoarserModel needs a model of the same mode on a grid of twice the cell size with "
+                      "the same origin and direction");
+  }
+  // Step 1: every vertex takes its label from the coarse model.
+  const bool    expanding = m_PropagationMode == PropagationMode::Expand;
+  GridIndexType first{}, last{};
+  for (unsigned int axis = 0; axis < VDimension; ++axis)
+  {
+    last[axis] = static_cast<std::int64_t>(m_Grid.GetNumberOfVertices()[axis]) - 1;
+  }
+  VertexKey key = 0; // the box is visited in key order, axis 0 fastest
+  SimplicialGridDetail::ForEachIndexInBox<VDimension>(first, last, [&](const GridIndexType & vertex) {
+    ModelIdentifier label = LabelFromCoarserModel(coarse, vertex);
+    if (expanding ? (m_VertexFrozen[key] != 0 || m_Grid.IsOnBorder(vertex)) : m_Grid.IsOnBorder(vertex))
+    {
+      label = expanding ? 0 : 1;
+    }
+    m_VertexLabel[key] = label;
+    m_NumberOfBurnedVertices += label != 0 ? 1 : 0;
+    ++key;
+  });
+  // Step 2: boundary simplices of this grid lie in coarse boundary simplices; build those only.
+  const auto &                children = TopologyAdaptiveModelDetail::FineSimplicesOfCoarseSimplex<VDimension>();
+  std::vector<NodeIdentifier> newNodes;
+  m_PossiblyUnusedNodes.clear();
+  for (const auto & entry : coarse.m_Simplices)
+  {
+    GridIndexType corner{};
+    unsigned int  permutation = 0;
+    coarse.m_Grid.DecodeSimplex(entry.first, corner, permutation);
+    for (const auto & child : children[permutation])
+    {
+      GridIndexType fineCorner{};
+      for (unsigned int axis = 0; axis < VDimension; ++axis)
+      {
+        fineCorner[axis] = 2 * corner[axis] + child.first[axis];
+      }
+      RebuildSimplex(m_Grid.SimplexKeyOf(fineCorner, child.second), newNodes);
+    }
+  }
+  m_PossiblyUnusedNodes.clear();
+  // Step 3: each node where its edge meets the coarse model.
+  for (const NodeIdentifier id : newNodes)
+  {
+    Node & node = m_Nodes[id];
+    PlaceNodeOnEdge(node, ParameterFromCoarserModel(coarse, node));
   }
   this->Modified();
 }
@@ -1266,8 +1641,35 @@ template <unsigned int VDimension>
 auto
 TopologyAdaptiveModel<VDimension>::ModelAtPoint(const PointType & point) const -> ModelIdentifier
 {
+  if (m_VertexLabel.empty())
+  {
+    return 0;
+  }
+  const GridPointType gridPoint = m_Grid.PhysicalToGrid(point);
+  // Most points lie in a cube whose corners share one label, where no element can pass.
+  GridIndexType corner{};
+  for (unsigned int axis = 0; axis < VDimension; ++axis)
+  {
+    const auto last = static_cast<std::int64_t>(m_Grid.GetNumberOfVertices()[axis]) - 1;
+    if (!(gridPoint[axis] >= 0.0 && gridPoint[axis] <= static_cast<double>(last)))
+    {
+      return 0;
+    }
+    corner[axis] = std::min<std::int64_t>(static_cast<std::int64_t>(gridPoint[axis]), last - 1);
+  }
+  const VertexKey cornerKey = m_Grid.VertexKeyOf(corner);
+  const auto      cornerLabel = m_VertexLabel[cornerKey];
+  bool            uniform = true;
+  for (unsigned int mask = 1; mask < (1u << VDimension) && uniform; ++mask)
+  {
+    uniform = m_VertexLabel[cornerKey + m_Grid.VertexKeyOf(GridType::EdgeOffset(mask))] == cornerLabel;
+  }
+  if (uniform)
+  {
+    return GetVertexModel(corner);
+  }
   SimplexKey simplex = 0;
-  if (m_VertexLabel.empty() || !m_Grid.LocateSimplex(m_Grid.PhysicalToGrid(point), simplex))
+  if (!m_Grid.LocateSimplex(gridPoint, simplex))
   {
     return 0;
   }

@@ -58,8 +58,28 @@ public:
     {
       itkGenericExceptionMacro("TopologyAdaptiveModelSeeding: no label image");
     }
+    model.SeedFromVertexLabels(LabelAtPoint(labels));
+  }
+
+  /** Adds the nonzero labels of a label image to an Expand-mode model that is already seeded. */
+  template <typename TLabelImage>
+  static void
+  AddLabelImage(ModelType & model, const TLabelImage * labels)
+  {
+    if (labels == nullptr)
+    {
+      itkGenericExceptionMacro("TopologyAdaptiveModelSeeding: no label image");
+    }
+    model.AddVertexLabels(LabelAtPoint(labels));
+  }
+
+  /** The label of the voxel a physical point falls in, 0 outside the image. */
+  template <typename TLabelImage>
+  static std::function<ModelIdentifier(const PointType &)>
+  LabelAtPoint(const TLabelImage * labels)
+  {
     const auto region = labels->GetBufferedRegion();
-    model.SeedFromVertexLabels([labels, &region](const PointType & point) -> ModelIdentifier {
+    return [labels, region](const PointType & point) -> ModelIdentifier {
       typename TLabelImage::IndexType index;
       labels->TransformPhysicalPointToIndex(point, index);
       if (!region.IsInside(index))
@@ -74,7 +94,7 @@ public:
                                  << int{ ModelType::MaximumModelIdentifier } << ")");
       }
       return static_cast<ModelIdentifier>(value);
-    });
+    };
   }
 
   /** Burns, for model `identifier`, the grid vertices inside a closed mesh (2D: line cells forming closed

@@ -30,6 +30,8 @@
 #include "itkTSurfaceInflationSpeedImageFilter.h"
 #include "itkTopologyAdaptiveMeshMeasures.h"
 
+#include "itkImageRegionConstIteratorWithIndex.h"
+
 #include "gtest/gtest.h"
 
 #include <cmath>
@@ -145,7 +147,11 @@ struct Segmented
 /** The pipeline with default weights: inflation from the phantom's intensity model, edge force, evolution. */
 template <unsigned int D>
 Segmented<D>
-Segment(const Phantom<D> & phantom, double noise, bool preserveTopology = false, bool shrink = false)
+Segment(const Phantom<D> & phantom,
+        double             noise,
+        bool               preserveTopology = false,
+        bool               shrink = false,
+        unsigned int       levels = 2)
 {
   auto speed = itk::TSurfaceInflationSpeedImageFilter<FloatImage<D>>::New();
   speed->SetInput(phantom.image);
@@ -169,6 +175,7 @@ Segment(const Phantom<D> & phantom, double noise, bool preserveTopology = false,
     evolution->SetSeedMask(ErodedSeed<D>(phantom.truth, 3));
   }
   evolution->SetPreserveTopology(preserveTopology);
+  evolution->SetNumberOfResolutionLevels(levels);
   evolution->Update();
   Segmented<D> result;
   result.labels = evolution->GetLabelImage();
@@ -294,6 +301,63 @@ TEST(TSurfaceImageToMeshFilter, SegmentsNoisy2DPhantomsWithTheirTopology)
     EXPECT_EQ(result.measures.components - result.measures.holes, phantom.components) << name;
     EXPECT_EQ(result.measures.holes, phantom.holes) << name;
   }
+}
+
+TEST(TSurfaceImageToMeshFilter, CoarseToFineGridsGiveTheSingleGridSegmentation)
+{
+  const double noise = 25.0;
+  for (const std::string name : { "Blobs", "SpiralTube", "ShapeWithHoles" })
+  {
+    const auto phantom = MakePhantom<2>(name, 200, noise);
+    const auto single = Segment<2>(phantom, noise, false, false, 1);
+    for (const unsigned int levels : { 2u, 3u })
+    {
+      const auto result = Segment<2>(phantom, noise, false, false, levels);
+      const double agreement = Dice<2>(result.labels, single.labels);
+      const double dice = Dice<2>(result.labels, phantom.truth);
+      std::cout << "[ figure ] 2D " << name << ", " << levels << " levels: Dice vs one grid " << agreement
+                << ", vs truth " << dice << " (one grid " << Dice<2>(single.labels, phantom.truth) << "), steps "
+                << result.steps << " (one grid " << single.steps << ")" << std::endl;
+      EXPECT_TRUE(result.converged) << name;
+      // A grid of cell 4 overshoots thin parts by up to a coarse cell, which the finer grids cannot take back:
+      // three levels trade Dice for speed, two do not.
+      EXPECT_GT(agreement, levels == 2 ? 0.995 : 0.96) << name;
+      EXPECT_GT(dice, levels == 2 ? 0.98 : 0.96) << name;
+      EXPECT_EQ(result.measures.holes, phantom.holes) << name;
+    }
+  }
+  // A seed smaller than a coarse cell starts on the finest grid that holds it.
+  const auto phantom = MakePhantom<2>("Blobs", 200, noise);
+  auto       speed = itk::TSurfaceInflationSpeedImageFilter<FloatImage<2>>::New();
+  speed->SetInput(phantom.image);
+  speed->SetMean(200.0);
+  speed->SetStandardDeviation(noise);
+  auto evolution = itk::TSurfaceImageToMeshFilter<FloatImage<2>>::New();
+  evolution->SetInput(speed->GetOutput());
+  evolution->SetNumberOfResolutionLevels(3);
+  // A pixel with odd indices three pixels inside a blob; 0.4 pixel up and right of it, a ball of radius 0.6 holds
+  // that pixel's vertex and no vertex of the grids of cell 2 or 4 (even indices).
+  const auto    deepInside = ErodedSeed<2>(phantom.truth, 3);
+  itk::Index<2> inside{};
+  for (itk::ImageRegionConstIteratorWithIndex<MaskImage<2>> it(deepInside, deepInside->GetBufferedRegion());
+       !it.IsAtEnd();
+       ++it)
+  {
+    if (it.Get() != 0 && it.GetIndex()[0] % 2 == 1 && it.GetIndex()[1] % 2 == 1)
+    {
+      inside = it.GetIndex();
+      break;
+    }
+  }
+  itk::Point<double, 2> seed;
+  phantom.truth->TransformIndexToPhysicalPoint(inside, seed);
+  seed[0] += 0.4;
+  seed[1] += 0.4;
+  evolution->SetSeedPoints({ seed });
+  evolution->SetSeedRadius(0.6);
+  evolution->Update();
+  EXPECT_EQ(evolution->GetStartLevel(), 0u);
+  EXPECT_GT(evolution->GetModel()->GetNumberOfElements(), 20u) << "the model grew from the small seed";
 }
 
 TEST(TSurfaceImageToMeshFilter, RotatedAnisotropicImageGivesTheSameSegmentation)

@@ -403,3 +403,51 @@ TEST(TopologyAdaptiveModel2D, SeedsFromALabelImageAndFromAClosedMeshReproduceThe
   }
   ExpectSeedingReproducesTheModel<2>(*model);
 }
+
+TEST(TopologyAdaptiveModel2D, CoarseModelsCopyExactlyOntoTheRefinedGrid)
+{
+  // Expand: two disks that grew into one another (two models, one of them touching the other), on a grid
+  // rotated by 0.3 rad whose fine copy reaches one vertex beyond the coarse grid.
+  auto coarse = Model2::New();
+  coarse->SetGrid(MakeGrid<2>(21, 2.0, 0.3));
+  coarse->SeedFromSpheres({ MakePoint(14.3, 20.1) }, { 5.2 }, 1);
+  coarse->SeedFromSpheres({ MakePoint(27.1, 19.4) }, { 4.1 }, 2);
+  for (int step = 0; step < 6; ++step)
+  {
+    coarse->Deform(NormalSpeed<2>(1.0), 0.3, 4);
+  }
+  auto fine = Model2::New();
+  fine->SetGrid(MakeGrid<2>(42, 1.0, 0.3));
+  fine->SeedFromCoarserModel(*coarse);
+  EXPECT_TRUE(RefinementCopiesTheModel(*coarse, *fine));
+  const auto coarseMeasures = MeasuresOf(*coarse), fineMeasures = MeasuresOf(*fine);
+  EXPECT_EQ(fineMeasures.components, coarseMeasures.components);
+  EXPECT_NEAR(fineMeasures.measure, coarseMeasures.measure, 0.02 * coarseMeasures.measure);
+  // The copy evolves on as any model does.
+  for (int step = 0; step < 4; ++step)
+  {
+    fine->Deform(NormalSpeed<2>(1.0), 0.2, 4);
+    ASSERT_TRUE(InvariantsHold(*fine)) << "step " << step;
+  }
+
+  // Shrink: a model shrink-wrapping a disk.
+  auto shrinking = Model2::New();
+  shrinking->SetPropagationMode(Model2::PropagationMode::Shrink);
+  shrinking->SetGrid(MakeGrid<2>(20, 2.0));
+  shrinking->SeedEnclosingDomain();
+  for (int step = 0; step < 5; ++step)
+  {
+    shrinking->Deform(NormalSpeed<2>(1.0), 0.35, 4);
+  }
+  auto shrinkingFine = Model2::New();
+  shrinkingFine->SetPropagationMode(Model2::PropagationMode::Shrink);
+  shrinkingFine->SetGrid(MakeGrid<2>(39, 1.0));
+  shrinkingFine->SeedFromCoarserModel(*shrinking);
+  EXPECT_TRUE(RefinementCopiesTheModel(*shrinking, *shrinkingFine));
+
+  // Grids that do not nest are refused.
+  auto unrelated = Model2::New();
+  unrelated->SetGrid(MakeGrid<2>(42, 1.5, 0.3));
+  EXPECT_THROW(unrelated->SeedFromCoarserModel(*coarse), itk::ExceptionObject);
+  EXPECT_THROW(fine->SeedFromCoarserModel(*coarse), itk::ExceptionObject) << "already seeded";
+}

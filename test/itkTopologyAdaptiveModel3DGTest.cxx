@@ -349,3 +349,25 @@ TEST(TopologyAdaptiveModel3D, SeedsFromALabelImageAndFromAClosedMeshReproduceThe
   }
   ExpectSeedingReproducesTheModel<3>(*model);
 }
+
+TEST(TopologyAdaptiveModel3D, CoarseTorusCopiesExactlyOntoTheRefinedGrid)
+{
+  const Point3 centre = MakePoint(20.3, 19.8, 20.1);
+  auto         coarse = Model3::New();
+  coarse->SetGrid(MakeGrid<3>(21, 2.0, 0.2));
+  coarse->SeedFromImplicitFunction([centre](const Point3 & p) { return Torus(p, centre, 10.0, 3.5); });
+  coarse->Deform(NormalSpeed<3>(1.0), 0.2, 4);
+  auto fine = Model3::New();
+  fine->SetGrid(MakeGrid<3>(41, 1.0, 0.2));
+  fine->SeedFromCoarserModel(*coarse);
+  EXPECT_TRUE(RefinementCopiesTheModel(*coarse, *fine));
+  const auto coarseMeasures = MeasuresOf(*coarse), fineMeasures = MeasuresOf(*fine);
+  EXPECT_EQ(coarseMeasures.eulerCharacteristic, 0);
+  EXPECT_EQ(fineMeasures.eulerCharacteristic, 0);
+  EXPECT_NEAR(fineMeasures.measure, coarseMeasures.measure, 0.02 * coarseMeasures.measure);
+  for (int step = 0; step < 3; ++step)
+  {
+    fine->Deform(NormalSpeed<3>(1.0), 0.2, 4);
+    ASSERT_TRUE(InvariantsHold(*fine)) << "step " << step;
+  }
+}

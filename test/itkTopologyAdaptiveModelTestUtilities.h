@@ -29,6 +29,8 @@
 #include "gtest/gtest.h"
 
 #include <cmath>
+#include <limits>
+#include <map>
 
 namespace TopologyAdaptiveTest
 {
@@ -220,6 +222,86 @@ ExpectSeedingReproducesTheModel(const Model<D> & model)
   }
   EXPECT_GT(inside, 100u);
   EXPECT_EQ(MeasuresOf(*fromMesh).components, MeasuresOf(model).components);
+}
+
+/** Checks the coarse-to-fine copy of a model: the fine model keeps its invariants, every fine vertex has the
+ * model the coarse model's exact inside test gives at its position, and every coarse node is also a fine node. */
+template <unsigned int D>
+::testing::AssertionResult
+RefinementCopiesTheModel(const Model<D> & coarse, const Model<D> & fine)
+{
+  const auto invariants = InvariantsHold(fine);
+  if (!invariants)
+  {
+    return invariants;
+  }
+  const auto & grid = fine.GetGrid();
+  std::size_t  disagreements = 0;
+  for (std::uint64_t key = 0; key < grid.GetTotalNumberOfVertices(); ++key)
+  {
+    const auto vertex = grid.VertexIndexOf(key);
+    const auto point = grid.GridToPhysical(itk::SimplicialGrid<D>::ToGridPoint(vertex));
+    disagreements += fine.GetVertexModel(vertex) != coarse.ModelAtPoint(point) ? 1 : 0;
+  }
+  if (disagreements > 0)
+  {
+    return ::testing::AssertionFailure() << disagreements << " fine vertices disagree with the coarse model";
+  }
+  // Fine nodes bucketed by their fine cell; a coarse node must have a fine node within the edge margin.
+  std::map<std::array<std::int64_t, D>, std::vector<typename Model<D>::PointType>> buckets;
+  auto bucketOf = [&grid](const typename Model<D>::PointType & point) {
+    const auto                 g = grid.PhysicalToGrid(point);
+    std::array<std::int64_t, D> bucket{};
+    for (unsigned int axis = 0; axis < D; ++axis)
+    {
+      bucket[axis] = static_cast<std::int64_t>(std::floor(g[axis]));
+    }
+    return bucket;
+  };
+  for (typename Model<D>::NodeIdentifier id = 0; id < fine.GetNodes().size(); ++id)
+  {
+    if (fine.GetNodes()[id].alive)
+    {
+      buckets[bucketOf(fine.GetNodePosition(id))].push_back(fine.GetNodePosition(id));
+    }
+  }
+  double largestDistance = 0.0;
+  for (typename Model<D>::NodeIdentifier id = 0; id < coarse.GetNodes().size(); ++id)
+  {
+    if (!coarse.GetNodes()[id].alive)
+    {
+      continue;
+    }
+    const auto point = coarse.GetNodePosition(id);
+    double     nearest = std::numeric_limits<double>::infinity();
+    auto       centre = bucketOf(point);
+    for (unsigned int neighbour = 0; neighbour < (1u << (2 * D)); ++neighbour)
+    {
+      auto bucket = centre;
+      bool valid = true;
+      for (unsigned int axis = 0; axis < D; ++axis)
+      {
+        const unsigned int step = (neighbour >> (2 * axis)) & 3u;
+        valid = valid && step < 3;
+        bucket[axis] += static_cast<std::int64_t>(step) - 1;
+      }
+      const auto found = valid ? buckets.find(bucket) : buckets.end();
+      if (found != buckets.end())
+      {
+        for (const auto & candidate : found->second)
+        {
+          nearest = std::min(nearest, point.EuclideanDistanceTo(candidate));
+        }
+      }
+    }
+    largestDistance = std::max(largestDistance, nearest);
+  }
+  // Nodes keep the edge margin (1e-3 cell) from the vertices, so a coarse node next to a midpoint may move by it.
+  if (!(largestDistance <= 1.001e-3 * grid.GetCellSize()[0]))
+  {
+    return ::testing::AssertionFailure() << "a coarse node lies " << largestDistance << " from every fine node";
+  }
+  return ::testing::AssertionSuccess();
 }
 
 } // namespace TopologyAdaptiveTest

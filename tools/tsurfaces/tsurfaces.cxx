@@ -289,6 +289,8 @@ private:
     m_Evolution->SetStepsPerDeformation(m_Options.steps);
     m_Evolution->SetCellSize(m_CellSize);
     m_Evolution->SetFreezingTemperature(m_Options.freeze);
+    m_Evolution->SetNumberOfResolutionLevels(m_Options.levels);
+    m_Evolution->SetRefinedFreezingTemperature(m_Options.refinedFreeze);
     m_Evolution->SetMaximumDeformations(m_Options.maxDeformations);
     m_Evolution->SetPreserveTopology(m_Options.topology == "preserve");
   }
@@ -348,6 +350,8 @@ private:
     json << "  \"dimension\": " << D << ",\n";
     json << "  \"input\": \"" << m_Options.input << "\",\n";
     json << "  \"cell_size\": " << JsonNumber(m_CellSize) << ",\n";
+    json << "  \"resolution_levels\": { \"requested\": " << m_Options.levels
+         << ", \"started_on_level\": " << m_Evolution->GetStartLevel() << " },\n";
     json << "  \"deformation_steps\": " << m_Evolution->GetDeformationSteps() << ",\n";
     json << "  \"converged\": " << (m_Evolution->GetConverged() ? "true" : "false") << ",\n";
     json << "  \"seconds\": { \"total\": " << JsonNumber(totalSeconds)
@@ -393,7 +397,8 @@ private:
          << ", \"time_step\": " << JsonNumber(m_Options.timeStep) << ", \"steps\": " << m_Options.steps
          << ", \"edge_sigma\": " << JsonNumber(m_EdgeSigma) << ", \"intensity_sigma\": " << JsonNumber(m_IntensitySigma)
          << ", \"seed_radius\": " << JsonNumber(m_SeedRadius) << ", \"max_deformations\": " << m_Options.maxDeformations
-         << ", \"freeze\": " << m_Options.freeze << ", \"topology\": \"" << m_Options.topology
+         << ", \"freeze\": " << m_Options.freeze << ", \"levels\": " << m_Options.levels
+         << ", \"refined_freeze\": " << m_Options.refinedFreeze << ", \"topology\": \"" << m_Options.topology
          << "\", \"shrink\": " << (m_Options.shrink ? "true" : "false") << ", \"seeds\": " << m_Seeds.size() << " }\n";
     json << "}\n";
     return json.str();
