@@ -18,11 +18,12 @@
 #ifndef itkTSurfaceEdgePotentialImageFilter_hxx
 #define itkTSurfaceEdgePotentialImageFilter_hxx
 
-#include "itkGradientImageFilter.h"
-#include "itkGradientMagnitudeRecursiveGaussianImageFilter.h"
 #include "itkImageRegionConstIterator.h"
 #include "itkImageRegionIterator.h"
-#include "itkProgressAccumulator.h"
+#include "itkMultiThreaderBase.h"
+#include "itkTSurfaceSeparableGaussian.h"
+
+#include <array>
 
 #include <cmath>
 
@@ -57,63 +58,126 @@ TSurfaceEdgePotentialImageFilter<TInputImage, TOutputImage>::GenerateData()
   {
     itkExceptionMacro("Sigma must be positive, got " << m_Sigma);
   }
-  auto progress = ProgressAccumulator::New();
-  progress->SetMiniPipelineFilter(this);
+  using Gaussian = TSurfaceSeparableGaussian<ImageDimension>;
+  const TInputImage * input = this->GetInput();
+  const auto &        region = input->GetBufferedRegion();
 
-  // Step 1: |grad(G_sigma * I)| in physical units.
-  using MagnitudeFilterType = GradientMagnitudeRecursiveGaussianImageFilter<TInputImage, PotentialImageType>;
-  auto magnitude = MagnitudeFilterType::New();
-  magnitude->SetInput(this->GetInput());
-  magnitude->SetSigma(m_Sigma);
-  progress->RegisterInternalFilter(magnitude, 0.6f);
-  magnitude->Update();
+  // Step 1: |grad(G_sigma * I)|^2 in physical units, from derivative-of-Gaussian kernels along each axis.
+  typename PotentialImageType::Pointer intensity = Gaussian::Like(input);
+  {
+    ImageRegionConstIterator<TInputImage>   in(input, region);
+    ImageRegionIterator<PotentialImageType> out(intensity, region);
+    for (; !in.IsAtEnd(); ++in, ++out)
+    {
+      out.Set(static_cast<float>(in.Get()));
+    }
+  }
+  typename PotentialImageType::Pointer potential = Gaussian::Like(input);
+  potential->FillBuffer(0.0f);
+  float *           squared = potential->GetBufferPointer();
+  const std::size_t count = region.GetNumberOfPixels();
+  for (unsigned int axis = 0; axis < ImageDimension; ++axis)
+  {
+    const auto    derivative = Gaussian::Derivative(intensity, m_Sigma, axis);
+    const float * along = derivative->GetBufferPointer();
+    for (std::size_t i = 0; i < count; ++i)
+    {
+      squared[i] += along[i] * along[i];
+    }
+    this->UpdateProgress(0.6f * static_cast<float>(axis + 1) / ImageDimension);
+  }
 
   // Step 2: P = -c |grad(G_sigma * I)|^2 with c = 1 / max |grad(G_sigma * I)|^2.
-  typename PotentialImageType::Pointer potential = magnitude->GetOutput();
-  potential->DisconnectPipeline();
-  double largest = 0.0;
-  for (ImageRegionConstIterator<PotentialImageType> it(potential, potential->GetBufferedRegion()); !it.IsAtEnd(); ++it)
+  double largestSquared = 0.0;
+  for (std::size_t i = 0; i < count; ++i)
   {
-    largest = std::max(largest, static_cast<double>(it.Get()));
+    largestSquared = std::max(largestSquared, static_cast<double>(squared[i]));
   }
-  m_LargestGradientMagnitude = largest;
-  const double c = largest > 0.0 ? 1.0 / (largest * largest) : 0.0;
-  for (ImageRegionIterator<PotentialImageType> it(potential, potential->GetBufferedRegion()); !it.IsAtEnd(); ++it)
+  m_LargestGradientMagnitude = std::sqrt(largestSquared);
+  const double c = largestSquared > 0.0 ? 1.0 / largestSquared : 0.0;
+  for (std::size_t i = 0; i < count; ++i)
   {
-    const double g = it.Get();
-    it.Set(static_cast<float>(-c * g * g));
+    squared[i] = static_cast<float>(-c * squared[i]);
   }
 
-  // Step 3: grad P in physical space (spacing and direction honoured).
-  using GradientFilterType = GradientImageFilter<PotentialImageType, float, float, TOutputImage>;
-  auto gradient = GradientFilterType::New();
-  gradient->SetInput(potential);
-  gradient->SetUseImageSpacing(true);
-  gradient->SetUseImageDirection(true);
-  progress->RegisterInternalFilter(gradient, 0.3f);
-  gradient->Update();
-  typename TOutputImage::Pointer force = gradient->GetOutput();
+  // Step 3: grad P in physical space: central differences along the index axes (the border voxel repeated),
+  // divided by the spacing and turned by the direction.
+  auto force = TOutputImage::New();
+  force->CopyInformation(input);
+  force->SetRegions(region);
+  force->Allocate();
+  const auto &                            size = region.GetSize();
+  const auto &                            spacing = input->GetSpacing();
+  const auto &                            direction = input->GetDirection();
+  std::array<std::size_t, ImageDimension> strides{};
+  std::size_t                             stride = 1;
+  for (unsigned int axis = 0; axis < ImageDimension; ++axis)
+  {
+    strides[axis] = stride;
+    stride *= size[axis];
+  }
+  const float *                       P = potential->GetBufferPointer();
+  auto *                              gradient = force->GetBufferPointer();
+  typename TInputImage::DirectionType identity;
+  identity.SetIdentity();
+  const bool turned = direction != identity;
+  // Lines along axis 0 run on the threads; each keeps its own largest force.
+  const std::size_t   lines = count / size[0];
+  std::vector<double> largestOfLine(lines, 0.0);
+  auto                differentiateLine = [&](SizeValueType line) {
+    std::array<std::size_t, ImageDimension> index{};
+    for (unsigned int axis = 1, rest = static_cast<unsigned int>(line); axis < ImageDimension; ++axis)
+    {
+      index[axis] = rest % size[axis];
+      rest /= static_cast<unsigned int>(size[axis]);
+    }
+    double largest = 0.0;
+    for (std::size_t x = 0, i = line * size[0]; x < size[0]; ++x, ++i)
+    {
+      index[0] = x;
+      std::array<double, ImageDimension> alongAxes{};
+      for (unsigned int axis = 0; axis < ImageDimension; ++axis)
+      {
+        const std::size_t below = index[axis] > 0 ? i - strides[axis] : i;
+        const std::size_t above = index[axis] + 1 < size[axis] ? i + strides[axis] : i;
+        alongAxes[axis] = (P[above] - P[below]) / (2.0 * spacing[axis]);
+      }
+      double norm = 0.0;
+      for (unsigned int row = 0; row < ImageDimension; ++row)
+      {
+        double value = alongAxes[row];
+        if (turned)
+        {
+          value = 0.0;
+          for (unsigned int column = 0; column < ImageDimension; ++column)
+          {
+            value += direction[row][column] * alongAxes[column];
+          }
+        }
+        gradient[i][row] = static_cast<typename TOutputImage::PixelType::ValueType>(value);
+        norm += value * value;
+      }
+      largest = std::max(largest, norm);
+    }
+    largestOfLine[line] = largest;
+  };
+  MultiThreaderBase::New()->ParallelizeArray(0, lines, differentiateLine, nullptr);
+  const double largestForce = std::sqrt(*std::max_element(largestOfLine.begin(), largestOfLine.end()));
 
   // Step 4: the force is -grad P, which points up the gradient magnitude, towards the edges; scaled so that
   // the largest force has unit magnitude.
+  if (largestForce > 0.0)
   {
-    double largestForce = 0.0;
-    for (ImageRegionConstIterator<TOutputImage> it(force, force->GetBufferedRegion()); !it.IsAtEnd(); ++it)
+    const auto scale =
+      static_cast<typename TOutputImage::PixelType::ValueType>(-(m_NormalizeForce ? 1.0 / largestForce : 1.0));
+    for (std::size_t i = 0; i < count; ++i)
     {
-      largestForce = std::max(largestForce, static_cast<double>(it.Get().GetNorm()));
-    }
-    if (largestForce > 0.0)
-    {
-      const double magnitude = m_NormalizeForce ? 1.0 / largestForce : 1.0;
-      const auto   scale = static_cast<typename TOutputImage::PixelType::ValueType>(-magnitude);
-      for (ImageRegionIterator<TOutputImage> it(force, force->GetBufferedRegion()); !it.IsAtEnd(); ++it)
-      {
-        it.Set(it.Get() * scale);
-      }
+      gradient[i] *= scale;
     }
   }
   this->GraftOutput(force);
   this->GetPotential()->Graft(potential);
+  this->UpdateProgress(1.0f);
 }
 
 template <typename TInputImage, typename TOutputImage>

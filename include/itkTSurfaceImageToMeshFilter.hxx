@@ -332,8 +332,7 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SeedCoarsestLevel(unsigned 
       }
     }
     catch (const ExceptionObject &)
-    {
-    }
+    {}
   }
   auto model = CreateModel(0);
   SeedModel(*model);
@@ -343,8 +342,8 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SeedCoarsestLevel(unsigned 
 
 template <typename TSpeedImage, typename TForceImage>
 auto
-TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::Refine(const ModelType & coarse, unsigned int fineLevel) const
-  -> typename ModelType::Pointer
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::Refine(const ModelType & coarse, unsigned int fineLevel) const ->
+  typename ModelType::Pointer
 {
   auto fine = CreateModel(fineLevel);
   if (m_FreezingTemperature > 0)

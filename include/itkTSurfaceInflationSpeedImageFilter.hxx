@@ -20,8 +20,7 @@
 
 #include "itkImageRegionConstIterator.h"
 #include "itkImageRegionIterator.h"
-#include "itkCastImageFilter.h"
-#include "itkSmoothingRecursiveGaussianImageFilter.h"
+#include "itkTSurfaceSeparableGaussian.h"
 
 #include <cmath>
 
@@ -83,27 +82,22 @@ template <typename TInputImage, typename TOutputImage>
 void
 TSurfaceInflationSpeedImageFilter<TInputImage, TOutputImage>::BeforeThreadedGenerateData()
 {
-  using FloatImage = Image<float, ImageDimension>;
+  using Gaussian = TSurfaceSeparableGaussian<ImageDimension>;
   if (!(m_SmoothingSigma >= 0.0) || !std::isfinite(m_SmoothingSigma))
   {
     itkExceptionMacro("the smoothing sigma must be 0 or positive, got " << m_SmoothingSigma);
   }
-  auto cast = CastImageFilter<TInputImage, FloatImage>::New();
-  cast->SetInput(this->GetInput());
-  if (m_SmoothingSigma > 0.0)
+  const TInputImage * input = this->GetInput();
+  auto                intensity = Gaussian::Like(input);
   {
-    auto smoothing = SmoothingRecursiveGaussianImageFilter<FloatImage, FloatImage>::New();
-    smoothing->SetInput(cast->GetOutput());
-    smoothing->SetSigma(m_SmoothingSigma);
-    smoothing->Update();
-    m_Tested = smoothing->GetOutput();
+    ImageRegionConstIterator<TInputImage>             in(input, input->GetBufferedRegion());
+    ImageRegionIterator<Image<float, ImageDimension>> out(intensity, input->GetBufferedRegion());
+    for (; !in.IsAtEnd(); ++in, ++out)
+    {
+      out.Set(static_cast<float>(in.Get()));
+    }
   }
-  else
-  {
-    cast->Update();
-    m_Tested = cast->GetOutput();
-  }
-  m_Tested->DisconnectPipeline();
+  m_Tested = m_SmoothingSigma > 0.0 ? Gaussian::Smooth(intensity, m_SmoothingSigma) : intensity;
   if (m_IntensityModel == IntensityModel::Statistics && !(m_StandardDeviation > 0.0))
   {
     itkExceptionMacro("the standard deviation must be positive, got " << m_StandardDeviation);

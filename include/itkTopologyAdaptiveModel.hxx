@@ -385,7 +385,8 @@ TopologyAdaptiveModel<VDimension>::SeedFromVertexLabels(
 
 template <unsigned int VDimension>
 std::size_t
-TopologyAdaptiveModel<VDimension>::AddVertexLabels(const std::function<ModelIdentifier(const PointType &)> & labelAtPoint)
+TopologyAdaptiveModel<VDimension>::AddVertexLabels(
+  const std::function<ModelIdentifier(const PointType &)> & labelAtPoint)
 {
   if (m_PropagationMode != PropagationMode::Expand)
   {
@@ -491,7 +492,8 @@ TopologyAdaptiveModel<VDimension>::ParameterFromCoarserModel(const Self & coarse
   const auto r = SimplicialGridDetail::Difference<VDimension>(GridType::ToGridPoint(outside), u);
   // A node of this model in coarse grid space, doubled into this grid's space.
   auto coarseNodeAt = [&coarse](const GridIndexType & from, const GridIndexType & to, GridPointType & position) {
-    const auto found = coarse.m_NodeOfKey.find(NodeKeyOf(coarse.m_Grid.EdgeKeyOf(from, to), GridType::IsLowerEnd(from, to)));
+    const auto found =
+      coarse.m_NodeOfKey.find(NodeKeyOf(coarse.m_Grid.EdgeKeyOf(from, to), GridType::IsLowerEnd(from, to)));
     if (found == coarse.m_NodeOfKey.end())
     {
       return false;
@@ -525,8 +527,9 @@ TopologyAdaptiveModel<VDimension>::ParameterFromCoarserModel(const Self & coarse
     }
   }
   const ModelIdentifier model = m_VertexLabel[m_Grid.VertexKeyOf(inside)];
-  auto coarseLabel = [&coarse](const GridIndexType & vertex) {
-    return coarse.m_Grid.IsInside(vertex) ? coarse.m_VertexLabel[coarse.m_Grid.VertexKeyOf(vertex)] : ModelIdentifier{ 0 };
+  auto                  coarseLabel = [&coarse](const GridIndexType & vertex) {
+    return coarse.m_Grid.IsInside(vertex) ? coarse.m_VertexLabel[coarse.m_Grid.VertexKeyOf(vertex)]
+                                                           : ModelIdentifier{ 0 };
   };
   GridPointType position{};
   if (spanned.size() == 2)
@@ -572,9 +575,9 @@ TopologyAdaptiveModel<VDimension>::ParameterFromCoarserModel(const Self & coarse
       middle[axis] = 0.25 * (2.0 * u[axis] + r[axis]);
     }
     SimplexKey simplex = 0;
-    const auto found = coarse.m_Grid.LocateSimplex(middle, simplex) ? coarse.m_Simplices.find(simplex)
-                                                                    : coarse.m_Simplices.end();
-    double     best = -1.0;
+    const auto found =
+      coarse.m_Grid.LocateSimplex(middle, simplex) ? coarse.m_Simplices.find(simplex) : coarse.m_Simplices.end();
+    double best = -1.0;
     if (found != coarse.m_Simplices.end())
     {
       for (unsigned int e = 0; e < found->second.numberOfElements; ++e)

@@ -312,7 +312,7 @@ TEST(TSurfaceImageToMeshFilter, CoarseToFineGridsGiveTheSingleGridSegmentation)
     const auto single = Segment<2>(phantom, noise, false, false, 1);
     for (const unsigned int levels : { 2u, 3u })
     {
-      const auto result = Segment<2>(phantom, noise, false, false, levels);
+      const auto   result = Segment<2>(phantom, noise, false, false, levels);
       const double agreement = Dice<2>(result.labels, single.labels);
       const double dice = Dice<2>(result.labels, phantom.truth);
       std::cout << "[ figure ] 2D " << name << ", " << levels << " levels: Dice vs one grid " << agreement

@@ -250,7 +250,7 @@ RefinementCopiesTheModel(const Model<D> & coarse, const Model<D> & fine)
   // Fine nodes bucketed by their fine cell; a coarse node must have a fine node within the edge margin.
   std::map<std::array<std::int64_t, D>, std::vector<typename Model<D>::PointType>> buckets;
   auto bucketOf = [&grid](const typename Model<D>::PointType & point) {
-    const auto                 g = grid.PhysicalToGrid(point);
+    const auto                  g = grid.PhysicalToGrid(point);
     std::array<std::int64_t, D> bucket{};
     for (unsigned int axis = 0; axis < D; ++axis)
     {

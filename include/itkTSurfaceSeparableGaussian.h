@@ -1,0 +1,195 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         https://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#ifndef itkTSurfaceSeparableGaussian_h
+#define itkTSurfaceSeparableGaussian_h
+
+#include "itkImage.h"
+#include "itkMultiThreaderBase.h"
+
+#include <cmath>
+#include <vector>
+
+namespace itk
+{
+
+/** \class TSurfaceSeparableGaussian
+ * \brief Gaussian smoothing and derivative-of-Gaussian filtering along one image axis at a time, on float
+ * buffers, for the force images (thesis section 2.1: the edge potential is built on G_sigma * I).
+ *
+ * Sampled kernels truncated at 3 sigma (at least one voxel), normalised so that smoothing keeps constants and
+ * the derivative of a unit ramp is 1; borders repeat the edge voxel. For the sigmas of the force images (about a
+ * voxel) a direct kernel costs a few operations per voxel and pass, a fraction of ITK's general-purpose
+ * recursive filters and their pipelines. The passes read memory in order and run on the threads.
+ *
+ * \ingroup TSurfaces
+ */
+template <unsigned int VDimension>
+class TSurfaceSeparableGaussian
+{
+public:
+  using FloatImageType = Image<float, VDimension>;
+
+  TSurfaceSeparableGaussian() = delete;
+
+  /** The kernel of G_sigma (order 0) or of its first derivative (order 1), sigma in voxels; taps from -r to r. */
+  static std::vector<double>
+  Kernel(double sigmaInVoxels, unsigned int order)
+  {
+    const int           radius = std::max(1, static_cast<int>(std::ceil(3.0 * sigmaInVoxels)));
+    std::vector<double> taps(2 * radius + 1);
+    double              sum = 0.0, moment = 0.0;
+    for (int x = -radius; x <= radius; ++x)
+    {
+      const double gaussian = std::exp(-0.5 * x * x / (sigmaInVoxels * sigmaInVoxels));
+      taps[x + radius] = order == 0 ? gaussian : -x * gaussian;
+      sum += taps[x + radius];
+      moment += x * taps[x + radius];
+    }
+    // Convolution (f * k)(i) = sum_x f(i - x) k(x): a constant keeps its value, and a unit ramp has slope 1.
+    const double scale = order == 0 ? 1.0 / sum : -1.0 / moment;
+    for (double & tap : taps)
+    {
+      tap *= scale;
+    }
+    return taps;
+  }
+
+  /** out = in convolved along `axis` with `kernel`; both images share the buffered region. The image is seen as
+   * [outer][axis][inner] with `inner` contiguous voxels (the axes before `axis`), so that every tap is added to
+   * a contiguous run of voxels: memory is read in order along every axis. */
+  static void
+  ConvolveAlongAxis(const FloatImageType *      in,
+                    FloatImageType *            out,
+                    unsigned int                axis,
+                    const std::vector<double> & kernel)
+  {
+    const auto    size = in->GetBufferedRegion().GetSize();
+    const float * source = in->GetBufferPointer();
+    float *       target = out->GetBufferPointer();
+    std::size_t   inner = 1, outer = 1;
+    for (unsigned int a = 0; a < VDimension; ++a)
+    {
+      (a < axis ? inner : outer) *= (a == axis ? 1 : size[a]);
+    }
+    const auto               length = static_cast<std::int64_t>(size[axis]);
+    const auto               radius = static_cast<std::int64_t>(kernel.size() / 2);
+    const std::vector<float> taps(kernel.begin(), kernel.end());
+    // One run: the `inner` voxels at position i along the axis in block o.
+    auto filterRun = [&](SizeValueType run) {
+      const std::size_t  block = run / static_cast<std::size_t>(length);
+      const std::int64_t i = static_cast<std::int64_t>(run % static_cast<std::size_t>(length));
+      float *            destination = target + run * inner;
+      std::fill(destination, destination + inner, 0.0f);
+      for (std::int64_t x = -radius; x <= radius; ++x)
+      {
+        const std::int64_t at = std::min(std::max(i - x, std::int64_t{ 0 }), length - 1);
+        const float * from = source + (block * static_cast<std::size_t>(length) + static_cast<std::size_t>(at)) * inner;
+        const float   weight = taps[x + radius];
+        for (std::size_t j = 0; j < inner; ++j)
+        {
+          destination[j] += weight * from[j];
+        }
+      }
+    };
+    // Along axis 0 the runs are single voxels: filter whole lines instead.
+    auto filterLine = [&](SizeValueType line) {
+      const float * from = source + line * static_cast<std::size_t>(length);
+      float *       destination = target + line * static_cast<std::size_t>(length);
+      for (std::int64_t i = 0; i < length; ++i)
+      {
+        float sum = 0.0f;
+        for (std::int64_t x = -radius; x <= radius; ++x)
+        {
+          sum += taps[x + radius] * from[std::min(std::max(i - x, std::int64_t{ 0 }), length - 1)];
+        }
+        destination[i] = sum;
+      }
+    };
+    const std::size_t tasks = axis == 0 ? outer : outer * static_cast<std::size_t>(length);
+    const bool        threaded = outer * inner * static_cast<std::size_t>(length) >= 65536;
+    for (SizeValueType task = 0; !threaded && task < tasks; ++task)
+    {
+      axis == 0 ? filterLine(task) : filterRun(task);
+    }
+    if (threaded)
+    {
+      auto pool = MultiThreaderBase::New();
+      if (axis == 0)
+      {
+        pool->ParallelizeArray(0, tasks, filterLine, nullptr);
+      }
+      else
+      {
+        pool->ParallelizeArray(0, tasks, filterRun, nullptr);
+      }
+    }
+  }
+
+  /** A new float image with the geometry and buffered region of `like`. */
+  template <typename TImage>
+  static typename FloatImageType::Pointer
+  Like(const TImage * like)
+  {
+    auto image = FloatImageType::New();
+    image->CopyInformation(like);
+    image->SetRegions(like->GetBufferedRegion());
+    image->Allocate();
+    return image;
+  }
+
+  /** G_sigma * I, sigma in physical units (per axis in voxels: sigma / spacing). */
+  static typename FloatImageType::Pointer
+  Smooth(const FloatImageType * image, double sigma)
+  {
+    typename FloatImageType::Pointer current = Like(image), next = Like(image);
+    const FloatImageType *           from = image;
+    for (unsigned int axis = 0; axis < VDimension; ++axis)
+    {
+      ConvolveAlongAxis(from, current, axis, Kernel(sigma / image->GetSpacing()[axis], 0));
+      std::swap(current, next);
+      from = next;
+    }
+    return next;
+  }
+
+  /** d/dx_axis (G_sigma * I) along the image's index axis `axis`, per physical length along that axis. */
+  static typename FloatImageType::Pointer
+  Derivative(const FloatImageType * image, double sigma, unsigned int axis)
+  {
+    typename FloatImageType::Pointer current = Like(image), next = Like(image);
+    const FloatImageType *           from = image;
+    for (unsigned int a = 0; a < VDimension; ++a)
+    {
+      const double sigmaInVoxels = sigma / image->GetSpacing()[a];
+      ConvolveAlongAxis(from, current, a, Kernel(sigmaInVoxels, a == axis ? 1 : 0));
+      std::swap(current, next);
+      from = next;
+    }
+    const float scale = static_cast<float>(1.0 / image->GetSpacing()[axis]);
+    float *     buffer = next->GetBufferPointer();
+    for (std::size_t i = 0, count = next->GetBufferedRegion().GetNumberOfPixels(); i < count; ++i)
+    {
+      buffer[i] *= scale;
+    }
+    return next;
+  }
+};
+
+} // end namespace itk
+
+#endif
