@@ -76,10 +76,10 @@ TSurfaceEdgePotentialImageFilter<TInputImage, TOutputImage>::GenerateData()
   potential->FillBuffer(0.0f);
   float *           squared = potential->GetBufferPointer();
   const std::size_t count = region.GetNumberOfPixels();
+  const auto        first = Gaussian::Like(input), second = Gaussian::Like(input);
   for (unsigned int axis = 0; axis < ImageDimension; ++axis)
   {
-    const auto    derivative = Gaussian::Derivative(intensity, m_Sigma, axis);
-    const float * along = derivative->GetBufferPointer();
+    const float * along = Gaussian::Derivative(intensity, m_Sigma, axis, first, second)->GetBufferPointer();
     for (std::size_t i = 0; i < count; ++i)
     {
       squared[i] += along[i] * along[i];

@@ -198,6 +198,23 @@ public:
   itkGetConstMacro(ClampedNodeSteps, std::size_t);
   /** The level the evolution started on: L - 1, or finer when the seeds did not fit the coarser grids. */
   itkGetConstMacro(StartLevel, unsigned int);
+  /** What each grid level did, coarsest first. */
+  struct LevelStatistics
+  {
+    double       CellSize{ 0.0 };
+    unsigned int DeformationSteps{ 0 };
+    std::size_t  Elements{ 0 };
+    /** Seeding (first level) or copying from the coarser level, and the evolution, in seconds. */
+    double StartSeconds{ 0.0 };
+    double EvolutionSeconds{ 0.0 };
+  };
+  const std::vector<LevelStatistics> &
+  GetLevels() const
+  {
+    return m_Levels;
+  }
+  /** Seconds spent building the mesh and the label image. */
+  itkGetConstMacro(OutputSeconds, double);
   /** The engine of the last run (its grid, nodes and elements). */
   const ModelType *
   GetModel() const
@@ -277,11 +294,13 @@ private:
   PropagationMode        m_PropagationMode{ PropagationMode::Expand };
   bool                   m_PreserveTopology{ false };
 
-  unsigned int                m_DeformationSteps{ 0 };
-  bool                        m_Converged{ false };
-  std::size_t                 m_ClampedNodeSteps{ 0 };
-  unsigned int                m_StartLevel{ 0 };
-  typename ModelType::Pointer m_Model{};
+  unsigned int                 m_DeformationSteps{ 0 };
+  bool                         m_Converged{ false };
+  std::size_t                  m_ClampedNodeSteps{ 0 };
+  unsigned int                 m_StartLevel{ 0 };
+  std::vector<LevelStatistics> m_Levels{};
+  double                       m_OutputSeconds{ 0.0 };
+  typename ModelType::Pointer  m_Model{};
 };
 
 } // end namespace itk

@@ -22,6 +22,7 @@
 #include "itkTopologyAdaptiveModelMesh.h"
 #include "itkTopologyAdaptiveModelSeeding.h"
 
+#include <chrono>
 #include <cmath>
 
 namespace itk
@@ -562,16 +563,35 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::GenerateData()
   }
   m_DeformationSteps = 0;
   m_ClampedNodeSteps = 0;
+  m_Levels.clear();
+  using Clock = std::chrono::steady_clock;
+  auto start = Clock::now();
+  auto secondsSince = [](Clock::time_point from) { return std::chrono::duration<double>(Clock::now() - from).count(); };
   unsigned int level = 0;
   m_Model = SeedCoarsestLevel(level);
   m_StartLevel = level;
-  Evolve(*m_Model);
-  while (level > 0)
+  while (true)
   {
-    m_Model = Refine(*m_Model, --level);
+    LevelStatistics statistics;
+    statistics.CellSize = m_Model->GetGrid().GetCellSize()[0];
+    statistics.StartSeconds = secondsSince(start);
+    const unsigned int stepsBefore = m_DeformationSteps;
+    start = Clock::now();
     Evolve(*m_Model);
+    statistics.DeformationSteps = m_DeformationSteps - stepsBefore;
+    statistics.EvolutionSeconds = secondsSince(start);
+    statistics.Elements = m_Model->GetNumberOfElements();
+    m_Levels.push_back(statistics);
+    if (level == 0)
+    {
+      break;
+    }
+    start = Clock::now();
+    m_Model = Refine(*m_Model, --level);
   }
+  start = Clock::now();
   WriteOutputs(*m_Model);
+  m_OutputSeconds = secondsSince(start);
   this->UpdateProgress(1.0f);
 }
 
@@ -603,6 +623,8 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::PrintSelf(std::ostream & os
   os << indent << "Converged: " << (m_Converged ? "true" : "false") << std::endl;
   os << indent << "ClampedNodeSteps: " << m_ClampedNodeSteps << std::endl;
   os << indent << "StartLevel: " << m_StartLevel << std::endl;
+  os << indent << "Levels: " << m_Levels.size() << std::endl;
+  os << indent << "OutputSeconds: " << m_OutputSeconds << std::endl;
   os << indent << "Model: " << m_Model.GetPointer() << std::endl;
 }
 

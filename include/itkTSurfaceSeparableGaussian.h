@@ -21,6 +21,7 @@
 #include "itkImage.h"
 #include "itkMultiThreaderBase.h"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -106,18 +107,24 @@ public:
         }
       }
     };
-    // Along axis 0 the runs are single voxels: filter whole lines instead.
+    // Along axis 0 the runs are single voxels: filter whole lines, each copied with its border voxels repeated
+    // `radius` times, so that each tap is again added to a contiguous run.
     auto filterLine = [&](SizeValueType line) {
-      const float * from = source + line * static_cast<std::size_t>(length);
-      float *       destination = target + line * static_cast<std::size_t>(length);
-      for (std::int64_t i = 0; i < length; ++i)
+      const float *      from = source + line * static_cast<std::size_t>(length);
+      float *            destination = target + line * static_cast<std::size_t>(length);
+      std::vector<float> padded(static_cast<std::size_t>(length + 2 * radius));
+      std::fill(padded.begin(), padded.begin() + radius, from[0]);
+      std::copy(from, from + length, padded.begin() + radius);
+      std::fill(padded.begin() + radius + length, padded.end(), from[length - 1]);
+      std::fill(destination, destination + length, 0.0f);
+      for (std::int64_t x = -radius; x <= radius; ++x)
       {
-        float sum = 0.0f;
-        for (std::int64_t x = -radius; x <= radius; ++x)
+        const float * shifted = padded.data() + radius - x;
+        const float   weight = taps[x + radius];
+        for (std::int64_t i = 0; i < length; ++i)
         {
-          sum += taps[x + radius] * from[std::min(std::max(i - x, std::int64_t{ 0 }), length - 1)];
+          destination[i] += weight * shifted[i];
         }
-        destination[i] = sum;
       }
     };
     const std::size_t tasks = axis == 0 ? outer : outer * static_cast<std::size_t>(length);
@@ -167,26 +174,31 @@ public:
     return next;
   }
 
-  /** d/dx_axis (G_sigma * I) along the image's index axis `axis`, per physical length along that axis. */
-  static typename FloatImageType::Pointer
-  Derivative(const FloatImageType * image, double sigma, unsigned int axis)
+  /** d/dx_axis (G_sigma * I) along the image's index axis `axis`, per physical length along that axis, computed
+   * in the two work images (shaped like `image`); returns the one that holds it. */
+  static FloatImageType *
+  Derivative(const FloatImageType * image,
+             double                 sigma,
+             unsigned int           axis,
+             FloatImageType *       first,
+             FloatImageType *       second)
   {
-    typename FloatImageType::Pointer current = Like(image), next = Like(image);
-    const FloatImageType *           from = image;
+    const FloatImageType * from = image;
+    FloatImageType *       to = first;
     for (unsigned int a = 0; a < VDimension; ++a)
     {
-      const double sigmaInVoxels = sigma / image->GetSpacing()[a];
-      ConvolveAlongAxis(from, current, a, Kernel(sigmaInVoxels, a == axis ? 1 : 0));
-      std::swap(current, next);
-      from = next;
+      ConvolveAlongAxis(from, to, a, Kernel(sigma / image->GetSpacing()[a], a == axis ? 1 : 0));
+      from = to;
+      to = (to == first) ? second : first;
     }
-    const float scale = static_cast<float>(1.0 / image->GetSpacing()[axis]);
-    float *     buffer = next->GetBufferPointer();
-    for (std::size_t i = 0, count = next->GetBufferedRegion().GetNumberOfPixels(); i < count; ++i)
+    FloatImageType * result = (to == first) ? second : first;
+    const float      scale = static_cast<float>(1.0 / image->GetSpacing()[axis]);
+    float *          buffer = result->GetBufferPointer();
+    for (std::size_t i = 0, count = result->GetBufferedRegion().GetNumberOfPixels(); i < count; ++i)
     {
       buffer[i] *= scale;
     }
-    return next;
+    return result;
   }
 };
 

@@ -487,16 +487,17 @@ private:
   ComputeFrontNormals();
   std::size_t
   AdvanceFront(const std::vector<VectorType> & velocities, double timeStep);
-  /** Runs `visit(element, list)` over the swept elements in chunks on the threads; one list per chunk. */
+  /** Runs `visit(element, list)` over the swept elements in chunks on the threads, one list per chunk; the
+   * lists are cleared first and keep their memory from step to step. */
   template <typename TResult, typename TVisit>
-  std::vector<std::vector<TResult>>
-  MapSweptElements(TVisit visit) const;
+  void
+  MapSweptElements(TVisit visit, std::vector<std::vector<TResult>> & lists) const;
   void
   RecordGridEdgeCrossings();
   void
   RecordCrossingsOfElement(const Element & element, std::vector<std::pair<std::uint64_t, double>> & found) const;
   std::vector<std::pair<VertexKey, ModelIdentifier>>
-  FindSweptVertices() const;
+  FindSweptVertices();
   void
   FindVerticesSweptBy(const Element & element, std::vector<std::pair<VertexKey, ModelIdentifier>> & burns) const;
   std::size_t
@@ -537,7 +538,11 @@ private:
   std::vector<std::uint8_t>   m_Clamped{};
   std::vector<NodeIdentifier> m_PossiblyUnusedNodes{};
   CrossingTable               m_Crossings{};
-  std::size_t                 m_DeformationStepsDone{ 0 };
+  /** Per-chunk results of phases 1 and 2, kept to reuse their memory. */
+  std::vector<std::vector<std::pair<std::uint64_t, double>>>      m_CrossingLists{};
+  std::vector<std::vector<std::pair<VertexKey, ModelIdentifier>>> m_BurnLists{};
+  std::vector<VectorType>                                         m_Velocities{};
+  std::size_t                                                     m_DeformationStepsDone{ 0 };
 };
 
 } // end namespace itk

@@ -658,7 +658,13 @@ TopologyAdaptiveModel<VDimension>::SeedFromCoarserModel(const Self & coarse)
     ++key;
   });
   // Step 2: boundary simplices of this grid lie in coarse boundary simplices; build those only.
-  const auto &                children = TopologyAdaptiveModelDetail::FineSimplicesOfCoarseSimplex<VDimension>();
+  const auto & children = TopologyAdaptiveModelDetail::FineSimplicesOfCoarseSimplex<VDimension>();
+  // A surface holds 2^(D-1) times as many simplices, nodes and elements on the grid of half the cell.
+  constexpr std::size_t growth = std::size_t{ 1 } << (VDimension - 1);
+  m_Simplices.reserve(growth * coarse.m_Simplices.size());
+  m_NodeOfKey.reserve(growth * coarse.m_NodeOfKey.size());
+  m_Nodes.reserve(growth * coarse.GetNumberOfNodes());
+  m_Elements.reserve(growth * coarse.GetNumberOfElements());
   std::vector<NodeIdentifier> newNodes;
   m_PossiblyUnusedNodes.clear();
   for (const auto & entry : coarse.m_Simplices)
@@ -1012,7 +1018,7 @@ TopologyAdaptiveModel<VDimension>::Deform(const VelocityFunctionType & velocity,
   statistics.movingNodes = m_Front.NumberOfMovingNodes;
   statistics.sweptElements = m_SweptElements.size();
 
-  std::vector<VectorType> velocities;
+  std::vector<VectorType> & velocities = m_Velocities;
   m_Clamped.assign(m_Front.NumberOfMovingNodes, 0);
   try
   {
@@ -1254,18 +1260,22 @@ TopologyAdaptiveModel<VDimension>::AdvanceFront(const std::vector<VectorType> & 
 
 template <unsigned int VDimension>
 template <typename TResult, typename TVisit>
-std::vector<std::vector<TResult>>
-TopologyAdaptiveModel<VDimension>::MapSweptElements(TVisit visit) const
+void
+TopologyAdaptiveModel<VDimension>::MapSweptElements(TVisit visit, std::vector<std::vector<TResult>> & lists) const
 {
   // Elements are independent: chunks of them run on the threads, each into its own list, and the caller
   // merges the lists in chunk order, so the result does not depend on the number of threads.
-  const std::size_t                 count = m_SweptElements.size();
-  const std::size_t                 chunks = count < 4096 ? 1 : 64;
-  std::vector<std::vector<TResult>> found(chunks);
-  auto                              visitChunk = [this, count, chunks, &found, &visit](SizeValueType chunk) {
+  const std::size_t count = m_SweptElements.size();
+  const std::size_t chunks = count < 4096 ? 1 : 64;
+  lists.resize(std::max(lists.size(), chunks));
+  for (auto & list : lists)
+  {
+    list.clear();
+  }
+  auto visitChunk = [this, count, chunks, &lists, &visit](SizeValueType chunk) {
     for (std::size_t e = chunk * count / chunks; e < (chunk + 1) * count / chunks; ++e)
     {
-      visit(m_Elements[m_SweptElements[e]], found[chunk]);
+      visit(m_Elements[m_SweptElements[e]], lists[chunk]);
     }
   };
   if (chunks == 1)
@@ -1276,17 +1286,16 @@ TopologyAdaptiveModel<VDimension>::MapSweptElements(TVisit visit) const
   {
     MultiThreaderBase::New()->ParallelizeArray(0, chunks, visitChunk, nullptr);
   }
-  return found;
 }
 
 template <unsigned int VDimension>
 void
 TopologyAdaptiveModel<VDimension>::RecordGridEdgeCrossings()
 {
-  const auto found = MapSweptElements<std::pair<std::uint64_t, double>>(
-    [this](const Element & element, auto & list) { RecordCrossingsOfElement(element, list); });
+  MapSweptElements<std::pair<std::uint64_t, double>>(
+    [this](const Element & element, auto & list) { RecordCrossingsOfElement(element, list); }, m_CrossingLists);
   m_Crossings.Clear();
-  for (const auto & list : found)
+  for (const auto & list : m_CrossingLists)
   {
     for (const auto & crossing : list)
     {
@@ -1399,12 +1408,12 @@ TopologyAdaptiveModel<VDimension>::RecordCrossingsOfElement(const Element &     
 
 template <unsigned int VDimension>
 auto
-TopologyAdaptiveModel<VDimension>::FindSweptVertices() const -> std::vector<std::pair<VertexKey, ModelIdentifier>>
+TopologyAdaptiveModel<VDimension>::FindSweptVertices() -> std::vector<std::pair<VertexKey, ModelIdentifier>>
 {
-  const auto found = MapSweptElements<std::pair<VertexKey, ModelIdentifier>>(
-    [this](const Element & element, auto & list) { FindVerticesSweptBy(element, list); });
+  MapSweptElements<std::pair<VertexKey, ModelIdentifier>>(
+    [this](const Element & element, auto & list) { FindVerticesSweptBy(element, list); }, m_BurnLists);
   std::vector<std::pair<VertexKey, ModelIdentifier>> burns;
-  for (const auto & list : found)
+  for (const auto & list : m_BurnLists)
   {
     burns.insert(burns.end(), list.begin(), list.end());
   }

@@ -26,6 +26,8 @@
 #include "itkTriangleCell.h"
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <unordered_map>
 
 namespace itk
@@ -61,17 +63,20 @@ public:
   static MeshPointer
   Build(const ModelType & model, ModelIdentifier only = 0)
   {
-    auto                                                                                       mesh = MeshType::New();
-    std::unordered_map<typename ModelType::NodeIdentifier, typename MeshType::PointIdentifier> pointOfNode;
-    const auto &                                                                               nodes = model.GetNodes();
+    auto         mesh = MeshType::New();
+    const auto & nodes = model.GetNodes();
+    PointMap     pointOfNode(nodes.size(), NoPoint);
+    mesh->GetPoints()->Reserve(model.GetNumberOfNodes());
+    mesh->GetCells()->Reserve(model.GetNumberOfElements());
+    typename MeshType::PointIdentifier points = 0;
     for (typename ModelType::NodeIdentifier id = 0; id < nodes.size(); ++id)
     {
       if (nodes[id].alive && (only == 0 || nodes[id].model == only))
       {
-        const auto point = static_cast<typename MeshType::PointIdentifier>(pointOfNode.size());
-        pointOfNode.emplace(id, point);
-        mesh->SetPoint(point, model.GetNodePosition(id));
-        mesh->SetPointData(point, static_cast<double>(nodes[id].model));
+        pointOfNode[id] = points;
+        mesh->SetPoint(points, model.GetNodePosition(id));
+        mesh->SetPointData(points, static_cast<double>(nodes[id].model));
+        ++points;
       }
     }
     // Elements face the unburned side in grid space: flip when physical space is reflected, and in
@@ -128,17 +133,63 @@ public:
   static void
   Rasterize(const ModelType & model, TLabelImage * labels)
   {
-    ImageRegionIteratorWithIndex<TLabelImage> it(labels, labels->GetBufferedRegion());
+    using GridType = typename ModelType::GridType;
+    const auto &                              region = labels->GetBufferedRegion();
+    const GridType &                          grid = model.GetGrid();
+    ImageRegionIteratorWithIndex<TLabelImage> it(labels, region);
     typename ModelType::PointType             point;
+    // When every voxel centre is a grid vertex (the default: cells of one spacing on the image's own grid),
+    // a voxel's label is its vertex's label: nodes never lie on vertices.
+    auto gridPointOf = [&labels, &grid, &point](const typename TLabelImage::IndexType & index) {
+      labels->TransformIndexToPhysicalPoint(index, point);
+      return grid.PhysicalToGrid(point);
+    };
+    const auto                                               start = region.GetIndex();
+    const auto                                               origin = gridPointOf(start);
+    std::array<typename GridType::GridPointType, VDimension> steps{};
+    bool                                                     onVertices = true;
+    auto isWhole = [](double value) { return std::abs(value - std::round(value)) < 1e-6; };
+    for (unsigned int axis = 0; axis < VDimension; ++axis)
+    {
+      auto next = start;
+      ++next[axis];
+      const auto moved = gridPointOf(next);
+      for (unsigned int g = 0; g < VDimension; ++g)
+      {
+        steps[axis][g] = moved[g] - origin[g];
+        onVertices = onVertices && isWhole(origin[g]) && isWhole(steps[axis][g]);
+      }
+    }
     for (; !it.IsAtEnd(); ++it)
     {
-      labels->TransformIndexToPhysicalPoint(it.GetIndex(), point);
-      it.Set(static_cast<typename TLabelImage::PixelType>(model.ModelAtPoint(point)));
+      ModelIdentifier label = 0;
+      if (onVertices)
+      {
+        typename GridType::GridIndexType vertex{};
+        for (unsigned int g = 0; g < VDimension; ++g)
+        {
+          double value = origin[g];
+          for (unsigned int axis = 0; axis < VDimension; ++axis)
+          {
+            value += steps[axis][g] * static_cast<double>(it.GetIndex()[axis] - start[axis]);
+          }
+          vertex[g] = static_cast<std::int64_t>(std::llround(value));
+        }
+        label = grid.IsInside(vertex) ? model.GetVertexModel(vertex) : ModelIdentifier{ 0 };
+      }
+      else
+      {
+        labels->TransformIndexToPhysicalPoint(it.GetIndex(), point);
+        label = model.ModelAtPoint(point);
+      }
+      it.Set(static_cast<typename TLabelImage::PixelType>(label));
     }
   }
 
 private:
-  using PointMap = std::unordered_map<typename ModelType::NodeIdentifier, typename MeshType::PointIdentifier>;
+  /** The mesh point of each node identifier, NoPoint for dead nodes and other models. */
+  using PointMap = std::vector<typename MeshType::PointIdentifier>;
+  static constexpr typename MeshType::PointIdentifier NoPoint = ~typename MeshType::PointIdentifier{ 0 };
 
   static void
   AddTriangles(const ModelType & model, ModelIdentifier only, bool flip, const PointMap & pointOfNode, MeshType & mesh)
@@ -153,9 +204,9 @@ private:
       }
       typename MeshType::CellAutoPointer cell;
       cell.TakeOwnership(new TriangleType);
-      cell->SetPointId(0, pointOfNode.at(element.nodes[0]));
-      cell->SetPointId(1, pointOfNode.at(element.nodes[flip ? 2 : 1]));
-      cell->SetPointId(2, pointOfNode.at(element.nodes[flip ? 1 : 2]));
+      cell->SetPointId(0, pointOfNode[element.nodes[0]]);
+      cell->SetPointId(1, pointOfNode[element.nodes[flip ? 2 : 1]]);
+      cell->SetPointId(2, pointOfNode[element.nodes[flip ? 1 : 2]]);
       mesh.SetCell(cellId, cell);
       mesh.SetCellData(cellId, static_cast<double>(element.model));
       ++cellId;

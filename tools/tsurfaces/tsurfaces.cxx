@@ -38,6 +38,7 @@
 #include "itkTopologyAdaptiveModelMesh.h"
 
 #include <chrono>
+#include <malloc.h>
 #include <cstdio>
 #include <iomanip>
 #include <iostream>
@@ -351,7 +352,15 @@ private:
     json << "  \"input\": \"" << m_Options.input << "\",\n";
     json << "  \"cell_size\": " << JsonNumber(m_CellSize) << ",\n";
     json << "  \"resolution_levels\": { \"requested\": " << m_Options.levels
-         << ", \"started_on_level\": " << m_Evolution->GetStartLevel() << " },\n";
+         << ", \"started_on_level\": " << m_Evolution->GetStartLevel() << ", \"levels\": [";
+    for (const auto & level : m_Evolution->GetLevels())
+    {
+      json << (&level == &m_Evolution->GetLevels().front() ? "" : ", ")
+           << "{ \"cell_size\": " << JsonNumber(level.CellSize) << ", \"deformation_steps\": " << level.DeformationSteps
+           << ", \"elements\": " << level.Elements << ", \"start_seconds\": " << JsonNumber(level.StartSeconds)
+           << ", \"evolution_seconds\": " << JsonNumber(level.EvolutionSeconds) << " }";
+    }
+    json << "], \"mesh_and_label_seconds\": " << JsonNumber(m_Evolution->GetOutputSeconds()) << " },\n";
     json << "  \"deformation_steps\": " << m_Evolution->GetDeformationSteps() << ",\n";
     json << "  \"converged\": " << (m_Evolution->GetConverged() ? "true" : "false") << ",\n";
     json << "  \"seconds\": { \"total\": " << JsonNumber(totalSeconds)
@@ -576,6 +585,10 @@ int
 main(int argc, char * argv[])
 {
   using namespace tsurfaces;
+  // Freed image and front buffers are kept for reuse instead of being returned to the system and faulted in
+  // again (a fifth of the force-image time on a 96^3 volume).
+  mallopt(M_MMAP_THRESHOLD, 1 << 30);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
   Options options;
   try
   {
