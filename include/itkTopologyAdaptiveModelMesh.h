@@ -66,8 +66,6 @@ public:
     auto         mesh = MeshType::New();
     const auto & nodes = model.GetNodes();
     PointMap     pointOfNode(nodes.size(), NoPoint);
-    mesh->GetPoints()->Reserve(model.GetNumberOfNodes());
-    mesh->GetCells()->Reserve(model.GetNumberOfElements());
     typename MeshType::PointIdentifier points = 0;
     for (typename ModelType::NodeIdentifier id = 0; id < nodes.size(); ++id)
     {
