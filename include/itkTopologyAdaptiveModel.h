@@ -23,11 +23,11 @@
 #include "itkSimplicialGrid.h"
 #include "itkSimplicialGridIsoContour.h"
 #include "itkSimplicialGridPredicates.h"
+#include "itkTopologyAdaptiveKeyTable.h"
 #include "itkTSurfacesCompatibility.h"
 
 #include <functional>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 namespace itk
@@ -338,86 +338,8 @@ private:
     double highest{ -1.0 };
   };
   using NodeKey = std::uint64_t;
-
-  /** Phase 1 results: an open-addressing table from (edge, model) to the extreme crossing parameters,
-   * reused from step to step; a step's work is proportional to the crossings it records. */
-  class CrossingTable
-  {
-  public:
-    EdgeCrossings &
-    operator[](std::uint64_t key)
-    {
-      if (2 * (m_Used.size() + 1) > m_Keys.size())
-      {
-        Grow();
-      }
-      std::size_t slot = Slot(key);
-      while (m_Keys[slot] != Empty && m_Keys[slot] != key)
-      {
-        slot = (slot + 1) & (m_Keys.size() - 1);
-      }
-      if (m_Keys[slot] == Empty)
-      {
-        m_Keys[slot] = key;
-        m_Values[slot] = EdgeCrossings{};
-        m_Used.push_back(slot);
-      }
-      return m_Values[slot];
-    }
-    const EdgeCrossings *
-    Find(std::uint64_t key) const
-    {
-      if (m_Keys.empty())
-      {
-        return nullptr;
-      }
-      for (std::size_t slot = Slot(key); m_Keys[slot] != Empty; slot = (slot + 1) & (m_Keys.size() - 1))
-      {
-        if (m_Keys[slot] == key)
-        {
-          return &m_Values[slot];
-        }
-      }
-      return nullptr;
-    }
-    void
-    Clear()
-    {
-      for (const std::size_t slot : m_Used)
-      {
-        m_Keys[slot] = Empty;
-      }
-      m_Used.clear();
-    }
-
-  private:
-    static constexpr std::uint64_t Empty = ~std::uint64_t{ 0 };
-    std::size_t
-    Slot(std::uint64_t key) const
-    {
-      // Fibonacci hashing spreads the packed edge keys, whose low bits are structured.
-      return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> 20) & (m_Keys.size() - 1);
-    }
-    void
-    Grow()
-    {
-      std::vector<std::uint64_t> keys;
-      std::vector<EdgeCrossings> values;
-      keys.swap(m_Keys);
-      values.swap(m_Values);
-      m_Keys.assign(std::max<std::size_t>(1024, 2 * keys.size()), Empty);
-      m_Values.resize(m_Keys.size());
-      const std::vector<std::size_t> used = std::move(m_Used);
-      m_Used.clear();
-      for (const std::size_t slot : used)
-      {
-        (*this)[keys[slot]] = values[slot];
-      }
-    }
-    std::vector<std::uint64_t> m_Keys;
-    std::vector<EdgeCrossings> m_Values;
-    std::vector<std::size_t>   m_Used;
-  };
+  /** Index of a SimplexRecord in m_SimplexRecords; records keep their index while they exist. */
+  using RecordIdentifier = std::uint32_t;
 
   /** \name Labels */
   ///@{
@@ -453,10 +375,15 @@ private:
   DestroyElement(ElementIdentifier element);
   void
   DestroyNodeIfUnused(NodeIdentifier node);
+  /** The record of a boundary simplex, or nullptr. */
+  SimplexRecord *
+  FindSimplex(SimplexKey simplex);
+  const SimplexRecord *
+  FindSimplex(SimplexKey simplex) const;
   void
-  Activate(SimplexRecord & record);
+  Activate(RecordIdentifier record);
   void
-  Deactivate(SimplexRecord & record);
+  Deactivate(RecordIdentifier record);
   /** Places a node at parameter t (from the inside end) along its edge, within the edge margin. */
   void
   PlaceNodeOnEdge(Node & node, double parameterFromInside);
@@ -513,21 +440,24 @@ private:
   ReleaseFront();
   ///@}
 
-  GridType                                      m_Grid{};
-  PropagationMode                               m_PropagationMode{ PropagationMode::Expand };
-  unsigned int                                  m_FreezingTemperature{ 0 };
-  double                                        m_EdgeMargin{ 1e-3 };
-  bool                                          m_PreserveTopology{ false };
-  std::vector<ModelIdentifier>                  m_VertexLabel{};
-  std::vector<std::uint8_t>                     m_VertexFrozen{};
-  std::size_t                                   m_NumberOfBurnedVertices{ 0 };
-  std::vector<Node>                             m_Nodes{};
-  std::vector<NodeIdentifier>                   m_FreeNodes{};
-  std::unordered_map<NodeKey, NodeIdentifier>   m_NodeOfKey{};
-  std::vector<Element>                          m_Elements{};
-  std::vector<ElementIdentifier>                m_FreeElements{};
-  std::unordered_map<SimplexKey, SimplexRecord> m_Simplices{};
-  std::vector<SimplexRecord *>                  m_ActiveSimplices{};
+  GridType                                 m_Grid{};
+  PropagationMode                          m_PropagationMode{ PropagationMode::Expand };
+  unsigned int                             m_FreezingTemperature{ 0 };
+  double                                   m_EdgeMargin{ 1e-3 };
+  bool                                     m_PreserveTopology{ false };
+  std::vector<ModelIdentifier>             m_VertexLabel{};
+  std::vector<std::uint8_t>                m_VertexFrozen{};
+  std::size_t                              m_NumberOfBurnedVertices{ 0 };
+  std::vector<Node>                        m_Nodes{};
+  std::vector<NodeIdentifier>              m_FreeNodes{};
+  TopologyAdaptiveKeyTable<NodeIdentifier> m_NodeOfKey{};
+  std::vector<Element>                     m_Elements{};
+  std::vector<ElementIdentifier>           m_FreeElements{};
+  /** Boundary simplices: key to record; the records, and the free ones; the active ones. */
+  TopologyAdaptiveKeyTable<RecordIdentifier> m_Simplices{};
+  std::vector<SimplexRecord>                 m_SimplexRecords{};
+  std::vector<RecordIdentifier>              m_FreeSimplexRecords{};
+  std::vector<RecordIdentifier>              m_ActiveSimplices{};
 
   /** Working state of the current deformation step. */
   ActiveFront                    m_Front{};
@@ -537,7 +467,10 @@ private:
   std::vector<std::uint32_t>  m_ElementFrontIndex{};
   std::vector<std::uint8_t>   m_Clamped{};
   std::vector<NodeIdentifier> m_PossiblyUnusedNodes{};
-  CrossingTable               m_Crossings{};
+  /** Phase 1 results: (edge, model) to the extreme crossing parameters, reused from step to step. */
+  TopologyAdaptiveKeyTable<EdgeCrossings> m_Crossings{};
+  /** The simplices a rebuild visits, each once. */
+  TopologyAdaptiveKeyTable<std::uint8_t> m_AffectedSimplices{};
   /** Per-chunk results of phases 1 and 2, kept to reuse their memory. */
   std::vector<std::vector<std::pair<std::uint64_t, double>>>      m_CrossingLists{};
   std::vector<std::vector<std::pair<VertexKey, ModelIdentifier>>> m_BurnLists{};

@@ -151,10 +151,12 @@ TopologyAdaptiveModel<VDimension>::SetGrid(const GridType & grid)
   m_NumberOfBurnedVertices = 0;
   m_Nodes.clear();
   m_FreeNodes.clear();
-  m_NodeOfKey.clear();
+  m_NodeOfKey = TopologyAdaptiveKeyTable<NodeIdentifier>();
   m_Elements.clear();
   m_FreeElements.clear();
-  m_Simplices.clear();
+  m_Simplices = TopologyAdaptiveKeyTable<RecordIdentifier>();
+  m_SimplexRecords.clear();
+  m_FreeSimplexRecords.clear();
   m_ActiveSimplices.clear();
   m_DeformationStepsDone = 0;
   this->Modified();
@@ -199,8 +201,8 @@ template <unsigned int VDimension>
 unsigned int
 TopologyAdaptiveModel<VDimension>::GetElementAge(ElementIdentifier element) const
 {
-  const auto found = m_Simplices.find(m_Elements[element].simplex);
-  return found == m_Simplices.end() ? 0u : found->second.age;
+  const SimplexRecord * record = FindSimplex(m_Elements[element].simplex);
+  return record == nullptr ? 0u : record->age;
 }
 
 template <unsigned int VDimension>
@@ -472,8 +474,8 @@ TopologyAdaptiveModel<VDimension>::LabelFromCoarserModel(const Self & coarse, co
     {
       continue;
     }
-    const auto found = coarse.m_NodeOfKey.find(NodeKeyOf(edge, fromLower));
-    if (found != coarse.m_NodeOfKey.end() && coarse.ParameterAlongEdge(coarse.m_Nodes[found->second]) > 0.5)
+    const NodeIdentifier * found = coarse.m_NodeOfKey.Find(NodeKeyOf(edge, fromLower));
+    if (found != nullptr && coarse.ParameterAlongEdge(coarse.m_Nodes[*found]) > 0.5)
     {
       return fromLower ? lowerLabel : upperLabel;
     }
@@ -492,15 +494,15 @@ TopologyAdaptiveModel<VDimension>::ParameterFromCoarserModel(const Self & coarse
   const auto r = SimplicialGridDetail::Difference<VDimension>(GridType::ToGridPoint(outside), u);
   // A node of this model in coarse grid space, doubled into this grid's space.
   auto coarseNodeAt = [&coarse](const GridIndexType & from, const GridIndexType & to, GridPointType & position) {
-    const auto found =
-      coarse.m_NodeOfKey.find(NodeKeyOf(coarse.m_Grid.EdgeKeyOf(from, to), GridType::IsLowerEnd(from, to)));
-    if (found == coarse.m_NodeOfKey.end())
+    const NodeIdentifier * found =
+      coarse.m_NodeOfKey.Find(NodeKeyOf(coarse.m_Grid.EdgeKeyOf(from, to), GridType::IsLowerEnd(from, to)));
+    if (found == nullptr)
     {
       return false;
     }
     for (unsigned int axis = 0; axis < VDimension; ++axis)
     {
-      position[axis] = 2.0 * coarse.m_Nodes[found->second].position[axis];
+      position[axis] = 2.0 * coarse.m_Nodes[*found].position[axis];
     }
     return true;
   };
@@ -574,15 +576,14 @@ TopologyAdaptiveModel<VDimension>::ParameterFromCoarserModel(const Self & coarse
     {
       middle[axis] = 0.25 * (2.0 * u[axis] + r[axis]);
     }
-    SimplexKey simplex = 0;
-    const auto found =
-      coarse.m_Grid.LocateSimplex(middle, simplex) ? coarse.m_Simplices.find(simplex) : coarse.m_Simplices.end();
-    double best = -1.0;
-    if (found != coarse.m_Simplices.end())
+    SimplexKey            simplex = 0;
+    const SimplexRecord * found = coarse.m_Grid.LocateSimplex(middle, simplex) ? coarse.FindSimplex(simplex) : nullptr;
+    double                best = -1.0;
+    if (found != nullptr)
     {
-      for (unsigned int e = 0; e < found->second.numberOfElements; ++e)
+      for (unsigned int e = 0; e < found->numberOfElements; ++e)
       {
-        const Element & element = coarse.m_Elements[found->second.elements[e]];
+        const Element & element = coarse.m_Elements[found->elements[e]];
         if (element.model != node.model)
         {
           continue;
@@ -661,17 +662,17 @@ TopologyAdaptiveModel<VDimension>::SeedFromCoarserModel(const Self & coarse)
   const auto & children = TopologyAdaptiveModelDetail::FineSimplicesOfCoarseSimplex<VDimension>();
   // A surface holds 2^(D-1) times as many simplices, nodes and elements on the grid of half the cell.
   constexpr std::size_t growth = std::size_t{ 1 } << (VDimension - 1);
-  m_Simplices.reserve(growth * coarse.m_Simplices.size());
-  m_NodeOfKey.reserve(growth * coarse.m_NodeOfKey.size());
+  m_Simplices.Reserve(growth * coarse.m_Simplices.Size());
+  m_SimplexRecords.reserve(growth * coarse.m_Simplices.Size());
+  m_NodeOfKey.Reserve(growth * coarse.m_NodeOfKey.Size());
   m_Nodes.reserve(growth * coarse.GetNumberOfNodes());
   m_Elements.reserve(growth * coarse.GetNumberOfElements());
   std::vector<NodeIdentifier> newNodes;
   m_PossiblyUnusedNodes.clear();
-  for (const auto & entry : coarse.m_Simplices)
-  {
+  coarse.m_Simplices.ForEach([&](SimplexKey coarseSimplex, RecordIdentifier) {
     GridIndexType corner{};
     unsigned int  permutation = 0;
-    coarse.m_Grid.DecodeSimplex(entry.first, corner, permutation);
+    coarse.m_Grid.DecodeSimplex(coarseSimplex, corner, permutation);
     for (const auto & child : children[permutation])
     {
       GridIndexType fineCorner{};
@@ -681,7 +682,7 @@ TopologyAdaptiveModel<VDimension>::SeedFromCoarserModel(const Self & coarse)
       }
       RebuildSimplex(m_Grid.SimplexKeyOf(fineCorner, child.second), newNodes);
     }
-  }
+  });
   m_PossiblyUnusedNodes.clear();
   // Step 3: each node where its edge meets the coarse model.
   for (const NodeIdentifier id : newNodes)
@@ -713,8 +714,12 @@ TopologyAdaptiveModel<VDimension>::BurnAndRebuild(const std::vector<std::pair<Ve
     m_Grid.SimplicesAroundVertex(m_Grid.VertexIndexOf(burn.first), around);
     affected.insert(affected.end(), around.begin(), around.end());
   }
-  std::sort(affected.begin(), affected.end());
-  affected.erase(std::unique(affected.begin(), affected.end()), affected.end());
+  // Each simplex once, in the order first met (burns are sorted, so the order is reproducible).
+  m_AffectedSimplices.Clear();
+  affected.erase(std::remove_if(affected.begin(),
+                                affected.end(),
+                                [this](SimplexKey simplex) { return !m_AffectedSimplices.Insert(simplex); }),
+                 affected.end());
 
   std::vector<NodeIdentifier> newNodes;
   m_PossiblyUnusedNodes.clear();
@@ -735,14 +740,16 @@ void
 TopologyAdaptiveModel<VDimension>::RebuildSimplex(SimplexKey simplex, std::vector<NodeIdentifier> & newNodes)
 {
   // The record, if any, is reused in place: most rebuilt simplices stay boundary simplices.
-  auto existing = m_Simplices.find(simplex);
-  if (existing != m_Simplices.end())
+  const RecordIdentifier * found = m_Simplices.Find(simplex);
+  RecordIdentifier         existing = found != nullptr ? *found : NotInFront;
+  if (existing != NotInFront)
   {
-    for (unsigned int e = 0; e < existing->second.numberOfElements; ++e)
+    SimplexRecord & old = m_SimplexRecords[existing];
+    for (unsigned int e = 0; e < old.numberOfElements; ++e)
     {
-      DestroyElement(existing->second.elements[e]);
+      DestroyElement(old.elements[e]);
     }
-    existing->second.numberOfElements = 0;
+    old.numberOfElements = 0;
   }
 
   GridIndexType corner{};
@@ -786,22 +793,34 @@ TopologyAdaptiveModel<VDimension>::RebuildSimplex(SimplexKey simplex, std::vecto
   }
   if (record.numberOfElements == 0)
   {
-    if (existing != m_Simplices.end())
+    if (existing != NotInFront)
     {
-      Deactivate(existing->second);
-      m_Simplices.erase(existing);
+      Deactivate(existing);
+      m_Simplices.Erase(simplex);
+      m_FreeSimplexRecords.push_back(existing);
     }
     return;
   }
-  if (existing == m_Simplices.end())
+  if (existing == NotInFront)
   {
-    existing = m_Simplices.emplace(simplex, SimplexRecord{}).first;
+    if (!m_FreeSimplexRecords.empty())
+    {
+      existing = m_FreeSimplexRecords.back();
+      m_FreeSimplexRecords.pop_back();
+      m_SimplexRecords[existing] = SimplexRecord{};
+    }
+    else
+    {
+      existing = static_cast<RecordIdentifier>(m_SimplexRecords.size());
+      m_SimplexRecords.emplace_back();
+    }
+    m_Simplices[simplex] = existing;
   }
-  SimplexRecord & stored = existing->second;
+  SimplexRecord & stored = m_SimplexRecords[existing];
   stored.elements = record.elements;
   stored.numberOfElements = record.numberOfElements;
   stored.age = 0;
-  Activate(stored);
+  Activate(existing);
 }
 
 template <unsigned int VDimension>
@@ -814,10 +833,9 @@ TopologyAdaptiveModel<VDimension>::FindOrCreateNode(const GridIndexType &       
   const EdgeKey edge = m_Grid.EdgeKeyOf(inside, outside);
   const bool    insideEndIsLower = GridType::IsLowerEnd(inside, outside);
   const NodeKey key = NodeKeyOf(edge, insideEndIsLower);
-  const auto    found = m_NodeOfKey.find(key);
-  if (found != m_NodeOfKey.end())
+  if (const NodeIdentifier * found = m_NodeOfKey.Find(key))
   {
-    return found->second;
+    return *found;
   }
   NodeIdentifier id;
   if (!m_FreeNodes.empty())
@@ -841,7 +859,7 @@ TopologyAdaptiveModel<VDimension>::FindOrCreateNode(const GridIndexType &       
   {
     node.position[axis] = 0.5 * static_cast<double>(inside[axis] + outside[axis]);
   }
-  m_NodeOfKey.emplace(key, id);
+  m_NodeOfKey[key] = id;
   newNodes.push_back(id);
   return id;
 }
@@ -910,39 +928,56 @@ TopologyAdaptiveModel<VDimension>::DestroyNodeIfUnused(NodeIdentifier id)
   {
     return;
   }
-  m_NodeOfKey.erase(NodeKeyOf(node.edge, node.insideEndIsLower));
+  m_NodeOfKey.Erase(NodeKeyOf(node.edge, node.insideEndIsLower));
   node.alive = false;
   node.frontIndex = NotInFront;
   m_FreeNodes.push_back(id);
 }
 
 template <unsigned int VDimension>
-void
-TopologyAdaptiveModel<VDimension>::Activate(SimplexRecord & record)
+auto
+TopologyAdaptiveModel<VDimension>::FindSimplex(SimplexKey simplex) -> SimplexRecord *
 {
-  // Records live in an unordered_map, whose elements keep their addresses.
+  const RecordIdentifier * found = m_Simplices.Find(simplex);
+  return found != nullptr ? &m_SimplexRecords[*found] : nullptr;
+}
+
+template <unsigned int VDimension>
+auto
+TopologyAdaptiveModel<VDimension>::FindSimplex(SimplexKey simplex) const -> const SimplexRecord *
+{
+  const RecordIdentifier * found = m_Simplices.Find(simplex);
+  return found != nullptr ? &m_SimplexRecords[*found] : nullptr;
+}
+
+template <unsigned int VDimension>
+void
+TopologyAdaptiveModel<VDimension>::Activate(RecordIdentifier identifier)
+{
+  SimplexRecord & record = m_SimplexRecords[identifier];
   if (record.activeSlot == NotInFront)
   {
     record.activeSlot = static_cast<std::uint32_t>(m_ActiveSimplices.size());
-    m_ActiveSimplices.push_back(&record);
+    m_ActiveSimplices.push_back(identifier);
   }
 }
 
 template <unsigned int VDimension>
 void
-TopologyAdaptiveModel<VDimension>::Deactivate(SimplexRecord & record)
+TopologyAdaptiveModel<VDimension>::Deactivate(RecordIdentifier identifier)
 {
+  SimplexRecord & record = m_SimplexRecords[identifier];
   if (record.activeSlot == NotInFront)
   {
     return;
   }
-  const std::uint32_t slot = record.activeSlot;
-  SimplexRecord *     moved = m_ActiveSimplices.back();
+  const std::uint32_t    slot = record.activeSlot;
+  const RecordIdentifier moved = m_ActiveSimplices.back();
   m_ActiveSimplices[slot] = moved;
   m_ActiveSimplices.pop_back();
   if (slot < m_ActiveSimplices.size())
   {
-    moved->activeSlot = slot;
+    m_SimplexRecords[moved].activeSlot = slot;
   }
   record.activeSlot = NotInFront;
 }
@@ -1055,9 +1090,9 @@ TopologyAdaptiveModel<VDimension>::Deform(const VelocityFunctionType & velocity,
   statistics.fallbackNodes = ReattachNodesToEdges(rebuild.first);
   ReleaseFront();
   statistics.activeElements = 0;
-  for (const SimplexRecord * record : m_ActiveSimplices)
+  for (const RecordIdentifier record : m_ActiveSimplices)
   {
-    statistics.activeElements += record->numberOfElements;
+    statistics.activeElements += m_SimplexRecords[record].numberOfElements;
   }
   ++m_DeformationStepsDone;
   this->Modified();
@@ -1080,9 +1115,9 @@ TopologyAdaptiveModel<VDimension>::GatherActiveFront()
     }
   };
   // Moving nodes: those of the elements in active simplices.
-  for (const SimplexRecord * active : m_ActiveSimplices)
+  for (const RecordIdentifier active : m_ActiveSimplices)
   {
-    const SimplexRecord & record = *active;
+    const SimplexRecord & record = m_SimplexRecords[active];
     for (unsigned int e = 0; e < record.numberOfElements; ++e)
     {
       for (const NodeIdentifier id : m_Elements[record.elements[e]].nodes)
@@ -1620,11 +1655,12 @@ TopologyAdaptiveModel<VDimension>::UpdateTemperatures()
   // Every active simplex ages by one step; those rebuilt afterwards restart at zero.
   for (std::size_t slot = m_ActiveSimplices.size(); slot-- > 0;)
   {
-    SimplexRecord & record = *m_ActiveSimplices[slot];
+    const RecordIdentifier identifier = m_ActiveSimplices[slot];
+    SimplexRecord &        record = m_SimplexRecords[identifier];
     ++record.age;
     if (m_FreezingTemperature > 0 && record.age >= m_FreezingTemperature)
     {
-      Deactivate(record);
+      Deactivate(identifier);
     }
   }
 }
@@ -1685,14 +1721,14 @@ TopologyAdaptiveModel<VDimension>::ModelAtPoint(const PointType & point) const -
   {
     return 0;
   }
-  const auto found = m_Simplices.find(simplex);
-  if (found == m_Simplices.end())
+  const SimplexRecord * found = FindSimplex(simplex);
+  if (found == nullptr)
   {
     // Not a boundary simplex: all its vertices share one state.
     return GetVertexModel(m_Grid.SimplexVerticesOf(simplex)[0]);
   }
   const FixedPointType  query = Predicates::Snap(m_Grid.PhysicalToGrid(point));
-  const SimplexRecord & record = found->second;
+  const SimplexRecord & record = *found;
   auto                  snappedNodes = [this](const Element & element) {
     std::array<FixedPointType, VDimension> nodes{};
     for (unsigned int n = 0; n < VDimension; ++n)
@@ -1783,15 +1819,15 @@ TopologyAdaptiveModel<VDimension>::CheckInvariants() const
   }
   std::sort(expected.begin(), expected.end());
   expected.erase(std::unique(expected.begin(), expected.end()), expected.end());
-  if (expected.size() != m_Simplices.size())
+  if (expected.size() != m_Simplices.Size())
   {
-    report("boundary simplices: " + std::to_string(m_Simplices.size()) + " recorded, " +
+    report("boundary simplices: " + std::to_string(m_Simplices.Size()) + " recorded, " +
            std::to_string(expected.size()) + " expected from the labels");
   }
   for (const SimplexKey simplex : expected)
   {
-    const auto found = m_Simplices.find(simplex);
-    if (found == m_Simplices.end())
+    const SimplexRecord * found = FindSimplex(simplex);
+    if (found == nullptr)
     {
       report("boundary simplex " + std::to_string(simplex) + " has no elements");
       continue;
@@ -1826,14 +1862,14 @@ TopologyAdaptiveModel<VDimension>::CheckInvariants() const
         expectedElements += IsoContourType::GetPiece(permutation, mask).numberOfElements;
       }
     }
-    if (expectedElements != found->second.numberOfElements)
+    if (expectedElements != found->numberOfElements)
     {
-      report("simplex " + std::to_string(simplex) + " holds " + std::to_string(found->second.numberOfElements) +
+      report("simplex " + std::to_string(simplex) + " holds " + std::to_string(found->numberOfElements) +
              " elements, its labels give " + std::to_string(expectedElements));
     }
-    for (unsigned int e = 0; e < found->second.numberOfElements; ++e)
+    for (unsigned int e = 0; e < found->numberOfElements; ++e)
     {
-      const Element & element = m_Elements[found->second.elements[e]];
+      const Element & element = m_Elements[found->elements[e]];
       if (!element.alive || element.simplex != simplex)
       {
         report("simplex " + std::to_string(simplex) + " lists a dead or foreign element");
@@ -1893,7 +1929,7 @@ TopologyAdaptiveModel<VDimension>::PrintSelf(std::ostream & os, Indent indent) c
   os << indent << "FrozenVertices: " << std::count(m_VertexFrozen.begin(), m_VertexFrozen.end(), 1) << std::endl;
   os << indent << "Nodes: " << GetNumberOfNodes() << " (" << m_FreeNodes.size() << " free slots)" << std::endl;
   os << indent << "Elements: " << GetNumberOfElements() << " (" << m_FreeElements.size() << " free slots)" << std::endl;
-  os << indent << "BoundarySimplices: " << m_Simplices.size() << std::endl;
+  os << indent << "BoundarySimplices: " << m_Simplices.Size() << std::endl;
   os << indent << "ActiveSimplices: " << m_ActiveSimplices.size() << std::endl;
   os << indent << "DeformationStepsDone: " << m_DeformationStepsDone << std::endl;
 }

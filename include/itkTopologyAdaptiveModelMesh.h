@@ -63,9 +63,9 @@ public:
   static MeshPointer
   Build(const ModelType & model, ModelIdentifier only = 0)
   {
-    auto         mesh = MeshType::New();
-    const auto & nodes = model.GetNodes();
-    PointMap     pointOfNode(nodes.size(), NoPoint);
+    auto                               mesh = MeshType::New();
+    const auto &                       nodes = model.GetNodes();
+    PointMap                           pointOfNode(nodes.size(), NoPoint);
     typename MeshType::PointIdentifier points = 0;
     for (typename ModelType::NodeIdentifier id = 0; id < nodes.size(); ++id)
     {
