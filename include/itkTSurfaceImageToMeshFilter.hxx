@@ -19,6 +19,7 @@
 #define itkTSurfaceImageToMeshFilter_hxx
 
 #include "itkMultiThreaderBase.h"
+#include "itkTSurfaceLinearStencil.h"
 #include "itkTopologyAdaptiveModelMesh.h"
 #include "itkTopologyAdaptiveModelSeeding.h"
 
@@ -28,53 +29,6 @@
 namespace itk
 {
 
-namespace TSurfaceImageToMeshFilterDetail
-{
-/** (Bi/tri)linear interpolation at a physical point; `outside` beyond the image. Works for scalar pixels
- * (TValue = double) and for vector pixels (TValue = a Vector of the image dimension). */
-template <typename TImage, typename TValue, typename TConvert>
-TValue
-SampleLinear(const TImage * image, const typename TImage::PointType & point, const TValue & outside, TConvert convert)
-{
-  constexpr unsigned int     D = TImage::ImageDimension;
-  ContinuousIndex<double, D> index;
-  image->TransformPhysicalPointToContinuousIndex(point, index);
-  const auto &               region = image->GetBufferedRegion();
-  typename TImage::IndexType base;
-  std::array<double, D>      fraction{};
-  for (unsigned int axis = 0; axis < D; ++axis)
-  {
-    const double lowest = static_cast<double>(region.GetIndex(axis));
-    const double highest = lowest + static_cast<double>(region.GetSize(axis)) - 1.0;
-    if (!(index[axis] >= lowest - 0.5 && index[axis] <= highest + 0.5))
-    {
-      return outside;
-    }
-    // Within half a voxel of the border the value is held constant.
-    const double clamped = std::min(std::max(index[axis], lowest), highest);
-    const double cell = std::min(std::floor(clamped), std::max(lowest, highest - 1.0));
-    base[axis] = static_cast<IndexValueType>(cell);
-    fraction[axis] = region.GetSize(axis) > 1 ? clamped - cell : 0.0;
-  }
-  TValue sum = outside * 0.0;
-  for (unsigned int corner = 0; corner < (1u << D); ++corner)
-  {
-    double                     weight = 1.0;
-    typename TImage::IndexType at = base;
-    for (unsigned int axis = 0; axis < D; ++axis)
-    {
-      const bool upper = (corner >> axis) & 1u;
-      weight *= upper ? fraction[axis] : 1.0 - fraction[axis];
-      at[axis] += (upper && region.GetSize(axis) > 1) ? 1 : 0;
-    }
-    if (weight > 0.0)
-    {
-      sum += convert(image->GetPixel(at)) * weight;
-    }
-  }
-  return sum;
-}
-} // namespace TSurfaceImageToMeshFilterDetail
 
 template <typename TSpeedImage, typename TForceImage>
 TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::TSurfaceImageToMeshFilter()
@@ -377,8 +331,8 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::CheckSeedIsAccepted(const M
     {
       continue;
     }
-    const double value = TSurfaceImageToMeshFilterDetail::SampleLinear(
-      speed, model.GetNodePosition(id), -1.0, [](const auto & pixel) { return static_cast<double>(pixel); });
+    TSurfaceLinearStencil<ImageDimension> stencil(speed);
+    const double value = stencil.Locate(model.GetNodePosition(id)) ? stencil.Scalar(speed->GetBufferPointer()) : -1.0;
     // In Expand mode a seed node with F > 0 will grow; in Shrink mode one with F < 0 will shrink.
     if ((m_PropagationMode == PropagationMode::Expand) == (value > 0.0))
     {
@@ -450,38 +404,38 @@ void
 TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::ComputeVelocities(const typename ModelType::ActiveFront & front,
                                                                        std::vector<VectorType> & velocities) const
 {
+  using Stencil = TSurfaceLinearStencil<ImageDimension>;
   const SpeedImageType *     speed = SpeedImage();
-  const ForceImageType *     edgeForce = this->GetEdgeForceImage();
-  const PotentialImageType * potential = this->GetEdgePotentialImage();
+  const ForceImageType *     edgeForce = m_EdgeWeight > 0.0 ? this->GetEdgeForceImage() : nullptr;
+  const PotentialImageType * potential = m_EdgeStoppedRetreat ? this->GetEdgePotentialImage() : nullptr;
   const double               inverseDamping = 1.0 / m_Damping;
-  const VectorType           zero(0.0);
-  auto                       velocityOf = [&](SizeValueType i) {
+  // One stencil per node serves the three images when they share a grid (the usual pipeline).
+  const Stencil grid(speed);
+  const bool    potentialFits = potential == nullptr || grid.Fits(potential);
+  const bool    forceFits = edgeForce == nullptr || grid.Fits(edgeForce);
+  auto          velocityOf = [&](SizeValueType i) {
     const PointType & x = front.Positions[i];
-    double            inflation = TSurfaceImageToMeshFilterDetail::SampleLinear(
-      speed, x, -1.0, [](const auto & pixel) { return static_cast<double>(pixel); });
+    Stencil           stencil = grid;
+    const bool        inside = stencil.Locate(x);
+    double            inflation = inside ? stencil.Scalar(speed->GetBufferPointer()) : -1.0;
     // Near a strong edge the retreat fades with 1 + P, so the edge force can pull a node that crossed the
     // intensity threshold on to the gradient maximum rather than leave it where the threshold falls.
-    if (potential != nullptr && inflation < 0.0 && m_EdgeStoppedRetreat)
+    if (potential != nullptr && inflation < 0.0)
     {
-      inflation *= 1.0 + TSurfaceImageToMeshFilterDetail::SampleLinear(
-                           potential, x, 0.0, [](const auto & pixel) { return static_cast<double>(pixel); });
+      Stencil potentialStencil = potentialFits ? stencil : Stencil(potential);
+      if ((potentialFits && inside) || (!potentialFits && potentialStencil.Locate(x)))
+      {
+        inflation *= 1.0 + potentialStencil.Scalar(potential->GetBufferPointer());
+      }
     }
     VectorType force = front.Normals[i] * (m_InflationWeight * inflation);
-    if (edgeForce != nullptr && m_EdgeWeight > 0.0)
+    if (edgeForce != nullptr)
     {
-      force +=
-        TSurfaceImageToMeshFilterDetail::SampleLinear(edgeForce,
-                                                      x,
-                                                      zero,
-                                                      [](const auto & pixel) {
-                                                        VectorType v;
-                                                        for (unsigned int axis = 0; axis < ImageDimension; ++axis)
-                                                        {
-                                                          v[axis] = pixel[axis];
-                                                        }
-                                                        return v;
-                                                      }) *
-        m_EdgeWeight;
+      Stencil forceStencil = forceFits ? stencil : Stencil(edgeForce);
+      if ((forceFits && inside) || (!forceFits && forceStencil.Locate(x)))
+      {
+        force += forceStencil.template Vector<VectorType>(edgeForce->GetBufferPointer()) * m_EdgeWeight;
+      }
     }
     force += InternalForce(front, i);
     velocities[i] = force * inverseDamping;
