@@ -54,10 +54,6 @@ public:
   static void
   FromLabelImage(ModelType & model, const TLabelImage * labels)
   {
-    if (labels == nullptr)
-    {
-      itkGenericExceptionMacro("TopologyAdaptiveModelSeeding: no label image");
-    }
     model.SeedFromVertexLabels(LabelAtPoint(labels));
   }
 
@@ -66,10 +62,6 @@ public:
   static void
   AddLabelImage(ModelType & model, const TLabelImage * labels)
   {
-    if (labels == nullptr)
-    {
-      itkGenericExceptionMacro("TopologyAdaptiveModelSeeding: no label image");
-    }
     model.AddVertexLabels(LabelAtPoint(labels));
   }
 
@@ -78,6 +70,10 @@ public:
   static std::function<ModelIdentifier(const PointType &)>
   LabelAtPoint(const TLabelImage * labels)
   {
+    if (labels == nullptr)
+    {
+      itkGenericExceptionMacro("TopologyAdaptiveModelSeeding: no label image");
+    }
     const auto region = labels->GetBufferedRegion();
     return [labels, region](const PointType & point) -> ModelIdentifier {
       typename TLabelImage::IndexType index;
