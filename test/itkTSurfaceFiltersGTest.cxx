@@ -31,6 +31,7 @@
 #include "itkTopologyAdaptiveMeshMeasures.h"
 
 #include "itkImageRegionConstIteratorWithIndex.h"
+#include "itkImageRegionIteratorWithIndex.h"
 
 #include "gtest/gtest.h"
 
@@ -358,6 +359,61 @@ TEST(TSurfaceImageToMeshFilter, CoarseToFineGridsGiveTheSingleGridSegmentation)
   evolution->Update();
   EXPECT_EQ(evolution->GetStartLevel(), 0u);
   EXPECT_GT(evolution->GetModel()->GetNumberOfElements(), 20u) << "the model grew from the small seed";
+}
+
+TEST(TSurfaceImageToMeshFilter, SeedMaskPiecesSmallerThanACoarseCellAreKept)
+{
+  // One blob seeded by its eroded mask, the other by a single pixel with odd indices, which holds no vertex of
+  // the coarse grid (even indices): it is added back on the fine grid and grows there.
+  const double               noise = 25.0;
+  const auto                 phantom = MakePhantom<2>("Blobs", 200, noise);
+  auto                       mask = ErodedSeed<2>(phantom.truth, 3);
+  std::vector<itk::Index<2>> inside;
+  for (itk::ImageRegionConstIteratorWithIndex<MaskImage<2>> it(mask, mask->GetBufferedRegion()); !it.IsAtEnd(); ++it)
+  {
+    if (it.Get() != 0)
+    {
+      inside.push_back(it.GetIndex());
+    }
+  }
+  ASSERT_FALSE(inside.empty());
+  // The two blobs lie apart along the scan order: keep the first blob's pixels and, of the last blob, one pixel.
+  const itk::Index<2> last = inside.back();
+  itk::Index<2>       single = last;
+  for (auto it = inside.rbegin(); it != inside.rend(); ++it)
+  {
+    if ((*it)[0] % 2 == 1 && (*it)[1] % 2 == 1)
+    {
+      single = *it;
+      break;
+    }
+  }
+  const auto firstRow = inside.front()[1];
+  for (itk::ImageRegionIteratorWithIndex<MaskImage<2>> it(mask, mask->GetBufferedRegion()); !it.IsAtEnd(); ++it)
+  {
+    const bool firstBlob = it.GetIndex()[1] < firstRow + 10;
+    it.Set(it.GetIndex() == single ? 1 : (firstBlob && it.Get() != 0 ? 1 : 0));
+  }
+  auto speed = itk::TSurfaceInflationSpeedImageFilter<FloatImage<2>>::New();
+  speed->SetInput(phantom.image);
+  speed->SetMean(200.0);
+  speed->SetStandardDeviation(noise);
+  speed->SetK(2.5);
+  speed->SetSmoothingSigma(1.0);
+  auto edge = itk::TSurfaceEdgePotentialImageFilter<FloatImage<2>>::New();
+  edge->SetInput(phantom.image);
+  auto evolution = itk::TSurfaceImageToMeshFilter<FloatImage<2>>::New();
+  evolution->SetInput(speed->GetOutput());
+  evolution->SetEdgeForceImage(edge->GetOutput());
+  evolution->SetEdgePotentialImage(edge->GetPotential());
+  evolution->SetSeedMask(mask);
+  evolution->SetNumberOfResolutionLevels(2);
+  evolution->Update();
+  const auto measures = itk::TopologyAdaptiveMeshMeasures<2>::Compute(evolution->GetOutput());
+  EXPECT_EQ(evolution->GetStartLevel(), 1u);
+  EXPECT_EQ(measures.components - measures.holes, phantom.components) << "both blobs, one grown from a pixel";
+  EXPECT_EQ(measures.holes, 0u);
+  EXPECT_GT(Dice<2>(evolution->GetLabelImage(), phantom.truth), 0.97);
 }
 
 TEST(TSurfaceImageToMeshFilter, RotatedAnisotropicImageGivesTheSameSegmentation)
