@@ -35,7 +35,7 @@ tsurfaces_add_cli_test(NAME tsurfaces.AbsurdParameterIsAUsageError EXIT 2 ERROR 
   ARGS segment ${_cli_in}/Disk2D.mha -o ${_cli_dir}/out.vtk --seed 24,24 --threshold 100 --edge-weight 1e9)
 tsurfaces_add_cli_test(NAME tsurfaces.ZeroStepsIsAUsageError EXIT 2 ERROR "--steps expects a whole number"
   ARGS segment ${_cli_in}/Disk2D.mha -o ${_cli_dir}/out.vtk --seed 24,24 --threshold 100 --steps 0)
-tsurfaces_add_cli_test(NAME tsurfaces.TooManyLevelsIsAUsageError EXIT 2 ERROR "--levels expects a whole number in [1, 8]"
+tsurfaces_add_cli_test(NAME tsurfaces.TooManyLevelsIsAUsageError EXIT 2 ERROR "--levels expects a whole number in .1, 8., got .9."
   ARGS segment ${_cli_in}/Disk2D.mha -o ${_cli_dir}/out.vtk --seed 24,24 --threshold 100 --levels 9)
 tsurfaces_add_cli_test(NAME tsurfaces.NotANumberIsAUsageError EXIT 2 ERROR "--mean expects a number"
   ARGS segment ${_cli_in}/Disk2D.mha -o ${_cli_dir}/out.vtk --seed 24,24 --mean nan --stddev 3)
