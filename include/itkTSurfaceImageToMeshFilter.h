@@ -265,6 +265,9 @@ private:
   CheckSeedIsAccepted(const ModelType & model) const;
   double
   ChooseTimeStep(const ModelType & model) const;
+  /** N, or more on grids coarser than twice the finest cell (automatic time step only). */
+  unsigned int
+  TimeStepsPerDeformation(const ModelType & model) const;
   /** The velocity of every moving node: the forces of thesis eq. 4.1 divided by the damping. */
   void
   ComputeVelocities(const typename ModelType::ActiveFront & front, std::vector<VectorType> & velocities) const;

@@ -356,7 +356,23 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::ChooseTimeStep(const ModelT
   // Euler stays stable near an edge for p up to about 2 / (0.9 / N) times the inflation, and the engine clamps
   // any larger motion within a deformation step to one cell.
   const double cell = model.GetGrid().GetCellSize()[0];
-  return 0.9 * cell * m_Damping / (m_StepsPerDeformation * m_InflationWeight);
+  return 0.9 * cell * m_Damping / (TimeStepsPerDeformation(model) * m_InflationWeight);
+}
+
+template <typename TSpeedImage, typename TForceImage>
+unsigned int
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::TimeStepsPerDeformation(const ModelType & model) const
+{
+  // On grids coarser than twice the finest cell the deformation step is split into more time steps, each no
+  // longer than on the grid of twice the finest cell: a longer step lets the edge force throw nodes across
+  // an edge (the forces vary on the scale of the image, not of the grid), and what a coarse grid burns stays
+  // burned. Measured: three levels then keep the Dice of one grid (Sphere 3D 0.9919 vs 0.979 without).
+  if (m_TimeStep > 0.0)
+  {
+    return m_StepsPerDeformation;
+  }
+  const double ratio = model.GetGrid().GetCellSize()[0] / (2.0 * FinestCellSize());
+  return m_StepsPerDeformation * std::max(1u, static_cast<unsigned int>(std::lround(ratio)));
 }
 
 template <typename TSpeedImage, typename TForceImage>
@@ -457,8 +473,9 @@ template <typename TSpeedImage, typename TForceImage>
 void
 TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::Evolve(ModelType & model)
 {
-  const double timeStep = ChooseTimeStep(model);
-  auto         velocity = [this](const typename ModelType::ActiveFront & front, std::vector<VectorType> & velocities) {
+  const double       timeStep = ChooseTimeStep(model);
+  const unsigned int timeSteps = TimeStepsPerDeformation(model);
+  auto velocity = [this](const typename ModelType::ActiveFront & front, std::vector<VectorType> & velocities) {
     ComputeVelocities(front, velocities);
   };
   m_Converged = false;
@@ -469,7 +486,7 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::Evolve(ModelType & model)
       m_Converged = true;
       break;
     }
-    const auto statistics = model.Deform(velocity, timeStep, m_StepsPerDeformation);
+    const auto statistics = model.Deform(velocity, timeStep, timeSteps);
     m_ClampedNodeSteps += statistics.clampedNodes;
     ++m_DeformationSteps;
     if (model.GetNumberOfElements() == 0)

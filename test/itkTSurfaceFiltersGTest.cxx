@@ -320,10 +320,10 @@ TEST(TSurfaceImageToMeshFilter, CoarseToFineGridsGiveTheSingleGridSegmentation)
                 << ", vs truth " << dice << " (one grid " << Dice<2>(single.labels, phantom.truth) << "), steps "
                 << result.steps << " (one grid " << single.steps << ")" << std::endl;
       EXPECT_TRUE(result.converged) << name;
-      // A grid of cell 4 overshoots thin parts by up to a coarse cell, which the finer grids cannot take back:
-      // three levels trade Dice for speed, two do not.
-      EXPECT_GT(agreement, levels == 2 ? 0.995 : 0.96) << name;
-      EXPECT_GT(dice, levels == 2 ? 0.98 : 0.96) << name;
+      // Without the split time steps of grids coarser than twice the cell, three levels overshoot (SpiralTube:
+      // agreement 0.968) and fail here.
+      EXPECT_GT(agreement, 0.995) << name;
+      EXPECT_GT(dice, 0.98) << name;
       EXPECT_EQ(result.measures.holes, phantom.holes) << name;
     }
   }
