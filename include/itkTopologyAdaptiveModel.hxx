@@ -511,7 +511,9 @@ TopologyAdaptiveModel<VDimension>::ParameterFromCoarserModel(const Self & coarse
            SimplicialGridDetail::Dot<VDimension>(r, r);
   };
   // The coarse vertices spanned by the edge: its ends are coarse vertices or midpoints of coarse edges.
-  std::vector<GridIndexType> spanned;
+  // At most four (two midpoints of opposite edges of a tetrahedron); no allocation per node.
+  std::array<GridIndexType, 4> spannedVertices{};
+  std::size_t                  spannedCount = 0;
   for (const GridIndexType & end : { inside, outside })
   {
     GridIndexType lower{}, upper{};
@@ -522,9 +524,10 @@ TopologyAdaptiveModel<VDimension>::ParameterFromCoarserModel(const Self & coarse
     }
     for (const GridIndexType & vertex : { lower, upper })
     {
-      if (std::find(spanned.begin(), spanned.end(), vertex) == spanned.end())
+      if (std::find(spannedVertices.begin(), spannedVertices.begin() + spannedCount, vertex) ==
+          spannedVertices.begin() + spannedCount)
       {
-        spanned.push_back(vertex);
+        spannedVertices[spannedCount++] = vertex;
       }
     }
   }
@@ -534,7 +537,8 @@ TopologyAdaptiveModel<VDimension>::ParameterFromCoarserModel(const Self & coarse
                                                            : ModelIdentifier{ 0 };
   };
   GridPointType position{};
-  if (spanned.size() == 2)
+  const auto &  spanned = spannedVertices;
+  if (spannedCount == 2)
   {
     // Half a coarse edge: the coarse node itself.
     const bool insideFirst = coarseLabel(spanned[0]) == model;
@@ -543,10 +547,11 @@ TopologyAdaptiveModel<VDimension>::ParameterFromCoarserModel(const Self & coarse
       return projectOntoEdge(position);
     }
   }
-  else if (spanned.size() == 3)
+  else if (spannedCount == 3)
   {
     // Inside a coarse triangle (a face in 3D): the model's trace there joins the nodes of its two crossing edges.
-    std::vector<GridPointType> trace;
+    std::array<GridPointType, 3> trace{};
+    std::size_t                  traced = 0;
     for (unsigned int a = 0; a < 3; ++a)
     {
       for (unsigned int b = 0; b < 3; ++b)
@@ -554,11 +559,11 @@ TopologyAdaptiveModel<VDimension>::ParameterFromCoarserModel(const Self & coarse
         if (a != b && coarseLabel(spanned[a]) == model && coarseLabel(spanned[b]) != model &&
             coarseNodeAt(spanned[a], spanned[b], position))
         {
-          trace.push_back(position);
+          trace[std::min<std::size_t>(traced++, 2)] = position;
         }
       }
     }
-    if (trace.size() == 2)
+    if (traced == 2)
     {
       const double t = TopologyAdaptiveModelDetail::LineMeetingParameter<VDimension>(
         u, r, trace[0], SimplicialGridDetail::Difference<VDimension>(trace[1], trace[0]));
