@@ -158,7 +158,7 @@ public:
   /** F on the levels after the first (the smaller of the two is used; F = 0 never freezes). A copied model
    * starts at the coarser equilibrium, so two unchanged steps show that an element has stopped; where the
    * model still moves it burns vertices, which resets the temperature. Default 2 (Dice within 0.0003 of 6 on
-   * the phantoms, the refinement 2.5 times cheaper). */
+   * the 3D phantoms; Sphere 3D: 5 deformation steps on the finer grid instead of 10). */
   itkSetMacro(RefinedFreezingTemperature, unsigned int);
   itkGetConstMacro(RefinedFreezingTemperature, unsigned int);
   /** F: deformation steps after which an unchanged boundary element freezes (thesis 4.3.4). Default 6 (the
