@@ -145,7 +145,36 @@ struct Segmented
   bool                                                    converged{ false };
 };
 
-/** The pipeline with default weights: inflation from the phantom's intensity model, edge force, evolution. */
+/** The pipeline with default weights: inflation from the phantom's intensity model, edge force, evolution. The
+ * three filters are kept together: an output holds only a weak pointer to the filter that makes it. */
+template <unsigned int D>
+struct Pipeline
+{
+  typename itk::TSurfaceInflationSpeedImageFilter<FloatImage<D>>::Pointer speed;
+  typename itk::TSurfaceEdgePotentialImageFilter<FloatImage<D>>::Pointer  edge;
+  typename itk::TSurfaceImageToMeshFilter<FloatImage<D>>::Pointer         evolution;
+};
+
+template <unsigned int D>
+Pipeline<D>
+MakePipeline(const Phantom<D> & phantom, double noise)
+{
+  Pipeline<D> pipeline{ itk::TSurfaceInflationSpeedImageFilter<FloatImage<D>>::New(),
+                        itk::TSurfaceEdgePotentialImageFilter<FloatImage<D>>::New(),
+                        itk::TSurfaceImageToMeshFilter<FloatImage<D>>::New() };
+  pipeline.speed->SetInput(phantom.image);
+  pipeline.speed->SetMean(200.0);
+  pipeline.speed->SetStandardDeviation(noise);
+  pipeline.speed->SetK(2.5);
+  pipeline.speed->SetSmoothingSigma(1.0);
+  pipeline.edge->SetInput(phantom.image);
+  pipeline.edge->SetSigma(1.0);
+  pipeline.evolution->SetInput(pipeline.speed->GetOutput());
+  pipeline.evolution->SetEdgeForceImage(pipeline.edge->GetOutput());
+  pipeline.evolution->SetEdgePotentialImage(pipeline.edge->GetPotential());
+  return pipeline;
+}
+
 template <unsigned int D>
 Segmented<D>
 Segment(const Phantom<D> & phantom,
@@ -154,19 +183,8 @@ Segment(const Phantom<D> & phantom,
         bool               shrink = false,
         unsigned int       levels = 2)
 {
-  auto speed = itk::TSurfaceInflationSpeedImageFilter<FloatImage<D>>::New();
-  speed->SetInput(phantom.image);
-  speed->SetMean(200.0);
-  speed->SetStandardDeviation(noise);
-  speed->SetK(2.5);
-  speed->SetSmoothingSigma(1.0);
-  auto edge = itk::TSurfaceEdgePotentialImageFilter<FloatImage<D>>::New();
-  edge->SetInput(phantom.image);
-  edge->SetSigma(1.0);
-  auto evolution = itk::TSurfaceImageToMeshFilter<FloatImage<D>>::New();
-  evolution->SetInput(speed->GetOutput());
-  evolution->SetEdgeForceImage(edge->GetOutput());
-  evolution->SetEdgePotentialImage(edge->GetPotential());
+  const auto pipeline = MakePipeline<D>(phantom, noise);
+  const auto evolution = pipeline.evolution;
   if (shrink)
   {
     evolution->SetPropagationMode(itk::TSurfaceImageToMeshFilter<FloatImage<D>>::PropagationMode::Shrink);
@@ -329,12 +347,8 @@ TEST(TSurfaceImageToMeshFilter, CoarseToFineGridsGiveTheSingleGridSegmentation)
   }
   // A seed smaller than a coarse cell starts on the finest grid that holds it.
   const auto phantom = MakePhantom<2>("Blobs", 200, noise);
-  auto       speed = itk::TSurfaceInflationSpeedImageFilter<FloatImage<2>>::New();
-  speed->SetInput(phantom.image);
-  speed->SetMean(200.0);
-  speed->SetStandardDeviation(noise);
-  auto evolution = itk::TSurfaceImageToMeshFilter<FloatImage<2>>::New();
-  evolution->SetInput(speed->GetOutput());
+  const auto pipeline = MakePipeline<2>(phantom, noise);
+  const auto evolution = pipeline.evolution;
   evolution->SetNumberOfResolutionLevels(3);
   // A pixel with odd indices three pixels inside a blob; 0.4 pixel up and right of it, a ball of radius 0.6 holds
   // that pixel's vertex and no vertex of the grids of cell 2 or 4 (even indices).
@@ -394,18 +408,8 @@ TEST(TSurfaceImageToMeshFilter, SeedMaskPiecesSmallerThanACoarseCellAreKept)
     const bool firstBlob = it.GetIndex()[1] < firstRow + 10;
     it.Set(it.GetIndex() == single ? 1 : (firstBlob && it.Get() != 0 ? 1 : 0));
   }
-  auto speed = itk::TSurfaceInflationSpeedImageFilter<FloatImage<2>>::New();
-  speed->SetInput(phantom.image);
-  speed->SetMean(200.0);
-  speed->SetStandardDeviation(noise);
-  speed->SetK(2.5);
-  speed->SetSmoothingSigma(1.0);
-  auto edge = itk::TSurfaceEdgePotentialImageFilter<FloatImage<2>>::New();
-  edge->SetInput(phantom.image);
-  auto evolution = itk::TSurfaceImageToMeshFilter<FloatImage<2>>::New();
-  evolution->SetInput(speed->GetOutput());
-  evolution->SetEdgeForceImage(edge->GetOutput());
-  evolution->SetEdgePotentialImage(edge->GetPotential());
+  const auto pipeline = MakePipeline<2>(phantom, noise);
+  const auto evolution = pipeline.evolution;
   evolution->SetSeedMask(mask);
   evolution->SetNumberOfResolutionLevels(2);
   evolution->Update();
