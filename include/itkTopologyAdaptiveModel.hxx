@@ -1354,7 +1354,7 @@ TopologyAdaptiveModel<VDimension>::RecordCrossingsOfElement(const Element &     
   using namespace SimplicialGridDetail;
   const auto &                          counts = m_Grid.GetNumberOfVertices();
   std::array<GridPointType, VDimension> corners{};
-  GridIndexType                         lower{}, upper{};
+  GridIndexType                         lower{}, upper{}, firstReached{};
   std::array<std::int64_t, VDimension>  extent{};
   for (unsigned int n = 0; n < VDimension; ++n)
   {
@@ -1369,8 +1369,9 @@ TopologyAdaptiveModel<VDimension>::RecordCrossingsOfElement(const Element &     
       smallest = std::min(smallest, corners[n][axis]);
       largest = std::max(largest, corners[n][axis]);
     }
-    // An edge from k to k + offset meets the box only if k lies in [ceil(min) - 1, floor(max)].
-    lower[axis] = std::max<std::int64_t>(0, static_cast<std::int64_t>(std::ceil(smallest)) - 1);
+    // An edge from k to k + offset meets the box only if k lies in [ceil(min) - offset, floor(max)].
+    firstReached[axis] = static_cast<std::int64_t>(std::ceil(smallest));
+    lower[axis] = std::max<std::int64_t>(0, firstReached[axis] - 1);
     upper[axis] = std::min<std::int64_t>(static_cast<std::int64_t>(counts[axis]) - 1,
                                          static_cast<std::int64_t>(std::floor(largest)));
     // Edge ends reach one vertex beyond `upper`.
@@ -1409,8 +1410,18 @@ TopologyAdaptiveModel<VDimension>::RecordCrossingsOfElement(const Element &     
   };
   ForEachIndexInBox<VDimension>(lower, upper, [&](const GridIndexType & vertex) {
     const double fromSide = sideOf(vertex);
+    // Along the axes where the vertex lies below the box only edges that step up along them can reach it.
+    unsigned int required = 0;
+    for (unsigned int axis = 0; axis < VDimension; ++axis)
+    {
+      required |= (vertex[axis] < firstReached[axis] ? 1u : 0u) << axis;
+    }
     for (unsigned int mask = 1; mask <= GridType::EdgeDirectionsPerVertex; ++mask)
     {
+      if ((mask & required) != required)
+      {
+        continue;
+      }
       GridIndexType to = vertex;
       bool          inside = true;
       for (unsigned int axis = 0; axis < VDimension; ++axis)
