@@ -63,15 +63,7 @@ TSurfaceEdgePotentialImageFilter<TInputImage, TOutputImage>::GenerateData()
   const auto &        region = input->GetBufferedRegion();
 
   // Step 1: |grad(G_sigma * I)|^2 in physical units, from derivative-of-Gaussian kernels along each axis.
-  typename PotentialImageType::Pointer intensity = Gaussian::Like(input);
-  {
-    ImageRegionConstIterator<TInputImage>   in(input, region);
-    ImageRegionIterator<PotentialImageType> out(intensity, region);
-    for (; !in.IsAtEnd(); ++in, ++out)
-    {
-      out.Set(static_cast<float>(in.Get()));
-    }
-  }
+  const auto                           intensity = Gaussian::AsFloat(input);
   typename PotentialImageType::Pointer potential = Gaussian::Like(input);
   potential->FillBuffer(0.0f);
   float *           squared = potential->GetBufferPointer();

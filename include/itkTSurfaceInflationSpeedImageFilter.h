@@ -121,7 +121,7 @@ private:
   double         m_SmoothWidth{ 0.0 };
   double         m_SmoothingSigma{ 0.0 };
   /** The image the test reads: the input, or its smoothed copy. */
-  typename Image<float, ImageDimension>::Pointer m_Tested{};
+  typename Image<float, ImageDimension>::ConstPointer m_Tested{};
 };
 
 } // end namespace itk

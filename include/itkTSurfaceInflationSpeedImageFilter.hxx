@@ -88,16 +88,10 @@ TSurfaceInflationSpeedImageFilter<TInputImage, TOutputImage>::BeforeThreadedGene
     itkExceptionMacro("the smoothing sigma must be 0 or positive, got " << m_SmoothingSigma);
   }
   const TInputImage * input = this->GetInput();
-  auto                intensity = Gaussian::Like(input);
-  {
-    ImageRegionConstIterator<TInputImage>             in(input, input->GetBufferedRegion());
-    ImageRegionIterator<Image<float, ImageDimension>> out(intensity, input->GetBufferedRegion());
-    for (; !in.IsAtEnd(); ++in, ++out)
-    {
-      out.Set(static_cast<float>(in.Get()));
-    }
-  }
-  m_Tested = m_SmoothingSigma > 0.0 ? Gaussian::Smooth(intensity, m_SmoothingSigma) : intensity;
+  const auto          intensity = Gaussian::AsFloat(input);
+  m_Tested = m_SmoothingSigma > 0.0
+               ? typename Image<float, ImageDimension>::ConstPointer(Gaussian::Smooth(intensity, m_SmoothingSigma))
+               : intensity;
   if (m_IntensityModel == IntensityModel::Statistics && !(m_StandardDeviation > 0.0))
   {
     itkExceptionMacro("the standard deviation must be positive, got " << m_StandardDeviation);

@@ -19,10 +19,13 @@
 #define itkTSurfaceSeparableGaussian_h
 
 #include "itkImage.h"
+#include "itkImageRegionConstIterator.h"
+#include "itkImageRegionIterator.h"
 #include "itkMultiThreaderBase.h"
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 #include <vector>
 
 namespace itk
@@ -157,6 +160,28 @@ public:
     image->SetRegions(like->GetBufferedRegion());
     image->Allocate();
     return image;
+  }
+
+  /** The image itself when it is already a float image, else a float copy of its buffered region. */
+  template <typename TImage>
+  static typename FloatImageType::ConstPointer
+  AsFloat(const TImage * image)
+  {
+    if constexpr (std::is_same<TImage, FloatImageType>::value)
+    {
+      return image;
+    }
+    else
+    {
+      auto                                copy = Like(image);
+      ImageRegionConstIterator<TImage>    in(image, image->GetBufferedRegion());
+      ImageRegionIterator<FloatImageType> out(copy, image->GetBufferedRegion());
+      for (; !in.IsAtEnd(); ++in, ++out)
+      {
+        out.Set(static_cast<float>(in.Get()));
+      }
+      return copy;
+    }
   }
 
   /** G_sigma * I, sigma in physical units (per axis in voxels: sigma / spacing). */
