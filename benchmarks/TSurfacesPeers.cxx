@@ -54,6 +54,7 @@
 // Errors: one line on stderr, exit code 2 for usage errors, 1 for failures.
 
 #include "TSurfacesJson.h"
+#include "TSurfacesProgram.h"
 #include "itkBinaryThresholdImageFilter.h"
 #include "itkCurvatureAnisotropicDiffusionImageFilter.h"
 #include "itkGeodesicActiveContourLevelSetImageFilter.h"
@@ -84,12 +85,7 @@ namespace
 {
 using tsurfaces::JsonNumber;
 
-/** A usage error: reported with exit code 2. */
-class UsageError : public std::runtime_error
-{
-public:
-  using std::runtime_error::runtime_error;
-};
+using tsurfaces::UsageError;
 
 constexpr const char * UsageText =
   "usage:\n"
@@ -776,8 +772,7 @@ ImageDimension(const std::string & fileName)
 int
 main(int argc, char * argv[])
 {
-  try
-  {
+  return tsurfaces::RunReportingErrors("TSurfacesPeers", UsageText, [&]() -> int {
     const Arguments arguments = ParseArguments(argc, argv);
     if (arguments.command == "-h" || arguments.command == "--help" || arguments.command == "help")
     {
@@ -799,20 +794,5 @@ main(int argc, char * argv[])
     }
     throw std::runtime_error("only 2D and 3D images are supported, \"" + arguments.positional[0] + "\" is " +
                              std::to_string(dimension) + "D");
-  }
-  catch (const UsageError & error)
-  {
-    std::cerr << "TSurfacesPeers: " << error.what() << "\n" << UsageText;
-    return 2;
-  }
-  catch (const itk::ExceptionObject & error)
-  {
-    std::cerr << "TSurfacesPeers: " << error.GetDescription() << std::endl;
-    return 1;
-  }
-  catch (const std::exception & error)
-  {
-    std::cerr << "TSurfacesPeers: " << error.what() << std::endl;
-    return 1;
-  }
+  });
 }

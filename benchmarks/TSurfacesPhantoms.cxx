@@ -38,6 +38,7 @@
 // The last line of stdout is a JSON list of the cases written.
 
 #include "TSurfacesJson.h"
+#include "TSurfacesProgram.h"
 #include "itkConnectedComponentImageFilter.h"
 #include "itkImageFileWriter.h"
 #include "itkImageRegionConstIteratorWithIndex.h"
@@ -66,11 +67,7 @@ constexpr const char * UsageText =
   "usage: TSurfacesPhantoms OUTPUT_DIR [--size2 256] [--size3 96] [--noise 20] [--blur 1] [--k 2.5]\n"
   "                         [--oblique Torus|none] [--only CASE,CASE,...]\n";
 
-class UsageError : public std::runtime_error
-{
-public:
-  using std::runtime_error::runtime_error;
-};
+using tsurfaces::UsageError;
 
 struct Settings
 {
@@ -479,8 +476,7 @@ WriteOblique(const Settings & settings, std::vector<std::string> & written, unsi
 int
 main(int argc, char * argv[])
 {
-  try
-  {
+  return tsurfaces::RunReportingErrors("TSurfacesPhantoms", UsageText, [&]() -> int {
     const Settings           settings = ParseSettings(argc, argv);
     std::vector<std::string> written;
     unsigned int             randomSeed = 20240;
@@ -494,20 +490,5 @@ main(int argc, char * argv[])
     }
     std::cout << list << "]" << std::endl;
     return EXIT_SUCCESS;
-  }
-  catch (const UsageError & error)
-  {
-    std::cerr << "TSurfacesPhantoms: " << error.what() << "\n" << UsageText;
-    return 2;
-  }
-  catch (const itk::ExceptionObject & error)
-  {
-    std::cerr << "TSurfacesPhantoms: " << error.GetDescription() << std::endl;
-    return 1;
-  }
-  catch (const std::exception & error)
-  {
-    std::cerr << "TSurfacesPhantoms: " << error.what() << std::endl;
-    return 1;
-  }
+  });
 }

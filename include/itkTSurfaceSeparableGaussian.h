@@ -188,15 +188,8 @@ public:
   static typename FloatImageType::Pointer
   Smooth(const FloatImageType * image, double sigma)
   {
-    typename FloatImageType::Pointer current = Like(image), next = Like(image);
-    const FloatImageType *           from = image;
-    for (unsigned int axis = 0; axis < VDimension; ++axis)
-    {
-      ConvolveAlongAxis(from, current, axis, Kernel(sigma / image->GetSpacing()[axis], 0));
-      std::swap(current, next);
-      from = next;
-    }
-    return next;
+    const typename FloatImageType::Pointer first = Like(image), second = Like(image);
+    return ConvolveAllAxes(image, sigma, VDimension, first, second) == first ? first : second;
   }
 
   /** d/dx_axis (G_sigma * I) along the image's index axis `axis`, per physical length along that axis, computed
@@ -208,15 +201,7 @@ public:
              FloatImageType *       first,
              FloatImageType *       second)
   {
-    const FloatImageType * from = image;
-    FloatImageType *       to = first;
-    for (unsigned int a = 0; a < VDimension; ++a)
-    {
-      ConvolveAlongAxis(from, to, a, Kernel(sigma / image->GetSpacing()[a], a == axis ? 1 : 0));
-      from = to;
-      to = (to == first) ? second : first;
-    }
-    FloatImageType * result = (to == first) ? second : first;
+    FloatImageType * result = ConvolveAllAxes(image, sigma, axis, first, second);
     const float      scale = static_cast<float>(1.0 / image->GetSpacing()[axis]);
     float *          buffer = result->GetBufferPointer();
     for (std::size_t i = 0, count = result->GetBufferedRegion().GetNumberOfPixels(); i < count; ++i)
@@ -224,6 +209,27 @@ public:
       buffer[i] *= scale;
     }
     return result;
+  }
+
+private:
+  /** G_sigma along every axis, its derivative along `derivativeAxis` (none when it is VDimension), passing
+   * between the two work images; returns the one holding the result. */
+  static FloatImageType *
+  ConvolveAllAxes(const FloatImageType * image,
+                  double                 sigma,
+                  unsigned int           derivativeAxis,
+                  FloatImageType *       first,
+                  FloatImageType *       second)
+  {
+    const FloatImageType * from = image;
+    FloatImageType *       to = first;
+    for (unsigned int axis = 0; axis < VDimension; ++axis)
+    {
+      ConvolveAlongAxis(from, to, axis, Kernel(sigma / image->GetSpacing()[axis], axis == derivativeAxis ? 1 : 0));
+      from = to;
+      to = (to == first) ? second : first;
+    }
+    return (to == first) ? second : first;
   }
 };
 

@@ -350,6 +350,10 @@ private:
   }
   bool
   CanBurn(const GridIndexType & vertex, VertexKey key) const;
+  /** Burns the vertices a label function names (the outside of the labels in Shrink mode); new nodes at edge
+   * midpoints. Returns the number burned. */
+  std::size_t
+  BurnLabelledVertices(const std::function<ModelIdentifier(const PointType &)> & labelAtPoint);
   /** Burns vertices and rebuilds the simplices around them; returns the new nodes and the rebuilt simplices. */
   std::pair<std::vector<NodeIdentifier>, std::vector<SimplexKey>>
   BurnAndRebuild(const std::vector<std::pair<VertexKey, ModelIdentifier>> & burns);
@@ -395,6 +399,19 @@ private:
   /** Whether this grid is `coarse`'s grid refined once. */
   bool
   RefinesGridOf(const Self & coarse) const;
+  /** The coarse edge whose midpoint a vertex of the once-refined grid is (both ends equal when it is a coarse
+   * vertex), in coarse grid indices. */
+  static std::pair<GridIndexType, GridIndexType>
+  CoarseEdgeOf(const GridIndexType & vertex)
+  {
+    GridIndexType lower{}, upper{};
+    for (unsigned int axis = 0; axis < VDimension; ++axis)
+    {
+      lower[axis] = vertex[axis] / 2;
+      upper[axis] = lower[axis] + vertex[axis] % 2;
+    }
+    return { lower, upper };
+  }
   /** The label of a vertex of this grid copied from the coarser model (see SeedFromCoarserModel). */
   ModelIdentifier
   LabelFromCoarserModel(const Self & coarse, const GridIndexType & vertex) const;

@@ -354,35 +354,10 @@ TopologyAdaptiveModel<VDimension>::SeedFromVertexLabels(
   {
     itkExceptionMacro("SetGrid must be called before seeding");
   }
-  const bool                                         shrinking = m_PropagationMode == PropagationMode::Shrink;
-  std::vector<std::pair<VertexKey, ModelIdentifier>> burns;
-  for (VertexKey key = 0; key < m_Grid.GetTotalNumberOfVertices(); ++key)
-  {
-    const GridIndexType   vertex = m_Grid.VertexIndexOf(key);
-    const ModelIdentifier label = labelAtPoint(m_Grid.GridToPhysical(GridType::ToGridPoint(vertex)));
-    if (label > MaximumModelIdentifier)
-    {
-      itkExceptionMacro("label " << int{ label } << " exceeds the largest model identifier "
-                                 << int{ MaximumModelIdentifier });
-    }
-    if (shrinking ? (label == 0 || m_Grid.IsOnBorder(vertex)) : (label != 0 && CanBurn(vertex, key)))
-    {
-      burns.emplace_back(key, shrinking ? ModelIdentifier{ 1 } : label);
-    }
-  }
-  if (burns.empty())
+  if (BurnLabelledVertices(labelAtPoint) == 0)
   {
     itkExceptionMacro("the seed labels contain no free grid vertex");
   }
-  const std::vector<NodeIdentifier> newNodes = BurnAndRebuild(burns).first;
-  for (const NodeIdentifier id : newNodes)
-  {
-    if (m_Nodes[id].alive)
-    {
-      PlaceNodeOnEdge(m_Nodes[id], 0.5);
-    }
-  }
-  this->Modified();
 }
 
 template <unsigned int VDimension>
@@ -394,14 +369,29 @@ TopologyAdaptiveModel<VDimension>::AddVertexLabels(
   {
     itkExceptionMacro("vertex labels are added to Expand-mode models only");
   }
+  return BurnLabelledVertices(labelAtPoint);
+}
+
+template <unsigned int VDimension>
+std::size_t
+TopologyAdaptiveModel<VDimension>::BurnLabelledVertices(
+  const std::function<ModelIdentifier(const PointType &)> & labelAtPoint)
+{
+  const bool                                         shrinking = m_PropagationMode == PropagationMode::Shrink;
   std::vector<std::pair<VertexKey, ModelIdentifier>> burns;
   for (VertexKey key = 0; key < m_Grid.GetTotalNumberOfVertices(); ++key)
   {
     const GridIndexType   vertex = m_Grid.VertexIndexOf(key);
     const ModelIdentifier label = labelAtPoint(m_Grid.GridToPhysical(GridType::ToGridPoint(vertex)));
-    if (label != 0 && label <= MaximumModelIdentifier && CanBurn(vertex, key))
+    if (label > MaximumModelIdentifier)
     {
-      burns.emplace_back(key, label);
+      itkExceptionMacro("label " << int{ label } << " exceeds the largest model identifier "
+                                 << int{ MaximumModelIdentifier });
+    }
+    // In Shrink mode the burned set is the outside of the labels, and the border.
+    if (shrinking ? (label == 0 || m_Grid.IsOnBorder(vertex)) : (label != 0 && CanBurn(vertex, key)))
+    {
+      burns.emplace_back(key, shrinking ? ModelIdentifier{ 1 } : label);
     }
   }
   for (const NodeIdentifier id : BurnAndRebuild(burns).first)
@@ -450,15 +440,10 @@ TopologyAdaptiveModel<VDimension>::LabelFromCoarserModel(const Self & coarse, co
 {
   // Beyond the coarse grid's reach a vertex belongs to no model: unburned when expanding, burned when shrinking.
   const ModelIdentifier noModel = m_PropagationMode == PropagationMode::Expand ? 0 : 1;
-  GridIndexType         lower{}, upper{};
-  for (unsigned int axis = 0; axis < VDimension; ++axis)
+  const auto [lower, upper] = CoarseEdgeOf(vertex);
+  if (!coarse.m_Grid.IsInside(upper))
   {
-    lower[axis] = vertex[axis] / 2;
-    upper[axis] = lower[axis] + vertex[axis] % 2;
-    if (upper[axis] >= static_cast<std::int64_t>(coarse.m_Grid.GetNumberOfVertices()[axis]))
-    {
-      return noModel;
-    }
+    return noModel;
   }
   const ModelIdentifier lowerLabel = coarse.m_VertexLabel[coarse.m_Grid.VertexKeyOf(lower)];
   const ModelIdentifier upperLabel = coarse.m_VertexLabel[coarse.m_Grid.VertexKeyOf(upper)];
@@ -516,12 +501,7 @@ TopologyAdaptiveModel<VDimension>::ParameterFromCoarserModel(const Self & coarse
   std::size_t                  spannedCount = 0;
   for (const GridIndexType & end : { inside, outside })
   {
-    GridIndexType lower{}, upper{};
-    for (unsigned int axis = 0; axis < VDimension; ++axis)
-    {
-      lower[axis] = end[axis] / 2;
-      upper[axis] = lower[axis] + end[axis] % 2;
-    }
+    const auto [lower, upper] = CoarseEdgeOf(end);
     for (const GridIndexType & vertex : { lower, upper })
     {
       if (std::find(spannedVertices.begin(), spannedVertices.begin() + spannedCount, vertex) ==

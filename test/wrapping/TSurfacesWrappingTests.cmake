@@ -86,7 +86,7 @@ function(tsurfaces_add_wrapping_tests)
     string(REPLACE "\\" "/" reason "${reason}")
     string(REPLACE "\"" "'" reason "${reason}")
     file(MAKE_DIRECTORY "${generated_dir}")
-    # Only the #error matters; the stubs keep the compiler from adding unrelated errors.
+    # Only the #error matters; the placeholder declarations keep the compiler from adding unrelated errors.
     file(WRITE "${generated}"
       "#error \"wrapping/*.wrap: ${reason} (GenerateWrapInstantiations.cmake)\"\n"
       "namespace tsurfaces_wrapping\n{\n"

@@ -20,6 +20,8 @@
 
 // The arguments of `tsurfaces segment` (DESIGN.md section 4) and their parsing.
 
+#include "TSurfacesProgram.h"
+
 #include <cmath>
 #include <optional>
 #include <sstream>
@@ -30,11 +32,6 @@
 namespace tsurfaces
 {
 
-/** A malformed command line: exit code 2. */
-struct UsageError : std::runtime_error
-{
-  using std::runtime_error::runtime_error;
-};
 
 struct Options
 {

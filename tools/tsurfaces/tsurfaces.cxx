@@ -604,8 +604,8 @@ main(int argc, char * argv[])
     std::cerr << "tsurfaces: " << error.what() << "\n" << UsageText();
     return 2;
   }
-  try
-  {
+  // Usage errors found after parsing (a seed of the wrong dimension) do not repeat the usage text.
+  return RunReportingErrors("tsurfaces", "", [&]() -> int {
     if (options.threads > 0)
     {
       itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(options.threads);
@@ -624,21 +624,6 @@ main(int argc, char * argv[])
       throw std::runtime_error("the image " + options.input + " is " + std::to_string(dimension) +
                                "D; tsurfaces segments 2D and 3D images");
     }
-  }
-  catch (const UsageError & error)
-  {
-    std::cerr << "tsurfaces: " << error.what() << std::endl;
-    return 2;
-  }
-  catch (const itk::ExceptionObject & error)
-  {
-    std::cerr << "tsurfaces: " << error.GetDescription() << std::endl;
-    return 1;
-  }
-  catch (const std::exception & error)
-  {
-    std::cerr << "tsurfaces: " << error.what() << std::endl;
-    return 1;
-  }
-  return 0;
+    return 0;
+  });
 }

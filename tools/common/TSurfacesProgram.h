@@ -1,0 +1,68 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         https://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#ifndef TSurfacesProgram_h
+#define TSurfacesProgram_h
+
+// What the command-line programs (the tool and the benchmark programs) share: the usage error and the mapping
+// of errors to one line on stderr and an exit code (DESIGN section 4: 2 for usage, 1 for failures).
+
+#include "itkMacro.h"
+
+#include <iostream>
+#include <stdexcept>
+#include <string>
+
+namespace tsurfaces
+{
+
+/** A malformed command line: exit code 2. */
+struct UsageError : std::runtime_error
+{
+  using std::runtime_error::runtime_error;
+};
+
+/** Runs `body` (which returns the exit code) and turns an escaping error into "NAME: message" on stderr: a
+ * usage error (followed by `usage`, when given) exits with 2, any other error with 1. */
+template <typename TBody>
+int
+RunReportingErrors(const std::string & name, const std::string & usage, TBody body)
+{
+  try
+  {
+    return body();
+  }
+  catch (const UsageError & error)
+  {
+    std::cerr << name << ": " << error.what() << "\n" << usage;
+    return 2;
+  }
+  catch (const itk::ExceptionObject & error)
+  {
+    std::cerr << name << ": " << error.GetDescription() << std::endl;
+    return 1;
+  }
+  catch (const std::exception & error)
+  {
+    std::cerr << name << ": " << error.what() << std::endl;
+    return 1;
+  }
+}
+
+} // namespace tsurfaces
+
+#endif
