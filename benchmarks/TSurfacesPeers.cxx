@@ -121,25 +121,13 @@ struct Arguments
     {
       throw UsageError("missing --" + name);
     }
-    return ParseNumber(found->second, "--" + name);
+    return tsurfaces::ParseFiniteNumber(found->second, "--" + name);
   }
 
   double
   Number(const std::string & name, double fallback) const
   {
     return this->Has(name) ? this->Number(name) : fallback;
-  }
-
-  static double
-  ParseNumber(const std::string & text, const std::string & what)
-  {
-    char *       end = nullptr;
-    const double value = std::strtod(text.c_str(), &end);
-    if (text.empty() || end == nullptr || *end != '\0' || !std::isfinite(value))
-    {
-      throw UsageError(what + ": not a number: \"" + text + "\"");
-    }
-    return value;
   }
 };
 
@@ -151,7 +139,7 @@ ParseSeed(const std::string & text)
   std::string         item;
   while (std::getline(stream, item, ','))
   {
-    coordinates.push_back(Arguments::ParseNumber(item, "--seed"));
+    coordinates.push_back(tsurfaces::ParseFiniteNumber(item, "--seed"));
   }
   if (coordinates.size() < 2 || coordinates.size() > 3)
   {

@@ -83,17 +83,7 @@ struct Settings
   double                outsideValue{ 50.0 };
 };
 
-double
-ParseNumber(const std::string & text, const std::string & what)
-{
-  char *       end = nullptr;
-  const double value = std::strtod(text.c_str(), &end);
-  if (text.empty() || end == nullptr || *end != '\0' || !std::isfinite(value))
-  {
-    throw UsageError(what + ": not a number: \"" + text + "\"");
-  }
-  return value;
-}
+using tsurfaces::ParseFiniteNumber;
 
 Settings
 ParseSettings(int argc, char * argv[])
@@ -123,23 +113,23 @@ ParseSettings(int argc, char * argv[])
     const std::string value = argv[++i];
     if (word == "--size2")
     {
-      settings.size2 = static_cast<unsigned int>(ParseNumber(value, word));
+      settings.size2 = static_cast<unsigned int>(ParseFiniteNumber(value, word));
     }
     else if (word == "--size3")
     {
-      settings.size3 = static_cast<unsigned int>(ParseNumber(value, word));
+      settings.size3 = static_cast<unsigned int>(ParseFiniteNumber(value, word));
     }
     else if (word == "--noise")
     {
-      settings.noise = ParseNumber(value, word);
+      settings.noise = ParseFiniteNumber(value, word);
     }
     else if (word == "--blur")
     {
-      settings.blur = ParseNumber(value, word);
+      settings.blur = ParseFiniteNumber(value, word);
     }
     else if (word == "--k")
     {
-      settings.k = ParseNumber(value, word);
+      settings.k = ParseFiniteNumber(value, word);
     }
     else if (word == "--oblique")
     {

@@ -23,6 +23,8 @@
 
 #include "itkMacro.h"
 
+#include <cmath>
+#include <cstdlib>
 #include <iostream>
 #include <stdexcept>
 #include <string>
@@ -35,6 +37,19 @@ struct UsageError : std::runtime_error
 {
   using std::runtime_error::runtime_error;
 };
+
+/** The finite number `text` spells, else a usage error naming `what`. */
+inline double
+ParseFiniteNumber(const std::string & text, const std::string & what)
+{
+  char *       end = nullptr;
+  const double value = std::strtod(text.c_str(), &end);
+  if (text.empty() || end == nullptr || *end != '\0' || !std::isfinite(value))
+  {
+    throw UsageError(what + ": not a number: \"" + text + "\"");
+  }
+  return value;
+}
 
 /** Runs `body` (which returns the exit code) and turns an escaping error into "NAME: message" on stderr: a
  * usage error (followed by `usage`, when given) exits with 2, any other error with 1. */
