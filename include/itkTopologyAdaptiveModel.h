@@ -105,14 +105,75 @@ public:
     Shrink
   };
 
+  /** The elements that share a node, kept in the node: a heap list per node made creating and destroying
+   * nodes the engine's main cost in memory allocation. A grid edge lies in at most 2 (2D) or 6 (3D)
+   * simplices, and a simplex holds at most two elements of one model through one node. */
+  class IncidentElements
+  {
+  public:
+    static constexpr unsigned int Capacity = VDimension == 2 ? 2 : 12;
+    const ElementIdentifier *
+    begin() const
+    {
+      return m_Elements.data();
+    }
+    const ElementIdentifier *
+    end() const
+    {
+      return m_Elements.data() + m_Size;
+    }
+    std::size_t
+    size() const
+    {
+      return m_Size;
+    }
+    bool
+    empty() const
+    {
+      return m_Size == 0;
+    }
+    void
+    clear()
+    {
+      m_Size = 0;
+    }
+    void
+    push_back(ElementIdentifier element)
+    {
+      if (m_Size == Capacity)
+      {
+        itkGenericExceptionMacro("a node cannot share more than " << Capacity << " elements");
+      }
+      m_Elements[m_Size++] = element;
+    }
+    /** Removes an element (the last one takes its place); false when absent. */
+    bool
+    remove(ElementIdentifier element)
+    {
+      for (unsigned int k = 0; k < m_Size; ++k)
+      {
+        if (m_Elements[k] == element)
+        {
+          m_Elements[k] = m_Elements[--m_Size];
+          return true;
+        }
+      }
+      return false;
+    }
+
+  private:
+    std::array<ElementIdentifier, Capacity> m_Elements{};
+    std::uint8_t                            m_Size{ 0 };
+  };
+
   /** A model node: a point on a grid edge between a burned ("inside end") and an unburned vertex. */
   struct Node
   {
-    EdgeKey                        edge{ 0 };
-    bool                           insideEndIsLower{ true };
-    ModelIdentifier                model{ 0 };
-    GridPointType                  position{};
-    std::vector<ElementIdentifier> elements{};
+    EdgeKey          edge{ 0 };
+    bool             insideEndIsLower{ true };
+    ModelIdentifier  model{ 0 };
+    GridPointType    position{};
+    IncidentElements elements{};
     /** Index in the active front during a deformation step, else NotInFront. */
     std::uint32_t frontIndex{ NotInFront };
     bool          alive{ false };

@@ -888,13 +888,8 @@ TopologyAdaptiveModel<VDimension>::DestroyElement(ElementIdentifier id)
   Element & element = m_Elements[id];
   for (const NodeIdentifier nodeId : element.nodes)
   {
-    auto &     incident = m_Nodes[nodeId].elements;
-    const auto position = std::find(incident.begin(), incident.end(), id);
-    if (position != incident.end())
-    {
-      *position = incident.back();
-      incident.pop_back();
-    }
+    auto & incident = m_Nodes[nodeId].elements;
+    incident.remove(id);
     if (incident.empty())
     {
       m_PossiblyUnusedNodes.push_back(nodeId);
