@@ -55,6 +55,7 @@
 
 #include "TSurfacesJson.h"
 #include "TSurfacesProgram.h"
+#include "TSurfacesProcessMemory.h"
 #include "itkBinaryThresholdImageFilter.h"
 #include "itkCurvatureAnisotropicDiffusionImageFilter.h"
 #include "itkGeodesicActiveContourLevelSetImageFilter.h"
@@ -736,25 +737,6 @@ private:
   RunRecord                        m_Record;
 };
 
-unsigned int
-ImageDimension(const std::string & fileName)
-{
-  auto io = itk::ImageIOFactory::CreateImageIO(fileName.c_str(), itk::CommonEnums::IOFileMode::ReadMode);
-  if (!io)
-  {
-    throw std::runtime_error("cannot read \"" + fileName + "\": no ImageIO recognises it");
-  }
-  io->SetFileName(fileName);
-  io->ReadImageInformation();
-  unsigned int dimension = io->GetNumberOfDimensions();
-  // Some formats store a 2D image as 3D with one slice.
-  while (dimension > 2 && io->GetDimensions(dimension - 1) == 1)
-  {
-    --dimension;
-  }
-  return dimension;
-}
-
 } // namespace
 
 int
@@ -771,7 +753,10 @@ main(int argc, char * argv[])
     {
       throw UsageError(arguments.command + " needs INPUT");
     }
-    const unsigned int dimension = ImageDimension(arguments.positional[0]);
+    const tsurfaces::ImageShape shape = tsurfaces::ImageShapeOf(arguments.positional[0]);
+    // The same allocator set-up as the tool's, so that the comparison measures the methods, not the allocator.
+    tsurfaces::PrepareProcessMemory(64 * shape.pixels);
+    const unsigned int dimension = shape.dimension;
     if (dimension == 2)
     {
       return PeerRunner<2>(arguments).Run();

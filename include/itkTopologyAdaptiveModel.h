@@ -43,9 +43,10 @@ namespace itk
  * from burned to unburned. One deformation step (Deform()) is:
  *  -# N time steps of explicit Euler on the active nodes under a caller-supplied velocity function,
  *     each node kept within one cell of where the step began;
- *  -# phase 1: the moved elements are intersected with the grid edges;
  *  -# phase 2: the grid vertices the elements swept forward over are burned (SimplicialGridSweptRegion),
  *     once burned they stay burned (the entropy condition), and a model never burns another's vertex;
+ *  -# phase 1: the moved elements are intersected with the grid edges that now cross the model's boundary
+ *     (run after phase 2, so that it skips the edges no node will sit on);
  *  -# the simplices around newly burned vertices are rebuilt, and every moved or new node is put back
  *     on its grid edge at the phase 1 intersection nearest the edge's unburned end;
  *  -# temperature: a simplex that stays a boundary simplex for FreezingTemperature steps freezes and its
@@ -418,6 +419,12 @@ private:
   /** Burns vertices and rebuilds the simplices around them; returns the new nodes and the rebuilt simplices. */
   std::pair<std::vector<NodeIdentifier>, std::vector<SimplexKey>>
   BurnAndRebuild(const std::vector<std::pair<VertexKey, ModelIdentifier>> & burns);
+  /** Gives the vertices their new labels. */
+  void
+  Burn(const std::vector<std::pair<VertexKey, ModelIdentifier>> & burns);
+  /** Rebuilds the simplices around burned vertices; returns the new nodes and the rebuilt simplices. */
+  std::pair<std::vector<NodeIdentifier>, std::vector<SimplexKey>>
+  RebuildAroundBurnedVertices(const std::vector<std::pair<VertexKey, ModelIdentifier>> & burns);
   ///@}
 
   /** \name Boundary structures */

@@ -654,7 +654,14 @@ TopologyAdaptiveModel<VDimension>::SeedFromCoarserModel(const Self & coarse)
   m_Elements.reserve(growth * coarse.GetNumberOfElements());
   std::vector<NodeIdentifier> newNodes;
   m_PossiblyUnusedNodes.clear();
-  coarse.m_Simplices.ForEach([&](SimplexKey coarseSimplex, RecordIdentifier) {
+  // In key order, so that this model's nodes, elements and records lie in memory roughly as they lie in space.
+  std::vector<SimplexKey> coarseSimplices;
+  coarseSimplices.reserve(coarse.m_Simplices.Size());
+  coarse.m_Simplices.ForEach(
+    [&](SimplexKey coarseSimplex, RecordIdentifier) { coarseSimplices.push_back(coarseSimplex); });
+  std::sort(coarseSimplices.begin(), coarseSimplices.end());
+  for (const SimplexKey coarseSimplex : coarseSimplices)
+  {
     GridIndexType corner{};
     unsigned int  permutation = 0;
     coarse.m_Grid.DecodeSimplex(coarseSimplex, corner, permutation);
@@ -667,7 +674,7 @@ TopologyAdaptiveModel<VDimension>::SeedFromCoarserModel(const Self & coarse)
       }
       RebuildSimplex(m_Grid.SimplexKeyOf(fineCorner, child.second), newNodes);
     }
-  });
+  }
   m_PossiblyUnusedNodes.clear();
   // Step 3: each node where its edge meets the coarse model.
   for (const NodeIdentifier id : newNodes)
@@ -686,9 +693,14 @@ auto
 TopologyAdaptiveModel<VDimension>::BurnAndRebuild(const std::vector<std::pair<VertexKey, ModelIdentifier>> & burns)
   -> std::pair<std::vector<NodeIdentifier>, std::vector<SimplexKey>>
 {
-  std::vector<SimplexKey> affected;
-  std::vector<SimplexKey> around;
-  affected.reserve(burns.size() * GridType::SimplicesPerVertex);
+  Burn(burns);
+  return RebuildAroundBurnedVertices(burns);
+}
+
+template <unsigned int VDimension>
+void
+TopologyAdaptiveModel<VDimension>::Burn(const std::vector<std::pair<VertexKey, ModelIdentifier>> & burns)
+{
   for (const auto & burn : burns)
   {
     if (m_VertexLabel[burn.first] == 0)
@@ -696,6 +708,20 @@ TopologyAdaptiveModel<VDimension>::BurnAndRebuild(const std::vector<std::pair<Ve
       ++m_NumberOfBurnedVertices;
     }
     m_VertexLabel[burn.first] = burn.second;
+  }
+}
+
+template <unsigned int VDimension>
+auto
+TopologyAdaptiveModel<VDimension>::RebuildAroundBurnedVertices(
+  const std::vector<std::pair<VertexKey, ModelIdentifier>> & burns)
+  -> std::pair<std::vector<NodeIdentifier>, std::vector<SimplexKey>>
+{
+  std::vector<SimplexKey> affected;
+  std::vector<SimplexKey> around;
+  affected.reserve(burns.size() * GridType::SimplicesPerVertex);
+  for (const auto & burn : burns)
+  {
     m_Grid.SimplicesAroundVertex(m_Grid.VertexIndexOf(burn.first), around);
     affected.insert(affected.end(), around.begin(), around.end());
   }
@@ -1057,7 +1083,6 @@ TopologyAdaptiveModel<VDimension>::Deform(const VelocityFunctionType & velocity,
   {
     m_Nodes[m_Front.NodeIdentifiers[i]].position = m_Grid.PhysicalToGrid(m_Front.Positions[i]);
   }
-  RecordGridEdgeCrossings();
   auto burns = FindSweptVertices();
   if (m_PreserveTopology)
   {
@@ -1065,7 +1090,10 @@ TopologyAdaptiveModel<VDimension>::Deform(const VelocityFunctionType & velocity,
   }
   statistics.newlyBurnedVertices = burns.size();
   UpdateTemperatures();
-  const auto rebuild = BurnAndRebuild(burns);
+  // Phase 1 after the labels change: it then records crossings only on the edges that will carry a node.
+  Burn(burns);
+  RecordGridEdgeCrossings();
+  const auto rebuild = RebuildAroundBurnedVertices(burns);
   statistics.rebuiltSimplices = rebuild.second.size();
   statistics.fallbackNodes = ReattachNodesToEdges(rebuild.first);
   ReleaseFront();
@@ -1309,7 +1337,13 @@ TopologyAdaptiveModel<VDimension>::RecordGridEdgeCrossings()
 {
   MapSweptElements<std::pair<std::uint64_t, double>>(
     [this](const Element & element, auto & list) { RecordCrossingsOfElement(element, list); }, m_CrossingLists);
+  std::size_t count = 0;
+  for (const auto & list : m_CrossingLists)
+  {
+    count += list.size();
+  }
   m_Crossings.Clear();
+  m_Crossings.Reserve(count);
   for (const auto & list : m_CrossingLists)
   {
     for (const auto & crossing : list)
@@ -1383,8 +1417,13 @@ TopologyAdaptiveModel<VDimension>::RecordCrossingsOfElement(const Element &     
   auto sideOf = [&](const GridIndexType & vertex) {
     return cached ? sides[cacheIndex(vertex)] : side(GridType::ToGridPoint(vertex));
   };
+  // A crossing is looked up only on an edge that carries a node of the element's model: one end the model's.
+  auto isModels = [this, &element](const GridIndexType & vertex) {
+    return m_VertexLabel[m_Grid.VertexKeyOf(vertex)] == element.model;
+  };
   ForEachIndexInBox<VDimension>(lower, upper, [&](const GridIndexType & vertex) {
     const double fromSide = sideOf(vertex);
+    const bool   fromModels = isModels(vertex);
     // Along the axes where the vertex lies below the box only edges that step up along them can reach it.
     unsigned int required = 0;
     for (unsigned int axis = 0; axis < VDimension; ++axis)
@@ -1409,7 +1448,7 @@ TopologyAdaptiveModel<VDimension>::RecordCrossingsOfElement(const Element &     
         continue;
       }
       const double toSide = sideOf(to);
-      if ((fromSide > 0.0 && toSide > 0.0) || (fromSide < 0.0 && toSide < 0.0))
+      if ((fromSide > 0.0 && toSide > 0.0) || (fromSide < 0.0 && toSide < 0.0) || isModels(to) == fromModels)
       {
         continue;
       }

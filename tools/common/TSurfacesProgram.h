@@ -18,13 +18,16 @@
 #ifndef TSurfacesProgram_h
 #define TSurfacesProgram_h
 
-// What the command-line programs (the tool and the benchmark programs) share: the usage error and the mapping
-// of errors to one line on stderr and an exit code (DESIGN section 4: 2 for usage, 1 for failures).
+// What the command-line programs (the tool and the benchmark programs) share: the usage error, the mapping
+// of errors to one line on stderr and an exit code (DESIGN section 4: 2 for usage, 1 for failures), and the
+// shape of an input image read from its header.
 
+#include "itkImageIOFactory.h"
 #include "itkMacro.h"
 
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
 #include <iostream>
 #include <stdexcept>
 #include <string>
@@ -76,6 +79,40 @@ RunReportingErrors(const std::string & name, const std::string & usage, TBody bo
     std::cerr << name << ": " << error.what() << std::endl;
     return 1;
   }
+}
+
+/** What a program needs to know of an image before reading it. */
+struct ImageShape
+{
+  unsigned int dimension{ 0 };
+  std::size_t  pixels{ 0 };
+};
+
+inline ImageShape
+ImageShapeOf(const std::string & path)
+{
+  auto io = itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::ImageIOFactory::IOFileModeEnum::ReadMode);
+  if (!io)
+  {
+    std::ifstream probe(path);
+    throw std::runtime_error(probe ? "cannot read " + path + ": not an image format ITK knows"
+                                   : "cannot open " + path + ": no such readable file");
+  }
+  io->SetFileName(path);
+  io->ReadImageInformation();
+  ImageShape shape;
+  shape.dimension = io->GetNumberOfDimensions();
+  shape.pixels = 1;
+  for (unsigned int axis = 0; axis < shape.dimension; ++axis)
+  {
+    shape.pixels *= io->GetDimensions(axis);
+  }
+  // Trailing axes of length 1 (a 2D slice stored as 3D) do not count.
+  while (shape.dimension > 2 && io->GetDimensions(shape.dimension - 1) == 1)
+  {
+    --shape.dimension;
+  }
+  return shape;
 }
 
 } // namespace tsurfaces

@@ -25,6 +25,7 @@
 #include "TSurfacesCommandLine.h"
 #include "TSurfacesJson.h"
 #include "TSurfacesOutputs.h"
+#include "TSurfacesProcessMemory.h"
 
 #include "itkCommand.h"
 #include "itkImageFileReader.h"
@@ -38,7 +39,6 @@
 #include "itkTopologyAdaptiveModelMesh.h"
 
 #include <chrono>
-#include <malloc.h>
 #include <cstdio>
 #include <iomanip>
 #include <iostream>
@@ -558,37 +558,12 @@ private:
   Measures                              m_Measures;
 };
 
-unsigned int
-ImageDimensionOf(const std::string & path)
-{
-  auto io = itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::ImageIOFactory::IOFileModeEnum::ReadMode);
-  if (!io)
-  {
-    std::ifstream probe(path);
-    throw std::runtime_error(probe ? "cannot read " + path + ": not an image format ITK knows"
-                                   : "cannot open " + path + ": no such readable file");
-  }
-  io->SetFileName(path);
-  io->ReadImageInformation();
-  unsigned int dimension = io->GetNumberOfDimensions();
-  // Trailing axes of length 1 (a 2D slice stored as 3D) do not count.
-  while (dimension > 2 && io->GetDimensions(dimension - 1) == 1)
-  {
-    --dimension;
-  }
-  return dimension;
-}
-
 } // namespace tsurfaces
 
 int
 main(int argc, char * argv[])
 {
   using namespace tsurfaces;
-  // Freed image and front buffers are kept for reuse instead of being returned to the system and faulted in
-  // again (a fifth of the force-image time on a 96^3 volume).
-  mallopt(M_MMAP_THRESHOLD, 1 << 30);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
   Options options;
   try
   {
@@ -610,7 +585,10 @@ main(int argc, char * argv[])
     {
       itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(options.threads);
     }
-    const unsigned int dimension = ImageDimensionOf(options.input);
+    const ImageShape shape = ImageShapeOf(options.input);
+    // The input, the force images, two grid levels and the models: about 64 bytes per pixel.
+    PrepareProcessMemory(64 * shape.pixels);
+    const unsigned int dimension = shape.dimension;
     if (dimension == 2)
     {
       Segmentation<2>(options).Run();

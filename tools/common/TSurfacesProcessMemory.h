@@ -1,0 +1,77 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         https://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#ifndef TSurfacesProcessMemory_h
+#define TSurfacesProcessMemory_h
+
+// How the command-line programs (the tool and the benchmark programs, so that every method of the comparison
+// runs under the same allocator) set up their memory. Touching a fresh 4 KiB page costs about 11 us on the
+// virtual machines measured here (0.3 us per 4 KiB inside a 2 MiB huge page), so a 96^3 float image costs
+// 10 ms of page faults before any arithmetic. Two measures, both glibc-specific and harmless elsewhere:
+//  - freed buffers stay in the process and are reused instead of being returned and faulted in again;
+//  - the heap the run is expected to need is reserved once and marked for transparent huge pages.
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+
+#if defined(__GLIBC__)
+#  include <malloc.h>
+#  include <sys/mman.h>
+#endif
+
+namespace tsurfaces
+{
+
+/** Keeps freed memory for reuse and reserves `expectedBytes` of heap in huge pages (capped at 1 GiB, below
+ * which the allocator serves requests from the heap rather than from separate mappings). Call once, early. */
+inline void
+PrepareProcessMemory(std::size_t expectedBytes)
+{
+#if defined(__GLIBC__)
+  constexpr std::size_t heapLimit = std::size_t{ 1 } << 30;
+  mallopt(M_MMAP_THRESHOLD, static_cast<int>(heapLimit));
+  mallopt(M_TRIM_THRESHOLD, static_cast<int>(heapLimit));
+#  if defined(MADV_HUGEPAGE)
+  const std::size_t        bytes = std::min(expectedBytes, heapLimit - (std::size_t{ 64 } << 20));
+  constexpr std::uintptr_t hugePage = std::uintptr_t{ 2 } << 20;
+  if (bytes < 4 * hugePage)
+  {
+    return;
+  }
+  // The block is never touched: marking it costs no memory, and once freed it stays at the top of the heap,
+  // where the run's allocations then take it.
+  void * block = std::malloc(bytes);
+  if (block == nullptr)
+  {
+    return;
+  }
+  const auto start = reinterpret_cast<std::uintptr_t>(block);
+  const auto first = (start + hugePage - 1) & ~(hugePage - 1);
+  const auto last = (start + bytes) & ~(hugePage - 1);
+  madvise(reinterpret_cast<void *>(first), last - first, MADV_HUGEPAGE);
+  std::free(block);
+#  endif
+#else
+  (void)expectedBytes;
+#endif
+}
+
+} // namespace tsurfaces
+
+#endif
