@@ -152,7 +152,7 @@ public:
    * model first evolves on a grid of cell 2^(L-1) CellSize, and each finer grid starts from the coarser
    * result, copied exactly (the finer grid keeps the coarse nodes), and evolves on to equilibrium; the
    * output is on the CellSize grid. Seeds too small for a coarse grid start on the finest grid that holds
-   * them. Topology preservation runs on one grid. Range [1, 8]; default 2 (see the README's figures). */
+   * them. Topology preservation runs on one grid. Range [1, 8]; default 3 (see the README's figures). */
   itkSetMacro(NumberOfResolutionLevels, unsigned int);
   itkGetConstMacro(NumberOfResolutionLevels, unsigned int);
   /** F on the levels after the first (the smaller of the two is used; F = 0 never freezes). A copied model
@@ -161,8 +161,9 @@ public:
    * the 3D phantoms; Sphere 3D: 5 deformation steps on the finer grid instead of 10). */
   itkSetMacro(RefinedFreezingTemperature, unsigned int);
   itkGetConstMacro(RefinedFreezingTemperature, unsigned int);
-  /** F: deformation steps after which an unchanged boundary element freezes (thesis 4.3.4). Default 6 (the
-   * front crosses a cell in about one step; 6 and 10 gave identical phantom results, 6 is 15% faster). */
+  /** F: deformation steps after which an unchanged boundary element freezes (thesis 4.3.4). Default 3: the
+   * front crosses a cell in about one step, so three unchanged steps show that it has stopped (3, 6 and 10 give
+   * Dice within 0.0002 of each other on every phantom, with one grid or two; 3 is 10-25% faster in 3D). */
   itkSetMacro(FreezingTemperature, unsigned int);
   itkGetConstMacro(FreezingTemperature, unsigned int);
   /** M: the most deformation steps run; the result is reported as not converged when reached. Default 2000. */
@@ -290,9 +291,9 @@ private:
   double                 m_TimeStep{ 0.0 };
   unsigned int           m_StepsPerDeformation{ 4 };
   double                 m_CellSize{ 0.0 };
-  unsigned int           m_NumberOfResolutionLevels{ 2 };
+  unsigned int           m_NumberOfResolutionLevels{ 3 };
   unsigned int           m_RefinedFreezingTemperature{ 2 };
-  unsigned int           m_FreezingTemperature{ 6 };
+  unsigned int           m_FreezingTemperature{ 3 };
   unsigned int           m_MaximumDeformations{ 2000 };
   PropagationMode        m_PropagationMode{ PropagationMode::Expand };
   bool                   m_PreserveTopology{ false };

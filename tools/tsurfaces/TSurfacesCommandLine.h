@@ -58,8 +58,8 @@ struct Options
   double                           edgeSigma{ 0.0 };
   std::optional<double>            intensitySigma;
   unsigned int                     maxDeformations{ 2000 };
-  unsigned int                     freeze{ 6 };
-  unsigned int                     levels{ 2 };
+  unsigned int                     freeze{ 3 };
+  unsigned int                     levels{ 3 };
   unsigned int                     refinedFreeze{ 2 };
   std::string                      topology{ "free" };
   unsigned int                     threads{ 0 };
@@ -72,12 +72,12 @@ UsageText()
   return "usage: tsurfaces segment INPUT -o MESH [--label LABEL_IMAGE] [--report REPORT.json] [--overlay PICTURE.png]\n"
          "  seeds:      --seed X,Y[,Z] (physical, repeatable) [--seed-radius R] | --seed-mask IMAGE | --shrink\n"
          "  intensity:  --mean M --stddev S [--k K] | --estimate-statistics [--k K] | --threshold T\n"
-         "  grid:       --cell-size H (physical; default: the smallest spacing) --levels L (2: coarse-to-fine grids)\n"
+         "  grid:       --cell-size H (physical; default: the smallest spacing) --levels L (3: coarse-to-fine grids)\n"
          "  forces:     --edge-weight P (3) --inflation Q (1) --tension A (0.2) --rigidity B (0.4)\n"
          "              --damping G (1) --time-step DT (0 = automatic) --steps N (4) --edge-sigma S (smallest "
          "spacing)\n"
          "              --intensity-sigma S (smoothing before the intensity test; default: the smallest spacing)\n"
-         "  run:        --max-deformations M (2000) --freeze F (6) --refined-freeze F (2, on the finer levels)\n"
+         "  run:        --max-deformations M (2000) --freeze F (3) --refined-freeze F (2, on the finer levels)\n"
          "              --topology free|preserve --threads T --quiet\n"
          "  MESH by extension: .vtk .obj .off .stl .vtp (2D contours: .vtk .vtp)\n";
 }
