@@ -38,8 +38,9 @@
 namespace tsurfaces
 {
 
-/** Keeps freed memory for reuse and reserves `expectedBytes` of heap in huge pages (capped at 1 GiB, below
- * which the allocator serves requests from the heap rather than from separate mappings). Call once, early. */
+/** Keeps freed memory for reuse and reserves `expectedBytes` of heap in huge pages (at least 64 MiB, at most
+ * 1 GiB, below which the allocator serves requests from the heap rather than from separate mappings). Call
+ * once, early. */
 inline void
 PrepareProcessMemory(std::size_t expectedBytes)
 {
@@ -48,12 +49,11 @@ PrepareProcessMemory(std::size_t expectedBytes)
   mallopt(M_MMAP_THRESHOLD, static_cast<int>(heapLimit));
   mallopt(M_TRIM_THRESHOLD, static_cast<int>(heapLimit));
 #  if defined(MADV_HUGEPAGE)
-  const std::size_t        bytes = std::min(expectedBytes, heapLimit - (std::size_t{ 64 } << 20));
+  // At least 64 MiB: small images pay for page faults too (a 2D slice's first force images took 5 ms, of
+  // which 0.6 ms arithmetic), and untouched reserved memory costs nothing.
   constexpr std::uintptr_t hugePage = std::uintptr_t{ 2 } << 20;
-  if (bytes < 4 * hugePage)
-  {
-    return;
-  }
+  const std::size_t        bytes =
+    std::min(std::max(expectedBytes, std::size_t{ 64 } << 20), heapLimit - (std::size_t{ 64 } << 20));
   // The block is never touched: marking it costs no memory, and once freed it stays at the top of the heap,
   // where the run's allocations then take it.
   void * block = std::malloc(bytes);
