@@ -433,25 +433,37 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::ComputeVelocities(const typ
     const PointType & x = front.Positions[i];
     Stencil           stencil = grid;
     const bool        inside = stencil.Locate(x);
-    double            inflation = inside ? stencil.Scalar(speed->GetBufferPointer()) : -1.0;
+    // Samples an image with the shared stencil, or with one of its own when the image lies on another grid.
+    auto sampleAt = [&](const auto * image, bool fits, auto read) {
+      if (fits)
+      {
+        if (inside)
+        {
+          read(stencil);
+        }
+        return;
+      }
+      Stencil own(image);
+      if (own.Locate(x))
+      {
+        read(own);
+      }
+    };
+    double inflation = inside ? stencil.Scalar(speed->GetBufferPointer()) : -1.0;
     // Near a strong edge the retreat fades with 1 + P, so the edge force can pull a node that crossed the
     // intensity threshold on to the gradient maximum rather than leave it where the threshold falls.
     if (potential != nullptr && inflation < 0.0)
     {
-      Stencil potentialStencil = potentialFits ? stencil : Stencil(potential);
-      if ((potentialFits && inside) || (!potentialFits && potentialStencil.Locate(x)))
-      {
-        inflation *= 1.0 + potentialStencil.Scalar(potential->GetBufferPointer());
-      }
+      sampleAt(potential, potentialFits, [&](const Stencil & located) {
+        inflation *= 1.0 + located.Scalar(potential->GetBufferPointer());
+      });
     }
     VectorType force = front.Normals[i] * (m_InflationWeight * inflation);
     if (edgeForce != nullptr)
     {
-      Stencil forceStencil = forceFits ? stencil : Stencil(edgeForce);
-      if ((forceFits && inside) || (!forceFits && forceStencil.Locate(x)))
-      {
-        force += forceStencil.template Vector<VectorType>(edgeForce->GetBufferPointer()) * m_EdgeWeight;
-      }
+      sampleAt(edgeForce, forceFits, [&](const Stencil & located) {
+        force += located.template Vector<VectorType>(edgeForce->GetBufferPointer()) * m_EdgeWeight;
+      });
     }
     force += InternalForce(front, i);
     velocities[i] = force * inverseDamping;

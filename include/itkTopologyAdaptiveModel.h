@@ -504,6 +504,10 @@ private:
   template <typename TResult, typename TVisit>
   void
   MapSweptElements(TVisit visit, std::vector<std::vector<TResult>> & lists) const;
+  /** Runs visit(i) for i in [0, count), on the threads when count is large; the visits must be independent. */
+  template <typename TVisit>
+  static void
+  ForEachIndexOnThreads(std::size_t count, TVisit visit);
   void
   RecordGridEdgeCrossings();
   void

@@ -677,11 +677,10 @@ TopologyAdaptiveModel<VDimension>::SeedFromCoarserModel(const Self & coarse)
   }
   m_PossiblyUnusedNodes.clear();
   // Step 3: each node where its edge meets the coarse model.
-  for (const NodeIdentifier id : newNodes)
-  {
-    Node & node = m_Nodes[id];
+  ForEachIndexOnThreads(newNodes.size(), [this, &coarse, &newNodes](std::size_t i) {
+    Node & node = m_Nodes[newNodes[i]];
     PlaceNodeOnEdge(node, ParameterFromCoarserModel(coarse, node));
-  }
+  });
   this->Modified();
 }
 
@@ -1227,8 +1226,7 @@ TopologyAdaptiveModel<VDimension>::ComputeFrontNormals()
   // and in Shrink mode the unburned side is the model's inside.
   const double sign =
     static_cast<double>(m_Grid.GetHandedness()) * (m_PropagationMode == PropagationMode::Expand ? 1.0 : -1.0);
-  for (std::size_t i = 0; i < front.NumberOfMovingNodes; ++i)
-  {
+  ForEachIndexOnThreads(front.NumberOfMovingNodes, [&front, sign](std::size_t i) {
     VectorType sum(0.0);
     for (std::uint32_t k = front.ElementOffsets[i]; k < front.ElementOffsets[i + 1]; ++k)
     {
@@ -1249,7 +1247,7 @@ TopologyAdaptiveModel<VDimension>::ComputeFrontNormals()
     }
     const double length = sum.GetNorm();
     front.Normals[i] = (length > 0.0) ? sum * (sign / length) : VectorType(0.0);
-  }
+  });
 }
 
 template <unsigned int VDimension>
@@ -1329,6 +1327,24 @@ TopologyAdaptiveModel<VDimension>::MapSweptElements(TVisit visit, std::vector<st
   {
     MultiThreaderBase::New()->ParallelizeArray(0, chunks, visitChunk, nullptr);
   }
+}
+
+template <unsigned int VDimension>
+template <typename TVisit>
+void
+TopologyAdaptiveModel<VDimension>::ForEachIndexOnThreads(std::size_t count, TVisit visit)
+{
+  // Below a few thousand items the threads cost more than they save.
+  if (count < 4096)
+  {
+    for (std::size_t i = 0; i < count; ++i)
+    {
+      visit(i);
+    }
+    return;
+  }
+  MultiThreaderBase::New()->ParallelizeArray(
+    0, static_cast<SizeValueType>(count), [&visit](SizeValueType i) { visit(static_cast<std::size_t>(i)); }, nullptr);
 }
 
 template <unsigned int VDimension>
@@ -1576,14 +1592,14 @@ TopologyAdaptiveModel<VDimension>::ReattachNodesToEdges(const std::vector<NodeId
     // No crossing on its edge: the node moved back into the model or along it; keep its projection.
     PlaceNodeOnEdge(node, ParameterAlongEdge(node));
   };
-  for (std::size_t i = 0; i < m_Front.NumberOfMovingNodes; ++i)
-  {
+  // Each moving node is placed on its own edge: independent, so on the threads.
+  ForEachIndexOnThreads(m_Front.NumberOfMovingNodes, [this, &reattach](std::size_t i) {
     Node & node = m_Nodes[m_Front.NodeIdentifiers[i]];
     if (node.alive && node.frontIndex == i)
     {
       reattach(node, false);
     }
-  }
+  });
   for (const NodeIdentifier id : newNodes)
   {
     if (m_Nodes[id].alive)
