@@ -22,6 +22,7 @@
 //
 // Usage: TSurfacesEvolveExample OUTPUT_DIRECTORY
 
+#include "itkImageRegionIteratorWithIndex.h"
 #include "itkImageFileWriter.h"
 #include "itkMeshFileWriter.h"
 #include "itkRGBPixel.h"

@@ -19,8 +19,8 @@
 #define itkTopologyAdaptiveModelMesh_h
 
 #include "itkImage.h"
-#include "itkImageRegionIteratorWithIndex.h"
 #include "itkLineCell.h"
+#include "itkMultiThreaderBase.h"
 #include "itkMesh.h"
 #include "itkTopologyAdaptiveModel.h"
 #include "itkTriangleCell.h"
@@ -126,27 +126,95 @@ public:
     return planar;
   }
 
-  /** Fills `labels` (already allocated, any geometry) with the model containing each voxel centre. */
+  /** Fills `labels` (already allocated, any geometry) with the model containing each voxel centre. Rows of
+   * voxels run on the threads. */
   template <typename TLabelImage>
   static void
   Rasterize(const ModelType & model, TLabelImage * labels)
   {
-    using GridType = typename ModelType::GridType;
-    const auto &                              region = labels->GetBufferedRegion();
-    const GridType &                          grid = model.GetGrid();
-    ImageRegionIteratorWithIndex<TLabelImage> it(labels, region);
-    typename ModelType::PointType             point;
-    // When every voxel centre is a grid vertex (the default: cells of one spacing on the image's own grid),
-    // a voxel's label is its vertex's label: nodes never lie on vertices.
-    auto gridPointOf = [&labels, &grid, &point](const typename TLabelImage::IndexType & index) {
+    using GridIndexType = typename ModelType::GridType::GridIndexType;
+    using PixelType = typename TLabelImage::PixelType;
+    const auto &      region = labels->GetBufferedRegion();
+    const auto        start = region.GetIndex();
+    const std::size_t rowLength = region.GetSize(0);
+    const std::size_t rows = rowLength == 0 ? 0 : region.GetNumberOfPixels() / rowLength;
+    PixelType *       buffer = labels->GetBufferPointer();
+    const auto        lattice = VoxelCentresOnVertices(model.GetGrid(), labels);
+    auto              fillRow = [&](SizeValueType row) {
+      typename TLabelImage::IndexType index = start;
+      for (unsigned int axis = 1, rest = static_cast<unsigned int>(row); axis < VDimension; ++axis)
+      {
+        index[axis] += rest % region.GetSize(axis);
+        rest /= static_cast<unsigned int>(region.GetSize(axis));
+      }
+      PixelType * out = buffer + row * rowLength;
+      if (lattice.onVertices)
+      {
+        // A voxel's label is its vertex's label: nodes never lie on vertices.
+        GridIndexType vertex = lattice.first;
+        for (unsigned int axis = 1; axis < VDimension; ++axis)
+        {
+          for (unsigned int g = 0; g < VDimension; ++g)
+          {
+            vertex[g] += lattice.steps[axis][g] * (index[axis] - start[axis]);
+          }
+        }
+        for (std::size_t x = 0; x < rowLength; ++x)
+        {
+          out[x] = static_cast<PixelType>(model.GetGrid().IsInside(vertex) ? model.GetVertexModel(vertex) : 0);
+          for (unsigned int g = 0; g < VDimension; ++g)
+          {
+            vertex[g] += lattice.steps[0][g];
+          }
+        }
+        return;
+      }
+      typename ModelType::PointType point;
+      for (std::size_t x = 0; x < rowLength; ++x)
+      {
+        index[0] = start[0] + static_cast<typename TLabelImage::IndexValueType>(x);
+        labels->TransformIndexToPhysicalPoint(index, point);
+        out[x] = static_cast<PixelType>(model.ModelAtPoint(point));
+      }
+    };
+    if (rows < 64)
+    {
+      for (std::size_t row = 0; row < rows; ++row)
+      {
+        fillRow(row);
+      }
+      return;
+    }
+    MultiThreaderBase::New()->ParallelizeArray(0, static_cast<SizeValueType>(rows), fillRow, nullptr);
+  }
+
+private:
+  /** Whether every voxel centre of an image is a grid vertex (the default: cells of one spacing on the image's
+   * own grid), and then the vertex of the first voxel and the vertex step along each image axis. */
+  struct VertexLattice
+  {
+    bool                                                                onVertices{ true };
+    typename ModelType::GridType::GridIndexType                         first{};
+    std::array<typename ModelType::GridType::GridIndexType, VDimension> steps{};
+  };
+  template <typename TLabelImage>
+  static VertexLattice
+  VoxelCentresOnVertices(const typename ModelType::GridType & grid, const TLabelImage * labels)
+  {
+    VertexLattice                 lattice;
+    typename ModelType::PointType point;
+    auto                          gridPointOf = [&](const typename TLabelImage::IndexType & index) {
       labels->TransformIndexToPhysicalPoint(index, point);
       return grid.PhysicalToGrid(point);
     };
-    const auto                                               start = region.GetIndex();
-    const auto                                               origin = gridPointOf(start);
-    std::array<typename GridType::GridPointType, VDimension> steps{};
-    bool                                                     onVertices = true;
-    auto isWhole = [](double value) { return std::abs(value - std::round(value)) < 1e-6; };
+    auto       isWhole = [](double value) { return std::abs(value - std::round(value)) < 1e-6; };
+    const auto start = labels->GetBufferedRegion().GetIndex();
+    const auto origin = gridPointOf(start);
+    for (unsigned int g = 0; g < VDimension; ++g)
+    {
+      lattice.onVertices = lattice.onVertices && isWhole(origin[g]);
+      lattice.first[g] = std::llround(origin[g]);
+    }
     for (unsigned int axis = 0; axis < VDimension; ++axis)
     {
       auto next = start;
@@ -154,37 +222,13 @@ public:
       const auto moved = gridPointOf(next);
       for (unsigned int g = 0; g < VDimension; ++g)
       {
-        steps[axis][g] = moved[g] - origin[g];
-        onVertices = onVertices && isWhole(origin[g]) && isWhole(steps[axis][g]);
+        lattice.onVertices = lattice.onVertices && isWhole(moved[g] - origin[g]);
+        lattice.steps[axis][g] = std::llround(moved[g] - origin[g]);
       }
     }
-    for (; !it.IsAtEnd(); ++it)
-    {
-      ModelIdentifier label = 0;
-      if (onVertices)
-      {
-        typename GridType::GridIndexType vertex{};
-        for (unsigned int g = 0; g < VDimension; ++g)
-        {
-          double value = origin[g];
-          for (unsigned int axis = 0; axis < VDimension; ++axis)
-          {
-            value += steps[axis][g] * static_cast<double>(it.GetIndex()[axis] - start[axis]);
-          }
-          vertex[g] = static_cast<std::int64_t>(std::llround(value));
-        }
-        label = grid.IsInside(vertex) ? model.GetVertexModel(vertex) : ModelIdentifier{ 0 };
-      }
-      else
-      {
-        labels->TransformIndexToPhysicalPoint(it.GetIndex(), point);
-        label = model.ModelAtPoint(point);
-      }
-      it.Set(static_cast<typename TLabelImage::PixelType>(label));
-    }
+    return lattice;
   }
 
-private:
   /** The mesh point of each node identifier, NoPoint for dead nodes and other models. */
   using PointMap = std::vector<typename MeshType::PointIdentifier>;
   static constexpr typename MeshType::PointIdentifier NoPoint = ~typename MeshType::PointIdentifier{ 0 };

@@ -18,6 +18,7 @@
 
 // The ACD engine in 2D (T-snakes): exact solutions, topology changes, invariants, outputs.
 
+#include "itkImageRegionConstIteratorWithIndex.h"
 #include "itkTopologyAdaptiveModelTestUtilities.h"
 
 #include <random>

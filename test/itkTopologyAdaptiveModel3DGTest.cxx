@@ -18,6 +18,7 @@
 
 // The ACD engine in 3D (T-surfaces): exact solutions, topology changes, invariants, outputs.
 
+#include "itkImageRegionConstIteratorWithIndex.h"
 #include "itkTopologyAdaptiveModelTestUtilities.h"
 
 #include <random>

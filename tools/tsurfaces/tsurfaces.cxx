@@ -31,6 +31,7 @@
 #include "itkImageFileReader.h"
 #include "itkImageIOFactory.h"
 #include "itkImageRegionConstIteratorWithIndex.h"
+#include "itkImageRegionIteratorWithIndex.h"
 #include "itkMultiThreaderBase.h"
 #include "itkTSurfaceEdgePotentialImageFilter.h"
 #include "itkTSurfaceImageToMeshFilter.h"
