@@ -71,12 +71,24 @@ public:
     {
       if (nodes[id].alive && (only == 0 || nodes[id].model == only))
       {
-        pointOfNode[id] = points;
-        mesh->SetPoint(points, model.GetNodePosition(id));
-        mesh->SetPointData(points, static_cast<double>(nodes[id].model));
-        ++points;
+        pointOfNode[id] = points++;
       }
     }
+    // The containers are sized once: growing them point by point cost as much as filling them.
+    auto positions = MeshType::PointsContainer::New();
+    auto pointData = MeshType::PointDataContainer::New();
+    positions->Reserve(points);
+    pointData->Reserve(points);
+    for (typename ModelType::NodeIdentifier id = 0; id < nodes.size(); ++id)
+    {
+      if (pointOfNode[id] != NoPoint)
+      {
+        positions->SetElement(pointOfNode[id], model.GetNodePosition(id));
+        pointData->SetElement(pointOfNode[id], static_cast<double>(nodes[id].model));
+      }
+    }
+    mesh->SetPoints(positions);
+    mesh->SetPointData(pointData);
     // Elements face the unburned side in grid space: flip when physical space is reflected, and in
     // Shrink mode, where the unburned side is the inside.
     const bool flip =
@@ -237,22 +249,33 @@ private:
   AddTriangles(const ModelType & model, ModelIdentifier only, bool flip, const PointMap & pointOfNode, MeshType & mesh)
   {
     using TriangleType = TriangleCell<typename MeshType::CellType>;
+    const auto & elements = model.GetElements();
+    const auto   count =
+      static_cast<std::size_t>(std::count_if(elements.begin(), elements.end(), [only](const auto & element) {
+        return element.alive && (only == 0 || element.model == only);
+      }));
+    auto cells = MeshType::CellsContainer::New();
+    auto cellData = MeshType::CellDataContainer::New();
+    cells->Reserve(count);
+    cellData->Reserve(count);
     typename MeshType::CellIdentifier cellId = 0;
-    for (const auto & element : model.GetElements())
+    for (const auto & element : elements)
     {
       if (!element.alive || (only != 0 && element.model != only))
       {
         continue;
       }
-      typename MeshType::CellAutoPointer cell;
-      cell.TakeOwnership(new TriangleType);
-      cell->SetPointId(0, pointOfNode[element.nodes[0]]);
-      cell->SetPointId(1, pointOfNode[element.nodes[flip ? 2 : 1]]);
-      cell->SetPointId(2, pointOfNode[element.nodes[flip ? 1 : 2]]);
-      mesh.SetCell(cellId, cell);
-      mesh.SetCellData(cellId, static_cast<double>(element.model));
+      auto * triangle = new TriangleType;
+      triangle->SetPointId(0, pointOfNode[element.nodes[0]]);
+      triangle->SetPointId(1, pointOfNode[element.nodes[flip ? 2 : 1]]);
+      triangle->SetPointId(2, pointOfNode[element.nodes[flip ? 1 : 2]]);
+      // The mesh owns its cells: ITK's Mesh deletes them when released.
+      cells->SetElement(cellId, triangle);
+      cellData->SetElement(cellId, static_cast<double>(element.model));
       ++cellId;
     }
+    mesh.SetCells(cells);
+    mesh.SetCellData(cellData);
   }
 
   static void

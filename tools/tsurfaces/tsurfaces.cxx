@@ -587,8 +587,8 @@ main(int argc, char * argv[])
       itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(options.threads);
     }
     const ImageShape shape = ImageShapeOf(options.input);
-    // The input, the force images, two grid levels and the models: about 64 bytes per pixel.
-    PrepareProcessMemory(64 * shape.pixels);
+    // The input, the force images, the grid levels, the models and the outputs: about 128 bytes per pixel.
+    PrepareProcessMemory(128 * shape.pixels);
     const unsigned int dimension = shape.dimension;
     if (dimension == 2)
     {
