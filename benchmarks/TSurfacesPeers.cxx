@@ -55,7 +55,7 @@
 
 #include "TSurfacesJson.h"
 #include "TSurfacesProgram.h"
-#include "TSurfacesProcessMemory.h"
+#include "TSurfacesProcessSetup.h"
 #include "itkBinaryThresholdImageFilter.h"
 #include "itkCurvatureAnisotropicDiffusionImageFilter.h"
 #include "itkGeodesicActiveContourLevelSetImageFilter.h"
@@ -345,6 +345,7 @@ public:
       itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(threads);
       itk::MultiThreaderBase::SetGlobalMaximumNumberOfThreads(threads);
     }
+    tsurfaces::StartThreadPool();
     for (const std::vector<double> & seed : m_Arguments.seeds)
     {
       if (seed.size() != VDimension)

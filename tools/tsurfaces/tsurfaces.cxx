@@ -25,7 +25,7 @@
 #include "TSurfacesCommandLine.h"
 #include "TSurfacesJson.h"
 #include "TSurfacesOutputs.h"
-#include "TSurfacesProcessMemory.h"
+#include "TSurfacesProcessSetup.h"
 
 #include "itkCommand.h"
 #include "itkImageFileReader.h"
@@ -589,6 +589,7 @@ main(int argc, char * argv[])
     const ImageShape shape = ImageShapeOf(options.input);
     // The input, the force images, the grid levels, the models and the outputs: about 128 bytes per pixel.
     PrepareProcessMemory(128 * shape.pixels);
+    StartThreadPool();
     const unsigned int dimension = shape.dimension;
     if (dimension == 2)
     {

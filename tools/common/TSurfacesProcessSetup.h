@@ -15,15 +15,22 @@
  *  limitations under the License.
  *
  *=========================================================================*/
-#ifndef TSurfacesProcessMemory_h
-#define TSurfacesProcessMemory_h
+#ifndef TSurfacesProcessSetup_h
+#define TSurfacesProcessSetup_h
 
 // How the command-line programs (the tool and the benchmark programs, so that every method of the comparison
-// runs under the same allocator) set up their memory. Touching a fresh 4 KiB page costs about 11 us on the
-// virtual machines measured here (0.3 us per 4 KiB inside a 2 MiB huge page), so a 96^3 float image costs
-// 10 ms of page faults before any arithmetic. Two measures, both glibc-specific and harmless elsewhere:
-//  - freed buffers stay in the process and are reused instead of being returned and faulted in again;
-//  - the heap the run is expected to need is reserved once and marked for transparent huge pages.
+// runs alike) set up the process before they time anything.
+//
+// Memory: touching a fresh 4 KiB page costs about 11 us on the virtual machines measured here (0.3 us per
+// 4 KiB inside a 2 MiB huge page), so a 96^3 float image costs 10 ms of page faults before any arithmetic.
+// Freed buffers stay in the process and are reused instead of being returned and faulted in again, and the
+// heap the run is expected to need is reserved once and marked for transparent huge pages (glibc-specific,
+// harmless elsewhere).
+//
+// Threads: ITK starts the threads of its pool inside the first filter that runs on them, which cost a 2D
+// slice's force images 3 ms of their 4; starting them first leaves the timed work to the work.
+
+#include "itkMultiThreaderBase.h"
 
 #include <algorithm>
 #include <cstddef>
@@ -70,6 +77,15 @@ PrepareProcessMemory(std::size_t expectedBytes)
 #else
   (void)expectedBytes;
 #endif
+}
+
+/** Starts the threads of ITK's pool (with the global default number of threads; set it first). */
+inline void
+StartThreadPool()
+{
+  auto threader = itk::MultiThreaderBase::New();
+  threader->ParallelizeArray(
+    0, 4 * static_cast<itk::SizeValueType>(threader->GetMaximumNumberOfThreads()), [](itk::SizeValueType) {}, nullptr);
 }
 
 } // namespace tsurfaces
