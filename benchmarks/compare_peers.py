@@ -3,7 +3,10 @@
 
 Run with Debian's Python (it has numpy, scipy, nibabel and scikit-image):
 
-    /usr/bin/python3 benchmarks/compare_peers.py [--build build] [--cases A,B,...] [--quick]
+    /usr/bin/python3 benchmarks/compare_peers.py [--build build] [--cases A,B,...] [--quick] [--repeat N]
+
+--repeat N runs ours and the ITK peers N times per case and keeps the fastest run (the machine's noise only
+ever slows a run down); scikit-image runs once.
 
 Methods, all seeded alike (the same physical seed points and seed radius R):
 
@@ -485,11 +488,16 @@ def run_case(case, args, paths):
             continue
         try:
             if method == "ours":
-                results[method] = run_ours(case, paths["tool"], rundir, args.threads)
+                run = lambda: run_ours(case, paths["tool"], rundir, args.threads)
             elif method.startswith("itk-"):
-                results[method] = run_itk(case, method, paths["peers"], rundir, args.threads)
+                run = lambda: run_itk(case, method, paths["peers"], rundir, args.threads)
             else:
-                results[method] = run_skimage(case, rundir)
+                run = lambda: run_skimage(case, rundir)
+            # The fastest of --repeat runs: the one least disturbed by the machine (the result is the same).
+            # scikit-image, the slowest by far, runs once.
+            repeats = 1 if method == "skimage-mgac" else args.repeat
+            results[method] = min((run() for _ in range(repeats)), key=lambda record: record["seconds"])
+            results[method]["runs"] = repeats
         except CaseError as error:
             results[method] = {"status": "failed", "reason": str(error)}
         report_progress(case, method, results[method])
@@ -602,7 +610,8 @@ def markdown(cases, meta):
         "# TSurfaces side by side with its peers",
         "",
         f"Machine: {meta['machine']}; {meta['cpus']} CPUs; ITK threads: {meta['threads'] or 'default'}; "
-        f"scikit-image {meta['skimage']}; run {meta['date']}{' (quick)' if meta['quick'] else ''}.",
+        f"scikit-image {meta['skimage']}; run {meta['date']}{' (quick)' if meta['quick'] else ''}; "
+        f"fastest of {meta.get('repeat', 1)} run(s) for ours and the ITK peers, one for scikit-image.",
         "",
         "Seconds: the segmentation alone (no file I/O). ratio = peer seconds / ours. "
         "Topology: 2D components / holes (8/4-connected); 3D components / genus "
@@ -714,8 +723,12 @@ def main():
     parser.add_argument("--methods", default=",".join(METHODS), help="comma-separated subset of " + ",".join(METHODS))
     parser.add_argument("--pictures", action="store_true", help="save a contour picture per case (matplotlib)")
     parser.add_argument("--threads", type=int, default=0, help="threads for ours and ITK (default: their default)")
+    parser.add_argument("--repeat", type=int, default=1,
+                        help="runs of ours and the ITK peers per case, the fastest kept (default: 1)")
     args = parser.parse_args()
     args.methods = [m for m in args.methods.split(",") if m]
+    if args.repeat < 1:
+        parser.error("--repeat must be at least 1")
     unknown = [m for m in args.methods if m not in METHODS]
     if unknown:
         parser.error(f"unknown methods: {', '.join(unknown)}")
@@ -764,6 +777,7 @@ def main():
         "numpy": np.__version__,
         "date": time.strftime("%Y-%m-%d %H:%M:%S"),
         "quick": args.quick,
+        "repeat": args.repeat,
         "wall_seconds": elapsed,
     }
     print_table(done)
