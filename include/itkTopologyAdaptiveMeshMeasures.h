@@ -20,7 +20,8 @@
 
 #include "itkMesh.h"
 
-#include <map>
+#include <algorithm>
+#include <array>
 #include <numeric>
 #include <string>
 #include <vector>
@@ -70,6 +71,55 @@ public:
 
   TopologyAdaptiveMeshMeasures() = delete;
 
+private:
+  using Cell = std::array<std::size_t, VDimension>;
+  using DirectedEdge = std::pair<std::size_t, std::size_t>;
+  /** The directed edges of the cells with the number of cells using each, sorted (flat: the meshes have
+   * hundreds of thousands of edges, and a node-based map made the measures slower than the segmentation). */
+  class DirectedEdges
+  {
+  public:
+    explicit DirectedEdges(std::vector<DirectedEdge> edges)
+    {
+      std::sort(edges.begin(), edges.end());
+      for (const auto & edge : edges)
+      {
+        if (!m_Counts.empty() && m_Counts.back().first == edge)
+        {
+          ++m_Counts.back().second;
+        }
+        else
+        {
+          m_Counts.emplace_back(edge, 1u);
+        }
+      }
+    }
+    auto
+    begin() const
+    {
+      return m_Counts.begin();
+    }
+    auto
+    end() const
+    {
+      return m_Counts.end();
+    }
+    bool
+    Contains(const DirectedEdge & edge) const
+    {
+      const auto found =
+        std::lower_bound(m_Counts.begin(), m_Counts.end(), edge, [](const auto & entry, const DirectedEdge & key) {
+          return entry.first < key;
+        });
+      return found != m_Counts.end() && found->first == edge;
+    }
+
+  private:
+    std::vector<std::pair<DirectedEdge, unsigned int>> m_Counts;
+  };
+  static constexpr unsigned int NoComponent = ~0u;
+
+public:
   static Measures
   Compute(const MeshType * mesh)
   {
@@ -77,30 +127,33 @@ public:
     const std::size_t        numberOfPoints = mesh->GetNumberOfPoints();
     std::vector<std::size_t> parent(numberOfPoints);
     std::iota(parent.begin(), parent.end(), std::size_t{ 0 });
-    std::vector<std::vector<std::size_t>> cells;
+    std::vector<Cell> cells;
+    cells.reserve(mesh->GetNumberOfCells());
     for (auto it = mesh->GetCells()->Begin(); it != mesh->GetCells()->End(); ++it)
     {
-      const auto *             cell = it.Value();
-      std::vector<std::size_t> ids(cell->PointIdsBegin(), cell->PointIdsEnd());
-      if (ids.size() != VDimension)
+      const auto *      cell = it.Value();
+      const std::size_t size = static_cast<std::size_t>(cell->PointIdsEnd() - cell->PointIdsBegin());
+      if (size != VDimension)
       {
-        result.problem = "a cell with " + std::to_string(ids.size()) + " points";
+        result.problem = "a cell with " + std::to_string(size) + " points";
         return result;
       }
+      Cell ids{};
+      std::copy(cell->PointIdsBegin(), cell->PointIdsEnd(), ids.begin());
       for (std::size_t k = 1; k < ids.size(); ++k)
       {
         Unite(parent, ids[0], ids[k]);
       }
-      cells.push_back(std::move(ids));
+      cells.push_back(ids);
     }
     std::vector<PointType> points(numberOfPoints);
     for (std::size_t i = 0; i < numberOfPoints; ++i)
     {
       points[i] = mesh->GetPoint(i);
     }
-    // Components over the points used by cells.
-    std::map<std::size_t, unsigned int> componentOfRoot;
-    std::vector<bool>                   used(numberOfPoints, false);
+    // Components over the points used by cells, numbered in the order of their first point.
+    std::vector<unsigned int> componentOfRoot(numberOfPoints, NoComponent);
+    std::vector<bool>         used(numberOfPoints, false);
     for (const auto & cell : cells)
     {
       for (const auto id : cell)
@@ -110,16 +163,15 @@ public:
     }
     for (std::size_t i = 0; i < numberOfPoints; ++i)
     {
-      if (used[i] && componentOfRoot.count(Find(parent, i)) == 0)
+      if (used[i] && componentOfRoot[Find(parent, i)] == NoComponent)
       {
-        const auto next = static_cast<unsigned int>(componentOfRoot.size());
-        componentOfRoot[Find(parent, i)] = next;
+        componentOfRoot[Find(parent, i)] = result.components++;
       }
     }
-    result.components = static_cast<unsigned int>(componentOfRoot.size());
     result.componentMeasures.assign(result.components, 0.0);
 
-    std::map<std::pair<std::size_t, std::size_t>, unsigned int> directedEdges;
+    std::vector<DirectedEdge> edges;
+    edges.reserve(cells.size() * (VDimension == 3 ? 3 : 1));
     for (const auto & cell : cells)
     {
       const unsigned int component = componentOfRoot[Find(parent, cell[0])];
@@ -127,7 +179,7 @@ public:
       {
         if (VDimension == 3 || k == 0)
         {
-          ++directedEdges[{ cell[k], cell[(k + 1) % cell.size()] }];
+          edges.emplace_back(cell[k], cell[(k + 1) % cell.size()]);
         }
       }
       if constexpr (VDimension == 2)
@@ -147,6 +199,7 @@ public:
         result.boundaryMeasure += 0.5 * normal.GetNorm();
       }
     }
+    const DirectedEdges directedEdges(std::move(edges));
     result.measure = std::accumulate(result.componentMeasures.begin(), result.componentMeasures.end(), 0.0);
     CheckClosedAndOriented(result, cells, directedEdges, numberOfPoints, used);
     if constexpr (VDimension == 2)
@@ -186,11 +239,11 @@ private:
   }
 
   static void
-  CheckClosedAndOriented(Measures &                                                          result,
-                         const std::vector<std::vector<std::size_t>> &                       cells,
-                         const std::map<std::pair<std::size_t, std::size_t>, unsigned int> & directedEdges,
-                         std::size_t                                                         numberOfPoints,
-                         const std::vector<bool> &                                           used)
+  CheckClosedAndOriented(Measures &                result,
+                         const std::vector<Cell> & cells,
+                         const DirectedEdges &     directedEdges,
+                         std::size_t               numberOfPoints,
+                         const std::vector<bool> & used)
   {
     result.closed = true;
     result.oriented = true;
@@ -233,8 +286,7 @@ private:
           result.problem = "a directed edge is used " + std::to_string(edge.second) + " times";
           return;
         }
-        const auto reverse = directedEdges.find({ edge.first.second, edge.first.first });
-        if (reverse == directedEdges.end())
+        if (!directedEdges.Contains({ edge.first.second, edge.first.first }))
         {
           // An open boundary, or a neighbour of the opposite orientation.
           result.closed = false;
@@ -247,12 +299,12 @@ private:
   }
 
   static void
-  ComputeEulerAndGenus(Measures &                                                          result,
-                       const std::vector<std::vector<std::size_t>> &                       cells,
-                       const std::map<std::pair<std::size_t, std::size_t>, unsigned int> & directedEdges,
-                       const std::vector<bool> &                                           used,
-                       std::vector<std::size_t> &                                          parent,
-                       std::map<std::size_t, unsigned int> &                               componentOfRoot)
+  ComputeEulerAndGenus(Measures &                        result,
+                       const std::vector<Cell> &         cells,
+                       const DirectedEdges &             directedEdges,
+                       const std::vector<bool> &         used,
+                       std::vector<std::size_t> &        parent,
+                       const std::vector<unsigned int> & componentOfRoot)
   {
     std::vector<long> euler(result.components, 0);
     for (std::size_t i = 0; i < used.size(); ++i)
@@ -264,7 +316,7 @@ private:
     }
     for (const auto & edge : directedEdges)
     {
-      if (edge.first.first < edge.first.second || directedEdges.count({ edge.first.second, edge.first.first }) == 0)
+      if (edge.first.first < edge.first.second || !directedEdges.Contains({ edge.first.second, edge.first.first }))
       {
         --euler[componentOfRoot[Find(parent, edge.first.first)]];
       }
@@ -282,38 +334,64 @@ private:
 
   /** The triangles around each node, linked through their shared edges, form one cycle (no pinch). */
   static bool
-  FansAreSingle(const std::vector<std::vector<std::size_t>> & cells, std::size_t numberOfPoints, Measures & result)
+  FansAreSingle(const std::vector<Cell> & cells, std::size_t numberOfPoints, Measures & result)
   {
-    // For node v and triangle (v, a, b) in cyclic order, a -> b is a step around v's fan.
-    std::vector<std::map<std::size_t, std::size_t>> fan(numberOfPoints);
+    // For node v and triangle (v, a, b) in cyclic order, a -> b is a step around v's fan. The steps of all
+    // nodes are kept in one array, node by node; a repeated a keeps its last b, as a map assignment would.
+    std::vector<std::size_t> first(numberOfPoints + 1, 0);
+    for (const auto & cell : cells)
+    {
+      for (const auto id : cell)
+      {
+        ++first[id + 1];
+      }
+    }
+    std::partial_sum(first.begin(), first.end(), first.begin());
+    std::vector<DirectedEdge> steps(first.back());
+    std::vector<std::size_t>  filled(first.begin(), first.end() - 1);
     for (const auto & cell : cells)
     {
       for (unsigned int k = 0; k < 3; ++k)
       {
-        fan[cell[k]][cell[(k + 1) % 3]] = cell[(k + 2) % 3];
+        steps[filled[cell[k]]++] = { cell[(k + 1) % 3], cell[(k + 2) % 3] };
       }
     }
     for (std::size_t v = 0; v < numberOfPoints; ++v)
     {
-      if (fan[v].empty())
+      const auto begin = steps.begin() + static_cast<std::ptrdiff_t>(first[v]);
+      auto       end = steps.begin() + static_cast<std::ptrdiff_t>(first[v + 1]);
+      if (begin == end)
       {
         continue;
       }
-      const std::size_t start = fan[v].begin()->first;
+      std::stable_sort(begin, end, [](const DirectedEdge & x, const DirectedEdge & y) { return x.first < y.first; });
+      // Of equal keys the last (stably sorted: the latest cell) stays.
+      auto kept = begin;
+      for (auto it = begin; it != end; ++it)
+      {
+        if (it + 1 == end || (it + 1)->first != it->first)
+        {
+          *kept++ = *it;
+        }
+      }
+      end = kept;
+      const auto        size = static_cast<std::size_t>(end - begin);
+      const std::size_t start = begin->first;
       std::size_t       current = start;
-      std::size_t       steps = 0;
+      std::size_t       walked = 0;
       do
       {
-        const auto next = fan[v].find(current);
-        if (next == fan[v].end())
+        const auto next = std::lower_bound(
+          begin, end, current, [](const DirectedEdge & entry, std::size_t key) { return entry.first < key; });
+        if (next == end || next->first != current)
         {
           result.problem = "the fan around node " + std::to_string(v) + " is open";
           return false;
         }
         current = next->second;
-        ++steps;
-      } while (current != start && steps <= fan[v].size());
-      if (steps != fan[v].size())
+        ++walked;
+      } while (current != start && walked <= size);
+      if (walked != size)
       {
         result.problem = "node " + std::to_string(v) + " joins " + "several fans (a pinch)";
         return false;

@@ -372,3 +372,79 @@ TEST(TopologyAdaptiveModel3D, CoarseTorusCopiesExactlyOntoTheRefinedGrid)
     ASSERT_TRUE(InvariantsHold(*fine)) << "step " << step;
   }
 }
+
+namespace
+{
+using SurfaceMeasures = itk::TopologyAdaptiveMeshMeasures<3>;
+
+/** A triangle mesh from points and (a, b, c) index triples. */
+SurfaceMeasures::MeshType::Pointer
+TriangleMesh(const std::vector<std::array<double, 3>> &      points,
+             const std::vector<std::array<std::size_t, 3>> & triangles)
+{
+  auto mesh = SurfaceMeasures::MeshType::New();
+  for (std::size_t i = 0; i < points.size(); ++i)
+  {
+    mesh->SetPoint(i, SurfaceMeasures::MeshType::PointType(points[i].data()));
+  }
+  for (std::size_t t = 0; t < triangles.size(); ++t)
+  {
+    SurfaceMeasures::MeshType::CellAutoPointer cell;
+    cell.TakeOwnership(new itk::TriangleCell<SurfaceMeasures::MeshType::CellType>);
+    for (unsigned int k = 0; k < 3; ++k)
+    {
+      cell->SetPointId(k, triangles[t][k]);
+    }
+    mesh->SetCell(t, cell);
+  }
+  return mesh;
+}
+
+// The unit tetrahedron with outward faces, and a copy of it shifted by `offset` sharing `shared` with it.
+const std::vector<std::array<double, 3>>      TetrahedronPoints{ { 0, 0, 0 }, { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } };
+const std::vector<std::array<std::size_t, 3>> TetrahedronFaces{ { 0, 2, 1 }, { 0, 1, 3 }, { 0, 3, 2 }, { 1, 2, 3 } };
+} // namespace
+
+TEST(TopologyAdaptiveMeshMeasures3D, ClosedOrientedTetrahedronHasEulerCharacteristicTwoAndVolumeOneSixth)
+{
+  const auto measures = SurfaceMeasures::Compute(TriangleMesh(TetrahedronPoints, TetrahedronFaces));
+  EXPECT_TRUE(measures.closed && measures.manifold && measures.oriented) << measures.problem;
+  EXPECT_EQ(measures.components, 1u);
+  EXPECT_EQ(measures.eulerCharacteristic, 2);
+  EXPECT_EQ(measures.holes, 0u);
+  EXPECT_NEAR(measures.measure, 1.0 / 6.0, 1e-12);
+  EXPECT_NEAR(measures.boundaryMeasure, 1.5 + std::sqrt(3.0) / 2.0, 1e-12);
+}
+
+TEST(TopologyAdaptiveMeshMeasures3D, MissingFlippedAndPinchedSurfacesAreReported)
+{
+  auto open = TetrahedronFaces;
+  open.pop_back();
+  const auto missing = SurfaceMeasures::Compute(TriangleMesh(TetrahedronPoints, open));
+  EXPECT_FALSE(missing.closed);
+  EXPECT_FALSE(missing.problem.empty());
+
+  auto flipped = TetrahedronFaces;
+  std::swap(flipped[3][1], flipped[3][2]);
+  const auto inconsistent = SurfaceMeasures::Compute(TriangleMesh(TetrahedronPoints, flipped));
+  EXPECT_FALSE(inconsistent.closed && inconsistent.oriented);
+
+  // Two tetrahedra touching at one vertex: every edge has its two halves, but that vertex has two fans.
+  auto points = TetrahedronPoints;
+  for (const auto & point : std::vector<std::array<double, 3>>{ { -1, 0, 0 }, { 0, -1, 0 }, { 0, 0, -1 } })
+  {
+    points.push_back(point);
+  }
+  auto faces = TetrahedronFaces;
+  for (const auto & face :
+       std::vector<std::array<std::size_t, 3>>{ { 0, 4, 5 }, { 0, 6, 4 }, { 0, 5, 6 }, { 4, 6, 5 } })
+  {
+    faces.push_back(face);
+  }
+  const auto pinched = SurfaceMeasures::Compute(TriangleMesh(points, faces));
+  EXPECT_TRUE(pinched.closed && pinched.oriented) << pinched.problem;
+  EXPECT_FALSE(pinched.manifold);
+  EXPECT_NE(pinched.problem.find("several fans"), std::string::npos) << pinched.problem;
+  EXPECT_EQ(pinched.components, 1u);
+  EXPECT_EQ(pinched.eulerCharacteristic, 3); // 7 vertices - 12 edges + 8 faces
+}
