@@ -26,9 +26,11 @@
 #include "itkMeshFileWriter.h"
 #include "itkRGBPixel.h"
 
+#include <charconv>
 #include <cstdio>
 #include <fstream>
 #include <string>
+#include <type_traits>
 #include <unistd.h>
 #include <vector>
 
@@ -195,43 +197,77 @@ WriteVtp(const SurfaceMesh * mesh, const std::string & path)
 inline void
 WriteVtkLegacy(const SurfaceMesh * mesh, const std::string & path)
 {
-  std::ofstream out(path);
-  const bool    lines = mesh->GetNumberOfCells() > 0 && mesh->GetCells()->Begin().Value()->GetNumberOfPoints() == 2;
-  const auto    points = mesh->GetNumberOfPoints();
-  const auto    cells = mesh->GetNumberOfCells();
+  const bool lines = mesh->GetNumberOfCells() > 0 && mesh->GetCells()->Begin().Value()->GetNumberOfPoints() == 2;
+  const auto points = mesh->GetNumberOfPoints();
+  const auto cells = mesh->GetNumberOfCells();
   const unsigned int perCell = lines ? 2 : 3;
-  out << "# vtk DataFile Version 3.0\ntsurfaces " << (lines ? "T-snake contours" : "T-surface")
-      << "\nASCII\nDATASET POLYDATA\nPOINTS " << points << " double\n";
-  out.precision(12);
+  // The text is formatted into one buffer (as an ostream with precision 12 would write it, several times faster).
+  std::string text;
+  text.reserve(64 * points + 24 * cells + 256);
+  auto number = [&text](auto value) {
+    char                 buffer[32];
+    std::to_chars_result written;
+    if constexpr (std::is_floating_point_v<decltype(value)>)
+    {
+      written = std::to_chars(buffer, buffer + sizeof(buffer), value, std::chars_format::general, 12);
+    }
+    else
+    {
+      written = std::to_chars(buffer, buffer + sizeof(buffer), value);
+    }
+    text.append(buffer, written.ptr);
+  };
+  text += "# vtk DataFile Version 3.0\ntsurfaces ";
+  text += lines ? "T-snake contours" : "T-surface";
+  text += "\nASCII\nDATASET POLYDATA\nPOINTS ";
+  number(points);
+  text += " double\n";
   for (std::size_t i = 0; i < points; ++i)
   {
     const auto p = mesh->GetPoint(i);
-    out << p[0] << " " << p[1] << " " << p[2] << "\n";
+    for (unsigned int axis = 0; axis < 3; ++axis)
+    {
+      number(p[axis]);
+      text += axis < 2 ? ' ' : '\n';
+    }
   }
-  out << (lines ? "LINES " : "POLYGONS ") << cells << " " << cells * (perCell + 1) << "\n";
+  text += lines ? "LINES " : "POLYGONS ";
+  number(cells);
+  text += ' ';
+  number(cells * (perCell + 1));
+  text += '\n';
   for (auto it = mesh->GetCells()->Begin(); it != mesh->GetCells()->End(); ++it)
   {
-    out << perCell;
+    number(perCell);
     for (auto id = it.Value()->PointIdsBegin(); id != it.Value()->PointIdsEnd(); ++id)
     {
-      out << " " << *id;
+      text += ' ';
+      number(*id);
     }
-    out << "\n";
+    text += '\n';
   }
-  out << "POINT_DATA " << points << "\nSCALARS model double 1\nLOOKUP_TABLE default\n";
-  for (std::size_t i = 0; i < points; ++i)
-  {
+  auto scalars = [&](const char * heading, std::size_t count, auto valueOf) {
+    text += heading;
+    number(count);
+    text += "\nSCALARS model double 1\nLOOKUP_TABLE default\n";
+    for (std::size_t i = 0; i < count; ++i)
+    {
+      number(valueOf(i));
+      text += '\n';
+    }
+  };
+  scalars("POINT_DATA ", points, [mesh](std::size_t i) {
     double value = 0.0;
     mesh->GetPointData(i, &value);
-    out << value << "\n";
-  }
-  out << "CELL_DATA " << cells << "\nSCALARS model double 1\nLOOKUP_TABLE default\n";
-  for (std::size_t i = 0; i < cells; ++i)
-  {
+    return value;
+  });
+  scalars("CELL_DATA ", cells, [mesh](std::size_t i) {
     double value = 0.0;
     mesh->GetCellData(i, &value);
-    out << value << "\n";
-  }
+    return value;
+  });
+  std::ofstream out(path, std::ios::binary);
+  out.write(text.data(), static_cast<std::streamsize>(text.size()));
   if (!out)
   {
     throw std::runtime_error("cannot write " + path);
