@@ -18,13 +18,10 @@
 #ifndef itkTSurfaceEdgePotentialImageFilter_hxx
 #define itkTSurfaceEdgePotentialImageFilter_hxx
 
-#include "itkImageRegionConstIterator.h"
-#include "itkImageRegionIterator.h"
 #include "itkMultiThreaderBase.h"
 #include "itkTSurfaceSeparableGaussian.h"
 
 #include <array>
-
 #include <cmath>
 
 namespace itk

@@ -29,7 +29,6 @@
 namespace itk
 {
 
-
 template <typename TSpeedImage, typename TForceImage>
 TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::TSurfaceImageToMeshFilter()
 {
@@ -287,7 +286,9 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SeedCoarsestLevel(unsigned 
       }
     }
     catch (const ExceptionObject &)
-    {}
+    {
+      // The next finer level is tried.
+    }
   }
   auto model = CreateModel(0);
   SeedModel(*model);
@@ -323,15 +324,15 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::CheckSeedIsAccepted(const M
   {
     itkExceptionMacro("the model vanished: the seed covers no part of the image");
   }
-  const SpeedImageType * speed = SpeedImage();
-  const auto &           nodes = model.GetNodes();
+  const SpeedImageType *                speed = SpeedImage();
+  const auto &                          nodes = model.GetNodes();
+  TSurfaceLinearStencil<ImageDimension> stencil(speed);
   for (typename ModelType::NodeIdentifier id = 0; id < nodes.size(); ++id)
   {
     if (!nodes[id].alive)
     {
       continue;
     }
-    TSurfaceLinearStencil<ImageDimension> stencil(speed);
     const double value = stencil.Locate(model.GetNodePosition(id)) ? stencil.Scalar(speed->GetBufferPointer()) : -1.0;
     // In Expand mode a seed node with F > 0 will grow; in Shrink mode one with F < 0 will shrink.
     if ((m_PropagationMode == PropagationMode::Expand) == (value > 0.0))

@@ -201,19 +201,13 @@ public:
              FloatImageType *       first,
              FloatImageType *       second)
   {
-    FloatImageType * result = ConvolveAllAxes(image, sigma, axis, first, second);
-    const float      scale = static_cast<float>(1.0 / image->GetSpacing()[axis]);
-    float *          buffer = result->GetBufferPointer();
-    for (std::size_t i = 0, count = result->GetBufferedRegion().GetNumberOfPixels(); i < count; ++i)
-    {
-      buffer[i] *= scale;
-    }
-    return result;
+    return ConvolveAllAxes(image, sigma, axis, first, second);
   }
 
 private:
-  /** G_sigma along every axis, its derivative along `derivativeAxis` (none when it is VDimension), passing
-   * between the two work images; returns the one holding the result. */
+  /** G_sigma along every axis, its derivative along `derivativeAxis` (none when it is VDimension) per physical
+   * length (the kernel carries the 1 / spacing), passing between the two work images; returns the one holding
+   * the result. */
   static FloatImageType *
   ConvolveAllAxes(const FloatImageType * image,
                   double                 sigma,
@@ -225,7 +219,16 @@ private:
     FloatImageType *       to = first;
     for (unsigned int axis = 0; axis < VDimension; ++axis)
     {
-      ConvolveAlongAxis(from, to, axis, Kernel(sigma / image->GetSpacing()[axis], axis == derivativeAxis ? 1 : 0));
+      const double        spacing = image->GetSpacing()[axis];
+      std::vector<double> kernel = Kernel(sigma / spacing, axis == derivativeAxis ? 1 : 0);
+      if (axis == derivativeAxis)
+      {
+        for (double & tap : kernel)
+        {
+          tap /= spacing;
+        }
+      }
+      ConvolveAlongAxis(from, to, axis, kernel);
       from = to;
       to = (to == first) ? second : first;
     }

@@ -504,6 +504,8 @@ private:
   template <typename TResult, typename TVisit>
   void
   MapSweptElements(TVisit visit, std::vector<std::vector<TResult>> & lists) const;
+  /** Below this many elements or nodes the threads cost more than they save. */
+  static constexpr std::size_t MinimumItemsForThreads = 4096;
   /** Runs visit(i) for i in [0, count), on the threads when count is large; the visits must be independent. */
   template <typename TVisit>
   static void

@@ -497,17 +497,16 @@ TopologyAdaptiveModel<VDimension>::ParameterFromCoarserModel(const Self & coarse
   };
   // The coarse vertices spanned by the edge: its ends are coarse vertices or midpoints of coarse edges.
   // At most four (two midpoints of opposite edges of a tetrahedron); no allocation per node.
-  std::array<GridIndexType, 4> spannedVertices{};
+  std::array<GridIndexType, 4> spanned{};
   std::size_t                  spannedCount = 0;
   for (const GridIndexType & end : { inside, outside })
   {
     const auto [lower, upper] = CoarseEdgeOf(end);
     for (const GridIndexType & vertex : { lower, upper })
     {
-      if (std::find(spannedVertices.begin(), spannedVertices.begin() + spannedCount, vertex) ==
-          spannedVertices.begin() + spannedCount)
+      if (std::find(spanned.begin(), spanned.begin() + spannedCount, vertex) == spanned.begin() + spannedCount)
       {
-        spannedVertices[spannedCount++] = vertex;
+        spanned[spannedCount++] = vertex;
       }
     }
   }
@@ -517,7 +516,6 @@ TopologyAdaptiveModel<VDimension>::ParameterFromCoarserModel(const Self & coarse
                                                            : ModelIdentifier{ 0 };
   };
   GridPointType position{};
-  const auto &  spanned = spannedVertices;
   if (spannedCount == 2)
   {
     // Half a coarse edge: the coarse node itself.
@@ -1307,7 +1305,7 @@ TopologyAdaptiveModel<VDimension>::MapSweptElements(TVisit visit, std::vector<st
   // Elements are independent: chunks of them run on the threads, each into its own list, and the caller
   // merges the lists in chunk order, so the result does not depend on the number of threads.
   const std::size_t count = m_SweptElements.size();
-  const std::size_t chunks = count < 4096 ? 1 : 64;
+  const std::size_t chunks = count < MinimumItemsForThreads ? 1 : 64;
   lists.resize(std::max(lists.size(), chunks));
   for (auto & list : lists)
   {
@@ -1334,8 +1332,7 @@ template <typename TVisit>
 void
 TopologyAdaptiveModel<VDimension>::ForEachIndexOnThreads(std::size_t count, TVisit visit)
 {
-  // Below a few thousand items the threads cost more than they save.
-  if (count < 4096)
+  if (count < MinimumItemsForThreads)
   {
     for (std::size_t i = 0; i < count; ++i)
     {

@@ -181,7 +181,7 @@ Segment(const Phantom<D> & phantom,
         double             noise,
         bool               preserveTopology = false,
         bool               shrink = false,
-        unsigned int       levels = 2)
+        unsigned int       levels = 0)
 {
   const auto pipeline = MakePipeline<D>(phantom, noise);
   const auto evolution = pipeline.evolution;
@@ -194,7 +194,10 @@ Segment(const Phantom<D> & phantom,
     evolution->SetSeedMask(ErodedSeed<D>(phantom.truth, 3));
   }
   evolution->SetPreserveTopology(preserveTopology);
-  evolution->SetNumberOfResolutionLevels(levels);
+  if (levels > 0) // else the filter's default
+  {
+    evolution->SetNumberOfResolutionLevels(levels);
+  }
   evolution->Update();
   Segmented<D> result;
   result.labels = evolution->GetLabelImage();

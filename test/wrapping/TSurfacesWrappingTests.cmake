@@ -86,7 +86,8 @@ function(tsurfaces_add_wrapping_tests)
     string(REPLACE "\\" "/" reason "${reason}")
     string(REPLACE "\"" "'" reason "${reason}")
     file(MAKE_DIRECTORY "${generated_dir}")
-    # Only the #error matters; the placeholder declarations keep the compiler from adding unrelated errors.
+    # Only the #error line matters; the definitions written after it give the test source every name it uses,
+    # so the compiler reports that one line and no errors about missing names.
     file(WRITE "${generated}"
       "#error \"wrapping/*.wrap: ${reason} (GenerateWrapInstantiations.cmake)\"\n"
       "namespace tsurfaces_wrapping\n{\n"

@@ -45,11 +45,12 @@
 namespace tsurfaces
 {
 
-/** Keeps freed memory for reuse and reserves `expectedBytes` of heap in huge pages (at least 64 MiB, at most
- * 1 GiB, below which the allocator serves requests from the heap rather than from separate mappings). Call
- * once, early. */
+/** Keeps freed memory for reuse and reserves the heap a run on an image of `pixels` pixels is expected to need
+ * in huge pages: about 128 bytes per pixel (the input, the force images, the grid levels, the models and the
+ * outputs; the Sphere 3D run needed more than 64), at least 64 MiB, at most 1 GiB, below which the allocator
+ * serves requests from the heap rather than from separate mappings. Call once, early. */
 inline void
-PrepareProcessMemory(std::size_t expectedBytes)
+PrepareProcessMemory(std::size_t pixels)
 {
 #if defined(__GLIBC__)
   constexpr std::size_t heapLimit = std::size_t{ 1 } << 30;
@@ -60,7 +61,7 @@ PrepareProcessMemory(std::size_t expectedBytes)
   // which 0.6 ms arithmetic), and untouched reserved memory costs nothing.
   constexpr std::uintptr_t hugePage = std::uintptr_t{ 2 } << 20;
   const std::size_t        bytes =
-    std::min(std::max(expectedBytes, std::size_t{ 64 } << 20), heapLimit - (std::size_t{ 64 } << 20));
+    std::min(std::max(128 * pixels, std::size_t{ 64 } << 20), heapLimit - (std::size_t{ 64 } << 20));
   // The block is never touched: marking it costs no memory, and once freed it stays at the top of the heap,
   // where the run's allocations then take it.
   void * block = std::malloc(bytes);
@@ -75,7 +76,7 @@ PrepareProcessMemory(std::size_t expectedBytes)
   std::free(block);
 #  endif
 #else
-  (void)expectedBytes;
+  (void)pixels;
 #endif
 }
 

@@ -32,7 +32,6 @@
 namespace tsurfaces
 {
 
-
 struct Options
 {
   std::string                      input;

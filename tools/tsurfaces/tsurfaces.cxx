@@ -587,8 +587,7 @@ main(int argc, char * argv[])
       itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(options.threads);
     }
     const ImageShape shape = ImageShapeOf(options.input);
-    // The input, the force images, the grid levels, the models and the outputs: about 128 bytes per pixel.
-    PrepareProcessMemory(128 * shape.pixels);
+    PrepareProcessMemory(shape.pixels);
     StartThreadPool();
     const unsigned int dimension = shape.dimension;
     if (dimension == 2)
