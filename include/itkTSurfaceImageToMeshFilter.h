@@ -151,14 +151,16 @@ public:
   /** L: number of grid resolutions (thesis 5.1.3, 6.2.2, and the speed-up of section 7's conclusion). The
    * model first evolves on a grid of cell 2^(L-1) CellSize, and each finer grid starts from the coarser
    * result, copied exactly (the finer grid keeps the coarse nodes), and evolves on to equilibrium; the
-   * output is on the CellSize grid. Seeds too small for a coarse grid start on the finest grid that holds
-   * them. Topology preservation runs on one grid. Range [1, 8]; default 3 (see the README's figures). */
+   * output is on the CellSize grid. A seed ball that holds no vertex of a coarse grid reaches on to the
+   * nearest one when every vertex it then holds grows (F > 0); otherwise the seed starts on the finest grid
+   * that holds it. Topology preservation runs on one grid. Range [1, 8]; default 3 (see the README's figures). */
   itkSetMacro(NumberOfResolutionLevels, unsigned int);
   itkGetConstMacro(NumberOfResolutionLevels, unsigned int);
   /** F on the levels after the first (the smaller of the two is used; F = 0 never freezes). A copied model
-   * starts at the coarser equilibrium, so two unchanged steps show that an element has stopped; where the
-   * model still moves it burns vertices, which resets the temperature. Default 2 (Dice within 0.0003 of 6 on
-   * the 3D phantoms; Sphere 3D: 5 deformation steps on the finer grid instead of 10). */
+   * starts at the coarser equilibrium, so one unchanged step shows that an element has stopped; where the
+   * model still moves it burns vertices, which resets the temperature. Default 1 (against 2: Dice within 0.0005
+   * on the phantoms but the branching tubes, 0.879 against 0.883; Sphere 3D: 2 deformation steps on the finest
+   * grid instead of 5, 15-35% less time on the 3D phantoms). */
   itkSetMacro(RefinedFreezingTemperature, unsigned int);
   itkGetConstMacro(RefinedFreezingTemperature, unsigned int);
   /** F: deformation steps after which an unchanged boundary element freezes (thesis 4.3.4). Default 3: the
@@ -250,11 +252,15 @@ private:
   /** A model on the grid of level `level` (cell 2^level times the finest). */
   typename ModelType::Pointer
   CreateModel(unsigned int level) const;
+  /** Seeds the model from the mask, the enclosing domain or the seed balls of radii `seedRadii`. */
   void
-  SeedModel(ModelType & model) const;
-  /** Whether every seed ball holds a free vertex of the model's grid. */
+  SeedModel(ModelType & model, const std::vector<double> & seedRadii) const;
+  /** The seed radius, or twice the finest cell when it is 0. */
+  double
+  RequestedSeedRadius() const;
+  /** Whether the seeds fit the model's grid, and the radius of each seed ball on it (in `seedRadii`). */
   bool
-  SeedsFitGrid(const ModelType & model) const;
+  SeedsFitGrid(const ModelType & model, std::vector<double> & seedRadii) const;
   /** The seeded model on the coarsest level whose grid the seeds fit and accept; sets `level`. */
   typename ModelType::Pointer
   SeedCoarsestLevel(unsigned int & level) const;
@@ -292,7 +298,7 @@ private:
   unsigned int           m_StepsPerDeformation{ 4 };
   double                 m_CellSize{ 0.0 };
   unsigned int           m_NumberOfResolutionLevels{ 3 };
-  unsigned int           m_RefinedFreezingTemperature{ 2 };
+  unsigned int           m_RefinedFreezingTemperature{ 1 };
   unsigned int           m_FreezingTemperature{ 3 };
   unsigned int           m_MaximumDeformations{ 2000 };
   PropagationMode        m_PropagationMode{ PropagationMode::Expand };

@@ -215,8 +215,16 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::CreateModel(unsigned int le
 }
 
 template <typename TSpeedImage, typename TForceImage>
+double
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::RequestedSeedRadius() const
+{
+  return m_SeedRadius > 0.0 ? m_SeedRadius : 2.0 * FinestCellSize();
+}
+
+template <typename TSpeedImage, typename TForceImage>
 void
-TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SeedModel(ModelType & model) const
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SeedModel(ModelType &                 model,
+                                                               const std::vector<double> & seedRadii) const
 {
   const LabelImageType * mask = this->GetSeedMask();
   if (mask != nullptr)
@@ -233,34 +241,69 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SeedModel(ModelType & model
   {
     itkExceptionMacro("no seed: give seed points or a seed mask");
   }
-  const double radius = m_SeedRadius > 0.0 ? m_SeedRadius : 2.0 * FinestCellSize();
-  model.SeedFromSpheres(m_SeedPoints, std::vector<double>(m_SeedPoints.size(), radius));
+  model.SeedFromSpheres(m_SeedPoints, seedRadii);
 }
 
 template <typename TSpeedImage, typename TForceImage>
 bool
-TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SeedsFitGrid(const ModelType & model) const
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SeedsFitGrid(const ModelType &     model,
+                                                                  std::vector<double> & seedRadii) const
 {
+  const double radius = RequestedSeedRadius();
+  seedRadii.assign(m_SeedPoints.size(), radius);
   if (this->GetSeedMask() != nullptr || m_PropagationMode == PropagationMode::Shrink)
   {
     return true; // a mask's small pieces are added back on the finer levels; the domain fits every grid
   }
-  const auto & grid = model.GetGrid();
-  const double radius = m_SeedRadius > 0.0 ? m_SeedRadius : 2.0 * FinestCellSize();
-  for (const PointType & seed : m_SeedPoints)
+  using GridType = typename ModelType::GridType;
+  const GridType &                      grid = model.GetGrid();
+  const double                          cell = grid.GetCellSize()[0];
+  const SpeedImageType *                speed = SpeedImage();
+  TSurfaceLinearStencil<ImageDimension> stencil(speed);
+  auto                                  grows = [&](const typename ModelType::GridIndexType & vertex) {
+    return grid.IsInside(vertex) && !grid.IsOnBorder(vertex) &&
+           stencil.Locate(grid.GridToPhysical(GridType::ToGridPoint(vertex))) &&
+           stencil.Scalar(speed->GetBufferPointer()) > 0.0;
+  };
+  for (std::size_t s = 0; s < m_SeedPoints.size(); ++s)
   {
+    const PointType & seed = m_SeedPoints[s];
     // The grid is isotropic, so the nearest vertex in grid space is the nearest in physical space.
     const auto                        position = grid.PhysicalToGrid(seed);
-    typename ModelType::GridIndexType nearest{};
+    typename ModelType::GridIndexType nearest{}, lower{}, upper{};
     for (unsigned int axis = 0; axis < ImageDimension; ++axis)
     {
       nearest[axis] = static_cast<std::int64_t>(std::llround(position[axis]));
     }
-    if (!grid.IsInside(nearest) || grid.IsOnBorder(nearest) ||
-        !(grid.GridToPhysical(ModelType::GridType::ToGridPoint(nearest)).EuclideanDistanceTo(seed) < radius))
+    if (!grid.IsInside(nearest) || grid.IsOnBorder(nearest))
     {
       return false;
     }
+    const double distance = grid.GridToPhysical(GridType::ToGridPoint(nearest)).EuclideanDistanceTo(seed);
+    if (distance < radius)
+    {
+      continue;
+    }
+    // A seed ball between the vertices of a coarse grid reaches on to just past the nearest one when every
+    // vertex it then holds grows (F > 0 there): the coarse grid then serves any seed point, not only those
+    // within the seed radius of one of its vertices.
+    const double reach = distance + 1e-3 * cell;
+    const auto   extent = static_cast<std::int64_t>(std::ceil(reach / cell));
+    for (unsigned int axis = 0; axis < ImageDimension; ++axis)
+    {
+      lower[axis] = nearest[axis] - extent;
+      upper[axis] = nearest[axis] + extent;
+    }
+    bool accepted = true;
+    SimplicialGridDetail::ForEachIndexInBox<ImageDimension>(lower, upper, [&](const auto & vertex) {
+      const PointType point = grid.GridToPhysical(GridType::ToGridPoint(vertex));
+      accepted = accepted && (!(point.EuclideanDistanceTo(seed) < reach) || grows(vertex));
+    });
+    if (!accepted)
+    {
+      return false;
+    }
+    seedRadii[s] = reach;
   }
   return true;
 }
@@ -270,7 +313,8 @@ auto
 TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SeedCoarsestLevel(unsigned int & level) const ->
   typename ModelType::Pointer
 {
-  const unsigned int coarsest = m_PreserveTopology ? 0u : m_NumberOfResolutionLevels - 1;
+  const unsigned int  coarsest = m_PreserveTopology ? 0u : m_NumberOfResolutionLevels - 1;
+  std::vector<double> seedRadii;
   for (level = coarsest; level > 0; --level)
   {
     // A coarse grid that cannot hold the image or the seeds, or on whose nodes the seed would retreat, is
@@ -278,9 +322,9 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SeedCoarsestLevel(unsigned 
     try
     {
       auto model = CreateModel(level);
-      if (SeedsFitGrid(*model))
+      if (SeedsFitGrid(*model, seedRadii))
       {
-        SeedModel(*model);
+        SeedModel(*model, seedRadii);
         CheckSeedIsAccepted(*model);
         return model;
       }
@@ -291,7 +335,7 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SeedCoarsestLevel(unsigned 
     }
   }
   auto model = CreateModel(0);
-  SeedModel(*model);
+  SeedModel(*model, std::vector<double>(m_SeedPoints.size(), RequestedSeedRadius()));
   CheckSeedIsAccepted(*model);
   return model;
 }

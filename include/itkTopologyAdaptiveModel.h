@@ -480,6 +480,9 @@ private:
     }
     return { lower, upper };
   }
+  /** Step 1 of SeedFromCoarserModel: every vertex of this grid takes its label from the coarser model. */
+  void
+  LabelVerticesFromCoarserModel(const Self & coarse);
   /** The label of a vertex of this grid copied from the coarser model (see SeedFromCoarserModel). */
   ModelIdentifier
   LabelFromCoarserModel(const Self & coarse, const GridIndexType & vertex) const;

@@ -25,6 +25,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <new>
 #include <sstream>
 #include <unistd.h>
@@ -469,6 +470,71 @@ TopologyAdaptiveModel<VDimension>::LabelFromCoarserModel(const Self & coarse, co
 }
 
 template <unsigned int VDimension>
+void
+TopologyAdaptiveModel<VDimension>::LabelVerticesFromCoarserModel(const Self & coarse)
+{
+  // Row by row along axis 0, on the threads. Along a row the two ends of a vertex's coarse edge step by
+  // whole coarse vertices; where both carry one label (everywhere but next to the coarse model) it is copied.
+  const bool                 expanding = m_PropagationMode == PropagationMode::Expand;
+  const ModelIdentifier      outsideLabel = expanding ? 0 : 1; // on the border and beyond the coarse grid's reach
+  const auto &               size = m_Grid.GetNumberOfVertices();
+  const auto &               coarseSize = coarse.m_Grid.GetNumberOfVertices();
+  const auto                 rowLength = static_cast<std::int64_t>(size[0]);
+  const std::size_t          rows = m_Grid.GetTotalNumberOfVertices() / size[0];
+  std::vector<std::uint32_t> burnedInRow(rows, 0);
+  ForEachIndexOnThreads(rows, [&](std::size_t row) {
+    GridIndexType vertex{}, lower{}, upper{};
+    bool          outside = false;
+    for (unsigned int axis = 1, rest = static_cast<unsigned int>(row); axis < VDimension; ++axis)
+    {
+      vertex[axis] = static_cast<std::int64_t>(rest % size[axis]);
+      rest /= static_cast<unsigned int>(size[axis]);
+      lower[axis] = vertex[axis] / 2;
+      upper[axis] = lower[axis] + vertex[axis] % 2;
+      outside = outside || vertex[axis] == 0 || vertex[axis] + 1 == static_cast<std::int64_t>(size[axis]) ||
+                upper[axis] >= static_cast<std::int64_t>(coarseSize[axis]);
+    }
+    const VertexKey   first = m_Grid.VertexKeyOf(vertex);
+    ModelIdentifier * labels = m_VertexLabel.data() + first;
+    if (outside)
+    {
+      std::fill(labels, labels + rowLength, outsideLabel);
+      burnedInRow[row] = outsideLabel != 0 ? static_cast<std::uint32_t>(rowLength) : 0;
+      return;
+    }
+    const ModelIdentifier * lowerLabels = coarse.m_VertexLabel.data() + coarse.m_Grid.VertexKeyOf(lower);
+    const ModelIdentifier * upperLabels = coarse.m_VertexLabel.data() + coarse.m_Grid.VertexKeyOf(upper);
+    const auto              coarseRowLength = static_cast<std::int64_t>(coarseSize[0]);
+    std::uint32_t           burned = 0;
+    for (std::int64_t x = 0; x < rowLength; ++x)
+    {
+      ModelIdentifier label = outsideLabel;
+      if (x > 0 && x + 1 < rowLength && (x + 1) / 2 < coarseRowLength)
+      {
+        const ModelIdentifier lowerLabel = lowerLabels[x / 2], upperLabel = upperLabels[x / 2 + x % 2];
+        if (lowerLabel == upperLabel)
+        {
+          label = lowerLabel;
+        }
+        else
+        {
+          vertex[0] = x;
+          label = LabelFromCoarserModel(coarse, vertex);
+        }
+        if (expanding && m_VertexFrozen[first + static_cast<VertexKey>(x)] != 0)
+        {
+          label = 0;
+        }
+      }
+      labels[x] = label;
+      burned += label != 0 ? 1 : 0;
+    }
+    burnedInRow[row] = burned;
+  });
+  m_NumberOfBurnedVertices = std::accumulate(burnedInRow.begin(), burnedInRow.end(), std::size_t{ 0 });
+}
+
+template <unsigned int VDimension>
 double
 TopologyAdaptiveModel<VDimension>::ParameterFromCoarserModel(const Self & coarse, const Node & node) const
 {
@@ -624,23 +690,7 @@ TopologyAdaptiveModel<VDimension>::SeedFromCoarserModel(const Self & coarse)
                       "the same origin and direction");
   }
   // Step 1: every vertex takes its label from the coarse model.
-  const bool    expanding = m_PropagationMode == PropagationMode::Expand;
-  GridIndexType first{}, last{};
-  for (unsigned int axis = 0; axis < VDimension; ++axis)
-  {
-    last[axis] = static_cast<std::int64_t>(m_Grid.GetNumberOfVertices()[axis]) - 1;
-  }
-  VertexKey key = 0; // the box is visited in key order, axis 0 fastest
-  SimplicialGridDetail::ForEachIndexInBox<VDimension>(first, last, [&](const GridIndexType & vertex) {
-    ModelIdentifier label = LabelFromCoarserModel(coarse, vertex);
-    if (expanding ? (m_VertexFrozen[key] != 0 || m_Grid.IsOnBorder(vertex)) : m_Grid.IsOnBorder(vertex))
-    {
-      label = expanding ? 0 : 1;
-    }
-    m_VertexLabel[key] = label;
-    m_NumberOfBurnedVertices += label != 0 ? 1 : 0;
-    ++key;
-  });
+  LabelVerticesFromCoarserModel(coarse);
   // Step 2: boundary simplices of this grid lie in coarse boundary simplices; build those only.
   const auto & children = TopologyAdaptiveModelDetail::FineSimplicesOfCoarseSimplex<VDimension>();
   // A surface holds 2^(D-1) times as many simplices, nodes and elements on the grid of half the cell.

@@ -36,6 +36,7 @@
 #include "gtest/gtest.h"
 
 #include <cmath>
+#include <optional>
 
 namespace
 {
@@ -348,34 +349,64 @@ TEST(TSurfaceImageToMeshFilter, CoarseToFineGridsGiveTheSingleGridSegmentation)
       EXPECT_EQ(result.measures.holes, phantom.holes) << name;
     }
   }
-  // A seed smaller than a coarse cell starts on the finest grid that holds it.
+  // A seed ball of radius 0.6 centred 0.4 pixel up and right of a pixel with odd indices holds that pixel's vertex
+  // and no vertex of the grids of cell 2 or 4 (even indices). On a coarse grid it reaches on to the nearest vertex
+  // when that vertex grows (F > 0), so a seed deep inside starts on the coarsest grid and one whose nearest coarse
+  // vertices are rejected starts on the finest grid.
   const auto phantom = MakePhantom<2>("Blobs", 200, noise);
   const auto pipeline = MakePipeline<2>(phantom, noise);
-  const auto evolution = pipeline.evolution;
-  evolution->SetNumberOfResolutionLevels(3);
-  // A pixel with odd indices three pixels inside a blob; 0.4 pixel up and right of it, a ball of radius 0.6 holds
-  // that pixel's vertex and no vertex of the grids of cell 2 or 4 (even indices).
-  const auto    deepInside = ErodedSeed<2>(phantom.truth, 3);
-  itk::Index<2> inside{};
+  pipeline.speed->Update();
+  const auto * speed = pipeline.speed->GetOutput();
+  auto         grows = [speed](itk::Index<2> index) {
+    return speed->GetLargestPossibleRegion().IsInside(index) && speed->GetPixel(index) > 0.0f;
+  };
+  auto nearestCoarseVertex = [](itk::Index<2> index, long cell) {
+    for (unsigned int axis = 0; axis < 2; ++axis)
+    {
+      index[axis] = cell * std::lround((static_cast<double>(index[axis]) + 0.4) / static_cast<double>(cell));
+    }
+    return index;
+  };
+  const auto                   deepInside = ErodedSeed<2>(phantom.truth, 3);
+  std::optional<itk::Index<2>> inside, nearEdge;
   for (itk::ImageRegionConstIteratorWithIndex<MaskImage<2>> it(deepInside, deepInside->GetBufferedRegion());
        !it.IsAtEnd();
        ++it)
   {
-    if (it.Get() != 0 && it.GetIndex()[0] % 2 == 1 && it.GetIndex()[1] % 2 == 1)
+    const auto index = it.GetIndex();
+    if (index[0] % 2 == 0 || index[1] % 2 == 0 || !grows(index))
     {
-      inside = it.GetIndex();
-      break;
+      continue;
+    }
+    if (!inside && it.Get() != 0)
+    {
+      inside = index;
+    }
+    bool neighboursGrow = true; // so that the model can grow from the seed on the finest grid
+    for (const itk::Offset<2> offset : { itk::Offset<2>{ { 1, 0 } }, itk::Offset<2>{ { 0, 1 } } })
+    {
+      neighboursGrow = neighboursGrow && grows(index + offset) && grows(index - offset);
+    }
+    if (!nearEdge && neighboursGrow && !grows(nearestCoarseVertex(index, 2)) && !grows(nearestCoarseVertex(index, 4)))
+    {
+      nearEdge = index;
     }
   }
-  itk::Point<double, 2> seed;
-  phantom.truth->TransformIndexToPhysicalPoint(inside, seed);
-  seed[0] += 0.4;
-  seed[1] += 0.4;
-  evolution->SetSeedPoints({ seed });
-  evolution->SetSeedRadius(0.6);
-  evolution->Update();
-  EXPECT_EQ(evolution->GetStartLevel(), 0u);
-  EXPECT_GT(evolution->GetModel()->GetNumberOfElements(), 20u) << "the model grew from the small seed";
+  ASSERT_TRUE(inside && nearEdge);
+  for (const auto & [index, startLevel] : { std::make_pair(*inside, 2u), std::make_pair(*nearEdge, 0u) })
+  {
+    itk::Point<double, 2> seed;
+    phantom.truth->TransformIndexToPhysicalPoint(index, seed);
+    seed[0] += 0.4;
+    seed[1] += 0.4;
+    const auto evolution = pipeline.evolution;
+    evolution->SetNumberOfResolutionLevels(3);
+    evolution->SetSeedPoints({ seed });
+    evolution->SetSeedRadius(0.6);
+    evolution->Update();
+    EXPECT_EQ(evolution->GetStartLevel(), startLevel) << "seed at " << index;
+    EXPECT_GT(evolution->GetModel()->GetNumberOfElements(), startLevel > 0 ? 20u : 0u) << "seed at " << index;
+  }
 }
 
 TEST(TSurfaceImageToMeshFilter, SeedMaskPiecesSmallerThanACoarseCellAreKept)

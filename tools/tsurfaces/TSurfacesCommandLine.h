@@ -59,7 +59,7 @@ struct Options
   unsigned int                     maxDeformations{ 2000 };
   unsigned int                     freeze{ 3 };
   unsigned int                     levels{ 3 };
-  unsigned int                     refinedFreeze{ 2 };
+  unsigned int                     refinedFreeze{ 1 };
   std::string                      topology{ "free" };
   unsigned int                     threads{ 0 };
   bool                             quiet{ false };
@@ -76,7 +76,7 @@ UsageText()
          "              --damping G (1) --time-step DT (0 = automatic) --steps N (4) --edge-sigma S (smallest "
          "spacing)\n"
          "              --intensity-sigma S (smoothing before the intensity test; default: the smallest spacing)\n"
-         "  run:        --max-deformations M (2000) --freeze F (3) --refined-freeze F (2, on the finer levels)\n"
+         "  run:        --max-deformations M (2000) --freeze F (3) --refined-freeze F (1, on the finer levels)\n"
          "              --topology free|preserve --threads T --quiet\n"
          "  MESH by extension: .vtk .obj .off .stl .vtp (2D contours: .vtk .vtp)\n";
 }
