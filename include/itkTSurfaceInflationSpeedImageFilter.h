@@ -105,6 +105,12 @@ protected:
   BeforeThreadedGenerateData() override;
   void
   DynamicThreadedGenerateData(const OutputImageRegionType & region) override;
+  /** Releases the smoothed copy, whose memory the next filters of the pipeline can then reuse. */
+  void
+  AfterThreadedGenerateData() override
+  {
+    m_Tested = nullptr;
+  }
   void
   PrintSelf(std::ostream & os, Indent indent) const override;
 
