@@ -150,7 +150,18 @@ TSurfaceEdgePotentialImageFilter<TInputImage, TOutputImage>::GenerateData()
     }
     largestOfLine[line] = largest;
   };
-  MultiThreaderBase::New()->ParallelizeArray(0, lines, differentiateLine, nullptr);
+  if (count < 65536)
+  {
+    // As the convolution passes: a small image costs less than waking the threads.
+    for (std::size_t line = 0; line < lines; ++line)
+    {
+      differentiateLine(line);
+    }
+  }
+  else
+  {
+    MultiThreaderBase::New()->ParallelizeArray(0, lines, differentiateLine, nullptr);
+  }
   const double largestForce = std::sqrt(*std::max_element(largestOfLine.begin(), largestOfLine.end()));
 
   // Step 4: the force is -grad P, which points up the gradient magnitude, towards the edges; scaled so that

@@ -189,7 +189,9 @@ public:
         out[x] = static_cast<PixelType>(model.ModelAtPoint(point));
       }
     };
-    if (rows < 64)
+    // Copying vertex labels costs too little per voxel to wake the threads for a small image; the exact
+    // inside test of the other path is worth it from a few rows on.
+    if (lattice.onVertices ? region.GetNumberOfPixels() < 65536 : rows < 64)
     {
       for (std::size_t row = 0; row < rows; ++row)
       {
