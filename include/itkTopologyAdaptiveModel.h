@@ -349,6 +349,11 @@ public:
   /** The model a grid vertex belongs to (0 for none), in the sense of the models, not of burning. */
   ModelIdentifier
   GetVertexModel(const GridIndexType & vertex) const;
+  /** The model owning the point of grid coordinates halfIndex / 2 (0 for none, or outside the grid): a vertex
+   * when every coordinate is even, else the midpoint of the grid edge from the vertex below it to the vertex
+   * above it. Exact, as ModelAtPoint, for a vertex lookup or a node lookup. */
+  ModelIdentifier
+  GetHalfLatticeModel(const GridIndexType & halfIndex) const;
   /** The physical position of a node. */
   PointType
   GetNodePosition(NodeIdentifier node) const
@@ -483,6 +488,10 @@ private:
   /** Step 1 of SeedFromCoarserModel: every vertex of this grid takes its label from the coarser model. */
   void
   LabelVerticesFromCoarserModel(const Self & coarse);
+  /** The burning label at grid coordinates halfIndex / 2, whose edge ends (CoarseEdgeOf) lie in the grid: a
+   * vertex's label, or at an edge midpoint the label of the end whose node lies beyond the midpoint. */
+  ModelIdentifier
+  HalfLatticeLabel(const GridIndexType & halfIndex) const;
   /** The label of a vertex of this grid copied from the coarser model (see SeedFromCoarserModel). */
   ModelIdentifier
   LabelFromCoarserModel(const Self & coarse, const GridIndexType & vertex) const;

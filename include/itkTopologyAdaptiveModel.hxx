@@ -436,37 +436,64 @@ TopologyAdaptiveModel<VDimension>::RefinesGridOf(const Self & coarse) const
 
 template <unsigned int VDimension>
 auto
-TopologyAdaptiveModel<VDimension>::LabelFromCoarserModel(const Self & coarse, const GridIndexType & vertex) const
-  -> ModelIdentifier
+TopologyAdaptiveModel<VDimension>::HalfLatticeLabel(const GridIndexType & halfIndex) const -> ModelIdentifier
 {
-  // Beyond the coarse grid's reach a vertex belongs to no model: unburned when expanding, burned when shrinking.
-  const ModelIdentifier noModel = m_PropagationMode == PropagationMode::Expand ? 0 : 1;
-  const auto [lower, upper] = CoarseEdgeOf(vertex);
-  if (!coarse.m_Grid.IsInside(upper))
-  {
-    return noModel;
-  }
-  const ModelIdentifier lowerLabel = coarse.m_VertexLabel[coarse.m_Grid.VertexKeyOf(lower)];
-  const ModelIdentifier upperLabel = coarse.m_VertexLabel[coarse.m_Grid.VertexKeyOf(upper)];
+  const auto [lower, upper] = CoarseEdgeOf(halfIndex);
+  const ModelIdentifier lowerLabel = m_VertexLabel[m_Grid.VertexKeyOf(lower)];
+  const ModelIdentifier upperLabel = m_VertexLabel[m_Grid.VertexKeyOf(upper)];
   if (lowerLabel == upperLabel)
   {
-    return lowerLabel; // a coarse vertex, or the midpoint of an edge the coarse model does not cross
+    return lowerLabel; // a vertex, or the midpoint of an edge the model does not cross
   }
-  // The midpoint of a crossing coarse edge is burned when the node of the edge's burned end lies beyond it.
-  const EdgeKey edge = coarse.m_Grid.EdgeKeyOf(lower, upper);
+  // The midpoint of a crossed edge is burned when the node of the edge's burned end lies beyond it.
+  const EdgeKey edge = m_Grid.EdgeKeyOf(lower, upper);
   for (const bool fromLower : { true, false })
   {
     if ((fromLower ? lowerLabel : upperLabel) == 0)
     {
       continue;
     }
-    const NodeIdentifier * found = coarse.m_NodeOfKey.Find(NodeKeyOf(edge, fromLower));
-    if (found != nullptr && coarse.ParameterAlongEdge(coarse.m_Nodes[*found]) > 0.5)
+    const NodeIdentifier * found = m_NodeOfKey.Find(NodeKeyOf(edge, fromLower));
+    if (found != nullptr && ParameterAlongEdge(m_Nodes[*found]) > 0.5)
     {
       return fromLower ? lowerLabel : upperLabel;
     }
   }
   return 0;
+}
+
+template <unsigned int VDimension>
+auto
+TopologyAdaptiveModel<VDimension>::GetHalfLatticeModel(const GridIndexType & halfIndex) const -> ModelIdentifier
+{
+  for (unsigned int axis = 0; axis < VDimension; ++axis)
+  {
+    if (halfIndex[axis] < 0 ||
+        (halfIndex[axis] + 1) / 2 >= static_cast<std::int64_t>(m_Grid.GetNumberOfVertices()[axis]))
+    {
+      return 0;
+    }
+  }
+  const ModelIdentifier label = HalfLatticeLabel(halfIndex);
+  if (m_PropagationMode == PropagationMode::Expand)
+  {
+    return label;
+  }
+  return label == 0 ? 1 : 0;
+}
+
+template <unsigned int VDimension>
+auto
+TopologyAdaptiveModel<VDimension>::LabelFromCoarserModel(const Self & coarse, const GridIndexType & vertex) const
+  -> ModelIdentifier
+{
+  // Beyond the coarse grid's reach a vertex belongs to no model: unburned when expanding, burned when shrinking.
+  if (!coarse.m_Grid.IsInside(CoarseEdgeOf(vertex).second))
+  {
+    return m_PropagationMode == PropagationMode::Expand ? 0 : 1;
+  }
+  // A vertex of this grid is a coarse vertex or the midpoint of a coarse edge.
+  return coarse.HalfLatticeLabel(vertex);
 }
 
 template <unsigned int VDimension>

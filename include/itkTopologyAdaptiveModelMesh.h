@@ -151,7 +151,7 @@ public:
     const std::size_t rowLength = region.GetSize(0);
     const std::size_t rows = rowLength == 0 ? 0 : region.GetNumberOfPixels() / rowLength;
     PixelType *       buffer = labels->GetBufferPointer();
-    const auto        lattice = VoxelCentresOnVertices(model.GetGrid(), labels);
+    const auto        lattice = VoxelCentresOnHalfLattice(model.GetGrid(), labels);
     auto              fillRow = [&](SizeValueType row) {
       typename TLabelImage::IndexType index = start;
       for (unsigned int axis = 1, rest = static_cast<unsigned int>(row); axis < VDimension; ++axis)
@@ -160,23 +160,24 @@ public:
         rest /= static_cast<unsigned int>(region.GetSize(axis));
       }
       PixelType * out = buffer + row * rowLength;
-      if (lattice.onVertices)
+      if (lattice.onHalfLattice)
       {
-        // A voxel's label is its vertex's label: nodes never lie on vertices.
-        GridIndexType vertex = lattice.first;
+        // A voxel centre on a vertex takes the vertex's label, one on an edge midpoint the label the edge's node
+        // gives it: nodes never lie on vertices.
+        GridIndexType halfIndex = lattice.first;
         for (unsigned int axis = 1; axis < VDimension; ++axis)
         {
           for (unsigned int g = 0; g < VDimension; ++g)
           {
-            vertex[g] += lattice.steps[axis][g] * (index[axis] - start[axis]);
+            halfIndex[g] += lattice.steps[axis][g] * (index[axis] - start[axis]);
           }
         }
         for (std::size_t x = 0; x < rowLength; ++x)
         {
-          out[x] = static_cast<PixelType>(model.GetGrid().IsInside(vertex) ? model.GetVertexModel(vertex) : 0);
+          out[x] = static_cast<PixelType>(model.GetHalfLatticeModel(halfIndex));
           for (unsigned int g = 0; g < VDimension; ++g)
           {
-            vertex[g] += lattice.steps[0][g];
+            halfIndex[g] += lattice.steps[0][g];
           }
         }
         return;
@@ -189,9 +190,9 @@ public:
         out[x] = static_cast<PixelType>(model.ModelAtPoint(point));
       }
     };
-    // Copying vertex labels costs too little per voxel to wake the threads for a small image; the exact
-    // inside test of the other path is worth it from a few rows on.
-    if (lattice.onVertices ? region.GetNumberOfPixels() < 65536 : rows < 64)
+    // Looking labels up costs too little per voxel to wake the threads for a small image; the exact inside
+    // test of the other path is worth it from a few rows on.
+    if (lattice.onHalfLattice ? region.GetNumberOfPixels() < 65536 : rows < 64)
     {
       for (std::size_t row = 0; row < rows; ++row)
       {
@@ -203,40 +204,46 @@ public:
   }
 
 private:
-  /** Whether every voxel centre of an image is a grid vertex (the default: cells of one spacing on the image's
-   * own grid), and then the vertex of the first voxel and the vertex step along each image axis. */
-  struct VertexLattice
+  /** Whether every voxel centre of an image lies on the half-cell lattice of the grid (a vertex, or the midpoint
+   * of a grid edge: the default cells of the smallest spacing on an image with spacings of 1, 1.5 or 2 times it),
+   * and then the doubled grid coordinates of the first voxel and their step along each image axis. */
+  struct HalfLattice
   {
-    bool                                                                onVertices{ true };
+    bool                                                                onHalfLattice{ true };
     typename ModelType::GridType::GridIndexType                         first{};
     std::array<typename ModelType::GridType::GridIndexType, VDimension> steps{};
   };
   template <typename TLabelImage>
-  static VertexLattice
-  VoxelCentresOnVertices(const typename ModelType::GridType & grid, const TLabelImage * labels)
+  static HalfLattice
+  VoxelCentresOnHalfLattice(const typename ModelType::GridType & grid, const TLabelImage * labels)
   {
-    VertexLattice                 lattice;
+    HalfLattice                   lattice;
     typename ModelType::PointType point;
-    auto                          gridPointOf = [&](const typename TLabelImage::IndexType & index) {
+    auto                          doubledGridPointOf = [&](const typename TLabelImage::IndexType & index) {
       labels->TransformIndexToPhysicalPoint(index, point);
-      return grid.PhysicalToGrid(point);
+      auto doubled = grid.PhysicalToGrid(point);
+      for (unsigned int g = 0; g < VDimension; ++g)
+      {
+        doubled[g] *= 2.0;
+      }
+      return doubled;
     };
     auto       isWhole = [](double value) { return std::abs(value - std::round(value)) < 1e-6; };
     const auto start = labels->GetBufferedRegion().GetIndex();
-    const auto origin = gridPointOf(start);
+    const auto origin = doubledGridPointOf(start);
     for (unsigned int g = 0; g < VDimension; ++g)
     {
-      lattice.onVertices = lattice.onVertices && isWhole(origin[g]);
+      lattice.onHalfLattice = lattice.onHalfLattice && isWhole(origin[g]);
       lattice.first[g] = std::llround(origin[g]);
     }
     for (unsigned int axis = 0; axis < VDimension; ++axis)
     {
       auto next = start;
       ++next[axis];
-      const auto moved = gridPointOf(next);
+      const auto moved = doubledGridPointOf(next);
       for (unsigned int g = 0; g < VDimension; ++g)
       {
-        lattice.onVertices = lattice.onVertices && isWhole(moved[g] - origin[g]);
+        lattice.onHalfLattice = lattice.onHalfLattice && isWhole(moved[g] - origin[g]);
         lattice.steps[axis][g] = std::llround(moved[g] - origin[g]);
       }
     }

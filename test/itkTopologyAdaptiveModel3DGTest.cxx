@@ -222,46 +222,68 @@ TEST(TopologyAdaptiveModel3D, LabelImageAgreesWithIndependentPointInModelTest)
     model->Deform(NormalSpeed<3>(1.0), 0.11, 5);
   }
   using LabelImage = itk::Image<unsigned char, 3>;
-  auto                   labels = LabelImage::New();
-  LabelImage::RegionType region;
-  region.SetSize({ { 40, 34, 28 } });
-  labels->SetRegions(region);
+  // Rasterizes the model onto an image of the given geometry and checks every voxel against `expected`
+  // (-1: undecided); returns the voxels compared and those inside.
+  auto check = [&model](const LabelImage::SizeType &      size,
+                        const LabelImage::SpacingType &   spacing,
+                        const LabelImage::PointType &     origin,
+                        const LabelImage::DirectionType & direction,
+                        auto                              expected) {
+    auto                   labels = LabelImage::New();
+    LabelImage::RegionType region;
+    region.SetSize(size);
+    labels->SetRegions(region);
+    labels->SetSpacing(spacing);
+    labels->SetOrigin(origin);
+    labels->SetDirection(direction);
+    labels->Allocate();
+    itk::TopologyAdaptiveModelMesh<3>::Rasterize(*model, labels.GetPointer());
+    std::size_t compared = 0, inside = 0, wrong = 0;
+    for (itk::ImageRegionConstIteratorWithIndex<LabelImage> it(labels, region); !it.IsAtEnd(); ++it)
+    {
+      Point3 point;
+      labels->TransformIndexToPhysicalPoint(it.GetIndex(), point);
+      const int truth = expected(point);
+      if (truth < 0)
+      {
+        continue;
+      }
+      wrong += (it.Get() != 0) != (truth == 1) ? 1 : 0;
+      ++compared;
+      inside += static_cast<std::size_t>(truth);
+    }
+    EXPECT_EQ(wrong, 0u);
+    return std::make_pair(compared, inside);
+  };
+  // Voxel centres anywhere (the exact inside test) against ray casting through the mesh.
+  const auto              mesh = itk::TopologyAdaptiveModelMesh<3>::Build(*model);
   LabelImage::SpacingType spacing;
   spacing[0] = 0.55;
   spacing[1] = 0.61;
   spacing[2] = 0.79;
-  labels->SetSpacing(spacing);
-  LabelImage::PointType origin;
-  origin[0] = 1.0;
-  origin[1] = 2.0;
-  origin[2] = 1.5;
-  labels->SetOrigin(origin);
   LabelImage::DirectionType direction;
   direction.SetIdentity();
   direction[0][0] = std::cos(0.2);
   direction[0][2] = -std::sin(0.2);
   direction[2][0] = std::sin(0.2);
   direction[2][2] = std::cos(0.2);
-  labels->SetDirection(direction);
-  labels->Allocate();
-  itk::TopologyAdaptiveModelMesh<3>::Rasterize(*model, labels.GetPointer());
-  const auto  mesh = itk::TopologyAdaptiveModelMesh<3>::Build(*model);
-  std::size_t compared = 0, inside = 0;
-  for (itk::ImageRegionConstIteratorWithIndex<LabelImage> it(labels, region); !it.IsAtEnd(); ++it)
-  {
-    Point3 point;
-    labels->TransformIndexToPhysicalPoint(it.GetIndex(), point);
-    const int expected = RayCastInside<3>(mesh.GetPointer(), point);
-    if (expected < 0)
-    {
-      continue;
-    }
-    ASSERT_EQ(it.Get() != 0, expected == 1) << "at " << point;
-    ++compared;
-    inside += expected;
-  }
-  EXPECT_GT(compared, 30000u);
-  EXPECT_GT(inside, 3000u);
+  const auto anywhere =
+    check({ { 40, 34, 28 } }, spacing, MakePoint(1.0, 2.0, 1.5), direction, [&mesh](const Point3 & point) {
+      return RayCastInside<3>(mesh.GetPointer(), point);
+    });
+  EXPECT_GT(anywhere.first, 30000u);
+  EXPECT_GT(anywhere.second, 3000u);
+  // Voxel centres on vertices and edge midpoints (spacings of 0.5, 1 and 1.5 cells), looked up on the lattice,
+  // against the exact test (ray casting cannot decide there: its rays run along grid edges, through nodes).
+  spacing[0] = 0.5;
+  spacing[1] = 1.0;
+  spacing[2] = 1.5;
+  direction.SetIdentity();
+  const auto onLattice =
+    check({ { 48, 24, 16 } }, spacing, model->GetGrid().GetOrigin(), direction, [&model](const Point3 & point) {
+      return model->ModelAtPoint(point) != 0 ? 1 : 0;
+    });
+  EXPECT_GT(onLattice.second, 1000u);
 }
 
 TEST(TopologyAdaptiveModel3D, AnisotropicCellsAndRotatedDirectionGiveTheSamePhysicalResult)
