@@ -174,7 +174,21 @@ public:
         }
         for (std::size_t x = 0; x < rowLength; ++x)
         {
-          out[x] = static_cast<PixelType>(model.GetHalfLatticeModel(halfIndex));
+          GridIndexType vertex{};
+          bool          onVertex = true;
+          for (unsigned int g = 0; g < VDimension; ++g)
+          {
+            vertex[g] = halfIndex[g] / 2;
+            onVertex = onVertex && halfIndex[g] % 2 == 0;
+          }
+          if (onVertex)
+          {
+            out[x] = static_cast<PixelType>(model.GetGrid().IsInside(vertex) ? model.GetVertexModel(vertex) : 0);
+          }
+          else
+          {
+            out[x] = static_cast<PixelType>(model.GetHalfLatticeModel(halfIndex));
+          }
           for (unsigned int g = 0; g < VDimension; ++g)
           {
             halfIndex[g] += lattice.steps[0][g];
