@@ -219,8 +219,9 @@ public:
 
 private:
   /** Whether every voxel centre of an image lies on the half-cell lattice of the grid (a vertex, or the midpoint
-   * of a grid edge: the default cells of the smallest spacing on an image with spacings of 1, 1.5 or 2 times it),
-   * and then the doubled grid coordinates of the first voxel and their step along each image axis. */
+   * of a grid edge: the default cells of the smallest spacing on an image whose spacings are whole or half
+   * multiples of it, as 2 x 2 x 3 mm), and then the doubled grid coordinates of the first voxel and their step
+   * along each image axis. */
   struct HalfLattice
   {
     bool                                                                onHalfLattice{ true };
