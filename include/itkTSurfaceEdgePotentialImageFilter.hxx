@@ -18,7 +18,7 @@
 #ifndef itkTSurfaceEdgePotentialImageFilter_hxx
 #define itkTSurfaceEdgePotentialImageFilter_hxx
 
-#include "itkMultiThreaderBase.h"
+#include "itkTSurfacesParallel.h"
 #include "itkTSurfaceSeparableGaussian.h"
 
 #include <array>
@@ -150,18 +150,7 @@ TSurfaceEdgePotentialImageFilter<TInputImage, TOutputImage>::GenerateData()
     }
     largestOfLine[line] = largest;
   };
-  if (count < 65536)
-  {
-    // As the convolution passes: a small image costs less than waking the threads.
-    for (std::size_t line = 0; line < lines; ++line)
-    {
-      differentiateLine(line);
-    }
-  }
-  else
-  {
-    MultiThreaderBase::New()->ParallelizeArray(0, lines, differentiateLine, nullptr);
-  }
+  TSurfacesDetail::ForEachIndex(lines, count >= TSurfacesDetail::MinimumVoxelsForThreads, differentiateLine);
   const double largestForce = std::sqrt(*std::max_element(largestOfLine.begin(), largestOfLine.end()));
 
   // Step 4: the force is -grad P, which points up the gradient magnitude, towards the edges; scaled so that

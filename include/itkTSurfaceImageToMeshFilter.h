@@ -21,6 +21,7 @@
 #include "itkCovariantVector.h"
 #include "itkImageToMeshFilter.h"
 #include "itkMesh.h"
+#include "itkTSurfaceLinearStencil.h"
 #include "itkTSurfacesCompatibility.h"
 #include "itkTopologyAdaptiveModel.h"
 
@@ -267,6 +268,10 @@ private:
   /** The model of the next finer level, started from `coarse`. */
   typename ModelType::Pointer
   Refine(const ModelType & coarse, unsigned int fineLevel) const;
+  /** F at a physical point, sampled as the velocity function samples it (-1, retreat, outside the image), with
+   * a stencil on the speed image. */
+  double
+  SpeedAt(TSurfaceLinearStencil<ImageDimension> & stencil, const PointType & point) const;
   /** The model vanishes when the intensity model rejects every node of the seed. */
   void
   CheckSeedIsAccepted(const ModelType & model) const;

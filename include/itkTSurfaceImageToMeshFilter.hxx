@@ -18,8 +18,7 @@
 #ifndef itkTSurfaceImageToMeshFilter_hxx
 #define itkTSurfaceImageToMeshFilter_hxx
 
-#include "itkMultiThreaderBase.h"
-#include "itkTSurfaceLinearStencil.h"
+#include "itkTSurfacesParallel.h"
 #include "itkTopologyAdaptiveModelMesh.h"
 #include "itkTopologyAdaptiveModelSeeding.h"
 
@@ -258,12 +257,10 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SeedsFitGrid(const ModelTyp
   using GridType = typename ModelType::GridType;
   const GridType &                      grid = model.GetGrid();
   const double                          cell = grid.GetCellSize()[0];
-  const SpeedImageType *                speed = SpeedImage();
-  TSurfaceLinearStencil<ImageDimension> stencil(speed);
+  TSurfaceLinearStencil<ImageDimension> stencil(SpeedImage());
   auto                                  grows = [&](const typename ModelType::GridIndexType & vertex) {
     return grid.IsInside(vertex) && !grid.IsOnBorder(vertex) &&
-           stencil.Locate(grid.GridToPhysical(GridType::ToGridPoint(vertex))) &&
-           stencil.Scalar(speed->GetBufferPointer()) > 0.0;
+           SpeedAt(stencil, grid.GridToPhysical(GridType::ToGridPoint(vertex))) > 0.0;
   };
   for (std::size_t s = 0; s < m_SeedPoints.size(); ++s)
   {
@@ -361,6 +358,14 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::Refine(const ModelType & co
 }
 
 template <typename TSpeedImage, typename TForceImage>
+double
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SpeedAt(TSurfaceLinearStencil<ImageDimension> & stencil,
+                                                             const PointType &                       point) const
+{
+  return stencil.Locate(point) ? stencil.Scalar(SpeedImage()->GetBufferPointer()) : -1.0;
+}
+
+template <typename TSpeedImage, typename TForceImage>
 void
 TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::CheckSeedIsAccepted(const ModelType & model) const
 {
@@ -368,16 +373,15 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::CheckSeedIsAccepted(const M
   {
     itkExceptionMacro("the model vanished: the seed covers no part of the image");
   }
-  const SpeedImageType *                speed = SpeedImage();
   const auto &                          nodes = model.GetNodes();
-  TSurfaceLinearStencil<ImageDimension> stencil(speed);
+  TSurfaceLinearStencil<ImageDimension> stencil(SpeedImage());
   for (typename ModelType::NodeIdentifier id = 0; id < nodes.size(); ++id)
   {
     if (!nodes[id].alive)
     {
       continue;
     }
-    const double value = stencil.Locate(model.GetNodePosition(id)) ? stencil.Scalar(speed->GetBufferPointer()) : -1.0;
+    const double value = SpeedAt(stencil, model.GetNodePosition(id));
     // In Expand mode a seed node with F > 0 will grow; in Shrink mode one with F < 0 will shrink.
     if ((m_PropagationMode == PropagationMode::Expand) == (value > 0.0))
     {
@@ -513,17 +517,9 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::ComputeVelocities(const typ
     force += InternalForce(front, i);
     velocities[i] = force * inverseDamping;
   };
-  const SizeValueType count = front.NumberOfMovingNodes;
-  if (count < 2048)
-  {
-    for (SizeValueType i = 0; i < count; ++i)
-    {
-      velocityOf(i);
-    }
-    return;
-  }
   // Every node's velocity is independent: the same result on any number of threads.
-  MultiThreaderBase::New()->ParallelizeArray(0, count, velocityOf, nullptr);
+  const std::size_t count = front.NumberOfMovingNodes;
+  TSurfacesDetail::ForEachIndex(count, count >= 2048, velocityOf);
 }
 
 template <typename TSpeedImage, typename TForceImage>

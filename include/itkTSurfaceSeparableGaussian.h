@@ -21,7 +21,7 @@
 #include "itkImage.h"
 #include "itkImageRegionConstIterator.h"
 #include "itkImageRegionIterator.h"
-#include "itkMultiThreaderBase.h"
+#include "itkTSurfacesParallel.h"
 
 #include <algorithm>
 #include <cmath>
@@ -130,23 +130,14 @@ public:
         }
       }
     };
-    const std::size_t tasks = axis == 0 ? outer : outer * static_cast<std::size_t>(length);
-    const bool        threaded = outer * inner * static_cast<std::size_t>(length) >= 65536;
-    for (SizeValueType task = 0; !threaded && task < tasks; ++task)
+    const bool onThreads = outer * inner * static_cast<std::size_t>(length) >= TSurfacesDetail::MinimumVoxelsForThreads;
+    if (axis == 0)
     {
-      axis == 0 ? filterLine(task) : filterRun(task);
+      TSurfacesDetail::ForEachIndex(outer, onThreads, filterLine);
     }
-    if (threaded)
+    else
     {
-      auto pool = MultiThreaderBase::New();
-      if (axis == 0)
-      {
-        pool->ParallelizeArray(0, tasks, filterLine, nullptr);
-      }
-      else
-      {
-        pool->ParallelizeArray(0, tasks, filterRun, nullptr);
-      }
+      TSurfacesDetail::ForEachIndex(outer * static_cast<std::size_t>(length), onThreads, filterRun);
     }
   }
 

@@ -488,13 +488,13 @@ private:
   /** Step 1 of SeedFromCoarserModel: every vertex of this grid takes its label from the coarser model. */
   void
   LabelVerticesFromCoarserModel(const Self & coarse);
+  /** The model a burning label stands for (they differ in Shrink mode). */
+  ModelIdentifier
+  ModelOfLabel(ModelIdentifier label) const;
   /** The burning label at grid coordinates halfIndex / 2, whose edge ends (CoarseEdgeOf) lie in the grid: a
    * vertex's label, or at an edge midpoint the label of the end whose node lies beyond the midpoint. */
   ModelIdentifier
   HalfLatticeLabel(const GridIndexType & halfIndex) const;
-  /** The label of a vertex of this grid copied from the coarser model (see SeedFromCoarserModel). */
-  ModelIdentifier
-  LabelFromCoarserModel(const Self & coarse, const GridIndexType & vertex) const;
   /** Where a node's edge of this grid meets the coarser model, as a parameter from the inside end. */
   double
   ParameterFromCoarserModel(const Self & coarse, const Node & node) const;

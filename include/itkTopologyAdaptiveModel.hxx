@@ -18,7 +18,7 @@
 #ifndef itkTopologyAdaptiveModel_hxx
 #define itkTopologyAdaptiveModel_hxx
 
-#include "itkMultiThreaderBase.h"
+#include "itkTSurfacesParallel.h"
 #include "itkSimplicialGridEdgeCrossing.h"
 #include "itkSimplicialGridSweptRegion.h"
 #include "itkSimplicialGridVertexLink.h"
@@ -179,7 +179,14 @@ template <unsigned int VDimension>
 auto
 TopologyAdaptiveModel<VDimension>::GetVertexModel(const GridIndexType & vertex) const -> ModelIdentifier
 {
-  const ModelIdentifier label = m_VertexLabel[m_Grid.VertexKeyOf(vertex)];
+  return ModelOfLabel(m_VertexLabel[m_Grid.VertexKeyOf(vertex)]);
+}
+
+template <unsigned int VDimension>
+auto
+TopologyAdaptiveModel<VDimension>::ModelOfLabel(ModelIdentifier label) const -> ModelIdentifier
+{
+  // In Shrink mode the burned vertices are the outside.
   if (m_PropagationMode == PropagationMode::Expand)
   {
     return label;
@@ -466,6 +473,8 @@ template <unsigned int VDimension>
 auto
 TopologyAdaptiveModel<VDimension>::GetHalfLatticeModel(const GridIndexType & halfIndex) const -> ModelIdentifier
 {
+  GridIndexType vertex{};
+  bool          onVertex = true;
   for (unsigned int axis = 0; axis < VDimension; ++axis)
   {
     if (halfIndex[axis] < 0 ||
@@ -473,27 +482,11 @@ TopologyAdaptiveModel<VDimension>::GetHalfLatticeModel(const GridIndexType & hal
     {
       return 0;
     }
+    vertex[axis] = halfIndex[axis] / 2;
+    onVertex = onVertex && halfIndex[axis] % 2 == 0;
   }
-  const ModelIdentifier label = HalfLatticeLabel(halfIndex);
-  if (m_PropagationMode == PropagationMode::Expand)
-  {
-    return label;
-  }
-  return label == 0 ? 1 : 0;
-}
-
-template <unsigned int VDimension>
-auto
-TopologyAdaptiveModel<VDimension>::LabelFromCoarserModel(const Self & coarse, const GridIndexType & vertex) const
-  -> ModelIdentifier
-{
-  // Beyond the coarse grid's reach a vertex belongs to no model: unburned when expanding, burned when shrinking.
-  if (!coarse.m_Grid.IsInside(CoarseEdgeOf(vertex).second))
-  {
-    return m_PropagationMode == PropagationMode::Expand ? 0 : 1;
-  }
-  // A vertex of this grid is a coarse vertex or the midpoint of a coarse edge.
-  return coarse.HalfLatticeLabel(vertex);
+  // A vertex is one label lookup; only an edge midpoint needs the edge's ends and node.
+  return onVertex ? GetVertexModel(vertex) : ModelOfLabel(HalfLatticeLabel(halfIndex));
 }
 
 template <unsigned int VDimension>
@@ -545,8 +538,8 @@ TopologyAdaptiveModel<VDimension>::LabelVerticesFromCoarserModel(const Self & co
         }
         else
         {
-          vertex[0] = x;
-          label = LabelFromCoarserModel(coarse, vertex);
+          vertex[0] = x; // within the coarse grid's reach: a coarse edge's midpoint
+          label = coarse.HalfLatticeLabel(vertex);
         }
         if (expanding && m_VertexFrozen[first + static_cast<VertexKey>(x)] != 0)
         {
@@ -1394,14 +1387,7 @@ TopologyAdaptiveModel<VDimension>::MapSweptElements(TVisit visit, std::vector<st
       visit(m_Elements[m_SweptElements[e]], lists[chunk]);
     }
   };
-  if (chunks == 1)
-  {
-    visitChunk(0);
-  }
-  else
-  {
-    MultiThreaderBase::New()->ParallelizeArray(0, chunks, visitChunk, nullptr);
-  }
+  TSurfacesDetail::ForEachIndex(chunks, chunks > 1, visitChunk);
 }
 
 template <unsigned int VDimension>
@@ -1409,16 +1395,7 @@ template <typename TVisit>
 void
 TopologyAdaptiveModel<VDimension>::ForEachIndexOnThreads(std::size_t count, TVisit visit)
 {
-  if (count < MinimumItemsForThreads)
-  {
-    for (std::size_t i = 0; i < count; ++i)
-    {
-      visit(i);
-    }
-    return;
-  }
-  MultiThreaderBase::New()->ParallelizeArray(
-    0, static_cast<SizeValueType>(count), [&visit](SizeValueType i) { visit(static_cast<std::size_t>(i)); }, nullptr);
+  TSurfacesDetail::ForEachIndex(count, count >= MinimumItemsForThreads, visit);
 }
 
 template <unsigned int VDimension>

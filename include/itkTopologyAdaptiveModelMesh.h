@@ -20,8 +20,8 @@
 
 #include "itkImage.h"
 #include "itkLineCell.h"
-#include "itkMultiThreaderBase.h"
 #include "itkMesh.h"
+#include "itkTSurfacesParallel.h"
 #include "itkTopologyAdaptiveModel.h"
 #include "itkTriangleCell.h"
 
@@ -174,21 +174,7 @@ public:
         }
         for (std::size_t x = 0; x < rowLength; ++x)
         {
-          GridIndexType vertex{};
-          bool          onVertex = true;
-          for (unsigned int g = 0; g < VDimension; ++g)
-          {
-            vertex[g] = halfIndex[g] / 2;
-            onVertex = onVertex && halfIndex[g] % 2 == 0;
-          }
-          if (onVertex)
-          {
-            out[x] = static_cast<PixelType>(model.GetGrid().IsInside(vertex) ? model.GetVertexModel(vertex) : 0);
-          }
-          else
-          {
-            out[x] = static_cast<PixelType>(model.GetHalfLatticeModel(halfIndex));
-          }
+          out[x] = static_cast<PixelType>(model.GetHalfLatticeModel(halfIndex));
           for (unsigned int g = 0; g < VDimension; ++g)
           {
             halfIndex[g] += lattice.steps[0][g];
@@ -206,15 +192,10 @@ public:
     };
     // Looking labels up costs too little per voxel to wake the threads for a small image; the exact inside
     // test of the other path is worth it from a few rows on.
-    if (lattice.onHalfLattice ? region.GetNumberOfPixels() < 65536 : rows < 64)
-    {
-      for (std::size_t row = 0; row < rows; ++row)
-      {
-        fillRow(row);
-      }
-      return;
-    }
-    MultiThreaderBase::New()->ParallelizeArray(0, static_cast<SizeValueType>(rows), fillRow, nullptr);
+    TSurfacesDetail::ForEachIndex(
+      rows,
+      lattice.onHalfLattice ? region.GetNumberOfPixels() >= TSurfacesDetail::MinimumVoxelsForThreads : rows >= 64,
+      fillRow);
   }
 
 private:
