@@ -519,7 +519,7 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::ComputeVelocities(const typ
   };
   // Every node's velocity is independent: the same result on any number of threads.
   const std::size_t count = front.NumberOfMovingNodes;
-  TSurfacesDetail::ForEachIndex(count, count >= 2048, velocityOf);
+  TSurfacesDetail::ForEachIndex(count, count >= 128, velocityOf);
 }
 
 template <typename TSpeedImage, typename TForceImage>

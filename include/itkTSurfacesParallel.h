@@ -18,34 +18,297 @@
 #ifndef itkTSurfacesParallel_h
 #define itkTSurfacesParallel_h
 
+#include "itkMacro.h"
 #include "itkMultiThreaderBase.h"
 
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
 #include <cstddef>
+#include <cstdint>
+#include <exception>
+#include <memory>
+#include <mutex>
+#include <thread>
+#include <vector>
+#if defined(__x86_64__) || defined(__i386__)
+#  include <immintrin.h>
+#endif
 
 namespace itk
 {
 namespace TSurfacesDetail
 {
 
-/** Below this many voxels a pass over an image costs less than waking ITK's threads. */
+/** Below this many voxels a pass over an image costs less than handing it to the threads. */
 constexpr std::size_t MinimumVoxelsForThreads = 65536;
 
-/** visit(i) for i in [0, count): on ITK's threads when `onThreads`, else in order on the calling thread. The
- * callers' items are independent, so the result is the same either way. */
+/** \class WorkerTeam
+ * \brief Threads that stay awake between the short passes of a deformation step.
+ *
+ * A deformation step on a growing tip is a dozen passes over a few hundred nodes or elements, each a few tens
+ * of microseconds of work: about what ITK's pool takes to wake its threads for one ParallelizeArray call, so
+ * there threading made such steps slower. The team's workers spin for a short while after each pass and
+ * only then sleep, so handing out a pass costs about a microsecond. A pass is split into contiguous blocks
+ * that the caller and the workers claim one at a time; the callers' items are independent, so the result
+ * does not depend on who runs which block. A pass started from inside a pass, or while another thread's pass
+ * runs, runs on its calling thread.
+ *
+ * \ingroup TSurfaces
+ */
+class WorkerTeam
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(WorkerTeam);
+
+  /** The process's team; its workers start on first use. */
+  static WorkerTeam &
+  Get()
+  {
+    static WorkerTeam team;
+    return team;
+  }
+
+  ~WorkerTeam()
+  {
+    {
+      const std::lock_guard<std::mutex> sleeping(m_SleepMutex);
+      m_Stop.store(true);
+    }
+    m_Wake.notify_all();
+    for (auto & worker : m_Workers)
+    {
+      worker.join();
+    }
+  }
+
+  /** visit(i) for every i in [0, count), on `threads` threads counting the caller. */
+  template <typename TVisit>
+  void
+  Run(std::size_t count, unsigned int threads, TVisit & visit)
+  {
+    auto runBlock = [](void * context, std::size_t first, std::size_t end) {
+      TVisit & blockVisit = *static_cast<TVisit *>(context);
+      for (std::size_t i = first; i < end; ++i)
+      {
+        blockVisit(i);
+      }
+    };
+    threads = std::min(threads, MaximumThreads);
+    if (t_InsideTeam || threads < 2 || count < 2)
+    {
+      runBlock(const_cast<void *>(static_cast<const void *>(std::addressof(visit))), 0, count);
+      return;
+    }
+    std::unique_lock<std::mutex> running(m_RunMutex, std::try_to_lock);
+    if (!running.owns_lock())
+    {
+      runBlock(const_cast<void *>(static_cast<const void *>(std::addressof(visit))), 0, count);
+      return;
+    }
+    AddWorkers(threads - 1);
+    const auto blocks = static_cast<std::uint32_t>(std::min<std::size_t>(count, BlocksPerThread * threads));
+    m_Pass = Pass{ runBlock, const_cast<void *>(static_cast<const void *>(std::addressof(visit))), count, blocks };
+    m_Failure = nullptr;
+    m_FinishedBlocks.store(0, std::memory_order_relaxed);
+    ++m_Generation;
+    m_Claims.store(ClaimWord(m_Generation, threads - 1, blocks), std::memory_order_seq_cst);
+    if (m_Sleepers.load(std::memory_order_seq_cst) > 0)
+    {
+      {
+        const std::lock_guard<std::mutex> sleeping(m_SleepMutex);
+      }
+      m_Wake.notify_all();
+    }
+    t_InsideTeam = true;
+    WorkOn(m_Generation);
+    t_InsideTeam = false;
+    for (unsigned int spins = 0; m_FinishedBlocks.load(std::memory_order_acquire) != blocks; ++spins)
+    {
+      Relax(spins);
+    }
+    if (m_Failure)
+    {
+      std::rethrow_exception(m_Failure);
+    }
+  }
+
+private:
+  WorkerTeam() = default;
+
+  /** One pass: its items' visit, type-erased per block. */
+  struct Pass
+  {
+    void (*runBlock)(void *, std::size_t, std::size_t){ nullptr };
+    void *        visit{ nullptr };
+    std::size_t   count{ 0 };
+    std::uint32_t blocks{ 0 };
+  };
+
+  // The claim word: generation (32 bits) | helping workers (8) | blocks (12) | next block to claim (12).
+  // Claiming is one compare-and-swap on it, which also proves the pass is still the one the claimer saw.
+  static constexpr unsigned int  MaximumThreads = 255;
+  static constexpr std::uint32_t BlocksPerThread = 4;
+  static std::uint64_t
+  ClaimWord(std::uint32_t generation, unsigned int helpers, std::uint32_t blocks)
+  {
+    return (std::uint64_t{ generation } << 32) | (std::uint64_t{ helpers } << 24) | (std::uint64_t{ blocks } << 12);
+  }
+  static std::uint32_t
+  GenerationOf(std::uint64_t word)
+  {
+    return static_cast<std::uint32_t>(word >> 32);
+  }
+  static unsigned int
+  HelpersOf(std::uint64_t word)
+  {
+    return static_cast<unsigned int>((word >> 24) & 0xffu);
+  }
+  static std::uint32_t
+  BlocksOf(std::uint64_t word)
+  {
+    return static_cast<std::uint32_t>((word >> 12) & 0xfffu);
+  }
+  static std::uint32_t
+  NextBlockOf(std::uint64_t word)
+  {
+    return static_cast<std::uint32_t>(word & 0xfffu);
+  }
+
+  static void
+  Relax(unsigned int spins)
+  {
+    if (spins < 4096)
+    {
+#if defined(__x86_64__) || defined(__i386__)
+      _mm_pause();
+#endif
+    }
+    else
+    {
+      std::this_thread::yield();
+    }
+  }
+
+  void
+  AddWorkers(unsigned int helpers)
+  {
+    while (m_Workers.size() < helpers)
+    {
+      const auto index = static_cast<unsigned int>(m_Workers.size());
+      m_Workers.emplace_back([this, index, seen = m_Generation] { WorkerLoop(index, seen); });
+    }
+  }
+
+  /** Claims and runs blocks of the pass `generation` until none is left. */
+  void
+  WorkOn(std::uint32_t generation)
+  {
+    for (;;)
+    {
+      std::uint64_t word = m_Claims.load(std::memory_order_acquire);
+      do
+      {
+        if (GenerationOf(word) != generation || NextBlockOf(word) >= BlocksOf(word))
+        {
+          return;
+        }
+      } while (!m_Claims.compare_exchange_weak(word, word + 1, std::memory_order_acq_rel, std::memory_order_acquire));
+      const std::uint64_t block = NextBlockOf(word);
+      const std::size_t   first = static_cast<std::size_t>(block * m_Pass.count / m_Pass.blocks);
+      const std::size_t   end = static_cast<std::size_t>((block + 1) * m_Pass.count / m_Pass.blocks);
+      try
+      {
+        m_Pass.runBlock(m_Pass.visit, first, end);
+      }
+      catch (...)
+      {
+        const std::lock_guard<std::mutex> failing(m_FailureMutex);
+        if (!m_Failure)
+        {
+          m_Failure = std::current_exception();
+        }
+      }
+      m_FinishedBlocks.fetch_add(1, std::memory_order_release);
+    }
+  }
+
+  /** Waits for a pass newer than `seen`: spinning first, then asleep. Returns its claim word. */
+  std::uint64_t
+  WaitForPass(std::uint32_t seen)
+  {
+    const auto spinUntil = std::chrono::steady_clock::now() + std::chrono::microseconds(SpinMicroseconds);
+    for (unsigned int spins = 1;; ++spins)
+    {
+      const std::uint64_t word = m_Claims.load(std::memory_order_acquire);
+      if (GenerationOf(word) != seen || m_Stop.load(std::memory_order_relaxed))
+      {
+        return word;
+      }
+      if (spins % 64 == 0 && std::chrono::steady_clock::now() > spinUntil)
+      {
+        break;
+      }
+#if defined(__x86_64__) || defined(__i386__)
+      _mm_pause();
+#endif
+    }
+    std::unique_lock<std::mutex> sleeping(m_SleepMutex);
+    m_Sleepers.fetch_add(1, std::memory_order_seq_cst);
+    m_Wake.wait(sleeping, [this, seen] {
+      return GenerationOf(m_Claims.load(std::memory_order_seq_cst)) != seen || m_Stop.load();
+    });
+    m_Sleepers.fetch_sub(1, std::memory_order_seq_cst);
+    return m_Claims.load(std::memory_order_acquire);
+  }
+
+  void
+  WorkerLoop(unsigned int index, std::uint32_t seen)
+  {
+    t_InsideTeam = true;
+    for (;;)
+    {
+      const std::uint64_t word = WaitForPass(seen);
+      if (m_Stop.load())
+      {
+        return;
+      }
+      seen = GenerationOf(word);
+      if (index < HelpersOf(word))
+      {
+        WorkOn(seen);
+      }
+    }
+  }
+
+  // Long enough to bridge the serial work between two passes of a step (tens to hundreds of microseconds).
+  static constexpr int SpinMicroseconds = 300;
+
+  static inline thread_local bool t_InsideTeam{ false };
+
+  std::mutex                 m_RunMutex;
+  Pass                       m_Pass;
+  std::uint32_t              m_Generation{ 0 };
+  std::atomic<std::uint64_t> m_Claims{ 0 };
+  std::atomic<std::uint32_t> m_FinishedBlocks{ 0 };
+  std::mutex                 m_FailureMutex;
+  std::exception_ptr         m_Failure;
+  std::mutex                 m_SleepMutex;
+  std::condition_variable    m_Wake;
+  std::atomic<int>           m_Sleepers{ 0 };
+  std::atomic<bool>          m_Stop{ false };
+  std::vector<std::thread>   m_Workers;
+};
+
+/** visit(i) for i in [0, count): on the worker team with ITK's global number of threads when `onThreads`, else in
+ * order on the calling thread. The callers' items are independent, so the result is the same either way. */
 template <typename TVisit>
 void
 ForEachIndex(std::size_t count, bool onThreads, TVisit && visit)
 {
-  if (!onThreads)
-  {
-    for (std::size_t i = 0; i < count; ++i)
-    {
-      visit(i);
-    }
-    return;
-  }
-  MultiThreaderBase::New()->ParallelizeArray(
-    0, static_cast<SizeValueType>(count), [&visit](SizeValueType i) { visit(static_cast<std::size_t>(i)); }, nullptr);
+  const unsigned int threads = onThreads ? MultiThreaderBase::GetGlobalDefaultNumberOfThreads() : 1;
+  WorkerTeam::Get().Run(count, threads, visit);
 }
 
 } // namespace TSurfacesDetail

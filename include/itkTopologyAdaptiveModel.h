@@ -517,7 +517,7 @@ private:
   void
   MapSweptElements(TVisit visit, std::vector<std::vector<TResult>> & lists) const;
   /** Below this many elements or nodes the threads cost more than they save. */
-  static constexpr std::size_t MinimumItemsForThreads = 4096;
+  static constexpr std::size_t MinimumItemsForThreads = 128;
   /** Runs visit(i) for i in [0, count), on the threads when count is large; the visits must be independent. */
   template <typename TVisit>
   static void
