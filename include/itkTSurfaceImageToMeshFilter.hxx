@@ -431,7 +431,6 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::InternalForce(const typenam
 {
   VectorType      force(0.0);
   const PointType x = front.Positions[node];
-  const PointType rest = front.StartPositions[node];
   VectorType      centroidOffset(0.0);
   double          distanceSum = 0.0;
   const auto      first = front.NeighbourOffsets[node], last = front.NeighbourOffsets[node + 1];
@@ -445,7 +444,7 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::InternalForce(const typenam
     const VectorType r = front.Positions[j] - x;
     const double     length = r.GetNorm();
     // Tension: a spring whose rest length is the element length at the start of the deformation step.
-    const double restLength = (front.StartPositions[j] - rest).GetNorm();
+    const double restLength = front.NeighbourStartDistances[k];
     if (length > 0.0)
     {
       force += r * (m_Tension * (length - restLength) / length);

@@ -134,6 +134,18 @@ public:
     }
   }
 
+  /** Starts the workers for passes on `threads` threads, so that the first pass does not wait for them. */
+  void
+  Start(unsigned int threads)
+  {
+    const std::lock_guard<std::mutex> running(m_RunMutex);
+    threads = std::min(threads, MaximumThreads);
+    if (threads > 1)
+    {
+      AddWorkers(threads - 1);
+    }
+  }
+
 private:
   WorkerTeam() = default;
 

@@ -206,6 +206,9 @@ public:
      * first is the previous node along the contour and the second the next. */
     std::vector<std::uint32_t> NeighbourOffsets;
     std::vector<std::uint32_t> Neighbours;
+    /** Distance from moving node i to each of its neighbours at the start of the step, alongside Neighbours
+     * (the rest lengths of viscoelastic tension, the same for every time step of the deformation step). */
+    std::vector<double> NeighbourStartDistances;
     /** The elements touching a moving node, as front indices, oriented like the model (for normals). */
     std::vector<std::array<std::uint32_t, VDimension>> Elements;
     std::vector<std::uint32_t>                         ElementOffsets;
@@ -509,7 +512,7 @@ private:
   GatherActiveFront();
   void
   ComputeFrontNormals();
-  std::size_t
+  void
   AdvanceFront(const std::vector<VectorType> & velocities, double timeStep);
   /** Runs `visit(element, list)` over the swept elements in chunks on the threads, one list per chunk; the
    * lists are cleared first and keep their memory from step to step. */

@@ -1223,23 +1223,21 @@ TopologyAdaptiveModel<VDimension>::GatherActiveFront()
   front.StartPositions.resize(frontSize);
   front.Models.resize(frontSize);
   m_FrontStartGridPositions.resize(frontSize);
-  for (std::size_t i = 0; i < frontSize; ++i)
-  {
+  ForEachIndexOnThreads(frontSize, [this, &front](std::size_t i) {
     const Node & node = m_Nodes[front.NodeIdentifiers[i]];
     m_FrontStartGridPositions[i] = node.position;
     front.Positions[i] = m_Grid.GridToPhysical(node.position);
     front.StartPositions[i] = front.Positions[i];
     front.Models[i] = node.model;
-  }
+  });
   front.Elements.resize(m_SweptElements.size());
-  for (std::size_t e = 0; e < m_SweptElements.size(); ++e)
-  {
+  ForEachIndexOnThreads(m_SweptElements.size(), [this, &front](std::size_t e) {
     const Element & element = m_Elements[m_SweptElements[e]];
     for (unsigned int n = 0; n < VDimension; ++n)
     {
       front.Elements[e][n] = m_Nodes[element.nodes[n]].frontIndex;
     }
-  }
+  });
   // Incident elements and neighbours of each moving node.
   front.ElementOffsets.assign(1, 0);
   front.NodeElements.clear();
@@ -1282,6 +1280,14 @@ TopologyAdaptiveModel<VDimension>::GatherActiveFront()
     }
     front.NeighbourOffsets.push_back(static_cast<std::uint32_t>(front.Neighbours.size()));
   }
+  front.NeighbourStartDistances.resize(front.Neighbours.size());
+  ForEachIndexOnThreads(front.NumberOfMovingNodes, [&front](std::size_t i) {
+    for (std::uint32_t k = front.NeighbourOffsets[i]; k < front.NeighbourOffsets[i + 1]; ++k)
+    {
+      front.NeighbourStartDistances[k] =
+        (front.StartPositions[front.Neighbours[k]] - front.StartPositions[i]).GetNorm();
+    }
+  });
   front.Normals.resize(front.NumberOfMovingNodes);
 }
 
@@ -1319,7 +1325,7 @@ TopologyAdaptiveModel<VDimension>::ComputeFrontNormals()
 }
 
 template <unsigned int VDimension>
-std::size_t
+void
 TopologyAdaptiveModel<VDimension>::AdvanceFront(const std::vector<VectorType> & velocities, double timeStep)
 {
   ActiveFront & front = m_Front;
@@ -1328,9 +1334,8 @@ TopologyAdaptiveModel<VDimension>::AdvanceFront(const std::vector<VectorType> & 
     itkExceptionMacro("the velocity function returned " << velocities.size() << " velocities for "
                                                         << front.NumberOfMovingNodes << " moving nodes");
   }
-  std::size_t clamped = 0;
-  for (std::size_t i = 0; i < front.NumberOfMovingNodes; ++i)
-  {
+  // Each node moves on its own: on the threads.
+  ForEachIndexOnThreads(front.NumberOfMovingNodes, [this, &front, &velocities, timeStep](std::size_t i) {
     for (unsigned int axis = 0; axis < VDimension; ++axis)
     {
       if (!std::isfinite(velocities[i][axis]))
@@ -1357,14 +1362,12 @@ TopologyAdaptiveModel<VDimension>::AdvanceFront(const std::vector<VectorType> & 
       }
       front.Positions[i] = front.StartPositions[i] + m_Grid.GridToPhysicalVector(limited);
       m_Clamped[i] = 1;
-      ++clamped;
     }
     else
     {
       front.Positions[i] = moved;
     }
-  }
-  return clamped;
+  });
 }
 
 template <unsigned int VDimension>
