@@ -76,6 +76,14 @@ PrepareProcessMemory(std::size_t pixels)
   const auto last = (start + bytes) & ~(hugePage - 1);
   madvise(reinterpret_cast<void *>(first), last - first, MADV_HUGEPAGE);
   std::free(block);
+  // The part of the block below the first huge-page boundary (up to 2 MiB, wherever the heap happened to
+  // start) stays in small pages; left free, the run's first buffers would land there and fault page by page
+  // (a 2D slice's force images then took 3.3 ms instead of 1.3). It is taken, never touched, and kept.
+  static void * smallPageHead = nullptr;
+  if (smallPageHead == nullptr && first - start > 64)
+  {
+    smallPageHead = std::malloc(first - start - 32);
+  }
 #  endif
 #else
   (void)pixels;
