@@ -37,7 +37,9 @@ namespace itk
  * slightly larger than q a strong edge stops the inflation and a weak one does not.
  *
  * The output is a covariant-vector image in physical space (origin, spacing and direction honoured), the
- * input of TSurfaceImageToMeshFilter's edge force; the potential P is the second output (GetPotential()).
+ * input of TSurfaceImageToMeshFilter's edge force; the potential P is the second output (GetPotential()) and
+ * the smoothed image G_sigma * I, computed on the way to the derivatives, the third (GetSmoothed()): given to
+ * TSurfaceInflationSpeedImageFilter with a smoothing sigma of 0 it spares that filter smoothing the image again.
  *
  * Not the same as itk::EdgePotentialImageFilter, which maps a gradient image to exp(-|G|).
  *
@@ -82,11 +84,18 @@ public:
     return dynamic_cast<PotentialImageType *>(this->ProcessObject::GetOutput(1));
   }
 
+  /** G_sigma * I, as a float image: the filter's third output. */
+  PotentialImageType *
+  GetSmoothed()
+  {
+    return dynamic_cast<PotentialImageType *>(this->ProcessObject::GetOutput(2));
+  }
+
   using Superclass::MakeOutput;
   DataObject::Pointer
   MakeOutput(ProcessObject::DataObjectPointerArraySizeType index) override
   {
-    if (index == 1)
+    if (index == 1 || index == 2)
     {
       return PotentialImageType::New().GetPointer();
     }
@@ -99,8 +108,9 @@ public:
 protected:
   TSurfaceEdgePotentialImageFilter()
   {
-    this->SetNumberOfRequiredOutputs(2);
+    this->SetNumberOfRequiredOutputs(3);
     this->SetNthOutput(1, this->MakeOutput(1));
+    this->SetNthOutput(2, this->MakeOutput(2));
   }
   ~TSurfaceEdgePotentialImageFilter() override = default;
 
@@ -110,6 +120,14 @@ protected:
   EnlargeOutputRequestedRegion(DataObject * output) override;
   void
   GenerateData() override;
+
+  /** The derivative along `axis` of G_sigma * I from I smoothed along the axes below it, computed in the two
+   * work images; returns the one that holds it. */
+  PotentialImageType *
+  DerivativeFromPartialSmoothing(const PotentialImageType * smoothedBelow,
+                                 unsigned int               axis,
+                                 PotentialImageType *       work,
+                                 PotentialImageType *       spare) const;
   void
   PrintSelf(std::ostream & os, Indent indent) const override;
 

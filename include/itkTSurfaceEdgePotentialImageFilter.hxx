@@ -23,6 +23,7 @@
 
 #include <array>
 #include <cmath>
+#include <utility>
 
 namespace itk
 {
@@ -59,22 +60,30 @@ TSurfaceEdgePotentialImageFilter<TInputImage, TOutputImage>::GenerateData()
   const TInputImage * input = this->GetInput();
   const auto &        region = input->GetBufferedRegion();
 
-  // Step 1: |grad(G_sigma * I)|^2 in physical units, from derivative-of-Gaussian kernels along each axis.
+  // Step 1: |grad(G_sigma * I)|^2 in physical units. The derivative along axis a is the passes along axes 0 .. D-1
+  // in order, the derivative kernel on axis a and G_sigma on the others; the partial smoothings along axes
+  // below a are shared by the derivatives, and one more pass of the last gives G_sigma * I itself (the third
+  // output): D(D+1)/2 + D passes, where the derivatives alone took D^2 and a separate smoothing D more.
   const auto                           intensity = Gaussian::AsFloat(input);
   typename PotentialImageType::Pointer potential = Gaussian::Like(input);
   potential->FillBuffer(0.0f);
-  float *           squared = potential->GetBufferPointer();
-  const std::size_t count = region.GetNumberOfPixels();
-  const auto        first = Gaussian::Like(input), second = Gaussian::Like(input);
+  float *                                   squared = potential->GetBufferPointer();
+  const std::size_t                         count = region.GetNumberOfPixels();
+  const auto                                work = Gaussian::Like(input), spare = Gaussian::Like(input);
+  typename PotentialImageType::ConstPointer smoothedBelow = intensity; // G_sigma along the axes below `axis`
   for (unsigned int axis = 0; axis < ImageDimension; ++axis)
   {
-    const float * along = Gaussian::Derivative(intensity, m_Sigma, axis, first, second)->GetBufferPointer();
+    const float * along = DerivativeFromPartialSmoothing(smoothedBelow, axis, work, spare)->GetBufferPointer();
     for (std::size_t i = 0; i < count; ++i)
     {
       squared[i] += along[i] * along[i];
     }
+    typename PotentialImageType::Pointer smoothedThrough = Gaussian::Like(input);
+    Gaussian::ConvolveAxis(smoothedBelow, smoothedThrough, m_Sigma, axis, false);
+    smoothedBelow = smoothedThrough;
     this->UpdateProgress(0.6f * static_cast<float>(axis + 1) / ImageDimension);
   }
+  this->GetSmoothed()->Graft(const_cast<PotentialImageType *>(smoothedBelow.GetPointer()));
 
   // Step 2: P = -c |grad(G_sigma * I)|^2 with c = 1 / max |grad(G_sigma * I)|^2.
   double largestSquared = 0.0;
@@ -167,6 +176,26 @@ TSurfaceEdgePotentialImageFilter<TInputImage, TOutputImage>::GenerateData()
   this->GraftOutput(force);
   this->GetPotential()->Graft(potential);
   this->UpdateProgress(1.0f);
+}
+
+template <typename TInputImage, typename TOutputImage>
+auto
+TSurfaceEdgePotentialImageFilter<TInputImage, TOutputImage>::DerivativeFromPartialSmoothing(
+  const PotentialImageType * smoothedBelow,
+  unsigned int               axis,
+  PotentialImageType *       work,
+  PotentialImageType *       spare) const -> PotentialImageType *
+{
+  using Gaussian = TSurfaceSeparableGaussian<ImageDimension>;
+  Gaussian::ConvolveAxis(smoothedBelow, work, m_Sigma, axis, true);
+  PotentialImageType * from = work;
+  PotentialImageType * to = spare;
+  for (unsigned int above = axis + 1; above < ImageDimension; ++above)
+  {
+    Gaussian::ConvolveAxis(from, to, m_Sigma, above, false);
+    std::swap(from, to);
+  }
+  return from;
 }
 
 template <typename TInputImage, typename TOutputImage>

@@ -141,6 +141,23 @@ public:
     }
   }
 
+  /** out = G_sigma (or, with `derivative`, its first derivative per physical length) along index axis `axis` of
+   * `in`, sigma in physical units: one pass of ConvolveAllAxes. */
+  static void
+  ConvolveAxis(const FloatImageType * in, FloatImageType * out, double sigma, unsigned int axis, bool derivative)
+  {
+    const double        spacing = in->GetSpacing()[axis];
+    std::vector<double> kernel = Kernel(sigma / spacing, derivative ? 1 : 0);
+    if (derivative)
+    {
+      for (double & tap : kernel)
+      {
+        tap /= spacing;
+      }
+    }
+    ConvolveAlongAxis(in, out, axis, kernel);
+  }
+
   /** A new float image with the geometry and buffered region of `like`. */
   template <typename TImage>
   static typename FloatImageType::Pointer
@@ -210,16 +227,7 @@ private:
     FloatImageType *       to = first;
     for (unsigned int axis = 0; axis < VDimension; ++axis)
     {
-      const double        spacing = image->GetSpacing()[axis];
-      std::vector<double> kernel = Kernel(sigma / spacing, axis == derivativeAxis ? 1 : 0);
-      if (axis == derivativeAxis)
-      {
-        for (double & tap : kernel)
-        {
-          tap /= spacing;
-        }
-      }
-      ConvolveAlongAxis(from, to, axis, kernel);
+      ConvolveAxis(from, to, sigma, axis, axis == derivativeAxis);
       from = to;
       to = (to == first) ? second : first;
     }

@@ -28,6 +28,7 @@
 #include "itkTSurfaceEdgePotentialImageFilter.h"
 #include "itkTSurfaceImageToMeshFilter.h"
 #include "itkTSurfaceInflationSpeedImageFilter.h"
+#include "itkTSurfaceSeparableGaussian.h"
 #include "itkTopologyAdaptiveMeshMeasures.h"
 
 #include "itkImageRegionConstIteratorWithIndex.h"
@@ -306,6 +307,62 @@ TEST(TSurfaceEdgePotentialImageFilter, ForcePointsToTheEdgeInPhysicalSpace)
   }
   EXPECT_GT(checked, 20u);
   EXPECT_GE(agree, checked * 9 / 10);
+}
+
+namespace
+{
+// The edge filter's third output is G_sigma * I exactly as the inflation filter smooths it, so that the speed image
+// made from it with no smoothing of its own is the one the inflation filter makes from the image.
+template <unsigned int D>
+void
+ExpectSmoothedOutputIsTheSpeedFiltersSmoothing(const Phantom<D> & phantom, double sigma)
+{
+  auto edge = itk::TSurfaceEdgePotentialImageFilter<FloatImage<D>>::New();
+  edge->SetInput(phantom.image);
+  edge->SetSigma(sigma);
+  edge->Update();
+  const auto   expected = itk::TSurfaceSeparableGaussian<D>::Smooth(phantom.image, sigma);
+  const auto * smoothed = edge->GetSmoothed();
+  ASSERT_EQ(smoothed->GetBufferedRegion(), phantom.image->GetBufferedRegion());
+  EXPECT_EQ(smoothed->GetSpacing(), phantom.image->GetSpacing());
+  EXPECT_EQ(smoothed->GetDirection(), phantom.image->GetDirection());
+  const std::size_t count = smoothed->GetBufferedRegion().GetNumberOfPixels();
+  std::size_t       different = 0;
+  for (std::size_t i = 0; i < count; ++i)
+  {
+    different += smoothed->GetBufferPointer()[i] != expected->GetBufferPointer()[i] ? 1 : 0;
+  }
+  EXPECT_EQ(different, 0u);
+
+  auto speedFromImage = itk::TSurfaceInflationSpeedImageFilter<FloatImage<D>>::New();
+  auto speedFromSmoothed = itk::TSurfaceInflationSpeedImageFilter<FloatImage<D>>::New();
+  for (const auto & speed : { speedFromImage, speedFromSmoothed })
+  {
+    speed->SetMean(200.0);
+    speed->SetStandardDeviation(20.0);
+    speed->SetK(2.5);
+  }
+  speedFromImage->SetInput(phantom.image);
+  speedFromImage->SetSmoothingSigma(sigma);
+  speedFromSmoothed->SetInput(edge->GetSmoothed());
+  speedFromSmoothed->SetSmoothingSigma(0.0);
+  speedFromImage->Update();
+  speedFromSmoothed->Update();
+  std::size_t differentSpeeds = 0;
+  for (std::size_t i = 0; i < count; ++i)
+  {
+    differentSpeeds +=
+      speedFromImage->GetOutput()->GetBufferPointer()[i] != speedFromSmoothed->GetOutput()->GetBufferPointer()[i] ? 1
+                                                                                                                  : 0;
+  }
+  EXPECT_EQ(differentSpeeds, 0u);
+}
+} // namespace
+
+TEST(TSurfaceEdgePotentialImageFilter, ThirdOutputIsTheSmoothedImage)
+{
+  ExpectSmoothedOutputIsTheSpeedFiltersSmoothing<2>(MakePhantom<2>("Blobs", 96, 20.0, 0.5, 0.7), 1.5);
+  ExpectSmoothedOutputIsTheSpeedFiltersSmoothing<3>(MakePhantom<3>("Torus", 40, 20.0, 1.0, 1.5), 1.0);
 }
 
 TEST(TSurfaceImageToMeshFilter, SegmentsNoisy2DPhantomsWithTheirTopology)

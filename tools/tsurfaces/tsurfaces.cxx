@@ -246,11 +246,25 @@ private:
   void
   BuildPipeline()
   {
+    m_Edge = EdgeFilterType::New();
+    m_Edge->SetInput(m_Image);
+    m_EdgeSigma = m_Options.edgeSigma > 0.0 ? m_Options.edgeSigma : m_SmallestSpacing;
+    m_Edge->SetSigma(m_EdgeSigma);
+
     m_Speed = SpeedFilterType::New();
-    m_Speed->SetInput(m_Image);
     m_Speed->SetK(m_Options.k);
     m_IntensitySigma = m_Options.intensitySigma ? *m_Options.intensitySigma : m_SmallestSpacing;
-    m_Speed->SetSmoothingSigma(m_IntensitySigma);
+    // With one sigma for both (the default) the edge filter's G_sigma * I is the image the intensity model tests.
+    if (m_IntensitySigma == m_EdgeSigma)
+    {
+      m_Speed->SetInput(m_Edge->GetSmoothed());
+      m_Speed->SetSmoothingSigma(0.0);
+    }
+    else
+    {
+      m_Speed->SetInput(m_Image);
+      m_Speed->SetSmoothingSigma(m_IntensitySigma);
+    }
     if (m_Options.threshold)
     {
       m_Speed->SetIntensityModel(SpeedFilterType::IntensityModel::Threshold);
@@ -265,11 +279,6 @@ private:
       m_Speed->SetMean(*m_Options.mean);
       m_Speed->SetStandardDeviation(*m_Options.stddev);
     }
-    m_Edge = EdgeFilterType::New();
-    m_Edge->SetInput(m_Image);
-    m_EdgeSigma = m_Options.edgeSigma > 0.0 ? m_Options.edgeSigma : m_SmallestSpacing;
-    m_Edge->SetSigma(m_EdgeSigma);
-
     m_Evolution = EvolutionFilterType::New();
     m_Evolution->SetInput(m_Speed->GetOutput());
     m_Evolution->SetEdgeForceImage(m_Edge->GetOutput());
