@@ -21,9 +21,11 @@
 #include "itkTSurfacesParallel.h"
 #include "itkTSurfaceSeparableGaussian.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <utility>
+#include <vector>
 
 namespace itk
 {
@@ -64,20 +66,23 @@ TSurfaceEdgePotentialImageFilter<TInputImage, TOutputImage>::GenerateData()
   // in order, the derivative kernel on axis a and G_sigma on the others; the partial smoothings along axes
   // below a are shared by the derivatives, and one more pass of the last gives G_sigma * I itself (the third
   // output): D(D+1)/2 + D passes, where the derivatives alone took D^2 and a separate smoothing D more.
-  const auto                           intensity = Gaussian::AsFloat(input);
-  typename PotentialImageType::Pointer potential = Gaussian::Like(input);
-  potential->FillBuffer(0.0f);
+  const auto                                intensity = Gaussian::AsFloat(input);
+  typename PotentialImageType::Pointer      potential = Gaussian::Like(input);
   float *                                   squared = potential->GetBufferPointer();
   const std::size_t                         count = region.GetNumberOfPixels();
+  const bool                                onThreads = count >= TSurfacesDetail::MinimumVoxelsForThreads;
   const auto                                work = Gaussian::Like(input), spare = Gaussian::Like(input);
   typename PotentialImageType::ConstPointer smoothedBelow = intensity; // G_sigma along the axes below `axis`
   for (unsigned int axis = 0; axis < ImageDimension; ++axis)
   {
     const float * along = DerivativeFromPartialSmoothing(smoothedBelow, axis, work, spare)->GetBufferPointer();
-    for (std::size_t i = 0; i < count; ++i)
-    {
-      squared[i] += along[i] * along[i];
-    }
+    TSurfacesDetail::ForEachRange(
+      count, onThreads, [squared, along, axis](std::size_t, std::size_t first, std::size_t end) {
+        for (std::size_t i = first; i < end; ++i)
+        {
+          squared[i] = (axis == 0 ? 0.0f : squared[i]) + along[i] * along[i];
+        }
+      });
     typename PotentialImageType::Pointer smoothedThrough = Gaussian::Like(input);
     Gaussian::ConvolveAxis(smoothedBelow, smoothedThrough, m_Sigma, axis, false);
     smoothedBelow = smoothedThrough;
@@ -86,17 +91,23 @@ TSurfaceEdgePotentialImageFilter<TInputImage, TOutputImage>::GenerateData()
   this->GetSmoothed()->Graft(const_cast<PotentialImageType *>(smoothedBelow.GetPointer()));
 
   // Step 2: P = -c |grad(G_sigma * I)|^2 with c = 1 / max |grad(G_sigma * I)|^2.
-  double largestSquared = 0.0;
-  for (std::size_t i = 0; i < count; ++i)
-  {
-    largestSquared = std::max(largestSquared, static_cast<double>(squared[i]));
-  }
+  std::vector<double> largestOfRange(TSurfacesDetail::RangesPerPass, 0.0);
+  TSurfacesDetail::ForEachRange(
+    count, onThreads, [squared, &largestOfRange](std::size_t range, std::size_t first, std::size_t end) {
+      for (std::size_t i = first; i < end; ++i)
+      {
+        largestOfRange[range] = std::max(largestOfRange[range], static_cast<double>(squared[i]));
+      }
+    });
+  const double largestSquared = *std::max_element(largestOfRange.begin(), largestOfRange.end());
   m_LargestGradientMagnitude = std::sqrt(largestSquared);
   const double c = largestSquared > 0.0 ? 1.0 / largestSquared : 0.0;
-  for (std::size_t i = 0; i < count; ++i)
-  {
-    squared[i] = static_cast<float>(-c * squared[i]);
-  }
+  TSurfacesDetail::ForEachRange(count, onThreads, [squared, c](std::size_t, std::size_t first, std::size_t end) {
+    for (std::size_t i = first; i < end; ++i)
+    {
+      squared[i] = static_cast<float>(-c * squared[i]);
+    }
+  });
 
   // Step 3: grad P in physical space: central differences along the index axes (the border voxel repeated),
   // divided by the spacing and turned by the direction.
@@ -159,7 +170,7 @@ TSurfaceEdgePotentialImageFilter<TInputImage, TOutputImage>::GenerateData()
     }
     largestOfLine[line] = largest;
   };
-  TSurfacesDetail::ForEachIndex(lines, count >= TSurfacesDetail::MinimumVoxelsForThreads, differentiateLine);
+  TSurfacesDetail::ForEachIndex(lines, onThreads, differentiateLine);
   const double largestForce = std::sqrt(*std::max_element(largestOfLine.begin(), largestOfLine.end()));
 
   // Step 4: the force is -grad P, which points up the gradient magnitude, towards the edges; scaled so that
@@ -168,10 +179,12 @@ TSurfaceEdgePotentialImageFilter<TInputImage, TOutputImage>::GenerateData()
   {
     const auto scale =
       static_cast<typename TOutputImage::PixelType::ValueType>(-(m_NormalizeForce ? 1.0 / largestForce : 1.0));
-    for (std::size_t i = 0; i < count; ++i)
-    {
-      gradient[i] *= scale;
-    }
+    TSurfacesDetail::ForEachRange(count, onThreads, [gradient, scale](std::size_t, std::size_t first, std::size_t end) {
+      for (std::size_t i = first; i < end; ++i)
+      {
+        gradient[i] *= scale;
+      }
+    });
   }
   this->GraftOutput(force);
   this->GetPotential()->Graft(potential);

@@ -323,6 +323,21 @@ ForEachIndex(std::size_t count, bool onThreads, TVisit && visit)
   WorkerTeam::Get().Run(count, threads, visit);
 }
 
+/** Contiguous ranges per pass of ForEachRange. */
+constexpr std::size_t RangesPerPass = 64;
+
+/** visit(range, first, end) for at most RangesPerPass contiguous ranges covering [0, count), range numbered from
+ * 0: for passes over voxels too cheap for one call each (sums, maxima, scalings of a whole image). */
+template <typename TVisit>
+void
+ForEachRange(std::size_t count, bool onThreads, TVisit && visit)
+{
+  const std::size_t ranges = std::min(count, RangesPerPass);
+  ForEachIndex(ranges, onThreads, [count, ranges, &visit](std::size_t range) {
+    visit(range, range * count / ranges, (range + 1) * count / ranges);
+  });
+}
+
 } // namespace TSurfacesDetail
 } // namespace itk
 
