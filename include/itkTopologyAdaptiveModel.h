@@ -566,8 +566,11 @@ private:
   std::vector<RecordIdentifier>              m_ActiveSimplices{};
 
   /** Working state of the current deformation step. */
-  ActiveFront                    m_Front{};
-  std::vector<GridPointType>     m_FrontStartGridPositions{};
+  ActiveFront                m_Front{};
+  std::vector<GridPointType> m_FrontStartGridPositions{};
+  /** Working room of GatherActiveFront: each moving node's neighbours before they are laid end to end. */
+  std::vector<std::uint32_t>     m_NeighbourRoom{};
+  std::vector<std::uint32_t>     m_NeighbourCounts{};
   std::vector<ElementIdentifier> m_SweptElements{};
   /** Per element: its index among the swept elements of the current step, else NotInFront. */
   std::vector<std::uint32_t>  m_ElementFrontIndex{};

@@ -1238,27 +1238,35 @@ TopologyAdaptiveModel<VDimension>::GatherActiveFront()
       front.Elements[e][n] = m_Nodes[element.nodes[n]].frontIndex;
     }
   });
-  // Incident elements and neighbours of each moving node.
-  front.ElementOffsets.assign(1, 0);
-  front.NodeElements.clear();
-  front.NeighbourOffsets.assign(1, 0);
-  front.Neighbours.clear();
-  std::vector<std::uint32_t> neighbours;
-  for (std::size_t i = 0; i < front.NumberOfMovingNodes; ++i)
+  // Incident elements and neighbours of each moving node: each node's list is gathered and deduplicated on the
+  // threads into room for every incident element's other nodes, then the lists are laid end to end.
+  const std::size_t moving = front.NumberOfMovingNodes;
+  front.ElementOffsets.resize(moving + 1);
+  front.ElementOffsets[0] = 0;
+  for (std::size_t i = 0; i < moving; ++i)
   {
-    const Node & node = m_Nodes[front.NodeIdentifiers[i]];
-    neighbours.clear();
-    std::uint32_t previous = NotInFront, next = NotInFront;
+    front.ElementOffsets[i + 1] =
+      front.ElementOffsets[i] + static_cast<std::uint32_t>(m_Nodes[front.NodeIdentifiers[i]].elements.size());
+  }
+  front.NodeElements.resize(front.ElementOffsets[moving]);
+  m_NeighbourRoom.resize(std::size_t{ front.ElementOffsets[moving] } * (VDimension - 1));
+  m_NeighbourCounts.resize(moving);
+  ForEachIndexOnThreads(moving, [this, &front](std::size_t i) {
+    const Node &    node = m_Nodes[front.NodeIdentifiers[i]];
+    std::uint32_t   slot = front.ElementOffsets[i];
+    std::uint32_t * neighbours = m_NeighbourRoom.data() + std::size_t{ slot } * (VDimension - 1);
+    std::uint32_t   count = 0;
+    std::uint32_t   previous = NotInFront, next = NotInFront;
     for (const ElementIdentifier element : node.elements)
     {
       const std::uint32_t local = m_ElementFrontIndex[element];
-      front.NodeElements.push_back(local);
+      front.NodeElements[slot++] = local;
       const auto & nodes = front.Elements[local];
       for (unsigned int n = 0; n < VDimension; ++n)
       {
         if (nodes[n] != i)
         {
-          neighbours.push_back(nodes[n]);
+          neighbours[count++] = nodes[n];
         }
         else if (VDimension == 2)
         {
@@ -1266,20 +1274,31 @@ TopologyAdaptiveModel<VDimension>::GatherActiveFront()
         }
       }
     }
-    front.ElementOffsets.push_back(static_cast<std::uint32_t>(front.NodeElements.size()));
     if (VDimension == 2 && previous != NotInFront && next != NotInFront)
     {
-      front.Neighbours.push_back(previous);
-      front.Neighbours.push_back(next);
+      neighbours[0] = previous;
+      neighbours[1] = next;
+      count = 2;
     }
     else
     {
-      std::sort(neighbours.begin(), neighbours.end());
-      neighbours.erase(std::unique(neighbours.begin(), neighbours.end()), neighbours.end());
-      front.Neighbours.insert(front.Neighbours.end(), neighbours.begin(), neighbours.end());
+      std::sort(neighbours, neighbours + count);
+      count = static_cast<std::uint32_t>(std::unique(neighbours, neighbours + count) - neighbours);
     }
-    front.NeighbourOffsets.push_back(static_cast<std::uint32_t>(front.Neighbours.size()));
+    m_NeighbourCounts[i] = count;
+  });
+  front.NeighbourOffsets.resize(moving + 1);
+  front.NeighbourOffsets[0] = 0;
+  for (std::size_t i = 0; i < moving; ++i)
+  {
+    front.NeighbourOffsets[i + 1] = front.NeighbourOffsets[i] + m_NeighbourCounts[i];
   }
+  front.Neighbours.resize(front.NeighbourOffsets[moving]);
+  ForEachIndexOnThreads(moving, [this, &front](std::size_t i) {
+    const std::uint32_t * neighbours =
+      m_NeighbourRoom.data() + std::size_t{ front.ElementOffsets[i] } * (VDimension - 1);
+    std::copy(neighbours, neighbours + m_NeighbourCounts[i], front.Neighbours.begin() + front.NeighbourOffsets[i]);
+  });
   front.NeighbourStartDistances.resize(front.Neighbours.size());
   ForEachIndexOnThreads(front.NumberOfMovingNodes, [&front](std::size_t i) {
     for (std::uint32_t k = front.NeighbourOffsets[i]; k < front.NeighbourOffsets[i + 1]; ++k)
