@@ -518,7 +518,7 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::ComputeVelocities(const typ
   };
   // Every node's velocity is independent: the same result on any number of threads.
   const std::size_t count = front.NumberOfMovingNodes;
-  TSurfacesDetail::ForEachIndex(count, count >= 128, velocityOf);
+  TSurfacesDetail::ForEachIndex(count, count >= TSurfacesDetail::MinimumItemsForThreads, velocityOf);
 }
 
 template <typename TSpeedImage, typename TForceImage>

@@ -30,6 +30,7 @@
 #include <exception>
 #include <memory>
 #include <mutex>
+#include <system_error>
 #include <thread>
 #include <vector>
 #if defined(__x86_64__) || defined(__i386__)
@@ -43,6 +44,10 @@ namespace TSurfacesDetail
 
 /** Below this many voxels a pass over an image costs less than handing it to the threads. */
 constexpr std::size_t MinimumVoxelsForThreads = 65536;
+
+/** Below this many nodes or elements a pass of a deformation step costs less than handing it to the worker team
+ * (measured on the branching tubes: 64, 128 and 256 alike within the noise, 4096 20-30% slower). */
+constexpr std::size_t MinimumItemsForThreads = 128;
 
 /** \class WorkerTeam
  * \brief Threads that stay awake between the short passes of a deformation step.
@@ -88,50 +93,24 @@ public:
   void
   Run(std::size_t count, unsigned int threads, TVisit & visit)
   {
-    auto runBlock = [](void * context, std::size_t first, std::size_t end) {
-      TVisit & blockVisit = *static_cast<TVisit *>(context);
-      for (std::size_t i = first; i < end; ++i)
-      {
-        blockVisit(i);
-      }
-    };
+    void * const context = const_cast<void *>(static_cast<const void *>(std::addressof(visit)));
     threads = std::min(threads, MaximumThreads);
-    if (t_InsideTeam || threads < 2 || count < 2)
+    std::unique_lock<std::mutex> running;
+    if (!t_InsideTeam && threads > 1 && count > 1)
     {
-      runBlock(const_cast<void *>(static_cast<const void *>(std::addressof(visit))), 0, count);
+      running = std::unique_lock<std::mutex>(m_RunMutex, std::try_to_lock);
+    }
+    if (!running.owns_lock() || !AddWorkers(threads - 1))
+    {
+      VisitBlock<TVisit>(context, 0, count);
       return;
     }
-    std::unique_lock<std::mutex> running(m_RunMutex, std::try_to_lock);
-    if (!running.owns_lock())
-    {
-      runBlock(const_cast<void *>(static_cast<const void *>(std::addressof(visit))), 0, count);
-      return;
-    }
-    AddWorkers(threads - 1);
     const auto blocks = static_cast<std::uint32_t>(std::min<std::size_t>(count, BlocksPerThread * threads));
-    m_Pass = Pass{ runBlock, const_cast<void *>(static_cast<const void *>(std::addressof(visit))), count, blocks };
-    m_Failure = nullptr;
-    m_FinishedBlocks.store(0, std::memory_order_relaxed);
-    ++m_Generation;
-    m_Claims.store(ClaimWord(m_Generation, threads - 1, blocks), std::memory_order_seq_cst);
-    if (m_Sleepers.load(std::memory_order_seq_cst) > 0)
-    {
-      {
-        const std::lock_guard<std::mutex> sleeping(m_SleepMutex);
-      }
-      m_Wake.notify_all();
-    }
+    Publish(Pass{ &VisitBlock<TVisit>, context, count, blocks }, threads - 1);
     t_InsideTeam = true;
     WorkOn(m_Generation);
     t_InsideTeam = false;
-    for (unsigned int spins = 0; m_FinishedBlocks.load(std::memory_order_acquire) != blocks; ++spins)
-    {
-      Relax(spins);
-    }
-    if (m_Failure)
-    {
-      std::rethrow_exception(m_Failure);
-    }
+    WaitForBlocks(blocks);
   }
 
   /** Starts the workers for passes on `threads` threads, so that the first pass does not wait for them. */
@@ -188,6 +167,50 @@ private:
     return static_cast<std::uint32_t>(word & 0xfffu);
   }
 
+  template <typename TVisit>
+  static void
+  VisitBlock(void * visit, std::size_t first, std::size_t end)
+  {
+    TVisit & blockVisit = *static_cast<TVisit *>(visit);
+    for (std::size_t i = first; i < end; ++i)
+    {
+      blockVisit(i);
+    }
+  }
+
+  /** Makes `pass` the current one, for `helpers` workers, and wakes the workers that sleep. */
+  void
+  Publish(const Pass & pass, unsigned int helpers)
+  {
+    m_Pass = pass;
+    m_Failure = nullptr;
+    m_FinishedBlocks.store(0, std::memory_order_relaxed);
+    ++m_Generation;
+    m_Claims.store(ClaimWord(m_Generation, helpers, pass.blocks), std::memory_order_seq_cst);
+    if (m_Sleepers.load(std::memory_order_seq_cst) > 0)
+    {
+      {
+        // Taken and released so that no worker is between its last look at the claims and its wait.
+        const std::lock_guard<std::mutex> sleeping(m_SleepMutex);
+      }
+      m_Wake.notify_all();
+    }
+  }
+
+  /** Waits until every block of the current pass has run, then passes on the first failure. */
+  void
+  WaitForBlocks(std::uint32_t blocks)
+  {
+    for (unsigned int spins = 0; m_FinishedBlocks.load(std::memory_order_acquire) != blocks; ++spins)
+    {
+      Relax(spins);
+    }
+    if (m_Failure)
+    {
+      std::rethrow_exception(m_Failure);
+    }
+  }
+
   static void
   Relax(unsigned int spins)
   {
@@ -203,14 +226,23 @@ private:
     }
   }
 
-  void
+  /** Starts workers up to `helpers`; false when not even one could be started (the pass then runs on the caller). */
+  bool
   AddWorkers(unsigned int helpers)
   {
-    while (m_Workers.size() < helpers)
+    try
     {
-      const auto index = static_cast<unsigned int>(m_Workers.size());
-      m_Workers.emplace_back([this, index, seen = m_Generation] { WorkerLoop(index, seen); });
+      while (m_Workers.size() < helpers)
+      {
+        const auto index = static_cast<unsigned int>(m_Workers.size());
+        m_Workers.emplace_back([this, index, seen = m_Generation] { WorkerLoop(index, seen); });
+      }
     }
+    catch (const std::system_error &)
+    {
+      // Out of threads: the workers already started take part.
+    }
+    return !m_Workers.empty();
   }
 
   /** Claims and runs blocks of the pass `generation` until none is left. */

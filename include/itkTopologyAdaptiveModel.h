@@ -25,6 +25,7 @@
 #include "itkSimplicialGridPredicates.h"
 #include "itkTopologyAdaptiveKeyTable.h"
 #include "itkTSurfacesCompatibility.h"
+#include "itkTSurfacesParallel.h"
 
 #include <functional>
 #include <string>
@@ -520,7 +521,7 @@ private:
   void
   MapSweptElements(TVisit visit, std::vector<std::vector<TResult>> & lists) const;
   /** Below this many elements or nodes the threads cost more than they save. */
-  static constexpr std::size_t MinimumItemsForThreads = 128;
+  static constexpr std::size_t MinimumItemsForThreads = TSurfacesDetail::MinimumItemsForThreads;
   /** Runs visit(i) for i in [0, count), on the threads when count is large; the visits must be independent. */
   template <typename TVisit>
   static void

@@ -82,7 +82,7 @@ PrepareProcessMemory(std::size_t pixels)
   static void * smallPageHead = nullptr;
   if (smallPageHead == nullptr && first - start > 64)
   {
-    smallPageHead = std::malloc(first - start - 32);
+    smallPageHead = std::malloc(first - start - 32); // less two chunk headers: the next chunk starts at `first`
   }
 #  endif
 #else
