@@ -26,6 +26,7 @@
 #include <algorithm>
 #include <cmath>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace itk
@@ -142,7 +143,7 @@ public:
   }
 
   /** out = G_sigma (or, with `derivative`, its first derivative per physical length) along index axis `axis` of
-   * `in`, sigma in physical units: one pass of ConvolveAllAxes. */
+   * `in`, sigma in physical units: one pass of a smoothing or a derivative. */
   static void
   ConvolveAxis(const FloatImageType * in, FloatImageType * out, double sigma, unsigned int axis, bool derivative)
   {
@@ -192,46 +193,19 @@ public:
     }
   }
 
-  /** G_sigma * I, sigma in physical units (per axis in voxels: sigma / spacing). */
+  /** G_sigma * I, sigma in physical units (per axis in voxels: sigma / spacing): one pass per axis, in axis order,
+   * between two work images. */
   static typename FloatImageType::Pointer
   Smooth(const FloatImageType * image, double sigma)
   {
-    const typename FloatImageType::Pointer first = Like(image), second = Like(image);
-    return ConvolveAllAxes(image, sigma, VDimension, first, second) == first ? first : second;
-  }
-
-  /** d/dx_axis (G_sigma * I) along the image's index axis `axis`, per physical length along that axis, computed
-   * in the two work images (shaped like `image`); returns the one that holds it. */
-  static FloatImageType *
-  Derivative(const FloatImageType * image,
-             double                 sigma,
-             unsigned int           axis,
-             FloatImageType *       first,
-             FloatImageType *       second)
-  {
-    return ConvolveAllAxes(image, sigma, axis, first, second);
-  }
-
-private:
-  /** G_sigma along every axis, its derivative along `derivativeAxis` (none when it is VDimension) per physical
-   * length (the kernel carries the 1 / spacing), passing between the two work images; returns the one holding
-   * the result. */
-  static FloatImageType *
-  ConvolveAllAxes(const FloatImageType * image,
-                  double                 sigma,
-                  unsigned int           derivativeAxis,
-                  FloatImageType *       first,
-                  FloatImageType *       second)
-  {
-    const FloatImageType * from = image;
-    FloatImageType *       to = first;
-    for (unsigned int axis = 0; axis < VDimension; ++axis)
+    typename FloatImageType::Pointer from = Like(image), to = Like(image);
+    ConvolveAxis(image, from, sigma, 0, false);
+    for (unsigned int axis = 1; axis < VDimension; ++axis)
     {
-      ConvolveAxis(from, to, sigma, axis, axis == derivativeAxis);
-      from = to;
-      to = (to == first) ? second : first;
+      ConvolveAxis(from, to, sigma, axis, false);
+      std::swap(from, to);
     }
-    return (to == first) ? second : first;
+    return from;
   }
 };
 

@@ -211,14 +211,22 @@ private:
     }
   }
 
+  /** The processor's spin-wait hint, where it has one. */
+  static void
+  Pause()
+  {
+#if defined(__x86_64__) || defined(__i386__)
+    _mm_pause();
+#endif
+  }
+
+  /** Spins a while, then yields: a worker descheduled mid-block must not cost the caller its core. */
   static void
   Relax(unsigned int spins)
   {
     if (spins < 4096)
     {
-#if defined(__x86_64__) || defined(__i386__)
-      _mm_pause();
-#endif
+      Pause();
     }
     else
     {
@@ -294,9 +302,7 @@ private:
       {
         break;
       }
-#if defined(__x86_64__) || defined(__i386__)
-      _mm_pause();
-#endif
+      Pause();
     }
     std::unique_lock<std::mutex> sleeping(m_SleepMutex);
     m_Sleepers.fetch_add(1, std::memory_order_seq_cst);

@@ -1293,18 +1293,16 @@ TopologyAdaptiveModel<VDimension>::GatherActiveFront()
   {
     front.NeighbourOffsets[i + 1] = front.NeighbourOffsets[i] + m_NeighbourCounts[i];
   }
+  // Laid out with each neighbour's distance at the start of the step (the tension's rest length).
   front.Neighbours.resize(front.NeighbourOffsets[moving]);
+  front.NeighbourStartDistances.resize(front.Neighbours.size());
   ForEachIndexOnThreads(moving, [this, &front](std::size_t i) {
     const std::uint32_t * neighbours =
       m_NeighbourRoom.data() + std::size_t{ front.ElementOffsets[i] } * (VDimension - 1);
-    std::copy(neighbours, neighbours + m_NeighbourCounts[i], front.Neighbours.begin() + front.NeighbourOffsets[i]);
-  });
-  front.NeighbourStartDistances.resize(front.Neighbours.size());
-  ForEachIndexOnThreads(front.NumberOfMovingNodes, [&front](std::size_t i) {
-    for (std::uint32_t k = front.NeighbourOffsets[i]; k < front.NeighbourOffsets[i + 1]; ++k)
+    for (std::uint32_t n = 0, k = front.NeighbourOffsets[i]; n < m_NeighbourCounts[i]; ++n, ++k)
     {
-      front.NeighbourStartDistances[k] =
-        (front.StartPositions[front.Neighbours[k]] - front.StartPositions[i]).GetNorm();
+      front.Neighbours[k] = neighbours[n];
+      front.NeighbourStartDistances[k] = (front.StartPositions[neighbours[n]] - front.StartPositions[i]).GetNorm();
     }
   });
   front.Normals.resize(front.NumberOfMovingNodes);
@@ -1394,22 +1392,22 @@ template <typename TResult, typename TVisit>
 void
 TopologyAdaptiveModel<VDimension>::MapSweptElements(TVisit visit, std::vector<std::vector<TResult>> & lists) const
 {
-  // Elements are independent: chunks of them run on the threads, each into its own list, and the caller
-  // merges the lists in chunk order, so the result does not depend on the number of threads.
+  // Elements are independent: ranges of them run on the threads, each into its own list, and the caller
+  // merges the lists in range order, so the result does not depend on the number of threads.
   const std::size_t count = m_SweptElements.size();
-  const std::size_t chunks = count < MinimumItemsForThreads ? 1 : 64;
-  lists.resize(std::max(lists.size(), chunks));
+  lists.resize(std::max(lists.size(), TSurfacesDetail::RangesPerPass));
   for (auto & list : lists)
   {
     list.clear();
   }
-  auto visitChunk = [this, count, chunks, &lists, &visit](SizeValueType chunk) {
-    for (std::size_t e = chunk * count / chunks; e < (chunk + 1) * count / chunks; ++e)
-    {
-      visit(m_Elements[m_SweptElements[e]], lists[chunk]);
-    }
-  };
-  TSurfacesDetail::ForEachIndex(chunks, chunks > 1, visitChunk);
+  TSurfacesDetail::ForEachRange(count,
+                                count >= MinimumItemsForThreads,
+                                [this, &lists, &visit](std::size_t range, std::size_t first, std::size_t end) {
+                                  for (std::size_t e = first; e < end; ++e)
+                                  {
+                                    visit(m_Elements[m_SweptElements[e]], lists[range]);
+                                  }
+                                });
 }
 
 template <unsigned int VDimension>
