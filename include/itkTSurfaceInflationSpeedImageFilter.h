@@ -101,20 +101,21 @@ protected:
 
   void
   GenerateInputRequestedRegion() override;
+  /** Step 1, PrepareTestedImage: checks the parameters and smooths the input when asked. Step 2,
+   * ApplyIntensityTest: F per pixel, on the worker team in lines along axis 0 (ITK's pool took 0.4-0.8 ms to
+   * wake for the 0.04 ms of a 2D slice's test). */
   void
-  BeforeThreadedGenerateData() override;
-  void
-  DynamicThreadedGenerateData(const OutputImageRegionType & region) override;
-  /** Releases the smoothed copy, whose memory the next filters of the pipeline can then reuse. */
-  void
-  AfterThreadedGenerateData() override
-  {
-    m_Tested = nullptr;
-  }
+  GenerateData() override;
   void
   PrintSelf(std::ostream & os, Indent indent) const override;
 
 private:
+  /** The image the test reads: the input as floats, or its smoothed copy. */
+  typename Image<float, ImageDimension>::ConstPointer
+  PrepareTestedImage() const;
+  void
+  ApplyIntensityTest(const Image<float, ImageDimension> * tested, TOutputImage * output) const;
+
   /** Signed distance, in intensity units, from the model's boundary: positive inside the object's range. */
   double
   SignedMargin(double intensity) const;
@@ -126,8 +127,6 @@ private:
   double         m_Threshold{ 0.0 };
   double         m_SmoothWidth{ 0.0 };
   double         m_SmoothingSigma{ 0.0 };
-  /** The image the test reads: the input, or its smoothed copy. */
-  typename Image<float, ImageDimension>::ConstPointer m_Tested{};
 };
 
 } // end namespace itk

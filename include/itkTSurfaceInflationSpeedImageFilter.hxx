@@ -19,8 +19,10 @@
 #define itkTSurfaceInflationSpeedImageFilter_hxx
 
 #include "itkImageRegionConstIterator.h"
-#include "itkImageRegionIterator.h"
 #include "itkTSurfaceSeparableGaussian.h"
+#include "itkTSurfacesParallel.h"
+
+#include <algorithm>
 
 #include <cmath>
 
@@ -80,18 +82,24 @@ TSurfaceInflationSpeedImageFilter<TInputImage, TOutputImage>::GenerateInputReque
 
 template <typename TInputImage, typename TOutputImage>
 void
-TSurfaceInflationSpeedImageFilter<TInputImage, TOutputImage>::BeforeThreadedGenerateData()
+TSurfaceInflationSpeedImageFilter<TInputImage, TOutputImage>::GenerateData()
+{
+  this->AllocateOutputs();
+  const auto tested = PrepareTestedImage();
+  ApplyIntensityTest(tested, this->GetOutput());
+  this->UpdateProgress(1.0f);
+}
+
+template <typename TInputImage, typename TOutputImage>
+auto
+TSurfaceInflationSpeedImageFilter<TInputImage, TOutputImage>::PrepareTestedImage() const ->
+  typename Image<float, ImageDimension>::ConstPointer
 {
   using Gaussian = TSurfaceSeparableGaussian<ImageDimension>;
   if (!(m_SmoothingSigma >= 0.0) || !std::isfinite(m_SmoothingSigma))
   {
     itkExceptionMacro("the smoothing sigma must be 0 or positive, got " << m_SmoothingSigma);
   }
-  const TInputImage * input = this->GetInput();
-  const auto          intensity = Gaussian::AsFloat(input);
-  m_Tested = m_SmoothingSigma > 0.0
-               ? typename Image<float, ImageDimension>::ConstPointer(Gaussian::Smooth(intensity, m_SmoothingSigma))
-               : intensity;
   if (m_IntensityModel == IntensityModel::Statistics && !(m_StandardDeviation > 0.0))
   {
     itkExceptionMacro("the standard deviation must be positive, got " << m_StandardDeviation);
@@ -104,6 +112,54 @@ TSurfaceInflationSpeedImageFilter<TInputImage, TOutputImage>::BeforeThreadedGene
   {
     itkExceptionMacro("the intensity model's parameters must be finite and the smooth width non-negative");
   }
+  const auto intensity = Gaussian::AsFloat(this->GetInput());
+  if (m_SmoothingSigma > 0.0)
+  {
+    return Gaussian::Smooth(intensity, m_SmoothingSigma).GetPointer();
+  }
+  return intensity;
+}
+
+template <typename TInputImage, typename TOutputImage>
+void
+TSurfaceInflationSpeedImageFilter<TInputImage, TOutputImage>::ApplyIntensityTest(
+  const Image<float, ImageDimension> * tested,
+  TOutputImage *                       output) const
+{
+  using OutputPixelType = typename TOutputImage::PixelType;
+  const OutputImageRegionType region = output->GetRequestedRegion();
+  const SizeValueType         lineLength = region.GetSize(0);
+  const SizeValueType         lines = region.GetNumberOfPixels() / std::max<SizeValueType>(lineLength, 1);
+  const float *               from = tested->GetBufferPointer();
+  OutputPixelType *           to = output->GetBufferPointer();
+  auto                        testLine = [&](std::size_t line) {
+    // The index of the line's first pixel, axis 0 at the region's start.
+    typename OutputImageRegionType::IndexType index = region.GetIndex();
+    for (unsigned int axis = 1, rest = static_cast<unsigned int>(line); axis < ImageDimension; ++axis)
+    {
+      index[axis] += static_cast<IndexValueType>(rest % region.GetSize(axis));
+      rest /= static_cast<unsigned int>(region.GetSize(axis));
+    }
+    const float *     in = from + tested->ComputeOffset(index);
+    OutputPixelType * out = to + output->ComputeOffset(index);
+    for (SizeValueType x = 0; x < lineLength; ++x)
+    {
+      const double margin = SignedMargin(static_cast<double>(in[x]));
+      double       speed;
+      if (m_SmoothWidth > 0.0)
+      {
+        speed = std::tanh(margin / m_SmoothWidth);
+      }
+      else
+      {
+        // NaN intensities fail both tests and push the model back.
+        speed = margin >= 0.0 ? 1.0 : -1.0;
+      }
+      out[x] = static_cast<OutputPixelType>(speed);
+    }
+  };
+  TSurfacesDetail::ForEachIndex(
+    lines, region.GetNumberOfPixels() >= TSurfacesDetail::MinimumVoxelsForThreads, testLine);
 }
 
 template <typename TInputImage, typename TOutputImage>
@@ -119,31 +175,6 @@ TSurfaceInflationSpeedImageFilter<TInputImage, TOutputImage>::SignedMargin(doubl
 
 template <typename TInputImage, typename TOutputImage>
 void
-TSurfaceInflationSpeedImageFilter<TInputImage, TOutputImage>::DynamicThreadedGenerateData(
-  const OutputImageRegionType & region)
-{
-  using OutputPixelType = typename TOutputImage::PixelType;
-  ImageRegionConstIterator<Image<float, ImageDimension>> in(m_Tested, region);
-  ImageRegionIterator<TOutputImage>                      out(this->GetOutput(), region);
-  for (; !in.IsAtEnd(); ++in, ++out)
-  {
-    const double margin = SignedMargin(static_cast<double>(in.Get()));
-    double       speed;
-    if (m_SmoothWidth > 0.0)
-    {
-      speed = std::tanh(margin / m_SmoothWidth);
-    }
-    else
-    {
-      // NaN intensities fail both tests and push the model back.
-      speed = margin >= 0.0 ? 1.0 : -1.0;
-    }
-    out.Set(static_cast<OutputPixelType>(speed));
-  }
-}
-
-template <typename TInputImage, typename TOutputImage>
-void
 TSurfaceInflationSpeedImageFilter<TInputImage, TOutputImage>::PrintSelf(std::ostream & os, Indent indent) const
 {
   Superclass::PrintSelf(os, indent);
@@ -155,7 +186,6 @@ TSurfaceInflationSpeedImageFilter<TInputImage, TOutputImage>::PrintSelf(std::ost
   os << indent << "Threshold: " << m_Threshold << std::endl;
   os << indent << "SmoothWidth: " << m_SmoothWidth << std::endl;
   os << indent << "SmoothingSigma: " << m_SmoothingSigma << std::endl;
-  os << indent << "Tested: " << m_Tested.GetPointer() << std::endl;
 }
 
 } // end namespace itk

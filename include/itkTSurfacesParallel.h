@@ -27,6 +27,7 @@
 #include <condition_variable>
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <exception>
 #include <memory>
 #include <mutex>
@@ -113,7 +114,8 @@ public:
     WaitForBlocks(blocks);
   }
 
-  /** Starts the workers for passes on `threads` threads, so that the first pass does not wait for them. */
+  /** Starts the workers for passes on `threads` threads and waits until they are ready, so that the first pass
+   * does not wait for them. */
   void
   Start(unsigned int threads)
   {
@@ -122,6 +124,10 @@ public:
     if (threads > 1)
     {
       AddWorkers(threads - 1);
+    }
+    while (m_ReadyWorkers.load(std::memory_order_acquire) < m_Workers.size())
+    {
+      std::this_thread::yield();
     }
   }
 
@@ -317,6 +323,11 @@ private:
   WorkerLoop(unsigned int index, std::uint32_t seen)
   {
     t_InsideTeam = true;
+    // A thread's first allocation makes glibc set up the thread's own heap (a fresh 64 MiB mapping); in the first
+    // pass whose visit allocates, that took 0.2-0.8 ms (the first refined step of a 2D slice, 15 us otherwise).
+    void * volatile firstAllocation = std::malloc(64);
+    std::free(firstAllocation);
+    m_ReadyWorkers.fetch_add(1, std::memory_order_release);
     for (;;)
     {
       const std::uint64_t word = WaitForPass(seen);
@@ -348,6 +359,7 @@ private:
   std::condition_variable    m_Wake;
   std::atomic<int>           m_Sleepers{ 0 };
   std::atomic<bool>          m_Stop{ false };
+  std::atomic<std::size_t>   m_ReadyWorkers{ 0 };
   std::vector<std::thread>   m_Workers;
 };
 

@@ -254,6 +254,54 @@ TEST(TSurfaceInflationSpeedImageFilter, StatisticsAndThresholdModelsGiveTheThesi
   EXPECT_THROW(speed->Update(), itk::ExceptionObject);
 }
 
+TEST(TSurfaceInflationSpeedImageFilter, EveryVoxelOfALargeImageAndOfARequestedRegionIsTested)
+{
+  // 80^3 voxels run on the threads; the input is unsigned char, so the test reads a float copy.
+  using CharImage = itk::Image<unsigned char, 3>;
+  auto                image = CharImage::New();
+  CharImage::SizeType size = { { 80, 80, 80 } };
+  image->SetRegions(size);
+  const double origin[3] = { -3.0, 2.0, 7.0 };
+  image->SetOrigin(origin);
+  image->Allocate();
+  for (itk::ImageRegionIteratorWithIndex<CharImage> it(image, image->GetBufferedRegion()); !it.IsAtEnd(); ++it)
+  {
+    const auto & index = it.GetIndex();
+    it.Set(static_cast<unsigned char>((index[0] * 7 + index[1] * 13 + index[2] * 29) % 251));
+  }
+  auto expected = [](unsigned char value) { return std::abs(value - 120.0) <= 2.0 * 30.0 ? 1.f : -1.f; };
+  auto speed = itk::TSurfaceInflationSpeedImageFilter<CharImage>::New();
+  speed->SetInput(image);
+  speed->SetMean(120.0);
+  speed->SetStandardDeviation(30.0);
+  speed->SetK(2.0);
+  speed->Update();
+  std::size_t wrong = 0;
+  for (itk::ImageRegionConstIteratorWithIndex<CharImage> it(image, image->GetBufferedRegion()); !it.IsAtEnd(); ++it)
+  {
+    wrong += speed->GetOutput()->GetPixel(it.GetIndex()) != expected(it.Get()) ? 1 : 0;
+  }
+  EXPECT_EQ(wrong, 0u);
+  EXPECT_EQ(speed->GetOutput()->GetOrigin(), image->GetOrigin());
+
+  // A requested region away from the origin: each of its voxels is tested at its own index.
+  auto                  part = itk::TSurfaceInflationSpeedImageFilter<CharImage>::New();
+  CharImage::RegionType region({ { 5, 17, 40 } }, { { 31, 9, 12 } });
+  part->SetInput(image);
+  part->SetMean(120.0);
+  part->SetStandardDeviation(30.0);
+  part->SetK(2.0);
+  part->GetOutput()->SetRequestedRegion(region);
+  part->Update();
+  ASSERT_EQ(part->GetOutput()->GetBufferedRegion(), region);
+  wrong = 0;
+  for (itk::ImageRegionConstIteratorWithIndex<CharImage> it(image, region); !it.IsAtEnd(); ++it)
+  {
+    wrong += part->GetOutput()->GetPixel(it.GetIndex()) != expected(it.Get()) ? 1 : 0;
+  }
+  EXPECT_EQ(wrong, 0u);
+}
+
 TEST(TSurfaceEdgePotentialImageFilter, ForcePointsToTheEdgeInPhysicalSpace)
 {
   // A rotated, anisotropic image of a disk: the force just inside points out, just outside points in.
