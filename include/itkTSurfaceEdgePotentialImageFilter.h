@@ -121,6 +121,9 @@ protected:
   void
   GenerateData() override;
 
+  /** |grad(G_sigma * I)|^2 per voxel; grafts G_sigma * I onto the third output. */
+  typename PotentialImageType::Pointer
+  SquaredGradientMagnitude(const TInputImage * input);
   /** The derivative along `axis` of G_sigma * I from I smoothed along the axes below it, computed in the two
    * work images; returns the one that holds it. */
   PotentialImageType *

@@ -58,37 +58,15 @@ TSurfaceEdgePotentialImageFilter<TInputImage, TOutputImage>::GenerateData()
   {
     itkExceptionMacro("Sigma must be positive, got " << m_Sigma);
   }
-  using Gaussian = TSurfaceSeparableGaussian<ImageDimension>;
   const TInputImage * input = this->GetInput();
   const auto &        region = input->GetBufferedRegion();
 
-  // Step 1: |grad(G_sigma * I)|^2 in physical units. The derivative along axis a is the passes along axes 0 .. D-1
-  // in order, the derivative kernel on axis a and G_sigma on the others; the partial smoothings along axes
-  // below a are shared by the derivatives, and one more pass of the last gives G_sigma * I itself (the third
-  // output): D(D+1)/2 + D passes, where the derivatives alone took D^2 and a separate smoothing D more.
-  const auto                                intensity = Gaussian::AsFloat(input);
-  typename PotentialImageType::Pointer      potential = Gaussian::Like(input);
-  float *                                   squared = potential->GetBufferPointer();
-  const std::size_t                         count = region.GetNumberOfPixels();
-  const bool                                onThreads = count >= TSurfacesDetail::MinimumVoxelsForThreads;
-  const auto                                work = Gaussian::Like(input), spare = Gaussian::Like(input);
-  typename PotentialImageType::ConstPointer smoothedBelow = intensity; // G_sigma along the axes below `axis`
-  for (unsigned int axis = 0; axis < ImageDimension; ++axis)
-  {
-    const float * along = DerivativeFromPartialSmoothing(smoothedBelow, axis, work, spare)->GetBufferPointer();
-    TSurfacesDetail::ForEachRange(
-      count, onThreads, [squared, along, axis](std::size_t, std::size_t first, std::size_t end) {
-        for (std::size_t i = first; i < end; ++i)
-        {
-          squared[i] = (axis == 0 ? 0.0f : squared[i]) + along[i] * along[i];
-        }
-      });
-    typename PotentialImageType::Pointer smoothedThrough = Gaussian::Like(input);
-    Gaussian::ConvolveAxis(smoothedBelow, smoothedThrough, m_Sigma, axis, false);
-    smoothedBelow = smoothedThrough;
-    this->UpdateProgress(0.6f * static_cast<float>(axis + 1) / ImageDimension);
-  }
-  this->GetSmoothed()->Graft(const_cast<PotentialImageType *>(smoothedBelow.GetPointer()));
+  // Step 1: |grad(G_sigma * I)|^2 in physical units, and G_sigma * I as the third output. Its work images are
+  // released on return, so that the force image and the next filters reuse their memory.
+  typename PotentialImageType::Pointer potential = SquaredGradientMagnitude(input);
+  float *                              squared = potential->GetBufferPointer();
+  const std::size_t                    count = region.GetNumberOfPixels();
+  const bool                           onThreads = count >= TSurfacesDetail::MinimumVoxelsForThreads;
 
   // Step 2: P = -c |grad(G_sigma * I)|^2 with c = 1 / max |grad(G_sigma * I)|^2.
   std::vector<double> largestOfRange(TSurfacesDetail::RangesPerPass, 0.0);
@@ -189,6 +167,42 @@ TSurfaceEdgePotentialImageFilter<TInputImage, TOutputImage>::GenerateData()
   this->GraftOutput(force);
   this->GetPotential()->Graft(potential);
   this->UpdateProgress(1.0f);
+}
+
+template <typename TInputImage, typename TOutputImage>
+auto
+TSurfaceEdgePotentialImageFilter<TInputImage, TOutputImage>::SquaredGradientMagnitude(const TInputImage * input) ->
+  typename PotentialImageType::Pointer
+{
+  // The derivative along axis a is the passes along axes 0 .. D-1 in order, the derivative kernel on axis a and
+  // G_sigma on the others; the partial smoothings along axes below a are shared by the derivatives, and one more
+  // pass of the last gives G_sigma * I itself (the third output): D(D+1)/2 + D passes, where the derivatives
+  // alone took D^2 and a separate smoothing D more.
+  using Gaussian = TSurfaceSeparableGaussian<ImageDimension>;
+  const auto                                intensity = Gaussian::AsFloat(input);
+  typename PotentialImageType::Pointer      potential = Gaussian::Like(input);
+  float *                                   squared = potential->GetBufferPointer();
+  const std::size_t                         count = input->GetBufferedRegion().GetNumberOfPixels();
+  const bool                                onThreads = count >= TSurfacesDetail::MinimumVoxelsForThreads;
+  const auto                                work = Gaussian::Like(input), spare = Gaussian::Like(input);
+  typename PotentialImageType::ConstPointer smoothedBelow = intensity; // G_sigma along the axes below `axis`
+  for (unsigned int axis = 0; axis < ImageDimension; ++axis)
+  {
+    const float * along = DerivativeFromPartialSmoothing(smoothedBelow, axis, work, spare)->GetBufferPointer();
+    TSurfacesDetail::ForEachRange(
+      count, onThreads, [squared, along, axis](std::size_t, std::size_t first, std::size_t end) {
+        for (std::size_t i = first; i < end; ++i)
+        {
+          squared[i] = (axis == 0 ? 0.0f : squared[i]) + along[i] * along[i];
+        }
+      });
+    typename PotentialImageType::Pointer smoothedThrough = Gaussian::Like(input);
+    Gaussian::ConvolveAxis(smoothedBelow, smoothedThrough, m_Sigma, axis, false);
+    smoothedBelow = smoothedThrough;
+    this->UpdateProgress(0.6f * static_cast<float>(axis + 1) / ImageDimension);
+  }
+  this->GetSmoothed()->Graft(const_cast<PotentialImageType *>(smoothedBelow.GetPointer()));
+  return potential;
 }
 
 template <typename TInputImage, typename TOutputImage>
