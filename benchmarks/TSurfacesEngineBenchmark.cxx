@@ -22,10 +22,18 @@
 // deformation step, half a cell per step) on an N^3 grid. Equal R on different N shows whether the cost
 // follows the grid; growing R on one N shows how it follows the front (elements grow as R^2).
 // The counters report the active (swept) elements per step and how many are handled per second.
+//
+// BM_ShortPass/N/W/T: two dependent passes over N items of W units of arithmetic each (about 1 ns a unit),
+// the shape of a deformation step's passes over its moving nodes, on T threads of the worker team (T = 1 runs
+// them on the caller). One iteration is two passes; its time against T = 1 is what handing a pass to the team
+// gains or costs.
 
+#include "itkTSurfacesParallel.h"
 #include "itkTopologyAdaptiveModel.h"
 
 #include <benchmark/benchmark.h>
+
+#include <cmath>
 
 namespace
 {
@@ -86,7 +94,38 @@ BM_SphereOnGrid(benchmark::State & state)
   // Swept elements handled per second of deformation; its inverse is the cost per element and step.
   state.counters["elements_per_second"] = benchmark::Counter(elements, benchmark::Counter::kIsRate);
 }
+void
+BM_ShortPass(benchmark::State & state)
+{
+  const auto         items = static_cast<std::size_t>(state.range(0));
+  const auto         work = static_cast<int>(state.range(1));
+  const auto         threads = static_cast<unsigned int>(state.range(2));
+  const unsigned int previous = itk::MultiThreaderBase::GetGlobalDefaultNumberOfThreads();
+  itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(threads);
+  itk::TSurfacesDetail::WorkerTeam::Get().Start(threads);
+  std::vector<double> positions(items, 1.0), velocities(items, 0.5), moved(items, 0.0);
+  for (auto _ : state)
+  {
+    // The second pass reads what the first wrote, as the advance reads the velocities.
+    itk::TSurfacesDetail::ForEachIndex(items, true, [&](std::size_t i) {
+      double velocity = velocities[i];
+      for (int unit = 0; unit < work; ++unit)
+      {
+        velocity = std::sqrt(velocity * velocity + 1.0) * 0.5;
+      }
+      moved[i] = positions[i] + 0.01 * velocity;
+    });
+    itk::TSurfacesDetail::ForEachIndex(items, true, [&](std::size_t i) {
+      velocities[i] = 0.5 * (moved[i] - positions[i]) + 0.5;
+      positions[i] = moved[i];
+    });
+    benchmark::DoNotOptimize(positions.data());
+  }
+  itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(previous);
+}
 } // namespace
+
+BENCHMARK(BM_ShortPass)->ArgsProduct({ { 300, 1000 }, { 1, 8, 32 }, { 1, 2 } })->Unit(benchmark::kMicrosecond);
 
 BENCHMARK(BM_SphereOnGrid)
   ->Args({ 64, 16 })

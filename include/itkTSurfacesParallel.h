@@ -109,7 +109,7 @@ public:
     const auto blocks = static_cast<std::uint32_t>(std::min<std::size_t>(count, BlocksPerThread * threads));
     Publish(Pass{ &VisitBlock<TVisit>, context, count, blocks }, threads - 1);
     t_InsideTeam = true;
-    WorkOn(m_Generation);
+    WorkOn(m_Generation, ClaimFrom::Front);
     t_InsideTeam = false;
     WaitForBlocks(blocks);
   }
@@ -143,8 +143,9 @@ private:
     std::uint32_t blocks{ 0 };
   };
 
-  // The claim word: generation (32 bits) | helping workers (8) | blocks (12) | next block to claim (12).
-  // Claiming is one compare-and-swap on it, which also proves the pass is still the one the claimer saw.
+  // The claim word: generation (32 bits) | helping workers (8) | end of the unclaimed blocks (12) | first
+  // unclaimed block (12); a pass starts with the range [0, blocks). Claiming is one compare-and-swap on it,
+  // which also proves the pass is still the one the claimer saw.
   static constexpr unsigned int  MaximumThreads = 255;
   static constexpr std::uint32_t BlocksPerThread = 4;
   static std::uint64_t
@@ -163,7 +164,7 @@ private:
     return static_cast<unsigned int>((word >> 24) & 0xffu);
   }
   static std::uint32_t
-  BlocksOf(std::uint64_t word)
+  UnclaimedEndOf(std::uint64_t word)
   {
     return static_cast<std::uint32_t>((word >> 12) & 0xfffu);
   }
@@ -259,21 +260,33 @@ private:
     return !m_Workers.empty();
   }
 
-  /** Claims and runs blocks of the pass `generation` until none is left. */
+  /** Which end of the unclaimed blocks a thread takes: the caller from the front, the workers from the back. */
+  enum class ClaimFrom
+  {
+    Front,
+    Back
+  };
+
+  /** Claims and runs blocks of the pass `generation` until none is left. The caller takes blocks from the front
+   * and the workers from the back, so that in the passes of a step each thread mostly meets the items, and the
+   * memory, it met in the pass before: on two threads an item's data then rarely moves between the cores (a
+   * pass over 300 nodes took as long on two threads as on one while it did). */
   void
-  WorkOn(std::uint32_t generation)
+  WorkOn(std::uint32_t generation, ClaimFrom end)
   {
     for (;;)
     {
       std::uint64_t word = m_Claims.load(std::memory_order_acquire);
+      std::uint64_t claimed = 0;
       do
       {
-        if (GenerationOf(word) != generation || NextBlockOf(word) >= BlocksOf(word))
+        if (GenerationOf(word) != generation || NextBlockOf(word) >= UnclaimedEndOf(word))
         {
           return;
         }
-      } while (!m_Claims.compare_exchange_weak(word, word + 1, std::memory_order_acq_rel, std::memory_order_acquire));
-      const std::uint64_t block = NextBlockOf(word);
+        claimed = end == ClaimFrom::Front ? word + 1 : word - (std::uint64_t{ 1 } << 12);
+      } while (!m_Claims.compare_exchange_weak(word, claimed, std::memory_order_acq_rel, std::memory_order_acquire));
+      const std::uint64_t block = end == ClaimFrom::Front ? NextBlockOf(word) : UnclaimedEndOf(word) - 1;
       const std::size_t   first = static_cast<std::size_t>(block * m_Pass.count / m_Pass.blocks);
       const std::size_t   end = static_cast<std::size_t>((block + 1) * m_Pass.count / m_Pass.blocks);
       try
@@ -338,7 +351,7 @@ private:
       seen = GenerationOf(word);
       if (index < HelpersOf(word))
       {
-        WorkOn(seen);
+        WorkOn(seen, ClaimFrom::Back);
       }
     }
   }
