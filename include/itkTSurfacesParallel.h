@@ -272,7 +272,7 @@ private:
    * memory, it met in the pass before: on two threads an item's data then rarely moves between the cores (a
    * pass over 300 nodes took as long on two threads as on one while it did). */
   void
-  WorkOn(std::uint32_t generation, ClaimFrom end)
+  WorkOn(std::uint32_t generation, ClaimFrom side)
   {
     for (;;)
     {
@@ -284,14 +284,14 @@ private:
         {
           return;
         }
-        claimed = end == ClaimFrom::Front ? word + 1 : word - (std::uint64_t{ 1 } << 12);
+        claimed = side == ClaimFrom::Front ? word + 1 : word - (std::uint64_t{ 1 } << 12);
       } while (!m_Claims.compare_exchange_weak(word, claimed, std::memory_order_acq_rel, std::memory_order_acquire));
-      const std::uint64_t block = end == ClaimFrom::Front ? NextBlockOf(word) : UnclaimedEndOf(word) - 1;
+      const std::uint64_t block = side == ClaimFrom::Front ? NextBlockOf(word) : UnclaimedEndOf(word) - 1;
       const std::size_t   first = static_cast<std::size_t>(block * m_Pass.count / m_Pass.blocks);
-      const std::size_t   end = static_cast<std::size_t>((block + 1) * m_Pass.count / m_Pass.blocks);
+      const std::size_t   last = static_cast<std::size_t>((block + 1) * m_Pass.count / m_Pass.blocks);
       try
       {
-        m_Pass.runBlock(m_Pass.visit, first, end);
+        m_Pass.runBlock(m_Pass.visit, first, last);
       }
       catch (...)
       {
