@@ -23,7 +23,6 @@
 #include "itkTSurfacesParallel.h"
 
 #include <algorithm>
-
 #include <cmath>
 
 namespace itk
