@@ -121,9 +121,10 @@ protected:
   void
   GenerateData() override;
 
-  /** |grad(G_sigma * I)|^2 per voxel; grafts G_sigma * I onto the third output. */
+  /** |grad(G_sigma * I)|^2 per voxel, and its largest value in `largest`; grafts G_sigma * I onto the third
+   * output. */
   typename PotentialImageType::Pointer
-  SquaredGradientMagnitude(const TInputImage * input);
+  SquaredGradientMagnitude(const TInputImage * input, double & largest);
   /** The derivative along `axis` of G_sigma * I from I smoothed along the axes below it, computed in the two
    * work images; returns the one that holds it. */
   PotentialImageType *

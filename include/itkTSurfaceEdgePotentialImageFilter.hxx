@@ -63,21 +63,13 @@ TSurfaceEdgePotentialImageFilter<TInputImage, TOutputImage>::GenerateData()
 
   // Step 1: |grad(G_sigma * I)|^2 in physical units, and G_sigma * I as the third output. Its work images are
   // released on return, so that the force image and the next filters reuse their memory.
-  typename PotentialImageType::Pointer potential = SquaredGradientMagnitude(input);
+  double                               largestSquared = 0.0;
+  typename PotentialImageType::Pointer potential = SquaredGradientMagnitude(input, largestSquared);
   float *                              squared = potential->GetBufferPointer();
   const std::size_t                    count = region.GetNumberOfPixels();
   const bool                           onThreads = count >= TSurfacesDetail::MinimumVoxelsForThreads;
 
   // Step 2: P = -c |grad(G_sigma * I)|^2 with c = 1 / max |grad(G_sigma * I)|^2.
-  std::vector<double> largestOfRange(TSurfacesDetail::RangesPerPass, 0.0);
-  TSurfacesDetail::ForEachRange(
-    count, onThreads, [squared, &largestOfRange](std::size_t range, std::size_t first, std::size_t end) {
-      for (std::size_t i = first; i < end; ++i)
-      {
-        largestOfRange[range] = std::max(largestOfRange[range], static_cast<double>(squared[i]));
-      }
-    });
-  const double largestSquared = *std::max_element(largestOfRange.begin(), largestOfRange.end());
   m_LargestGradientMagnitude = std::sqrt(largestSquared);
   const double c = largestSquared > 0.0 ? 1.0 / largestSquared : 0.0;
   TSurfacesDetail::ForEachRange(count, onThreads, [squared, c](std::size_t, std::size_t first, std::size_t end) {
@@ -171,7 +163,8 @@ TSurfaceEdgePotentialImageFilter<TInputImage, TOutputImage>::GenerateData()
 
 template <typename TInputImage, typename TOutputImage>
 auto
-TSurfaceEdgePotentialImageFilter<TInputImage, TOutputImage>::SquaredGradientMagnitude(const TInputImage * input) ->
+TSurfaceEdgePotentialImageFilter<TInputImage, TOutputImage>::SquaredGradientMagnitude(const TInputImage * input,
+                                                                                      double &            largest) ->
   typename PotentialImageType::Pointer
 {
   // The derivative along axis a is the passes along axes 0 .. D-1 in order, the derivative kernel on axis a and
@@ -186,15 +179,26 @@ TSurfaceEdgePotentialImageFilter<TInputImage, TOutputImage>::SquaredGradientMagn
   const bool                                onThreads = count >= TSurfacesDetail::MinimumVoxelsForThreads;
   const auto                                work = Gaussian::Like(input), spare = Gaussian::Like(input);
   typename PotentialImageType::ConstPointer smoothedBelow = intensity; // G_sigma along the axes below `axis`
+  // The largest value is taken while the last axis's term is added: no pass of its own.
+  std::vector<double> largestOfRange(TSurfacesDetail::RangesPerPass, 0.0);
   for (unsigned int axis = 0; axis < ImageDimension; ++axis)
   {
     const float * along = DerivativeFromPartialSmoothing(smoothedBelow, axis, work, spare)->GetBufferPointer();
+    const bool    last = axis + 1 == ImageDimension;
     TSurfacesDetail::ForEachRange(
-      count, onThreads, [squared, along, axis](std::size_t, std::size_t first, std::size_t end) {
+      count,
+      onThreads,
+      [squared, along, axis, last, &largestOfRange](std::size_t range, std::size_t first, std::size_t end) {
+        double rangeLargest = 0.0;
         for (std::size_t i = first; i < end; ++i)
         {
           squared[i] = (axis == 0 ? 0.0f : squared[i]) + along[i] * along[i];
+          if (last)
+          {
+            rangeLargest = std::max(rangeLargest, static_cast<double>(squared[i]));
+          }
         }
+        largestOfRange[range] = rangeLargest;
       });
     typename PotentialImageType::Pointer smoothedThrough = Gaussian::Like(input);
     Gaussian::ConvolveAxis(smoothedBelow, smoothedThrough, m_Sigma, axis, false);
@@ -202,6 +206,7 @@ TSurfaceEdgePotentialImageFilter<TInputImage, TOutputImage>::SquaredGradientMagn
     this->UpdateProgress(0.6f * static_cast<float>(axis + 1) / ImageDimension);
   }
   this->GetSmoothed()->Graft(const_cast<PotentialImageType *>(smoothedBelow.GetPointer()));
+  largest = *std::max_element(largestOfRange.begin(), largestOfRange.end());
   return potential;
 }
 

@@ -1243,11 +1243,12 @@ TopologyAdaptiveModel<VDimension>::GatherActiveFront()
   const std::size_t moving = front.NumberOfMovingNodes;
   front.ElementOffsets.resize(moving + 1);
   front.ElementOffsets[0] = 0;
-  for (std::size_t i = 0; i < moving; ++i)
-  {
-    front.ElementOffsets[i + 1] =
-      front.ElementOffsets[i] + static_cast<std::uint32_t>(m_Nodes[front.NodeIdentifiers[i]].elements.size());
-  }
+  std::transform_inclusive_scan(
+    front.NodeIdentifiers.begin(),
+    front.NodeIdentifiers.begin() + static_cast<std::ptrdiff_t>(moving),
+    front.ElementOffsets.begin() + 1,
+    std::plus<std::uint32_t>(),
+    [this](NodeIdentifier id) { return static_cast<std::uint32_t>(m_Nodes[id].elements.size()); });
   front.NodeElements.resize(front.ElementOffsets[moving]);
   m_NeighbourRoom.resize(std::size_t{ front.ElementOffsets[moving] } * (VDimension - 1));
   m_NeighbourCounts.resize(moving);
@@ -1289,10 +1290,7 @@ TopologyAdaptiveModel<VDimension>::GatherActiveFront()
   });
   front.NeighbourOffsets.resize(moving + 1);
   front.NeighbourOffsets[0] = 0;
-  for (std::size_t i = 0; i < moving; ++i)
-  {
-    front.NeighbourOffsets[i + 1] = front.NeighbourOffsets[i] + m_NeighbourCounts[i];
-  }
+  std::inclusive_scan(m_NeighbourCounts.begin(), m_NeighbourCounts.end(), front.NeighbourOffsets.begin() + 1);
   // Laid out with each neighbour's distance at the start of the step (the tension's rest length).
   front.Neighbours.resize(front.NeighbourOffsets[moving]);
   front.NeighbourStartDistances.resize(front.Neighbours.size());
