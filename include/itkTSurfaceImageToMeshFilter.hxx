@@ -555,18 +555,20 @@ template <typename TSpeedImage, typename TForceImage>
 void
 TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::WriteOutputs(const ModelType & model)
 {
-  auto             built = TopologyAdaptiveModelMesh<ImageDimension>::Build(model);
-  OutputMeshType * output = this->GetOutput();
-  // A freshly built mesh knows nothing of the region the pipeline asked for; without it the pipeline would
-  // find the output out of date and re-execute on every Update.
-  built->SetRequestedRegion(output);
-  built->SetBufferedRegion(built->GetRequestedRegion());
-  output->Graft(built);
   LabelImageType * labels = this->GetLabelImage();
   labels->SetBufferedRegion(labels->GetLargestPossibleRegion());
   labels->SetRequestedRegion(labels->GetLargestPossibleRegion());
   labels->Allocate();
-  TopologyAdaptiveModelMesh<ImageDimension>::Rasterize(model, labels);
+  // Both outputs only read the model: the mesh is built on this thread while the workers fill the labels.
+  TopologyAdaptiveModelMesh<ImageDimension>::Rasterize(model, labels, [this, &model] {
+    auto             built = TopologyAdaptiveModelMesh<ImageDimension>::Build(model);
+    OutputMeshType * output = this->GetOutput();
+    // A freshly built mesh knows nothing of the region the pipeline asked for; without it the pipeline would
+    // find the output out of date and re-execute on every Update.
+    built->SetRequestedRegion(output);
+    built->SetBufferedRegion(built->GetRequestedRegion());
+    output->Graft(built);
+  });
 }
 
 template <typename TSpeedImage, typename TForceImage>

@@ -33,6 +33,7 @@
 #include <mutex>
 #include <system_error>
 #include <thread>
+#include <utility>
 #include <vector>
 #if defined(__x86_64__) || defined(__i386__)
 #  include <immintrin.h>
@@ -114,6 +115,48 @@ public:
     WaitForBlocks(blocks);
   }
 
+  /** Like Run, but the caller first runs `alongside()`, work independent of the pass, while the workers start on
+   * the pass; the caller then joins in. visit(i) and alongside() must not touch the same data. A failure of either
+   * is passed on once every block has run. */
+  template <typename TVisit, typename TAlongside>
+  void
+  RunAlongside(std::size_t count, unsigned int threads, TVisit & visit, TAlongside && alongside)
+  {
+    void * const context = const_cast<void *>(static_cast<const void *>(std::addressof(visit)));
+    threads = std::min(threads, MaximumThreads);
+    std::unique_lock<std::mutex> running;
+    if (!t_InsideTeam && threads > 1 && count > 1)
+    {
+      running = std::unique_lock<std::mutex>(m_RunMutex, std::try_to_lock);
+    }
+    if (!running.owns_lock() || !AddWorkers(threads - 1))
+    {
+      alongside();
+      VisitBlock<TVisit>(context, 0, count);
+      return;
+    }
+    // Finer blocks than Run's: the caller joins late, and the last blocks then balance the two.
+    const auto blocks = static_cast<std::uint32_t>(std::min<std::size_t>(count, AlongsideBlocksPerThread * threads));
+    Publish(Pass{ &VisitBlock<TVisit>, context, count, blocks }, threads - 1);
+    t_InsideTeam = true;
+    std::exception_ptr alongsideFailure;
+    try
+    {
+      alongside();
+    }
+    catch (...)
+    {
+      alongsideFailure = std::current_exception();
+    }
+    WorkOn(m_Generation, ClaimFrom::Front);
+    t_InsideTeam = false;
+    WaitForBlocks(blocks);
+    if (alongsideFailure)
+    {
+      std::rethrow_exception(alongsideFailure);
+    }
+  }
+
   /** Starts the workers for passes on `threads` threads and waits until they are ready, so that the first pass
    * does not wait for them. */
   void
@@ -148,6 +191,7 @@ private:
   // which also proves the pass is still the one the claimer saw.
   static constexpr unsigned int  MaximumThreads = 255;
   static constexpr std::uint32_t BlocksPerThread = 4;
+  static constexpr std::uint32_t AlongsideBlocksPerThread = 32;
   static std::uint64_t
   ClaimWord(std::uint32_t generation, unsigned int helpers, std::uint32_t blocks)
   {
@@ -386,6 +430,15 @@ ForEachIndex(std::size_t count, bool onThreads, TVisit && visit)
   WorkerTeam::Get().Run(count, threads, visit);
 }
 
+/** ForEachIndex, while the calling thread first runs `alongside()`, which must not touch what the visits touch. */
+template <typename TVisit, typename TAlongside>
+void
+ForEachIndexAlongside(std::size_t count, bool onThreads, TVisit && visit, TAlongside && alongside)
+{
+  const unsigned int threads = onThreads ? MultiThreaderBase::GetGlobalDefaultNumberOfThreads() : 1;
+  WorkerTeam::Get().RunAlongside(count, threads, visit, std::forward<TAlongside>(alongside));
+}
+
 /** Contiguous ranges per pass of ForEachRange. */
 constexpr std::size_t RangesPerPass = 64;
 
@@ -399,6 +452,19 @@ ForEachRange(std::size_t count, bool onThreads, TVisit && visit)
   ForEachIndex(ranges, onThreads, [count, ranges, &visit](std::size_t range) {
     visit(range, range * count / ranges, (range + 1) * count / ranges);
   });
+}
+
+/** ForEachRange, while the calling thread first runs `alongside()`, which must not touch what the visits touch. */
+template <typename TVisit, typename TAlongside>
+void
+ForEachRangeAlongside(std::size_t count, bool onThreads, TVisit && visit, TAlongside && alongside)
+{
+  const std::size_t ranges = std::min(count, RangesPerPass);
+  ForEachIndexAlongside(
+    ranges,
+    onThreads,
+    [count, ranges, &visit](std::size_t range) { visit(range, range * count / ranges, (range + 1) * count / ranges); },
+    std::forward<TAlongside>(alongside));
 }
 
 } // namespace TSurfacesDetail

@@ -526,10 +526,18 @@ private:
   template <typename TVisit>
   static void
   ForEachIndexOnThreads(std::size_t count, TVisit visit);
+  /** Phase 1 of the reparameterization: the crossings of the moved swept elements with the grid edges, into
+   * m_Crossings. It reads only the front and the vertex labels, so the caller runs `alongside()` (the rebuild
+   * of the boundary, which writes the nodes and elements) meanwhile. */
+  template <typename TAlongside>
   void
-  RecordGridEdgeCrossings();
+  RecordGridEdgeCrossingsAlongside(TAlongside && alongside);
+  /** Merges the per-range lists of phase 1 into m_Crossings, in range order. */
   void
-  RecordCrossingsOfElement(const Element & element, std::vector<std::pair<std::uint64_t, double>> & found) const;
+  MergeCrossingLists();
+  /** The crossings of swept element `swept` (an index into m_SweptElements) at its moved position. */
+  void
+  RecordCrossingsOfElement(std::size_t swept, std::vector<std::pair<std::uint64_t, double>> & found) const;
   std::vector<std::pair<VertexKey, ModelIdentifier>>
   FindSweptVertices();
   void
@@ -569,6 +577,8 @@ private:
   /** Working state of the current deformation step. */
   ActiveFront                m_Front{};
   std::vector<GridPointType> m_FrontStartGridPositions{};
+  /** Grid positions of the front's nodes after the move (the fixed ones where they started). */
+  std::vector<GridPointType> m_FrontEndGridPositions{};
   /** Working room of GatherActiveFront: each moving node's neighbours before they are laid end to end. */
   std::vector<std::uint32_t>     m_NeighbourRoom{};
   std::vector<std::uint32_t>     m_NeighbourCounts{};

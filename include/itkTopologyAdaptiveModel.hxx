@@ -1146,9 +1146,12 @@ TopologyAdaptiveModel<VDimension>::Deform(const VelocityFunctionType & velocity,
   statistics.clampedNodes = static_cast<std::size_t>(std::count(m_Clamped.begin(), m_Clamped.end(), 1));
 
   // The moved positions become the nodes' positions; m_FrontStartGridPositions keeps the old ones.
-  for (std::size_t i = 0; i < m_Front.NumberOfMovingNodes; ++i)
+  m_FrontEndGridPositions.resize(m_Front.NodeIdentifiers.size());
+  for (std::size_t i = 0; i < m_Front.NodeIdentifiers.size(); ++i)
   {
-    m_Nodes[m_Front.NodeIdentifiers[i]].position = m_Grid.PhysicalToGrid(m_Front.Positions[i]);
+    m_FrontEndGridPositions[i] =
+      i < m_Front.NumberOfMovingNodes ? m_Grid.PhysicalToGrid(m_Front.Positions[i]) : m_FrontStartGridPositions[i];
+    m_Nodes[m_Front.NodeIdentifiers[i]].position = m_FrontEndGridPositions[i];
   }
   auto burns = FindSweptVertices();
   if (m_PreserveTopology)
@@ -1159,8 +1162,8 @@ TopologyAdaptiveModel<VDimension>::Deform(const VelocityFunctionType & velocity,
   UpdateTemperatures();
   // Phase 1 after the labels change: it then records crossings only on the edges that will carry a node.
   Burn(burns);
-  RecordGridEdgeCrossings();
-  const auto rebuild = RebuildAroundBurnedVertices(burns);
+  std::pair<std::vector<NodeIdentifier>, std::vector<SimplexKey>> rebuild;
+  RecordGridEdgeCrossingsAlongside([this, &burns, &rebuild] { rebuild = RebuildAroundBurnedVertices(burns); });
   statistics.rebuiltSimplices = rebuild.second.size();
   statistics.fallbackNodes = ReattachNodesToEdges(rebuild.first);
   ReleaseFront();
@@ -1417,11 +1420,34 @@ TopologyAdaptiveModel<VDimension>::ForEachIndexOnThreads(std::size_t count, TVis
 }
 
 template <unsigned int VDimension>
+template <typename TAlongside>
 void
-TopologyAdaptiveModel<VDimension>::RecordGridEdgeCrossings()
+TopologyAdaptiveModel<VDimension>::RecordGridEdgeCrossingsAlongside(TAlongside && alongside)
 {
-  MapSweptElements<std::pair<std::uint64_t, double>>(
-    [this](const Element & element, auto & list) { RecordCrossingsOfElement(element, list); }, m_CrossingLists);
+  // As MapSweptElements, with the lists merged in range order: the result does not depend on the threads.
+  const std::size_t count = m_SweptElements.size();
+  m_CrossingLists.resize(std::max(m_CrossingLists.size(), TSurfacesDetail::RangesPerPass));
+  for (auto & list : m_CrossingLists)
+  {
+    list.clear();
+  }
+  TSurfacesDetail::ForEachRangeAlongside(
+    count,
+    count >= MinimumItemsForThreads,
+    [this](std::size_t range, std::size_t first, std::size_t end) {
+      for (std::size_t e = first; e < end; ++e)
+      {
+        RecordCrossingsOfElement(e, m_CrossingLists[range]);
+      }
+    },
+    std::forward<TAlongside>(alongside));
+  MergeCrossingLists();
+}
+
+template <unsigned int VDimension>
+void
+TopologyAdaptiveModel<VDimension>::MergeCrossingLists()
+{
   std::size_t count = 0;
   for (const auto & list : m_CrossingLists)
   {
@@ -1442,17 +1468,19 @@ TopologyAdaptiveModel<VDimension>::RecordGridEdgeCrossings()
 
 template <unsigned int VDimension>
 void
-TopologyAdaptiveModel<VDimension>::RecordCrossingsOfElement(const Element &                                 element,
+TopologyAdaptiveModel<VDimension>::RecordCrossingsOfElement(std::size_t                                     swept,
                                                             std::vector<std::pair<std::uint64_t, double>> & found) const
 {
   using namespace SimplicialGridDetail;
   const auto &                          counts = m_Grid.GetNumberOfVertices();
+  const auto &                          frontNodes = m_Front.Elements[swept];
+  const ModelIdentifier                 model = m_Front.Models[frontNodes[0]]; // an element's nodes share its model
   std::array<GridPointType, VDimension> corners{};
   GridIndexType                         lower{}, upper{}, firstReached{};
   std::array<std::int64_t, VDimension>  extent{};
   for (unsigned int n = 0; n < VDimension; ++n)
   {
-    corners[n] = m_Nodes[element.nodes[n]].position;
+    corners[n] = m_FrontEndGridPositions[frontNodes[n]];
   }
   std::int64_t cachedVertices = 1;
   for (unsigned int axis = 0; axis < VDimension; ++axis)
@@ -1503,8 +1531,8 @@ TopologyAdaptiveModel<VDimension>::RecordCrossingsOfElement(const Element &     
     return cached ? sides[cacheIndex(vertex)] : side(GridType::ToGridPoint(vertex));
   };
   // A crossing is looked up only on an edge that carries a node of the element's model: one end the model's.
-  auto isModels = [this, &element](const GridIndexType & vertex) {
-    return m_VertexLabel[m_Grid.VertexKeyOf(vertex)] == element.model;
+  auto isModels = [this, model](const GridIndexType & vertex) {
+    return m_VertexLabel[m_Grid.VertexKeyOf(vertex)] == model;
   };
   ForEachIndexInBox<VDimension>(lower, upper, [&](const GridIndexType & vertex) {
     const double fromSide = sideOf(vertex);
@@ -1550,7 +1578,7 @@ TopologyAdaptiveModel<VDimension>::RecordCrossingsOfElement(const Element &     
       }
       if (t >= 0.0)
       {
-        found.emplace_back(((m_Grid.VertexKeyOf(vertex) << VDimension | mask) << 8) | element.model, t);
+        found.emplace_back(((m_Grid.VertexKeyOf(vertex) << VDimension | mask) << 8) | model, t);
       }
     }
   });

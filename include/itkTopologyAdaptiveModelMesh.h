@@ -29,6 +29,7 @@
 #include <array>
 #include <cmath>
 #include <unordered_map>
+#include <utility>
 
 namespace itk
 {
@@ -144,6 +145,14 @@ public:
   static void
   Rasterize(const ModelType & model, TLabelImage * labels)
   {
+    Rasterize(model, labels, [] {});
+  }
+
+  /** Rasterize, while the calling thread first runs `alongside()` (which may read the model, not the labels). */
+  template <typename TLabelImage, typename TAlongside>
+  static void
+  Rasterize(const ModelType & model, TLabelImage * labels, TAlongside && alongside)
+  {
     using GridIndexType = typename ModelType::GridType::GridIndexType;
     using PixelType = typename TLabelImage::PixelType;
     const auto &      region = labels->GetBufferedRegion();
@@ -192,10 +201,11 @@ public:
     };
     // Looking labels up costs too little per voxel to wake the threads for a small image; the exact inside
     // test of the other path is worth it from a few rows on.
-    TSurfacesDetail::ForEachIndex(
+    TSurfacesDetail::ForEachIndexAlongside(
       rows,
       lattice.onHalfLattice ? region.GetNumberOfPixels() >= TSurfacesDetail::MinimumVoxelsForThreads : rows >= 64,
-      fillRow);
+      fillRow,
+      std::forward<TAlongside>(alongside));
   }
 
 private:

@@ -21,6 +21,7 @@
 #include "gtest/gtest.h"
 
 #include <atomic>
+#include <chrono>
 #include <set>
 #include <stdexcept>
 #include <thread>
@@ -29,6 +30,7 @@
 namespace
 {
 using itk::TSurfacesDetail::ForEachIndex;
+using itk::TSurfacesDetail::ForEachIndexAlongside;
 using itk::TSurfacesDetail::WorkerTeam;
 
 // Every index of a pass is visited exactly once, whatever the number of threads and the size of the pass
@@ -131,5 +133,74 @@ TEST(TSurfacesWorkerTeam, ConcurrentCallersBothComplete)
   other.join();
   EXPECT_EQ(first.load(), 200L * 999 * 1000 / 2);
   EXPECT_EQ(second.load(), 200L * 999 * 1000 / 2);
+}
+
+// The workers start on the pass while the caller runs the work alongside it: the alongside work sees a worker's
+// visit before it returns. Every index is still visited once and the alongside work runs once.
+TEST(TSurfacesWorkerTeam, AlongsideWorkOverlapsThePass)
+{
+  const auto                    caller = std::this_thread::get_id();
+  constexpr std::size_t         count = 4096;
+  std::vector<std::atomic<int>> visits(count);
+  std::atomic<int>              byWorkers{ 0 };
+  auto                          visit = [&](std::size_t i) {
+    visits[i].fetch_add(1);
+    if (std::this_thread::get_id() != caller)
+    {
+      byWorkers.fetch_add(1);
+    }
+  };
+  int  alongsideRuns = 0;
+  bool sawWorker = false;
+  WorkerTeam::Get().RunAlongside(count, 2, visit, [&] {
+    ++alongsideRuns;
+    const auto giveUp = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    while (byWorkers.load() == 0 && std::chrono::steady_clock::now() < giveUp)
+    {
+      std::this_thread::yield();
+    }
+    sawWorker = byWorkers.load() > 0;
+  });
+  EXPECT_EQ(alongsideRuns, 1);
+  EXPECT_TRUE(sawWorker);
+  for (std::size_t i = 0; i < count; ++i)
+  {
+    ASSERT_EQ(visits[i].load(), 1) << "index " << i;
+  }
+}
+
+// On one thread the alongside work and then every visit run on the caller.
+TEST(TSurfacesWorkerTeam, AlongsideOnOneThreadRunsOnTheCaller)
+{
+  const auto        caller = std::this_thread::get_id();
+  std::atomic<bool> elsewhere{ false };
+  std::atomic<int>  visited{ 0 };
+  int               visitedBeforeAlongside = -1;
+  auto              visit = [&](std::size_t) {
+    visited.fetch_add(1);
+    if (std::this_thread::get_id() != caller)
+    {
+      elsewhere = true;
+    }
+  };
+  ForEachIndexAlongside(1000, false, visit, [&] { visitedBeforeAlongside = visited.load(); });
+  EXPECT_EQ(visitedBeforeAlongside, 0);
+  EXPECT_EQ(visited.load(), 1000);
+  EXPECT_FALSE(elsewhere.load());
+}
+
+// A failure of the alongside work reaches the caller only after every block of the pass has run (the visits may
+// refer to the caller's data), and the team stays usable.
+TEST(TSurfacesWorkerTeam, AnExceptionOfTheAlongsideWorkWaitsForThePass)
+{
+  std::atomic<int> visited{ 0 };
+  auto             visit = [&visited](std::size_t) { visited.fetch_add(1); };
+  EXPECT_THROW(WorkerTeam::Get().RunAlongside(5000, 2, visit, [] { throw std::runtime_error("alongside failed"); }),
+               std::runtime_error);
+  EXPECT_EQ(visited.load(), 5000);
+  std::atomic<int> after{ 0 };
+  auto             counting = [&after](std::size_t) { after.fetch_add(1); };
+  WorkerTeam::Get().RunAlongside(1000, 2, counting, [] {});
+  EXPECT_EQ(after.load(), 1000);
 }
 } // namespace
