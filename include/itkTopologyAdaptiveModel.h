@@ -489,9 +489,11 @@ private:
     }
     return { lower, upper };
   }
-  /** Step 1 of SeedFromCoarserModel: every vertex of this grid takes its label from the coarser model. */
+  /** Step 1 of SeedFromCoarserModel: every vertex of this grid takes its label from the coarser model, on the
+   * workers while the caller runs `alongside()` (which must not touch the labels). */
+  template <typename TAlongside>
   void
-  LabelVerticesFromCoarserModel(const Self & coarse);
+  LabelVerticesFromCoarserModel(const Self & coarse, TAlongside && alongside);
   /** The model a burning label stands for (they differ in Shrink mode). */
   ModelIdentifier
   ModelOfLabel(ModelIdentifier label) const;

@@ -490,8 +490,9 @@ TopologyAdaptiveModel<VDimension>::GetHalfLatticeModel(const GridIndexType & hal
 }
 
 template <unsigned int VDimension>
+template <typename TAlongside>
 void
-TopologyAdaptiveModel<VDimension>::LabelVerticesFromCoarserModel(const Self & coarse)
+TopologyAdaptiveModel<VDimension>::LabelVerticesFromCoarserModel(const Self & coarse, TAlongside && alongside)
 {
   // Row by row along axis 0, on the threads. Along a row the two ends of a vertex's coarse edge step by
   // whole coarse vertices; where both carry one label (everywhere but next to the coarse model) it is copied.
@@ -502,7 +503,7 @@ TopologyAdaptiveModel<VDimension>::LabelVerticesFromCoarserModel(const Self & co
   const auto                 rowLength = static_cast<std::int64_t>(size[0]);
   const std::size_t          rows = m_Grid.GetTotalNumberOfVertices() / size[0];
   std::vector<std::uint32_t> burnedInRow(rows, 0);
-  ForEachIndexOnThreads(rows, [&](std::size_t row) {
+  auto                       labelRow = [&](std::size_t row) {
     GridIndexType vertex{}, lower{}, upper{};
     bool          outside = false;
     for (unsigned int axis = 1, rest = static_cast<unsigned int>(row); axis < VDimension; ++axis)
@@ -550,7 +551,9 @@ TopologyAdaptiveModel<VDimension>::LabelVerticesFromCoarserModel(const Self & co
       burned += label != 0 ? 1 : 0;
     }
     burnedInRow[row] = burned;
-  });
+  };
+  TSurfacesDetail::ForEachIndexAlongside(
+    rows, rows >= MinimumItemsForThreads, labelRow, std::forward<TAlongside>(alongside));
   m_NumberOfBurnedVertices = std::accumulate(burnedInRow.begin(), burnedInRow.end(), std::size_t{ 0 });
 }
 
@@ -709,25 +712,26 @@ TopologyAdaptiveModel<VDimension>::SeedFromCoarserModel(const Self & coarse)
     itkExceptionMacro("SeedFromCoarserModel needs a model of the same mode on a grid of twice the cell size with "
                       "the same origin and direction");
   }
-  // Step 1: every vertex takes its label from the coarse model.
-  LabelVerticesFromCoarserModel(coarse);
+  // Step 1: every vertex takes its label from the coarse model, while this thread makes room for step 2.
+  std::vector<SimplexKey> coarseSimplices;
+  LabelVerticesFromCoarserModel(coarse, [this, &coarse, &coarseSimplices] {
+    // A surface holds 2^(D-1) times as many simplices, nodes and elements on the grid of half the cell.
+    constexpr std::size_t growth = std::size_t{ 1 } << (VDimension - 1);
+    m_Simplices.Reserve(growth * coarse.m_Simplices.Size());
+    m_SimplexRecords.reserve(growth * coarse.m_Simplices.Size());
+    m_NodeOfKey.Reserve(growth * coarse.m_NodeOfKey.Size());
+    m_Nodes.reserve(growth * coarse.GetNumberOfNodes());
+    m_Elements.reserve(growth * coarse.GetNumberOfElements());
+    // In key order, so that this model's nodes, elements and records lie in memory roughly as they lie in space.
+    coarseSimplices.reserve(coarse.m_Simplices.Size());
+    coarse.m_Simplices.ForEach(
+      [&](SimplexKey coarseSimplex, RecordIdentifier) { coarseSimplices.push_back(coarseSimplex); });
+    std::sort(coarseSimplices.begin(), coarseSimplices.end());
+  });
   // Step 2: boundary simplices of this grid lie in coarse boundary simplices; build those only.
-  const auto & children = TopologyAdaptiveModelDetail::FineSimplicesOfCoarseSimplex<VDimension>();
-  // A surface holds 2^(D-1) times as many simplices, nodes and elements on the grid of half the cell.
-  constexpr std::size_t growth = std::size_t{ 1 } << (VDimension - 1);
-  m_Simplices.Reserve(growth * coarse.m_Simplices.Size());
-  m_SimplexRecords.reserve(growth * coarse.m_Simplices.Size());
-  m_NodeOfKey.Reserve(growth * coarse.m_NodeOfKey.Size());
-  m_Nodes.reserve(growth * coarse.GetNumberOfNodes());
-  m_Elements.reserve(growth * coarse.GetNumberOfElements());
+  const auto &                children = TopologyAdaptiveModelDetail::FineSimplicesOfCoarseSimplex<VDimension>();
   std::vector<NodeIdentifier> newNodes;
   m_PossiblyUnusedNodes.clear();
-  // In key order, so that this model's nodes, elements and records lie in memory roughly as they lie in space.
-  std::vector<SimplexKey> coarseSimplices;
-  coarseSimplices.reserve(coarse.m_Simplices.Size());
-  coarse.m_Simplices.ForEach(
-    [&](SimplexKey coarseSimplex, RecordIdentifier) { coarseSimplices.push_back(coarseSimplex); });
-  std::sort(coarseSimplices.begin(), coarseSimplices.end());
   for (const SimplexKey coarseSimplex : coarseSimplices)
   {
     GridIndexType corner{};
