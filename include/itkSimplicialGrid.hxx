@@ -87,6 +87,43 @@ Determinant(const Matrix<double, VDimension, VDimension> & m)
   }
 }
 
+/** The inverse of an invertible 2 x 2 or 3 x 3 matrix whose determinant is `determinant`: its adjugate divided
+ * by the determinant. (Matrix::GetInverse goes through vnl's SVD: on the first model of a run that cost 0.2 ms,
+ * most of the time spent seeding a 2D slice.) */
+template <unsigned int VDimension>
+Matrix<double, VDimension, VDimension>
+Inverse(const Matrix<double, VDimension, VDimension> & m, double determinant)
+{
+  Matrix<double, VDimension, VDimension> inverse;
+  if constexpr (VDimension == 2)
+  {
+    inverse[0][0] = m[1][1];
+    inverse[0][1] = -m[0][1];
+    inverse[1][0] = -m[1][0];
+    inverse[1][1] = m[0][0];
+  }
+  else
+  {
+    for (unsigned int row = 0; row < 3; ++row)
+    {
+      for (unsigned int column = 0; column < 3; ++column)
+      {
+        // Entry (row, column) of the adjugate is the cofactor of entry (column, row).
+        const unsigned int r0 = (column + 1) % 3, r1 = (column + 2) % 3, c0 = (row + 1) % 3, c1 = (row + 2) % 3;
+        inverse[row][column] = m[r0][c0] * m[r1][c1] - m[r0][c1] * m[r1][c0];
+      }
+    }
+  }
+  for (unsigned int row = 0; row < VDimension; ++row)
+  {
+    for (unsigned int column = 0; column < VDimension; ++column)
+    {
+      inverse[row][column] /= determinant;
+    }
+  }
+  return inverse;
+}
+
 /** Keys must stay below 2^56 so that an edge key shifted by 8 bits for a model id still fits. */
 constexpr std::uint64_t MaximumTotalVertices = std::uint64_t{ 1 } << 44;
 /** Fixed-point predicates keep grid coordinates times 2^16 below 2^40. */
@@ -210,7 +247,7 @@ SimplicialGrid<VDimension>::UpdateDerivedGeometry()
   m_Handedness = (determinant < 0.0) ? -1 : 1;
   if (std::abs(determinant) > 0.0)
   {
-    m_PhysicalToGrid = DirectionType(m_GridToPhysical.GetInverse());
+    m_PhysicalToGrid = SimplicialGridDetail::Inverse<VDimension>(m_GridToPhysical, determinant);
   }
 }
 

@@ -47,9 +47,10 @@ namespace itk
  *  -# phase 2: the grid vertices the elements swept forward over are burned (SimplicialGridSweptRegion),
  *     once burned they stay burned (the entropy condition), and a model never burns another's vertex;
  *  -# phase 1: the moved elements are intersected with the grid edges that now cross the model's boundary
- *     (run after phase 2, so that it skips the edges no node will sit on);
- *  -# the simplices around newly burned vertices are rebuilt, and every moved or new node is put back
- *     on its grid edge at the phase 1 intersection nearest the edge's unburned end;
+ *     (run after phase 2, so that it skips the edges no node will sit on), on the worker threads while the
+ *     calling thread rebuilds the simplices around newly burned vertices (the two share no written data);
+ *  -# every moved or new node is put back on its grid edge at the phase 1 intersection nearest the edge's
+ *     unburned end;
  *  -# temperature: a simplex that stays a boundary simplex for FreezingTemperature steps freezes and its
  *     nodes stop moving; the model is at equilibrium when no simplex is active.
  * Merging, splitting and self-collision follow from the burned set alone. Grid vertices on the border of
@@ -517,11 +518,12 @@ private:
   ComputeFrontNormals();
   void
   AdvanceFront(const std::vector<VectorType> & velocities, double timeStep);
-  /** Runs `visit(element, list)` over the swept elements in chunks on the threads, one list per chunk; the
-   * lists are cleared first and keep their memory from step to step. */
-  template <typename TResult, typename TVisit>
+  /** Runs `visit(swept, list)` over the swept elements (by index into m_SweptElements) in chunks on the
+   * threads, one list per chunk, while the caller first runs `alongside()`; the lists are cleared first and
+   * keep their memory from step to step. */
+  template <typename TResult, typename TVisit, typename TAlongside>
   void
-  MapSweptElements(TVisit visit, std::vector<std::vector<TResult>> & lists) const;
+  MapSweptElements(TVisit visit, std::vector<std::vector<TResult>> & lists, TAlongside && alongside) const;
   /** Below this many elements or nodes the threads cost more than they save. */
   static constexpr std::size_t MinimumItemsForThreads = TSurfacesDetail::MinimumItemsForThreads;
   /** Runs visit(i) for i in [0, count), on the threads when count is large; the visits must be independent. */
@@ -529,8 +531,8 @@ private:
   static void
   ForEachIndexOnThreads(std::size_t count, TVisit visit);
   /** Phase 1 of the reparameterization: the crossings of the moved swept elements with the grid edges, into
-   * m_Crossings. It reads only the front and the vertex labels, so the caller runs `alongside()` (the rebuild
-   * of the boundary, which writes the nodes and elements) meanwhile. */
+   * m_Crossings. It reads only the front (m_FrontEndGridPositions) and the vertex labels, so the caller runs
+   * `alongside()` (the rebuild of the boundary, which writes the nodes and elements) meanwhile. */
   template <typename TAlongside>
   void
   RecordGridEdgeCrossingsAlongside(TAlongside && alongside);

@@ -1393,9 +1393,11 @@ TopologyAdaptiveModel<VDimension>::AdvanceFront(const std::vector<VectorType> & 
 }
 
 template <unsigned int VDimension>
-template <typename TResult, typename TVisit>
+template <typename TResult, typename TVisit, typename TAlongside>
 void
-TopologyAdaptiveModel<VDimension>::MapSweptElements(TVisit visit, std::vector<std::vector<TResult>> & lists) const
+TopologyAdaptiveModel<VDimension>::MapSweptElements(TVisit                              visit,
+                                                    std::vector<std::vector<TResult>> & lists,
+                                                    TAlongside &&                       alongside) const
 {
   // Elements are independent: ranges of them run on the threads, each into its own list, and the caller
   // merges the lists in range order, so the result does not depend on the number of threads.
@@ -1405,14 +1407,16 @@ TopologyAdaptiveModel<VDimension>::MapSweptElements(TVisit visit, std::vector<st
   {
     list.clear();
   }
-  TSurfacesDetail::ForEachRange(count,
-                                count >= MinimumItemsForThreads,
-                                [this, &lists, &visit](std::size_t range, std::size_t first, std::size_t end) {
-                                  for (std::size_t e = first; e < end; ++e)
-                                  {
-                                    visit(m_Elements[m_SweptElements[e]], lists[range]);
-                                  }
-                                });
+  TSurfacesDetail::ForEachRangeAlongside(
+    count,
+    count >= MinimumItemsForThreads,
+    [&lists, &visit](std::size_t range, std::size_t first, std::size_t end) {
+      for (std::size_t e = first; e < end; ++e)
+      {
+        visit(e, lists[range]);
+      }
+    },
+    std::forward<TAlongside>(alongside));
 }
 
 template <unsigned int VDimension>
@@ -1428,22 +1432,9 @@ template <typename TAlongside>
 void
 TopologyAdaptiveModel<VDimension>::RecordGridEdgeCrossingsAlongside(TAlongside && alongside)
 {
-  // As MapSweptElements, with the lists merged in range order: the result does not depend on the threads.
-  const std::size_t count = m_SweptElements.size();
-  m_CrossingLists.resize(std::max(m_CrossingLists.size(), TSurfacesDetail::RangesPerPass));
-  for (auto & list : m_CrossingLists)
-  {
-    list.clear();
-  }
-  TSurfacesDetail::ForEachRangeAlongside(
-    count,
-    count >= MinimumItemsForThreads,
-    [this](std::size_t range, std::size_t first, std::size_t end) {
-      for (std::size_t e = first; e < end; ++e)
-      {
-        RecordCrossingsOfElement(e, m_CrossingLists[range]);
-      }
-    },
+  MapSweptElements<std::pair<std::uint64_t, double>>(
+    [this](std::size_t swept, auto & list) { RecordCrossingsOfElement(swept, list); },
+    m_CrossingLists,
     std::forward<TAlongside>(alongside));
   MergeCrossingLists();
 }
@@ -1593,7 +1584,9 @@ auto
 TopologyAdaptiveModel<VDimension>::FindSweptVertices() -> std::vector<std::pair<VertexKey, ModelIdentifier>>
 {
   MapSweptElements<std::pair<VertexKey, ModelIdentifier>>(
-    [this](const Element & element, auto & list) { FindVerticesSweptBy(element, list); }, m_BurnLists);
+    [this](std::size_t swept, auto & list) { FindVerticesSweptBy(m_Elements[m_SweptElements[swept]], list); },
+    m_BurnLists,
+    [] {});
   std::vector<std::pair<VertexKey, ModelIdentifier>> burns;
   for (const auto & list : m_BurnLists)
   {

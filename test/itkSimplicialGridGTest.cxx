@@ -255,6 +255,57 @@ TEST(SimplicialGrid, PhysicalMapHonoursOriginSpacingAndDirection)
   }
 }
 
+// Grid to physical space and back is the identity for any invertible direction (sheared and reflected ones too)
+// and any cell sizes: the inverse map is the adjugate over the determinant, every cofactor in its place.
+template <unsigned int VDimension>
+void
+CheckRoundTripsForRandomGeometries()
+{
+  using Grid = itk::SimplicialGrid<VDimension>;
+  std::mt19937                           random(VDimension);
+  std::uniform_real_distribution<double> entry(-1.0, 1.0), size(0.3, 3.0);
+  for (int trial = 0; trial < 50; ++trial)
+  {
+    typename Grid::DirectionType direction;
+    for (unsigned int row = 0; row < VDimension; ++row)
+    {
+      for (unsigned int column = 0; column < VDimension; ++column)
+      {
+        direction[row][column] = entry(random) + (row == column ? 2.0 * (trial % 2 == 0 ? 1.0 : -1.0) : 0.0);
+      }
+    }
+    typename Grid::VectorType cell;
+    typename Grid::PointType  origin;
+    for (unsigned int axis = 0; axis < VDimension; ++axis)
+    {
+      cell[axis] = size(random);
+      origin[axis] = 10.0 * entry(random);
+    }
+    Grid grid;
+    grid.SetGeometry(origin, direction, cell, std::array<std::uint64_t, VDimension>{ [] {
+                       std::array<std::uint64_t, VDimension> vertices{};
+                       vertices.fill(9);
+                       return vertices;
+                     }() });
+    typename Grid::GridPointType g{};
+    for (unsigned int axis = 0; axis < VDimension; ++axis)
+    {
+      g[axis] = 8.0 * (0.5 + 0.5 * entry(random));
+    }
+    const auto back = grid.PhysicalToGrid(grid.GridToPhysical(g));
+    for (unsigned int axis = 0; axis < VDimension; ++axis)
+    {
+      ASSERT_NEAR(back[axis], g[axis], 1e-9) << "trial " << trial << " axis " << axis;
+    }
+  }
+}
+
+TEST(SimplicialGrid, PhysicalToGridInvertsGridToPhysicalForAnyDirection)
+{
+  CheckRoundTripsForRandomGeometries<2>();
+  CheckRoundTripsForRandomGeometries<3>();
+}
+
 TEST(SimplicialGrid, BadGeometryThrows)
 {
   Grid2            origin2;

@@ -19,6 +19,7 @@
 // The ACD engine in 3D (T-surfaces): exact solutions, topology changes, invariants, outputs.
 
 #include "itkImageRegionConstIteratorWithIndex.h"
+#include "itkMultiThreaderBase.h"
 #include "itkTopologyAdaptiveModelTestUtilities.h"
 
 #include <random>
@@ -392,6 +393,75 @@ TEST(TopologyAdaptiveModel3D, CoarseTorusCopiesExactlyOntoTheRefinedGrid)
   {
     fine->Deform(NormalSpeed<3>(1.0), 0.2, 4);
     ASSERT_TRUE(InvariantsHold(*fine)) << "step " << step;
+  }
+}
+
+namespace
+{
+/** Two tori grown apart into each other under a varying field, copied to the grid of half the cell and grown on,
+ * with the passes on `threads` threads: the nodes' positions and the elements' nodes, in identifier order. */
+std::pair<std::vector<Model3::GridPointType>, std::vector<std::array<Model3::NodeIdentifier, 3>>>
+GrowAndRefineOnThreads(unsigned int threads)
+{
+  const unsigned int before = itk::MultiThreaderBase::GetGlobalDefaultNumberOfThreads();
+  itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(threads);
+  const auto velocity = [](const Front<3> & front, Vectors<3> & velocities) {
+    for (std::size_t i = 0; i < front.NumberOfMovingNodes; ++i)
+    {
+      const auto & p = front.Positions[i];
+      velocities[i] = front.Normals[i] * (1.0 + 0.5 * std::sin(0.3 * p[0] + 0.2 * p[1] - 0.4 * p[2]));
+    }
+  };
+  auto coarse = Model3::New();
+  coarse->SetGrid(MakeGrid<3>(31, 2.0, 0.2));
+  const Point3 first = MakePoint(22.0, 30.0, 30.0), second = MakePoint(38.0, 30.0, 30.0);
+  coarse->SeedFromImplicitFunction(
+    [&](const Point3 & p) { return std::min(Torus(p, first, 8.0, 2.5), Torus(p, second, 8.0, 2.5)); });
+  for (int step = 0; step < 4; ++step)
+  {
+    coarse->Deform(velocity, 0.3, 4);
+  }
+  auto fine = Model3::New();
+  fine->SetGrid(MakeGrid<3>(61, 1.0, 0.2));
+  fine->SeedFromCoarserModel(*coarse);
+  for (int step = 0; step < 4; ++step)
+  {
+    fine->Deform(velocity, 0.2, 4);
+  }
+  itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(before);
+  std::pair<std::vector<Model3::GridPointType>, std::vector<std::array<Model3::NodeIdentifier, 3>>> result;
+  for (const auto & node : fine->GetNodes())
+  {
+    result.first.push_back(node.alive ? node.position : Model3::GridPointType{});
+  }
+  for (const auto & element : fine->GetElements())
+  {
+    result.second.push_back(element.alive ? element.nodes : std::array<Model3::NodeIdentifier, 3>{});
+  }
+  return result;
+}
+} // namespace
+
+// The passes of a step run on the worker team, some beside serial work (the crossing search beside the rebuild,
+// the copy's labels beside its reservations); every item writes only its own results, so one, two and three
+// threads give the same model to the last bit.
+TEST(TopologyAdaptiveModel3D, OneTwoAndThreeThreadsGiveTheSameModel)
+{
+  const auto serial = GrowAndRefineOnThreads(1);
+  ASSERT_GT(serial.second.size(), 2000u) << "too few elements for the passes to run on the threads";
+  for (const unsigned int threads : { 2u, 3u })
+  {
+    const auto threaded = GrowAndRefineOnThreads(threads);
+    ASSERT_EQ(threaded.first.size(), serial.first.size()) << threads << " threads";
+    ASSERT_EQ(threaded.second.size(), serial.second.size()) << threads << " threads";
+    for (std::size_t i = 0; i < serial.first.size(); ++i)
+    {
+      ASSERT_EQ(threaded.first[i], serial.first[i]) << "node " << i << " on " << threads << " threads";
+    }
+    for (std::size_t i = 0; i < serial.second.size(); ++i)
+    {
+      ASSERT_EQ(threaded.second[i], serial.second[i]) << "element " << i << " on " << threads << " threads";
+    }
   }
 }
 
