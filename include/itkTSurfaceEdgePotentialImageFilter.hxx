@@ -104,12 +104,7 @@ TSurfaceEdgePotentialImageFilter<TInputImage, TOutputImage>::GenerateData()
   const std::size_t   lines = count / size[0];
   std::vector<double> largestOfLine(lines, 0.0);
   auto                differentiateLine = [&](SizeValueType line) {
-    std::array<std::size_t, ImageDimension> index{};
-    for (unsigned int axis = 1, rest = static_cast<unsigned int>(line); axis < ImageDimension; ++axis)
-    {
-      index[axis] = rest % size[axis];
-      rest /= static_cast<unsigned int>(size[axis]);
-    }
+    auto   index = TSurfacesDetail::LineStart<ImageDimension>(line, size);
     double largest = 0.0;
     for (std::size_t x = 0, i = line * size[0]; x < size[0]; ++x, ++i)
     {

@@ -134,10 +134,10 @@ TSurfaceInflationSpeedImageFilter<TInputImage, TOutputImage>::ApplyIntensityTest
   auto                        testLine = [&](std::size_t line) {
     // The index of the line's first pixel, axis 0 at the region's start.
     typename OutputImageRegionType::IndexType index = region.GetIndex();
-    for (unsigned int axis = 1, rest = static_cast<unsigned int>(line); axis < ImageDimension; ++axis)
+    const auto within = TSurfacesDetail::LineStart<ImageDimension>(line, region.GetSize());
+    for (unsigned int axis = 1; axis < ImageDimension; ++axis)
     {
-      index[axis] += static_cast<IndexValueType>(rest % region.GetSize(axis));
-      rest /= static_cast<unsigned int>(region.GetSize(axis));
+      index[axis] += static_cast<IndexValueType>(within[axis]);
     }
     const float *     in = from + tested->ComputeOffset(index);
     OutputPixelType * out = to + output->ComputeOffset(index);

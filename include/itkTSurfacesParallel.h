@@ -22,6 +22,7 @@
 #include "itkMultiThreaderBase.h"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -33,6 +34,7 @@
 #include <mutex>
 #include <system_error>
 #include <thread>
+#include <type_traits>
 #include <utility>
 #include <vector>
 #if defined(__x86_64__) || defined(__i386__)
@@ -43,6 +45,14 @@ namespace itk
 {
 namespace TSurfacesDetail
 {
+
+/** The work alongside a pass when there is none (ForEachIndex, ForEachRange): the pass is then split as a plain one. */
+struct NothingAlongside
+{
+  void
+  operator()() const
+  {}
+};
 
 /** Below this many voxels a pass over an image costs less than handing it to the threads. */
 constexpr std::size_t MinimumVoxelsForThreads = 65536;
@@ -95,8 +105,7 @@ public:
   void
   Run(std::size_t count, unsigned int threads, TVisit & visit)
   {
-    RunPass(
-      count, threads, visit, [] {}, BlocksPerThread);
+    RunAlongside(count, threads, visit, NothingAlongside{});
   }
 
   /** Like Run, but the caller first runs `alongside()`, work independent of the pass, while the workers start on
@@ -106,8 +115,10 @@ public:
   void
   RunAlongside(std::size_t count, unsigned int threads, TVisit & visit, TAlongside && alongside)
   {
-    // Finer blocks than Run's: the caller joins late, and the last blocks then balance the two.
-    RunPass(count, threads, visit, std::forward<TAlongside>(alongside), AlongsideBlocksPerThread);
+    // With work alongside, finer blocks: the caller joins late, and the last blocks then balance the two.
+    constexpr bool          nothing = std::is_same_v<std::decay_t<TAlongside>, NothingAlongside>;
+    constexpr std::uint32_t blocksPerThread = nothing ? BlocksPerThread : AlongsideBlocksPerThread;
+    RunPass(count, threads, visit, std::forward<TAlongside>(alongside), blocksPerThread);
   }
 
   /** Starts the workers for passes on `threads` threads and waits until they are ready, so that the first pass
@@ -417,46 +428,44 @@ private:
 };
 
 /** visit(i) for i in [0, count): on the worker team with ITK's global number of threads when `onThreads`, else in
- * order on the calling thread. The callers' items are independent, so the result is the same either way. */
-template <typename TVisit>
+ * order on the calling thread. The callers' items are independent, so the result is the same either way. The
+ * calling thread first runs `alongside()`, which must not touch what the visits touch, while the workers start. */
+template <typename TVisit, typename TAlongside = NothingAlongside>
 void
-ForEachIndex(std::size_t count, bool onThreads, TVisit && visit)
-{
-  const unsigned int threads = onThreads ? MultiThreaderBase::GetGlobalDefaultNumberOfThreads() : 1;
-  WorkerTeam::Get().Run(count, threads, visit);
-}
-
-/** ForEachIndex, while the calling thread first runs `alongside()`, which must not touch what the visits touch. */
-template <typename TVisit, typename TAlongside>
-void
-ForEachIndexAlongside(std::size_t count, bool onThreads, TVisit && visit, TAlongside && alongside)
+ForEachIndex(std::size_t count, bool onThreads, TVisit && visit, TAlongside && alongside = {})
 {
   const unsigned int threads = onThreads ? MultiThreaderBase::GetGlobalDefaultNumberOfThreads() : 1;
   WorkerTeam::Get().RunAlongside(count, threads, visit, std::forward<TAlongside>(alongside));
+}
+
+/** Where line `line` of the lines along axis 0 of a box of `size` lies along each axis (axis 1 runs fastest; the
+ * entry of axis 0 is 0): the passes over images and grids hand out whole lines. */
+template <unsigned int VDimension, typename TSize>
+std::array<std::size_t, VDimension>
+LineStart(std::size_t line, const TSize & size)
+{
+  std::array<std::size_t, VDimension> start{};
+  for (unsigned int axis = 1; axis < VDimension; ++axis)
+  {
+    const auto length = static_cast<std::size_t>(size[axis]);
+    start[axis] = line % length;
+    line /= length;
+  }
+  return start;
 }
 
 /** Contiguous ranges per pass of ForEachRange. */
 constexpr std::size_t RangesPerPass = 64;
 
 /** visit(range, first, end) for at most RangesPerPass contiguous ranges covering [0, count), range numbered from
- * 0: for passes over voxels too cheap for one call each (sums, maxima, scalings of a whole image). */
-template <typename TVisit>
+ * 0: for passes over voxels too cheap for one call each (sums, maxima, scalings of a whole image). `alongside` as
+ * for ForEachIndex. */
+template <typename TVisit, typename TAlongside = NothingAlongside>
 void
-ForEachRange(std::size_t count, bool onThreads, TVisit && visit)
+ForEachRange(std::size_t count, bool onThreads, TVisit && visit, TAlongside && alongside = {})
 {
   const std::size_t ranges = std::min(count, RangesPerPass);
-  ForEachIndex(ranges, onThreads, [count, ranges, &visit](std::size_t range) {
-    visit(range, range * count / ranges, (range + 1) * count / ranges);
-  });
-}
-
-/** ForEachRange, while the calling thread first runs `alongside()`, which must not touch what the visits touch. */
-template <typename TVisit, typename TAlongside>
-void
-ForEachRangeAlongside(std::size_t count, bool onThreads, TVisit && visit, TAlongside && alongside)
-{
-  const std::size_t ranges = std::min(count, RangesPerPass);
-  ForEachIndexAlongside(
+  ForEachIndex(
     ranges,
     onThreads,
     [count, ranges, &visit](std::size_t range) { visit(range, range * count / ranges, (range + 1) * count / ranges); },

@@ -519,11 +519,11 @@ private:
   void
   AdvanceFront(const std::vector<VectorType> & velocities, double timeStep);
   /** Runs `visit(swept, list)` over the swept elements (by index into m_SweptElements) in chunks on the
-   * threads, one list per chunk, while the caller first runs `alongside()`; the lists are cleared first and
+   * threads, one list per chunk, while the caller first runs `alongside()` (if any); the lists are cleared first and
    * keep their memory from step to step. */
-  template <typename TResult, typename TVisit, typename TAlongside>
+  template <typename TResult, typename TVisit, typename TAlongside = TSurfacesDetail::NothingAlongside>
   void
-  MapSweptElements(TVisit visit, std::vector<std::vector<TResult>> & lists, TAlongside && alongside) const;
+  MapSweptElements(TVisit visit, std::vector<std::vector<TResult>> & lists, TAlongside && alongside = {}) const;
   /** Below this many elements or nodes the threads cost more than they save. */
   static constexpr std::size_t MinimumItemsForThreads = TSurfacesDetail::MinimumItemsForThreads;
   /** Runs visit(i) for i in [0, count), on the threads when count is large; the visits must be independent. */

@@ -506,10 +506,10 @@ TopologyAdaptiveModel<VDimension>::LabelVerticesFromCoarserModel(const Self & co
   auto                       labelRow = [&](std::size_t row) {
     GridIndexType vertex{}, lower{}, upper{};
     bool          outside = false;
-    for (unsigned int axis = 1, rest = static_cast<unsigned int>(row); axis < VDimension; ++axis)
+    const auto    start = TSurfacesDetail::LineStart<VDimension>(row, size);
+    for (unsigned int axis = 1; axis < VDimension; ++axis)
     {
-      vertex[axis] = static_cast<std::int64_t>(rest % size[axis]);
-      rest /= static_cast<unsigned int>(size[axis]);
+      vertex[axis] = static_cast<std::int64_t>(start[axis]);
       lower[axis] = vertex[axis] / 2;
       upper[axis] = lower[axis] + vertex[axis] % 2;
       outside = outside || vertex[axis] == 0 || vertex[axis] + 1 == static_cast<std::int64_t>(size[axis]) ||
@@ -552,8 +552,7 @@ TopologyAdaptiveModel<VDimension>::LabelVerticesFromCoarserModel(const Self & co
     }
     burnedInRow[row] = burned;
   };
-  TSurfacesDetail::ForEachIndexAlongside(
-    rows, rows >= MinimumItemsForThreads, labelRow, std::forward<TAlongside>(alongside));
+  TSurfacesDetail::ForEachIndex(rows, rows >= MinimumItemsForThreads, labelRow, std::forward<TAlongside>(alongside));
   m_NumberOfBurnedVertices = std::accumulate(burnedInRow.begin(), burnedInRow.end(), std::size_t{ 0 });
 }
 
@@ -1150,13 +1149,17 @@ TopologyAdaptiveModel<VDimension>::Deform(const VelocityFunctionType & velocity,
   statistics.clampedNodes = static_cast<std::size_t>(std::count(m_Clamped.begin(), m_Clamped.end(), 1));
 
   // The moved positions become the nodes' positions; m_FrontStartGridPositions keeps the old ones.
+  const std::size_t moving = m_Front.NumberOfMovingNodes;
   m_FrontEndGridPositions.resize(m_Front.NodeIdentifiers.size());
-  for (std::size_t i = 0; i < m_Front.NodeIdentifiers.size(); ++i)
+  for (std::size_t i = 0; i < moving; ++i)
   {
-    m_FrontEndGridPositions[i] =
-      i < m_Front.NumberOfMovingNodes ? m_Grid.PhysicalToGrid(m_Front.Positions[i]) : m_FrontStartGridPositions[i];
+    m_FrontEndGridPositions[i] = m_Grid.PhysicalToGrid(m_Front.Positions[i]);
     m_Nodes[m_Front.NodeIdentifiers[i]].position = m_FrontEndGridPositions[i];
   }
+  // The fixed neighbours stay where they started.
+  std::copy(m_FrontStartGridPositions.begin() + static_cast<std::ptrdiff_t>(moving),
+            m_FrontStartGridPositions.end(),
+            m_FrontEndGridPositions.begin() + static_cast<std::ptrdiff_t>(moving));
   auto burns = FindSweptVertices();
   if (m_PreserveTopology)
   {
@@ -1407,7 +1410,7 @@ TopologyAdaptiveModel<VDimension>::MapSweptElements(TVisit                      
   {
     list.clear();
   }
-  TSurfacesDetail::ForEachRangeAlongside(
+  TSurfacesDetail::ForEachRange(
     count,
     count >= MinimumItemsForThreads,
     [&lists, &visit](std::size_t range, std::size_t first, std::size_t end) {
@@ -1585,8 +1588,7 @@ TopologyAdaptiveModel<VDimension>::FindSweptVertices() -> std::vector<std::pair<
 {
   MapSweptElements<std::pair<VertexKey, ModelIdentifier>>(
     [this](std::size_t swept, auto & list) { FindVerticesSweptBy(m_Elements[m_SweptElements[swept]], list); },
-    m_BurnLists,
-    [] {});
+    m_BurnLists);
   std::vector<std::pair<VertexKey, ModelIdentifier>> burns;
   for (const auto & list : m_BurnLists)
   {

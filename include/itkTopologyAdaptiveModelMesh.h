@@ -140,18 +140,11 @@ public:
   }
 
   /** Fills `labels` (already allocated, any geometry) with the model containing each voxel centre. Rows of
-   * voxels run on the threads. */
-  template <typename TLabelImage>
+   * voxels run on the threads, while the calling thread first runs `alongside()` if given (it may read the model,
+   * not the labels). */
+  template <typename TLabelImage, typename TAlongside = TSurfacesDetail::NothingAlongside>
   static void
-  Rasterize(const ModelType & model, TLabelImage * labels)
-  {
-    Rasterize(model, labels, [] {});
-  }
-
-  /** Rasterize, while the calling thread first runs `alongside()` (which may read the model, not the labels). */
-  template <typename TLabelImage, typename TAlongside>
-  static void
-  Rasterize(const ModelType & model, TLabelImage * labels, TAlongside && alongside)
+  Rasterize(const ModelType & model, TLabelImage * labels, TAlongside && alongside = {})
   {
     using GridIndexType = typename ModelType::GridType::GridIndexType;
     using PixelType = typename TLabelImage::PixelType;
@@ -163,10 +156,10 @@ public:
     const auto        lattice = VoxelCentresOnHalfLattice(model.GetGrid(), labels);
     auto              fillRow = [&](SizeValueType row) {
       typename TLabelImage::IndexType index = start;
-      for (unsigned int axis = 1, rest = static_cast<unsigned int>(row); axis < VDimension; ++axis)
+      const auto                      within = TSurfacesDetail::LineStart<VDimension>(row, region.GetSize());
+      for (unsigned int axis = 1; axis < VDimension; ++axis)
       {
-        index[axis] += rest % region.GetSize(axis);
-        rest /= static_cast<unsigned int>(region.GetSize(axis));
+        index[axis] += static_cast<typename TLabelImage::IndexValueType>(within[axis]);
       }
       PixelType * out = buffer + row * rowLength;
       if (lattice.onHalfLattice)
@@ -201,7 +194,7 @@ public:
     };
     // Looking labels up costs too little per voxel to wake the threads for a small image; the exact inside
     // test of the other path is worth it from a few rows on.
-    TSurfacesDetail::ForEachIndexAlongside(
+    TSurfacesDetail::ForEachIndex(
       rows,
       lattice.onHalfLattice ? region.GetNumberOfPixels() >= TSurfacesDetail::MinimumVoxelsForThreads : rows >= 64,
       fillRow,

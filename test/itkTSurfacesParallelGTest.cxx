@@ -30,7 +30,6 @@
 namespace
 {
 using itk::TSurfacesDetail::ForEachIndex;
-using itk::TSurfacesDetail::ForEachIndexAlongside;
 using itk::TSurfacesDetail::WorkerTeam;
 
 // Every index of a pass is visited exactly once, whatever the number of threads and the size of the pass
@@ -183,7 +182,7 @@ TEST(TSurfacesWorkerTeam, AlongsideOnOneThreadRunsOnTheCaller)
       elsewhere = true;
     }
   };
-  ForEachIndexAlongside(1000, false, visit, [&] { visitedBeforeAlongside = visited.load(); });
+  ForEachIndex(1000, false, visit, [&] { visitedBeforeAlongside = visited.load(); });
   EXPECT_EQ(visitedBeforeAlongside, 0);
   EXPECT_EQ(visited.load(), 1000);
   EXPECT_FALSE(elsewhere.load());
