@@ -167,6 +167,9 @@ public:
   /** The vertices of a simplex in path order c, c + e_p(0), ... */
   SimplexVertices
   SimplexVerticesOf(SimplexKey key) const;
+  /** The same from the cube corner and permutation, without decoding a key. */
+  static SimplexVertices
+  SimplexVerticesOf(const GridIndexType & cubeCorner, unsigned int permutation);
   /** True when the cube with this corner lies wholly in the grid. */
   bool
   IsCubeInside(const GridIndexType & cubeCorner) const;

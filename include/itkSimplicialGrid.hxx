@@ -416,9 +416,17 @@ SimplicialGrid<VDimension>::SimplexVerticesOf(SimplexKey key) const -> SimplexVe
   GridIndexType corner{};
   unsigned int  permutation = 0;
   DecodeSimplex(key, corner, permutation);
+  return SimplexVerticesOf(corner, permutation);
+}
+
+template <unsigned int VDimension>
+auto
+SimplicialGrid<VDimension>::SimplexVerticesOf(const GridIndexType & cubeCorner, unsigned int permutation)
+  -> SimplexVertices
+{
   const auto &    axes = Permutation(permutation);
   SimplexVertices vertices{};
-  vertices[0] = corner;
+  vertices[0] = cubeCorner;
   for (unsigned int step = 0; step < VDimension; ++step)
   {
     vertices[step + 1] = vertices[step];

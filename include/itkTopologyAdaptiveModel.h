@@ -88,6 +88,7 @@ public:
   using VertexKey = typename GridType::VertexKey;
   using EdgeKey = typename GridType::EdgeKey;
   using SimplexKey = typename GridType::SimplexKey;
+  using SimplexVertices = typename GridType::SimplexVertices;
   using PointType = typename GridType::PointType;
   using VectorType = typename GridType::VectorType;
   using IsoContourType = SimplicialGridIsoContour<VDimension>;
@@ -444,8 +445,25 @@ private:
   {
     return (edge << 1) | (insideEndIsLower ? 1u : 0u);
   }
+  /** Rebuilds the elements of a simplex from its vertices' labels, keeping its record if it stays a boundary
+   * simplex. */
   void
   RebuildSimplex(SimplexKey simplex, std::vector<NodeIdentifier> & newNodes);
+  /** Builds the elements of a simplex that no record holds yet, when it is a boundary simplex. */
+  void
+  BuildNewSimplex(const GridIndexType & corner, unsigned int permutation, std::vector<NodeIdentifier> & newNodes);
+  std::array<ModelIdentifier, VDimension + 1>
+  VertexLabelsOf(const SimplexVertices & vertices) const;
+  /** The elements of each model's piece of the simplex (marching triangles or tetrahedra), with their nodes. */
+  SimplexRecord
+  BuildElements(SimplexKey                                          simplex,
+                unsigned int                                        permutation,
+                const SimplexVertices &                             vertices,
+                const std::array<ModelIdentifier, VDimension + 1> & labels,
+                std::vector<NodeIdentifier> &                       newNodes);
+  /** Stores a boundary simplex's elements in its record (a new one when `existing` is NotInFront), active. */
+  void
+  StoreActiveRecord(SimplexKey simplex, RecordIdentifier existing, const SimplexRecord & record);
   NodeIdentifier
   FindOrCreateNode(const GridIndexType &         inside,
                    const GridIndexType &         outside,

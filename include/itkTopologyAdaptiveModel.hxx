@@ -714,13 +714,19 @@ TopologyAdaptiveModel<VDimension>::SeedFromCoarserModel(const Self & coarse)
   // Step 1: every vertex takes its label from the coarse model, while this thread makes room for step 2.
   std::vector<SimplexKey> coarseSimplices;
   LabelVerticesFromCoarserModel(coarse, [this, &coarse, &coarseSimplices] {
-    // A surface holds 2^(D-1) times as many simplices, nodes and elements on the grid of half the cell.
-    constexpr std::size_t growth = std::size_t{ 1 } << (VDimension - 1);
-    m_Simplices.Reserve(growth * coarse.m_Simplices.Size());
-    m_SimplexRecords.reserve(growth * coarse.m_Simplices.Size());
-    m_NodeOfKey.Reserve(growth * coarse.m_NodeOfKey.Size());
-    m_Nodes.reserve(growth * coarse.GetNumberOfNodes());
-    m_Elements.reserve(growth * coarse.GetNumberOfElements());
+    // A surface holds about 2^(D-1) times as many simplices, nodes and elements on the grid of half the cell,
+    // a little more where it is curved (4.07 times the elements on the oblique torus): a quarter more room
+    // keeps the tables from growing, and copying, at the end of the build. Room never written costs no memory.
+    auto room = [](std::size_t coarseCount) {
+      constexpr std::size_t growth = std::size_t{ 1 } << (VDimension - 1);
+      return growth * coarseCount + growth * coarseCount / 4;
+    };
+    m_Simplices.Reserve(room(coarse.m_Simplices.Size()));
+    m_SimplexRecords.reserve(room(coarse.m_Simplices.Size()));
+    m_NodeOfKey.Reserve(room(coarse.m_NodeOfKey.Size()));
+    m_Nodes.reserve(room(coarse.GetNumberOfNodes()));
+    m_Elements.reserve(room(coarse.GetNumberOfElements()));
+    m_ElementFrontIndex.reserve(room(coarse.GetNumberOfElements()));
     // In key order, so that this model's nodes, elements and records lie in memory roughly as they lie in space.
     coarseSimplices.reserve(coarse.m_Simplices.Size());
     coarse.m_Simplices.ForEach(
@@ -743,7 +749,7 @@ TopologyAdaptiveModel<VDimension>::SeedFromCoarserModel(const Self & coarse)
       {
         fineCorner[axis] = 2 * corner[axis] + child.first[axis];
       }
-      RebuildSimplex(m_Grid.SimplexKeyOf(fineCorner, child.second), newNodes);
+      BuildNewSimplex(fineCorner, child.second, newNodes);
     }
   }
   m_PossiblyUnusedNodes.clear();
@@ -822,7 +828,7 @@ TopologyAdaptiveModel<VDimension>::RebuildSimplex(SimplexKey simplex, std::vecto
 {
   // The record, if any, is reused in place: most rebuilt simplices stay boundary simplices.
   const RecordIdentifier * found = m_Simplices.Find(simplex);
-  RecordIdentifier         existing = found != nullptr ? *found : NotInFront;
+  const RecordIdentifier   existing = found != nullptr ? *found : NotInFront;
   if (existing != NotInFront)
   {
     SimplexRecord & old = m_SimplexRecords[existing];
@@ -832,17 +838,67 @@ TopologyAdaptiveModel<VDimension>::RebuildSimplex(SimplexKey simplex, std::vecto
     }
     old.numberOfElements = 0;
   }
-
   GridIndexType corner{};
   unsigned int  permutation = 0;
   m_Grid.DecodeSimplex(simplex, corner, permutation);
-  const auto                                  vertices = m_Grid.SimplexVerticesOf(simplex);
+  const auto          vertices = GridType::SimplexVerticesOf(corner, permutation);
+  const SimplexRecord record = BuildElements(simplex, permutation, vertices, VertexLabelsOf(vertices), newNodes);
+  if (record.numberOfElements == 0)
+  {
+    if (existing != NotInFront)
+    {
+      Deactivate(existing);
+      m_Simplices.Erase(simplex);
+      m_FreeSimplexRecords.push_back(existing);
+    }
+    return;
+  }
+  StoreActiveRecord(simplex, existing, record);
+}
+
+template <unsigned int VDimension>
+void
+TopologyAdaptiveModel<VDimension>::BuildNewSimplex(const GridIndexType &         corner,
+                                                   unsigned int                  permutation,
+                                                   std::vector<NodeIdentifier> & newNodes)
+{
+  // No record holds the simplex yet, and one with a single label on its vertices has no elements: both are
+  // known without a lookup in the tables, which most simplices of a copy to a finer grid then never reach.
+  const auto vertices = GridType::SimplexVerticesOf(corner, permutation);
+  const auto labels = VertexLabelsOf(vertices);
+  if (std::all_of(labels.begin() + 1, labels.end(), [&labels](ModelIdentifier label) { return label == labels[0]; }))
+  {
+    return;
+  }
+  const SimplexKey    simplex = m_Grid.SimplexKeyOf(corner, permutation);
+  const SimplexRecord record = BuildElements(simplex, permutation, vertices, labels, newNodes);
+  if (record.numberOfElements != 0)
+  {
+    StoreActiveRecord(simplex, NotInFront, record);
+  }
+}
+
+template <unsigned int VDimension>
+auto
+TopologyAdaptiveModel<VDimension>::VertexLabelsOf(const SimplexVertices & vertices) const
+  -> std::array<ModelIdentifier, VDimension + 1>
+{
   std::array<ModelIdentifier, VDimension + 1> labels{};
   for (unsigned int v = 0; v <= VDimension; ++v)
   {
     labels[v] = m_VertexLabel[m_Grid.VertexKeyOf(vertices[v])];
   }
+  return labels;
+}
 
+template <unsigned int VDimension>
+auto
+TopologyAdaptiveModel<VDimension>::BuildElements(SimplexKey                                          simplex,
+                                                 unsigned int                                        permutation,
+                                                 const SimplexVertices &                             vertices,
+                                                 const std::array<ModelIdentifier, VDimension + 1> & labels,
+                                                 std::vector<NodeIdentifier> & newNodes) -> SimplexRecord
+{
   SimplexRecord record;
   for (unsigned int v = 0; v <= VDimension; ++v)
   {
@@ -872,16 +928,15 @@ TopologyAdaptiveModel<VDimension>::RebuildSimplex(SimplexKey simplex, std::vecto
       record.elements[record.numberOfElements++] = CreateElement(simplex, model, nodes);
     }
   }
-  if (record.numberOfElements == 0)
-  {
-    if (existing != NotInFront)
-    {
-      Deactivate(existing);
-      m_Simplices.Erase(simplex);
-      m_FreeSimplexRecords.push_back(existing);
-    }
-    return;
-  }
+  return record;
+}
+
+template <unsigned int VDimension>
+void
+TopologyAdaptiveModel<VDimension>::StoreActiveRecord(SimplexKey            simplex,
+                                                     RecordIdentifier      existing,
+                                                     const SimplexRecord & record)
+{
   if (existing == NotInFront)
   {
     if (!m_FreeSimplexRecords.empty())
