@@ -360,6 +360,16 @@ public:
    * above it. Exact, as ModelAtPoint, for a vertex lookup or a node lookup. */
   ModelIdentifier
   GetHalfLatticeModel(const GridIndexType & halfIndex) const;
+  /** GetHalfLatticeModel at `count` points from `halfIndex` in steps of `halfStep`, into `models`. A row along
+   * one grid axis in whole-vertex steps (the label image of an image whose voxels are the grid's cells, or
+   * whole or half multiples of them along each axis) reads the labels of two rows of vertices, and a node only
+   * where their labels differ. */
+  template <typename TPixel>
+  void
+  GetHalfLatticeModels(const GridIndexType & halfIndex,
+                       const GridIndexType & halfStep,
+                       std::size_t           count,
+                       TPixel *              models) const;
   /** The physical position of a node. */
   PointType
   GetNodePosition(NodeIdentifier node) const

@@ -490,6 +490,67 @@ TopologyAdaptiveModel<VDimension>::GetHalfLatticeModel(const GridIndexType & hal
 }
 
 template <unsigned int VDimension>
+template <typename TPixel>
+void
+TopologyAdaptiveModel<VDimension>::GetHalfLatticeModels(const GridIndexType & halfIndex,
+                                                        const GridIndexType & halfStep,
+                                                        std::size_t           count,
+                                                        TPixel *              models) const
+{
+  if (count == 0)
+  {
+    return;
+  }
+  // The row runs along one axis in steps of whole vertices when exactly one step is nonzero and even; its two
+  // ends, and so every point between, then lie in the grid when the ends do.
+  unsigned int  alongAxes = 0, rowAxis = 0;
+  GridIndexType last = halfIndex;
+  bool          inside = true;
+  for (unsigned int axis = 0; axis < VDimension; ++axis)
+  {
+    if (halfStep[axis] != 0)
+    {
+      ++alongAxes;
+      rowAxis = axis;
+    }
+    last[axis] += halfStep[axis] * static_cast<std::int64_t>(count - 1);
+    const auto limit = static_cast<std::int64_t>(m_Grid.GetNumberOfVertices()[axis]);
+    inside =
+      inside && std::min(halfIndex[axis], last[axis]) >= 0 && (std::max(halfIndex[axis], last[axis]) + 1) / 2 < limit;
+  }
+  if (alongAxes != 1 || halfStep[rowAxis] % 2 != 0 || !inside)
+  {
+    GridIndexType point = halfIndex;
+    for (std::size_t i = 0; i < count; ++i)
+    {
+      models[i] = static_cast<TPixel>(GetHalfLatticeModel(point));
+      for (unsigned int axis = 0; axis < VDimension; ++axis)
+      {
+        point[axis] += halfStep[axis];
+      }
+    }
+    return;
+  }
+  const auto [lower, upper] = CoarseEdgeOf(halfIndex);
+  std::int64_t vertexStride = 1;
+  for (unsigned int axis = 0; axis < rowAxis; ++axis)
+  {
+    vertexStride *= static_cast<std::int64_t>(m_Grid.GetNumberOfVertices()[axis]);
+  }
+  const std::int64_t      keyStep = (halfStep[rowAxis] / 2) * vertexStride;
+  const ModelIdentifier * lowerLabel = m_VertexLabel.data() + m_Grid.VertexKeyOf(lower);
+  const ModelIdentifier * upperLabel = m_VertexLabel.data() + m_Grid.VertexKeyOf(upper);
+  GridIndexType           point = halfIndex;
+  for (std::size_t i = 0; i < count; ++i, lowerLabel += keyStep, upperLabel += keyStep)
+  {
+    // Equal labels at both ends: a vertex, or an edge the model does not cross.
+    const ModelIdentifier label = *lowerLabel == *upperLabel ? *lowerLabel : HalfLatticeLabel(point);
+    models[i] = static_cast<TPixel>(ModelOfLabel(label));
+    point[rowAxis] += halfStep[rowAxis];
+  }
+}
+
+template <unsigned int VDimension>
 template <typename TAlongside>
 void
 TopologyAdaptiveModel<VDimension>::LabelVerticesFromCoarserModel(const Self & coarse, TAlongside && alongside)

@@ -174,14 +174,7 @@ public:
             halfIndex[g] += lattice.steps[axis][g] * (index[axis] - start[axis]);
           }
         }
-        for (std::size_t x = 0; x < rowLength; ++x)
-        {
-          out[x] = static_cast<PixelType>(model.GetHalfLatticeModel(halfIndex));
-          for (unsigned int g = 0; g < VDimension; ++g)
-          {
-            halfIndex[g] += lattice.steps[0][g];
-          }
-        }
+        model.GetHalfLatticeModels(halfIndex, lattice.steps[0], rowLength, out);
         return;
       }
       typename ModelType::PointType point;

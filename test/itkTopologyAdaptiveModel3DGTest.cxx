@@ -287,6 +287,61 @@ TEST(TopologyAdaptiveModel3D, LabelImageAgreesWithIndependentPointInModelTest)
   EXPECT_GT(onLattice.second, 1000u);
 }
 
+TEST(TopologyAdaptiveModel3D, HalfLatticeRowsAgreeWithPointByPointLookups)
+{
+  // Two models grown into each other, and one shrunk: rows along each axis in whole and half vertex steps, both
+  // ways, from anywhere in or beyond the grid, and diagonal rows, against GetHalfLatticeModel point by point.
+  auto expanding = Model3::New();
+  expanding->SetGrid(MakeGrid<3>(21));
+  expanding->SeedFromSpheres({ MakePoint(7.0, 9.0, 10.0) }, { 3.2 }, 1);
+  expanding->SeedFromSpheres({ MakePoint(13.5, 10.5, 9.0) }, { 2.7 }, 2);
+  auto shrinking = Model3::New();
+  shrinking->SetGrid(MakeGrid<3>(21));
+  shrinking->SetPropagationMode(Model3::PropagationMode::Shrink);
+  shrinking->SeedEnclosingDomain();
+  for (int step = 0; step < 3; ++step)
+  {
+    expanding->Deform(NormalSpeed<3>(1.0), 0.12, 5);
+    shrinking->Deform(NormalSpeed<3>(-1.0), 0.12, 5);
+  }
+  std::mt19937                                random(5);
+  std::uniform_int_distribution<std::int64_t> start(-4, 44), length(1, 30), axisOf(0, 2);
+  const std::array<std::int64_t, 6>           steps{ { 2, -2, 4, -4, 1, -1 } };
+  std::size_t                                 compared = 0, crossed = 0;
+  for (const Model3 * model : { expanding.GetPointer(), shrinking.GetPointer() })
+  {
+    for (int row = 0; row < 3000; ++row)
+    {
+      Model3::GridIndexType first{}, step{};
+      for (auto & coordinate : first)
+      {
+        coordinate = start(random);
+      }
+      step[axisOf(random)] = steps[static_cast<std::size_t>(row) % steps.size()];
+      if (row % 10 == 9)
+      {
+        step[(axisOf(random) + 1) % 3] = 2; // diagonal
+      }
+      const auto                 count = static_cast<std::size_t>(length(random));
+      std::vector<unsigned char> models(count, 255);
+      model->GetHalfLatticeModels(first, step, count, models.data());
+      Model3::GridIndexType point = first;
+      for (std::size_t i = 0; i < count; ++i, ++compared)
+      {
+        const auto expected = model->GetHalfLatticeModel(point);
+        ASSERT_EQ(models[i], expected) << "row " << row << " point " << i;
+        crossed += expected != model->GetHalfLatticeModel(first) ? 1 : 0;
+        for (unsigned int axis = 0; axis < 3; ++axis)
+        {
+          point[axis] += step[axis];
+        }
+      }
+    }
+  }
+  EXPECT_GT(compared, 50000u);
+  EXPECT_GT(crossed, 5000u) << "rows must cross the models";
+}
+
 TEST(TopologyAdaptiveModel3D, AnisotropicCellsAndRotatedDirectionGiveTheSamePhysicalResult)
 {
   auto run = [](const itk::SimplicialGrid<3> & grid) {
