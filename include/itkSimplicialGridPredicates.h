@@ -56,9 +56,19 @@ public:
     FixedPointType snapped{};
     for (unsigned int axis = 0; axis < VDimension; ++axis)
     {
-      snapped[axis] = static_cast<std::int64_t>(std::llround(point[axis] * Resolution));
+      snapped[axis] = RoundHalfAwayFromZero(point[axis] * Resolution);
     }
     return snapped;
+  }
+
+  /** std::llround without the library call (phase 2 snaps six points per swept element): halves round away
+   * from zero. Exact for |value| < 2^52, where the truncation and the fraction left are both exact. */
+  static std::int64_t
+  RoundHalfAwayFromZero(double value)
+  {
+    const auto   truncated = static_cast<std::int64_t>(value);
+    const double fraction = value - static_cast<double>(truncated);
+    return truncated + (fraction >= 0.5 ? 1 : 0) - (fraction <= -0.5 ? 1 : 0);
   }
 
   template <typename TIndex>

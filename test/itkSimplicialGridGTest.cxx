@@ -439,6 +439,31 @@ DistanceToSegment(const P2 & a, const P2 & b, const P2 & p)
 }
 } // namespace
 
+TEST(SimplicialGridPredicates, SnappingRoundsExactlyAsLlround)
+{
+  // Ties, the doubles next to them, and random values over the range of grid coordinates times the resolution.
+  std::vector<double> values;
+  for (const double tie : { 0.5, 1.5, 2.5, 1e6 + 0.5, 4503599627370495.5 })
+  {
+    for (const double sign : { 1.0, -1.0 })
+    {
+      const double value = sign * tie;
+      values.insert(values.end(), { value, std::nextafter(value, 0.0), std::nextafter(value, 2.0 * value) });
+    }
+  }
+  values.insert(values.end(), { 0.0, -0.0, 0.49999999999999994, -0.49999999999999994 });
+  std::mt19937                           random(3);
+  std::uniform_real_distribution<double> anywhere(-7e7, 7e7);
+  for (int i = 0; i < 100000; ++i)
+  {
+    values.push_back(anywhere(random));
+  }
+  for (const double value : values)
+  {
+    ASSERT_EQ(Predicates3::RoundHalfAwayFromZero(value), std::llround(value)) << std::hexfloat << value;
+  }
+}
+
 TEST(SweptRegion, AllSixteenSubspaceCombinationsOfFigure4_8AgreeWithBruteForce)
 {
   std::mt19937                           random(11);
