@@ -646,29 +646,45 @@ TopologyAdaptiveModel<VDimension>::ParameterFromCoarserModel(const Self & coarse
   };
   // The coarse vertices spanned by the edge: its ends are coarse vertices or midpoints of coarse edges.
   // At most four (two midpoints of opposite edges of a tetrahedron); no allocation per node.
-  std::array<GridIndexType, 4> spanned{};
-  std::size_t                  spannedCount = 0;
+  // Compared coordinate by coordinate, and each coarse label read once: this runs for every node of the copy.
+  std::array<GridIndexType, 4>   spanned{};
+  std::array<ModelIdentifier, 4> spannedLabel{};
+  std::size_t                    spannedCount = 0;
+  auto                           isSpanned = [&spanned, &spannedCount](const GridIndexType & vertex) {
+    for (std::size_t k = 0; k < spannedCount; ++k)
+    {
+      bool same = true;
+      for (unsigned int axis = 0; axis < VDimension; ++axis)
+      {
+        same = same && spanned[k][axis] == vertex[axis];
+      }
+      if (same)
+      {
+        return true;
+      }
+    }
+    return false;
+  };
   for (const GridIndexType & end : { inside, outside })
   {
     const auto [lower, upper] = CoarseEdgeOf(end);
     for (const GridIndexType & vertex : { lower, upper })
     {
-      if (std::find(spanned.begin(), spanned.begin() + spannedCount, vertex) == spanned.begin() + spannedCount)
+      if (!isSpanned(vertex))
       {
+        spannedLabel[spannedCount] = coarse.m_Grid.IsInside(vertex)
+                                       ? coarse.m_VertexLabel[coarse.m_Grid.VertexKeyOf(vertex)]
+                                       : ModelIdentifier{ 0 };
         spanned[spannedCount++] = vertex;
       }
     }
   }
   const ModelIdentifier model = m_VertexLabel[m_Grid.VertexKeyOf(inside)];
-  auto                  coarseLabel = [&coarse](const GridIndexType & vertex) {
-    return coarse.m_Grid.IsInside(vertex) ? coarse.m_VertexLabel[coarse.m_Grid.VertexKeyOf(vertex)]
-                                                           : ModelIdentifier{ 0 };
-  };
-  GridPointType position{};
+  GridPointType         position{};
   if (spannedCount == 2)
   {
     // Half a coarse edge: the coarse node itself.
-    const bool insideFirst = coarseLabel(spanned[0]) == model;
+    const bool insideFirst = spannedLabel[0] == model;
     if (coarseNodeAt(insideFirst ? spanned[0] : spanned[1], insideFirst ? spanned[1] : spanned[0], position))
     {
       return projectOntoEdge(position);
@@ -683,7 +699,7 @@ TopologyAdaptiveModel<VDimension>::ParameterFromCoarserModel(const Self & coarse
     {
       for (unsigned int b = 0; b < 3; ++b)
       {
-        if (a != b && coarseLabel(spanned[a]) == model && coarseLabel(spanned[b]) != model &&
+        if (a != b && spannedLabel[a] == model && spannedLabel[b] != model &&
             coarseNodeAt(spanned[a], spanned[b], position))
         {
           trace[std::min<std::size_t>(traced++, 2)] = position;
@@ -964,7 +980,12 @@ TopologyAdaptiveModel<VDimension>::BuildElements(SimplexKey                     
   for (unsigned int v = 0; v <= VDimension; ++v)
   {
     const ModelIdentifier model = labels[v];
-    if (model == 0 || std::find(labels.begin(), labels.begin() + v, model) != labels.begin() + v)
+    bool                  builtBefore = false;
+    for (unsigned int w = 0; w < v; ++w)
+    {
+      builtBefore = builtBefore || labels[w] == model;
+    }
+    if (model == 0 || builtBefore)
     {
       continue; // unburned, or this model's piece was built from an earlier vertex
     }
