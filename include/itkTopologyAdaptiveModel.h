@@ -146,7 +146,7 @@ public:
     {
       if (m_Size == Capacity)
       {
-        itkGenericExceptionMacro("a node cannot share more than " << Capacity << " elements");
+        ThrowFull();
       }
       m_Elements[m_Size++] = element;
     }
@@ -166,6 +166,16 @@ public:
     }
 
   private:
+    /** Out of line, so that push_back, called for every element of every rebuild, is inlined. */
+#if defined(__GNUC__)
+    __attribute__((noinline, cold))
+#endif
+    [[noreturn]] static void
+    ThrowFull()
+    {
+      itkGenericExceptionMacro("a node cannot share more than " << Capacity << " elements");
+    }
+
     std::array<ElementIdentifier, Capacity> m_Elements{};
     std::uint8_t                            m_Size{ 0 };
   };
