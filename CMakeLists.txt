@@ -188,6 +188,29 @@ configure_package_config_file(
   )
 
 #--------------------------------------------------------------------------
+# The instruction set of this project's own programs (the tool, the tests, the examples and the benchmarks,
+# the peers' level sets among them): x86-64-v3 (AVX2, 2013 on) when the building machine runs it, so that the
+# image passes and the node loops use 256-bit vectors. Multiply-adds stay unfused, so the results are the
+# baseline build's to the bit. The header-only library target carries no such flag to its users.
+#--------------------------------------------------------------------------
+option(TSurfaces_USE_HOST_INSTRUCTION_SET
+  "Compile the programs for x86-64-v3 when the building machine supports it" ON)
+if(TSurfaces_USE_HOST_INSTRUCTION_SET AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND
+   CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  include(CheckCXXSourceRuns)
+  set(CMAKE_REQUIRED_FLAGS "-march=x86-64-v3")
+  check_cxx_source_runs([=[
+    int main() { __builtin_cpu_init(); return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") &&
+                                              __builtin_cpu_supports("bmi2") ? 0 : 1; }]=]
+    TSurfaces_HOST_RUNS_X86_64_V3)
+  unset(CMAKE_REQUIRED_FLAGS)
+  if(TSurfaces_HOST_RUNS_X86_64_V3)
+    add_compile_options(-march=x86-64-v3 -ffp-contract=off)
+    message(STATUS "TSurfaces: programs compiled for x86-64-v3")
+  endif()
+endif()
+
+#--------------------------------------------------------------------------
 # Tests, examples, benchmarks.
 #--------------------------------------------------------------------------
 enable_testing()
