@@ -537,14 +537,17 @@ TopologyAdaptiveModel<VDimension>::GetHalfLatticeModels(const GridIndexType & ha
   {
     vertexStride *= static_cast<std::int64_t>(m_Grid.GetNumberOfVertices()[axis]);
   }
-  const std::int64_t      keyStep = (halfStep[rowAxis] / 2) * vertexStride;
-  const ModelIdentifier * lowerLabel = m_VertexLabel.data() + m_Grid.VertexKeyOf(lower);
-  const ModelIdentifier * upperLabel = m_VertexLabel.data() + m_Grid.VertexKeyOf(upper);
-  GridIndexType           point = halfIndex;
-  for (std::size_t i = 0; i < count; ++i, lowerLabel += keyStep, upperLabel += keyStep)
+  // Keys, not pointers, step along the row: a row may run backwards, and its last step leaves the grid.
+  const std::int64_t keyStep = (halfStep[rowAxis] / 2) * vertexStride;
+  auto               lowerKey = static_cast<std::int64_t>(m_Grid.VertexKeyOf(lower));
+  auto               upperKey = static_cast<std::int64_t>(m_Grid.VertexKeyOf(upper));
+  GridIndexType      point = halfIndex;
+  for (std::size_t i = 0; i < count; ++i, lowerKey += keyStep, upperKey += keyStep)
   {
     // Equal labels at both ends: a vertex, or an edge the model does not cross.
-    const ModelIdentifier label = *lowerLabel == *upperLabel ? *lowerLabel : HalfLatticeLabel(point);
+    const ModelIdentifier lowerLabel = m_VertexLabel[static_cast<std::size_t>(lowerKey)];
+    const ModelIdentifier upperLabel = m_VertexLabel[static_cast<std::size_t>(upperKey)];
+    const ModelIdentifier label = lowerLabel == upperLabel ? lowerLabel : HalfLatticeLabel(point);
     models[i] = static_cast<TPixel>(ModelOfLabel(label));
     point[rowAxis] += halfStep[rowAxis];
   }
