@@ -172,11 +172,12 @@ private:
     Piece piece;
     if (insideCount * outsideCount == VDimension)
     {
-      // One inside or one outside vertex: the crossing edges form one element.
+      // One inside or one outside vertex: the crossing edges form one element. (Their count is the product,
+      // NodesPerElement; the bound says so to the compiler, which cannot see it and warns.)
       unsigned int n = 0;
       for (unsigned int i = 0; i < insideCount; ++i)
       {
-        for (unsigned int o = 0; o < outsideCount; ++o)
+        for (unsigned int o = 0; o < outsideCount && n < NodesPerElement; ++o)
         {
           piece.elements[0][n++] = LocalEdge{ inside[i], outside[o] };
         }
