@@ -115,10 +115,41 @@ public:
   void
   RunAlongside(std::size_t count, unsigned int threads, TVisit & visit, TAlongside && alongside)
   {
+    void * const context = const_cast<void *>(static_cast<const void *>(std::addressof(visit)));
+    threads = std::min(threads, MaximumThreads);
+    std::unique_lock<std::mutex> running;
+    if (!t_InsideTeam && threads > 1 && count > 1)
+    {
+      running = std::unique_lock<std::mutex>(m_RunMutex, std::try_to_lock);
+    }
+    if (!running.owns_lock() || !AddWorkers(threads - 1))
+    {
+      alongside();
+      VisitBlock<TVisit>(context, 0, count);
+      return;
+    }
     // With work alongside, finer blocks: the caller joins late, and the last blocks then balance the two.
     constexpr bool          nothing = std::is_same_v<std::decay_t<TAlongside>, NothingAlongside>;
     constexpr std::uint32_t blocksPerThread = nothing ? BlocksPerThread : AlongsideBlocksPerThread;
-    RunPass(count, threads, visit, std::forward<TAlongside>(alongside), blocksPerThread);
+    const auto blocks = static_cast<std::uint32_t>(std::min<std::size_t>(count, blocksPerThread * threads));
+    Publish(Pass{ &VisitBlock<TVisit>, context, count, blocks }, threads - 1);
+    t_InsideTeam = true;
+    std::exception_ptr alongsideFailure;
+    try
+    {
+      alongside();
+    }
+    catch (...)
+    {
+      alongsideFailure = std::current_exception();
+    }
+    WorkOn(m_Generation, ClaimFrom::Front);
+    t_InsideTeam = false;
+    WaitForBlocks(blocks);
+    if (alongsideFailure)
+    {
+      std::rethrow_exception(alongsideFailure);
+    }
   }
 
   /** Starts the workers for passes on `threads` threads and waits until they are ready, so that the first pass
@@ -140,49 +171,6 @@ public:
 
 private:
   WorkerTeam() = default;
-
-  /** Publishes the pass in up to `blocksPerThread` blocks per thread, runs `alongside()`, then takes part. */
-  template <typename TVisit, typename TAlongside>
-  void
-  RunPass(std::size_t   count,
-          unsigned int  threads,
-          TVisit &      visit,
-          TAlongside && alongside,
-          std::uint32_t blocksPerThread)
-  {
-    void * const context = const_cast<void *>(static_cast<const void *>(std::addressof(visit)));
-    threads = std::min(threads, MaximumThreads);
-    std::unique_lock<std::mutex> running;
-    if (!t_InsideTeam && threads > 1 && count > 1)
-    {
-      running = std::unique_lock<std::mutex>(m_RunMutex, std::try_to_lock);
-    }
-    if (!running.owns_lock() || !AddWorkers(threads - 1))
-    {
-      alongside();
-      VisitBlock<TVisit>(context, 0, count);
-      return;
-    }
-    const auto blocks = static_cast<std::uint32_t>(std::min<std::size_t>(count, blocksPerThread * threads));
-    Publish(Pass{ &VisitBlock<TVisit>, context, count, blocks }, threads - 1);
-    t_InsideTeam = true;
-    std::exception_ptr alongsideFailure;
-    try
-    {
-      alongside();
-    }
-    catch (...)
-    {
-      alongsideFailure = std::current_exception();
-    }
-    WorkOn(m_Generation, ClaimFrom::Front);
-    t_InsideTeam = false;
-    WaitForBlocks(blocks);
-    if (alongsideFailure)
-    {
-      std::rethrow_exception(alongsideFailure);
-    }
-  }
 
   /** One pass: its items' visit, type-erased per block. */
   struct Pass

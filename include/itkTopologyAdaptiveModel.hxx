@@ -950,12 +950,9 @@ TopologyAdaptiveModel<VDimension>::BuildNewSimplex(const GridIndexType &        
   {
     return;
   }
-  const SimplexKey    simplex = m_Grid.SimplexKeyOf(corner, permutation);
-  const SimplexRecord record = BuildElements(simplex, permutation, vertices, labels, newNodes);
-  if (record.numberOfElements != 0)
-  {
-    StoreActiveRecord(simplex, NotInFront, record);
-  }
+  // Two labels on its vertices give the simplex at least one element (marching simplices).
+  const SimplexKey simplex = m_Grid.SimplexKeyOf(corner, permutation);
+  StoreActiveRecord(simplex, NotInFront, BuildElements(simplex, permutation, vertices, labels, newNodes));
 }
 
 template <unsigned int VDimension>
