@@ -28,7 +28,7 @@
 // them on the caller). One iteration is two passes; its time against T = 1 is what handing a pass to the team
 // gains or costs.
 
-#include "itkTSurfacesParallel.h"
+#include "itkTSurfacesWorkerTeam.h"
 #include "itkTopologyAdaptiveModel.h"
 
 #include <benchmark/benchmark.h>

@@ -26,9 +26,9 @@
 #include "itkImageFileWriter.h"
 #include "itkMeshFileWriter.h"
 #include "itkRGBPixel.h"
-#include "itkTopologyAdaptiveMeshMeasures.h"
+#include "itkTSurfacesMeshMeasures.h"
 #include "itkTopologyAdaptiveModel.h"
-#include "itkTopologyAdaptiveModelMesh.h"
+#include "itkTSurfaceModelToMesh.h"
 
 #include <cstdlib>
 #include <iomanip>
@@ -70,8 +70,8 @@ template <unsigned int D>
 void
 Report(const char * label, unsigned int step, const itk::TopologyAdaptiveModel<D> & model)
 {
-  const auto mesh = itk::TopologyAdaptiveModelMesh<D>::Build(model);
-  const auto measures = itk::TopologyAdaptiveMeshMeasures<D>::Compute(mesh.GetPointer());
+  const auto mesh = itk::TSurfaceModelToMesh<D>::Build(model);
+  const auto measures = itk::TSurfacesMeshMeasures<D>::Compute(mesh.GetPointer());
   std::cout << std::setw(4) << label << " step " << std::setw(3) << step << ": " << std::setw(6)
             << model.GetNumberOfElements() << " elements, " << std::setw(5) << model.GetNumberOfActiveSimplices()
             << " active simplices, components " << measures.components << (D == 2 ? ", holes " : ", genus ")
@@ -103,7 +103,7 @@ WritePicture(const itk::TopologyAdaptiveModel<2> & model, double extent, const s
   labels->SetRegions(region);
   labels->SetSpacing(spacing);
   labels->Allocate();
-  itk::TopologyAdaptiveModelMesh<2>::Rasterize(model, labels.GetPointer());
+  itk::TSurfaceModelToMesh<2>::Rasterize(model, labels.GetPointer());
   const std::array<itk::RGBPixel<unsigned char>, 4> tints = [] {
     std::array<itk::RGBPixel<unsigned char>, 4> t{};
     const unsigned char values[4][3] = { { 20, 20, 30 }, { 60, 110, 200 }, { 200, 90, 60 }, { 80, 170, 90 } };
@@ -120,7 +120,7 @@ WritePicture(const itk::TopologyAdaptiveModel<2> & model, double extent, const s
   }
   itk::RGBPixel<unsigned char> contour;
   contour.Set(255, 230, 40);
-  const auto mesh = itk::TopologyAdaptiveModelMesh<2>::Build(model);
+  const auto mesh = itk::TSurfaceModelToMesh<2>::Build(model);
   for (auto it = mesh->GetCells()->Begin(); it != mesh->GetCells()->End(); ++it)
   {
     const auto a = mesh->GetPoint(it.Value()->GetPointIds()[0]);
@@ -177,7 +177,7 @@ RunTSnakes(const std::string & directory)
   }
   Report<2>("2D", step, *model);
   auto meshWriter = itk::MeshFileWriter<itk::Mesh<double, 3>>::New();
-  meshWriter->SetInput(itk::TopologyAdaptiveModelMesh<2>::BuildPlanar(*model));
+  meshWriter->SetInput(itk::TSurfaceModelToMesh<2>::BuildPlanar(*model));
   meshWriter->SetFileName(directory + "/tsnake_contours.vtk");
   meshWriter->Update();
   WritePicture(*model, 64.0, directory + "/tsnake.png");
@@ -202,7 +202,7 @@ RunTSurface(const std::string & directory)
   const auto velocity = NormalSpeedField<3>([](const PointType &) { return 1.0; });
   Report<3>("3D", 0, *model);
   auto writer = itk::MeshFileWriter<itk::Mesh<double, 3>>::New();
-  writer->SetInput(itk::TopologyAdaptiveModelMesh<3>::Build(*model));
+  writer->SetInput(itk::TSurfaceModelToMesh<3>::Build(*model));
   writer->SetFileName(directory + "/tsurface_torus_start.vtk");
   writer->Update();
   for (unsigned int step = 1; step <= 18; ++step)
@@ -213,7 +213,7 @@ RunTSurface(const std::string & directory)
       Report<3>("3D", step, *model);
     }
   }
-  writer->SetInput(itk::TopologyAdaptiveModelMesh<3>::Build(*model));
+  writer->SetInput(itk::TSurfaceModelToMesh<3>::Build(*model));
   writer->SetFileName(directory + "/tsurface_torus_end.vtk");
   writer->Update();
 }

@@ -18,8 +18,8 @@
 #ifndef itkTSurfaceEdgePotentialImageFilter_hxx
 #define itkTSurfaceEdgePotentialImageFilter_hxx
 
-#include "itkTSurfacesParallel.h"
-#include "itkTSurfaceSeparableGaussian.h"
+#include "itkTSurfacesWorkerTeam.h"
+#include "itkTSurfacesSeparableGaussian.h"
 
 #include <algorithm>
 #include <array>
@@ -166,7 +166,7 @@ TSurfaceEdgePotentialImageFilter<TInputImage, TOutputImage>::SquaredGradientMagn
   // G_sigma on the others; the partial smoothings along axes below a are shared by the derivatives, and one more
   // pass of the last gives G_sigma * I itself (the third output): D(D+1)/2 + D passes, where the derivatives
   // alone took D^2 and a separate smoothing D more.
-  using Gaussian = TSurfaceSeparableGaussian<ImageDimension>;
+  using Gaussian = TSurfacesSeparableGaussian<ImageDimension>;
   const auto                                intensity = Gaussian::AsFloat(input);
   typename PotentialImageType::Pointer      potential = Gaussian::Like(input);
   float *                                   squared = potential->GetBufferPointer();
@@ -213,7 +213,7 @@ TSurfaceEdgePotentialImageFilter<TInputImage, TOutputImage>::DerivativeFromParti
   PotentialImageType *       work,
   PotentialImageType *       spare) const -> PotentialImageType *
 {
-  using Gaussian = TSurfaceSeparableGaussian<ImageDimension>;
+  using Gaussian = TSurfacesSeparableGaussian<ImageDimension>;
   Gaussian::ConvolveAxis(smoothedBelow, work, m_Sigma, axis, true);
   PotentialImageType * from = work;
   PotentialImageType * to = spare;

@@ -21,7 +21,7 @@
 #include "itkCovariantVector.h"
 #include "itkImageToMeshFilter.h"
 #include "itkMesh.h"
-#include "itkTSurfaceLinearStencil.h"
+#include "itkTSurfacesLinearStencil.h"
 #include "itkTSurfacesCompatibility.h"
 #include "itkTopologyAdaptiveModel.h"
 
@@ -271,7 +271,7 @@ private:
   /** F at a physical point, sampled as the velocity function samples it (-1, retreat, outside the image), with
    * a stencil on the speed image. */
   double
-  SpeedAt(TSurfaceLinearStencil<ImageDimension> & stencil, const PointType & point) const;
+  SpeedAt(TSurfacesLinearStencil<ImageDimension> & stencil, const PointType & point) const;
   /** The model vanishes when the intensity model rejects every node of the seed. */
   void
   CheckSeedIsAccepted(const ModelType & model) const;

@@ -18,9 +18,9 @@
 #ifndef itkTSurfaceImageToMeshFilter_hxx
 #define itkTSurfaceImageToMeshFilter_hxx
 
-#include "itkTSurfacesParallel.h"
-#include "itkTopologyAdaptiveModelMesh.h"
-#include "itkTopologyAdaptiveModelSeeding.h"
+#include "itkTSurfacesWorkerTeam.h"
+#include "itkTSurfaceModelToMesh.h"
+#include "itkTSurfaceModelSeeding.h"
 
 #include <chrono>
 #include <cmath>
@@ -228,7 +228,7 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SeedModel(ModelType &      
   const LabelImageType * mask = this->GetSeedMask();
   if (mask != nullptr)
   {
-    TopologyAdaptiveModelSeeding<ImageDimension>::FromLabelImage(model, mask);
+    TSurfaceModelSeeding<ImageDimension>::FromLabelImage(model, mask);
     return;
   }
   if (m_PropagationMode == PropagationMode::Shrink)
@@ -255,10 +255,10 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SeedsFitGrid(const ModelTyp
     return true; // a mask's small pieces are added back on the finer levels; the domain fits every grid
   }
   using GridType = typename ModelType::GridType;
-  const GridType &                      grid = model.GetGrid();
-  const double                          cell = grid.GetCellSize()[0];
-  TSurfaceLinearStencil<ImageDimension> stencil(SpeedImage());
-  auto                                  grows = [&](const typename ModelType::GridIndexType & vertex) {
+  const GridType &                       grid = model.GetGrid();
+  const double                           cell = grid.GetCellSize()[0];
+  TSurfacesLinearStencil<ImageDimension> stencil(SpeedImage());
+  auto                                   grows = [&](const typename ModelType::GridIndexType & vertex) {
     return grid.IsInside(vertex) && !grid.IsOnBorder(vertex) &&
            SpeedAt(stencil, grid.GridToPhysical(GridType::ToGridPoint(vertex))) > 0.0;
   };
@@ -352,15 +352,15 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::Refine(const ModelType & co
   if (mask != nullptr && m_PropagationMode == PropagationMode::Expand)
   {
     // Pieces of the mask smaller than a coarse cell were lost on the coarse grid.
-    TopologyAdaptiveModelSeeding<ImageDimension>::AddLabelImage(*fine, mask);
+    TSurfaceModelSeeding<ImageDimension>::AddLabelImage(*fine, mask);
   }
   return fine;
 }
 
 template <typename TSpeedImage, typename TForceImage>
 double
-TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SpeedAt(TSurfaceLinearStencil<ImageDimension> & stencil,
-                                                             const PointType &                       point) const
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SpeedAt(TSurfacesLinearStencil<ImageDimension> & stencil,
+                                                             const PointType &                        point) const
 {
   return stencil.Locate(point) ? stencil.Scalar(SpeedImage()->GetBufferPointer()) : -1.0;
 }
@@ -373,8 +373,8 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::CheckSeedIsAccepted(const M
   {
     itkExceptionMacro("the model vanished: the seed covers no part of the image");
   }
-  const auto &                          nodes = model.GetNodes();
-  TSurfaceLinearStencil<ImageDimension> stencil(SpeedImage());
+  const auto &                           nodes = model.GetNodes();
+  TSurfacesLinearStencil<ImageDimension> stencil(SpeedImage());
   for (typename ModelType::NodeIdentifier id = 0; id < nodes.size(); ++id)
   {
     if (!nodes[id].alive)
@@ -468,7 +468,7 @@ void
 TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::ComputeVelocities(const typename ModelType::ActiveFront & front,
                                                                        std::vector<VectorType> & velocities) const
 {
-  using Stencil = TSurfaceLinearStencil<ImageDimension>;
+  using Stencil = TSurfacesLinearStencil<ImageDimension>;
   const SpeedImageType *     speed = SpeedImage();
   const ForceImageType *     edgeForce = m_EdgeWeight > 0.0 ? this->GetEdgeForceImage() : nullptr;
   const PotentialImageType * potential = m_EdgeStoppedRetreat ? this->GetEdgePotentialImage() : nullptr;
@@ -560,8 +560,8 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::WriteOutputs(const ModelTyp
   labels->SetRequestedRegion(labels->GetLargestPossibleRegion());
   labels->Allocate();
   // Both outputs only read the model: the mesh is built on this thread while the workers fill the labels.
-  TopologyAdaptiveModelMesh<ImageDimension>::Rasterize(model, labels, [this, &model] {
-    auto             built = TopologyAdaptiveModelMesh<ImageDimension>::Build(model);
+  TSurfaceModelToMesh<ImageDimension>::Rasterize(model, labels, [this, &model] {
+    auto             built = TSurfaceModelToMesh<ImageDimension>::Build(model);
     OutputMeshType * output = this->GetOutput();
     // A freshly built mesh knows nothing of the region the pipeline asked for; without it the pipeline would
     // find the output out of date and re-execute on every Update.

@@ -19,8 +19,8 @@
 #define itkTSurfaceInflationSpeedImageFilter_hxx
 
 #include "itkImageRegionConstIterator.h"
-#include "itkTSurfaceSeparableGaussian.h"
-#include "itkTSurfacesParallel.h"
+#include "itkTSurfacesSeparableGaussian.h"
+#include "itkTSurfacesWorkerTeam.h"
 
 #include <algorithm>
 #include <cmath>
@@ -94,7 +94,7 @@ auto
 TSurfaceInflationSpeedImageFilter<TInputImage, TOutputImage>::PrepareTestedImage() const ->
   typename Image<float, ImageDimension>::ConstPointer
 {
-  using Gaussian = TSurfaceSeparableGaussian<ImageDimension>;
+  using Gaussian = TSurfacesSeparableGaussian<ImageDimension>;
   if (!(m_SmoothingSigma >= 0.0) || !std::isfinite(m_SmoothingSigma))
   {
     itkExceptionMacro("the smoothing sigma must be 0 or positive, got " << m_SmoothingSigma);

@@ -23,9 +23,9 @@
 #include "itkSimplicialGrid.h"
 #include "itkSimplicialGridIsoContour.h"
 #include "itkSimplicialGridPredicates.h"
-#include "itkTopologyAdaptiveKeyTable.h"
+#include "itkTSurfacesKeyTable.h"
 #include "itkTSurfacesCompatibility.h"
-#include "itkTSurfacesParallel.h"
+#include "itkTSurfacesWorkerTeam.h"
 
 #include <functional>
 #include <string>
@@ -597,24 +597,24 @@ private:
   ReleaseFront();
   ///@}
 
-  GridType                                 m_Grid{};
-  PropagationMode                          m_PropagationMode{ PropagationMode::Expand };
-  unsigned int                             m_FreezingTemperature{ 0 };
-  double                                   m_EdgeMargin{ 1e-3 };
-  bool                                     m_PreserveTopology{ false };
-  std::vector<ModelIdentifier>             m_VertexLabel{};
-  std::vector<std::uint8_t>                m_VertexFrozen{};
-  std::size_t                              m_NumberOfBurnedVertices{ 0 };
-  std::vector<Node>                        m_Nodes{};
-  std::vector<NodeIdentifier>              m_FreeNodes{};
-  TopologyAdaptiveKeyTable<NodeIdentifier> m_NodeOfKey{};
-  std::vector<Element>                     m_Elements{};
-  std::vector<ElementIdentifier>           m_FreeElements{};
+  GridType                          m_Grid{};
+  PropagationMode                   m_PropagationMode{ PropagationMode::Expand };
+  unsigned int                      m_FreezingTemperature{ 0 };
+  double                            m_EdgeMargin{ 1e-3 };
+  bool                              m_PreserveTopology{ false };
+  std::vector<ModelIdentifier>      m_VertexLabel{};
+  std::vector<std::uint8_t>         m_VertexFrozen{};
+  std::size_t                       m_NumberOfBurnedVertices{ 0 };
+  std::vector<Node>                 m_Nodes{};
+  std::vector<NodeIdentifier>       m_FreeNodes{};
+  TSurfacesKeyTable<NodeIdentifier> m_NodeOfKey{};
+  std::vector<Element>              m_Elements{};
+  std::vector<ElementIdentifier>    m_FreeElements{};
   /** Boundary simplices: key to record; the records, and the free ones; the active ones. */
-  TopologyAdaptiveKeyTable<RecordIdentifier> m_Simplices{};
-  std::vector<SimplexRecord>                 m_SimplexRecords{};
-  std::vector<RecordIdentifier>              m_FreeSimplexRecords{};
-  std::vector<RecordIdentifier>              m_ActiveSimplices{};
+  TSurfacesKeyTable<RecordIdentifier> m_Simplices{};
+  std::vector<SimplexRecord>          m_SimplexRecords{};
+  std::vector<RecordIdentifier>       m_FreeSimplexRecords{};
+  std::vector<RecordIdentifier>       m_ActiveSimplices{};
 
   /** Working state of the current deformation step. */
   ActiveFront                m_Front{};
@@ -630,9 +630,9 @@ private:
   std::vector<std::uint8_t>   m_Clamped{};
   std::vector<NodeIdentifier> m_PossiblyUnusedNodes{};
   /** Phase 1 results: (edge, model) to the extreme crossing parameters, reused from step to step. */
-  TopologyAdaptiveKeyTable<EdgeCrossings> m_Crossings{};
+  TSurfacesKeyTable<EdgeCrossings> m_Crossings{};
   /** The simplices a rebuild visits, each once. */
-  TopologyAdaptiveKeyTable<std::uint8_t> m_AffectedSimplices{};
+  TSurfacesKeyTable<std::uint8_t> m_AffectedSimplices{};
   /** Per-chunk results of phases 1 and 2, kept to reuse their memory. */
   std::vector<std::vector<std::pair<std::uint64_t, double>>>      m_CrossingLists{};
   std::vector<std::vector<std::pair<VertexKey, ModelIdentifier>>> m_BurnLists{};

@@ -18,7 +18,7 @@
 #ifndef itkTopologyAdaptiveModel_hxx
 #define itkTopologyAdaptiveModel_hxx
 
-#include "itkTSurfacesParallel.h"
+#include "itkTSurfacesWorkerTeam.h"
 #include "itkSimplicialGridEdgeCrossing.h"
 #include "itkSimplicialGridSweptRegion.h"
 #include "itkSimplicialGridVertexLink.h"
@@ -152,10 +152,10 @@ TopologyAdaptiveModel<VDimension>::SetGrid(const GridType & grid)
   m_NumberOfBurnedVertices = 0;
   m_Nodes.clear();
   m_FreeNodes.clear();
-  m_NodeOfKey = TopologyAdaptiveKeyTable<NodeIdentifier>();
+  m_NodeOfKey = TSurfacesKeyTable<NodeIdentifier>();
   m_Elements.clear();
   m_FreeElements.clear();
-  m_Simplices = TopologyAdaptiveKeyTable<RecordIdentifier>();
+  m_Simplices = TSurfacesKeyTable<RecordIdentifier>();
   m_SimplexRecords.clear();
   m_FreeSimplexRecords.clear();
   m_ActiveSimplices.clear();

@@ -20,7 +20,7 @@ set(TSurfaces_GTESTS
   itkTopologyAdaptiveModel3DGTest.cxx
   itkPhantomImageSourceGTest.cxx
   itkTSurfaceFiltersGTest.cxx
-  itkTSurfacesParallelGTest.cxx
+  itkTSurfacesWorkerTeamGTest.cxx
   )
 
 # ITK-style test files (one executable; each file's base name is its function name).

@@ -28,8 +28,8 @@
 #include "itkTSurfaceEdgePotentialImageFilter.h"
 #include "itkTSurfaceImageToMeshFilter.h"
 #include "itkTSurfaceInflationSpeedImageFilter.h"
-#include "itkTSurfaceSeparableGaussian.h"
-#include "itkTopologyAdaptiveMeshMeasures.h"
+#include "itkTSurfacesSeparableGaussian.h"
+#include "itkTSurfacesMeshMeasures.h"
 
 #include "itkImageRegionConstIteratorWithIndex.h"
 #include "itkImageRegionIteratorWithIndex.h"
@@ -141,10 +141,10 @@ ErodedSeed(const MaskImage<D> * truth, unsigned int radius)
 template <unsigned int D>
 struct Segmented
 {
-  typename MaskImage<D>::Pointer                          labels;
-  typename itk::TopologyAdaptiveMeshMeasures<D>::Measures measures;
-  unsigned int                                            steps{ 0 };
-  bool                                                    converged{ false };
+  typename MaskImage<D>::Pointer                   labels;
+  typename itk::TSurfacesMeshMeasures<D>::Measures measures;
+  unsigned int                                     steps{ 0 };
+  bool                                             converged{ false };
 };
 
 /** The pipeline with default weights: inflation from the phantom's intensity model, edge force, evolution. The
@@ -203,7 +203,7 @@ Segment(const Phantom<D> & phantom,
   evolution->Update();
   Segmented<D> result;
   result.labels = evolution->GetLabelImage();
-  result.measures = itk::TopologyAdaptiveMeshMeasures<D>::Compute(evolution->GetOutput());
+  result.measures = itk::TSurfacesMeshMeasures<D>::Compute(evolution->GetOutput());
   result.steps = evolution->GetDeformationSteps();
   result.converged = evolution->GetConverged();
   return result;
@@ -369,7 +369,7 @@ ExpectSmoothedOutputIsTheSpeedFiltersSmoothing(const Phantom<D> & phantom, doubl
   edge->SetInput(phantom.image);
   edge->SetSigma(sigma);
   edge->Update();
-  const auto   expected = itk::TSurfaceSeparableGaussian<D>::Smooth(phantom.image, sigma);
+  const auto   expected = itk::TSurfacesSeparableGaussian<D>::Smooth(phantom.image, sigma);
   const auto * smoothed = edge->GetSmoothed();
   ASSERT_EQ(smoothed->GetBufferedRegion(), phantom.image->GetBufferedRegion());
   EXPECT_EQ(smoothed->GetSpacing(), phantom.image->GetSpacing());
@@ -552,7 +552,7 @@ TEST(TSurfaceImageToMeshFilter, SeedMaskPiecesSmallerThanACoarseCellAreKept)
   evolution->SetSeedMask(mask);
   evolution->SetNumberOfResolutionLevels(2);
   evolution->Update();
-  const auto measures = itk::TopologyAdaptiveMeshMeasures<2>::Compute(evolution->GetOutput());
+  const auto measures = itk::TSurfacesMeshMeasures<2>::Compute(evolution->GetOutput());
   EXPECT_EQ(evolution->GetStartLevel(), 1u);
   EXPECT_EQ(measures.components - measures.holes, phantom.components) << "both blobs, one grown from a pixel";
   EXPECT_EQ(measures.holes, 0u);
@@ -645,7 +645,7 @@ TEST(TSurfaceImageToMeshFilter, PreservedTopologyKeepsOneContourAroundTheAnnulus
     evolution->SetSeedRadius(2.0);
     evolution->SetPreserveTopology(preserve);
     evolution->Update();
-    const auto   measures = itk::TopologyAdaptiveMeshMeasures<2>::Compute(evolution->GetOutput());
+    const auto   measures = itk::TSurfacesMeshMeasures<2>::Compute(evolution->GetOutput());
     const double dice = Dice<2>(evolution->GetLabelImage(), phantom.truth);
     std::cout << "[ figure ] annulus from one seed, topology " << (preserve ? "preserved" : "free") << ": contours "
               << measures.components << ", holes " << measures.holes << ", Dice " << dice << std::endl;

@@ -266,8 +266,8 @@ TEST(TopologyAdaptiveModel2D, LabelImageAgreesWithIndependentPointInModelTest)
   direction[1][1] = std::cos(0.3);
   labels->SetDirection(direction);
   labels->Allocate();
-  itk::TopologyAdaptiveModelMesh<2>::Rasterize(*model, labels.GetPointer());
-  const auto  mesh = itk::TopologyAdaptiveModelMesh<2>::Build(*model);
+  itk::TSurfaceModelToMesh<2>::Rasterize(*model, labels.GetPointer());
+  const auto  mesh = itk::TSurfaceModelToMesh<2>::Build(*model);
   std::size_t compared = 0, inside = 0;
   for (itk::ImageRegionConstIteratorWithIndex<LabelImage> it(labels, region); !it.IsAtEnd(); ++it)
   {
@@ -298,7 +298,7 @@ TEST(TopologyAdaptiveModel2D, AnisotropicCellsAndRotatedDirectionGiveTheSamePhys
       model->Deform(NormalSpeed<2>(1.0), 0.1, 4);
       EXPECT_TRUE(InvariantsHold(*model));
     }
-    const auto mesh = itk::TopologyAdaptiveModelMesh<2>::Build(*model);
+    const auto mesh = itk::TSurfaceModelToMesh<2>::Build(*model);
     double     cx = 0, cy = 0;
     for (auto it = mesh->GetPoints()->Begin(); it != mesh->GetPoints()->End(); ++it)
     {
@@ -340,10 +340,10 @@ TEST(TopologyAdaptiveModel2D, SeveralModelsCollideWithoutMerging)
   const auto both = MeasuresOf(*model);
   EXPECT_EQ(both.components, 2u) << "two models touch but stay apart";
   // Each model on its own is one closed contour, and the two do not overlap.
-  const auto first = itk::TopologyAdaptiveModelMesh<2>::Build(*model, 1);
-  const auto second = itk::TopologyAdaptiveModelMesh<2>::Build(*model, 2);
-  EXPECT_EQ(itk::TopologyAdaptiveMeshMeasures<2>::Compute(first.GetPointer()).components, 1u);
-  EXPECT_EQ(itk::TopologyAdaptiveMeshMeasures<2>::Compute(second.GetPointer()).components, 1u);
+  const auto first = itk::TSurfaceModelToMesh<2>::Build(*model, 1);
+  const auto second = itk::TSurfaceModelToMesh<2>::Build(*model, 2);
+  EXPECT_EQ(itk::TSurfacesMeshMeasures<2>::Compute(first.GetPointer()).components, 1u);
+  EXPECT_EQ(itk::TSurfacesMeshMeasures<2>::Compute(second.GetPointer()).components, 1u);
   for (auto it = second->GetPoints()->Begin(); it != second->GetPoints()->End(); ++it)
   {
     EXPECT_NE(RayCastInside<2>(first.GetPointer(), it.Value()), 1) << "a node of model 2 inside model 1";

@@ -238,7 +238,7 @@ TEST(TopologyAdaptiveModel3D, LabelImageAgreesWithIndependentPointInModelTest)
     labels->SetOrigin(origin);
     labels->SetDirection(direction);
     labels->Allocate();
-    itk::TopologyAdaptiveModelMesh<3>::Rasterize(*model, labels.GetPointer());
+    itk::TSurfaceModelToMesh<3>::Rasterize(*model, labels.GetPointer());
     std::size_t compared = 0, inside = 0, wrong = 0;
     for (itk::ImageRegionConstIteratorWithIndex<LabelImage> it(labels, region); !it.IsAtEnd(); ++it)
     {
@@ -257,7 +257,7 @@ TEST(TopologyAdaptiveModel3D, LabelImageAgreesWithIndependentPointInModelTest)
     return std::make_pair(compared, inside);
   };
   // Voxel centres anywhere (the exact inside test) against ray casting through the mesh.
-  const auto              mesh = itk::TopologyAdaptiveModelMesh<3>::Build(*model);
+  const auto              mesh = itk::TSurfaceModelToMesh<3>::Build(*model);
   LabelImage::SpacingType spacing;
   spacing[0] = 0.55;
   spacing[1] = 0.61;
@@ -353,7 +353,7 @@ TEST(TopologyAdaptiveModel3D, AnisotropicCellsAndRotatedDirectionGiveTheSamePhys
       model->Deform(NormalSpeed<3>(1.0), 0.1, 4);
       EXPECT_TRUE(InvariantsHold(*model));
     }
-    const auto mesh = itk::TopologyAdaptiveModelMesh<3>::Build(*model);
+    const auto mesh = itk::TSurfaceModelToMesh<3>::Build(*model);
     Point3     centroid = MakePoint(0, 0, 0);
     for (auto it = mesh->GetPoints()->Begin(); it != mesh->GetPoints()->End(); ++it)
     {
@@ -407,10 +407,10 @@ TEST(TopologyAdaptiveModel3D, SeveralModelsCollideWithoutMerging)
     ASSERT_TRUE(InvariantsHold(*model));
   }
   EXPECT_EQ(MeasuresOf(*model).components, 2u);
-  const auto first = itk::TopologyAdaptiveModelMesh<3>::Build(*model, 1);
-  const auto second = itk::TopologyAdaptiveModelMesh<3>::Build(*model, 2);
-  EXPECT_EQ(itk::TopologyAdaptiveMeshMeasures<3>::Compute(first.GetPointer()).eulerCharacteristic, 2);
-  EXPECT_EQ(itk::TopologyAdaptiveMeshMeasures<3>::Compute(second.GetPointer()).eulerCharacteristic, 2);
+  const auto first = itk::TSurfaceModelToMesh<3>::Build(*model, 1);
+  const auto second = itk::TSurfaceModelToMesh<3>::Build(*model, 2);
+  EXPECT_EQ(itk::TSurfacesMeshMeasures<3>::Compute(first.GetPointer()).eulerCharacteristic, 2);
+  EXPECT_EQ(itk::TSurfacesMeshMeasures<3>::Compute(second.GetPointer()).eulerCharacteristic, 2);
   for (auto it = second->GetPoints()->Begin(); it != second->GetPoints()->End(); ++it)
   {
     EXPECT_NE(RayCastInside<3>(first.GetPointer(), it.Value()), 1) << "a node of model 2 inside model 1";
@@ -522,7 +522,7 @@ TEST(TopologyAdaptiveModel3D, OneTwoAndThreeThreadsGiveTheSameModel)
 
 namespace
 {
-using SurfaceMeasures = itk::TopologyAdaptiveMeshMeasures<3>;
+using SurfaceMeasures = itk::TSurfacesMeshMeasures<3>;
 
 /** A triangle mesh from points and (a, b, c) index triples. */
 SurfaceMeasures::MeshType::Pointer

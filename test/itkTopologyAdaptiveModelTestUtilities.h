@@ -21,10 +21,10 @@
 // Shared by the engine tests: grids, velocity fields, the invariant check run after every step, and an
 // independent point-in-mesh test.
 
-#include "itkTopologyAdaptiveMeshMeasures.h"
+#include "itkTSurfacesMeshMeasures.h"
 #include "itkTopologyAdaptiveModel.h"
-#include "itkTopologyAdaptiveModelMesh.h"
-#include "itkTopologyAdaptiveModelSeeding.h"
+#include "itkTSurfaceModelToMesh.h"
+#include "itkTSurfaceModelSeeding.h"
 
 #include "gtest/gtest.h"
 
@@ -94,11 +94,11 @@ NormalSpeedField(TSpeed speed)
 }
 
 template <unsigned int D>
-typename itk::TopologyAdaptiveMeshMeasures<D>::Measures
+typename itk::TSurfacesMeshMeasures<D>::Measures
 MeasuresOf(const Model<D> & model)
 {
-  const auto mesh = itk::TopologyAdaptiveModelMesh<D>::Build(model);
-  return itk::TopologyAdaptiveMeshMeasures<D>::Compute(mesh.GetPointer());
+  const auto mesh = itk::TSurfaceModelToMesh<D>::Build(model);
+  return itk::TSurfacesMeshMeasures<D>::Compute(mesh.GetPointer());
 }
 
 /** The invariants of DESIGN section 2, checked after every deformation step. */
@@ -127,8 +127,7 @@ InvariantsHold(const Model<D> & model)
  * when the point is too close to the mesh to decide with floating point. */
 template <unsigned int D>
 int
-RayCastInside(const typename itk::TopologyAdaptiveModelMesh<D>::MeshType * mesh,
-              const typename Model<D>::PointType &                         point)
+RayCastInside(const typename itk::TSurfaceModelToMesh<D>::MeshType * mesh, const typename Model<D>::PointType & point)
 {
   unsigned int crossings = 0;
   for (auto it = mesh->GetCells()->Begin(); it != mesh->GetCells()->End(); ++it)
@@ -201,15 +200,15 @@ ExpectSeedingReproducesTheModel(const Model<D> & model)
   region.SetSize(size);
   labels->SetRegions(region);
   labels->Allocate();
-  itk::TopologyAdaptiveModelMesh<D>::Rasterize(model, labels.GetPointer());
+  itk::TSurfaceModelToMesh<D>::Rasterize(model, labels.GetPointer());
   auto fromLabels = Model<D>::New();
   fromLabels->SetGrid(model.GetGrid());
-  itk::TopologyAdaptiveModelSeeding<D>::FromLabelImage(*fromLabels, labels.GetPointer());
+  itk::TSurfaceModelSeeding<D>::FromLabelImage(*fromLabels, labels.GetPointer());
   ASSERT_TRUE(InvariantsHold(*fromLabels));
   auto fromMesh = Model<D>::New();
   fromMesh->SetGrid(model.GetGrid());
-  const auto mesh = itk::TopologyAdaptiveModelMesh<D>::Build(model);
-  itk::TopologyAdaptiveModelSeeding<D>::FromMesh(*fromMesh, mesh.GetPointer(), 3);
+  const auto mesh = itk::TSurfaceModelToMesh<D>::Build(model);
+  itk::TSurfaceModelSeeding<D>::FromMesh(*fromMesh, mesh.GetPointer(), 3);
   ASSERT_TRUE(InvariantsHold(*fromMesh));
   std::size_t inside = 0;
   for (std::uint64_t key = 0; key < model.GetGrid().GetTotalNumberOfVertices(); ++key)

@@ -32,7 +32,7 @@
 // for the worker team of the deformation steps.
 
 #include "itkMultiThreaderBase.h"
-#include "itkTSurfacesParallel.h"
+#include "itkTSurfacesWorkerTeam.h"
 
 #include <algorithm>
 #include <cstddef>

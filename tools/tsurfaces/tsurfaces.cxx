@@ -36,8 +36,8 @@
 #include "itkTSurfaceEdgePotentialImageFilter.h"
 #include "itkTSurfaceImageToMeshFilter.h"
 #include "itkTSurfaceInflationSpeedImageFilter.h"
-#include "itkTopologyAdaptiveMeshMeasures.h"
-#include "itkTopologyAdaptiveModelMesh.h"
+#include "itkTSurfacesMeshMeasures.h"
+#include "itkTSurfaceModelToMesh.h"
 
 #include <chrono>
 #include <cstdio>
@@ -105,7 +105,7 @@ public:
   using SpeedFilterType = itk::TSurfaceInflationSpeedImageFilter<ImageType>;
   using EdgeFilterType = itk::TSurfaceEdgePotentialImageFilter<ImageType>;
   using EvolutionFilterType = itk::TSurfaceImageToMeshFilter<ImageType>;
-  using Measures = typename itk::TopologyAdaptiveMeshMeasures<D>::Measures;
+  using Measures = typename itk::TSurfacesMeshMeasures<D>::Measures;
 
   explicit Segmentation(const Options & options) : m_Options(options) {}
 
@@ -130,7 +130,7 @@ public:
     m_Evolution->Update();
     progress->Finish();
     m_EvolutionSeconds = SecondsSince(evolutionStart);
-    m_Measures = itk::TopologyAdaptiveMeshMeasures<D>::Compute(m_Evolution->GetOutput());
+    m_Measures = itk::TSurfacesMeshMeasures<D>::Compute(m_Evolution->GetOutput());
     WriteOutputs(start);
   }
 
@@ -314,7 +314,7 @@ private:
     if constexpr (D == 2)
     {
       WriteMesh(
-        itk::TopologyAdaptiveModelMesh<2>::BuildPlanar(*model), true, m_Options.mesh, pending.Reserve(m_Options.mesh));
+        itk::TSurfaceModelToMesh<2>::BuildPlanar(*model), true, m_Options.mesh, pending.Reserve(m_Options.mesh));
     }
     else
     {

@@ -15,8 +15,8 @@
  *  limitations under the License.
  *
  *=========================================================================*/
-#ifndef itkTopologyAdaptiveModelSeeding_h
-#define itkTopologyAdaptiveModelSeeding_h
+#ifndef itkTSurfaceModelSeeding_h
+#define itkTSurfaceModelSeeding_h
 
 #include "itkMesh.h"
 #include "itkSimplicialGridPredicates.h"
@@ -28,7 +28,7 @@
 namespace itk
 {
 
-/** \class TopologyAdaptiveModelSeeding
+/** \class TSurfaceModelSeeding
  * \brief Starts a TopologyAdaptiveModel from a label image or from a closed mesh.
  *
  * Thesis section 5.1.4 (conversion from a classical snake / deformable surface back to a T-snake / T-surface
@@ -38,7 +38,7 @@ namespace itk
  * \ingroup TSurfaces
  */
 template <unsigned int VDimension>
-class TopologyAdaptiveModelSeeding
+class TSurfaceModelSeeding
 {
 public:
   using ModelType = TopologyAdaptiveModel<VDimension>;
@@ -46,7 +46,7 @@ public:
   using PointType = typename ModelType::PointType;
   using MeshType = Mesh<double, VDimension>;
 
-  TopologyAdaptiveModelSeeding() = delete;
+  TSurfaceModelSeeding() = delete;
 
   /** Each grid vertex takes the label of the voxel it falls in (0 outside the image); every nonzero label
    * becomes a model of that identifier (Expand), or the nonzero region becomes model 1 (Shrink). */
@@ -72,7 +72,7 @@ public:
   {
     if (labels == nullptr)
     {
-      itkGenericExceptionMacro("TopologyAdaptiveModelSeeding: no label image");
+      itkGenericExceptionMacro("TSurfaceModelSeeding: no label image");
     }
     const auto region = labels->GetBufferedRegion();
     return [labels, region](const PointType & point) -> ModelIdentifier {
@@ -85,9 +85,9 @@ public:
       const auto value = labels->GetPixel(index);
       if (value < 0 || value > ModelType::MaximumModelIdentifier)
       {
-        itkGenericExceptionMacro("TopologyAdaptiveModelSeeding: label "
-                                 << static_cast<double>(value) << " is not a model identifier (1.."
-                                 << int{ ModelType::MaximumModelIdentifier } << ")");
+        itkGenericExceptionMacro("TSurfaceModelSeeding: label " << static_cast<double>(value)
+                                                                << " is not a model identifier (1.."
+                                                                << int{ ModelType::MaximumModelIdentifier } << ")");
       }
       return static_cast<ModelIdentifier>(value);
     };
@@ -100,7 +100,7 @@ public:
   {
     if (mesh == nullptr || mesh->GetNumberOfCells() == 0)
     {
-      itkGenericExceptionMacro("TopologyAdaptiveModelSeeding: the seed mesh is empty");
+      itkGenericExceptionMacro("TSurfaceModelSeeding: the seed mesh is empty");
     }
     const auto &      grid = model.GetGrid();
     const auto &      counts = grid.GetNumberOfVertices();
@@ -118,7 +118,7 @@ public:
       const auto * cell = it.Value();
       if (cell->GetNumberOfPoints() != VDimension)
       {
-        itkGenericExceptionMacro("TopologyAdaptiveModelSeeding: seed mesh cells must have " << VDimension << " points");
+        itkGenericExceptionMacro("TSurfaceModelSeeding: seed mesh cells must have " << VDimension << " points");
       }
       std::array<typename ModelType::GridPointType, VDimension> corners{};
       for (unsigned int k = 0; k < VDimension; ++k)

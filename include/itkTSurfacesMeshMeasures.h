@@ -15,8 +15,8 @@
  *  limitations under the License.
  *
  *=========================================================================*/
-#ifndef itkTopologyAdaptiveMeshMeasures_h
-#define itkTopologyAdaptiveMeshMeasures_h
+#ifndef itkTSurfacesMeshMeasures_h
+#define itkTSurfacesMeshMeasures_h
 
 #include "itkMesh.h"
 
@@ -29,18 +29,18 @@
 namespace itk
 {
 
-/** \class TopologyAdaptiveMeshMeasures
+/** \class TSurfacesMeshMeasures
  * \brief Topology and size of a model's mesh: closed, manifold, oriented; components, Euler characteristic,
  * holes or genus; area and perimeter (2D) or volume and surface area (3D).
  *
- * Works on the meshes TopologyAdaptiveModelMesh builds (2D: oriented line cells; 3D: triangles) and on any
+ * Works on the meshes TSurfaceModelToMesh builds (2D: oriented line cells; 3D: triangles) and on any
  * other mesh of that form. These are the invariants the deformation step must keep (DESIGN section 2) and
  * the topology numbers of every report (DESIGN section 4).
  *
  * \ingroup TSurfaces
  */
 template <unsigned int VDimension>
-class TopologyAdaptiveMeshMeasures
+class TSurfacesMeshMeasures
 {
 public:
   using MeshType = Mesh<double, VDimension>;
@@ -69,7 +69,7 @@ public:
     std::string problem;
   };
 
-  TopologyAdaptiveMeshMeasures() = delete;
+  TSurfacesMeshMeasures() = delete;
 
 private:
   using Cell = std::array<std::size_t, VDimension>;

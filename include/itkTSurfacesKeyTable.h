@@ -15,8 +15,8 @@
  *  limitations under the License.
  *
  *=========================================================================*/
-#ifndef itkTopologyAdaptiveKeyTable_h
-#define itkTopologyAdaptiveKeyTable_h
+#ifndef itkTSurfacesKeyTable_h
+#define itkTSurfacesKeyTable_h
 
 #include <algorithm>
 #include <cstdint>
@@ -25,7 +25,7 @@
 namespace itk
 {
 
-/** \class TopologyAdaptiveKeyTable
+/** \class TSurfacesKeyTable
  * \brief An open-addressing hash table from 64-bit grid keys (edges, simplices, nodes) to small values.
  *
  * The engine's per-step tables (thesis 4.3.4: the edge crossings of phase 1, the nodes on their edges, the
@@ -37,7 +37,7 @@ namespace itk
  * \ingroup TSurfaces
  */
 template <typename TValue>
-class TopologyAdaptiveKeyTable
+class TSurfacesKeyTable
 {
 public:
   /** The value of `key`, inserted as TValue{} when absent. */

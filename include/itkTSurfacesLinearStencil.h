@@ -15,8 +15,8 @@
  *  limitations under the License.
  *
  *=========================================================================*/
-#ifndef itkTSurfaceLinearStencil_h
-#define itkTSurfaceLinearStencil_h
+#ifndef itkTSurfacesLinearStencil_h
+#define itkTSurfacesLinearStencil_h
 
 #include "itkImage.h"
 
@@ -26,7 +26,7 @@
 namespace itk
 {
 
-/** \class TSurfaceLinearStencil
+/** \class TSurfacesLinearStencil
  * \brief The 2^D voxels and (bi/tri)linear weights around a physical point of an image grid, found once and
  * applied to every image on that grid (thesis 4.3.2: the forces are sampled at the node positions).
  *
@@ -36,14 +36,14 @@ namespace itk
  * \ingroup TSurfaces
  */
 template <unsigned int VDimension>
-class TSurfaceLinearStencil
+class TSurfacesLinearStencil
 {
 public:
   static constexpr unsigned int Corners = 1u << VDimension;
   using PointType = Point<double, VDimension>;
 
   template <typename TImage>
-  explicit TSurfaceLinearStencil(const TImage * image)
+  explicit TSurfacesLinearStencil(const TImage * image)
       : m_Origin(image->GetOrigin()), m_PhysicalToIndex(PhysicalToIndex(image))
   {
     const auto & region = image->GetBufferedRegion();

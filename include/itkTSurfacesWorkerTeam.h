@@ -15,8 +15,8 @@
  *  limitations under the License.
  *
  *=========================================================================*/
-#ifndef itkTSurfacesParallel_h
-#define itkTSurfacesParallel_h
+#ifndef itkTSurfacesWorkerTeam_h
+#define itkTSurfacesWorkerTeam_h
 
 #include "itkMacro.h"
 #include "itkMultiThreaderBase.h"

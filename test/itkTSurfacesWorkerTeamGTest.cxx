@@ -16,7 +16,7 @@
  *
  *=========================================================================*/
 
-#include "itkTSurfacesParallel.h"
+#include "itkTSurfacesWorkerTeam.h"
 
 #include "gtest/gtest.h"
 

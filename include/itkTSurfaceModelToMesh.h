@@ -15,13 +15,13 @@
  *  limitations under the License.
  *
  *=========================================================================*/
-#ifndef itkTopologyAdaptiveModelMesh_h
-#define itkTopologyAdaptiveModelMesh_h
+#ifndef itkTSurfaceModelToMesh_h
+#define itkTSurfaceModelToMesh_h
 
 #include "itkImage.h"
 #include "itkLineCell.h"
 #include "itkMesh.h"
-#include "itkTSurfacesParallel.h"
+#include "itkTSurfacesWorkerTeam.h"
 #include "itkTopologyAdaptiveModel.h"
 #include "itkTriangleCell.h"
 
@@ -34,7 +34,7 @@
 namespace itk
 {
 
-/** \class TopologyAdaptiveModelMesh
+/** \class TSurfaceModelToMesh
  * \brief Turns the state of a TopologyAdaptiveModel into its outputs: an itk::Mesh and a label image.
  *
  * DESIGN section 4 and thesis section 4.3.4 (the model as a boundary plus its interior grid vertices).
@@ -50,7 +50,7 @@ namespace itk
  * \ingroup TSurfaces
  */
 template <unsigned int VDimension>
-class TopologyAdaptiveModelMesh
+class TSurfaceModelToMesh
 {
 public:
   using ModelType = TopologyAdaptiveModel<VDimension>;
@@ -58,7 +58,7 @@ public:
   using MeshPointer = typename MeshType::Pointer;
   using ModelIdentifier = typename ModelType::ModelIdentifier;
 
-  TopologyAdaptiveModelMesh() = delete;
+  TSurfaceModelToMesh() = delete;
 
   /** The model's mesh; all models when `model` is 0, else only that one. */
   static MeshPointer

@@ -15,13 +15,13 @@
  *  limitations under the License.
  *
  *=========================================================================*/
-#ifndef itkTSurfaceSeparableGaussian_h
-#define itkTSurfaceSeparableGaussian_h
+#ifndef itkTSurfacesSeparableGaussian_h
+#define itkTSurfacesSeparableGaussian_h
 
 #include "itkImage.h"
 #include "itkImageRegionConstIterator.h"
 #include "itkImageRegionIterator.h"
-#include "itkTSurfacesParallel.h"
+#include "itkTSurfacesWorkerTeam.h"
 
 #include <algorithm>
 #include <cmath>
@@ -32,7 +32,7 @@
 namespace itk
 {
 
-/** \class TSurfaceSeparableGaussian
+/** \class TSurfacesSeparableGaussian
  * \brief Gaussian smoothing and derivative-of-Gaussian filtering along one image axis at a time, on float
  * buffers, for the force images (thesis section 2.1: the edge potential is built on G_sigma * I).
  *
@@ -44,12 +44,12 @@ namespace itk
  * \ingroup TSurfaces
  */
 template <unsigned int VDimension>
-class TSurfaceSeparableGaussian
+class TSurfacesSeparableGaussian
 {
 public:
   using FloatImageType = Image<float, VDimension>;
 
-  TSurfaceSeparableGaussian() = delete;
+  TSurfacesSeparableGaussian() = delete;
 
   /** The kernel of G_sigma (order 0) or of its first derivative (order 1), sigma in voxels; taps from -r to r. */
   static std::vector<double>
