@@ -33,4 +33,14 @@
 #  define itkTSurfacesTypeMacro(thisClass, superclass) itkTypeMacro(thisClass, superclass)
 #endif
 
+/** `TSurfaces_COLD_FUNCTION` marks a function that runs rarely (an error path) so that its callers, kept
+ * small, are inlined: `noinline, cold` with GCC and Clang, `noinline` with MSVC, nothing elsewhere. */
+#if defined(__GNUC__) || defined(__clang__)
+#  define TSurfaces_COLD_FUNCTION __attribute__((noinline, cold))
+#elif defined(_MSC_VER)
+#  define TSurfaces_COLD_FUNCTION __declspec(noinline)
+#else
+#  define TSurfaces_COLD_FUNCTION
+#endif
+
 #endif

@@ -75,6 +75,7 @@ else()
 
   add_executable(TSurfacesGTestDriver ${TSurfaces_GTESTS})
   target_link_libraries(TSurfacesGTestDriver PRIVATE TSurfaces::TSurfaces GTest::gtest_main)
+  target_include_directories(TSurfacesGTestDriver PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   # PRE_TEST: the test list is read when ctest runs, so building never runs the binary.
   gtest_discover_tests(TSurfacesGTestDriver
     DISCOVERY_MODE PRE_TEST

@@ -23,6 +23,7 @@
 
 #include "itkTSurfacesMeshMeasures.h"
 #include "itkTopologyAdaptiveModel.h"
+#include "itkTopologyAdaptiveModelInspector.h"
 #include "itkTSurfaceModelToMesh.h"
 #include "itkTSurfaceModelSeeding.h"
 
@@ -106,7 +107,7 @@ template <unsigned int D>
 ::testing::AssertionResult
 InvariantsHold(const Model<D> & model)
 {
-  const std::string engineProblems = model.CheckInvariants();
+  const std::string engineProblems = itk::TopologyAdaptiveModelInspector<D>::CheckInvariants(model);
   if (!engineProblems.empty())
   {
     return ::testing::AssertionFailure() << "engine: " << engineProblems;
