@@ -5,6 +5,7 @@
 
 set(TSurfaces_EXAMPLES
   TSurfacesEvolveExample.cxx
+  TSurfacesPipelineExample.cxx
   )
 
 # VTK is only ever used here (and in future tools), never by the library target.
@@ -32,3 +33,18 @@ foreach(_ts_source IN LISTS TSurfaces_EXAMPLES)
     vtk_module_autoinit(TARGETS ${_ts_name} MODULES ${VTK_LIBRARIES})
   endif()
 endforeach()
+
+# TSurfacesPipelineExample on ITK's example data: its label image must be the tool's, so it is compared with
+# the baseline of the tool's regression test tsurfaces.BrainProtonDensityWhiteMatter, at the same tolerance.
+find_program(TSurfaces_ITK_TEST_DRIVER itkTestDriver)
+if(TSurfaces_BUILD_TESTING AND TSurfaces_ITK_TEST_DRIVER AND EXISTS "${TSurfaces_DATA_ROOT}/BrainProtonDensitySlice.png")
+  set(_ts_out "${CMAKE_CURRENT_BINARY_DIR}/PipelineExampleOutput")
+  file(MAKE_DIRECTORY "${_ts_out}")
+  add_test(NAME TSurfacesPipelineExample.BrainProtonDensityWhiteMatter
+    COMMAND ${TSurfaces_ITK_TEST_DRIVER}
+      --compare "${_ts_out}/WhiteMatter.png" "${PROJECT_SOURCE_DIR}/test/Baseline/BrainProtonDensityWhiteMatter.png"
+      --compareIntensityTolerance 0 --compareNumberOfPixelsTolerance 60
+      $<TARGET_FILE:TSurfacesPipelineExample> "${TSurfaces_DATA_ROOT}/BrainProtonDensitySlice.png"
+      "${_ts_out}/WhiteMatter.vtk" "${_ts_out}/WhiteMatter.png" 60,116 165 5 3)
+  set_tests_properties(TSurfacesPipelineExample.BrainProtonDensityWhiteMatter PROPERTIES LABELS "example;regression")
+endif()
