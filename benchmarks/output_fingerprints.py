@@ -6,7 +6,7 @@
 Runs `tsurfaces segment` with default weights on the phantom cases (written by TSurfacesPhantoms: every 2D and
 3D phantom and the oblique 3D one) and on ITK's example data (the white matter, ventricle and rat lung slices,
 the T1 volume grown from a seed and shrink-wrapped), and prints one line per case: its name and the SHA-256 of
-the mesh (.vtk) and of the label image (.mha, uncompressed). Two builds whose lines are equal produced the same
+the mesh (.vtk) and of the label image (.mha, uncompressed); with --reports also of the report without its timings. Two builds whose lines are equal produced the same
 bytes. The phantoms are written once per --work directory and reused, so pass the same --work to compare two
 builds. Needs only the standard library (no numpy).
 """
@@ -69,11 +69,32 @@ def digest(path):
         return hashlib.sha256(handle.read()).hexdigest()[:16]
 
 
+def timeless(value):
+    """The report without what changes from run to run: timings, the command line, versions."""
+    if isinstance(value, dict):
+        return {
+            k: timeless(v)
+            for k, v in value.items()
+            if not k.endswith("seconds") and k not in ("seconds", "command_line", "version", "versions")
+        }
+    if isinstance(value, list):
+        return [timeless(v) for v in value]
+    return value
+
+
+def report_digest(path):
+    with open(path) as handle:
+        report = timeless(json.load(handle))
+    return hashlib.sha256(json.dumps(report, sort_keys=True).encode()).hexdigest()[:16]
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--build", default=os.path.join(REPO, "build"))
     parser.add_argument("--tool", default="")
     parser.add_argument("--work", default="")
+    parser.add_argument("--reports", action="store_true",
+                        help="also hash each report without its timings (every key named *seconds, the command line, versions)")
     args = parser.parse_args()
     tool = args.tool or os.path.join(args.build, "tools", "tsurfaces", "tsurfaces")
     work = args.work or tempfile.mkdtemp(prefix="tsurfaces-fingerprints-")
@@ -83,13 +104,17 @@ def main():
     for name, image, arguments in phantom_cases(args.build, work) + real_cases():
         mesh = os.path.join(outputs, name + ".vtk")
         label = os.path.join(outputs, name + "_label.mha")
-        command = [tool, "segment", image, "-o", mesh, "--label", label, "--quiet"] + arguments
+        report = os.path.join(outputs, name + ".json")
+        command = [tool, "segment", image, "-o", mesh, "--label", label, "--report", report, "--quiet"] + arguments
         result = subprocess.run(command, capture_output=True, text=True)
         if result.returncode != 0:
             print(f"{name} failed ({result.returncode}): {result.stderr.strip()}")
             failures += 1
             continue
-        print(f"{name} mesh {digest(mesh)} label {digest(label)}", flush=True)
+        line = f"{name} mesh {digest(mesh)} label {digest(label)}"
+        if args.reports:
+            line += f" report {report_digest(report)}"
+        print(line, flush=True)
     return 1 if failures else 0
 
 

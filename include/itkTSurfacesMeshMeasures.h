@@ -128,6 +128,44 @@ public:
     std::vector<std::size_t> parent(numberOfPoints);
     std::iota(parent.begin(), parent.end(), std::size_t{ 0 });
     std::vector<Cell> cells;
+    if (!ReadCells(mesh, parent, cells, result))
+    {
+      return result;
+    }
+    std::vector<PointType> points(numberOfPoints);
+    for (std::size_t i = 0; i < numberOfPoints; ++i)
+    {
+      points[i] = mesh->GetPoint(i);
+    }
+    std::vector<bool>               used;
+    const std::vector<unsigned int> componentOfRoot = NumberComponents(cells, parent, used, result);
+    const DirectedEdges             directedEdges(AccumulateCells(cells, points, parent, componentOfRoot, result));
+    result.measure = std::accumulate(result.componentMeasures.begin(), result.componentMeasures.end(), 0.0);
+    CheckClosedAndOriented(result, cells, directedEdges, numberOfPoints, used);
+    if constexpr (VDimension == 2)
+    {
+      for (const double area : result.componentMeasures)
+      {
+        result.holes += area < 0.0 ? 1u : 0u;
+      }
+      result.manifold = result.closed;
+    }
+    else
+    {
+      ComputeEulerAndGenus(result, cells, directedEdges, used, parent, componentOfRoot);
+      result.manifold = result.closed && FansAreSingle(cells, numberOfPoints, result);
+    }
+    return result;
+  }
+
+private:
+  using PointType = typename MeshType::PointType;
+
+  /** The cells' point identifiers, their points united into components; false (with the problem) when a
+   * cell is not a segment (2D) or a triangle (3D). */
+  static bool
+  ReadCells(const MeshType * mesh, std::vector<std::size_t> & parent, std::vector<Cell> & cells, Measures & result)
+  {
     cells.reserve(mesh->GetNumberOfCells());
     for (auto it = mesh->GetCells()->Begin(); it != mesh->GetCells()->End(); ++it)
     {
@@ -136,7 +174,7 @@ public:
       if (size != VDimension)
       {
         result.problem = "a cell with " + std::to_string(size) + " points";
-        return result;
+        return false;
       }
       Cell ids{};
       std::copy(cell->PointIdsBegin(), cell->PointIdsEnd(), ids.begin());
@@ -146,14 +184,20 @@ public:
       }
       cells.push_back(ids);
     }
-    std::vector<PointType> points(numberOfPoints);
-    for (std::size_t i = 0; i < numberOfPoints; ++i)
-    {
-      points[i] = mesh->GetPoint(i);
-    }
-    // Components over the points used by cells, numbered in the order of their first point.
+    return true;
+  }
+
+  /** The component number of each root, over the points used by cells, numbered in the order of their first
+   * point; `used` marks those points. Sets the number of components. */
+  static std::vector<unsigned int>
+  NumberComponents(const std::vector<Cell> &  cells,
+                   std::vector<std::size_t> & parent,
+                   std::vector<bool> &        used,
+                   Measures &                 result)
+  {
+    const std::size_t         numberOfPoints = parent.size();
     std::vector<unsigned int> componentOfRoot(numberOfPoints, NoComponent);
-    std::vector<bool>         used(numberOfPoints, false);
+    used.assign(numberOfPoints, false);
     for (const auto & cell : cells)
     {
       for (const auto id : cell)
@@ -169,7 +213,18 @@ public:
       }
     }
     result.componentMeasures.assign(result.components, 0.0);
+    return componentOfRoot;
+  }
 
+  /** Adds each cell's signed area / volume to its component and its length / area to the boundary measure;
+   * returns the cells' directed edges (3D: all three; 2D: the segment). */
+  static std::vector<DirectedEdge>
+  AccumulateCells(const std::vector<Cell> &         cells,
+                  const std::vector<PointType> &    points,
+                  std::vector<std::size_t> &        parent,
+                  const std::vector<unsigned int> & componentOfRoot,
+                  Measures &                        result)
+  {
     std::vector<DirectedEdge> edges;
     edges.reserve(cells.size() * (VDimension == 3 ? 3 : 1));
     for (const auto & cell : cells)
@@ -199,27 +254,9 @@ public:
         result.boundaryMeasure += 0.5 * normal.GetNorm();
       }
     }
-    const DirectedEdges directedEdges(std::move(edges));
-    result.measure = std::accumulate(result.componentMeasures.begin(), result.componentMeasures.end(), 0.0);
-    CheckClosedAndOriented(result, cells, directedEdges, numberOfPoints, used);
-    if constexpr (VDimension == 2)
-    {
-      for (const double area : result.componentMeasures)
-      {
-        result.holes += area < 0.0 ? 1u : 0u;
-      }
-      result.manifold = result.closed;
-    }
-    else
-    {
-      ComputeEulerAndGenus(result, cells, directedEdges, used, parent, componentOfRoot);
-      result.manifold = result.closed && FansAreSingle(cells, numberOfPoints, result);
-    }
-    return result;
+    return edges;
   }
 
-private:
-  using PointType = typename MeshType::PointType;
 
   static std::size_t
   Find(std::vector<std::size_t> & parent, std::size_t i)
