@@ -215,6 +215,11 @@ endif()
 #--------------------------------------------------------------------------
 enable_testing()
 
+# The headers the tests and the benchmarks share (test/support/): an INTERFACE target, never installed.
+if(TSurfaces_BUILD_TESTING OR TSurfaces_BUILD_BENCHMARKS OR TSurfaces_BUILD_EXAMPLES)
+  add_subdirectory(test/support)
+endif()
+
 # The command-line tool comes first: tests run it.
 if(TSurfaces_BUILD_TOOLS)
   add_subdirectory(tools/tsurfaces)

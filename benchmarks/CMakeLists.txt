@@ -22,7 +22,8 @@ set(TSurfaces_GOOGLE_BENCHMARKS
 foreach(_ts_source IN LISTS TSurfaces_BENCHMARKS)
   get_filename_component(_ts_name "${_ts_source}" NAME_WE)
   add_executable(${_ts_name} ${_ts_source})
-  target_link_libraries(${_ts_name} PRIVATE TSurfaces::TSurfaces)
+  # The phantoms (TSurfacesPhantoms) and the engine come from the test support.
+  target_link_libraries(${_ts_name} PRIVATE TSurfacesTestSupport ${ITK_LIBRARIES})
   target_include_directories(${_ts_name} PRIVATE ${PROJECT_SOURCE_DIR}/tools/common)
   if(_ts_name IN_LIST TSurfaces_GOOGLE_BENCHMARKS)
     target_link_libraries(${_ts_name} PRIVATE benchmark::benchmark)

@@ -39,6 +39,7 @@ if(COMMAND itk_module_test)
   # ITK remote module (in an ITK source tree, or through ITKModuleExternal).
   #------------------------------------------------------------------------
   itk_module_test()
+  add_subdirectory(support)
 
   if(ITK_TEST_OUTPUT_DIR)
     set(TSurfaces_TEST_OUTPUT_DIR "${ITK_TEST_OUTPUT_DIR}")
@@ -47,9 +48,9 @@ if(COMMAND itk_module_test)
   endif()
 
   # Creates the executable TSurfacesTestDriver.
-  CreateTestDriver(TSurfaces "${TSurfaces-Test_LIBRARIES}" "${TSurfaces_ITK_TESTS}")
+  CreateTestDriver(TSurfaces "${TSurfaces-Test_LIBRARIES};TSurfacesTestSupport" "${TSurfaces_ITK_TESTS}")
   # Creates the executable TSurfacesGTestDriver and registers its tests.
-  creategoogletestdriver(TSurfaces "${TSurfaces-Test_LIBRARIES}" "${TSurfaces_GTESTS}")
+  creategoogletestdriver(TSurfaces "${TSurfaces-Test_LIBRARIES};TSurfacesTestSupport" "${TSurfaces_GTESTS}")
 
   # tsurfaces_add_regression_test(NAME <name> COMMAND [TSurfacesTestDriver] <driver args...>)
   function(tsurfaces_add_regression_test)
@@ -74,7 +75,7 @@ else()
   include(GoogleTest)
 
   add_executable(TSurfacesGTestDriver ${TSurfaces_GTESTS})
-  target_link_libraries(TSurfacesGTestDriver PRIVATE TSurfaces::TSurfaces GTest::gtest_main)
+  target_link_libraries(TSurfacesGTestDriver PRIVATE TSurfacesTestSupport ${ITK_LIBRARIES} GTest::gtest_main)
   # PRE_TEST: the test list is read when ctest runs, so building never runs the binary.
   gtest_discover_tests(TSurfacesGTestDriver
     DISCOVERY_MODE PRE_TEST
@@ -94,7 +95,7 @@ else()
     FUNCTION ProcessArgumentsAndRegisterRequiredFactories
     )
   add_executable(TSurfacesTestDriver ${_TSurfaces_driver_sources})
-  target_link_libraries(TSurfacesTestDriver PRIVATE TSurfaces::TSurfaces ${ITKTestKernel_LIBRARIES})
+  target_link_libraries(TSurfacesTestDriver PRIVATE TSurfacesTestSupport ${ITK_LIBRARIES})
 
   # tsurfaces_add_regression_test(NAME <name> COMMAND [TSurfacesTestDriver] <driver args...>
   #                               [LABELS <labels...>] [TIMEOUT <seconds>])

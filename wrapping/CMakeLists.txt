@@ -13,11 +13,10 @@ mark_as_advanced(TSurfaces_WRAP_TopologyAdaptiveModel)
 
 itk_wrap_module(TSurfaces)
 
-# Classes used by others first: the phantom shapes (PhantomImageSource::SetShape) and
-# the engine (TSurfaceImageToMeshFilter::GetModel); the remaining .wrap files follow
-# in alphabetical order.
+# Classes used by others first: the engine (TSurfaceImageToMeshFilter::GetModel); the
+# remaining .wrap files follow in alphabetical order. The phantom shapes and their image
+# source are test support (test/support/), neither installed nor wrapped.
 set(WRAPPER_SUBMODULE_ORDER
-  itkPhantomShape
   itkTopologyAdaptiveModel
   )
 itk_auto_load_submodules()

@@ -3,9 +3,12 @@
 # and as the test TSurfacesWrappingCoverageTest.
 #
 # Every public filter header of include/ must have a .wrap file of the same
-# name in wrapping/: itkTSurface*ImageFilter.h, itkTSurfaceImageToMeshFilter.h
-# and itkPhantomImageSource.h. Prints the pairs found; stops with an error
-# naming each header without a .wrap file.
+# name in wrapping/: itkTSurface*ImageFilter.h and itkTSurfaceImageToMeshFilter.h.
+# And every .wrap file must wrap a header of include/: what is not installed
+# (the phantoms and the other test support of test/support/) cannot be wrapped,
+# since ITK's wrapping only sees the module's include directory. Prints the
+# pairs found; stops with an error naming each header without a .wrap file and
+# each .wrap file without a header in include/.
 #
 # Inputs (-D): TSW_INCLUDE_DIR, TSW_WRAP_DIR
 #==========================================================================
@@ -18,7 +21,6 @@ endif()
 file(GLOB _tsw_headers
   "${TSW_INCLUDE_DIR}/itkTSurface*ImageFilter.h"
   "${TSW_INCLUDE_DIR}/itkTSurfaceImageToMeshFilter.h"
-  "${TSW_INCLUDE_DIR}/itkPhantomImageSource.h"
   )
 list(REMOVE_DUPLICATES _tsw_headers)
 list(SORT _tsw_headers)
@@ -36,11 +38,25 @@ foreach(_tsw_header ${_tsw_headers})
   endif()
 endforeach()
 
-if(_tsw_missing)
-  set(_tsw_text "")
-  foreach(_tsw_name ${_tsw_missing})
-    string(APPEND _tsw_text "\n  include/${_tsw_name}.h has no wrapping/${_tsw_name}.wrap")
-  endforeach()
-  message(FATAL_ERROR "Public TSurfaces classes without Python wrapping:${_tsw_text}\n"
-                      "Add the .wrap files (see the existing ones in wrapping/).")
+file(GLOB _tsw_wrap_files "${TSW_WRAP_DIR}/*.wrap")
+list(SORT _tsw_wrap_files)
+set(_tsw_unwrappable "")
+foreach(_tsw_wrap_file ${_tsw_wrap_files})
+  get_filename_component(_tsw_name "${_tsw_wrap_file}" NAME_WE)
+  if(NOT EXISTS "${TSW_INCLUDE_DIR}/${_tsw_name}.h")
+    list(APPEND _tsw_unwrappable "${_tsw_name}")
+  endif()
+endforeach()
+
+set(_tsw_text "")
+foreach(_tsw_name ${_tsw_missing})
+  string(APPEND _tsw_text "\n  include/${_tsw_name}.h has no wrapping/${_tsw_name}.wrap")
+endforeach()
+foreach(_tsw_name ${_tsw_unwrappable})
+  string(APPEND _tsw_text "\n  wrapping/${_tsw_name}.wrap wraps no installed header (no include/${_tsw_name}.h)")
+endforeach()
+if(_tsw_text)
+  message(FATAL_ERROR "The Python wrapping does not match the public TSurfaces classes:${_tsw_text}\n"
+                      "Add the missing .wrap files (see the existing ones in wrapping/); remove the .wrap files "
+                      "of classes that are not installed.")
 endif()

@@ -9,8 +9,8 @@
 #       re-generated whenever a .wrap file changes) and creating one object of
 #       each wrapped itk::Object class;
 #   TSurfacesWrappingCoverageTest  a test failing when a public filter header of
-#       include/ has no .wrap file (CheckWrapCoverage.cmake; checked at
-#       configure time too, with a warning).
+#       include/ has no .wrap file, or a .wrap file wraps no header of include/
+#       (CheckWrapCoverage.cmake; checked at configure time too, with a warning).
 #
 # Cache variables (advanced) for trying other wrapping configurations:
 #   TSurfaces_WRAPPING_TEST_IMAGE_DIMS  stands for ITK_WRAP_IMAGE_DIMS (2;3)
@@ -45,7 +45,6 @@ function(tsurfaces_add_wrapping_tests)
   file(GLOB public_headers CONFIGURE_DEPENDS
     "${include_dir}/itkTSurface*ImageFilter.h"
     "${include_dir}/itkTSurfaceImageToMeshFilter.h"
-    "${include_dir}/itkPhantomImageSource.h"
     )
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${wrap_files} "${generator}" "${coverage}")
 
