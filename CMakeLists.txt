@@ -15,47 +15,48 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 
-# ITK modules TSurfaces and its tests, examples and tools use. Kept in one list so
-# the exported package (cmake/TSurfacesConfig.cmake.in) asks for exactly the same.
-# Naming the components matters with Debian's ITK 5.2: without COMPONENTS every
-# module is pulled in and linking fails for want of FFTW.
+# The ITK modules, read off the #includes. Naming the components matters with Debian's ITK 5.2: without
+# COMPONENTS every module is pulled in and linking fails for want of FFTW.
+#
+# TSurfaces_ITK_COMPONENTS: what the library's headers (include/) and sources (src/) include, and so what
+# its users need; the exported package (cmake/TSurfacesConfig.cmake.in) finds exactly these, and
+# itk-module.cmake's DEPENDS lists the same.
+#   ITKCommon  itkImage, itkImageToImageFilter, the region iterators, itkObject, itkMultiThreaderBase,
+#              itkPoint/Vector/CovariantVector/Matrix, itkLineCell, itkTriangleCell, itkMacro, itkConfigure
+#   ITKMesh    itkMesh, itkImageToMeshFilter
 set(TSurfaces_ITK_COMPONENTS
   ITKCommon
   ITKMesh
-  ITKQuadEdgeMesh
-  ITKIOImageBase
-  ITKIOMeshBase
-  ITKIOMeshVTK
-  ITKIOMeshOBJ
-  ITKIOMeshOFF
-  ITKIOMeshGifti
-  ITKIONIFTI
+  )
+# TSurfaces_ITK_PROGRAM_COMPONENTS: what the project's own programs add (the test support of test/support/,
+# the tests, the tool, the examples and the benchmarks); itk-module.cmake's TEST_DEPENDS lists the tests'
+# share. Never exported.
+set(TSurfaces_ITK_PROGRAM_COMPONENTS
+  ITKSmoothing                    # test support: itkDiscreteGaussianImageFilter (PhantomImageSource)
+  ITKConnectedComponents          # tests, TSurfacesPhantoms: itkConnectedComponentImageFilter
+  ITKMathematicalMorphology       # tests: itkBinaryBallStructuringElement
+  ITKBinaryMathematicalMorphology # tests: itkBinaryErodeImageFilter
+  ITKTestKernel                   # the ITK-style test driver (itkTestDriver*.inc, --compare)
+  ITKThresholding                 # TSurfacesPeers: itkBinaryThresholdImageFilter
+  ITKImageIntensity               # TSurfacesPeers: itkSigmoidImageFilter
+  ITKImageGradient                # TSurfacesPeers: itkGradientMagnitudeRecursiveGaussianImageFilter
+  ITKAnisotropicSmoothing         # TSurfacesPeers: itkCurvatureAnisotropicDiffusionImageFilter
+  ITKLevelSets                    # TSurfacesPeers: the threshold and geodesic level-set filters
+  ITKIOImageBase                  # itkImageFileReader/Writer, itkImageIOFactory
+  ITKIOMeshBase                   # itkMeshFileWriter (the tool's .obj/.off/.gii, the example's .vtk)
+  # The file formats the programs read and write: the IO factories UseITK registers for them.
   ITKIOPNG
-  ITKIONRRD
   ITKIOMeta
+  ITKIONIFTI
+  ITKIONRRD
   ITKIOGDCM
   ITKIOJPEG
   ITKIOTIFF
   ITKIOBMP
-  ITKImageGradient
-  ITKSmoothing
-  ITKImageStatistics
-  ITKImageIntensity
-  ITKThresholding
-  ITKImageFilterBase
-  ITKImageFunction
-  ITKLevelSets
-  ITKTestKernel
-  ITKImageCompare
-  ITKStatistics
-  ITKImageGrid
-  ITKDistanceMap
-  ITKMathematicalMorphology
-  ITKBinaryMathematicalMorphology
-  ITKLabelMap
-  ITKConnectedComponents
-  ITKRegionGrowing
-  ITKDeformableMesh
+  ITKIOMeshVTK
+  ITKIOMeshOBJ
+  ITKIOMeshOFF
+  ITKIOMeshGifti
   )
 
 #--------------------------------------------------------------------------
@@ -105,33 +106,18 @@ option(TSurfaces_USE_VTK "Use VTK in examples and tools (never in the library ta
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
-find_package(ITK 5.2 REQUIRED COMPONENTS ${TSurfaces_ITK_COMPONENTS})
+find_package(ITK 5.2 REQUIRED COMPONENTS ${TSurfaces_ITK_COMPONENTS} ${TSurfaces_ITK_PROGRAM_COMPONENTS})
 include(${ITK_USE_FILE})
 message(STATUS "TSurfaces: using ITK ${ITK_VERSION} from ${ITK_DIR}")
+# The library links only its own modules (and what they need): TSurfaces_ITK_LIBRARY_LIBRARIES. The programs
+# link ITK_LIBRARIES, every module above.
+itk_module_config(TSurfaces_ITK_LIBRARY ${TSurfaces_ITK_COMPONENTS})
 
-# Eigen is optional; ITK's own copy is internal, so use the system one.
-find_package(Eigen3 3.3 NO_MODULE)
-if(TARGET Eigen3::Eigen)
-  set(TSurfaces_HAS_EIGEN 1)
-  message(STATUS "TSurfaces: using Eigen ${Eigen3_VERSION}")
-else()
-  set(TSurfaces_HAS_EIGEN 0)
-  message(STATUS "TSurfaces: Eigen3 not found; building without it")
-endif()
+find_package(Threads REQUIRED)
 
-# Header-only library target.
-add_library(TSurfaces INTERFACE)
-add_library(TSurfaces::TSurfaces ALIAS TSurfaces)
-target_include_directories(TSurfaces INTERFACE
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/TSurfaces>
-  )
-target_link_libraries(TSurfaces INTERFACE ${ITK_LIBRARIES})
-target_compile_features(TSurfaces INTERFACE cxx_std_17)
-if(TSurfaces_HAS_EIGEN)
-  target_link_libraries(TSurfaces INTERFACE Eigen3::Eigen)
-  target_compile_definitions(TSurfaces INTERFACE TSurfaces_HAS_EIGEN=1)
-endif()
+# The library: the headers of include/ and the compiled sources of src/ (src/CMakeLists.txt). Added before
+# the instruction-set options below, which are the programs' only.
+add_subdirectory(src)
 
 #--------------------------------------------------------------------------
 # Install and export (find_package(TSurfaces) -> TSurfaces::TSurfaces).
@@ -146,7 +132,15 @@ install(DIRECTORY include/
   COMPONENT Development
   FILES_MATCHING PATTERN "*.h" PATTERN "*.hxx"
   )
-install(TARGETS TSurfaces EXPORT TSurfacesTargets)
+install(FILES ${TSurfaces_BINARY_DIR}/include/TSurfacesExport.h
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/TSurfaces
+  COMPONENT Development
+  )
+install(TARGETS TSurfaces EXPORT TSurfacesTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT Development
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT RuntimeLibraries
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT RuntimeLibraries
+  )
 install(EXPORT TSurfacesTargets
   NAMESPACE TSurfaces::
   FILE TSurfacesTargets.cmake
@@ -156,6 +150,7 @@ install(EXPORT TSurfacesTargets
 
 # Values substituted into TSurfacesConfig.cmake.
 set(TSurfaces_CONFIG_ITK_VERSION "${ITK_VERSION_MAJOR}.${ITK_VERSION_MINOR}")
+get_target_property(TSurfaces_CONFIG_LIBRARY_TYPE TSurfaces TYPE)
 
 configure_package_config_file(
   ${CMAKE_CURRENT_SOURCE_DIR}/cmake/TSurfacesConfig.cmake.in
@@ -166,7 +161,6 @@ write_basic_package_version_file(
   ${CMAKE_CURRENT_BINARY_DIR}/TSurfacesConfigVersion.cmake
   VERSION ${PROJECT_VERSION}
   COMPATIBILITY SameMinorVersion
-  ARCH_INDEPENDENT
   )
 install(FILES
   ${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/install/TSurfacesConfig.cmake
@@ -191,7 +185,11 @@ configure_package_config_file(
 # The instruction set of this project's own programs (the tool, the tests, the examples and the benchmarks,
 # the peers' level sets among them): x86-64-v3 (AVX2, 2013 on) when the building machine runs it, so that the
 # image passes and the node loops use 256-bit vectors. Multiply-adds stay unfused, so the results are the
-# baseline build's to the bit. The header-only library target carries no such flag to its users.
+# baseline build's to the bit. The compiled library (src/, added above, so add_compile_options below does not
+# reach it) is built for the compiler's default instruction set, so that the installed library runs on any
+# machine of its architecture: its code is the worker team's threading and the system probe, integer work
+# whose results no instruction set changes. The templates of include/ are compiled in their users'
+# translation units with their users' flags; the library target passes no flag to its users.
 #--------------------------------------------------------------------------
 option(TSurfaces_USE_HOST_INSTRUCTION_SET
   "Compile the programs for x86-64-v3 when the building machine supports it" ON)

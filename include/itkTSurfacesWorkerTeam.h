@@ -18,28 +18,23 @@
 #ifndef itkTSurfacesWorkerTeam_h
 #define itkTSurfacesWorkerTeam_h
 
+#include "TSurfacesExport.h"
 #include "itkMacro.h"
 #include "itkMultiThreaderBase.h"
 
 #include <algorithm>
 #include <array>
 #include <atomic>
-#include <chrono>
 #include <condition_variable>
 #include <cstddef>
 #include <cstdint>
-#include <cstdlib>
 #include <exception>
 #include <memory>
 #include <mutex>
-#include <system_error>
 #include <thread>
 #include <type_traits>
 #include <utility>
 #include <vector>
-#if defined(__x86_64__) || defined(__i386__)
-#  include <immintrin.h>
-#endif
 
 namespace itk
 {
@@ -74,31 +69,17 @@ constexpr std::size_t MinimumItemsForThreads = 128;
  *
  * \ingroup TSurfaces
  */
-class WorkerTeam
+class TSurfaces_EXPORT WorkerTeam
 {
 public:
   ITK_DISALLOW_COPY_AND_MOVE(WorkerTeam);
 
-  /** The process's team; its workers start on first use. */
+  /** The process's team; its workers start on first use. Defined in the library (src/), so that a process has one
+   * team however many shared libraries use it. */
   static WorkerTeam &
-  Get()
-  {
-    static WorkerTeam team;
-    return team;
-  }
+  Get();
 
-  ~WorkerTeam()
-  {
-    {
-      const std::lock_guard<std::mutex> sleeping(m_SleepMutex);
-      m_Stop.store(true);
-    }
-    m_Wake.notify_all();
-    for (auto & worker : m_Workers)
-    {
-      worker.join();
-    }
-  }
+  ~WorkerTeam();
 
   /** visit(i) for every i in [0, count), on `threads` threads counting the caller. */
   template <typename TVisit>
@@ -116,24 +97,15 @@ public:
   RunAlongside(std::size_t count, unsigned int threads, TVisit & visit, TAlongside && alongside)
   {
     void * const context = const_cast<void *>(static_cast<const void *>(std::addressof(visit)));
-    threads = std::min(threads, MaximumThreads);
-    std::unique_lock<std::mutex> running;
-    if (!t_InsideTeam && threads > 1 && count > 1)
-    {
-      running = std::unique_lock<std::mutex>(m_RunMutex, std::try_to_lock);
-    }
-    if (!running.owns_lock() || !AddWorkers(threads - 1))
+    // With work alongside, finer blocks: the caller joins late, and the last blocks then balance the two.
+    constexpr bool          nothing = std::is_same_v<std::decay_t<TAlongside>, NothingAlongside>;
+    constexpr std::uint32_t blocksPerThread = nothing ? BlocksPerThread : AlongsideBlocksPerThread;
+    if (threads < 2 || count < 2 || !BeginPass(&VisitBlock<TVisit>, context, count, threads, blocksPerThread))
     {
       alongside();
       VisitBlock<TVisit>(context, 0, count);
       return;
     }
-    // With work alongside, finer blocks: the caller joins late, and the last blocks then balance the two.
-    constexpr bool          nothing = std::is_same_v<std::decay_t<TAlongside>, NothingAlongside>;
-    constexpr std::uint32_t blocksPerThread = nothing ? BlocksPerThread : AlongsideBlocksPerThread;
-    const auto blocks = static_cast<std::uint32_t>(std::min<std::size_t>(count, blocksPerThread * threads));
-    Publish(Pass{ &VisitBlock<TVisit>, context, count, blocks }, threads - 1);
-    t_InsideTeam = true;
     std::exception_ptr alongsideFailure;
     try
     {
@@ -143,75 +115,32 @@ public:
     {
       alongsideFailure = std::current_exception();
     }
-    WorkOn(m_Generation, ClaimFrom::Front);
-    t_InsideTeam = false;
-    WaitForBlocks(blocks);
-    if (alongsideFailure)
-    {
-      std::rethrow_exception(alongsideFailure);
-    }
+    FinishPass(alongsideFailure);
   }
 
   /** Starts the workers for passes on `threads` threads and waits until they are ready, so that the first pass
    * does not wait for them. */
   void
-  Start(unsigned int threads)
-  {
-    const std::lock_guard<std::mutex> running(m_RunMutex);
-    threads = std::min(threads, MaximumThreads);
-    if (threads > 1)
-    {
-      AddWorkers(threads - 1);
-    }
-    while (m_ReadyWorkers.load(std::memory_order_acquire) < m_Workers.size())
-    {
-      std::this_thread::yield();
-    }
-  }
+  Start(unsigned int threads);
 
 private:
-  WorkerTeam() = default;
+  WorkerTeam();
+
+  /** Runs the items [first, end) of a pass; `visit` is the pass's visit, type-erased. */
+  using BlockFunction = void (*)(void * visit, std::size_t first, std::size_t end);
 
   /** One pass: its items' visit, type-erased per block. */
   struct Pass
   {
-    void (*runBlock)(void *, std::size_t, std::size_t){ nullptr };
+    BlockFunction runBlock{ nullptr };
     void *        visit{ nullptr };
     std::size_t   count{ 0 };
     std::uint32_t blocks{ 0 };
   };
 
-  // The claim word: generation (32 bits) | helping workers (8) | end of the unclaimed blocks (12) | first
-  // unclaimed block (12); a pass starts with the range [0, blocks). Claiming is one compare-and-swap on it,
-  // which also proves the pass is still the one the claimer saw.
   static constexpr unsigned int  MaximumThreads = 255;
   static constexpr std::uint32_t BlocksPerThread = 4;
   static constexpr std::uint32_t AlongsideBlocksPerThread = 32;
-  static std::uint64_t
-  ClaimWord(std::uint32_t generation, unsigned int helpers, std::uint32_t blocks)
-  {
-    return (std::uint64_t{ generation } << 32) | (std::uint64_t{ helpers } << 24) | (std::uint64_t{ blocks } << 12);
-  }
-  static std::uint32_t
-  GenerationOf(std::uint64_t word)
-  {
-    return static_cast<std::uint32_t>(word >> 32);
-  }
-  static unsigned int
-  HelpersOf(std::uint64_t word)
-  {
-    return static_cast<unsigned int>((word >> 24) & 0xffu);
-  }
-  static std::uint32_t
-  UnclaimedEndOf(std::uint64_t word)
-  {
-    return static_cast<std::uint32_t>((word >> 12) & 0xfffu);
-  }
-  static std::uint32_t
-  NextBlockOf(std::uint64_t word)
-  {
-    return static_cast<std::uint32_t>(word & 0xfffu);
-  }
 
   template <typename TVisit>
   static void
@@ -224,80 +153,31 @@ private:
     }
   }
 
+  /** Hands the pass to the workers and returns true, the caller then running FinishPass; or returns false when
+   * the pass is to run on the caller alone (a pass inside a pass, another thread's pass running, no worker). */
+  bool
+  BeginPass(BlockFunction runBlock,
+            void *        visit,
+            std::size_t   count,
+            unsigned int  threads,
+            std::uint32_t blocksPerThread);
+
+  /** The caller's share of the pass BeginPass started; waits for every block, then passes on the first failure of
+   * the blocks, else `alongsideFailure`. */
+  void
+  FinishPass(const std::exception_ptr & alongsideFailure);
+
   /** Makes `pass` the current one, for `helpers` workers, and wakes the workers that sleep. */
   void
-  Publish(const Pass & pass, unsigned int helpers)
-  {
-    m_Pass = pass;
-    m_Failure = nullptr;
-    m_FinishedBlocks.store(0, std::memory_order_relaxed);
-    ++m_Generation;
-    m_Claims.store(ClaimWord(m_Generation, helpers, pass.blocks), std::memory_order_seq_cst);
-    if (m_Sleepers.load(std::memory_order_seq_cst) > 0)
-    {
-      {
-        // Taken and released so that no worker is between its last look at the claims and its wait.
-        const std::lock_guard<std::mutex> sleeping(m_SleepMutex);
-      }
-      m_Wake.notify_all();
-    }
-  }
+  Publish(const Pass & pass, unsigned int helpers);
 
   /** Waits until every block of the current pass has run, then passes on the first failure. */
   void
-  WaitForBlocks(std::uint32_t blocks)
-  {
-    for (unsigned int spins = 0; m_FinishedBlocks.load(std::memory_order_acquire) != blocks; ++spins)
-    {
-      Relax(spins);
-    }
-    if (m_Failure)
-    {
-      std::rethrow_exception(m_Failure);
-    }
-  }
-
-  /** The processor's spin-wait hint, where it has one. */
-  static void
-  Pause()
-  {
-#if defined(__x86_64__) || defined(__i386__)
-    _mm_pause();
-#endif
-  }
-
-  /** Spins a while, then yields: a worker descheduled mid-block must not cost the caller its core. */
-  static void
-  Relax(unsigned int spins)
-  {
-    if (spins < 4096)
-    {
-      Pause();
-    }
-    else
-    {
-      std::this_thread::yield();
-    }
-  }
+  WaitForBlocks(std::uint32_t blocks);
 
   /** Starts workers up to `helpers`; false when not even one could be started (the pass then runs on the caller). */
   bool
-  AddWorkers(unsigned int helpers)
-  {
-    try
-    {
-      while (m_Workers.size() < helpers)
-      {
-        const auto index = static_cast<unsigned int>(m_Workers.size());
-        m_Workers.emplace_back([this, index, seen = m_Generation] { WorkerLoop(index, seen); });
-      }
-    }
-    catch (const std::system_error &)
-    {
-      // Out of threads: the workers already started take part.
-    }
-    return !m_Workers.empty();
-  }
+  AddWorkers(unsigned int helpers);
 
   /** Which end of the unclaimed blocks a thread takes: the caller from the front, the workers from the back. */
   enum class ClaimFrom
@@ -306,99 +186,16 @@ private:
     Back
   };
 
-  /** Claims and runs blocks of the pass `generation` until none is left. The caller takes blocks from the front
-   * and the workers from the back, so that in the passes of a step each thread mostly meets the items, and the
-   * memory, it met in the pass before: on two threads an item's data then rarely moves between the cores (a
-   * pass over 300 nodes took as long on two threads as on one while it did). */
+  /** Claims and runs blocks of the pass `generation` until none is left. */
   void
-  WorkOn(std::uint32_t generation, ClaimFrom side)
-  {
-    for (;;)
-    {
-      std::uint64_t word = m_Claims.load(std::memory_order_acquire);
-      std::uint64_t claimed = 0;
-      do
-      {
-        if (GenerationOf(word) != generation || NextBlockOf(word) >= UnclaimedEndOf(word))
-        {
-          return;
-        }
-        claimed = side == ClaimFrom::Front ? word + 1 : word - (std::uint64_t{ 1 } << 12);
-      } while (!m_Claims.compare_exchange_weak(word, claimed, std::memory_order_acq_rel, std::memory_order_acquire));
-      const std::uint64_t block = side == ClaimFrom::Front ? NextBlockOf(word) : UnclaimedEndOf(word) - 1;
-      const std::size_t   first = static_cast<std::size_t>(block * m_Pass.count / m_Pass.blocks);
-      const std::size_t   last = static_cast<std::size_t>((block + 1) * m_Pass.count / m_Pass.blocks);
-      try
-      {
-        m_Pass.runBlock(m_Pass.visit, first, last);
-      }
-      catch (...)
-      {
-        const std::lock_guard<std::mutex> failing(m_FailureMutex);
-        if (!m_Failure)
-        {
-          m_Failure = std::current_exception();
-        }
-      }
-      m_FinishedBlocks.fetch_add(1, std::memory_order_release);
-    }
-  }
+  WorkOn(std::uint32_t generation, ClaimFrom side);
 
   /** Waits for a pass newer than `seen`: spinning first, then asleep. Returns its claim word. */
   std::uint64_t
-  WaitForPass(std::uint32_t seen)
-  {
-    const auto spinUntil = std::chrono::steady_clock::now() + std::chrono::microseconds(SpinMicroseconds);
-    for (unsigned int spins = 1;; ++spins)
-    {
-      const std::uint64_t word = m_Claims.load(std::memory_order_acquire);
-      if (GenerationOf(word) != seen || m_Stop.load(std::memory_order_relaxed))
-      {
-        return word;
-      }
-      if (spins % 64 == 0 && std::chrono::steady_clock::now() > spinUntil)
-      {
-        break;
-      }
-      Pause();
-    }
-    std::unique_lock<std::mutex> sleeping(m_SleepMutex);
-    m_Sleepers.fetch_add(1, std::memory_order_seq_cst);
-    m_Wake.wait(sleeping, [this, seen] {
-      return GenerationOf(m_Claims.load(std::memory_order_seq_cst)) != seen || m_Stop.load();
-    });
-    m_Sleepers.fetch_sub(1, std::memory_order_seq_cst);
-    return m_Claims.load(std::memory_order_acquire);
-  }
+  WaitForPass(std::uint32_t seen);
 
   void
-  WorkerLoop(unsigned int index, std::uint32_t seen)
-  {
-    t_InsideTeam = true;
-    // A thread's first allocation makes glibc set up the thread's own heap (a fresh 64 MiB mapping); in the first
-    // pass whose visit allocates, that took 0.2-0.8 ms (the first refined step of a 2D slice, 15 us otherwise).
-    void * volatile firstAllocation = std::malloc(64);
-    std::free(firstAllocation);
-    m_ReadyWorkers.fetch_add(1, std::memory_order_release);
-    for (;;)
-    {
-      const std::uint64_t word = WaitForPass(seen);
-      if (m_Stop.load())
-      {
-        return;
-      }
-      seen = GenerationOf(word);
-      if (index < HelpersOf(word))
-      {
-        WorkOn(seen, ClaimFrom::Back);
-      }
-    }
-  }
-
-  // Long enough to bridge the serial work between two passes of a step (tens to hundreds of microseconds).
-  static constexpr int SpinMicroseconds = 300;
-
-  static inline thread_local bool t_InsideTeam{ false };
+  WorkerLoop(unsigned int index, std::uint32_t seen);
 
   std::mutex                 m_RunMutex;
   Pass                       m_Pass;

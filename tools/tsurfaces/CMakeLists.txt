@@ -2,7 +2,7 @@
 # The `tsurfaces` command-line tool (DESIGN.md section 4): build/tools/tsurfaces/tsurfaces
 #==========================================================================
 add_executable(tsurfaces tsurfaces.cxx)
-target_link_libraries(tsurfaces PRIVATE TSurfaces::TSurfaces)
+target_link_libraries(tsurfaces PRIVATE TSurfaces::TSurfaces ${ITK_LIBRARIES})
 target_include_directories(tsurfaces PRIVATE ${PROJECT_SOURCE_DIR}/tools/common)
 if(TSurfaces_USE_VTK)
   find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOGeometry)
