@@ -19,6 +19,7 @@
 #define itkSimplicialGrid_hxx
 
 #include "itkMacro.h"
+#include "itkTSurfacesSystemInformation.h"
 
 #include <algorithm>
 #include <cmath>
@@ -468,7 +469,7 @@ SimplicialGrid<VDimension>::SimplicesAroundVertex(const GridIndexType &     vert
     {
       continue;
     }
-    const unsigned int prefixLength = static_cast<unsigned int>(__builtin_popcount(cornerMask));
+    const unsigned int prefixLength = TSurfacesSystemInformation::PopulationCount(cornerMask);
     for (unsigned int p = 0; p < SimplicesPerCube; ++p)
     {
       const auto & axes = Permutation(p);

@@ -14,6 +14,7 @@
 #     generated here by CMake's GenerateExportHeader.
 #==========================================================================
 set(TSurfaces_SRCS
+  itkTSurfacesSystemInformation.cxx
   itkTSurfacesWorkerTeam.cxx
   )
 

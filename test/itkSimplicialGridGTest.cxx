@@ -22,6 +22,7 @@
 #include "itkSimplicialGrid.h"
 #include "itkSimplicialGridIsoContour.h"
 #include "itkSimplicialGridSweptRegion.h"
+#include "itkTSurfacesSystemInformation.h"
 
 #include "gtest/gtest.h"
 
@@ -697,7 +698,7 @@ TEST(SimplicialGridIsoContour, EveryPieceSeparatesInsideFromOutsideWithConsisten
     for (unsigned int mask = 1; mask < 15; ++mask)
     {
       const auto &       piece = IsoContour3::GetPiece(p, mask);
-      const unsigned int insideCount = __builtin_popcount(mask);
+      const unsigned int insideCount = itk::TSurfacesSystemInformation::PopulationCount(mask);
       EXPECT_EQ(piece.numberOfElements, insideCount == 2 ? 2u : 1u);
       std::set<std::pair<int, int>> edges;
       for (unsigned int e = 0; e < piece.numberOfElements; ++e)

@@ -1,0 +1,77 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         https://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#ifndef itkTSurfacesSystemInformation_h
+#define itkTSurfacesSystemInformation_h
+
+#include "TSurfacesExport.h"
+
+#include <cstdint>
+
+/** TSurfaces_NOINLINE_COLD marks a function that runs rarely (a failure's throw): never inlined into its
+ * callers, and laid out away from the hot code where the compiler can. It expands to nothing where the compiler
+ * has no such attribute. Place it after the standard attributes: `[[noreturn]] TSurfaces_NOINLINE_COLD static
+ * void ThrowFull();`. */
+#if defined(__GNUC__) || defined(__clang__)
+#  define TSurfaces_NOINLINE_COLD __attribute__((noinline, cold))
+#elif defined(_MSC_VER)
+#  define TSurfaces_NOINLINE_COLD __declspec(noinline)
+#else
+#  define TSurfaces_NOINLINE_COLD
+#endif
+
+namespace itk
+{
+
+/** \class TSurfacesSystemInformation
+ * \brief What TSurfaces asks of the machine and the compiler, in one portable place.
+ *
+ * The probes of the operating system are compiled into the TSurfaces library (src/), one branch per system
+ * (POSIX sysconf, Windows GlobalMemoryStatusEx); the bit counting is inline, as hot loops use it.
+ *
+ * \ingroup TSurfaces
+ */
+class TSurfaces_EXPORT TSurfacesSystemInformation
+{
+public:
+  TSurfacesSystemInformation() = delete;
+
+  /** Bytes of physical memory of the machine, or 0 when the system does not say. */
+  static double
+  GetPhysicalMemoryBytes();
+
+  /** The number of bits set in `bits`. GCC and Clang count with their builtin (one instruction where the target
+   * has one); other compilers with a loop over the set bits. */
+  static constexpr unsigned int
+  PopulationCount(std::uint64_t bits) noexcept
+  {
+#if defined(__GNUC__) || defined(__clang__)
+    return static_cast<unsigned int>(__builtin_popcountll(bits));
+#else
+    unsigned int count = 0;
+    for (; bits != 0; bits &= bits - 1)
+    {
+      ++count;
+    }
+    return count;
+#endif
+  }
+};
+
+} // namespace itk
+
+#endif
