@@ -31,8 +31,12 @@
 #include <fstream>
 #include <string>
 #include <type_traits>
-#include <unistd.h>
 #include <vector>
+#if defined(_WIN32)
+#  include <process.h> // getpid
+#else
+#  include <unistd.h> // getpid
+#endif
 
 namespace tsurfaces
 {

@@ -43,7 +43,14 @@
 #include <cstdio>
 #include <iomanip>
 #include <iostream>
-#include <unistd.h>
+#if defined(_WIN32)
+#  include <io.h> // isatty
+#  ifndef STDERR_FILENO
+#    define STDERR_FILENO 2
+#  endif
+#else
+#  include <unistd.h> // isatty, STDERR_FILENO
+#endif
 
 namespace tsurfaces
 {
