@@ -34,7 +34,8 @@
 #endif
 
 /** `TSurfaces_COLD_FUNCTION` marks a function that runs rarely (an error path) so that its callers, kept
- * small, are inlined: `noinline, cold` with GCC and Clang, `noinline` with MSVC, nothing elsewhere. */
+ * small, are inlined: `noinline, cold` with GCC and Clang, `noinline` with MSVC, nothing elsewhere. Place it
+ * after the standard attributes: `[[noreturn]] TSurfaces_COLD_FUNCTION static void ThrowFull();`. */
 #if defined(__GNUC__) || defined(__clang__)
 #  define TSurfaces_COLD_FUNCTION __attribute__((noinline, cold))
 #elif defined(_MSC_VER)

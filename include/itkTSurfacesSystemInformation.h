@@ -22,18 +22,6 @@
 
 #include <cstdint>
 
-/** TSurfaces_NOINLINE_COLD marks a function that runs rarely (a failure's throw): never inlined into its
- * callers, and laid out away from the hot code where the compiler can. It expands to nothing where the compiler
- * has no such attribute. Place it after the standard attributes: `[[noreturn]] TSurfaces_NOINLINE_COLD static
- * void ThrowFull();`. */
-#if defined(__GNUC__) || defined(__clang__)
-#  define TSurfaces_NOINLINE_COLD __attribute__((noinline, cold))
-#elif defined(_MSC_VER)
-#  define TSurfaces_NOINLINE_COLD __declspec(noinline)
-#else
-#  define TSurfaces_NOINLINE_COLD
-#endif
-
 namespace itk
 {
 

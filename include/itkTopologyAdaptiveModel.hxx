@@ -36,7 +36,7 @@ TopologyAdaptiveModel<VDimension>::SetGrid(const GridType & grid)
 {
   const double vertices = static_cast<double>(grid.GetTotalNumberOfVertices());
   const double bytesNeeded = 2.0 * vertices;
-  const double physicalMemory = TopologyAdaptiveModelDetail::PhysicalMemoryBytes();
+  const double physicalMemory = TSurfacesSystemInformation::GetPhysicalMemoryBytes();
   if (physicalMemory > 0.0 && bytesNeeded > 0.5 * physicalMemory)
   {
     itkExceptionMacro("a grid of " << vertices << " vertices needs " << bytesNeeded / 1e9

@@ -23,6 +23,7 @@
 #include "itkSimplicialGridIsoContour.h"
 #include "itkTSurfacesCompatibility.h"
 #include "itkTSurfacesKeyTable.h"
+#include "itkTSurfacesSystemInformation.h"
 
 #include <array>
 #include <cstdint>
@@ -149,7 +150,7 @@ public:
 
   private:
     /** Out of line, so that push_back, called for every element of every rebuild, is inlined. */
-    TSurfaces_COLD_FUNCTION [[noreturn]] static void
+    [[noreturn]] TSurfaces_COLD_FUNCTION static void
     ThrowFull()
     {
       itkGenericExceptionMacro("a node cannot share more than " << Capacity << " elements");

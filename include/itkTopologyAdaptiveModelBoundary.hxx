@@ -21,22 +21,9 @@
 #include <algorithm>
 #include <cmath>
 #include <new>
-#include <unistd.h>
 
 namespace itk
 {
-
-namespace TopologyAdaptiveModelDetail
-{
-/** Bytes of physical memory, or 0 when the system does not say. */
-inline double
-PhysicalMemoryBytes()
-{
-  const long pages = sysconf(_SC_PHYS_PAGES);
-  const long pageSize = sysconf(_SC_PAGE_SIZE);
-  return (pages > 0 && pageSize > 0) ? static_cast<double>(pages) * static_cast<double>(pageSize) : 0.0;
-}
-} // namespace TopologyAdaptiveModelDetail
 
 template <unsigned int VDimension>
 bool

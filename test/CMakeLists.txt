@@ -165,3 +165,9 @@ tsurfaces_add_regression_test(NAME itkTSurfacesSmokeTest
 if(TARGET tsurfaces)
   include(${CMAKE_CURRENT_SOURCE_DIR}/cli/TSurfacesCommandLineTests.cmake)
 endif()
+
+#--------------------------------------------------------------------------
+# The layers of docs/architecture.md: each file includes only its own layer and the layers above it.
+add_test(NAME TSurfacesLayerIncludesTest
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/.. -P ${CMAKE_CURRENT_SOURCE_DIR}/CheckLayerIncludes.cmake)
+set_tests_properties(TSurfacesLayerIncludesTest PROPERTIES LABELS layers)
