@@ -20,6 +20,7 @@
 
 #include "itkCovariantVector.h"
 #include "itkImageToImageFilter.h"
+#include "itkTSurfaceParameters.h"
 #include "itkTSurfacesCompatibility.h"
 
 namespace itk
@@ -66,11 +67,12 @@ public:
   using OutputImageType = TOutputImage;
   using PotentialImageType = Image<float, ImageDimension>;
 
-  /** Gaussian scale sigma of G_sigma, physical units (thesis eq. 2.5). Default 1. */
+  /** sigma: Gaussian scale of G_sigma, physical units (thesis eq. 2.5); 0 stands for the smallest image spacing.
+   * Range [0, 1e9]; default 1 (TSurfaceParameters). */
   itkSetMacro(Sigma, double);
   itkGetConstMacro(Sigma, double);
 
-  /** Divide the force field by its largest magnitude (default true). When false the field is -grad P with
+  /** Divide the force field by its largest magnitude. Default on. When off the field is -grad P with
    * P normalised to [-1, 0], in units of 1 / physical length. */
   itkSetMacro(NormalizeForce, bool);
   itkGetConstMacro(NormalizeForce, bool);
@@ -136,8 +138,12 @@ protected:
   PrintSelf(std::ostream & os, Indent indent) const override;
 
 private:
-  double m_Sigma{ 1.0 };
-  bool   m_NormalizeForce{ true };
+  /** Sigma, or the smallest input spacing when Sigma is 0. */
+  double
+  EffectiveSigma() const;
+
+  double m_Sigma{ TSurfaceParameters::Default(TSurfaceParameters::Id::Sigma) };
+  bool   m_NormalizeForce{ TSurfaceParameters::DefaultSwitch(TSurfaceParameters::Id::NormalizeForce) };
   double m_LargestGradientMagnitude{ 0.0 };
 };
 

@@ -54,9 +54,9 @@ template <typename TInputImage, typename TOutputImage>
 void
 TSurfaceEdgePotentialImageFilter<TInputImage, TOutputImage>::GenerateData()
 {
-  if (!(m_Sigma > 0.0) || !std::isfinite(m_Sigma))
+  if (!TSurfaceParameters::Admits(TSurfaceParameters::Id::Sigma, m_Sigma))
   {
-    itkExceptionMacro("Sigma must be positive, got " << m_Sigma);
+    itkExceptionMacro(<< TSurfaceParameters::OutOfRangeMessage(TSurfaceParameters::Id::Sigma, m_Sigma));
   }
   const TInputImage * input = this->GetInput();
   const auto &        region = input->GetBufferedRegion();
@@ -196,7 +196,7 @@ TSurfaceEdgePotentialImageFilter<TInputImage, TOutputImage>::SquaredGradientMagn
         largestOfRange[range] = rangeLargest;
       });
     typename PotentialImageType::Pointer smoothedThrough = Gaussian::Like(input);
-    Gaussian::ConvolveAxis(smoothedBelow, smoothedThrough, m_Sigma, axis, false);
+    Gaussian::ConvolveAxis(smoothedBelow, smoothedThrough, EffectiveSigma(), axis, false);
     smoothedBelow = smoothedThrough;
     this->UpdateProgress(0.6f * static_cast<float>(axis + 1) / ImageDimension);
   }
@@ -214,15 +214,28 @@ TSurfaceEdgePotentialImageFilter<TInputImage, TOutputImage>::DerivativeFromParti
   PotentialImageType *       spare) const -> PotentialImageType *
 {
   using Gaussian = TSurfacesSeparableGaussian<ImageDimension>;
-  Gaussian::ConvolveAxis(smoothedBelow, work, m_Sigma, axis, true);
+  const double sigma = EffectiveSigma();
+  Gaussian::ConvolveAxis(smoothedBelow, work, sigma, axis, true);
   PotentialImageType * from = work;
   PotentialImageType * to = spare;
   for (unsigned int above = axis + 1; above < ImageDimension; ++above)
   {
-    Gaussian::ConvolveAxis(from, to, m_Sigma, above, false);
+    Gaussian::ConvolveAxis(from, to, sigma, above, false);
     std::swap(from, to);
   }
   return from;
+}
+
+template <typename TInputImage, typename TOutputImage>
+double
+TSurfaceEdgePotentialImageFilter<TInputImage, TOutputImage>::EffectiveSigma() const
+{
+  if (m_Sigma > 0.0)
+  {
+    return m_Sigma;
+  }
+  const auto spacing = this->GetInput()->GetSpacing();
+  return *std::min_element(spacing.Begin(), spacing.End());
 }
 
 template <typename TInputImage, typename TOutputImage>

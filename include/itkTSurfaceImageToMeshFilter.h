@@ -21,6 +21,7 @@
 #include "itkCovariantVector.h"
 #include "itkImageToMeshFilter.h"
 #include "itkMesh.h"
+#include "itkTSurfaceParameters.h"
 #include "itkTSurfacesLinearStencil.h"
 #include "itkTSurfacesCompatibility.h"
 #include "itkTopologyAdaptiveModel.h"
@@ -108,13 +109,16 @@ public:
   {
     return m_SeedPoints;
   }
-  /** Radius of the seed discs / balls, physical units. Default 0 = two cells. */
+  /* The defaults and ranges of the parameters below are those of TSurfaceParameters, which VerifyParameters applies; a
+   * test checks that each comment states them as the table does. */
+
+  /** Radius of the seed discs / balls, physical units; 0 stands for two cells. Range [0, 1e9]; default 0. */
   itkSetMacro(SeedRadius, double);
   itkGetConstMacro(SeedRadius, double);
 
-  /** p: weight of the edge force -p grad P (thesis eq. 4.6). Range [0, 10]; default 3. The thesis takes p slightly
-   * above q; here the force is normalised to a unit maximum, so p = 3 q stops the model at every edge of at
-   * least a third of the strongest edge's contrast (measured on the phantoms: Dice +0.005 to +0.02 over 1.2). */
+  /** p: weight of the edge force -p grad P (thesis eq. 4.6). The force is normalised to a unit maximum, so
+   * p = 3 q stops the model at every edge of at least a third of the strongest edge's contrast, and weaker
+   * edges let the inflation through. Range [0, 10]; default 3. */
   itkSetMacro(EdgeWeight, double);
   itkGetConstMacro(EdgeWeight, double);
   /** q: weight of the inflation q F n (thesis eq. 4.5). Range (0, 10]; default 1. */
@@ -136,17 +140,18 @@ public:
   itkSetMacro(ScaleInvariantRigidity, bool);
   itkGetConstMacro(ScaleInvariantRigidity, bool);
   itkBooleanMacro(ScaleInvariantRigidity);
-  /** gamma: damping (thesis eq. 4.7). Range (0, 100]; default 1. */
+  /** gamma: damping (thesis eq. 4.7); a node's velocity is its force divided by gamma. Range (0, 100]; default 1. */
   itkSetMacro(Damping, double);
   itkGetConstMacro(Damping, double);
-  /** Delta t: the time step. 0 (default) picks the step at which the larger of inflation and edge force
-   * moves a node 0.9 cell per deformation step. */
+  /** Delta t: the time step. 0 picks the step at which the inflation alone moves a node 0.9 cell per deformation
+   * step. Range [0, 1e6]; default 0. */
   itkSetMacro(TimeStep, double);
   itkGetConstMacro(TimeStep, double);
   /** N: time steps per deformation step (thesis 4.3.2). Range [1, 100]; default 4. */
   itkSetMacro(StepsPerDeformation, unsigned int);
   itkGetConstMacro(StepsPerDeformation, unsigned int);
-  /** Grid cell size, physical units, the same along every axis. 0 (default) = the smallest image spacing. */
+  /** Grid cell size, physical units, the same along every axis; 0 stands for the smallest image spacing.
+   * Range [0, 1e9]; default 0. */
   itkSetMacro(CellSize, double);
   itkGetConstMacro(CellSize, double);
   /** L: number of grid resolutions (thesis 5.1.3, 6.2.2, and the speed-up of section 7's conclusion). The
@@ -154,22 +159,22 @@ public:
    * result, copied exactly (the finer grid keeps the coarse nodes), and evolves on to equilibrium; the
    * output is on the CellSize grid. A seed ball that holds no vertex of a coarse grid reaches on to the
    * nearest one when every vertex it then holds grows (F > 0); otherwise the seed starts on the finest grid
-   * that holds it. Topology preservation runs on one grid. Range [1, 8]; default 3 (see the README's figures). */
+   * that holds it. Topology preservation runs on one grid. Range [1, 8]; default 3. */
   itkSetMacro(NumberOfResolutionLevels, unsigned int);
   itkGetConstMacro(NumberOfResolutionLevels, unsigned int);
-  /** F on the levels after the first (the smaller of the two is used; F = 0 never freezes). A copied model
-   * starts at the coarser equilibrium, so one unchanged step shows that an element has stopped; where the
-   * model still moves it burns vertices, which resets the temperature. Default 1 (against 2: Dice within 0.0005
-   * on the phantoms but the branching tubes, 0.879 against 0.883; Sphere 3D: 2 deformation steps on the finest
-   * grid instead of 5, 15-35% less time on the 3D phantoms). */
+  /** The freezing temperature on the levels after the first; the smaller of it and F applies (F = 0 never
+   * freezes). A copied model starts at the coarser equilibrium, so a short wait shows that an element has
+   * stopped; where the model still moves it burns vertices, which resets the temperature. Range [1, 1000000];
+   * default 1. */
   itkSetMacro(RefinedFreezingTemperature, unsigned int);
   itkGetConstMacro(RefinedFreezingTemperature, unsigned int);
-  /** F: deformation steps after which an unchanged boundary element freezes (thesis 4.3.4). Default 3: the
-   * front crosses a cell in about one step, so three unchanged steps show that it has stopped (3, 6 and 10 give
-   * Dice within 0.0002 of each other on every phantom, with one grid or two; 3 is 10-25% faster in 3D). */
+  /** F: deformation steps after which an unchanged boundary element freezes (thesis 4.3.4); 0 never freezes.
+   * The front crosses a cell in about one step, so a few unchanged steps show that it has stopped.
+   * Range [0, 1000000]; default 3. */
   itkSetMacro(FreezingTemperature, unsigned int);
   itkGetConstMacro(FreezingTemperature, unsigned int);
-  /** M: the most deformation steps run; the result is reported as not converged when reached. Default 2000. */
+  /** M: the most deformation steps run; the result is reported as not converged when reached. Range [1, 1e7];
+   * default 2000. */
   itkSetMacro(MaximumDeformations, unsigned int);
   itkGetConstMacro(MaximumDeformations, unsigned int);
   /** Keep each model's topology (thesis 5.2.3, 6.3.1): models meet themselves without merging or splitting.
@@ -291,23 +296,25 @@ private:
   WriteOutputs(const ModelType & model);
 
   std::vector<PointType> m_SeedPoints{};
-  double                 m_SeedRadius{ 0.0 };
-  double                 m_EdgeWeight{ 3.0 };
-  double                 m_InflationWeight{ 1.0 };
-  double                 m_Tension{ 0.2 };
-  double                 m_Rigidity{ 0.4 };
-  bool                   m_ScaleInvariantRigidity{ true };
-  bool                   m_EdgeStoppedRetreat{ true };
-  double                 m_Damping{ 1.0 };
-  double                 m_TimeStep{ 0.0 };
-  unsigned int           m_StepsPerDeformation{ 4 };
-  double                 m_CellSize{ 0.0 };
-  unsigned int           m_NumberOfResolutionLevels{ 3 };
-  unsigned int           m_RefinedFreezingTemperature{ 1 };
-  unsigned int           m_FreezingTemperature{ 3 };
-  unsigned int           m_MaximumDeformations{ 2000 };
-  PropagationMode        m_PropagationMode{ PropagationMode::Expand };
-  bool                   m_PreserveTopology{ false };
+  using Parameters = TSurfaceParameters;
+  using ParameterId = TSurfaceParameters::Id;
+  double       m_SeedRadius{ Parameters::Default(ParameterId::SeedRadius) };
+  double       m_EdgeWeight{ Parameters::Default(ParameterId::EdgeWeight) };
+  double       m_InflationWeight{ Parameters::Default(ParameterId::InflationWeight) };
+  double       m_Tension{ Parameters::Default(ParameterId::Tension) };
+  double       m_Rigidity{ Parameters::Default(ParameterId::Rigidity) };
+  bool         m_ScaleInvariantRigidity{ Parameters::DefaultSwitch(ParameterId::ScaleInvariantRigidity) };
+  bool         m_EdgeStoppedRetreat{ Parameters::DefaultSwitch(ParameterId::EdgeStoppedRetreat) };
+  double       m_Damping{ Parameters::Default(ParameterId::Damping) };
+  double       m_TimeStep{ Parameters::Default(ParameterId::TimeStep) };
+  unsigned int m_StepsPerDeformation{ Parameters::DefaultWholeNumber(ParameterId::StepsPerDeformation) };
+  double       m_CellSize{ Parameters::Default(ParameterId::CellSize) };
+  unsigned int m_NumberOfResolutionLevels{ Parameters::DefaultWholeNumber(ParameterId::NumberOfResolutionLevels) };
+  unsigned int m_RefinedFreezingTemperature{ Parameters::DefaultWholeNumber(ParameterId::RefinedFreezingTemperature) };
+  unsigned int m_FreezingTemperature{ Parameters::DefaultWholeNumber(ParameterId::FreezingTemperature) };
+  unsigned int m_MaximumDeformations{ Parameters::DefaultWholeNumber(ParameterId::MaximumDeformations) };
+  PropagationMode m_PropagationMode{ PropagationMode::Expand };
+  bool            m_PreserveTopology{ Parameters::DefaultSwitch(ParameterId::PreserveTopology) };
 
   unsigned int                 m_DeformationSteps{ 0 };
   bool                         m_Converged{ false };

@@ -24,6 +24,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <utility>
 
 namespace itk
 {
@@ -128,45 +129,28 @@ template <typename TSpeedImage, typename TForceImage>
 void
 TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::VerifyParameters() const
 {
-  auto inRange = [](double value, double lowest, double highest) {
-    return std::isfinite(value) && value >= lowest && value <= highest;
+  using Id = TSurfaceParameters::Id;
+  const std::pair<Id, double> values[] = {
+    { Id::SeedRadius, m_SeedRadius },
+    { Id::CellSize, m_CellSize },
+    { Id::EdgeWeight, m_EdgeWeight },
+    { Id::InflationWeight, m_InflationWeight },
+    { Id::Tension, m_Tension },
+    { Id::Rigidity, m_Rigidity },
+    { Id::Damping, m_Damping },
+    { Id::TimeStep, m_TimeStep },
+    { Id::StepsPerDeformation, m_StepsPerDeformation },
+    { Id::NumberOfResolutionLevels, m_NumberOfResolutionLevels },
+    { Id::FreezingTemperature, m_FreezingTemperature },
+    { Id::RefinedFreezingTemperature, m_RefinedFreezingTemperature },
+    { Id::MaximumDeformations, m_MaximumDeformations },
   };
-  if (!inRange(m_EdgeWeight, 0.0, 10.0) || !inRange(m_InflationWeight, 0.0, 10.0) || !(m_InflationWeight > 0.0))
+  for (const auto & [id, value] : values)
   {
-    itkExceptionMacro("the edge weight p must lie in [0, 10] and the inflation q in (0, 10]; got p = "
-                      << m_EdgeWeight << ", q = " << m_InflationWeight);
-  }
-  if (!inRange(m_Tension, 0.0, 10.0) || !inRange(m_Rigidity, 0.0, 10.0))
-  {
-    itkExceptionMacro("tension a and rigidity b must lie in [0, 10]; got a = " << m_Tension << ", b = " << m_Rigidity);
-  }
-  if (!inRange(m_Damping, 1e-6, 100.0))
-  {
-    itkExceptionMacro("the damping gamma must lie in (0, 100]; got " << m_Damping);
-  }
-  if (!inRange(m_TimeStep, 0.0, 1e6))
-  {
-    itkExceptionMacro("the time step must be 0 (automatic) or positive; got " << m_TimeStep);
-  }
-  if (m_StepsPerDeformation < 1 || m_StepsPerDeformation > 100)
-  {
-    itkExceptionMacro("the time steps per deformation step N must lie in [1, 100]; got " << m_StepsPerDeformation);
-  }
-  if (!inRange(m_CellSize, 0.0, 1e9) || !inRange(m_SeedRadius, 0.0, 1e9))
-  {
-    itkExceptionMacro("the cell size and the seed radius must be 0 (automatic) or positive");
-  }
-  if (m_NumberOfResolutionLevels < 1 || m_NumberOfResolutionLevels > 8)
-  {
-    itkExceptionMacro("the number of resolution levels L must lie in [1, 8]; got " << m_NumberOfResolutionLevels);
-  }
-  if (m_RefinedFreezingTemperature < 1)
-  {
-    itkExceptionMacro("the freezing temperature of the finer levels must be at least 1");
-  }
-  if (m_MaximumDeformations < 1)
-  {
-    itkExceptionMacro("the maximum number of deformation steps must be at least 1");
+    if (!TSurfaceParameters::Admits(id, value))
+    {
+      itkExceptionMacro(<< TSurfaceParameters::OutOfRangeMessage(id, value));
+    }
   }
 }
 

@@ -19,6 +19,7 @@
 #define itkTSurfaceInflationSpeedImageFilter_h
 
 #include "itkImageToImageFilter.h"
+#include "itkTSurfaceParameters.h"
 #include "itkTSurfacesCompatibility.h"
 
 namespace itk
@@ -70,23 +71,29 @@ public:
   itkSetEnumMacro(IntensityModel, IntensityModel);
   itkGetEnumMacro(IntensityModel, IntensityModel);
 
-  /** mu: the object's mean intensity. Default 0. */
+  /* The defaults and ranges of the parameters below are those of TSurfaceParameters, which the filter applies;
+   * a test checks that each comment states them as the table does. */
+
+  /** mu: the object's mean intensity. Range any finite number; default 0. */
   itkSetMacro(Mean, double);
   itkGetConstMacro(Mean, double);
-  /** sigma: the object's intensity standard deviation, > 0. Default 1. */
+  /** sigma: the object's intensity standard deviation (Statistics model). Range (0, 1e30]; default 1. */
   itkSetMacro(StandardDeviation, double);
   itkGetConstMacro(StandardDeviation, double);
-  /** k: how many standard deviations from the mean still count as object. Default 2. */
+  /** k: how many standard deviations from the mean still count as object (Statistics model). Range (0, 1000];
+   * default 2. */
   itkSetMacro(K, double);
   itkGetConstMacro(K, double);
-  /** T: intensity at and above which the Threshold model counts as object. Default 0. */
+  /** T: intensity at and above which the Threshold model counts as object. Range any finite number; default 0. */
   itkSetMacro(Threshold, double);
   itkGetConstMacro(Threshold, double);
   /** Gaussian scale, physical units, of a smoothing applied to the image before the intensity test, so
-   * that isolated noisy pixels do not punch holes in the model. 0 (default) tests the raw intensities. */
+   * that isolated noisy pixels do not punch holes in the model; 0 tests the raw intensities. Range [0, 1e9];
+   * default 0. */
   itkSetMacro(SmoothingSigma, double);
   itkGetConstMacro(SmoothingSigma, double);
-  /** Width w of the optional tanh transition, intensity units; 0 (default) is the binary step. */
+  /** w: width of the optional tanh transition, intensity units; 0 is the binary step. Range [0, inf);
+   * default 0. */
   itkSetMacro(SmoothWidth, double);
   itkGetConstMacro(SmoothWidth, double);
 
@@ -110,6 +117,9 @@ protected:
   PrintSelf(std::ostream & os, Indent indent) const override;
 
 private:
+  /** Throws when a parameter lies outside its range in TSurfaceParameters. */
+  void
+  VerifyParameters() const;
   /** The image the test reads: the input as floats, or its smoothed copy. */
   typename Image<float, ImageDimension>::ConstPointer
   PrepareTestedImage() const;
@@ -121,12 +131,12 @@ private:
   SignedMargin(double intensity) const;
 
   IntensityModel m_IntensityModel{ IntensityModel::Statistics };
-  double         m_Mean{ 0.0 };
-  double         m_StandardDeviation{ 1.0 };
-  double         m_K{ 2.0 };
-  double         m_Threshold{ 0.0 };
-  double         m_SmoothWidth{ 0.0 };
-  double         m_SmoothingSigma{ 0.0 };
+  double         m_Mean{ TSurfaceParameters::Default(TSurfaceParameters::Id::Mean) };
+  double         m_StandardDeviation{ TSurfaceParameters::Default(TSurfaceParameters::Id::StandardDeviation) };
+  double         m_K{ TSurfaceParameters::Default(TSurfaceParameters::Id::K) };
+  double         m_Threshold{ TSurfaceParameters::Default(TSurfaceParameters::Id::Threshold) };
+  double         m_SmoothWidth{ TSurfaceParameters::Default(TSurfaceParameters::Id::SmoothWidth) };
+  double         m_SmoothingSigma{ TSurfaceParameters::Default(TSurfaceParameters::Id::SmoothingSigma) };
 };
 
 } // end namespace itk

@@ -24,6 +24,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace itk
 {
@@ -90,27 +91,36 @@ TSurfaceInflationSpeedImageFilter<TInputImage, TOutputImage>::GenerateData()
 }
 
 template <typename TInputImage, typename TOutputImage>
+void
+TSurfaceInflationSpeedImageFilter<TInputImage, TOutputImage>::VerifyParameters() const
+{
+  using Id = TSurfaceParameters::Id;
+  // The statistics model's parameters are checked only when that model is used.
+  const bool                  statistics = m_IntensityModel == IntensityModel::Statistics;
+  const std::pair<Id, double> values[] = {
+    { Id::Mean, m_Mean },
+    { Id::StandardDeviation, statistics ? m_StandardDeviation : TSurfaceParameters::Default(Id::StandardDeviation) },
+    { Id::K, statistics ? m_K : TSurfaceParameters::Default(Id::K) },
+    { Id::Threshold, m_Threshold },
+    { Id::SmoothingSigma, m_SmoothingSigma },
+    { Id::SmoothWidth, m_SmoothWidth },
+  };
+  for (const auto & [id, value] : values)
+  {
+    if (!TSurfaceParameters::Admits(id, value))
+    {
+      itkExceptionMacro(<< TSurfaceParameters::OutOfRangeMessage(id, value));
+    }
+  }
+}
+
+template <typename TInputImage, typename TOutputImage>
 auto
 TSurfaceInflationSpeedImageFilter<TInputImage, TOutputImage>::PrepareTestedImage() const ->
   typename Image<float, ImageDimension>::ConstPointer
 {
   using Gaussian = TSurfacesSeparableGaussian<ImageDimension>;
-  if (!(m_SmoothingSigma >= 0.0) || !std::isfinite(m_SmoothingSigma))
-  {
-    itkExceptionMacro("the smoothing sigma must be 0 or positive, got " << m_SmoothingSigma);
-  }
-  if (m_IntensityModel == IntensityModel::Statistics && !(m_StandardDeviation > 0.0))
-  {
-    itkExceptionMacro("the standard deviation must be positive, got " << m_StandardDeviation);
-  }
-  if (m_IntensityModel == IntensityModel::Statistics && !(m_K > 0.0))
-  {
-    itkExceptionMacro("k must be positive, got " << m_K);
-  }
-  if (!(m_SmoothWidth >= 0.0) || !std::isfinite(m_Mean) || !std::isfinite(m_Threshold))
-  {
-    itkExceptionMacro("the intensity model's parameters must be finite and the smooth width non-negative");
-  }
+  VerifyParameters();
   const auto intensity = Gaussian::AsFloat(this->GetInput());
   if (m_SmoothingSigma > 0.0)
   {

@@ -1,4 +1,4 @@
-# Tests of the `tsurfaces` command-line tool: the contract of DESIGN.md section 4 (exit codes, one clear
+# Tests of the `tsurfaces` command-line tool: the contract of docs/command-line.md (exit codes, one clear
 # error line, no partial output) on good and bad input.
 set(_cli_dir "${TSurfaces_TEST_OUTPUT_DIR}/cli")
 file(MAKE_DIRECTORY "${_cli_dir}")

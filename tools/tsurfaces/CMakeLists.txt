@@ -1,5 +1,5 @@
 #==========================================================================
-# The `tsurfaces` command-line tool (DESIGN.md section 4): build/tools/tsurfaces/tsurfaces
+# The `tsurfaces` command-line tool (docs/command-line.md): build/tools/tsurfaces/tsurfaces
 #==========================================================================
 add_executable(tsurfaces tsurfaces.cxx)
 target_link_libraries(tsurfaces PRIVATE TSurfaces::TSurfaces)

@@ -18,19 +18,26 @@
 #ifndef TSurfacesCommandLine_h
 #define TSurfacesCommandLine_h
 
-// The arguments of `tsurfaces segment` (DESIGN.md section 4) and their parsing.
+// The arguments of `tsurfaces segment` (docs/command-line.md) and their parsing, and `tsurfaces parameters`,
+// which prints the parameter table. Defaults and ranges come from itk::TSurfaceParameters.
 
 #include "TSurfacesProgram.h"
+#include "itkTSurfaceParameters.h"
 
 #include <cmath>
 #include <optional>
+#include <ostream>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace tsurfaces
 {
+
+using Parameters = itk::TSurfaceParameters;
+using ParameterId = itk::TSurfaceParameters::Id;
 
 struct Options
 {
@@ -40,45 +47,80 @@ struct Options
   std::string                      report;
   std::string                      overlay;
   std::vector<std::vector<double>> seeds;
-  double                           seedRadius{ 0.0 };
+  double                           seedRadius{ Parameters::Default(ParameterId::SeedRadius) };
   std::string                      seedMask;
   bool                             shrink{ false };
   std::optional<double>            mean, stddev, threshold;
-  double                           k{ 2.0 };
+  double                           k{ Parameters::Default(ParameterId::K) };
   bool                             estimateStatistics{ false };
-  double                           cellSize{ 0.0 };
-  double                           edgeWeight{ 3.0 };
-  double                           inflation{ 1.0 };
-  double                           tension{ 0.2 };
-  double                           rigidity{ 0.4 };
-  double                           damping{ 1.0 };
-  double                           timeStep{ 0.0 };
-  unsigned int                     steps{ 4 };
-  double                           edgeSigma{ 0.0 };
-  std::optional<double>            intensitySigma;
-  unsigned int                     maxDeformations{ 2000 };
-  unsigned int                     freeze{ 3 };
-  unsigned int                     levels{ 3 };
-  unsigned int                     refinedFreeze{ 1 };
-  std::string                      topology{ "free" };
-  unsigned int                     threads{ 0 };
-  bool                             quiet{ false };
+  double                           cellSize{ Parameters::Default(ParameterId::CellSize) };
+  double                           edgeWeight{ Parameters::Default(ParameterId::EdgeWeight) };
+  double                           inflation{ Parameters::Default(ParameterId::InflationWeight) };
+  double                           tension{ Parameters::Default(ParameterId::Tension) };
+  double                           rigidity{ Parameters::Default(ParameterId::Rigidity) };
+  double                           damping{ Parameters::Default(ParameterId::Damping) };
+  double                           timeStep{ Parameters::Default(ParameterId::TimeStep) };
+  unsigned int                     steps{ Parameters::DefaultWholeNumber(ParameterId::StepsPerDeformation) };
+  /** Absent: the tool's default of the table (the smallest spacing). */
+  std::optional<double> edgeSigma;
+  std::optional<double> intensitySigma;
+  unsigned int          maxDeformations{ Parameters::DefaultWholeNumber(ParameterId::MaximumDeformations) };
+  unsigned int          freeze{ Parameters::DefaultWholeNumber(ParameterId::FreezingTemperature) };
+  unsigned int          levels{ Parameters::DefaultWholeNumber(ParameterId::NumberOfResolutionLevels) };
+  unsigned int          refinedFreeze{ Parameters::DefaultWholeNumber(ParameterId::RefinedFreezingTemperature) };
+  std::string           topology{ Parameters::DefaultSwitch(ParameterId::PreserveTopology) ? "preserve" : "free" };
+  unsigned int          threads{ 0 };
+  bool                  quiet{ false };
 };
 
-inline const char *
+/** Calls visit(id, field) for every option of `segment` whose flag, default and range the parameter table
+ * holds, in the table's order. */
+template <typename TOptions, typename TVisit>
+void
+ForEachTableOption(TOptions & options, TVisit visit)
+{
+  visit(ParameterId::SeedRadius, options.seedRadius);
+  visit(ParameterId::CellSize, options.cellSize);
+  visit(ParameterId::EdgeWeight, options.edgeWeight);
+  visit(ParameterId::InflationWeight, options.inflation);
+  visit(ParameterId::Tension, options.tension);
+  visit(ParameterId::Rigidity, options.rigidity);
+  visit(ParameterId::Damping, options.damping);
+  visit(ParameterId::TimeStep, options.timeStep);
+  visit(ParameterId::StepsPerDeformation, options.steps);
+  visit(ParameterId::NumberOfResolutionLevels, options.levels);
+  visit(ParameterId::FreezingTemperature, options.freeze);
+  visit(ParameterId::RefinedFreezingTemperature, options.refinedFreeze);
+  visit(ParameterId::MaximumDeformations, options.maxDeformations);
+  visit(ParameterId::Sigma, options.edgeSigma);
+  visit(ParameterId::Mean, options.mean);
+  visit(ParameterId::StandardDeviation, options.stddev);
+  visit(ParameterId::K, options.k);
+  visit(ParameterId::Threshold, options.threshold);
+  visit(ParameterId::SmoothingSigma, options.intensitySigma);
+}
+
+inline std::string
 UsageText()
 {
+  auto defaultOf = [](ParameterId id) { return Parameters::DefaultText(id); };
   return "usage: tsurfaces segment INPUT -o MESH [--label LABEL_IMAGE] [--report REPORT.json] [--overlay PICTURE.png]\n"
          "  seeds:      --seed X,Y[,Z] (physical, repeatable) [--seed-radius R] | --seed-mask IMAGE | --shrink\n"
          "  intensity:  --mean M --stddev S [--k K] | --estimate-statistics [--k K] | --threshold T\n"
-         "  grid:       --cell-size H (physical; default: the smallest spacing) --levels L (3: coarse-to-fine grids)\n"
-         "  forces:     --edge-weight P (3) --inflation Q (1) --tension A (0.2) --rigidity B (0.4)\n"
-         "              --damping G (1) --time-step DT (0 = automatic) --steps N (4) --edge-sigma S (smallest "
-         "spacing)\n"
-         "              --intensity-sigma S (smoothing before the intensity test; default: the smallest spacing)\n"
-         "  run:        --max-deformations M (2000) --freeze F (3) --refined-freeze F (1, on the finer levels)\n"
-         "              --topology free|preserve --threads T --quiet\n"
-         "  MESH by extension: .vtk .obj .off .stl .vtp (2D contours: .vtk .vtp)\n";
+         "  grid:       --cell-size H (physical; default: the smallest spacing) --levels L (" +
+         defaultOf(ParameterId::NumberOfResolutionLevels) + ": coarse-to-fine grids)\n" +
+         "  forces:     --edge-weight P (" + defaultOf(ParameterId::EdgeWeight) + ") --inflation Q (" +
+         defaultOf(ParameterId::InflationWeight) + ") --tension A (" + defaultOf(ParameterId::Tension) +
+         ") --rigidity B (" + defaultOf(ParameterId::Rigidity) + ")\n" + "              --damping G (" +
+         defaultOf(ParameterId::Damping) + ") --time-step DT (0 = automatic) --steps N (" +
+         defaultOf(ParameterId::StepsPerDeformation) + ") --edge-sigma S (smallest spacing)\n" +
+         "              --intensity-sigma S (smoothing before the intensity test; default: the smallest spacing)\n" +
+         "  run:        --max-deformations M (" + defaultOf(ParameterId::MaximumDeformations) + ") --freeze F (" +
+         defaultOf(ParameterId::FreezingTemperature) + ") --refined-freeze F (" +
+         defaultOf(ParameterId::RefinedFreezingTemperature) + ", on the finer levels)\n" +
+         "              --topology free|preserve --threads T --quiet\n" +
+         "  MESH by extension: .vtk .obj .off .stl .vtp (2D contours: .vtk .vtp)\n" +
+         "       tsurfaces parameters [--markdown | --list]   every parameter's default, range and meaning\n";
 }
 
 inline double
@@ -113,6 +155,15 @@ ParseCount(const std::string & flag, const std::string & text, unsigned int lowe
   return static_cast<unsigned int>(value);
 }
 
+/** A whole number in the (closed) range of the table's entry `id`. */
+inline unsigned int
+ParseCount(ParameterId id, const std::string & text)
+{
+  const auto & entry = Parameters::Get(id);
+  return ParseCount(
+    entry.Flag, text, static_cast<unsigned int>(entry.Minimum), static_cast<unsigned int>(entry.Maximum));
+}
+
 inline std::vector<double>
 ParsePoint(const std::string & text)
 {
@@ -130,120 +181,79 @@ ParsePoint(const std::string & text)
   return coordinates;
 }
 
+/** A usage error when a real value given for the table's entry `id` lies outside its range. */
 inline void
-RequireInRange(const std::string & flag, double value, double lowest, double highest, bool lowestIncluded = true)
+RequireInRange(ParameterId id, double value)
 {
-  if (!(value <= highest) || value < lowest || (!lowestIncluded && value == lowest))
+  if (!Parameters::Admits(id, value))
   {
     std::ostringstream message;
-    message << flag << " must lie in " << (lowestIncluded ? "[" : "(") << lowest << ", " << highest << "], got "
-            << value;
+    message << Parameters::Get(id).Flag << " must lie in " << Parameters::RangeText(id) << ", got " << value;
     throw UsageError(message.str());
   }
 }
 
-/** Parses `segment INPUT ...`; throws UsageError for anything malformed or out of range. */
-inline Options
-ParseCommandLine(int argc, char * argv[])
+inline void
+RequireInRange(ParameterId id, const std::optional<double> & value)
 {
-  std::vector<std::string> arguments(argv + 1, argv + argc);
-  if (arguments.empty())
+  if (value)
   {
-    throw UsageError("no command given");
+    RequireInRange(id, *value);
   }
-  if (arguments[0] == "--help" || arguments[0] == "-h")
-  {
-    throw UsageError("");
-  }
-  if (arguments[0] != "segment")
-  {
-    throw UsageError("unknown command '" + arguments[0] + "' (the command is 'segment')");
-  }
-  Options     options;
-  std::size_t i = 1;
-  auto        value = [&arguments, &i](const std::string & flag) -> std::string {
-    if (i + 1 >= arguments.size())
+}
+
+/** Parses the value `text` of the table's option `id` into `field`: reals are range-checked after parsing (see
+ * RequireRealsInRange), whole numbers at once. */
+inline void
+AssignTableOption(ParameterId id, const std::string & text, double & field)
+{
+  field = ParseNumber(Parameters::Get(id).Flag, text);
+}
+
+inline void
+AssignTableOption(ParameterId id, const std::string & text, std::optional<double> & field)
+{
+  field = ParseNumber(Parameters::Get(id).Flag, text);
+}
+
+inline void
+AssignTableOption(ParameterId id, const std::string & text, unsigned int & field)
+{
+  field = ParseCount(id, text);
+}
+
+/** Every real option of the table against its range (whole numbers were checked as they were parsed). */
+inline void
+RequireRealsInRange(const Options & options)
+{
+  ForEachTableOption(options, [](ParameterId id, const auto & field) {
+    if constexpr (!std::is_same_v<std::decay_t<decltype(field)>, unsigned int>)
     {
-      throw UsageError(flag + " needs a value");
+      RequireInRange(id, field);
     }
-    return arguments[++i];
-  };
-  for (; i < arguments.size(); ++i)
-  {
-    std::string flag = arguments[i];
-    const auto  equals = flag.find('=');
-    if (flag.rfind("--", 0) == 0 && equals != std::string::npos)
+  });
+}
+
+/** Reads the value of `flag` (with `value`) into `options` when the parameter table has the flag. */
+template <typename TValue>
+bool
+ParseTableOption(Options & options, const std::string & flag, TValue value)
+{
+  bool matched = false;
+  ForEachTableOption(options, [&](ParameterId id, auto & field) {
+    if (!matched && flag == Parameters::Get(id).Flag)
     {
-      arguments.insert(arguments.begin() + static_cast<long>(i) + 1, flag.substr(equals + 1));
-      flag = flag.substr(0, equals);
+      matched = true;
+      AssignTableOption(id, value(flag), field);
     }
-    if (flag == "-o" || flag == "--output")
-      options.mesh = value(flag);
-    else if (flag == "--label")
-      options.label = value(flag);
-    else if (flag == "--report")
-      options.report = value(flag);
-    else if (flag == "--overlay")
-      options.overlay = value(flag);
-    else if (flag == "--seed")
-      options.seeds.push_back(ParsePoint(value(flag)));
-    else if (flag == "--seed-radius")
-      options.seedRadius = ParseNumber(flag, value(flag));
-    else if (flag == "--seed-mask")
-      options.seedMask = value(flag);
-    else if (flag == "--shrink")
-      options.shrink = true;
-    else if (flag == "--mean")
-      options.mean = ParseNumber(flag, value(flag));
-    else if (flag == "--stddev")
-      options.stddev = ParseNumber(flag, value(flag));
-    else if (flag == "--k")
-      options.k = ParseNumber(flag, value(flag));
-    else if (flag == "--estimate-statistics")
-      options.estimateStatistics = true;
-    else if (flag == "--threshold")
-      options.threshold = ParseNumber(flag, value(flag));
-    else if (flag == "--cell-size")
-      options.cellSize = ParseNumber(flag, value(flag));
-    else if (flag == "--edge-weight")
-      options.edgeWeight = ParseNumber(flag, value(flag));
-    else if (flag == "--inflation")
-      options.inflation = ParseNumber(flag, value(flag));
-    else if (flag == "--tension")
-      options.tension = ParseNumber(flag, value(flag));
-    else if (flag == "--rigidity")
-      options.rigidity = ParseNumber(flag, value(flag));
-    else if (flag == "--damping")
-      options.damping = ParseNumber(flag, value(flag));
-    else if (flag == "--time-step")
-      options.timeStep = ParseNumber(flag, value(flag));
-    else if (flag == "--steps")
-      options.steps = ParseCount(flag, value(flag), 1, 100);
-    else if (flag == "--edge-sigma")
-      options.edgeSigma = ParseNumber(flag, value(flag));
-    else if (flag == "--intensity-sigma")
-      options.intensitySigma = ParseNumber(flag, value(flag));
-    else if (flag == "--max-deformations")
-      options.maxDeformations = ParseCount(flag, value(flag), 1, 10000000);
-    else if (flag == "--levels")
-      options.levels = ParseCount(flag, value(flag), 1, 8);
-    else if (flag == "--refined-freeze")
-      options.refinedFreeze = ParseCount(flag, value(flag), 1, 1000000);
-    else if (flag == "--freeze")
-      options.freeze = ParseCount(flag, value(flag), 0, 1000000);
-    else if (flag == "--topology")
-      options.topology = value(flag);
-    else if (flag == "--threads")
-      options.threads = ParseCount(flag, value(flag), 1, 1024);
-    else if (flag == "--quiet" || flag == "-q")
-      options.quiet = true;
-    else if (flag.rfind("-", 0) == 0)
-      throw UsageError("unknown option '" + flag + "'");
-    else if (options.input.empty())
-      options.input = flag;
-    else
-      throw UsageError("unexpected argument '" + flag + "' (one INPUT only)");
-  }
+  });
+  return matched;
+}
+
+/** The checks across options, after every option is read. */
+inline void
+CheckOptionsAgree(const Options & options)
+{
   if (options.input.empty())
   {
     throw UsageError("no INPUT image");
@@ -263,11 +273,8 @@ ParseCommandLine(int argc, char * argv[])
   {
     throw UsageError("--mean and --stddev go together");
   }
-  if (options.stddev)
-  {
-    RequireInRange("--stddev", *options.stddev, 0.0, 1e30, false);
-  }
-  RequireInRange("--k", options.k, 0.0, 1000.0, false);
+  RequireInRange(ParameterId::StandardDeviation, options.stddev);
+  RequireInRange(ParameterId::K, options.k);
   if (options.seeds.empty() && options.seedMask.empty() && !options.shrink)
   {
     throw UsageError("no seed: give --seed X,Y[,Z], --seed-mask IMAGE or --shrink");
@@ -276,24 +283,218 @@ ParseCommandLine(int argc, char * argv[])
   {
     throw UsageError("--estimate-statistics needs seeds (--seed or --seed-mask) to estimate from");
   }
-  RequireInRange("--seed-radius", options.seedRadius, 0.0, 1e9);
-  RequireInRange("--cell-size", options.cellSize, 0.0, 1e9);
-  RequireInRange("--edge-weight", options.edgeWeight, 0.0, 10.0);
-  RequireInRange("--inflation", options.inflation, 0.0, 10.0, false);
-  RequireInRange("--tension", options.tension, 0.0, 10.0);
-  RequireInRange("--rigidity", options.rigidity, 0.0, 10.0);
-  RequireInRange("--damping", options.damping, 0.0, 100.0, false);
-  RequireInRange("--time-step", options.timeStep, 0.0, 1e6);
-  RequireInRange("--edge-sigma", options.edgeSigma, 0.0, 1e9);
-  if (options.intensitySigma)
-  {
-    RequireInRange("--intensity-sigma", *options.intensitySigma, 0.0, 1e9);
-  }
+  RequireRealsInRange(options);
   if (options.topology != "free" && options.topology != "preserve")
   {
     throw UsageError("--topology expects 'free' or 'preserve', got '" + options.topology + "'");
   }
+}
+
+/** Parses `segment INPUT ...`; throws UsageError for anything malformed or out of range. */
+inline Options
+ParseCommandLine(int argc, char * argv[])
+{
+  std::vector<std::string> arguments(argv + 1, argv + argc);
+  if (arguments.empty())
+  {
+    throw UsageError("no command given");
+  }
+  if (arguments[0] == "--help" || arguments[0] == "-h")
+  {
+    throw UsageError("");
+  }
+  if (arguments[0] != "segment")
+  {
+    throw UsageError("unknown command '" + arguments[0] + "' (the commands are 'segment' and 'parameters')");
+  }
+  Options     options;
+  std::size_t i = 1;
+  auto        value = [&arguments, &i](const std::string & flag) -> std::string {
+    if (i + 1 >= arguments.size())
+    {
+      throw UsageError(flag + " needs a value");
+    }
+    return arguments[++i];
+  };
+  for (; i < arguments.size(); ++i)
+  {
+    std::string flag = arguments[i];
+    const auto  equals = flag.find('=');
+    if (flag.rfind("--", 0) == 0 && equals != std::string::npos)
+    {
+      arguments.insert(arguments.begin() + static_cast<long>(i) + 1, flag.substr(equals + 1));
+      flag = flag.substr(0, equals);
+    }
+    if (ParseTableOption(options, flag, value))
+      continue;
+    if (flag == "-o" || flag == "--output")
+      options.mesh = value(flag);
+    else if (flag == "--label")
+      options.label = value(flag);
+    else if (flag == "--report")
+      options.report = value(flag);
+    else if (flag == "--overlay")
+      options.overlay = value(flag);
+    else if (flag == "--seed")
+      options.seeds.push_back(ParsePoint(value(flag)));
+    else if (flag == "--seed-mask")
+      options.seedMask = value(flag);
+    else if (flag == "--shrink")
+      options.shrink = true;
+    else if (flag == "--estimate-statistics")
+      options.estimateStatistics = true;
+    else if (flag == "--topology")
+      options.topology = value(flag);
+    else if (flag == "--threads")
+      options.threads = ParseCount(flag, value(flag), 1, 1024);
+    else if (flag == "--quiet" || flag == "-q")
+      options.quiet = true;
+    else if (flag.rfind("-", 0) == 0)
+      throw UsageError("unknown option '" + flag + "'");
+    else if (options.input.empty())
+      options.input = flag;
+    else
+      throw UsageError("unexpected argument '" + flag + "' (one INPUT only)");
+  }
+  CheckOptionsAgree(options);
   return options;
+}
+
+/** How `tsurfaces parameters` prints the table. */
+enum class TableFormat
+{
+  Text,
+  Markdown,
+  List
+};
+
+inline std::string
+EscapeMarkdownCell(const std::string & text)
+{
+  std::string escaped;
+  for (const char c : text)
+  {
+    if (c == '|')
+    {
+      escaped += '\\';
+    }
+    escaped += c;
+  }
+  return escaped;
+}
+
+inline std::string
+Quoted(const std::string & text)
+{
+  return text.empty() ? std::string() : "`" + text + "`";
+}
+
+/** The default column: the table's default and, when the tool's differs, the tool's. */
+inline std::string
+DefaultCell(const Parameters::Entry & entry)
+{
+  std::string text = Parameters::DefaultText(entry.Identifier);
+  if (entry.CommandLineDefault[0] != '\0')
+  {
+    text += " (tool: " + std::string(entry.CommandLineDefault) + ")";
+  }
+  return text;
+}
+
+/** The range column: the interval and, when 0 stands for an automatic choice, which. */
+inline std::string
+RangeCell(const Parameters::Entry & entry)
+{
+  std::string text = Parameters::RangeText(entry.Identifier);
+  if (entry.ZeroMeans[0] != '\0')
+  {
+    text += "; 0 = " + std::string(entry.ZeroMeans);
+  }
+  return text;
+}
+
+inline void
+WriteParameterTableAsMarkdown(std::ostream & out)
+{
+  out << "| filter | parameter | flag | symbol | default | range | meaning |\n";
+  out << "|---|---|---|---|---|---|---|\n";
+  for (const auto & entry : Parameters::Table())
+  {
+    out << "| " << Quoted(entry.Filter) << " | " << Quoted(entry.Name) << " | " << Quoted(entry.Flag) << " | "
+        << entry.Symbol << " | " << EscapeMarkdownCell(DefaultCell(entry)) << " | "
+        << EscapeMarkdownCell(RangeCell(entry)) << " | " << EscapeMarkdownCell(entry.Meaning) << " |\n";
+  }
+}
+
+/** One line a parameter, tab-separated: filter, name, flag, symbol, default, range (for scripts and tests). */
+inline void
+WriteParameterTableAsList(std::ostream & out)
+{
+  for (const auto & entry : Parameters::Table())
+  {
+    out << entry.Filter << '\t' << entry.Name << '\t' << entry.Flag << '\t' << entry.Symbol << '\t'
+        << Parameters::DefaultText(entry.Identifier) << '\t' << Parameters::RangeText(entry.Identifier) << '\n';
+  }
+}
+
+inline void
+WriteParameterTableAsText(std::ostream & out)
+{
+  for (const auto & entry : Parameters::Table())
+  {
+    out << entry.Filter << "::" << entry.Name;
+    if (entry.Flag[0] != '\0')
+    {
+      out << " (" << entry.Flag << ")";
+    }
+    out << "\n    default " << DefaultCell(entry) << "; range " << RangeCell(entry) << "\n    " << entry.Meaning
+        << "\n";
+  }
+}
+
+/** Parses `parameters [--markdown | --list]`. */
+inline TableFormat
+ParseParametersCommand(int argc, char * argv[])
+{
+  if (argc > 3)
+  {
+    throw UsageError("'parameters' takes one option at most: --markdown or --list");
+  }
+  const std::string option = argc == 3 ? argv[2] : "";
+  if (option.empty())
+  {
+    return TableFormat::Text;
+  }
+  if (option == "--markdown")
+  {
+    return TableFormat::Markdown;
+  }
+  if (option == "--list")
+  {
+    return TableFormat::List;
+  }
+  if (option == "--help" || option == "-h")
+  {
+    throw UsageError("");
+  }
+  throw UsageError("unknown option '" + option + "' of 'parameters' (--markdown or --list)");
+}
+
+inline void
+WriteParameterTable(std::ostream & out, TableFormat format)
+{
+  switch (format)
+  {
+    case TableFormat::Markdown:
+      WriteParameterTableAsMarkdown(out);
+      break;
+    case TableFormat::List:
+      WriteParameterTableAsList(out);
+      break;
+    case TableFormat::Text:
+      WriteParameterTableAsText(out);
+      break;
+  }
 }
 
 } // namespace tsurfaces

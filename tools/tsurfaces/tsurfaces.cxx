@@ -16,9 +16,10 @@
  *
  *=========================================================================*/
 
-// tsurfaces: segment a 2D or 3D image with T-snakes / T-surfaces (DESIGN.md section 4).
+// tsurfaces: segment a 2D or 3D image with T-snakes / T-surfaces (docs/command-line.md).
 //
 //   tsurfaces segment INPUT -o MESH [--label LABEL] [--report REPORT.json] [--overlay PICTURE.png] ...
+//   tsurfaces parameters [--markdown | --list]   the parameter table (docs/parameters.md is its --markdown)
 //
 // Exit codes: 0 success, 1 failure (unreadable input, bad image, a model that vanishes, ...), 2 usage.
 
@@ -248,7 +249,8 @@ private:
   {
     m_Edge = EdgeFilterType::New();
     m_Edge->SetInput(m_Image);
-    m_EdgeSigma = m_Options.edgeSigma > 0.0 ? m_Options.edgeSigma : m_SmallestSpacing;
+    // The tool's default edge sigma, and the meaning of 0, is the smallest spacing (itk::TSurfaceParameters).
+    m_EdgeSigma = m_Options.edgeSigma.value_or(0.0) > 0.0 ? *m_Options.edgeSigma : m_SmallestSpacing;
     m_Edge->SetSigma(m_EdgeSigma);
 
     m_Speed = SpeedFilterType::New();
@@ -568,12 +570,37 @@ private:
   Measures                              m_Measures;
 };
 
+/** `tsurfaces parameters [--markdown | --list]`: the parameter table on stdout. */
+inline int
+PrintParameters(int argc, char * argv[])
+{
+  try
+  {
+    WriteParameterTable(std::cout, ParseParametersCommand(argc, argv));
+    return 0;
+  }
+  catch (const UsageError & error)
+  {
+    if (std::string(error.what()).empty())
+    {
+      std::cout << UsageText();
+      return 0;
+    }
+    std::cerr << "tsurfaces: " << error.what() << "\n" << UsageText();
+    return 2;
+  }
+}
+
 } // namespace tsurfaces
 
 int
 main(int argc, char * argv[])
 {
   using namespace tsurfaces;
+  if (argc >= 2 && std::string(argv[1]) == "parameters")
+  {
+    return PrintParameters(argc, argv);
+  }
   Options options;
   try
   {
