@@ -164,13 +164,13 @@ public:
   itkGetConstMacro(NumberOfResolutionLevels, unsigned int);
   /** The freezing temperature on the levels after the first; the smaller of it and F applies (F = 0 never
    * freezes). A copied model starts at the coarser equilibrium, so a short wait shows that an element has
-   * stopped; where the model still moves it burns vertices, which resets the temperature. Range [1, 1000000];
+   * stopped; where the model still moves it burns vertices, which resets the temperature. Range [1, 1e6];
    * default 1. */
   itkSetMacro(RefinedFreezingTemperature, unsigned int);
   itkGetConstMacro(RefinedFreezingTemperature, unsigned int);
   /** F: deformation steps after which an unchanged boundary element freezes (thesis 4.3.4); 0 never freezes.
    * The front crosses a cell in about one step, so a few unchanged steps show that it has stopped.
-   * Range [0, 1000000]; default 3. */
+   * Range [0, 1e6]; default 3. */
   itkSetMacro(FreezingTemperature, unsigned int);
   itkGetConstMacro(FreezingTemperature, unsigned int);
   /** M: the most deformation steps run; the result is reported as not converged when reached. Range [1, 1e7];

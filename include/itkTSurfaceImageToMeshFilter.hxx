@@ -399,7 +399,7 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::TimeStepsPerDeformation(con
   // On grids coarser than twice the finest cell the deformation step is split into more time steps, each no
   // longer than on the grid of twice the finest cell: a longer step lets the edge force throw nodes across
   // an edge (the forces vary on the scale of the image, not of the grid), and what a coarse grid burns stays
-  // burned. Measured: three levels then keep the Dice of one grid (Sphere 3D 0.9919 vs 0.979 without).
+  // burned; with it, three levels keep the accuracy of one grid.
   if (m_TimeStep > 0.0)
   {
     return m_StepsPerDeformation;

@@ -109,8 +109,8 @@ protected:
   void
   GenerateInputRequestedRegion() override;
   /** Step 1, PrepareTestedImage: checks the parameters and smooths the input when asked. Step 2,
-   * ApplyIntensityTest: F per pixel, on the worker team in lines along axis 0 (ITK's pool took 0.4-0.8 ms to
-   * wake for the 0.02 ms of a 2D slice's test). */
+   * ApplyIntensityTest: F per pixel, on the worker team in lines along axis 0 (a small image's test is shorter
+   * than the wake-up of ITK's thread pool). */
   void
   GenerateData() override;
   void
