@@ -21,6 +21,7 @@ set(TSurfaces_GTESTS
   itkPhantomImageSourceGTest.cxx
   itkTSurfaceFiltersGTest.cxx
   itkTSurfacesWorkerTeamGTest.cxx
+  itkTSurfaceParametersGTest.cxx
   )
 
 # ITK-style test files (one executable; each file's base name is its function name).

@@ -94,3 +94,30 @@ if(TSurfaces_ITK_TEST_DRIVER AND EXISTS "${_data}/BrainProtonDensitySlice.png")
 else()
   message(STATUS "TSurfaces: itkTestDriver or ITK's example data missing; label regression tests are not added")
 endif()
+
+# The parameter table (itk::TSurfaceParameters): the tool prints it; docs/parameters.md, the README's table and
+# the filters' header comments must agree with it. After a change to the table:
+#   cmake --build <build> --target tsurfaces-parameter-docs
+tsurfaces_add_cli_test(NAME tsurfaces.ParametersPrintsTheTable EXIT 0 ARGS parameters --markdown)
+tsurfaces_add_cli_test(NAME tsurfaces.ParametersUnknownOptionIsAUsageError EXIT 2 ERROR "unknown option '--bogus'"
+  ARGS parameters --bogus)
+tsurfaces_add_cli_test(NAME tsurfaces.FreezeAboveTheTableIsAUsageError EXIT 2
+  ERROR "--freeze expects a whole number in .0, 1000000., got .1000001."
+  ARGS segment ${_cli_in}/Disk2D.mha -o ${_cli_dir}/out.vtk --seed 24,24 --threshold 100 --freeze 1000001)
+tsurfaces_add_cli_test(NAME tsurfaces.ZeroDampingIsAUsageError EXIT 2 ERROR "--damping must lie in .0, 100., got 0"
+  ARGS segment ${_cli_in}/Disk2D.mha -o ${_cli_dir}/out.vtk --seed 24,24 --threshold 100 --damping 0)
+get_filename_component(_module_dir "${CMAKE_CURRENT_SOURCE_DIR}" DIRECTORY)
+set(_parameter_documents "${_module_dir}/docs/parameters.md|${_module_dir}/README.md")
+add_test(NAME tsurfaces.ParameterDocumentsMatchTheTable
+  COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:tsurfaces> -DMODE=check "-DFILES=${_parameter_documents}"
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/ParameterDocs.cmake)
+add_test(NAME tsurfaces.ParameterCommentsMatchTheTable
+  COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:tsurfaces> -DINCLUDE_DIR=${_module_dir}/include
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/CheckParameterComments.cmake)
+set_tests_properties(tsurfaces.ParameterDocumentsMatchTheTable tsurfaces.ParameterCommentsMatchTheTable
+  PROPERTIES LABELS "cli;docs")
+add_custom_target(tsurfaces-parameter-docs
+  COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:tsurfaces> -DMODE=update "-DFILES=${_parameter_documents}"
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/ParameterDocs.cmake
+  DEPENDS tsurfaces
+  COMMENT "Writing the parameter table of docs/parameters.md and README.md from tsurfaces parameters --markdown")
