@@ -120,4 +120,5 @@ add_custom_target(tsurfaces-parameter-docs
   COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:tsurfaces> -DMODE=update "-DFILES=${_parameter_documents}"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/ParameterDocs.cmake
   DEPENDS tsurfaces
+  VERBATIM
   COMMENT "Writing the parameter table of docs/parameters.md and README.md from tsurfaces parameters --markdown")
