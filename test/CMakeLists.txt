@@ -22,6 +22,7 @@ set(TSurfaces_GTESTS
   itkTSurfaceFiltersGTest.cxx
   itkTSurfacesWorkerTeamGTest.cxx
   itkTSurfacesSystemInformationGTest.cxx
+  itkTSurfaceParametersGTest.cxx
   )
 
 # ITK-style test files (one executable; each file's base name is its function name).
