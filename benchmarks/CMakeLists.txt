@@ -30,5 +30,3 @@ foreach(_ts_source IN LISTS TSurfaces_BENCHMARKS)
     target_link_libraries(${_ts_name} PRIVATE benchmark::benchmark)
   endif()
 endforeach()
-# The family of thin structures is test support (test/support), shared with the tests.
-target_include_directories(TSurfacesThinStructures PRIVATE ${PROJECT_SOURCE_DIR}/test/support)
