@@ -331,6 +331,7 @@ def parse_configs(items):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--build", default=os.path.join(REPO, "build"), help="the CMake build tree")
+    parser.add_argument("--tool", default="", help="the tsurfaces program (default: BUILD/tools/tsurfaces/tsurfaces)")
     parser.add_argument("--workdir", default="", help="cases and runs (default: BUILD/benchmarks/thin_structures)")
     parser.add_argument("--count2", type=int, default=24, help="2D cases (default 24)")
     parser.add_argument("--count3", type=int, default=16, help="3D cases (default 16)")
@@ -350,7 +351,7 @@ def main():
     names = [n for n, _ in configs] + ([PEER] if args.peer else [])
     build = os.path.abspath(args.build)
     workdir = os.path.abspath(args.workdir or os.path.join(build, "benchmarks", "thin_structures"))
-    paths = {"workdir": workdir, "tool": os.path.join(build, "tools", "tsurfaces", "tsurfaces"),
+    paths = {"workdir": workdir, "tool": args.tool or os.path.join(build, "tools", "tsurfaces", "tsurfaces"),
              "peers": os.path.join(build, "benchmarks", "TSurfacesPeers")}
     for key in ("tool",) + (("peers",) if args.peer else ()):
         if not os.path.exists(paths[key]):

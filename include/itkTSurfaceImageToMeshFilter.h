@@ -33,8 +33,8 @@ namespace itk
  * \brief Segments an image with T-snakes (2D) or T-surfaces (3D): evolves topology-adaptive models from
  * seeds under image forces and outputs their mesh and label image.
  *
- * Thesis chapter 4 (eq. 4.1-4.7, section 4.3.4), section 5.2.2 and 6.1; DESIGN section 1. Each model node i
- * moves by explicit Euler steps of
+ * McInerney's thesis, chapter 4 (eq. 4.1-4.7, section 4.3.4), sections 5.2.2 and 6.1; docs/engine.md
+ * describes the forces. Each model node i moves by explicit Euler steps of
  *
  *   gamma dx_i/dt = q F(I(x_i)) n_i - p grad P(x_i) + a (tension) + b (rigidity)
  *

@@ -37,8 +37,8 @@ namespace itk
 /** \class TSurfaceModelToMesh
  * \brief Turns the state of a TopologyAdaptiveModel into its outputs: an itk::Mesh and a label image.
  *
- * DESIGN section 4 and thesis section 4.3.4 (the model as a boundary plus its interior grid vertices).
- * The mesh has one point per model node, in physical space, with the model identifier as point data. In 3D
+ * docs/command-line.md (the label image) and thesis section 4.3.4 (the model as a boundary plus its interior grid
+ * vertices). The mesh has one point per model node, in physical space, with the model identifier as point data. In 3D
  * its cells are triangles with outward normals by the right-hand rule in physical space (the orientation
  * accounts for reflecting image directions and for Shrink mode); in 2D they are line cells that follow each
  * closed contour counter-clockwise around the model's inside, one contour after another. Cell data is the

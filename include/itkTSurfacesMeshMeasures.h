@@ -34,8 +34,8 @@ namespace itk
  * holes or genus; area and perimeter (2D) or volume and surface area (3D).
  *
  * Works on the meshes TSurfaceModelToMesh builds (2D: oriented line cells; 3D: triangles) and on any
- * other mesh of that form. These are the invariants the deformation step must keep (DESIGN section 2) and
- * the topology numbers of every report (DESIGN section 4).
+ * other mesh of that form. These are the invariants the deformation step must keep (docs/engine.md) and
+ * the topology numbers of every report (docs/command-line.md).
  *
  * \ingroup TSurfaces
  */

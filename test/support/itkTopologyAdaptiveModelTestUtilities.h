@@ -102,7 +102,7 @@ MeasuresOf(const Model<D> & model)
   return itk::TSurfacesMeshMeasures<D>::Compute(mesh.GetPointer());
 }
 
-/** The invariants of DESIGN section 2, checked after every deformation step. */
+/** The engine's invariants (docs/engine.md), checked after every deformation step. */
 template <unsigned int D>
 ::testing::AssertionResult
 InvariantsHold(const Model<D> & model)

@@ -19,7 +19,7 @@
 #define TSurfacesProgram_h
 
 // What the command-line programs (the tool and the benchmark programs) share: the usage error, the mapping
-// of errors to one line on stderr and an exit code (DESIGN section 4: 2 for usage, 1 for failures), and the
+// of errors to one line on stderr and an exit code (docs/command-line.md: 2 for usage, 1 for failures), and the
 // shape of an input image read from its header.
 
 #include "itkImageIOFactory.h"
