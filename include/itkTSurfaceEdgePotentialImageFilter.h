@@ -127,6 +127,15 @@ protected:
    * output. */
   typename PotentialImageType::Pointer
   SquaredGradientMagnitude(const TInputImage * input, double & largest);
+  /** P = -c |grad(G_sigma * I)|^2 in place, c = 1 / `largestSquared` (P in [-1, 0]). */
+  void
+  NormalizePotential(PotentialImageType & potential, double largestSquared) const;
+  /** grad P in physical space, by central differences; its largest magnitude in `largestForce`. */
+  typename TOutputImage::Pointer
+  PotentialGradient(const TInputImage & input, const PotentialImageType & potential, double & largestForce) const;
+  /** The force -grad P, scaled to a unit maximum when NormalizeForce is on. */
+  void
+  ScaleForce(TOutputImage & force, double largestForce) const;
   /** The derivative along `axis` of G_sigma * I from I smoothed along the axes below it, computed in the two
    * work images; returns the one that holds it. */
   PotentialImageType *

@@ -59,35 +59,60 @@ TSurfaceEdgePotentialImageFilter<TInputImage, TOutputImage>::GenerateData()
     itkExceptionMacro(<< TSurfaceParameters::OutOfRangeMessage(TSurfaceParameters::Id::Sigma, m_Sigma));
   }
   const TInputImage * input = this->GetInput();
-  const auto &        region = input->GetBufferedRegion();
 
   // Step 1: |grad(G_sigma * I)|^2 in physical units, and G_sigma * I as the third output. Its work images are
   // released on return, so that the force image and the next filters reuse their memory.
   double                               largestSquared = 0.0;
   typename PotentialImageType::Pointer potential = SquaredGradientMagnitude(input, largestSquared);
-  float *                              squared = potential->GetBufferPointer();
-  const std::size_t                    count = region.GetNumberOfPixels();
-  const bool                           onThreads = count >= TSurfacesDetail::MinimumVoxelsForThreads;
-
   // Step 2: P = -c |grad(G_sigma * I)|^2 with c = 1 / max |grad(G_sigma * I)|^2.
   m_LargestGradientMagnitude = std::sqrt(largestSquared);
-  const double c = largestSquared > 0.0 ? 1.0 / largestSquared : 0.0;
-  TSurfacesDetail::ForEachRange(count, onThreads, [squared, c](std::size_t, std::size_t first, std::size_t end) {
-    for (std::size_t i = first; i < end; ++i)
-    {
-      squared[i] = static_cast<float>(-c * squared[i]);
-    }
-  });
+  NormalizePotential(*potential, largestSquared);
+  // Step 3: grad P in physical space.
+  double                         largestForce = 0.0;
+  typename TOutputImage::Pointer force = PotentialGradient(*input, *potential, largestForce);
+  // Step 4: the force is -grad P, which points up the gradient magnitude, towards the edges; scaled so that
+  // the largest force has unit magnitude.
+  ScaleForce(*force, largestForce);
+  this->GraftOutput(force);
+  this->GetPotential()->Graft(potential);
+  this->UpdateProgress(1.0f);
+}
 
-  // Step 3: grad P in physical space: central differences along the index axes (the border voxel repeated),
-  // divided by the spacing and turned by the direction.
-  auto force = TOutputImage::New();
-  force->CopyInformation(input);
+template <typename TInputImage, typename TOutputImage>
+void
+TSurfaceEdgePotentialImageFilter<TInputImage, TOutputImage>::NormalizePotential(PotentialImageType & potential,
+                                                                                double largestSquared) const
+{
+  float *           squared = potential.GetBufferPointer();
+  const std::size_t count = potential.GetBufferedRegion().GetNumberOfPixels();
+  const double      c = largestSquared > 0.0 ? 1.0 / largestSquared : 0.0;
+  TSurfacesDetail::ForEachRange(count,
+                                count >= TSurfacesDetail::MinimumVoxelsForThreads,
+                                [squared, c](std::size_t, std::size_t first, std::size_t end) {
+                                  for (std::size_t i = first; i < end; ++i)
+                                  {
+                                    squared[i] = static_cast<float>(-c * squared[i]);
+                                  }
+                                });
+}
+
+template <typename TInputImage, typename TOutputImage>
+auto
+TSurfaceEdgePotentialImageFilter<TInputImage, TOutputImage>::PotentialGradient(const TInputImage &        input,
+                                                                               const PotentialImageType & potential,
+                                                                               double & largestForce) const ->
+  typename TOutputImage::Pointer
+{
+  // Central differences along the index axes (the border voxel repeated), divided by the spacing and turned by
+  // the direction.
+  const auto & region = input.GetBufferedRegion();
+  auto         force = TOutputImage::New();
+  force->CopyInformation(&input);
   force->SetRegions(region);
   force->Allocate();
   const auto &                            size = region.GetSize();
-  const auto &                            spacing = input->GetSpacing();
-  const auto &                            direction = input->GetDirection();
+  const auto &                            spacing = input.GetSpacing();
+  const auto &                            direction = input.GetDirection();
   std::array<std::size_t, ImageDimension> strides{};
   std::size_t                             stride = 1;
   for (unsigned int axis = 0; axis < ImageDimension; ++axis)
@@ -95,12 +120,13 @@ TSurfaceEdgePotentialImageFilter<TInputImage, TOutputImage>::GenerateData()
     strides[axis] = stride;
     stride *= size[axis];
   }
-  const float *                       P = potential->GetBufferPointer();
+  const float *                       P = potential.GetBufferPointer();
   auto *                              gradient = force->GetBufferPointer();
   typename TInputImage::DirectionType identity;
   identity.SetIdentity();
   const bool turned = direction != identity;
   // Lines along axis 0 run on the threads; each keeps its own largest force.
+  const std::size_t   count = region.GetNumberOfPixels();
   const std::size_t   lines = count / size[0];
   std::vector<double> largestOfLine(lines, 0.0);
   auto                differentiateLine = [&](SizeValueType line) {
@@ -135,25 +161,31 @@ TSurfaceEdgePotentialImageFilter<TInputImage, TOutputImage>::GenerateData()
     }
     largestOfLine[line] = largest;
   };
-  TSurfacesDetail::ForEachIndex(lines, onThreads, differentiateLine);
-  const double largestForce = std::sqrt(*std::max_element(largestOfLine.begin(), largestOfLine.end()));
+  TSurfacesDetail::ForEachIndex(lines, count >= TSurfacesDetail::MinimumVoxelsForThreads, differentiateLine);
+  largestForce = std::sqrt(*std::max_element(largestOfLine.begin(), largestOfLine.end()));
+  return force;
+}
 
-  // Step 4: the force is -grad P, which points up the gradient magnitude, towards the edges; scaled so that
-  // the largest force has unit magnitude.
-  if (largestForce > 0.0)
+template <typename TInputImage, typename TOutputImage>
+void
+TSurfaceEdgePotentialImageFilter<TInputImage, TOutputImage>::ScaleForce(TOutputImage & force, double largestForce) const
+{
+  if (!(largestForce > 0.0))
   {
-    const auto scale =
-      static_cast<typename TOutputImage::PixelType::ValueType>(-(m_NormalizeForce ? 1.0 / largestForce : 1.0));
-    TSurfacesDetail::ForEachRange(count, onThreads, [gradient, scale](std::size_t, std::size_t first, std::size_t end) {
-      for (std::size_t i = first; i < end; ++i)
-      {
-        gradient[i] *= scale;
-      }
-    });
+    return;
   }
-  this->GraftOutput(force);
-  this->GetPotential()->Graft(potential);
-  this->UpdateProgress(1.0f);
+  auto *            gradient = force.GetBufferPointer();
+  const std::size_t count = force.GetBufferedRegion().GetNumberOfPixels();
+  const auto        scale =
+    static_cast<typename TOutputImage::PixelType::ValueType>(-(m_NormalizeForce ? 1.0 / largestForce : 1.0));
+  TSurfacesDetail::ForEachRange(count,
+                                count >= TSurfacesDetail::MinimumVoxelsForThreads,
+                                [gradient, scale](std::size_t, std::size_t first, std::size_t end) {
+                                  for (std::size_t i = first; i < end; ++i)
+                                  {
+                                    gradient[i] *= scale;
+                                  }
+                                });
 }
 
 template <typename TInputImage, typename TOutputImage>
