@@ -553,6 +553,14 @@ private:
     m_Record.Add("upper_threshold", upper);
   }
 
+  /** The alpha and beta of the sigmoid that maps the gradient magnitude to the speed image. */
+  struct SigmoidParameters
+  {
+    double alpha{ 0.0 };
+    double beta{ 0.0 };
+  };
+
+  /** The ITK Software Guide's geodesic active contour: diffusion, gradient magnitude, sigmoid, evolution. */
   void
   GeodesicLevelSet()
   {
@@ -564,98 +572,152 @@ private:
       throw UsageError("geodesic-levelset needs --alpha and --beta, or --edge-gradient");
     }
 
-    const Clock::time_point start = Clock::now();
-    auto                    levelSet = this->SeedLevelSet();
-
-    typename RealImageType::Pointer smoothed = m_Input;
-    if (diffusionIterations > 0)
-    {
-      // The Guide's smoothing: 5 iterations, conductance 9, time step 0.125 in 2D. The filter warns
-      // above 0.5 / 2^D whatever the spacing; spacings below 1 lower the stable step further.
-      double minimumSpacing = m_Input->GetSpacing()[0];
-      for (unsigned int axis = 1; axis < VDimension; ++axis)
-      {
-        minimumSpacing = std::min(minimumSpacing, m_Input->GetSpacing()[axis]);
-      }
-      auto diffusion = itk::CurvatureAnisotropicDiffusionImageFilter<RealImageType, RealImageType>::New();
-      diffusion->SetInput(m_Input);
-      diffusion->SetNumberOfIterations(diffusionIterations);
-      diffusion->SetConductanceParameter(m_Arguments.Number("conductance", 9.0));
-      diffusion->SetTimeStep(std::min(1.0, minimumSpacing) * 0.5 / std::pow(2.0, VDimension));
-      diffusion->Update();
-      smoothed = diffusion->GetOutput();
-    }
-
-    auto gradient = itk::GradientMagnitudeRecursiveGaussianImageFilter<RealImageType, RealImageType>::New();
-    gradient->SetInput(smoothed);
-    gradient->SetSigma(sigma);
-    gradient->Update();
-
-    double alpha = 0.0;
-    double beta = 0.0;
-    if (fromEdgeGradient)
-    {
-      // The Guide's rule: K1 is the gradient on the edges to stop at, K2 the gradient inside the object.
-      const double                                 edgeGradient = m_Arguments.Number("edge-gradient");
-      double                                       sum = 0.0;
-      size_t                                       count = 0;
-      itk::ImageRegionConstIterator<RealImageType> git(gradient->GetOutput(), levelSet->GetLargestPossibleRegion());
-      itk::ImageRegionConstIterator<RealImageType> lit(levelSet, levelSet->GetLargestPossibleRegion());
-      for (; !git.IsAtEnd(); ++git, ++lit)
-      {
-        if (lit.Get() <= 0.0f)
-        {
-          sum += git.Get();
-          ++count;
-        }
-      }
-      const double insideGradient = count > 0 ? sum / static_cast<double>(count) : 0.0;
-      alpha = -(edgeGradient - insideGradient) / 6.0;
-      beta = 0.5 * (edgeGradient + insideGradient);
-      if (!(alpha < 0.0))
-      {
-        throw std::runtime_error("--edge-gradient " + JsonNumber(edgeGradient) +
-                                 " is not above the gradient inside the seeds (" + JsonNumber(insideGradient) + ")");
-      }
-      m_Record.Add("edge_gradient", edgeGradient);
-      m_Record.Add("inside_gradient", insideGradient);
-    }
-    else
-    {
-      alpha = m_Arguments.Number("alpha");
-      beta = m_Arguments.Number("beta");
-    }
-
-    auto sigmoid = itk::SigmoidImageFilter<RealImageType, RealImageType>::New();
-    sigmoid->SetInput(gradient->GetOutput());
-    sigmoid->SetOutputMinimum(0.0f);
-    sigmoid->SetOutputMaximum(1.0f);
-    sigmoid->SetAlpha(alpha);
-    sigmoid->SetBeta(beta);
-    sigmoid->Update();
-    const double preprocessingSeconds = SecondsSince(start);
+    const Clock::time_point               start = Clock::now();
+    const typename RealImageType::Pointer levelSet = this->SeedLevelSet();
+    const typename RealImageType::Pointer smoothed = this->AnisotropicDiffusion(diffusionIterations);
+    const typename RealImageType::Pointer gradient = this->GradientMagnitude(smoothed, sigma);
+    const SigmoidParameters               parameters =
+      fromEdgeGradient ? this->SigmoidFromEdgeGradient(gradient, levelSet) : this->SigmoidFromArguments();
+    const typename RealImageType::Pointer speed = this->Speed(gradient, parameters);
+    const double                          preprocessingSeconds = SecondsSince(start);
     if (m_Arguments.Has("feature-output"))
     {
-      // The speed image, for inspecting the choice of alpha and beta (written outside the timing).
-      auto writer = itk::ImageFileWriter<RealImageType>::New();
-      writer->SetInput(sigmoid->GetOutput());
-      writer->SetFileName(m_Arguments.options.at("feature-output"));
-      writer->Update();
+      this->WriteSpeed(speed, m_Arguments.options.at("feature-output"));
     }
 
+    this->EvolveGeodesicActiveContour(levelSet, speed, start);
+    m_Record.Add("seconds_preprocessing", preprocessingSeconds);
+    m_Record.Add("sigma", sigma);
+    m_Record.Add("alpha", parameters.alpha);
+    m_Record.Add("beta", parameters.beta);
+    m_Record.Add("diffusion_iterations", diffusionIterations);
+  }
+
+  /** The Guide's smoothing: CurvatureAnisotropicDiffusionImageFilter on the input (the input itself for 0
+   * iterations). */
+  typename RealImageType::Pointer
+  AnisotropicDiffusion(unsigned int iterations) const
+  {
+    if (iterations == 0)
+    {
+      return m_Input;
+    }
+    // 5 iterations, conductance 9, time step 0.125 in 2D. The filter warns above 0.5 / 2^D whatever the
+    // spacing; spacings below 1 lower the stable step further.
+    double minimumSpacing = m_Input->GetSpacing()[0];
+    for (unsigned int axis = 1; axis < VDimension; ++axis)
+    {
+      minimumSpacing = std::min(minimumSpacing, m_Input->GetSpacing()[axis]);
+    }
+    auto diffusion = itk::CurvatureAnisotropicDiffusionImageFilter<RealImageType, RealImageType>::New();
+    diffusion->SetInput(m_Input);
+    diffusion->SetNumberOfIterations(iterations);
+    diffusion->SetConductanceParameter(m_Arguments.Number("conductance", 9.0));
+    diffusion->SetTimeStep(std::min(1.0, minimumSpacing) * 0.5 / std::pow(2.0, VDimension));
+    diffusion->Update();
+    typename RealImageType::Pointer smoothed = diffusion->GetOutput();
+    smoothed->DisconnectPipeline();
+    return smoothed;
+  }
+
+  /** |grad (G_sigma * image)|, sigma in physical units. */
+  static typename RealImageType::Pointer
+  GradientMagnitude(const RealImageType * image, double sigma)
+  {
+    auto gradient = itk::GradientMagnitudeRecursiveGaussianImageFilter<RealImageType, RealImageType>::New();
+    gradient->SetInput(image);
+    gradient->SetSigma(sigma);
+    gradient->Update();
+    typename RealImageType::Pointer magnitude = gradient->GetOutput();
+    magnitude->DisconnectPipeline();
+    return magnitude;
+  }
+
+  /** The Guide's rule from --edge-gradient K1 (the gradient on the edges to stop at) and K2 (the mean
+   * gradient inside the seed balls): alpha = -(K1 - K2) / 6, beta = (K1 + K2) / 2. Records K1 and K2. */
+  SigmoidParameters
+  SigmoidFromEdgeGradient(const RealImageType * gradient, const RealImageType * levelSet)
+  {
+    const double      edgeGradient = m_Arguments.Number("edge-gradient");
+    const double      insideGradient = MeanInsideSeeds(gradient, levelSet);
+    SigmoidParameters parameters;
+    parameters.alpha = -(edgeGradient - insideGradient) / 6.0;
+    parameters.beta = 0.5 * (edgeGradient + insideGradient);
+    if (!(parameters.alpha < 0.0))
+    {
+      throw std::runtime_error("--edge-gradient " + JsonNumber(edgeGradient) +
+                               " is not above the gradient inside the seeds (" + JsonNumber(insideGradient) + ")");
+    }
+    m_Record.Add("edge_gradient", edgeGradient);
+    m_Record.Add("inside_gradient", insideGradient);
+    return parameters;
+  }
+
+  SigmoidParameters
+  SigmoidFromArguments() const
+  {
+    SigmoidParameters parameters;
+    parameters.alpha = m_Arguments.Number("alpha");
+    parameters.beta = m_Arguments.Number("beta");
+    return parameters;
+  }
+
+  /** The mean of `image` over the voxels where the seed level set is <= 0 (0 when there are none). */
+  static double
+  MeanInsideSeeds(const RealImageType * image, const RealImageType * levelSet)
+  {
+    double                                       sum = 0.0;
+    size_t                                       count = 0;
+    itk::ImageRegionConstIterator<RealImageType> git(image, levelSet->GetLargestPossibleRegion());
+    itk::ImageRegionConstIterator<RealImageType> lit(levelSet, levelSet->GetLargestPossibleRegion());
+    for (; !git.IsAtEnd(); ++git, ++lit)
+    {
+      if (lit.Get() <= 0.0f)
+      {
+        sum += git.Get();
+        ++count;
+      }
+    }
+    return count > 0 ? sum / static_cast<double>(count) : 0.0;
+  }
+
+  /** The speed image: the sigmoid of the gradient magnitude, in [0, 1]. */
+  static typename RealImageType::Pointer
+  Speed(const RealImageType * gradient, const SigmoidParameters & parameters)
+  {
+    auto sigmoid = itk::SigmoidImageFilter<RealImageType, RealImageType>::New();
+    sigmoid->SetInput(gradient);
+    sigmoid->SetOutputMinimum(0.0f);
+    sigmoid->SetOutputMaximum(1.0f);
+    sigmoid->SetAlpha(parameters.alpha);
+    sigmoid->SetBeta(parameters.beta);
+    sigmoid->Update();
+    typename RealImageType::Pointer speed = sigmoid->GetOutput();
+    speed->DisconnectPipeline();
+    return speed;
+  }
+
+  /** The speed image, for inspecting the choice of alpha and beta (written outside the timing). */
+  static void
+  WriteSpeed(const RealImageType * speed, const std::string & fileName)
+  {
+    auto writer = itk::ImageFileWriter<RealImageType>::New();
+    writer->SetInput(speed);
+    writer->SetFileName(fileName);
+    writer->Update();
+  }
+
+  void
+  EvolveGeodesicActiveContour(RealImageType * levelSet, RealImageType * speed, Clock::time_point start)
+  {
     using FilterType = StallAwareLevelSet<itk::GeodesicActiveContourLevelSetImageFilter<RealImageType, RealImageType>>;
     auto filter = FilterType::New();
     filter->SetInput(levelSet);
-    filter->SetFeatureImage(sigmoid->GetOutput());
+    filter->SetFeatureImage(speed);
     filter->SetPropagationScaling(m_Arguments.Number("propagation", 2.0));
     filter->SetCurvatureScaling(m_Arguments.Number("curvature", 1.0));
     filter->SetAdvectionScaling(m_Arguments.Number("advection", 1.0));
     this->Evolve(filter.GetPointer(), start);
-    m_Record.Add("seconds_preprocessing", preprocessingSeconds);
-    m_Record.Add("sigma", sigma);
-    m_Record.Add("alpha", alpha);
-    m_Record.Add("beta", beta);
-    m_Record.Add("diffusion_iterations", diffusionIterations);
   }
 
   void
