@@ -249,20 +249,23 @@ InscribedBox(const Geometry<VDimension> &                         geometry,
   }
 }
 
+/** The source of a case's float image and its exact mask (an Image<unsigned char>). */
 template <unsigned int VDimension>
-void
-WriteCase(const Settings &                                                            settings,
-          const std::string &                                                         caseName,
-          const typename itk::PhantomShapeCatalogue<VDimension>::PhantomDescription & description,
-          const Geometry<VDimension> &                                                geometry,
-          unsigned int                                                                randomSeed)
-{
-  using ImageType = itk::Image<float, VDimension>;
-  using SourceType = itk::PhantomImageSource<ImageType>;
-  using MaskType = typename SourceType::MaskImageType;
-  using LabelType = itk::Image<unsigned int, VDimension>;
+using PhantomSource = itk::PhantomImageSource<itk::Image<float, VDimension>>;
+template <unsigned int VDimension>
+using MaskImage = typename PhantomSource<VDimension>::MaskImageType;
+template <unsigned int VDimension>
+using PhysicalPoint = typename itk::Image<float, VDimension>::PointType;
 
-  auto source = SourceType::New();
+/** The phantom image of one case (its output 0) and its exact mask (GetMask()), generated. */
+template <unsigned int VDimension>
+typename PhantomSource<VDimension>::Pointer
+GeneratePhantom(const Settings &                                                            settings,
+                const typename itk::PhantomShapeCatalogue<VDimension>::PhantomDescription & description,
+                const Geometry<VDimension> &                                                geometry,
+                unsigned int                                                                randomSeed)
+{
+  auto source = PhantomSource<VDimension>::New();
   source->SetShape(description.shape);
   source->SetSize(geometry.size);
   source->SetSpacing(geometry.spacing);
@@ -274,50 +277,65 @@ WriteCase(const Settings &                                                      
   source->SetNoiseStandardDeviation(settings.noise);
   source->SetRandomSeed(randomSeed);
   source->Update();
-  typename MaskType::Pointer mask = source->GetMask();
+  return source;
+}
 
-  const std::string base = settings.outputDirectory + "/" + caseName;
-  {
-    auto writer = itk::ImageFileWriter<ImageType>::New();
-    writer->SetInput(source->GetOutput());
-    writer->SetFileName(base + ".nii.gz");
-    writer->UseCompressionOn();
-    writer->Update();
-  }
-  {
-    auto writer = itk::ImageFileWriter<MaskType>::New();
-    writer->SetInput(mask);
-    writer->SetFileName(base + "_truth.nii.gz");
-    writer->UseCompressionOn();
-    writer->Update();
-  }
+template <typename TImage>
+void
+WriteCompressed(const TImage * image, const std::string & fileName)
+{
+  auto writer = itk::ImageFileWriter<TImage>::New();
+  writer->SetInput(image);
+  writer->SetFileName(fileName);
+  writer->UseCompressionOn();
+  writer->Update();
+}
 
-  // One seed per connected component of the exact mask, at its deepest voxel centre.
-  auto components = itk::ConnectedComponentImageFilter<MaskType, LabelType>::New();
+/** The deepest voxel centre of one connected component of the exact mask. */
+template <unsigned int VDimension>
+struct DeepestVoxel
+{
+  double                    depth{ -std::numeric_limits<double>::infinity() };
+  PhysicalPoint<VDimension> point{};
+  size_t                    voxels{ 0 };
+};
+
+/** The seeds of a case: the deepest voxel of each connected component of the exact mask (by component
+ * label), the number of mask voxels, and the seed radius shared by all seeds. */
+template <unsigned int VDimension>
+struct CaseSeeds
+{
+  std::map<unsigned int, DeepestVoxel<VDimension>> deepest;
+  size_t                                           truthVoxels{ 0 };
+  double                                           radius{ 0.0 };
+};
+
+/** The deepest voxel centre (most negative signed distance of `shape`) of each 26- / 8-connected
+ * component of `mask`, and the number of mask voxels. */
+template <unsigned int VDimension>
+void
+FindDeepestVoxels(const MaskImage<VDimension> *         mask,
+                  const itk::PhantomShape<VDimension> & shape,
+                  CaseSeeds<VDimension> &               seeds)
+{
+  using LabelType = itk::Image<unsigned int, VDimension>;
+  auto components = itk::ConnectedComponentImageFilter<MaskImage<VDimension>, LabelType>::New();
   components->SetInput(mask);
   components->SetFullyConnected(true);
   components->Update();
-  struct Deepest
-  {
-    double                        depth{ -std::numeric_limits<double>::infinity() };
-    typename ImageType::PointType point{};
-    size_t                        voxels{ 0 };
-  };
-  std::map<unsigned int, Deepest>                   deepest;
   itk::ImageRegionConstIteratorWithIndex<LabelType> it(components->GetOutput(),
                                                        components->GetOutput()->GetLargestPossibleRegion());
-  typename ImageType::PointType                     point;
-  size_t                                            truthVoxels = 0;
+  PhysicalPoint<VDimension>                         point;
   for (; !it.IsAtEnd(); ++it)
   {
     if (it.Get() == 0)
     {
       continue;
     }
-    ++truthVoxels;
+    ++seeds.truthVoxels;
     mask->TransformIndexToPhysicalPoint(it.GetIndex(), point);
-    const double depth = -description.shape->Evaluate(point);
-    Deepest &    record = deepest[it.Get()];
+    const double               depth = -shape.Evaluate(point);
+    DeepestVoxel<VDimension> & record = seeds.deepest[it.Get()];
     ++record.voxels;
     if (depth > record.depth)
     {
@@ -325,9 +343,16 @@ WriteCase(const Settings &                                                      
       record.point = point;
     }
   }
+}
+
+/** Half the smallest depth of the seeds, capped at 4 times the largest spacing. */
+template <unsigned int VDimension>
+double
+SeedRadius(const CaseSeeds<VDimension> & seeds, const Geometry<VDimension> & geometry)
+{
   double smallestDepth = std::numeric_limits<double>::infinity();
   double largestSpacing = 0.0;
-  for (const auto & entry : deepest)
+  for (const auto & entry : seeds.deepest)
   {
     smallestDepth = std::min(smallestDepth, entry.second.depth);
   }
@@ -335,30 +360,83 @@ WriteCase(const Settings &                                                      
   {
     largestSpacing = std::max(largestSpacing, geometry.spacing[axis]);
   }
-  const double seedRadius = std::min(0.5 * smallestDepth, 4.0 * largestSpacing);
+  return std::min(0.5 * smallestDepth, 4.0 * largestSpacing);
+}
 
-  std::string seeds = "[";
-  std::string depths = "[";
-  bool        first = true;
-  for (const auto & entry : deepest)
+/** One seed per connected component of the exact mask, at its deepest voxel centre, and their radius. */
+template <unsigned int VDimension>
+CaseSeeds<VDimension>
+PlaceSeeds(const MaskImage<VDimension> *         mask,
+           const itk::PhantomShape<VDimension> & shape,
+           const Geometry<VDimension> &          geometry)
+{
+  CaseSeeds<VDimension> seeds;
+  FindDeepestVoxels<VDimension>(mask, shape, seeds);
+  seeds.radius = SeedRadius(seeds, geometry);
+  return seeds;
+}
+
+/** The JSON lists of the seeds' points and of their depths. */
+template <unsigned int VDimension>
+void
+JsonSeedLists(const CaseSeeds<VDimension> & seeds, std::string & points, std::string & depths)
+{
+  points = "[";
+  depths = "[";
+  bool first = true;
+  for (const auto & entry : seeds.deepest)
   {
-    seeds += (first ? "" : ", ") + JsonVector(entry.second.point, VDimension);
+    points += (first ? "" : ", ") + JsonVector(entry.second.point, VDimension);
     depths += (first ? "" : ", ") + JsonNumber(entry.second.depth);
     first = false;
   }
-  seeds += "]";
+  points += "]";
   depths += "]";
+}
 
+/** The direction matrix as a JSON list of its rows. */
+template <unsigned int VDimension>
+std::string
+JsonDirection(const Geometry<VDimension> & geometry)
+{
   std::string direction = "[";
   for (unsigned int row = 0; row < VDimension; ++row)
   {
     direction += (row == 0 ? "" : ", ") + JsonVector(geometry.direction[row], VDimension);
   }
-  direction += "]";
+  return direction + "]";
+}
 
-  const double  mean = settings.insideValue;
-  const double  stddev = settings.noise;
-  std::ofstream json(base + ".json");
+/** The intensity model as a JSON object: mean = inside value, stddev = the noise, thresholds mean -/+ k stddev. */
+std::string
+JsonIntensity(const Settings & settings)
+{
+  const double       mean = settings.insideValue;
+  const double       stddev = settings.noise;
+  std::ostringstream intensity;
+  intensity << "{\"inside\": " << JsonNumber(settings.insideValue)
+            << ", \"outside\": " << JsonNumber(settings.outsideValue) << ", \"mean\": " << JsonNumber(mean)
+            << ", \"stddev\": " << JsonNumber(stddev) << ", \"k\": " << JsonNumber(settings.k)
+            << ", \"lower\": " << JsonNumber(mean - settings.k * stddev)
+            << ", \"upper\": " << JsonNumber(mean + settings.k * stddev) << "}";
+  return intensity.str();
+}
+
+/** CASE.json: geometry, seeds, seed radius, intensity model and the true topology of the case. */
+template <unsigned int VDimension>
+void
+WriteSidecar(const Settings &                                                            settings,
+             const std::string &                                                         caseName,
+             const typename itk::PhantomShapeCatalogue<VDimension>::PhantomDescription & description,
+             const Geometry<VDimension> &                                                geometry,
+             unsigned int                                                                randomSeed,
+             const CaseSeeds<VDimension> &                                               seeds)
+{
+  std::string points;
+  std::string depths;
+  JsonSeedLists(seeds, points, depths);
+  const std::string fileName = settings.outputDirectory + "/" + caseName + ".json";
+  std::ofstream     json(fileName);
   json << "{\n"
        << "  \"case\": \"" << caseName << "\",\n"
        << "  \"phantom\": \"" << description.name << "\",\n"
@@ -368,31 +446,44 @@ WriteCase(const Settings &                                                      
        << "  \"size\": " << JsonVector(geometry.size, VDimension) << ",\n"
        << "  \"spacing\": " << JsonVector(geometry.spacing, VDimension) << ",\n"
        << "  \"origin\": " << JsonVector(geometry.origin, VDimension) << ",\n"
-       << "  \"direction\": " << direction << ",\n"
-       << "  \"seeds\": " << seeds << ",\n"
+       << "  \"direction\": " << JsonDirection(geometry) << ",\n"
+       << "  \"seeds\": " << points << ",\n"
        << "  \"seed_depths\": " << depths << ",\n"
-       << "  \"seed_radius\": " << JsonNumber(seedRadius) << ",\n"
-       << "  \"intensity\": {\"inside\": " << JsonNumber(settings.insideValue)
-       << ", \"outside\": " << JsonNumber(settings.outsideValue) << ", \"mean\": " << JsonNumber(mean)
-       << ", \"stddev\": " << JsonNumber(stddev) << ", \"k\": " << JsonNumber(settings.k)
-       << ", \"lower\": " << JsonNumber(mean - settings.k * stddev)
-       << ", \"upper\": " << JsonNumber(mean + settings.k * stddev) << "},\n"
+       << "  \"seed_radius\": " << JsonNumber(seeds.radius) << ",\n"
+       << "  \"intensity\": " << JsonIntensity(settings) << ",\n"
        << "  \"noise_stddev\": " << JsonNumber(settings.noise) << ",\n"
        << "  \"blur_sigma\": " << JsonNumber(settings.blur) << ",\n"
        << "  \"random_seed\": " << randomSeed << ",\n"
        << "  \"components\": " << description.components << ",\n"
        << "  \"holes\": " << description.holes << ",\n"
-       << "  \"mask_components\": " << deepest.size() << ",\n"
-       << "  \"truth_voxels\": " << truthVoxels << ",\n"
+       << "  \"mask_components\": " << seeds.deepest.size() << ",\n"
+       << "  \"truth_voxels\": " << seeds.truthVoxels << ",\n"
        << "  \"exact_measure\": " << JsonNumber(description.shape->ExactMeasure()) << "\n"
        << "}\n";
   if (!json)
   {
-    throw std::runtime_error("cannot write " + base + ".json");
+    throw std::runtime_error("cannot write " + fileName);
   }
-  if (deepest.size() != description.components)
+}
+
+/** CASE.nii.gz, CASE_truth.nii.gz and CASE.json in the output directory. */
+template <unsigned int VDimension>
+void
+WriteCase(const Settings &                                                            settings,
+          const std::string &                                                         caseName,
+          const typename itk::PhantomShapeCatalogue<VDimension>::PhantomDescription & description,
+          const Geometry<VDimension> &                                                geometry,
+          unsigned int                                                                randomSeed)
+{
+  const auto        source = GeneratePhantom<VDimension>(settings, description, geometry, randomSeed);
+  const std::string base = settings.outputDirectory + "/" + caseName;
+  WriteCompressed(source->GetOutput(), base + ".nii.gz");
+  WriteCompressed(source->GetMask(), base + "_truth.nii.gz");
+  const CaseSeeds<VDimension> seeds = PlaceSeeds<VDimension>(source->GetMask(), *description.shape, geometry);
+  WriteSidecar<VDimension>(settings, caseName, description, geometry, randomSeed, seeds);
+  if (seeds.deepest.size() != description.components)
   {
-    std::cerr << "TSurfacesPhantoms: warning: " << caseName << ": the mask has " << deepest.size()
+    std::cerr << "TSurfacesPhantoms: warning: " << caseName << ": the mask has " << seeds.deepest.size()
               << " components, the shape " << description.components << std::endl;
   }
 }
