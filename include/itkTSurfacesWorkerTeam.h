@@ -138,7 +138,9 @@ private:
     std::uint32_t blocks{ 0 };
   };
 
-  static constexpr unsigned int  MaximumThreads = 255;
+  static constexpr unsigned int MaximumThreads = 255;
+  /** The claim word holds a block index in 12 bits. */
+  static constexpr std::uint32_t MaximumBlocks = 0xfff;
   static constexpr std::uint32_t BlocksPerThread = 4;
   static constexpr std::uint32_t AlongsideBlocksPerThread = 32;
 

@@ -29,18 +29,21 @@ template <unsigned int VDimension>
 bool
 TopologyAdaptiveModelBoundary<VDimension>::Allocate(const GridType & grid)
 {
-  m_Grid = grid;
+  // Allocated before anything changes, so that a failure leaves the state as it was.
+  std::vector<ModelIdentifier> labels;
+  std::vector<std::uint8_t>    frozen;
   try
   {
-    m_VertexLabel.assign(grid.GetTotalNumberOfVertices(), 0);
-    m_VertexFrozen.assign(grid.GetTotalNumberOfVertices(), 0);
+    labels.assign(grid.GetTotalNumberOfVertices(), 0);
+    frozen.assign(grid.GetTotalNumberOfVertices(), 0);
   }
   catch (const std::bad_alloc &)
   {
-    m_VertexLabel.clear();
-    m_VertexFrozen.clear();
     return false;
   }
+  m_Grid = grid;
+  m_VertexLabel = std::move(labels);
+  m_VertexFrozen = std::move(frozen);
   m_NumberOfBurnedVertices = 0;
   m_Nodes.clear();
   m_FreeNodes.clear();

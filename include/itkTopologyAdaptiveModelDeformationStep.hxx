@@ -36,24 +36,22 @@ TopologyAdaptiveModelDeformationStep<VDimension>::Run(const VelocityFunctionType
   -> DeformationStatistics
 {
   DeformationStatistics statistics;
+  // Whatever throws (the velocity function, a full node, memory), the front's marks are cleared on the way out.
+  struct FrontRelease
+  {
+    TopologyAdaptiveModelDeformationStep & step;
+    ~FrontRelease() { step.ReleaseFront(); }
+  } release{ *this };
   GatherActiveFront();
   statistics.movingNodes = m_Front.NumberOfMovingNodes;
   statistics.sweptElements = m_SweptElements.size();
   m_Clamped.assign(m_Front.NumberOfMovingNodes, 0);
-  try
+  for (unsigned int step = 0; step < settings.numberOfTimeSteps && m_Front.NumberOfMovingNodes > 0; ++step)
   {
-    for (unsigned int step = 0; step < settings.numberOfTimeSteps && m_Front.NumberOfMovingNodes > 0; ++step)
-    {
-      ComputeFrontNormals();
-      m_Velocities.assign(m_Front.NumberOfMovingNodes, VectorType(0.0));
-      velocity(m_Front, m_Velocities);
-      AdvanceFront(m_Velocities, settings.timeStep);
-    }
-  }
-  catch (...)
-  {
-    ReleaseFront();
-    throw;
+    ComputeFrontNormals();
+    m_Velocities.assign(m_Front.NumberOfMovingNodes, VectorType(0.0));
+    velocity(m_Front, m_Velocities);
+    AdvanceFront(m_Velocities, settings.timeStep);
   }
   statistics.clampedNodes = static_cast<std::size_t>(std::count(m_Clamped.begin(), m_Clamped.end(), 1));
   CommitMovedPositions();
@@ -71,7 +69,6 @@ TopologyAdaptiveModelDeformationStep<VDimension>::Run(const VelocityFunctionType
     [this, &burns, &rebuild] { rebuild = m_Boundary.RebuildAroundBurnedVertices(burns); });
   statistics.rebuiltSimplices = rebuild.rebuiltSimplices.size();
   statistics.fallbackNodes = ReattachNodesToEdges(rebuild.newNodes);
-  ReleaseFront();
   statistics.activeElements = CountActiveElements();
   return statistics;
 }

@@ -152,7 +152,8 @@ WorkerTeam::BeginPass(BlockFunction runBlock,
     m_RunMutex.unlock();
     return false;
   }
-  const auto blocks = static_cast<std::uint32_t>(std::min<std::size_t>(count, blocksPerThread * threads));
+  const auto blocks = static_cast<std::uint32_t>(
+    std::min<std::size_t>({ count, std::size_t{ blocksPerThread } * threads, std::size_t{ MaximumBlocks } }));
   Publish(Pass{ runBlock, visit, count, blocks }, threads - 1);
   t_InsideTeam = true;
   return true;

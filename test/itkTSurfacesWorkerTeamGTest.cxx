@@ -56,6 +56,25 @@ TEST(TSurfacesWorkerTeam, VisitsEveryIndexOnce)
   }
 }
 
+// As many threads as the tool accepts, with and without work alongside (whose blocks are finer): the pass's
+// blocks still fit the claim word, and every index runs once.
+TEST(TSurfacesWorkerTeam, PassesOnTheMostThreadsComplete)
+{
+  for (const unsigned int threads : { 128u, 200u, 1024u })
+  {
+    std::vector<std::atomic<int>> visits(100000);
+    auto                          visit = [&visits](std::size_t i) { visits[i].fetch_add(1); };
+    bool                          alongsideRan = false;
+    WorkerTeam::Get().RunAlongside(visits.size(), threads, visit, [&alongsideRan] { alongsideRan = true; });
+    WorkerTeam::Get().Run(visits.size(), threads, visit);
+    EXPECT_TRUE(alongsideRan);
+    for (std::size_t i = 0; i < visits.size(); ++i)
+    {
+      ASSERT_EQ(visits[i].load(), 2) << "index " << i << " on " << threads << " threads";
+    }
+  }
+}
+
 // Many short passes in a row, as a deformation step makes them: none is lost or run twice.
 TEST(TSurfacesWorkerTeam, ManyShortPassesEachComplete)
 {
