@@ -148,6 +148,13 @@ public:
   itkSetMacro(FreezingTemperature, unsigned int);
   itkGetConstMacro(FreezingTemperature, unsigned int);
 
+  /** A boundary simplex ages only in the deformation steps where none of its nodes moved farther than this,
+   * in cells, from where the step began to where it ends on its grid edge: a front that still advances never
+   * freezes, whatever the freezing temperature. 0 ages every simplex not rebuilt in the step (the thesis's
+   * rule, 4.3.4). Default 0. */
+  itkSetClampMacro(FreezingMotion, double, 0.0, 1.0);
+  itkGetConstMacro(FreezingMotion, double);
+
   /** Topology-preserving deformation (thesis 5.2.3, 6.3.1): a vertex is burned only when it is a simple
    * point of its model's burned set (TopologyAdaptiveModelSimplePoints), so models meet themselves and each
    * other without merging, splitting or closing holes. Default off. */
@@ -315,6 +322,7 @@ private:
   DeformationStepType m_Step{ m_Boundary };
   const QueriesType   m_Queries{ m_Boundary };
   unsigned int        m_FreezingTemperature{ 0 };
+  double              m_FreezingMotion{ 0.0 };
   bool                m_PreserveTopology{ false };
   std::size_t         m_DeformationStepsDone{ 0 };
 };

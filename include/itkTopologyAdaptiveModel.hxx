@@ -345,6 +345,7 @@ TopologyAdaptiveModel<VDimension>::Deform(const VelocityFunctionType & velocity,
   settings.timeStep = timeStep;
   settings.numberOfTimeSteps = numberOfTimeSteps;
   settings.freezingTemperature = m_FreezingTemperature;
+  settings.freezingMotion = m_FreezingMotion;
   settings.preserveTopology = m_PreserveTopology;
   const DeformationStatistics statistics = m_Step.Run(velocity, settings);
   ++m_DeformationStepsDone;
@@ -363,6 +364,7 @@ TopologyAdaptiveModel<VDimension>::PrintSelf(std::ostream & os, Indent indent) c
      << "PropagationMode: " << (m_Boundary.GetPropagationMode() == PropagationMode::Expand ? "Expand" : "Shrink")
      << std::endl;
   os << indent << "FreezingTemperature: " << m_FreezingTemperature << std::endl;
+  os << indent << "FreezingMotion: " << m_FreezingMotion << std::endl;
   os << indent << "EdgeMargin: " << m_Boundary.GetEdgeMargin() << std::endl;
   os << indent << "PreserveTopology: " << (m_PreserveTopology ? "On" : "Off") << std::endl;
   os << indent << "NumberOfBurnedVertices: " << m_Boundary.GetNumberOfBurnedVertices() << std::endl;

@@ -192,6 +192,8 @@ public:
     std::uint32_t age{ 0 };
     /** Position in the active list, or NotInFront once frozen. */
     std::uint32_t activeSlot{ NotInFront };
+    /** The deformation step in which the record was last built (BeginDeformationStep() counts them). */
+    std::uint32_t builtInStep{ 0 };
   };
 
   /** What a rebuild made: the nodes it created and the simplices it visited. */
@@ -406,10 +408,17 @@ public:
   /** Builds the elements of a simplex that no record holds yet, when it is a boundary simplex. */
   void
   BuildNewSimplex(const GridIndexType & corner, unsigned int permutation, std::vector<NodeIdentifier> & newNodes);
-  /** Temperature (thesis 4.3.4): every active simplex ages by one step, and those that reach
-   * `freezingTemperature` (0: never) leave the active list. */
+  /** Starts a deformation step: the records built from now on are this step's. */
   void
-  AgeActiveSimplices(unsigned int freezingTemperature);
+  BeginDeformationStep()
+  {
+    ++m_DeformationStep;
+  }
+  /** Temperature (thesis 4.3.4): every active simplex not built in this step ages by one step unless
+   * `isMoving(record)`, and those that reach `freezingTemperature` (0: never) leave the active list. */
+  template <typename TIsMoving>
+  void
+  AgeActiveSimplices(unsigned int freezingTemperature, TIsMoving isMoving);
   ///@}
 
   /** \name A node on its grid edge */
@@ -486,6 +495,8 @@ private:
    * last element. */
   TSurfacesKeyTable<std::uint8_t> m_AffectedSimplices{};
   std::vector<NodeIdentifier>     m_PossiblyUnusedNodes{};
+  /** Counts the deformation steps, to tell the records built in the current one. */
+  std::uint32_t m_DeformationStep{ 0 };
 };
 
 } // end namespace itk

@@ -271,6 +271,7 @@ TopologyAdaptiveModelBoundary<VDimension>::StoreActiveRecord(SimplexKey         
   stored.elements = record.elements;
   stored.numberOfElements = record.numberOfElements;
   stored.age = 0;
+  stored.builtInStep = m_DeformationStep;
   Activate(existing);
 }
 
@@ -431,14 +432,19 @@ TopologyAdaptiveModelBoundary<VDimension>::Deactivate(RecordIdentifier identifie
 }
 
 template <unsigned int VDimension>
+template <typename TIsMoving>
 void
-TopologyAdaptiveModelBoundary<VDimension>::AgeActiveSimplices(unsigned int freezingTemperature)
+TopologyAdaptiveModelBoundary<VDimension>::AgeActiveSimplices(unsigned int freezingTemperature, TIsMoving isMoving)
 {
   // Backwards, because freezing moves the last active simplex into the freed slot.
   for (std::size_t slot = m_ActiveSimplices.size(); slot-- > 0;)
   {
     const RecordIdentifier identifier = m_ActiveSimplices[slot];
     SimplexRecord &        record = m_SimplexRecords[identifier];
+    if (record.builtInStep == m_DeformationStep || isMoving(record))
+    {
+      continue;
+    }
     ++record.age;
     if (freezingTemperature > 0 && record.age >= freezingTemperature)
     {

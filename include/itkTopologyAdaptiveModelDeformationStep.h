@@ -40,7 +40,8 @@ namespace itk
  *  -# phase 2, FindSweptVertices(): the grid vertices the elements swept forward over burn (the signed winding
  *     number of the swept region, with exact predicates), filtered by the simple-point test when topology is
  *     preserved; once burned a vertex stays burned;
- *  -# temperature: every active simplex ages by one step;
+ *  -# temperature: every active simplex not rebuilt in this step ages by one step, unless its nodes still
+ *     move (UpdateTemperatures(), after the nodes are back on their edges);
  *  -# phase 1, RecordGridEdgeCrossingsAlongside(): the moved elements' crossings with the grid edges that now
  *     cross the boundary, on the worker threads while the calling thread rebuilds the simplices around the
  *     burned vertices (the two share no written data);
@@ -124,7 +125,10 @@ public:
     unsigned int numberOfTimeSteps{ 1 };
     /** Steps a boundary simplex stays unchanged before it freezes; 0 never. */
     unsigned int freezingTemperature{ 0 };
-    bool         preserveTopology{ false };
+    /** A boundary simplex ages only in the steps where none of its nodes moved farther than this, in cells
+     * (grid units); 0 ages it in every step it is not rebuilt. */
+    double freezingMotion{ 0.0 };
+    bool   preserveTopology{ false };
   };
 
   explicit TopologyAdaptiveModelDeformationStep(BoundaryType & boundary) : m_Boundary(boundary) {}
@@ -240,6 +244,13 @@ private:
   /** Places one node at its recorded crossing (nearest the unburned end), or keeps it where it is. */
   bool
   ReattachNode(Node & node, bool isNew) const;
+  /** Temperature: the active simplices not rebuilt in this step age, unless their nodes still move. */
+  void
+  UpdateTemperatures(const Settings & settings);
+  /** How far a front node moved along its edge towards the unburned end in this step, as a fraction of the
+   * edge (negative: back towards the burned end). */
+  double
+  AdvanceAlongEdge(const Node & node) const;
   /** Clears the front indices of the front's nodes and elements. */
   void
   ReleaseFront();

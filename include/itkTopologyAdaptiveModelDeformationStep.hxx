@@ -42,6 +42,7 @@ TopologyAdaptiveModelDeformationStep<VDimension>::Run(const VelocityFunctionType
     TopologyAdaptiveModelDeformationStep & step;
     ~FrontRelease() { step.ReleaseFront(); }
   } release{ *this };
+  m_Boundary.BeginDeformationStep();
   GatherActiveFront();
   statistics.movingNodes = m_Front.NumberOfMovingNodes;
   statistics.sweptElements = m_SweptElements.size();
@@ -61,7 +62,6 @@ TopologyAdaptiveModelDeformationStep<VDimension>::Run(const VelocityFunctionType
     burns = TopologyAdaptiveModelSimplePoints<VDimension>::KeepSimplePoints(m_Boundary, burns);
   }
   statistics.newlyBurnedVertices = burns.size();
-  m_Boundary.AgeActiveSimplices(settings.freezingTemperature);
   // Phase 1 after the labels change: it then records crossings only on the edges that will carry a node.
   m_Boundary.Burn(burns);
   typename BoundaryType::RebuildResult rebuild;
@@ -69,6 +69,7 @@ TopologyAdaptiveModelDeformationStep<VDimension>::Run(const VelocityFunctionType
     [this, &burns, &rebuild] { rebuild = m_Boundary.RebuildAroundBurnedVertices(burns); });
   statistics.rebuiltSimplices = rebuild.rebuiltSimplices.size();
   statistics.fallbackNodes = ReattachNodesToEdges(rebuild.newNodes);
+  UpdateTemperatures(settings);
   statistics.activeElements = CountActiveElements();
   return statistics;
 }
@@ -667,6 +668,45 @@ TopologyAdaptiveModelDeformationStep<VDimension>::ReattachNode(Node & node, bool
   // No crossing on its edge: the node moved back into the model or along it; keep its projection.
   m_Boundary.PlaceNodeOnEdge(node, m_Boundary.ParameterAlongEdge(node));
   return true;
+}
+
+template <unsigned int VDimension>
+double
+TopologyAdaptiveModelDeformationStep<VDimension>::AdvanceAlongEdge(const Node & node) const
+{
+  Node start = node;
+  start.position = m_FrontStartGridPositions[node.frontIndex];
+  return m_Boundary.ParameterAlongEdge(node) - m_Boundary.ParameterAlongEdge(start);
+}
+
+template <unsigned int VDimension>
+void
+TopologyAdaptiveModelDeformationStep<VDimension>::UpdateTemperatures(const Settings & settings)
+{
+  // Measured on the nodes where they ended the step, on their edges, towards the unburned end: a node held
+  // back (by another model, the border or a frozen vertex) counts as still, however hard it is pushed, and a
+  // node that moves back and forth ages in the steps it moves back, so that jitter in noise still freezes.
+  const auto & nodes = m_Boundary.GetNodes();
+  const auto & elements = m_Boundary.GetElements();
+  auto         moved = [&](const typename BoundaryType::SimplexRecord & record) {
+    if (!(settings.freezingMotion > 0.0))
+    {
+      return false;
+    }
+    for (unsigned int e = 0; e < record.numberOfElements; ++e)
+    {
+      for (const NodeIdentifier id : elements[record.elements[e]].nodes)
+      {
+        const Node & node = nodes[id];
+        if (node.frontIndex != NotInFront && AdvanceAlongEdge(node) > settings.freezingMotion)
+        {
+          return true;
+        }
+      }
+    }
+    return false;
+  };
+  m_Boundary.AgeActiveSimplices(settings.freezingTemperature, moved);
 }
 
 template <unsigned int VDimension>
