@@ -168,6 +168,15 @@ public:
    * default 1. */
   itkSetMacro(RefinedFreezingTemperature, unsigned int);
   itkGetConstMacro(RefinedFreezingTemperature, unsigned int);
+  /** A boundary element ages towards its freezing temperature only in the deformation steps where none of its
+   * nodes advanced farther than this along its grid edge, as a fraction of the edge, from where the step began
+   * to where it ends: a front that still advances (up a thin tube, into a protrusion, on a finer grid than the
+   * one it stopped on) does not freeze, while one that jitters in noise or is held back still does. It applies
+   * on the finer grids and on the finest grid when a run starts there; a coarser grid a run starts on keeps
+   * the thesis's rule (4.3.4), so that a front creeping through noise freezes there. 0 everywhere gives the
+   * thesis's rule. Range [0, 1]; default 0.15. */
+  itkSetMacro(FreezingMotion, double);
+  itkGetConstMacro(FreezingMotion, double);
   /** F: deformation steps after which an unchanged boundary element freezes (thesis 4.3.4); 0 never freezes.
    * The front crosses a cell in about one step, so a few unchanged steps show that it has stopped.
    * Range [0, 1e6]; default 3. */
@@ -311,6 +320,7 @@ private:
   double       m_CellSize{ Parameters::Default(ParameterId::CellSize) };
   unsigned int m_NumberOfResolutionLevels{ Parameters::DefaultWholeNumber(ParameterId::NumberOfResolutionLevels) };
   unsigned int m_RefinedFreezingTemperature{ Parameters::DefaultWholeNumber(ParameterId::RefinedFreezingTemperature) };
+  double       m_FreezingMotion{ Parameters::Default(ParameterId::FreezingMotion) };
   unsigned int m_FreezingTemperature{ Parameters::DefaultWholeNumber(ParameterId::FreezingTemperature) };
   unsigned int m_MaximumDeformations{ Parameters::DefaultWholeNumber(ParameterId::MaximumDeformations) };
   PropagationMode m_PropagationMode{ PropagationMode::Expand };

@@ -143,6 +143,7 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::VerifyParameters() const
     { Id::NumberOfResolutionLevels, m_NumberOfResolutionLevels },
     { Id::FreezingTemperature, m_FreezingTemperature },
     { Id::RefinedFreezingTemperature, m_RefinedFreezingTemperature },
+    { Id::FreezingMotion, m_FreezingMotion },
     { Id::MaximumDeformations, m_MaximumDeformations },
   };
   for (const auto & [id, value] : values)
@@ -193,6 +194,10 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::CreateModel(unsigned int le
   model->SetGrid(grid);
   model->SetPropagationMode(m_PropagationMode);
   model->SetFreezingTemperature(m_FreezingTemperature);
+  // A coarse grid the run starts on ages its elements by the thesis's rule, so that a front creeping through
+  // noise still freezes there (the T1 volume's cell-8 grid ran to the step limit otherwise); the finer grids,
+  // and the finest when the run starts on it, do not freeze a front that still advances (Refine sets it).
+  model->SetFreezingMotion(level == 0 ? m_FreezingMotion : 0.0);
   model->SetPreserveTopology(m_PreserveTopology);
   return model;
 }
@@ -265,11 +270,14 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SeedsFitGrid(const ModelTyp
     {
       continue;
     }
-    // A seed ball between the vertices of a coarse grid reaches on to just past the nearest one when every
-    // vertex it then holds grows (F > 0 there): the coarse grid then serves any seed point, not only those
-    // within the seed radius of one of its vertices.
+    // A seed ball between the vertices of a coarse grid reaches on to just past the nearest one when the
+    // structure around it is at least two cells wide: every vertex within a cell beyond that reach grows
+    // (F > 0 there). The coarse grid then serves any seed point in a wide structure, not only those within the
+    // seed radius of one of its vertices; in a structure thinner than that, a model of one coarse vertex could
+    // not grow, and the seed starts on a finer grid.
     const double reach = distance + 1e-3 * cell;
-    const auto   extent = static_cast<std::int64_t>(std::ceil(reach / cell));
+    const double room = reach + cell;
+    const auto   extent = static_cast<std::int64_t>(std::ceil(room / cell));
     for (unsigned int axis = 0; axis < ImageDimension; ++axis)
     {
       lower[axis] = nearest[axis] - extent;
@@ -278,7 +286,7 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SeedsFitGrid(const ModelTyp
     bool accepted = true;
     SimplicialGridDetail::ForEachIndexInBox<ImageDimension>(lower, upper, [&](const auto & vertex) {
       const PointType point = grid.GridToPhysical(GridType::ToGridPoint(vertex));
-      accepted = accepted && (!(point.EuclideanDistanceTo(seed) < reach) || grows(vertex));
+      accepted = accepted && (!(point.EuclideanDistanceTo(seed) < room) || grows(vertex));
     });
     if (!accepted)
     {
@@ -327,6 +335,7 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::Refine(const ModelType & co
   typename ModelType::Pointer
 {
   auto fine = CreateModel(fineLevel);
+  fine->SetFreezingMotion(m_FreezingMotion);
   if (m_FreezingTemperature > 0)
   {
     fine->SetFreezingTemperature(std::min(m_FreezingTemperature, m_RefinedFreezingTemperature));
@@ -623,6 +632,7 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::PrintSelf(std::ostream & os
   os << indent << "CellSize: " << m_CellSize << std::endl;
   os << indent << "NumberOfResolutionLevels (L): " << m_NumberOfResolutionLevels << std::endl;
   os << indent << "RefinedFreezingTemperature: " << m_RefinedFreezingTemperature << std::endl;
+  os << indent << "FreezingMotion: " << m_FreezingMotion << std::endl;
   os << indent << "FreezingTemperature (F): " << m_FreezingTemperature << std::endl;
   os << indent << "MaximumDeformations (M): " << m_MaximumDeformations << std::endl;
   os << indent << "PropagationMode: " << (m_PropagationMode == PropagationMode::Expand ? "Expand" : "Shrink")

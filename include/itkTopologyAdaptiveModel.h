@@ -49,8 +49,9 @@ namespace itk
  *     calling thread rebuilds the simplices around newly burned vertices (the two share no written data);
  *  -# every moved or new node is put back on its grid edge at the phase 1 intersection nearest the edge's
  *     unburned end;
- *  -# temperature: a simplex that stays a boundary simplex for FreezingTemperature steps freezes and its
- *     nodes stop moving; the model is at equilibrium when no simplex is active.
+ *  -# temperature: a simplex that stays a boundary simplex for FreezingTemperature steps in which none of its
+ *     nodes advances more than FreezingMotion freezes, and its nodes stop moving; the model is at equilibrium
+ *     when no simplex is active.
  * Merging, splitting and self-collision follow from the burned set alone. Grid vertices on the border of
  * the grid are never burned, so every model stays closed inside the domain.
  *

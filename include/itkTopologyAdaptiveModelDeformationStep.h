@@ -40,13 +40,13 @@ namespace itk
  *  -# phase 2, FindSweptVertices(): the grid vertices the elements swept forward over burn (the signed winding
  *     number of the swept region, with exact predicates), filtered by the simple-point test when topology is
  *     preserved; once burned a vertex stays burned;
- *  -# temperature: every active simplex not rebuilt in this step ages by one step, unless its nodes still
- *     move (UpdateTemperatures(), after the nodes are back on their edges);
  *  -# phase 1, RecordGridEdgeCrossingsAlongside(): the moved elements' crossings with the grid edges that now
  *     cross the boundary, on the worker threads while the calling thread rebuilds the simplices around the
  *     burned vertices (the two share no written data);
  *  -# ReattachNodesToEdges(): every moved or new node goes back on its grid edge at the crossing nearest the
- *     edge's unburned end.
+ *     edge's unburned end;
+ *  -# UpdateTemperatures(): every active simplex not rebuilt in this step ages by one step, unless one of its
+ *     nodes still advances along its edge (Settings::freezingMotion); at the freezing temperature it freezes.
  * The passes over nodes and elements run on the worker team; each item writes only its own results and lists
  * are merged in a fixed order, so the result does not depend on the number of threads.
  *

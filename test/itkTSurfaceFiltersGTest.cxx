@@ -24,6 +24,7 @@
 #include "itkCommand.h"
 #include "itkImageRegionConstIterator.h"
 #include "itkPhantomImageSource.h"
+#include "itkPhantomThinStructureFamily.h"
 #include "itkPhantomShapeCatalogue.h"
 #include "itkTSurfaceEdgePotentialImageFilter.h"
 #include "itkTSurfaceImageToMeshFilter.h"
@@ -456,8 +457,9 @@ TEST(TSurfaceImageToMeshFilter, CoarseToFineGridsGiveTheSingleGridSegmentation)
   }
   // A seed ball of radius 0.6 centred 0.4 pixel up and right of a pixel with odd indices holds that pixel's vertex
   // and no vertex of the grids of cell 2 or 4 (even indices). On a coarse grid it reaches on to the nearest vertex
-  // when that vertex grows (F > 0), so a seed deep inside starts on the coarsest grid and one whose nearest coarse
-  // vertices are rejected starts on the finest grid.
+  // when the structure is two cells wide there (every vertex within a cell beyond that one grows, F > 0), so a
+  // seed deep inside starts on the coarsest grid and one whose nearest coarse vertices are rejected starts on the
+  // finest grid.
   const auto phantom = MakePhantom<2>("Blobs", 200, noise);
   const auto pipeline = MakePipeline<2>(phantom, noise);
   pipeline.speed->Update();
@@ -473,6 +475,7 @@ TEST(TSurfaceImageToMeshFilter, CoarseToFineGridsGiveTheSingleGridSegmentation)
     return index;
   };
   const auto                   deepInside = ErodedSeed<2>(phantom.truth, 3);
+  const auto                   twoCoarseCellsInside = ErodedSeed<2>(phantom.truth, 12);
   std::optional<itk::Index<2>> inside, nearEdge;
   for (itk::ImageRegionConstIteratorWithIndex<MaskImage<2>> it(deepInside, deepInside->GetBufferedRegion());
        !it.IsAtEnd();
@@ -483,7 +486,7 @@ TEST(TSurfaceImageToMeshFilter, CoarseToFineGridsGiveTheSingleGridSegmentation)
     {
       continue;
     }
-    if (!inside && it.Get() != 0)
+    if (!inside && twoCoarseCellsInside->GetPixel(index) != 0)
     {
       inside = index;
     }
@@ -710,4 +713,60 @@ TEST(TSurfaceImageToMeshFilter, ReportsAVanishingModelAndBadParameters)
   evolution->SetInflationWeight(1.0);
   evolution->SetStepsPerDeformation(0);
   EXPECT_THROW(evolution->Update(), itk::ExceptionObject);
+}
+
+TEST(TSurfaceImageToMeshFilter, ThinStructuresAreFollowedFromASeedAtTheirEnd)
+{
+  // Two cases of the thin-structure family (test support): a comb of 5.7-6.4-voxel teeth and a curved tube 4.2
+  // voxels wide, both on anisotropic grids, blurred by a voxel and noisy, seeded near one end. On the finer grids
+  // the front advances less than a vertex in some steps: a temperature that counts those steps froze it after a
+  // few percent of the structure (thesis Figs 5.1-5.3 show a model following such a tube from one seed).
+  using Family = itk::PhantomThinStructureFamily<2>;
+  using EvolutionType = itk::TSurfaceImageToMeshFilter<FloatImage<2>>;
+  constexpr double noise = 20.0;
+  for (const std::uint64_t seed : { 6u, 20u })
+  {
+    const Family::CaseDescription description = Family::Generate(seed);
+    const auto &                  geometry = description.geometry;
+    auto                          source = itk::PhantomImageSource<FloatImage<2>>::New();
+    const double                  smallestSpacing = std::min(geometry.spacing[0], geometry.spacing[1]);
+    source->SetShape(description.shape);
+    source->SetSize(geometry.size);
+    source->SetSpacing(geometry.spacing);
+    source->SetOrigin(geometry.origin);
+    source->SetDirection(geometry.direction);
+    source->SetBlurSigma(smallestSpacing);
+    source->SetNoiseStandardDeviation(noise);
+    source->SetRandomSeed(description.noiseSeed);
+    source->Update();
+    auto dice = [&](double freezingMotion) {
+      // As the tool connects the filters: both smoothings at the smallest spacing.
+      auto edge = itk::TSurfaceEdgePotentialImageFilter<FloatImage<2>>::New();
+      edge->SetInput(source->GetOutput());
+      edge->SetSigma(smallestSpacing);
+      auto speed = itk::TSurfaceInflationSpeedImageFilter<FloatImage<2>>::New();
+      speed->SetInput(edge->GetSmoothed());
+      speed->SetSmoothingSigma(0.0);
+      speed->SetMean(200.0);
+      speed->SetStandardDeviation(noise);
+      speed->SetK(2.5);
+      auto evolution = EvolutionType::New();
+      evolution->SetInput(speed->GetOutput());
+      evolution->SetEdgeForceImage(edge->GetOutput());
+      evolution->SetEdgePotentialImage(edge->GetPotential());
+      evolution->SetSeedPoints({ description.seedPoint });
+      evolution->SetSeedRadius(description.seedRadius);
+      evolution->SetFreezingMotion(freezingMotion);
+      evolution->Update();
+      EXPECT_TRUE(evolution->GetConverged());
+      return Dice<2>(evolution->GetLabelImage(), source->GetMask());
+    };
+    const double followed = dice(itk::TSurfaceParameters::Default(itk::TSurfaceParameters::Id::FreezingMotion));
+    const double everyStep = dice(0.0);
+    std::cout << "[ figure ] 2D " << description.name << " (" << description.smallestWidthInVoxels << "-"
+              << description.largestWidthInVoxels << " voxels wide) from one end: Dice " << followed
+              << " (aging in every step not rebuilt: " << everyStep << ")" << std::endl;
+    EXPECT_GT(followed, 0.9) << description.name;
+    EXPECT_GT(followed, everyStep + 0.3) << description.name;
+  }
 }

@@ -77,6 +77,32 @@ TEST(TopologyAdaptiveModel2D, CircleUnderUnitNormalSpeedKeepsRadiusR0PlusT)
   EXPECT_LT(fine, 0.15);
 }
 
+TEST(TopologyAdaptiveModel2D, AFrontThatStillAdvancesDoesNotFreeze)
+{
+  // A disk growing 0.3 cell per deformation step: its boundary simplices often stay unchanged for a step (no
+  // vertex burned near them). Freezing after one such step stops most of the front; with FreezingMotion the
+  // simplices age only when their nodes stop advancing along their edges, and the disk grows at its speed.
+  auto grow = [](double freezingMotion) {
+    auto model = Model2::New();
+    model->SetGrid(MakeGrid<2>(65));
+    model->SetFreezingTemperature(1);
+    model->SetFreezingMotion(freezingMotion);
+    model->SeedFromSpheres({ MakePoint(32.0, 32.0) }, { 6.0 });
+    for (int step = 0; step < 40 && !model->IsAtEquilibrium(); ++step)
+    {
+      model->Deform(NormalSpeed<2>(1.0), 0.1, 3);
+      EXPECT_TRUE(InvariantsHold(*model));
+    }
+    return EquivalentRadius(*model);
+  };
+  const double advancing = grow(0.15);
+  const double everyStep = grow(0.0);
+  std::cout << "[ figure ] disk at 0.3 cell per step, freezing temperature 1, after 40 steps: radius " << advancing
+            << " (aging in every unchanged step: " << everyStep << "; free growth gives 18)" << std::endl;
+  EXPECT_NEAR(advancing, 18.0, 0.3);
+  EXPECT_LT(everyStep, 16.0);
+}
+
 TEST(TopologyAdaptiveModel2D, ShrinkingCircleThroughGridVerticesKeepsRadiusR0MinusT)
 {
   // Centred on a vertex with r = 20, the circle passes exactly through grid vertices (20^2 = 12^2 + 16^2).

@@ -68,6 +68,7 @@ struct Options
   unsigned int          freeze{ Parameters::DefaultWholeNumber(ParameterId::FreezingTemperature) };
   unsigned int          levels{ Parameters::DefaultWholeNumber(ParameterId::NumberOfResolutionLevels) };
   unsigned int          refinedFreeze{ Parameters::DefaultWholeNumber(ParameterId::RefinedFreezingTemperature) };
+  double                freezeMotion{ Parameters::Default(ParameterId::FreezingMotion) };
   std::string           topology{ Parameters::DefaultSwitch(ParameterId::PreserveTopology) ? "preserve" : "free" };
   unsigned int          threads{ 0 };
   bool                  quiet{ false };
@@ -91,6 +92,7 @@ ForEachTableOption(TOptions & options, TVisit visit)
   visit(ParameterId::NumberOfResolutionLevels, options.levels);
   visit(ParameterId::FreezingTemperature, options.freeze);
   visit(ParameterId::RefinedFreezingTemperature, options.refinedFreeze);
+  visit(ParameterId::FreezingMotion, options.freezeMotion);
   visit(ParameterId::MaximumDeformations, options.maxDeformations);
   visit(ParameterId::Sigma, options.edgeSigma);
   visit(ParameterId::Mean, options.mean);
@@ -118,6 +120,8 @@ UsageText()
          "  run:        --max-deformations M (" + defaultOf(ParameterId::MaximumDeformations) + ") --freeze F (" +
          defaultOf(ParameterId::FreezingTemperature) + ") --refined-freeze F (" +
          defaultOf(ParameterId::RefinedFreezingTemperature) + ", on the finer levels)\n" +
+         "              --freeze-motion D (" + defaultOf(ParameterId::FreezingMotion) +
+         ": an element that advances more than D of its edge in a step does not age)\n" +
          "              --topology free|preserve --threads T --quiet\n" +
          "  MESH by extension: .vtk .obj .off .stl .vtp (2D contours: .vtk .vtp)\n" +
          "       tsurfaces parameters [--markdown | --list]   every parameter's default, range and meaning\n";

@@ -311,6 +311,7 @@ private:
     m_Evolution->SetFreezingTemperature(m_Options.freeze);
     m_Evolution->SetNumberOfResolutionLevels(m_Options.levels);
     m_Evolution->SetRefinedFreezingTemperature(m_Options.refinedFreeze);
+    m_Evolution->SetFreezingMotion(m_Options.freezeMotion);
     m_Evolution->SetMaximumDeformations(m_Options.maxDeformations);
     m_Evolution->SetPreserveTopology(m_Options.topology == "preserve");
   }
@@ -426,7 +427,8 @@ private:
          << ", \"edge_sigma\": " << JsonNumber(m_EdgeSigma) << ", \"intensity_sigma\": " << JsonNumber(m_IntensitySigma)
          << ", \"seed_radius\": " << JsonNumber(m_SeedRadius) << ", \"max_deformations\": " << m_Options.maxDeformations
          << ", \"freeze\": " << m_Options.freeze << ", \"levels\": " << m_Options.levels
-         << ", \"refined_freeze\": " << m_Options.refinedFreeze << ", \"topology\": \"" << m_Options.topology
+         << ", \"refined_freeze\": " << m_Options.refinedFreeze
+         << ", \"freeze_motion\": " << JsonNumber(m_Options.freezeMotion) << ", \"topology\": \"" << m_Options.topology
          << "\", \"shrink\": " << (m_Options.shrink ? "true" : "false") << ", \"seeds\": " << m_Seeds.size() << " }\n";
     json << "}\n";
     return json.str();
