@@ -266,16 +266,17 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SeedsFitGrid(const ModelTyp
       return false;
     }
     const double distance = grid.GridToPhysical(GridType::ToGridPoint(nearest)).EuclideanDistanceTo(seed);
-    if (distance < radius)
+    // A seed ball of a cell or more holds a model that can grow on this grid. A smaller one (or one between the
+    // vertices, which then reaches on to just past the nearest one) serves this grid only when the structure
+    // around it is at least two cells wide: every vertex within a cell beyond the ball grows (F > 0 there).
+    // In a thinner structure a model of one or two coarse vertices did not grow, nor did its copies on the
+    // finer grids, and the seed starts on a finer grid.
+    const bool holdsVertex = distance < radius;
+    if (holdsVertex && radius >= cell)
     {
       continue;
     }
-    // A seed ball between the vertices of a coarse grid reaches on to just past the nearest one when the
-    // structure around it is at least two cells wide: every vertex within a cell beyond that reach grows
-    // (F > 0 there). The coarse grid then serves any seed point in a wide structure, not only those within the
-    // seed radius of one of its vertices; in a structure thinner than that, a model of one coarse vertex could
-    // not grow, and the seed starts on a finer grid.
-    const double reach = distance + 1e-3 * cell;
+    const double reach = holdsVertex ? radius : distance + 1e-3 * cell;
     const double room = reach + cell;
     const auto   extent = static_cast<std::int64_t>(std::ceil(room / cell));
     for (unsigned int axis = 0; axis < ImageDimension; ++axis)

@@ -718,9 +718,11 @@ TEST(TSurfaceImageToMeshFilter, ReportsAVanishingModelAndBadParameters)
 TEST(TSurfaceImageToMeshFilter, ThinStructuresAreFollowedFromASeedAtTheirEnd)
 {
   // Two cases of the thin-structure family (test support): a comb of 5.7-6.4-voxel teeth and a curved tube 4.2
-  // voxels wide, both on anisotropic grids, blurred by a voxel and noisy, seeded near one end. On the finer grids
-  // the front advances less than a vertex in some steps: a temperature that counts those steps froze it after a
-  // few percent of the structure (thesis Figs 5.1-5.3 show a model following such a tube from one seed).
+  // voxels wide, both on anisotropic grids, blurred by a voxel and noisy, seeded near one end (thesis Figs
+  // 5.1-5.3 show a model following such a tube from one seed). The defaults (three grid levels, the finer ones
+  // freezing after one step without advance) must find what the conservative configuration finds: one grid,
+  // freezing after 6 unchanged steps, p = 1.2. Before FreezingMotion and the coarse-seed rule the defaults gave
+  // 0.09 and 0.003.
   using Family = itk::PhantomThinStructureFamily<2>;
   using EvolutionType = itk::TSurfaceImageToMeshFilter<FloatImage<2>>;
   constexpr double noise = 20.0;
@@ -739,7 +741,7 @@ TEST(TSurfaceImageToMeshFilter, ThinStructuresAreFollowedFromASeedAtTheirEnd)
     source->SetNoiseStandardDeviation(noise);
     source->SetRandomSeed(description.noiseSeed);
     source->Update();
-    auto dice = [&](double freezingMotion) {
+    auto dice = [&](bool conservative) {
       // As the tool connects the filters: both smoothings at the smallest spacing.
       auto edge = itk::TSurfaceEdgePotentialImageFilter<FloatImage<2>>::New();
       edge->SetInput(source->GetOutput());
@@ -756,17 +758,22 @@ TEST(TSurfaceImageToMeshFilter, ThinStructuresAreFollowedFromASeedAtTheirEnd)
       evolution->SetEdgePotentialImage(edge->GetPotential());
       evolution->SetSeedPoints({ description.seedPoint });
       evolution->SetSeedRadius(description.seedRadius);
-      evolution->SetFreezingMotion(freezingMotion);
+      if (conservative)
+      {
+        evolution->SetNumberOfResolutionLevels(1);
+        evolution->SetFreezingTemperature(6);
+        evolution->SetEdgeWeight(1.2);
+      }
       evolution->Update();
       EXPECT_TRUE(evolution->GetConverged());
       return Dice<2>(evolution->GetLabelImage(), source->GetMask());
     };
-    const double followed = dice(itk::TSurfaceParameters::Default(itk::TSurfaceParameters::Id::FreezingMotion));
-    const double everyStep = dice(0.0);
+    const double followed = dice(false);
+    const double reference = dice(true);
     std::cout << "[ figure ] 2D " << description.name << " (" << description.smallestWidthInVoxels << "-"
               << description.largestWidthInVoxels << " voxels wide) from one end: Dice " << followed
-              << " (aging in every step not rebuilt: " << everyStep << ")" << std::endl;
+              << " (the conservative configuration: " << reference << ")" << std::endl;
     EXPECT_GT(followed, 0.9) << description.name;
-    EXPECT_GT(followed, everyStep + 0.3) << description.name;
+    EXPECT_GT(followed, reference - 0.01) << description.name;
   }
 }
