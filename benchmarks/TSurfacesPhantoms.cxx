@@ -37,6 +37,7 @@
 // stddev = the noise, k as given: thresholds mean -/+ k stddev.
 // The last line of stdout is a JSON list of the cases written.
 
+#include "TSurfacesImageFiles.h"
 #include "TSurfacesJson.h"
 #include "TSurfacesProgram.h"
 #include "itkConnectedComponentImageFilter.h"
@@ -280,16 +281,6 @@ GeneratePhantom(const Settings &                                                
   return source;
 }
 
-template <typename TImage>
-void
-WriteCompressed(const TImage * image, const std::string & fileName)
-{
-  auto writer = itk::ImageFileWriter<TImage>::New();
-  writer->SetInput(image);
-  writer->SetFileName(fileName);
-  writer->UseCompressionOn();
-  writer->Update();
-}
 
 /** The deepest voxel centre of one connected component of the exact mask. */
 template <unsigned int VDimension>

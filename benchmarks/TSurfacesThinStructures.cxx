@@ -34,6 +34,7 @@
 //
 // The same seed gives the same files byte for byte. The last line of stdout is a JSON list of the cases.
 
+#include "TSurfacesImageFiles.h"
 #include "TSurfacesJson.h"
 #include "TSurfacesProgram.h"
 #include "itkConnectedComponentImageFilter.h"
@@ -266,16 +267,6 @@ WriteSidecar(const Settings &                                                   
   }
 }
 
-template <typename TImage>
-void
-WriteCompressed(const TImage * image, const std::string & fileName)
-{
-  auto writer = itk::ImageFileWriter<TImage>::New();
-  writer->SetInput(image);
-  writer->SetFileName(fileName);
-  writer->UseCompressionOn();
-  writer->Update();
-}
 
 template <unsigned int VDimension>
 std::string

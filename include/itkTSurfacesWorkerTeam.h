@@ -53,7 +53,7 @@ struct NothingAlongside
 constexpr std::size_t MinimumVoxelsForThreads = 65536;
 
 /** Below this many nodes or elements a pass of a deformation step costs less than handing it to the worker team
- * (measured on the branching tubes: 64, 128 and 256 alike within the noise, 4096 20-30% slower). */
+ * (docs/engine.md, the worker team). */
 constexpr std::size_t MinimumItemsForThreads = 128;
 
 /** \class WorkerTeam

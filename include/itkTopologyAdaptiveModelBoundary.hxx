@@ -62,8 +62,8 @@ void
 TopologyAdaptiveModelBoundary<VDimension>::ReserveForRefinementOf(const Self & coarse)
 {
   // A surface holds about 2^(D-1) times as many simplices, nodes and elements on the grid of half the cell, a
-  // little more where it is curved (4.07 times the elements on the oblique torus): a quarter more room keeps the
-  // tables from growing, and copying, at the end of the build. Room never written costs no memory.
+  // little more where it is curved: a quarter more room keeps the tables from growing, and copying, at the end of
+  // the build. Room never written costs no memory.
   auto room = [](std::size_t coarseCount) {
     constexpr std::size_t growth = std::size_t{ 1 } << (VDimension - 1);
     return growth * coarseCount + growth * coarseCount / 4;
@@ -121,7 +121,8 @@ TopologyAdaptiveModelBoundary<VDimension>::SimplicesAroundBurnedVertices(const s
     m_Grid.SimplicesAroundVertex(m_Grid.VertexIndexOf(burn.first), around);
     affected.insert(affected.end(), around.begin(), around.end());
   }
-  // Each simplex once, in the order first met (burns are sorted, so the order is reproducible).
+  // Each simplex once, in the order first met: the burns come in a fixed order (sorted, or in the order the
+  // simple-point test accepted them), so the rebuild is the same on any number of threads.
   m_AffectedSimplices.Clear();
   affected.erase(std::remove_if(affected.begin(),
                                 affected.end(),

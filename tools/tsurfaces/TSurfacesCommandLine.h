@@ -123,7 +123,7 @@ UsageText()
          "              --freeze-motion D (" + defaultOf(ParameterId::FreezingMotion) +
          ": an element that advances more than D of its edge in a step does not age)\n" +
          "              --topology free|preserve --threads T --quiet\n" +
-         "  MESH by extension: .vtk .obj .off .stl .vtp (2D contours: .vtk .vtp)\n" +
+         "  MESH by extension: .vtk .obj .off .stl .vtp .gii (2D contours: .vtk .vtp)\n" +
          "       tsurfaces parameters [--markdown | --list]   every parameter's default, range and meaning\n";
 }
 
