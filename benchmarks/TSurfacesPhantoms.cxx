@@ -86,77 +86,60 @@ struct Settings
 
 using tsurfaces::ParseFiniteNumber;
 
+/** Applies one `--NAME VALUE` option to the settings. */
+void
+ApplyOption(Settings & settings, const std::string & word, const std::string & value)
+{
+  if (word == "--size2")
+  {
+    settings.size2 = static_cast<unsigned int>(ParseFiniteNumber(value, word));
+  }
+  else if (word == "--size3")
+  {
+    settings.size3 = static_cast<unsigned int>(ParseFiniteNumber(value, word));
+  }
+  else if (word == "--noise")
+  {
+    settings.noise = ParseFiniteNumber(value, word);
+  }
+  else if (word == "--blur")
+  {
+    settings.blur = ParseFiniteNumber(value, word);
+  }
+  else if (word == "--k")
+  {
+    settings.k = ParseFiniteNumber(value, word);
+  }
+  else if (word == "--oblique")
+  {
+    settings.oblique = value;
+  }
+  else if (word == "--only")
+  {
+    std::stringstream stream(value);
+    std::string       item;
+    while (std::getline(stream, item, ','))
+    {
+      if (!item.empty())
+      {
+        settings.only.insert(item);
+      }
+    }
+  }
+  else
+  {
+    throw UsageError("unknown option " + word);
+  }
+}
+
 Settings
 ParseSettings(int argc, char * argv[])
 {
   Settings settings;
-  for (int i = 1; i < argc; ++i)
-  {
-    const std::string word = argv[i];
-    if (word == "-h" || word == "--help")
-    {
-      std::cout << UsageText;
-      std::exit(EXIT_SUCCESS);
-    }
-    if (word.compare(0, 2, "--") != 0)
-    {
-      if (!settings.outputDirectory.empty())
-      {
-        throw UsageError("only one OUTPUT_DIR, got \"" + word + "\" too");
-      }
-      settings.outputDirectory = word;
-      continue;
-    }
-    if (i + 1 >= argc)
-    {
-      throw UsageError(word + " needs a value");
-    }
-    const std::string value = argv[++i];
-    if (word == "--size2")
-    {
-      settings.size2 = static_cast<unsigned int>(ParseFiniteNumber(value, word));
-    }
-    else if (word == "--size3")
-    {
-      settings.size3 = static_cast<unsigned int>(ParseFiniteNumber(value, word));
-    }
-    else if (word == "--noise")
-    {
-      settings.noise = ParseFiniteNumber(value, word);
-    }
-    else if (word == "--blur")
-    {
-      settings.blur = ParseFiniteNumber(value, word);
-    }
-    else if (word == "--k")
-    {
-      settings.k = ParseFiniteNumber(value, word);
-    }
-    else if (word == "--oblique")
-    {
-      settings.oblique = value;
-    }
-    else if (word == "--only")
-    {
-      std::stringstream stream(value);
-      std::string       item;
-      while (std::getline(stream, item, ','))
-      {
-        if (!item.empty())
-        {
-          settings.only.insert(item);
-        }
-      }
-    }
-    else
-    {
-      throw UsageError("unknown option " + word);
-    }
-  }
-  if (settings.outputDirectory.empty())
-  {
-    throw UsageError("missing OUTPUT_DIR");
-  }
+  settings.outputDirectory = tsurfaces::ParseOutputDirectoryAndOptions(
+    argc, argv, UsageText, [&settings](const std::string & option, const std::string & value) {
+      ApplyOption(settings, option, value);
+    });
   if (settings.size2 < 16 || settings.size3 < 16)
   {
     throw UsageError("--size2 and --size3 must be at least 16");

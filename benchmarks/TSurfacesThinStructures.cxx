@@ -126,33 +126,10 @@ Settings
 ParseSettings(int argc, char * argv[])
 {
   Settings settings;
-  for (int i = 1; i < argc; ++i)
-  {
-    const std::string word = argv[i];
-    if (word == "-h" || word == "--help")
-    {
-      std::cout << UsageText;
-      std::exit(EXIT_SUCCESS);
-    }
-    if (word.compare(0, 2, "--") != 0)
-    {
-      if (!settings.outputDirectory.empty())
-      {
-        throw UsageError("only one OUTPUT_DIR, got \"" + word + "\" too");
-      }
-      settings.outputDirectory = word;
-      continue;
-    }
-    if (i + 1 >= argc)
-    {
-      throw UsageError(word + " needs a value");
-    }
-    ApplyOption(settings, word, argv[++i]);
-  }
-  if (settings.outputDirectory.empty())
-  {
-    throw UsageError("missing OUTPUT_DIR");
-  }
+  settings.outputDirectory = tsurfaces::ParseOutputDirectoryAndOptions(
+    argc, argv, UsageText, [&settings](const std::string & option, const std::string & value) {
+      ApplyOption(settings, option, value);
+    });
   if (settings.noise < 0.0 || settings.blurInVoxels < 0.0 || settings.k <= 0.0)
   {
     throw UsageError("--noise and --blur must not be negative, --k must be positive");

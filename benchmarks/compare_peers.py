@@ -92,7 +92,6 @@ import os
 import platform
 import shlex
 import shutil
-import subprocess
 import sys
 import time
 
@@ -105,6 +104,8 @@ import skimage.io
 import skimage.measure
 from skimage.segmentation import inverse_gaussian_gradient, morphological_geodesic_active_contour
 
+from benchmark_programs import ProgramError, run_checked
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(HERE)
 ITK_DATA = "/usr/share/doc/insighttoolkit5-examples/examples/Data"
@@ -112,8 +113,8 @@ METHODS = ["ours", "itk-threshold", "itk-gac", "skimage-mgac"]
 QUICK_CASES = ["Blobs2D", "Annulus2D", "Torus3D", "BrainPDWhiteMatter2D"]
 
 
-class CaseError(Exception):
-    """A method failed on a case; recorded, the run goes on."""
+# A method failed on a case (ProgramError): recorded, and the run goes on.
+CaseError = ProgramError
 
 
 # --------------------------------------------------------------------------------------------------
@@ -298,17 +299,6 @@ def seed_balls(shape, seed_indices, spacing, radius):
 # --------------------------------------------------------------------------------------------------
 # Methods
 # --------------------------------------------------------------------------------------------------
-
-
-def run_checked(command, what, timeout=900):
-    try:
-        done = subprocess.run(command, capture_output=True, text=True, timeout=timeout)
-    except subprocess.TimeoutExpired:
-        raise CaseError(f"{what}: timed out after {timeout} s")
-    if done.returncode != 0:
-        lines = (done.stderr or done.stdout).strip().splitlines()
-        raise CaseError(f"{what}: exit {done.returncode}: {lines[-1] if lines else ''}")
-    return done.stdout
 
 
 def seed_arguments(case):

@@ -43,7 +43,6 @@ import json
 import os
 import shlex
 import shutil
-import subprocess
 import sys
 import time
 
@@ -51,25 +50,14 @@ import numpy as np
 import nibabel as nib
 from scipy import ndimage as ndi
 
+from benchmark_programs import ProgramError as RunError, run_checked
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(HERE)
 DEFAULT_CONFIGS = [("default", ""), ("reference", "--levels 1 --freeze 6 --edge-weight 1.2")]
 PEER = "itk-threshold"
 
 
-class RunError(Exception):
-    """A program failed; the message is its last line of stderr."""
-
-
-def run_checked(command, what, timeout=900):
-    try:
-        done = subprocess.run(command, capture_output=True, text=True, timeout=timeout)
-    except subprocess.TimeoutExpired:
-        raise RunError(f"{what}: timed out after {timeout} s")
-    if done.returncode != 0:
-        lines = (done.stderr or done.stdout).strip().splitlines()
-        raise RunError(f"{what}: exit {done.returncode}: {lines[-1] if lines else ''}")
-    return done.stdout
 
 
 # --------------------------------------------------------------------------------------------------

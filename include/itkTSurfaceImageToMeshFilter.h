@@ -157,9 +157,10 @@ public:
   /** L: number of grid resolutions (thesis 5.1.3, 6.2.2, and the speed-up of section 7's conclusion). The
    * model first evolves on a grid of cell 2^(L-1) CellSize, and each finer grid starts from the coarser
    * result, copied exactly (the finer grid keeps the coarse nodes), and evolves on to equilibrium; the
-   * output is on the CellSize grid. A seed ball that holds no vertex of a coarse grid reaches on to the
-   * nearest one when every vertex it then holds grows (F > 0); otherwise the seed starts on the finest grid
-   * that holds it. Topology preservation runs on one grid. Range [1, 8]; default 3. */
+   * output is on the CellSize grid. A seed ball smaller than a coarse cell serves that grid only where the
+   * structure is two of its cells wide around it (a ball that holds no vertex then reaches on to the nearest
+   * one); otherwise the seed starts on the finest grid that holds it. Topology preservation runs on one grid.
+   * Range [1, 8]; default 3. */
   itkSetMacro(NumberOfResolutionLevels, unsigned int);
   itkGetConstMacro(NumberOfResolutionLevels, unsigned int);
   /** The freezing temperature on the levels after the first; the smaller of it and F applies (F = 0 never

@@ -194,10 +194,7 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::CreateModel(unsigned int le
   model->SetGrid(grid);
   model->SetPropagationMode(m_PropagationMode);
   model->SetFreezingTemperature(m_FreezingTemperature);
-  // A coarse grid the run starts on ages its elements by the thesis's rule, so that a front creeping through
-  // noise still freezes there (the T1 volume's cell-8 grid ran to the step limit otherwise); the finer grids,
-  // and the finest when the run starts on it, do not freeze a front that still advances (Refine sets it).
-  model->SetFreezingMotion(level == 0 ? m_FreezingMotion : 0.0);
+  model->SetFreezingMotion(m_FreezingMotion);
   model->SetPreserveTopology(m_PreserveTopology);
   return model;
 }
@@ -312,6 +309,10 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SeedCoarsestLevel(unsigned 
     try
     {
       auto model = CreateModel(level);
+      // A coarse grid the run starts on ages its elements by the thesis's rule, so that a front creeping
+      // through noise still freezes there (the T1 volume's cell-8 grid ran to the step limit otherwise); the
+      // finer grids, and the finest when a run starts on it, do not freeze a front that still advances.
+      model->SetFreezingMotion(0.0);
       if (SeedsFitGrid(*model, seedRadii))
       {
         SeedModel(*model, seedRadii);
@@ -336,7 +337,6 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::Refine(const ModelType & co
   typename ModelType::Pointer
 {
   auto fine = CreateModel(fineLevel);
-  fine->SetFreezingMotion(m_FreezingMotion);
   if (m_FreezingTemperature > 0)
   {
     fine->SetFreezingTemperature(std::min(m_FreezingTemperature, m_RefinedFreezingTemperature));

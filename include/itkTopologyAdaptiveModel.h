@@ -311,6 +311,13 @@ private:
   /** Checks the model identifier and the mode of a seeding by implicit function. */
   void
   VerifySeedModel(ModelIdentifier model) const;
+  /** Whether an implicit function's value burns a vertex: f < 0 in Expand mode; in Shrink mode the burned set is
+   * the outside of the model, f >= 0. */
+  static bool
+  IsOnBurnedSide(double value, bool shrinking)
+  {
+    return shrinking ? value >= 0.0 : value < 0.0;
+  }
   /** Places each new node of a seeding at the zero crossing of f along its edge (bisection). */
   void
   PlaceNodesOnZeroCrossings(const std::vector<NodeIdentifier> & newNodes, const ImplicitFunctionType & function);

@@ -122,10 +122,8 @@ TopologyAdaptiveModel<VDimension>::SeedFromImplicitFunction(const ImplicitFuncti
                                                             ModelIdentifier              model)
 {
   VerifySeedModel(model);
-  const GridType & grid = m_Boundary.GetGrid();
-  const bool       shrinking = m_Boundary.GetPropagationMode() == PropagationMode::Shrink;
-  // In Shrink mode the burned set is the outside of the model: f >= 0.
-  const auto burnedSide = [shrinking](double value) { return shrinking ? value >= 0.0 : value < 0.0; };
+  const GridType &                            grid = m_Boundary.GetGrid();
+  const bool                                  shrinking = m_Boundary.GetPropagationMode() == PropagationMode::Shrink;
   std::vector<typename BoundaryType::Burning> burns;
   std::size_t                                 insideVertices = 0;
   for (VertexKey key = 0; key < grid.GetTotalNumberOfVertices(); ++key)
@@ -141,7 +139,8 @@ TopologyAdaptiveModel<VDimension>::SeedFromImplicitFunction(const ImplicitFuncti
     {
       ++insideVertices;
     }
-    if (shrinking ? (burnedSide(value) || onBorder) : (burnedSide(value) && m_Boundary.CanBurn(vertex, key)))
+    if (shrinking ? (IsOnBurnedSide(value, shrinking) || onBorder)
+                  : (IsOnBurnedSide(value, shrinking) && m_Boundary.CanBurn(vertex, key)))
     {
       burns.emplace_back(key, model);
     }
@@ -162,7 +161,6 @@ TopologyAdaptiveModel<VDimension>::PlaceNodesOnZeroCrossings(const std::vector<N
 {
   const GridType & grid = m_Boundary.GetGrid();
   const bool       shrinking = m_Boundary.GetPropagationMode() == PropagationMode::Shrink;
-  const auto       burnedSide = [shrinking](double value) { return shrinking ? value >= 0.0 : value < 0.0; };
   auto &           nodes = m_Boundary.GetNodes();
   // Bisection on the physical segment of each node's edge.
   for (const NodeIdentifier id : newNodes)
@@ -179,7 +177,7 @@ TopologyAdaptiveModel<VDimension>::PlaceNodesOnZeroCrossings(const std::vector<N
     for (unsigned int iteration = 0; iteration < 48; ++iteration)
     {
       const double middle = 0.5 * (low + high);
-      if (burnedSide(function(inside + (outside - inside) * middle)))
+      if (IsOnBurnedSide(function(inside + (outside - inside) * middle), shrinking))
       {
         low = middle;
       }

@@ -429,7 +429,13 @@ public:
   PlaceNodeOnEdge(Node & node, double parameterFromInside) const;
   /** The parameter, from the inside end, of the point of the node's edge nearest the node. */
   double
-  ParameterAlongEdge(const Node & node) const;
+  ParameterAlongEdge(const Node & node) const
+  {
+    return ParameterAlongEdge(node, node.position);
+  }
+  /** The parameter, from the inside end of the node's edge, of the point of that edge nearest `position`. */
+  double
+  ParameterAlongEdge(const Node & node, const GridPointType & position) const;
   /** The node's edge ends in grid coordinates: inside, then outside. */
   std::pair<GridPointType, GridPointType>
   InsideAndOutsideEnds(const Node & node) const;

@@ -477,11 +477,11 @@ TopologyAdaptiveModelBoundary<VDimension>::LargestParameter(const Node & node) c
 
 template <unsigned int VDimension>
 double
-TopologyAdaptiveModelBoundary<VDimension>::ParameterAlongEdge(const Node & node) const
+TopologyAdaptiveModelBoundary<VDimension>::ParameterAlongEdge(const Node & node, const GridPointType & position) const
 {
   const auto ends = InsideAndOutsideEnds(node);
   const auto along = SimplicialGridDetail::Difference<VDimension>(ends.second, ends.first);
-  const auto offset = SimplicialGridDetail::Difference<VDimension>(node.position, ends.first);
+  const auto offset = SimplicialGridDetail::Difference<VDimension>(position, ends.first);
   return SimplicialGridDetail::Dot<VDimension>(offset, along) / SimplicialGridDetail::Dot<VDimension>(along, along);
 }
 

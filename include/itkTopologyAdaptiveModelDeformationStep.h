@@ -247,10 +247,6 @@ private:
   /** Temperature: the active simplices not rebuilt in this step age, unless their nodes still move. */
   void
   UpdateTemperatures(const Settings & settings);
-  /** How far a front node moved along its edge towards the unburned end in this step, as a fraction of the
-   * edge (negative: back towards the burned end). */
-  double
-  AdvanceAlongEdge(const Node & node) const;
   /** Clears the front indices of the front's nodes and elements. */
   void
   ReleaseFront();
@@ -278,6 +274,8 @@ private:
   /** Per element identifier: its index among the swept elements of the current step, else NotInFront. */
   std::vector<std::uint32_t> m_ElementFrontIndex{};
   std::vector<std::uint8_t>  m_Clamped{};
+  /** Per front index: whether the node advanced more than Settings::freezingMotion along its edge. */
+  std::vector<std::uint8_t> m_Advanced{};
   /** Phase 1 results: (edge, model) to the extreme crossing parameters, reused from step to step. */
   TSurfacesKeyTable<EdgeCrossings> m_Crossings{};
   /** Per-chunk results of phases 1 and 2, kept to reuse their memory. */

@@ -671,34 +671,38 @@ TopologyAdaptiveModelDeformationStep<VDimension>::ReattachNode(Node & node, bool
 }
 
 template <unsigned int VDimension>
-double
-TopologyAdaptiveModelDeformationStep<VDimension>::AdvanceAlongEdge(const Node & node) const
-{
-  Node start = node;
-  start.position = m_FrontStartGridPositions[node.frontIndex];
-  return m_Boundary.ParameterAlongEdge(node) - m_Boundary.ParameterAlongEdge(start);
-}
-
-template <unsigned int VDimension>
 void
 TopologyAdaptiveModelDeformationStep<VDimension>::UpdateTemperatures(const Settings & settings)
 {
-  // Measured on the nodes where they ended the step, on their edges, towards the unburned end: a node held
-  // back (by another model, the border or a frozen vertex) counts as still, however hard it is pushed, and a
-  // node that moves back and forth ages in the steps it moves back, so that jitter in noise still freezes.
-  const auto & nodes = m_Boundary.GetNodes();
-  const auto & elements = m_Boundary.GetElements();
-  auto         moved = [&](const typename BoundaryType::SimplexRecord & record) {
-    if (!(settings.freezingMotion > 0.0))
+  if (!(settings.freezingMotion > 0.0))
+  {
+    m_Boundary.AgeActiveSimplices(settings.freezingTemperature, [](const auto &) { return false; });
+    return;
+  }
+  // Whether each moving node advanced, measured once per node (a node serves several simplices) where it ended
+  // the step, on its edge, towards the unburned end: a node held back (by another model, the border or a frozen
+  // vertex) counts as still however hard it is pushed, and a node that moves back and forth ages in the steps
+  // it moves back, so that jitter in noise still freezes. The fixed neighbours did not move.
+  const auto &      nodes = m_Boundary.GetNodes();
+  const std::size_t moving = m_Front.NumberOfMovingNodes;
+  m_Advanced.assign(m_Front.NodeIdentifiers.size(), 0);
+  ForEachIndexOnThreads(moving, [this, &nodes, &settings](std::size_t i) {
+    const Node & node = nodes[m_Front.NodeIdentifiers[i]];
+    if (node.alive && node.frontIndex == i)
     {
-      return false;
+      const double advance =
+        m_Boundary.ParameterAlongEdge(node) - m_Boundary.ParameterAlongEdge(node, m_FrontStartGridPositions[i]);
+      m_Advanced[i] = advance > settings.freezingMotion ? 1 : 0;
     }
+  });
+  const auto & elements = m_Boundary.GetElements();
+  auto         advanced = [this, &nodes, &elements](const typename BoundaryType::SimplexRecord & record) {
     for (unsigned int e = 0; e < record.numberOfElements; ++e)
     {
       for (const NodeIdentifier id : elements[record.elements[e]].nodes)
       {
-        const Node & node = nodes[id];
-        if (node.frontIndex != NotInFront && AdvanceAlongEdge(node) > settings.freezingMotion)
+        const std::uint32_t index = nodes[id].frontIndex;
+        if (index != NotInFront && m_Advanced[index] != 0)
         {
           return true;
         }
@@ -706,7 +710,7 @@ TopologyAdaptiveModelDeformationStep<VDimension>::UpdateTemperatures(const Setti
     }
     return false;
   };
-  m_Boundary.AgeActiveSimplices(settings.freezingTemperature, moved);
+  m_Boundary.AgeActiveSimplices(settings.freezingTemperature, advanced);
 }
 
 template <unsigned int VDimension>

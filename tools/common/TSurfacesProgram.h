@@ -54,6 +54,44 @@ ParseFiniteNumber(const std::string & text, const std::string & what)
   return value;
 }
 
+/** Reads the command line of a program that writes into a folder, `PROGRAM OUTPUT_DIR [--NAME VALUE]...`:
+ * `-h` or `--help` prints `usage` and exits with 0, and each option goes to `applyOption(name, value)`.
+ * Returns OUTPUT_DIR; a second folder, an option without a value or no folder is a usage error. */
+template <typename TApplyOption>
+std::string
+ParseOutputDirectoryAndOptions(int argc, char * argv[], const char * usage, TApplyOption applyOption)
+{
+  std::string outputDirectory;
+  for (int i = 1; i < argc; ++i)
+  {
+    const std::string word = argv[i];
+    if (word == "-h" || word == "--help")
+    {
+      std::cout << usage;
+      std::exit(EXIT_SUCCESS);
+    }
+    if (word.compare(0, 2, "--") != 0)
+    {
+      if (!outputDirectory.empty())
+      {
+        throw UsageError("only one OUTPUT_DIR, got \"" + word + "\" too");
+      }
+      outputDirectory = word;
+      continue;
+    }
+    if (i + 1 >= argc)
+    {
+      throw UsageError(word + " needs a value");
+    }
+    applyOption(word, std::string(argv[++i]));
+  }
+  if (outputDirectory.empty())
+  {
+    throw UsageError("missing OUTPUT_DIR");
+  }
+  return outputDirectory;
+}
+
 /** Runs `body` (which returns the exit code) and turns an escaping error into "NAME: message" on stderr: a
  * usage error (followed by `usage`, when given) exits with 2, any other error with 1. */
 template <typename TBody>

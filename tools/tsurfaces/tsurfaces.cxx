@@ -579,6 +579,20 @@ private:
   Measures                              m_Measures;
 };
 
+/** A command line the parser refused: an empty message asks for the usage (`--help`, exit 0), any other is one
+ * line on stderr followed by the usage, exit 2. */
+inline int
+ReportCommandLineError(const UsageError & error)
+{
+  if (std::string(error.what()).empty())
+  {
+    std::cout << UsageText();
+    return 0;
+  }
+  std::cerr << "tsurfaces: " << error.what() << "\n" << UsageText();
+  return 2;
+}
+
 /** `tsurfaces parameters [--markdown | --list]`: the parameter table on stdout. */
 inline int
 PrintParameters(int argc, char * argv[])
@@ -590,13 +604,7 @@ PrintParameters(int argc, char * argv[])
   }
   catch (const UsageError & error)
   {
-    if (std::string(error.what()).empty())
-    {
-      std::cout << UsageText();
-      return 0;
-    }
-    std::cerr << "tsurfaces: " << error.what() << "\n" << UsageText();
-    return 2;
+    return ReportCommandLineError(error);
   }
 }
 
@@ -617,13 +625,7 @@ main(int argc, char * argv[])
   }
   catch (const UsageError & error)
   {
-    if (std::string(error.what()).empty())
-    {
-      std::cout << UsageText();
-      return 0;
-    }
-    std::cerr << "tsurfaces: " << error.what() << "\n" << UsageText();
-    return 2;
+    return ReportCommandLineError(error);
   }
   // Usage errors found after parsing (a seed of the wrong dimension) do not repeat the usage text.
   return RunReportingErrors("tsurfaces", "", [&]() -> int {
