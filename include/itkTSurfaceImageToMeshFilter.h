@@ -159,7 +159,9 @@ public:
    * result, copied exactly (the finer grid keeps the coarse nodes), and evolves on to equilibrium; the
    * output is on the CellSize grid. A seed ball smaller than a coarse cell serves that grid only where the
    * structure is two of its cells wide around it (a ball that holds no vertex then reaches on to the nearest
-   * one); otherwise the seed starts on the finest grid that holds it. Topology preservation runs on one grid.
+   * one); otherwise the seed starts on the finest grid that holds it. With topology preservation the copies
+   * keep the coarse model's topology (TopologyAdaptiveModelRefinement); a seed mask then starts on the finest
+   * grid.
    * Range [1, 8]; default 3. */
   itkSetMacro(NumberOfResolutionLevels, unsigned int);
   itkGetConstMacro(NumberOfResolutionLevels, unsigned int);

@@ -236,9 +236,15 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SeedsFitGrid(const ModelTyp
 {
   const double radius = RequestedSeedRadius();
   seedRadii.assign(m_SeedPoints.size(), radius);
-  if (this->GetSeedMask() != nullptr || m_PropagationMode == PropagationMode::Shrink)
+  if (this->GetSeedMask() != nullptr)
   {
-    return true; // a mask's small pieces are added back on the finer levels; the domain fits every grid
+    // A mask's small pieces are added back on the finer levels, which would change a preserved topology: a
+    // topology-preserving run from a mask keeps the mask's topology on the finest grid.
+    return !m_PreserveTopology;
+  }
+  if (m_PropagationMode == PropagationMode::Shrink)
+  {
+    return true; // the domain fits every grid
   }
   using GridType = typename ModelType::GridType;
   const GridType &                       grid = model.GetGrid();
@@ -300,7 +306,7 @@ auto
 TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SeedCoarsestLevel(unsigned int & level) const ->
   typename ModelType::Pointer
 {
-  const unsigned int  coarsest = m_PreserveTopology ? 0u : m_NumberOfResolutionLevels - 1;
+  const unsigned int  coarsest = m_NumberOfResolutionLevels - 1;
   std::vector<double> seedRadii;
   for (level = coarsest; level > 0; --level)
   {

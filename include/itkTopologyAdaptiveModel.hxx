@@ -314,7 +314,7 @@ TopologyAdaptiveModel<VDimension>::SeedFromCoarserModel(const Self & coarse)
     itkExceptionMacro("SeedFromCoarserModel needs a model of the same mode on a grid of twice the cell size with "
                       "the same origin and direction");
   }
-  RefinementType(m_Boundary, coarse.m_Boundary).Run();
+  RefinementType(m_Boundary, coarse.m_Boundary, m_PreserveTopology).Run();
   this->Modified();
 }
 

@@ -247,6 +247,13 @@ private:
   /** Temperature: the active simplices not rebuilt in this step age, unless their nodes still move. */
   void
   UpdateTemperatures(const Settings & settings);
+  /** With topology preservation: keeps the swept vertices that the simple-point test did not let burn. */
+  void
+  RememberRefusedBurns(const std::vector<Burning> & swept, const std::vector<Burning> & kept);
+  /** Whether a node's unburned end is a vertex whose burn was refused in this step: the node is held back by
+   * its own model, as by a frozen vertex, however far it moved. */
+  bool
+  PressesOnARefusedVertex(const Node & node) const;
   /** Clears the front indices of the front's nodes and elements. */
   void
   ReleaseFront();
@@ -276,6 +283,8 @@ private:
   std::vector<std::uint8_t>  m_Clamped{};
   /** Per front index: whether the node advanced more than Settings::freezingMotion along its edge. */
   std::vector<std::uint8_t> m_Advanced{};
+  /** The vertices swept in this step whose burn the simple-point test refused, sorted. */
+  std::vector<VertexKey> m_RefusedVertices{};
   /** Phase 1 results: (edge, model) to the extreme crossing parameters, reused from step to step. */
   TSurfacesKeyTable<EdgeCrossings> m_Crossings{};
   /** Per-chunk results of phases 1 and 2, kept to reuse their memory. */

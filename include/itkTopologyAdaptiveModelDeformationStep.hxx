@@ -57,9 +57,12 @@ TopologyAdaptiveModelDeformationStep<VDimension>::Run(const VelocityFunctionType
   statistics.clampedNodes = static_cast<std::size_t>(std::count(m_Clamped.begin(), m_Clamped.end(), 1));
   CommitMovedPositions();
   auto burns = FindSweptVertices();
+  m_RefusedVertices.clear();
   if (settings.preserveTopology)
   {
-    burns = TopologyAdaptiveModelSimplePoints<VDimension>::KeepSimplePoints(m_Boundary, burns);
+    auto kept = TopologyAdaptiveModelSimplePoints<VDimension>::KeepSimplePoints(m_Boundary, burns);
+    RememberRefusedBurns(burns, kept);
+    burns = std::move(kept);
   }
   statistics.newlyBurnedVertices = burns.size();
   // Phase 1 after the labels change: it then records crossings only on the edges that will carry a node.
@@ -688,7 +691,7 @@ TopologyAdaptiveModelDeformationStep<VDimension>::UpdateTemperatures(const Setti
   m_Advanced.assign(m_Front.NodeIdentifiers.size(), 0);
   ForEachIndexOnThreads(moving, [this, &nodes, &settings](std::size_t i) {
     const Node & node = nodes[m_Front.NodeIdentifiers[i]];
-    if (node.alive && node.frontIndex == i)
+    if (node.alive && node.frontIndex == i && !PressesOnARefusedVertex(node))
     {
       const double advance =
         m_Boundary.ParameterAlongEdge(node) - m_Boundary.ParameterAlongEdge(node, m_FrontStartGridPositions[i]);
@@ -711,6 +714,43 @@ TopologyAdaptiveModelDeformationStep<VDimension>::UpdateTemperatures(const Setti
     return false;
   };
   m_Boundary.AgeActiveSimplices(settings.freezingTemperature, advanced);
+}
+
+template <unsigned int VDimension>
+void
+TopologyAdaptiveModelDeformationStep<VDimension>::RememberRefusedBurns(const std::vector<Burning> & swept,
+                                                                       const std::vector<Burning> & kept)
+{
+  for (const Burning & burn : swept)
+  {
+    m_RefusedVertices.push_back(burn.first);
+  }
+  std::vector<VertexKey> keptVertices;
+  for (const Burning & burn : kept)
+  {
+    keptVertices.push_back(burn.first);
+  }
+  std::sort(m_RefusedVertices.begin(), m_RefusedVertices.end());
+  std::sort(keptVertices.begin(), keptVertices.end());
+  const auto last = std::set_difference(m_RefusedVertices.begin(),
+                                        m_RefusedVertices.end(),
+                                        keptVertices.begin(),
+                                        keptVertices.end(),
+                                        m_RefusedVertices.begin());
+  m_RefusedVertices.erase(last, m_RefusedVertices.end());
+}
+
+template <unsigned int VDimension>
+bool
+TopologyAdaptiveModelDeformationStep<VDimension>::PressesOnARefusedVertex(const Node & node) const
+{
+  if (m_RefusedVertices.empty())
+  {
+    return false;
+  }
+  const auto      ends = m_Boundary.GetGrid().EdgeVertices(node.edge);
+  const VertexKey unburned = m_Boundary.GetGrid().VertexKeyOf(node.insideEndIsLower ? ends.second : ends.first);
+  return std::binary_search(m_RefusedVertices.begin(), m_RefusedVertices.end(), unburned);
 }
 
 template <unsigned int VDimension>

@@ -34,7 +34,9 @@ namespace itk
  * finer grid keeps the coarse model's nodes. The copy is exact because every vertex of the finer grid is a
  * coarse vertex or the midpoint of a coarse edge, and every finer edge lies in one coarse simplex:
  *  -# LabelVertices(): a vertex takes its coarse vertex's label; a midpoint is inside when the node of its
- *     coarse edge lies beyond it (on the threads, row by row);
+ *     coarse edge lies beyond it (on the threads, row by row). A topology-preserving copy burns no midpoint of
+ *     a crossed coarse edge instead: its surface lies up to half a coarse edge behind the coarse one, and its
+ *     burned set has the coarse burned set's topology by construction;
  *  -# BuildFineSimplices(): only the 2^D finer simplices inside each coarse boundary simplex can be boundary
  *     simplices; they are built from the labels;
  *  -# PlaceNodes(): each new node goes where its edge meets the coarse model's elements (half a coarse edge:
@@ -59,9 +61,11 @@ public:
   using NodeIdentifier = typename BoundaryType::NodeIdentifier;
   using Node = typename BoundaryType::Node;
 
-  /** `fine` is allocated on the refined grid and unseeded; `coarse` is the model to copy. */
-  TopologyAdaptiveModelRefinement(BoundaryType & fine, const BoundaryType & coarse)
-      : m_Fine(fine), m_Coarse(coarse), m_CoarseQueries(coarse)
+  /** `fine` is allocated on the refined grid and unseeded; `coarse` is the model to copy. With
+   * `keepCoarseTopology` (topology-preserving models) a midpoint of a crossed coarse edge is never burned, so
+   * that the fine burned set is the coarse one subdivided (see LabelRow()). */
+  TopologyAdaptiveModelRefinement(BoundaryType & fine, const BoundaryType & coarse, bool keepCoarseTopology)
+      : m_Fine(fine), m_Coarse(coarse), m_CoarseQueries(coarse), m_KeepCoarseTopology(keepCoarseTopology)
   {}
   ~TopologyAdaptiveModelRefinement() = default;
 
@@ -137,6 +141,7 @@ private:
   BoundaryType &       m_Fine;
   const BoundaryType & m_Coarse;
   const QueriesType    m_CoarseQueries;
+  const bool           m_KeepCoarseTopology;
 };
 
 } // end namespace itk

@@ -210,6 +210,14 @@ TopologyAdaptiveModelRefinement<VDimension>::LabelRow(std::size_t row)
       {
         label = lowerLabel;
       }
+      else if (m_KeepCoarseTopology)
+      {
+        // Freudenthal's subdivision: the fine simplices whose vertices are coarse burned vertices or midpoints
+        // of coarse edges with both ends burned fill exactly the coarse simplices whose vertices are all
+        // burned, so the two burned sets (and their complements) have the same topology. The midpoint goes to
+        // the side the front moves into, so that the front only has to advance again.
+        label = expanding ? ModelIdentifier{ 0 } : std::max(lowerLabel, upperLabel);
+      }
       else
       {
         vertex[0] = x; // within the coarse grid's reach: a coarse edge's midpoint

@@ -658,6 +658,49 @@ TEST(TSurfaceImageToMeshFilter, PreservedTopologyKeepsOneContourAroundTheAnnulus
   }
 }
 
+TEST(TSurfaceImageToMeshFilter, PreservedTopologyRunsOnTheCoarseToFineGrids)
+{
+  // A torus grown from one ball in its tube: the free model closes the ring (genus 1), the preserving one meets
+  // itself without merging (genus 0). Both start on a coarse grid; the preserving copies keep the topology.
+  const double noise = 20.0;
+  const auto   phantom = MakePhantom<3>("Torus", 96, noise);
+  // The seed: the middle of the tube where the centre row leaves the torus along +x.
+  long first = -1, last = -1;
+  for (long x = 48; x < 96; ++x)
+  {
+    if (phantom.truth->GetPixel({ { x, 48, 48 } }) != 0)
+    {
+      first = first < 0 ? x : first;
+      last = x;
+    }
+  }
+  ASSERT_GE(first, 0);
+  FloatImage<3>::PointType seed;
+  phantom.image->TransformIndexToPhysicalPoint({ { (first + last) / 2, 48, 48 } }, seed);
+  double diceOf[2] = { 0.0, 0.0 };
+  for (const bool preserve : { false, true })
+  {
+    const auto pipeline = MakePipeline<3>(phantom, noise);
+    pipeline.evolution->SetSeedPoints({ seed });
+    pipeline.evolution->SetSeedRadius(3.0);
+    pipeline.evolution->SetPreserveTopology(preserve);
+    pipeline.evolution->Update();
+    const auto measures = itk::TSurfacesMeshMeasures<3>::Compute(pipeline.evolution->GetOutput());
+    diceOf[preserve] = Dice<3>(pipeline.evolution->GetLabelImage(), phantom.truth);
+    std::cout << "[ figure ] 3D torus from one seed, topology " << (preserve ? "preserved" : "free") << ": surfaces "
+              << measures.components << ", genus " << measures.holes << ", Dice " << diceOf[preserve]
+              << ", started on level " << pipeline.evolution->GetStartLevel() << ", "
+              << pipeline.evolution->GetDeformationSteps() << " steps" << std::endl;
+    EXPECT_GT(pipeline.evolution->GetStartLevel(), 0u);
+    EXPECT_TRUE(pipeline.evolution->GetConverged());
+    EXPECT_EQ(measures.components, 1u);
+    EXPECT_EQ(measures.holes, preserve ? 0u : 1u);
+    EXPECT_TRUE(measures.closed && measures.manifold && measures.oriented);
+  }
+  EXPECT_GT(diceOf[0], 0.97);
+  EXPECT_NEAR(diceOf[1], diceOf[0], 0.01) << "the preserving model leaves only a thin wall where it meets itself";
+}
+
 TEST(TSurfaceImageToMeshFilter, UpdateReExecutesOnlyWhatChangedAndReportsIterations)
 {
   const double noise = 20.0;

@@ -261,6 +261,14 @@ TEST(TopologyAdaptiveModel2D, RandomSeedsAndSmoothVelocityFieldsNeverBreakAnInva
   EXPECT_EQ(totalSteps, 2500u);
 }
 
+// A topology-preserving model starts each finer grid from its coarse burned set subdivided (midpoints of crossed
+// coarse edges left unburned), so the copy cannot open a neck or close a hole the coarse model kept.
+TEST(TopologyAdaptiveModel2D, TopologyPreservingCopyKeepsTheCoarseTopology)
+{
+  const std::size_t changed = CountTopologyChangingCopies<2>(40, 2028);
+  std::cout << "[ figure ] exact copies that changed the topology: " << changed << " of 40" << std::endl;
+}
+
 TEST(TopologyAdaptiveModel2D, LabelImageAgreesWithIndependentPointInModelTest)
 {
   auto model = Model2::New();

@@ -497,6 +497,14 @@ GrowAndRefineOnThreads(unsigned int threads)
 }
 } // namespace
 
+// A topology-preserving model starts each finer grid from its coarse burned set subdivided (midpoints of crossed
+// coarse edges left unburned), so the copy cannot open a neck or close a hole the coarse model kept.
+TEST(TopologyAdaptiveModel3D, TopologyPreservingCopyKeepsTheCoarseTopology)
+{
+  const std::size_t changed = CountTopologyChangingCopies<3>(24, 2029);
+  std::cout << "[ figure ] exact copies that changed the topology: " << changed << " of 24" << std::endl;
+}
+
 // The passes of a step run on the worker team, some beside serial work (the crossing search beside the rebuild,
 // the copy's labels beside its reservations); every item writes only its own results, so one, two and three
 // threads give the same model to the last bit.

@@ -32,6 +32,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <random>
 
 namespace TopologyAdaptiveTest
 {
@@ -302,6 +303,79 @@ RefinementCopiesTheModel(const Model<D> & coarse, const Model<D> & fine)
     return ::testing::AssertionFailure() << "a coarse node lies " << largestDistance << " from every fine node";
   }
   return ::testing::AssertionSuccess();
+}
+
+/** The topology numbers of a model's surface: its components, Euler characteristic and (2D) holes. */
+template <unsigned int D>
+std::array<long, 3>
+TopologyNumbersOf(const Model<D> & model)
+{
+  const auto measures = MeasuresOf(model);
+  return { static_cast<long>(measures.components), measures.eulerCharacteristic, static_cast<long>(measures.holes) };
+}
+
+/** Random unions of 3-8 balls, a few of them touching through necks thinner than a cell, seeded on a grid of
+ * cell 2 and moved a little under a random normal speed, then copied onto the grid of cell 1 with and without
+ * PreserveTopology. Asserts that every topology-preserving copy keeps the coarse surface's topology numbers and
+ * the invariants, and keeps them while it grows on; returns how many of the exact (free) copies changed them. */
+template <unsigned int D>
+std::size_t
+CountTopologyChangingCopies(unsigned int runs, std::uint32_t seed)
+{
+  std::mt19937                           random(seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::size_t                            changedByExactCopies = 0;
+  for (unsigned int run = 0; run < runs; ++run)
+  {
+    auto coarse = Model<D>::New();
+    coarse->SetGrid(MakeGrid<D>(17, 2.0, 0.2));
+    std::vector<typename Model<D>::PointType> centres;
+    std::vector<double>                       radii;
+    const unsigned int                        balls = 3 + run % 6;
+    for (unsigned int b = 0; b < balls; ++b)
+    {
+      typename Model<D>::PointType centre;
+      for (unsigned int axis = 0; axis < D; ++axis)
+      {
+        centre[axis] = 8.0 + 16.0 * unit(random);
+      }
+      centres.push_back(centre);
+      radii.push_back(1.5 + 3.0 * unit(random));
+    }
+    coarse->SeedFromSpheres(centres, radii);
+    std::array<double, 3> c{};
+    for (double & value : c)
+    {
+      value = 2.0 * unit(random) - 1.0;
+    }
+    coarse->Deform(NormalSpeedField<D>([c](const typename Model<D>::PointType & p) {
+                     return 0.6 * std::sin(c[0] * p[0] + c[1] * p[1] + 3.0 * c[2]);
+                   }),
+                   0.5,
+                   2);
+    const auto coarseTopology = TopologyNumbersOf(*coarse);
+    for (const bool preserve : { false, true })
+    {
+      auto fine = Model<D>::New();
+      fine->SetGrid(MakeGrid<D>(33, 1.0, 0.2));
+      fine->SetPreserveTopology(preserve);
+      fine->SeedFromCoarserModel(*coarse);
+      if (!preserve)
+      {
+        changedByExactCopies += TopologyNumbersOf(*fine) != coarseTopology ? 1 : 0;
+        continue;
+      }
+      EXPECT_TRUE(InvariantsHold(*fine)) << "run " << run;
+      EXPECT_EQ(TopologyNumbersOf(*fine), coarseTopology) << "run " << run << ": the copy";
+      for (int step = 0; step < 3; ++step)
+      {
+        fine->Deform(NormalSpeed<D>(1.0), 0.3, 2);
+      }
+      EXPECT_TRUE(InvariantsHold(*fine)) << "run " << run;
+      EXPECT_EQ(TopologyNumbersOf(*fine), coarseTopology) << "run " << run << ": the copy grown on";
+    }
+  }
+  return changedByExactCopies;
 }
 
 } // namespace TopologyAdaptiveTest
