@@ -219,6 +219,13 @@ public:
   itkGetConstMacro(ClampedNodeSteps, std::size_t);
   /** The level the evolution started on: L - 1, or finer when the seeds did not fit the coarser grids. */
   itkGetConstMacro(StartLevel, unsigned int);
+  /** The radius of each seed ball as seeded: SeedRadius, or smaller where the ball did not fit its structure
+   * (see FitSeedRadii()); empty for a mask or Shrink mode. */
+  const std::vector<double> &
+  GetFittedSeedRadii() const
+  {
+    return m_FittedSeedRadii;
+  }
   /** What each grid level did, coarsest first. */
   struct LevelStatistics
   {
@@ -267,7 +274,10 @@ private:
   /** The finest grid cell: CellSize, or the smallest spacing when CellSize is 0. */
   double
   FinestCellSize() const;
-  /** A model on the grid of level `level` (cell 2^level times the finest). */
+  /** The grid of level `level`: cell 2^level times the finest, from the first voxel centre. */
+  typename ModelType::GridType
+  GridOfLevel(unsigned int level) const;
+  /** A model on the grid of level `level`. */
   typename ModelType::Pointer
   CreateModel(unsigned int level) const;
   /** Seeds the model from the mask, the enclosing domain or the seed balls of radii `seedRadii`. */
@@ -276,12 +286,17 @@ private:
   /** The seed radius, or twice the finest cell when it is 0. */
   double
   RequestedSeedRadius() const;
-  /** Whether the seeds fit the model's grid, and the radius of each seed ball on it (in `seedRadii`). */
+  /** Each seed ball shrunk to what fits its structure: short of the nearest vertex of the finest grid where the
+   * model would retreat (F <= 0), as long as it still holds the seed's nearest vertex. */
+  std::vector<double>
+  FitSeedRadii() const;
+  /** Whether the seeds (balls of radii `fittedRadii`) fit the model's grid, and the radius of each seed ball
+   * on it (in `seedRadii`). */
   bool
-  SeedsFitGrid(const ModelType & model, std::vector<double> & seedRadii) const;
+  SeedsFitGrid(const ModelType & model, const std::vector<double> & fittedRadii, std::vector<double> & seedRadii) const;
   /** The seeded model on the coarsest level whose grid the seeds fit and accept; sets `level`. */
   typename ModelType::Pointer
-  SeedCoarsestLevel(unsigned int & level) const;
+  SeedCoarsestLevel(const std::vector<double> & fittedRadii, unsigned int & level) const;
   /** The model of the next finer level, started from `coarse`. */
   typename ModelType::Pointer
   Refine(const ModelType & coarse, unsigned int fineLevel) const;
@@ -333,6 +348,7 @@ private:
   bool                         m_Converged{ false };
   std::size_t                  m_ClampedNodeSteps{ 0 };
   unsigned int                 m_StartLevel{ 0 };
+  std::vector<double>          m_FittedSeedRadii{};
   std::vector<LevelStatistics> m_Levels{};
   double                       m_OutputSeconds{ 0.0 };
   typename ModelType::Pointer  m_Model{};

@@ -174,8 +174,8 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::FinestCellSize() const
 
 template <typename TSpeedImage, typename TForceImage>
 auto
-TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::CreateModel(unsigned int level) const ->
-  typename ModelType::Pointer
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::GridOfLevel(unsigned int level) const ->
+  typename ModelType::GridType
 {
   const SpeedImageType * speed = SpeedImage();
   VectorType             cellSize;
@@ -190,8 +190,16 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::CreateModel(unsigned int le
   speed->TransformIndexToPhysicalPoint(speed->GetLargestPossibleRegion().GetIndex(), origin);
   typename ModelType::GridType grid;
   grid.SetFromImageGeometry(origin, speed->GetSpacing(), speed->GetDirection(), size, cellSize);
+  return grid;
+}
+
+template <typename TSpeedImage, typename TForceImage>
+auto
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::CreateModel(unsigned int level) const ->
+  typename ModelType::Pointer
+{
   auto model = ModelType::New();
-  model->SetGrid(grid);
+  model->SetGrid(GridOfLevel(level));
   model->SetPropagationMode(m_PropagationMode);
   model->SetFreezingTemperature(m_FreezingTemperature);
   model->SetFreezingMotion(m_FreezingMotion);
@@ -230,12 +238,70 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SeedModel(ModelType &      
 }
 
 template <typename TSpeedImage, typename TForceImage>
-bool
-TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SeedsFitGrid(const ModelType &     model,
-                                                                  std::vector<double> & seedRadii) const
+std::vector<double>
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::FitSeedRadii() const
 {
-  const double radius = RequestedSeedRadius();
-  seedRadii.assign(m_SeedPoints.size(), radius);
+  const double        requested = RequestedSeedRadius();
+  std::vector<double> radii(m_SeedPoints.size(), requested);
+  if (this->GetSeedMask() != nullptr || m_PropagationMode == PropagationMode::Shrink)
+  {
+    return {};
+  }
+  // A ball wider than its structure burns vertices outside it, which an expanding model never gives back; in
+  // a structure thinner than the ball every node of the seed may retreat and the model vanish. A ball that
+  // cannot keep out such a vertex and still hold the seed's nearest one stays as requested: the seed then lies
+  // outside the intensity model, which CheckSeedIsAccepted() reports.
+  using GridType = typename ModelType::GridType;
+  const GridType                         grid = GridOfLevel(0);
+  const double                           cell = grid.GetCellSize()[0];
+  TSurfacesLinearStencil<ImageDimension> stencil(SpeedImage());
+  for (std::size_t s = 0; s < m_SeedPoints.size(); ++s)
+  {
+    const PointType &                 seed = m_SeedPoints[s];
+    const auto                        position = grid.PhysicalToGrid(seed);
+    typename ModelType::GridIndexType nearest{}, lower{}, upper{};
+    const auto                        extent = static_cast<std::int64_t>(std::ceil(requested / cell)) + 1;
+    for (unsigned int axis = 0; axis < ImageDimension; ++axis)
+    {
+      nearest[axis] = static_cast<std::int64_t>(std::llround(position[axis]));
+      lower[axis] = nearest[axis] - extent;
+      upper[axis] = nearest[axis] + extent;
+    }
+    if (!grid.IsInside(nearest))
+    {
+      continue; // SeedFromSpheres() reports it
+    }
+    const double nearestDistance = grid.GridToPhysical(GridType::ToGridPoint(nearest)).EuclideanDistanceTo(seed);
+    double       retreatDistance = std::numeric_limits<double>::infinity();
+    SimplicialGridDetail::ForEachIndexInBox<ImageDimension>(lower, upper, [&](const auto & vertex) {
+      if (!grid.IsInside(vertex) || grid.IsOnBorder(vertex))
+      {
+        return;
+      }
+      const PointType point = grid.GridToPhysical(GridType::ToGridPoint(vertex));
+      const double    distance = point.EuclideanDistanceTo(seed);
+      if (distance < requested && distance < retreatDistance && !(SpeedAt(stencil, point) > 0.0))
+      {
+        retreatDistance = distance;
+      }
+    });
+    // The surface half a cell short of the retreating vertex, or just past the nearest vertex.
+    const double fitted = std::max(retreatDistance - 0.5 * cell, nearestDistance + 0.25 * cell);
+    if (retreatDistance < requested && fitted < retreatDistance)
+    {
+      radii[s] = fitted;
+    }
+  }
+  return radii;
+}
+
+template <typename TSpeedImage, typename TForceImage>
+bool
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SeedsFitGrid(const ModelType &           model,
+                                                                  const std::vector<double> & fittedRadii,
+                                                                  std::vector<double> &       seedRadii) const
+{
+  seedRadii = fittedRadii;
   if (this->GetSeedMask() != nullptr)
   {
     // A mask's small pieces are added back on the finer levels, which would change a preserved topology: a
@@ -257,6 +323,7 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SeedsFitGrid(const ModelTyp
   for (std::size_t s = 0; s < m_SeedPoints.size(); ++s)
   {
     const PointType & seed = m_SeedPoints[s];
+    const double      radius = fittedRadii[s];
     // The grid is isotropic, so the nearest vertex in grid space is the nearest in physical space.
     const auto                        position = grid.PhysicalToGrid(seed);
     typename ModelType::GridIndexType nearest{}, lower{}, upper{};
@@ -303,7 +370,8 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SeedsFitGrid(const ModelTyp
 
 template <typename TSpeedImage, typename TForceImage>
 auto
-TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SeedCoarsestLevel(unsigned int & level) const ->
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SeedCoarsestLevel(const std::vector<double> & fittedRadii,
+                                                                       unsigned int &              level) const ->
   typename ModelType::Pointer
 {
   const unsigned int  coarsest = m_NumberOfResolutionLevels - 1;
@@ -319,7 +387,7 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SeedCoarsestLevel(unsigned 
       // through noise still freezes there (the T1 volume's cell-8 grid ran to the step limit otherwise); the
       // finer grids, and the finest when a run starts on it, do not freeze a front that still advances.
       model->SetFreezingMotion(0.0);
-      if (SeedsFitGrid(*model, seedRadii))
+      if (SeedsFitGrid(*model, fittedRadii, seedRadii))
       {
         SeedModel(*model, seedRadii);
         CheckSeedIsAccepted(*model);
@@ -332,7 +400,7 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SeedCoarsestLevel(unsigned 
     }
   }
   auto model = CreateModel(0);
-  SeedModel(*model, std::vector<double>(m_SeedPoints.size(), RequestedSeedRadius()));
+  SeedModel(*model, fittedRadii);
   CheckSeedIsAccepted(*model);
   return model;
 }
@@ -593,7 +661,8 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::GenerateData()
   auto start = Clock::now();
   auto secondsSince = [](Clock::time_point from) { return std::chrono::duration<double>(Clock::now() - from).count(); };
   unsigned int level = 0;
-  m_Model = SeedCoarsestLevel(level);
+  m_FittedSeedRadii = FitSeedRadii();
+  m_Model = SeedCoarsestLevel(m_FittedSeedRadii, level);
   m_StartLevel = level;
   while (true)
   {
@@ -649,6 +718,12 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::PrintSelf(std::ostream & os
   os << indent << "Converged: " << (m_Converged ? "true" : "false") << std::endl;
   os << indent << "ClampedNodeSteps: " << m_ClampedNodeSteps << std::endl;
   os << indent << "StartLevel: " << m_StartLevel << std::endl;
+  os << indent << "FittedSeedRadii:";
+  for (const double radius : m_FittedSeedRadii)
+  {
+    os << ' ' << radius;
+  }
+  os << std::endl;
   os << indent << "Levels: " << m_Levels.size() << std::endl;
   os << indent << "OutputSeconds: " << m_OutputSeconds << std::endl;
   os << indent << "Model: " << m_Model.GetPointer() << std::endl;

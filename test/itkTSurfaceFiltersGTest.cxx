@@ -730,6 +730,82 @@ TEST(TSurfaceImageToMeshFilter, UpdateReExecutesOnlyWhatChangedAndReportsIterati
   EXPECT_GT(iterations, first) << "a parameter changed: the evolution runs again";
 }
 
+namespace
+{
+/** A straight tube of radius 1.6 voxels along x through a 40 x 24 x 24 volume, 200 inside and 50 outside, and
+ * its mask: thinner than a seed ball of radius 4. */
+Phantom<3>
+StraightThinTube()
+{
+  Phantom<3> phantom;
+  phantom.image = FloatImage<3>::New();
+  phantom.truth = MaskImage<3>::New();
+  const FloatImage<3>::RegionType region({ { 0, 0, 0 } }, { { 40, 24, 24 } });
+  phantom.image->SetRegions(region);
+  phantom.image->Allocate();
+  phantom.truth->SetRegions(region);
+  phantom.truth->Allocate();
+  for (itk::ImageRegionIteratorWithIndex<FloatImage<3>> it(phantom.image, region); !it.IsAtEnd(); ++it)
+  {
+    const auto & index = it.GetIndex();
+    const bool   inside = index[0] >= 3 && index[0] <= 36 && std::hypot(index[1] - 12.0, index[2] - 12.0) <= 1.6;
+    it.Set(inside ? 200.f : 50.f);
+    phantom.truth->SetPixel(index, inside ? 1 : 0);
+  }
+  phantom.components = 1;
+  return phantom;
+}
+} // namespace
+
+// A seed ball wider than its structure shrinks to what fits (issue 13, item 3): short of the vertices where F <= 0,
+// which an expanding model would otherwise keep, and so that a structure thinner than the ball still starts a
+// model where some node of the ball lies inside it.
+TEST(TSurfaceImageToMeshFilter, SeedBallShrinksToFitAThinStructure)
+{
+  const auto phantom = StraightThinTube();
+  auto       speed = itk::TSurfaceInflationSpeedImageFilter<FloatImage<3>>::New();
+  speed->SetInput(phantom.image);
+  speed->SetMean(200.0);
+  speed->SetStandardDeviation(20.0);
+  speed->SetK(2.5);
+  auto edge = itk::TSurfaceEdgePotentialImageFilter<FloatImage<3>>::New();
+  edge->SetInput(phantom.image);
+  edge->SetSigma(1.0);
+  auto evolution = itk::TSurfaceImageToMeshFilter<FloatImage<3>>::New();
+  evolution->SetInput(speed->GetOutput());
+  evolution->SetEdgeForceImage(edge->GetOutput());
+  evolution->SetEdgePotentialImage(edge->GetPotential());
+  FloatImage<3>::PointType seed;
+  phantom.image->TransformIndexToPhysicalPoint({ { 6, 12, 12 } }, seed);
+  evolution->SetSeedPoints({ seed });
+  evolution->SetSeedRadius(4.0);
+  evolution->Update();
+  ASSERT_EQ(evolution->GetFittedSeedRadii().size(), 1u);
+  const double fitted = evolution->GetFittedSeedRadii()[0];
+  const double dice = Dice<3>(evolution->GetLabelImage(), phantom.truth);
+  const auto   measures = itk::TSurfacesMeshMeasures<3>::Compute(evolution->GetOutput());
+  std::cout << "[ figure ] seed ball of radius 4 in a tube of radius 1.6: fitted radius " << fitted << ", Dice " << dice
+            << ", started on level " << evolution->GetStartLevel() << std::endl;
+  EXPECT_LT(fitted, 1.6);
+  EXPECT_GT(fitted, 0.0);
+  EXPECT_GT(dice, 0.8) << "the model follows the tube from its end";
+  EXPECT_EQ(measures.components, 1u);
+  EXPECT_TRUE(measures.closed && measures.manifold && measures.oriented);
+
+  // A seed that really lies outside the intensity model is still reported.
+  phantom.image->TransformIndexToPhysicalPoint({ { 20, 4, 4 } }, seed);
+  evolution->SetSeedPoints({ seed });
+  try
+  {
+    evolution->Update();
+    FAIL() << "a seed in the background must be reported";
+  }
+  catch (const itk::ExceptionObject & error)
+  {
+    EXPECT_NE(std::string(error.GetDescription()).find("vanished"), std::string::npos) << error.GetDescription();
+  }
+}
+
 TEST(TSurfaceImageToMeshFilter, ReportsAVanishingModelAndBadParameters)
 {
   const double noise = 20.0;

@@ -116,7 +116,8 @@ UsageText()
          ") --rigidity B (" + defaultOf(ParameterId::Rigidity) + ")\n" + "              --damping G (" +
          defaultOf(ParameterId::Damping) + ") --time-step DT (0 = automatic) --steps N (" +
          defaultOf(ParameterId::StepsPerDeformation) + ") --edge-sigma S (smallest spacing)\n" +
-         "              --intensity-sigma S (smoothing before the intensity test; default: the smallest spacing)\n" +
+         "              --intensity-sigma S (smoothing before the intensity test; default: the smallest spacing, 0.66 "
+         "of it in 3D)\n" +
          "  run:        --max-deformations M (" + defaultOf(ParameterId::MaximumDeformations) + ") --freeze F (" +
          defaultOf(ParameterId::FreezingTemperature) + ") --refined-freeze F (" +
          defaultOf(ParameterId::RefinedFreezingTemperature) + ", on the finer levels)\n" +

@@ -251,6 +251,16 @@ private:
     return region;
   }
 
+  /** The smoothing before the intensity test reduces white noise by the same factor, 1 / (2 sqrt(pi)), in 2D
+   * and 3D: a Gaussian of sigma s voxels divides it by (2 sqrt(pi) s)^(D/2), so s = 1 in 2D and
+   * (2 sqrt(pi))^(-1/3) = 0.66 in 3D. A wider one in 3D dimmed tubes 4-5 voxels wide below mu - k sigma along
+   * most of their length (the thin-structure family). */
+  double
+  DefaultIntensitySigma() const
+  {
+    return D == 2 ? m_SmallestSpacing : m_SmallestSpacing / std::cbrt(2.0 * std::sqrt(M_PI));
+  }
+
   void
   BuildPipeline()
   {
@@ -262,7 +272,7 @@ private:
 
     m_Speed = SpeedFilterType::New();
     m_Speed->SetK(m_Options.k);
-    m_IntensitySigma = m_Options.intensitySigma ? *m_Options.intensitySigma : m_SmallestSpacing;
+    m_IntensitySigma = m_Options.intensitySigma ? *m_Options.intensitySigma : DefaultIntensitySigma();
     // With one sigma for both (the default) the edge filter's G_sigma * I is the image the intensity model tests.
     if (m_IntensitySigma == m_EdgeSigma)
     {
@@ -429,7 +439,15 @@ private:
          << ", \"freeze\": " << m_Options.freeze << ", \"levels\": " << m_Options.levels
          << ", \"refined_freeze\": " << m_Options.refinedFreeze
          << ", \"freeze_motion\": " << JsonNumber(m_Options.freezeMotion) << ", \"topology\": \"" << m_Options.topology
-         << "\", \"shrink\": " << (m_Options.shrink ? "true" : "false") << ", \"seeds\": " << m_Seeds.size() << " }\n";
+         << "\", \"shrink\": " << (m_Options.shrink ? "true" : "false") << ", \"seeds\": " << m_Seeds.size() << " },\n";
+    // Each seed ball as seeded: the seed radius, or smaller where the ball did not fit its structure.
+    json << "  \"fitted_seed_radii\": [";
+    const auto & fitted = m_Evolution->GetFittedSeedRadii();
+    for (std::size_t s = 0; s < fitted.size(); ++s)
+    {
+      json << (s > 0 ? ", " : "") << JsonNumber(fitted[s]);
+    }
+    json << "]\n";
     json << "}\n";
     return json.str();
   }
