@@ -49,7 +49,8 @@ components + cavities - Euler characteristic.
 
 Cases: the phantoms of TSurfacesPhantoms (itk::PhantomShapeCatalogue, 256^2 and 96^3, 200 inside /
 50 outside, blur 1, noise 20, k = 2.5, and Torus3DOblique on a 1 x 1 x 1.5 grid with a rotated
-direction), and ITK's example data:
+direction), Annulus2DPreserve and Torus3DPreserve (the same phantoms, ours with --topology preserve; the
+peers run the free problem again), and ITK's example data:
 
   BrainPDWhiteMatter2D  BrainProtonDensitySlice.png, seed index (60, 116), thresholds 150-180
   BrainPDVentricle2D    BrainProtonDensitySlice.png, seed index (81, 112), thresholds 210-250
@@ -209,6 +210,23 @@ def make_phantoms(build, workdir, quick):
     return cases
 
 
+# Topology-preserving runs of ours on phantoms whose truth has a hole: the peers, which have no such mode, run
+# the same free problem, so the Dice says what the preserved topology costs (a wall where the model meets itself).
+PRESERVING_CASES = {"Annulus2D": "Annulus2DPreserve", "Torus3D": "Torus3DPreserve"}
+
+
+def preserving_cases(phantoms):
+    cases = []
+    for case in phantoms:
+        if case["name"] in PRESERVING_CASES:
+            copy = dict(case, gac=dict(case["gac"]))
+            copy["name"] = PRESERVING_CASES[case["name"]]
+            copy["ours_arguments"] = ["--topology", "preserve"]
+            copy["note"] = case["note"] + "; ours with --topology preserve"
+            cases.append(copy)
+    return cases
+
+
 def complete_case(case, peers_program):
     """Adds geometry, physical seeds / seed indices and the intensity model to a case."""
     info_command = [peers_program, "info", case["image"]]
@@ -323,6 +341,7 @@ def run_ours(case, tool, rundir, threads):
     command = [tool, "segment", case["image"], "-o", mesh, "--label", label, "--report", report]
     command += seed_arguments(case)
     command += ["--mean", f"{case['mean']:g}", "--stddev", f"{case['stddev']:g}", "--k", f"{case['k']:g}"]
+    command += case.get("ours_arguments", [])
     if threads:
         command += ["--threads", str(threads)]
     command += ["--quiet"]
@@ -738,7 +757,7 @@ def main():
 
     wanted = [c for c in args.cases.split(",") if c] or (QUICK_CASES if args.quick else [])
     phantoms = make_phantoms(build, paths["workdir"], args.quick)
-    cases = phantoms + real_cases()
+    cases = phantoms + preserving_cases(phantoms) + real_cases()
     if wanted:
         known = {c["name"] for c in cases}
         missing = [w for w in wanted if w not in known]

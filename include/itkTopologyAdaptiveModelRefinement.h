@@ -34,9 +34,10 @@ namespace itk
  * finer grid keeps the coarse model's nodes. The copy is exact because every vertex of the finer grid is a
  * coarse vertex or the midpoint of a coarse edge, and every finer edge lies in one coarse simplex:
  *  -# LabelVertices(): a vertex takes its coarse vertex's label; a midpoint is inside when the node of its
- *     coarse edge lies beyond it (on the threads, row by row). A topology-preserving copy burns no midpoint of
- *     a crossed coarse edge instead: its surface lies up to half a coarse edge behind the coarse one, and its
- *     burned set has the coarse burned set's topology by construction;
+ *     coarse edge lies beyond it (on the threads, row by row). A topology-preserving copy first burns no
+ *     midpoint of a crossed coarse edge, which gives the coarse burned set's topology by construction, and
+ *     then, in AddSimpleMidpoints(), burns those the exact copy burns one after another while each is a
+ *     simple point: the copy is then exact wherever that keeps the topology;
  *  -# BuildFineSimplices(): only the 2^D finer simplices inside each coarse boundary simplex can be boundary
  *     simplices; they are built from the labels;
  *  -# PlaceNodes(): each new node goes where its edge meets the coarse model's elements (half a coarse edge:
@@ -57,13 +58,14 @@ public:
   using GridIndexType = typename GridType::GridIndexType;
   using GridPointType = typename GridType::GridPointType;
   using SimplexKey = typename GridType::SimplexKey;
+  using VertexKey = typename GridType::VertexKey;
   using ModelIdentifier = typename BoundaryType::ModelIdentifier;
   using NodeIdentifier = typename BoundaryType::NodeIdentifier;
   using Node = typename BoundaryType::Node;
 
   /** `fine` is allocated on the refined grid and unseeded; `coarse` is the model to copy. With
-   * `keepCoarseTopology` (topology-preserving models) a midpoint of a crossed coarse edge is never burned, so
-   * that the fine burned set is the coarse one subdivided (see LabelRow()). */
+   * `keepCoarseTopology` (topology-preserving models) a midpoint of a crossed coarse edge burns only as a
+   * simple point of the coarse burned set subdivided (see LabelRow() and AddSimpleMidpoints()). */
   TopologyAdaptiveModelRefinement(BoundaryType & fine, const BoundaryType & coarse, bool keepCoarseTopology)
       : m_Fine(fine), m_Coarse(coarse), m_CoarseQueries(coarse), m_KeepCoarseTopology(keepCoarseTopology)
   {}
@@ -104,6 +106,10 @@ private:
   /** The labels of one row of fine vertices along axis 0; returns how many are burned. */
   std::uint32_t
   LabelRow(std::size_t row);
+  /** Step 1b, topology-preserving copies: the midpoints the exact copy burns and LabelRow() left unburned,
+   * each burned while it is a simple point, in row order, until none is left that is. */
+  void
+  AddSimpleMidpoints();
   /** Step 2: the fine simplices inside the coarse boundary simplices, in the coarse keys' order. */
   void
   BuildFineSimplices(const std::vector<SimplexKey> & coarseSimplices, std::vector<NodeIdentifier> & newNodes);
@@ -142,6 +148,8 @@ private:
   const BoundaryType & m_Coarse;
   const QueriesType    m_CoarseQueries;
   const bool           m_KeepCoarseTopology;
+  /** Per row of fine vertices: the midpoints left to AddSimpleMidpoints(), with the exact copy's label. */
+  std::vector<std::vector<std::pair<VertexKey, ModelIdentifier>>> m_MidpointsOfRow{};
 };
 
 } // end namespace itk

@@ -19,6 +19,7 @@
 #define itkTopologyAdaptiveModelRefinement_hxx
 
 #include "itkSimplicialGridEdgeCrossing.h"
+#include "itkTopologyAdaptiveModelSimplePoints.h"
 #include "itkTSurfacesWorkerTeam.h"
 
 #include <algorithm>
@@ -145,6 +146,10 @@ TopologyAdaptiveModelRefinement<VDimension>::Run()
     m_Fine.ReserveForRefinementOf(m_Coarse);
     coarseSimplices = m_Coarse.GetSortedBoundarySimplices();
   });
+  if (m_KeepCoarseTopology)
+  {
+    AddSimpleMidpoints();
+  }
   std::vector<NodeIdentifier> newNodes;
   BuildFineSimplices(coarseSimplices, newNodes);
   PlaceNodes(newNodes);
@@ -158,6 +163,10 @@ TopologyAdaptiveModelRefinement<VDimension>::LabelVertices(TAlongside && alongsi
   const auto &               size = m_Fine.GetGrid().GetNumberOfVertices();
   const std::size_t          rows = m_Fine.GetGrid().GetTotalNumberOfVertices() / size[0];
   std::vector<std::uint32_t> burnedInRow(rows, 0);
+  if (m_KeepCoarseTopology)
+  {
+    m_MidpointsOfRow.assign(rows, {});
+  }
   TSurfacesDetail::ForEachIndex(
     rows,
     rows >= TSurfacesDetail::MinimumItemsForThreads,
@@ -215,8 +224,14 @@ TopologyAdaptiveModelRefinement<VDimension>::LabelRow(std::size_t row)
         // Freudenthal's subdivision: the fine simplices whose vertices are coarse burned vertices or midpoints
         // of coarse edges with both ends burned fill exactly the coarse simplices whose vertices are all
         // burned, so the two burned sets (and their complements) have the same topology. The midpoint goes to
-        // the side the front moves into, so that the front only has to advance again.
+        // the side the front moves into, and AddSimpleMidpoints() decides the exact copy's label.
         label = expanding ? ModelIdentifier{ 0 } : std::max(lowerLabel, upperLabel);
+        vertex[0] = x;
+        const ModelIdentifier exact = m_CoarseQueries.HalfLatticeLabel(vertex);
+        if (exact != label && !(expanding && m_Fine.IsVertexFrozen(first + static_cast<std::uint64_t>(x))))
+        {
+          m_MidpointsOfRow[row].emplace_back(first + static_cast<std::uint64_t>(x), exact);
+        }
       }
       else
       {
@@ -232,6 +247,42 @@ TopologyAdaptiveModelRefinement<VDimension>::LabelRow(std::size_t row)
     burned += label != 0 ? 1 : 0;
   }
   return burned;
+}
+
+template <unsigned int VDimension>
+void
+TopologyAdaptiveModelRefinement<VDimension>::AddSimpleMidpoints()
+{
+  // Each burn of a simple point keeps every model's topology, so the copy keeps the coarse topology however
+  // many are taken; sweeps repeat because a midpoint can become simple once a neighbour has burned.
+  std::vector<std::pair<VertexKey, ModelIdentifier>> midpoints;
+  for (auto & row : m_MidpointsOfRow)
+  {
+    midpoints.insert(midpoints.end(), row.begin(), row.end());
+  }
+  m_MidpointsOfRow.clear();
+  using SimplePoints = TopologyAdaptiveModelSimplePoints<VDimension>;
+  const GridType &               grid = m_Fine.GetGrid();
+  std::vector<ModelIdentifier> & labels = m_Fine.GetVertexLabels();
+  std::vector<bool>              taken(midpoints.size(), false);
+  std::size_t                    burned = m_Fine.GetNumberOfBurnedVertices();
+  for (bool changed = true; changed;)
+  {
+    changed = false;
+    for (std::size_t i = 0; i < midpoints.size(); ++i)
+    {
+      const auto [key, label] = midpoints[i];
+      // In Shrink mode the burn that removes a vertex from the model is the simple point of the outside.
+      if (!taken[i] && SimplePoints::IsSimplePoint(grid, labels, grid.VertexIndexOf(key), label))
+      {
+        burned = burned + (label != 0 ? 1 : 0) - (labels[key] != 0 ? 1 : 0);
+        labels[key] = label;
+        taken[i] = true;
+        changed = true;
+      }
+    }
+  }
+  m_Fine.SetNumberOfBurnedVertices(burned);
 }
 
 template <unsigned int VDimension>
