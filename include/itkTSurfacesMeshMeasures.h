@@ -19,9 +19,11 @@
 #define itkTSurfacesMeshMeasures_h
 
 #include "itkMesh.h"
+#include "itkTSurfacesWorkerTeam.h"
 
 #include <algorithm>
 #include <array>
+#include <limits>
 #include <numeric>
 #include <string>
 #include <vector>
@@ -36,6 +38,9 @@ namespace itk
  * Works on the meshes TSurfaceModelToMesh builds (2D: oriented line cells; 3D: triangles) and on any
  * other mesh of that form. These are the invariants the deformation step must keep (docs/engine.md) and
  * the topology numbers of every report (docs/command-line.md).
+ *
+ * In 3D everything but the sums is read from the triangles around each node, node by node on the worker team
+ * for a large mesh; the sums run in the order of the cells, so the figures do not depend on the threads.
  *
  * \ingroup TSurfaces
  */
@@ -73,77 +78,33 @@ public:
 
 private:
   using Cell = std::array<std::size_t, VDimension>;
-  using DirectedEdge = std::pair<std::size_t, std::size_t>;
-  /** The directed edges of the cells with the number of cells using each, sorted (flat: the meshes have
-   * hundreds of thousands of edges, and a node-based map made the measures slower than the segmentation). */
-  class DirectedEdges
-  {
-  public:
-    explicit DirectedEdges(std::vector<DirectedEdge> edges)
-    {
-      std::sort(edges.begin(), edges.end());
-      for (const auto & edge : edges)
-      {
-        if (!m_Counts.empty() && m_Counts.back().first == edge)
-        {
-          ++m_Counts.back().second;
-        }
-        else
-        {
-          m_Counts.emplace_back(edge, 1u);
-        }
-      }
-    }
-    auto
-    begin() const
-    {
-      return m_Counts.begin();
-    }
-    auto
-    end() const
-    {
-      return m_Counts.end();
-    }
-    bool
-    Contains(const DirectedEdge & edge) const
-    {
-      const auto found =
-        std::lower_bound(m_Counts.begin(), m_Counts.end(), edge, [](const auto & entry, const DirectedEdge & key) {
-          return entry.first < key;
-        });
-      return found != m_Counts.end() && found->first == edge;
-    }
-
-  private:
-    std::vector<std::pair<DirectedEdge, unsigned int>> m_Counts;
-  };
+  using PointType = typename MeshType::PointType;
   static constexpr unsigned int NoComponent = ~0u;
+  static constexpr std::size_t  Nowhere = std::numeric_limits<std::size_t>::max();
+  /** From this many cells the passes over cells and nodes run on the worker team. */
+  static constexpr std::size_t MinimumCellsForThreads = 8192;
 
 public:
   static Measures
   Compute(const MeshType * mesh)
   {
-    Measures                 result;
-    const std::size_t        numberOfPoints = mesh->GetNumberOfPoints();
-    std::vector<std::size_t> parent(numberOfPoints);
-    std::iota(parent.begin(), parent.end(), std::size_t{ 0 });
+    Measures          result;
+    const std::size_t numberOfPoints = mesh->GetNumberOfPoints();
     std::vector<Cell> cells;
-    if (!ReadCells(mesh, parent, cells, result))
+    if (!ReadCells(mesh, numberOfPoints, cells, result))
     {
       return result;
     }
-    std::vector<PointType> points(numberOfPoints);
-    for (std::size_t i = 0; i < numberOfPoints; ++i)
-    {
-      points[i] = mesh->GetPoint(i);
-    }
-    std::vector<bool>               used;
-    const std::vector<unsigned int> componentOfRoot = NumberComponents(cells, parent, used, result);
-    const DirectedEdges             directedEdges(AccumulateCells(cells, points, parent, componentOfRoot, result));
+    const bool                      onThreads = cells.size() >= MinimumCellsForThreads;
+    const std::vector<unsigned int> componentOfPoint = NumberComponents(cells, numberOfPoints, result);
+    AccumulateCells(cells,
+                    numberOfPoints == 0 ? nullptr : mesh->GetPoints()->CastToSTLConstContainer().data(),
+                    componentOfPoint,
+                    result);
     result.measure = std::accumulate(result.componentMeasures.begin(), result.componentMeasures.end(), 0.0);
-    CheckClosedAndOriented(result, cells, directedEdges, numberOfPoints, used);
     if constexpr (VDimension == 2)
     {
+      CheckContours(result, cells, componentOfPoint);
       for (const double area : result.componentMeasures)
       {
         result.holes += area < 0.0 ? 1u : 0u;
@@ -152,91 +113,106 @@ public:
     }
     else
     {
-      ComputeEulerAndGenus(result, cells, directedEdges, used, parent, componentOfRoot);
-      result.manifold = result.closed && FansAreSingle(cells, numberOfPoints, result);
+      CheckSurface(result, cells, componentOfPoint, onThreads);
     }
     return result;
   }
 
 private:
-  using PointType = typename MeshType::PointType;
-
-  /** The cells' point identifiers, their points united into components; false (with the problem) when a
-   * cell is not a segment (2D) or a triangle (3D). */
+  /** The cells' point identifiers; false (with the problem) when a cell is not a segment (2D) or a triangle (3D),
+   * the first such cell in order, or names a point the mesh does not have. */
   static bool
-  ReadCells(const MeshType * mesh, std::vector<std::size_t> & parent, std::vector<Cell> & cells, Measures & result)
+  ReadCells(const MeshType * mesh, std::size_t numberOfPoints, std::vector<Cell> & cells, Measures & result)
   {
-    cells.reserve(mesh->GetNumberOfCells());
-    for (auto it = mesh->GetCells()->Begin(); it != mesh->GetCells()->End(); ++it)
+    if (mesh->GetCells() == nullptr)
     {
-      const auto *      cell = it.Value();
-      const std::size_t size = static_cast<std::size_t>(cell->PointIdsEnd() - cell->PointIdsBegin());
-      if (size != VDimension)
-      {
-        result.problem = "a cell with " + std::to_string(size) + " points";
-        return false;
-      }
-      Cell ids{};
-      std::copy(cell->PointIdsBegin(), cell->PointIdsEnd(), ids.begin());
-      for (std::size_t k = 1; k < ids.size(); ++k)
-      {
-        Unite(parent, ids[0], ids[k]);
-      }
-      cells.push_back(ids);
+      return true;
     }
-    return true;
+    const auto &      source = mesh->GetCells()->CastToSTLConstContainer();
+    const std::size_t count = source.size();
+    cells.resize(count);
+    // Each range keeps its first bad cell; the first range's that has one is the first of all.
+    std::array<std::size_t, TSurfacesDetail::RangesPerPass> firstBad;
+    firstBad.fill(Nowhere);
+    TSurfacesDetail::ForEachRange(
+      count, count >= MinimumCellsForThreads, [&](std::size_t range, std::size_t first, std::size_t end) {
+        for (std::size_t i = first; i < end; ++i)
+        {
+          const auto * cell = source[i];
+          if (static_cast<std::size_t>(cell->PointIdsEnd() - cell->PointIdsBegin()) != VDimension)
+          {
+            firstBad[range] = i;
+            return;
+          }
+          std::copy(cell->PointIdsBegin(), cell->PointIdsEnd(), cells[i].begin());
+          for (const auto id : cells[i])
+          {
+            if (id >= numberOfPoints)
+            {
+              firstBad[range] = i;
+              return;
+            }
+          }
+        }
+      });
+    const auto bad = std::find_if(firstBad.begin(), firstBad.end(), [](std::size_t i) { return i != Nowhere; });
+    if (bad == firstBad.end())
+    {
+      return true;
+    }
+    const auto *      cell = source[*bad];
+    const std::size_t size = static_cast<std::size_t>(cell->PointIdsEnd() - cell->PointIdsBegin());
+    result.problem = size != VDimension ? "a cell with " + std::to_string(size) + " points"
+                                        : "cell " + std::to_string(*bad) + " names a point the mesh does not have";
+    cells.clear();
+    return false;
   }
 
-  /** The component number of each root, over the points used by cells, numbered in the order of their first
-   * point; `used` marks those points. Sets the number of components. */
+  /** The component of each point used by a cell (NoComponent for the others), the components numbered in the
+   * order of their first point. Sets the number of components. */
   static std::vector<unsigned int>
-  NumberComponents(const std::vector<Cell> &  cells,
-                   std::vector<std::size_t> & parent,
-                   std::vector<bool> &        used,
-                   Measures &                 result)
+  NumberComponents(const std::vector<Cell> & cells, std::size_t numberOfPoints, Measures & result)
   {
-    const std::size_t         numberOfPoints = parent.size();
-    std::vector<unsigned int> componentOfRoot(numberOfPoints, NoComponent);
-    used.assign(numberOfPoints, false);
+    std::vector<std::size_t> parent(numberOfPoints);
+    std::iota(parent.begin(), parent.end(), std::size_t{ 0 });
+    std::vector<unsigned int> componentOfPoint(numberOfPoints, NoComponent);
     for (const auto & cell : cells)
     {
-      for (const auto id : cell)
+      componentOfPoint[cell[0]] = 0;
+      for (std::size_t k = 1; k < cell.size(); ++k)
       {
-        used[id] = true;
+        componentOfPoint[cell[k]] = 0;
+        Unite(parent, cell[0], cell[k]);
       }
     }
+    std::vector<unsigned int> componentOfRoot(numberOfPoints, NoComponent);
     for (std::size_t i = 0; i < numberOfPoints; ++i)
     {
-      if (used[i] && componentOfRoot[Find(parent, i)] == NoComponent)
+      if (componentOfPoint[i] != NoComponent)
       {
-        componentOfRoot[Find(parent, i)] = result.components++;
+        auto & component = componentOfRoot[Find(parent, i)];
+        if (component == NoComponent)
+        {
+          component = result.components++;
+        }
+        componentOfPoint[i] = component;
       }
     }
     result.componentMeasures.assign(result.components, 0.0);
-    return componentOfRoot;
+    return componentOfPoint;
   }
 
-  /** Adds each cell's signed area / volume to its component and its length / area to the boundary measure;
-   * returns the cells' directed edges (3D: all three; 2D: the segment). */
-  static std::vector<DirectedEdge>
+  /** Adds each cell's signed area / volume to its component and its length / area to the boundary measure, in
+   * the order of the cells. */
+  static void
   AccumulateCells(const std::vector<Cell> &         cells,
-                  const std::vector<PointType> &    points,
-                  std::vector<std::size_t> &        parent,
-                  const std::vector<unsigned int> & componentOfRoot,
+                  const PointType *                 points,
+                  const std::vector<unsigned int> & componentOfPoint,
                   Measures &                        result)
   {
-    std::vector<DirectedEdge> edges;
-    edges.reserve(cells.size() * (VDimension == 3 ? 3 : 1));
     for (const auto & cell : cells)
     {
-      const unsigned int component = componentOfRoot[Find(parent, cell[0])];
-      for (std::size_t k = 0; k < cell.size(); ++k)
-      {
-        if (VDimension == 3 || k == 0)
-        {
-          edges.emplace_back(cell[k], cell[(k + 1) % cell.size()]);
-        }
-      }
+      const unsigned int component = componentOfPoint[cell[0]];
       if constexpr (VDimension == 2)
       {
         const auto & a = points[cell[0]];
@@ -254,9 +230,7 @@ private:
         result.boundaryMeasure += 0.5 * normal.GetNorm();
       }
     }
-    return edges;
   }
-
 
   static std::size_t
   Find(std::vector<std::size_t> & parent, std::size_t i)
@@ -275,166 +249,252 @@ private:
     parent[Find(parent, a)] = Find(parent, b);
   }
 
+  /** 2D: every used node starts one segment and ends one; the first node in order that does not is the problem. */
   static void
-  CheckClosedAndOriented(Measures &                result,
-                         const std::vector<Cell> & cells,
-                         const DirectedEdges &     directedEdges,
-                         std::size_t               numberOfPoints,
-                         const std::vector<bool> & used)
+  CheckContours(Measures & result, const std::vector<Cell> & cells, const std::vector<unsigned int> & componentOfPoint)
   {
     result.closed = true;
     result.oriented = true;
-    if constexpr (VDimension == 2)
+    const std::size_t         numberOfPoints = componentOfPoint.size();
+    std::vector<unsigned int> outgoing(numberOfPoints, 0), incoming(numberOfPoints, 0);
+    for (const auto & cell : cells)
     {
-      std::vector<unsigned int> outgoing(numberOfPoints, 0), incoming(numberOfPoints, 0);
-      for (const auto & cell : cells)
-      {
-        ++outgoing[cell[0]];
-        ++incoming[cell[1]];
-      }
-      for (std::size_t i = 0; i < numberOfPoints; ++i)
-      {
-        if (!used[i])
-        {
-          continue;
-        }
-        if (outgoing[i] + incoming[i] != 2)
-        {
-          result.closed = false;
-          result.problem =
-            "node " + std::to_string(i) + " lies in " + std::to_string(outgoing[i] + incoming[i]) + " segments";
-          return;
-        }
-        if (outgoing[i] != 1)
-        {
-          result.oriented = false;
-          result.problem = "segments at node " + std::to_string(i) + " disagree on orientation";
-          return;
-        }
-      }
+      ++outgoing[cell[0]];
+      ++incoming[cell[1]];
     }
-    else
+    for (std::size_t i = 0; i < numberOfPoints; ++i)
     {
-      for (const auto & edge : directedEdges)
+      if (componentOfPoint[i] == NoComponent)
       {
-        if (edge.second != 1)
-        {
-          result.oriented = false;
-          result.problem = "a directed edge is used " + std::to_string(edge.second) + " times";
-          return;
-        }
-        if (!directedEdges.Contains({ edge.first.second, edge.first.first }))
-        {
-          // An open boundary, or a neighbour of the opposite orientation.
-          result.closed = false;
-          result.problem = "edge (" + std::to_string(edge.first.first) + ", " + std::to_string(edge.first.second) +
-                           ") has no opposite half";
-          return;
-        }
+        continue;
+      }
+      if (outgoing[i] + incoming[i] != 2)
+      {
+        result.closed = false;
+        result.problem =
+          "node " + std::to_string(i) + " lies in " + std::to_string(outgoing[i] + incoming[i]) + " segments";
+        return;
+      }
+      if (outgoing[i] != 1)
+      {
+        result.oriented = false;
+        result.problem = "segments at node " + std::to_string(i) + " disagree on orientation";
+        return;
       }
     }
   }
 
-  static void
-  ComputeEulerAndGenus(Measures &                        result,
-                       const std::vector<Cell> &         cells,
-                       const DirectedEdges &             directedEdges,
-                       const std::vector<bool> &         used,
-                       std::vector<std::size_t> &        parent,
-                       const std::vector<unsigned int> & componentOfRoot)
+  /** For node v and triangle (v, a, b) in cyclic order, a -> b is a step around v's fan; v -> a is then a directed
+   * edge leaving v and b -> v one arriving at it. */
+  using Step = std::pair<std::size_t, std::size_t>;
+
+  /** The steps of every node, node by node in one array (node v's from first[v] to first[v + 1]), each node's in
+   * the order of the cells. */
+  struct FanSteps
   {
-    std::vector<long> euler(result.components, 0);
-    for (std::size_t i = 0; i < used.size(); ++i)
+    std::vector<std::size_t> first;
+    std::vector<Step>        steps;
+  };
+
+  static FanSteps
+  CollectSteps(const std::vector<Cell> & cells, std::size_t numberOfPoints)
+  {
+    FanSteps fans;
+    fans.first.assign(numberOfPoints + 1, 0);
+    for (const auto & cell : cells)
     {
-      if (used[i])
+      for (const auto id : cell)
       {
-        ++euler[componentOfRoot[Find(parent, i)]];
+        ++fans.first[id + 1];
       }
     }
-    for (const auto & edge : directedEdges)
+    std::partial_sum(fans.first.begin(), fans.first.end(), fans.first.begin());
+    fans.steps.resize(fans.first.back());
+    std::vector<std::size_t> filled(fans.first.begin(), fans.first.end() - 1);
+    for (const auto & cell : cells)
     {
-      if (edge.first.first < edge.first.second || !directedEdges.Contains({ edge.first.second, edge.first.first }))
+      for (unsigned int k = 0; k < 3; ++k)
       {
-        --euler[componentOfRoot[Find(parent, edge.first.first)]];
+        fans.steps[filled[cell[k]]++] = { cell[(k + 1) % 3], cell[(k + 2) % 3] };
+      }
+    }
+    return fans;
+  }
+
+  /** Sorts one node's steps by their first node, keeping the order of the cells among equal ones. */
+  static void
+  SortStepsStably(Step * begin, Step * end)
+  {
+    // A node has a handful of steps: insertion sort, without the buffer std::stable_sort allocates.
+    if (end - begin > 32)
+    {
+      std::stable_sort(begin, end, [](const Step & x, const Step & y) { return x.first < y.first; });
+      return;
+    }
+    for (Step * it = begin + 1; it < end; ++it)
+    {
+      const Step step = *it;
+      Step *     hole = it;
+      for (; hole != begin && (hole - 1)->first > step.first; --hole)
+      {
+        *hole = *(hole - 1);
+      }
+      *hole = step;
+    }
+  }
+
+  /** What a range of nodes found: its first node with a faulty directed edge and its first node whose triangles do
+   * not form a single fan, with their problems. */
+  struct RangeFindings
+  {
+    std::size_t edgeNode{ Nowhere };
+    bool        edgeRepeated{ false };
+    std::string edgeProblem;
+    std::size_t fanNode{ Nowhere };
+    std::string fanProblem;
+  };
+
+  /** Node v's directed edges, in the order of the nodes they lead to: the first that is used more than once
+   * (not oriented) or has no opposite half (an open boundary, or a neighbour of the opposite orientation); and
+   * how many edges v counts for the Euler characteristic (each edge once: from its smaller end when both
+   * halves exist). The steps are sorted by their first node. */
+  static unsigned int
+  CheckEdgesOf(std::size_t v, const Step * begin, const Step * end, RangeFindings & findings)
+  {
+    unsigned int counted = 0;
+    for (const Step * it = begin; it != end;)
+    {
+      const std::size_t a = it->first;
+      const Step *      next = it;
+      while (next != end && next->first == a)
+      {
+        ++next;
+      }
+      const bool paired = std::any_of(begin, end, [a](const Step & step) { return step.second == a; });
+      if (findings.edgeNode == Nowhere)
+      {
+        if (next - it != 1)
+        {
+          findings.edgeNode = v;
+          findings.edgeRepeated = true;
+          findings.edgeProblem = "a directed edge is used " + std::to_string(next - it) + " times";
+        }
+        else if (!paired)
+        {
+          findings.edgeNode = v;
+          findings.edgeProblem = "edge (" + std::to_string(v) + ", " + std::to_string(a) + ") has no opposite half";
+        }
+      }
+      counted += v < a || !paired ? 1u : 0u;
+      it = next;
+    }
+    return counted;
+  }
+
+  /** Whether node v's triangles, linked through their shared edges, form one cycle (no pinch); else the problem.
+   * The steps are sorted by their first node; of steps with the same first node the last (the latest cell's)
+   * stays, and they are compacted in place. */
+  static bool
+  FanIsSingle(std::size_t v, Step * begin, Step * end, std::string & problem)
+  {
+    Step * kept = begin;
+    for (Step * it = begin; it != end; ++it)
+    {
+      if (it + 1 == end || (it + 1)->first != it->first)
+      {
+        *kept++ = *it;
+      }
+    }
+    end = kept;
+    const auto        size = static_cast<std::size_t>(end - begin);
+    const std::size_t start = begin->first;
+    std::size_t       current = start;
+    std::size_t       walked = 0;
+    do
+    {
+      const Step * next =
+        std::lower_bound(begin, end, current, [](const Step & entry, std::size_t key) { return entry.first < key; });
+      if (next == end || next->first != current)
+      {
+        problem = "the fan around node " + std::to_string(v) + " is open";
+        return false;
+      }
+      current = next->second;
+      ++walked;
+    } while (current != start && walked <= size);
+    if (walked != size)
+    {
+      problem = "node " + std::to_string(v) + " joins " + "several fans (a pinch)";
+      return false;
+    }
+    return true;
+  }
+
+  /** 3D: closed and oriented (every directed edge used once, with its opposite half), the Euler characteristic
+   * and genus of each component, and manifold (closed, and a single fan around every node). The first problem
+   * in the order of the nodes is reported: the first directed edge's, else the first fan's. */
+  static void
+  CheckSurface(Measures &                        result,
+               const std::vector<Cell> &         cells,
+               const std::vector<unsigned int> & componentOfPoint,
+               bool                              onThreads)
+  {
+    const std::size_t                                         numberOfPoints = componentOfPoint.size();
+    FanSteps                                                  fans = CollectSteps(cells, numberOfPoints);
+    std::vector<unsigned int>                                 edgesOfNode(numberOfPoints, 0);
+    std::array<RangeFindings, TSurfacesDetail::RangesPerPass> findings;
+    TSurfacesDetail::ForEachRange(
+      numberOfPoints, onThreads, [&](std::size_t range, std::size_t first, std::size_t end) {
+        RangeFindings & found = findings[range];
+        for (std::size_t v = first; v < end; ++v)
+        {
+          Step * const begin = fans.steps.data() + fans.first[v];
+          Step * const stop = fans.steps.data() + fans.first[v + 1];
+          if (begin == stop)
+          {
+            continue;
+          }
+          SortStepsStably(begin, stop);
+          edgesOfNode[v] = CheckEdgesOf(v, begin, stop, found);
+          if (found.fanNode == Nowhere && !FanIsSingle(v, begin, stop, found.fanProblem))
+          {
+            found.fanNode = v;
+          }
+        }
+      });
+    result.closed = true;
+    result.oriented = true;
+    const auto edgeFault =
+      std::find_if(findings.begin(), findings.end(), [](const RangeFindings & f) { return f.edgeNode != Nowhere; });
+    if (edgeFault != findings.end())
+    {
+      (edgeFault->edgeRepeated ? result.oriented : result.closed) = false;
+      result.problem = edgeFault->edgeProblem;
+    }
+    std::vector<long> euler(result.components, 0);
+    for (std::size_t v = 0; v < numberOfPoints; ++v)
+    {
+      if (componentOfPoint[v] != NoComponent)
+      {
+        euler[componentOfPoint[v]] += 1L - static_cast<long>(edgesOfNode[v]);
       }
     }
     for (const auto & cell : cells)
     {
-      ++euler[componentOfRoot[Find(parent, cell[0])]];
+      ++euler[componentOfPoint[cell[0]]];
     }
     result.eulerCharacteristic = std::accumulate(euler.begin(), euler.end(), 0L);
     for (const long chi : euler)
     {
       result.holes += static_cast<unsigned int>(std::max(0L, (2 - chi) / 2));
     }
-  }
-
-  /** The triangles around each node, linked through their shared edges, form one cycle (no pinch). */
-  static bool
-  FansAreSingle(const std::vector<Cell> & cells, std::size_t numberOfPoints, Measures & result)
-  {
-    // For node v and triangle (v, a, b) in cyclic order, a -> b is a step around v's fan. The steps of all
-    // nodes are kept in one array, node by node; a repeated a keeps its last b, as a map assignment would.
-    std::vector<std::size_t> first(numberOfPoints + 1, 0);
-    for (const auto & cell : cells)
+    const auto fanFault =
+      std::find_if(findings.begin(), findings.end(), [](const RangeFindings & f) { return f.fanNode != Nowhere; });
+    result.manifold = result.closed && fanFault == findings.end();
+    if (result.closed && fanFault != findings.end())
     {
-      for (const auto id : cell)
-      {
-        ++first[id + 1];
-      }
+      result.problem = fanFault->fanProblem;
     }
-    std::partial_sum(first.begin(), first.end(), first.begin());
-    std::vector<DirectedEdge> steps(first.back());
-    std::vector<std::size_t>  filled(first.begin(), first.end() - 1);
-    for (const auto & cell : cells)
-    {
-      for (unsigned int k = 0; k < 3; ++k)
-      {
-        steps[filled[cell[k]]++] = { cell[(k + 1) % 3], cell[(k + 2) % 3] };
-      }
-    }
-    for (std::size_t v = 0; v < numberOfPoints; ++v)
-    {
-      const auto begin = steps.begin() + static_cast<std::ptrdiff_t>(first[v]);
-      auto       end = steps.begin() + static_cast<std::ptrdiff_t>(first[v + 1]);
-      if (begin == end)
-      {
-        continue;
-      }
-      std::stable_sort(begin, end, [](const DirectedEdge & x, const DirectedEdge & y) { return x.first < y.first; });
-      // Of equal keys the last (stably sorted: the latest cell) stays.
-      auto kept = begin;
-      for (auto it = begin; it != end; ++it)
-      {
-        if (it + 1 == end || (it + 1)->first != it->first)
-        {
-          *kept++ = *it;
-        }
-      }
-      end = kept;
-      const auto        size = static_cast<std::size_t>(end - begin);
-      const std::size_t start = begin->first;
-      std::size_t       current = start;
-      std::size_t       walked = 0;
-      do
-      {
-        const auto next = std::lower_bound(
-          begin, end, current, [](const DirectedEdge & entry, std::size_t key) { return entry.first < key; });
-        if (next == end || next->first != current)
-        {
-          result.problem = "the fan around node " + std::to_string(v) + " is open";
-          return false;
-        }
-        current = next->second;
-        ++walked;
-      } while (current != start && walked <= size);
-      if (walked != size)
-      {
-        result.problem = "node " + std::to_string(v) + " joins " + "several fans (a pinch)";
-        return false;
-      }
-    }
-    return true;
   }
 };
 
