@@ -23,6 +23,7 @@ set(TSurfaces_GTESTS
   itkTSurfacesWorkerTeamGTest.cxx
   itkTSurfacesSystemInformationGTest.cxx
   itkTSurfaceParametersGTest.cxx
+  TSurfacesNumberTextGTest.cxx
   )
 
 # ITK-style test files (one executable; each file's base name is its function name).
@@ -53,6 +54,8 @@ if(COMMAND itk_module_test)
   CreateTestDriver(TSurfaces "${TSurfaces-Test_LIBRARIES};TSurfacesTestSupport" "${TSurfaces_ITK_TESTS}")
   # Creates the executable TSurfacesGTestDriver and registers its tests.
   creategoogletestdriver(TSurfaces "${TSurfaces-Test_LIBRARIES};TSurfacesTestSupport" "${TSurfaces_GTESTS}")
+  # The tool's number text (tools/common) is tested here too.
+  target_include_directories(TSurfacesGTestDriver PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../tools/common)
 
   # tsurfaces_add_regression_test(NAME <name> COMMAND [TSurfacesTestDriver] <driver args...>)
   function(tsurfaces_add_regression_test)
@@ -78,6 +81,8 @@ else()
 
   add_executable(TSurfacesGTestDriver ${TSurfaces_GTESTS})
   target_link_libraries(TSurfacesGTestDriver PRIVATE TSurfacesTestSupport ${ITK_LIBRARIES} GTest::gtest_main)
+  # The tool's number text (tools/common) is tested here too.
+  target_include_directories(TSurfacesGTestDriver PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../tools/common)
   # PRE_TEST: the test list is read when ctest runs, so building never runs the binary.
   gtest_discover_tests(TSurfacesGTestDriver
     DISCOVERY_MODE PRE_TEST
