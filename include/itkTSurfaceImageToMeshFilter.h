@@ -136,6 +136,14 @@ public:
   itkSetMacro(EdgeStoppedRetreat, bool);
   itkGetConstMacro(EdgeStoppedRetreat, bool);
   itkBooleanMacro(EdgeStoppedRetreat);
+  /** Where the edge force -p grad P opposes the inflation q F n (its component along n has the sign opposite to
+   * F's), only that component along n acts and the tangential rest is dropped; where it helps the inflation it
+   * acts whole. Noise inside a thin structure makes edge forces of a third to a half of the largest one, in every
+   * direction: whole, their tangential parts drag the nodes of a narrow front sideways along it, and the front
+   * stops at the mouth of a protrusion; a real edge still stops the model with the normal part. Default on. */
+  itkSetMacro(OpposingEdgeForceAlongNormal, bool);
+  itkGetConstMacro(OpposingEdgeForceAlongNormal, bool);
+  itkBooleanMacro(OpposingEdgeForceAlongNormal);
   /** Divide the rigidity displacement by the mean neighbour distance (scale invariant, thesis 6.1). Default on. */
   itkSetMacro(ScaleInvariantRigidity, bool);
   itkGetConstMacro(ScaleInvariantRigidity, bool);
@@ -315,6 +323,7 @@ private:
   double       m_Rigidity{ Parameters::Default(ParameterId::Rigidity) };
   bool         m_ScaleInvariantRigidity{ Parameters::DefaultSwitch(ParameterId::ScaleInvariantRigidity) };
   bool         m_EdgeStoppedRetreat{ Parameters::DefaultSwitch(ParameterId::EdgeStoppedRetreat) };
+  bool         m_OpposingEdgeForceAlongNormal{ Parameters::DefaultSwitch(ParameterId::OpposingEdgeForceAlongNormal) };
   double       m_Damping{ Parameters::Default(ParameterId::Damping) };
   double       m_TimeStep{ Parameters::Default(ParameterId::TimeStep) };
   unsigned int m_StepsPerDeformation{ Parameters::DefaultWholeNumber(ParameterId::StepsPerDeformation) };

@@ -504,7 +504,15 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::ComputeVelocities(const typ
     if (edgeForce != nullptr)
     {
       sampleAt(edgeForce, forceFits, [&](const Stencil & located) {
-        force += located.template Vector<VectorType>(edgeForce->GetBufferPointer()) * m_EdgeWeight;
+        VectorType edge = located.template Vector<VectorType>(edgeForce->GetBufferPointer()) * m_EdgeWeight;
+        // Against the inflation, only the part along the normal: the tangential rest of a noise edge would drag
+        // the nodes of a narrow front sideways.
+        const double alongNormal = edge * front.Normals[i];
+        if (m_OpposingEdgeForceAlongNormal && alongNormal * inflation < 0.0)
+        {
+          edge = front.Normals[i] * alongNormal;
+        }
+        force += edge;
       });
     }
     force += InternalForce(front, i);
@@ -626,6 +634,7 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::PrintSelf(std::ostream & os
   os << indent << "Tension (a): " << m_Tension << std::endl;
   os << indent << "Rigidity (b): " << m_Rigidity << std::endl;
   os << indent << "EdgeStoppedRetreat: " << (m_EdgeStoppedRetreat ? "On" : "Off") << std::endl;
+  os << indent << "OpposingEdgeForceAlongNormal: " << (m_OpposingEdgeForceAlongNormal ? "On" : "Off") << std::endl;
   os << indent << "ScaleInvariantRigidity: " << (m_ScaleInvariantRigidity ? "On" : "Off") << std::endl;
   os << indent << "Damping (gamma): " << m_Damping << std::endl;
   os << indent << "TimeStep (Delta t): " << m_TimeStep << std::endl;

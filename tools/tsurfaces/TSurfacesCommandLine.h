@@ -70,8 +70,10 @@ struct Options
   unsigned int          refinedFreeze{ Parameters::DefaultWholeNumber(ParameterId::RefinedFreezingTemperature) };
   double                freezeMotion{ Parameters::Default(ParameterId::FreezingMotion) };
   std::string           topology{ Parameters::DefaultSwitch(ParameterId::PreserveTopology) ? "preserve" : "free" };
-  unsigned int          threads{ 0 };
-  bool                  quiet{ false };
+  std::string  opposingEdgeForce{ Parameters::DefaultSwitch(ParameterId::OpposingEdgeForceAlongNormal) ? "normal"
+                                                                                                       : "full" };
+  unsigned int threads{ 0 };
+  bool         quiet{ false };
 };
 
 /** Calls visit(id, field) for every option of `segment` whose flag, default and range the parameter table
@@ -122,7 +124,10 @@ UsageText()
          defaultOf(ParameterId::RefinedFreezingTemperature) + ", on the finer levels)\n" +
          "              --freeze-motion D (" + defaultOf(ParameterId::FreezingMotion) +
          ": an element that advances more than D of its edge in a step does not age)\n" +
-         "              --topology free|preserve --threads T --quiet\n" +
+         "              --topology free|preserve --opposing-edge-force normal|full (" +
+         (Parameters::DefaultSwitch(ParameterId::OpposingEdgeForceAlongNormal) ? "normal" : "full") +
+         ": where the edge force opposes the inflation, its normal part or all of it)\n" +
+         "              --threads T --quiet\n" +
          "  MESH by extension: .vtk .obj .off .stl .vtp .gii (2D contours: .vtk .vtp)\n" +
          "       tsurfaces parameters [--markdown | --list]   every parameter's default, range and meaning\n";
 }
@@ -292,6 +297,10 @@ CheckOptionsAgree(const Options & options)
   {
     throw UsageError("--topology expects 'free' or 'preserve', got '" + options.topology + "'");
   }
+  if (options.opposingEdgeForce != "normal" && options.opposingEdgeForce != "full")
+  {
+    throw UsageError("--opposing-edge-force expects 'normal' or 'full', got '" + options.opposingEdgeForce + "'");
+  }
 }
 
 /** Parses `segment INPUT ...`; throws UsageError for anything malformed or out of range. */
@@ -349,6 +358,8 @@ ParseCommandLine(int argc, char * argv[])
       options.estimateStatistics = true;
     else if (flag == "--topology")
       options.topology = value(flag);
+    else if (flag == "--opposing-edge-force")
+      options.opposingEdgeForce = value(flag);
     else if (flag == "--threads")
       options.threads = ParseCount(flag, value(flag), 1, 1024);
     else if (flag == "--quiet" || flag == "-q")

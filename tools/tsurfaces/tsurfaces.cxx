@@ -314,6 +314,7 @@ private:
     m_Evolution->SetFreezingMotion(m_Options.freezeMotion);
     m_Evolution->SetMaximumDeformations(m_Options.maxDeformations);
     m_Evolution->SetPreserveTopology(m_Options.topology == "preserve");
+    m_Evolution->SetOpposingEdgeForceAlongNormal(m_Options.opposingEdgeForce == "normal");
   }
 
   void
@@ -429,6 +430,7 @@ private:
          << ", \"freeze\": " << m_Options.freeze << ", \"levels\": " << m_Options.levels
          << ", \"refined_freeze\": " << m_Options.refinedFreeze
          << ", \"freeze_motion\": " << JsonNumber(m_Options.freezeMotion) << ", \"topology\": \"" << m_Options.topology
+         << "\", \"opposing_edge_force\": \"" << m_Options.opposingEdgeForce
          << "\", \"shrink\": " << (m_Options.shrink ? "true" : "false") << ", \"seeds\": " << m_Seeds.size() << " }\n";
     json << "}\n";
     return json.str();
