@@ -139,8 +139,8 @@ public:
   /** Where the edge force -p grad P opposes the inflation q F n (its component along n has the sign opposite to
    * F's), only that component along n acts and the tangential rest is dropped; where it helps the inflation it
    * acts whole. Noise inside a thin structure makes edge forces of a third to a half of the largest one, in every
-   * direction: whole, their tangential parts drag the nodes of a narrow front sideways along it, and the front
-   * stops at the mouth of a protrusion; a real edge still stops the model with the normal part. Default on. */
+   * direction; acting whole they stopped narrow fronts at the mouths of protrusions (docs/engine.md), while a real
+   * edge still stops the model with the normal part. Default on. */
   itkSetMacro(OpposingEdgeForceAlongNormal, bool);
   itkGetConstMacro(OpposingEdgeForceAlongNormal, bool);
   itkBooleanMacro(OpposingEdgeForceAlongNormal);
