@@ -324,6 +324,7 @@ private:
     m_Evolution->SetFreezingMotion(m_Options.freezeMotion);
     m_Evolution->SetMaximumDeformations(m_Options.maxDeformations);
     m_Evolution->SetPreserveTopology(m_Options.topology == "preserve");
+    m_Evolution->SetOpposingEdgeForceAlongNormal(m_Options.opposingEdgeForce == "normal");
   }
 
   void
@@ -439,6 +440,7 @@ private:
          << ", \"freeze\": " << m_Options.freeze << ", \"levels\": " << m_Options.levels
          << ", \"refined_freeze\": " << m_Options.refinedFreeze
          << ", \"freeze_motion\": " << JsonNumber(m_Options.freezeMotion) << ", \"topology\": \"" << m_Options.topology
+         << "\", \"opposing_edge_force\": \"" << m_Options.opposingEdgeForce
          << "\", \"shrink\": " << (m_Options.shrink ? "true" : "false") << ", \"seeds\": " << m_Seeds.size() << " },\n";
     // Each seed ball as seeded: the seed radius, or smaller where the ball did not fit its structure.
     json << "  \"fitted_seed_radii\": [";
