@@ -1,6 +1,6 @@
 #==========================================================================
 # TSurfaces benchmarks. Only added when find_package(benchmark) succeeded in the
-# top-level CMakeLists.txt. Not registered with ctest.
+# top-level CMakeLists.txt. One of them is also a test (below).
 #
 # - TSurfacesEngineBenchmark: Google Benchmark micro-benchmark of the ACD engine.
 # - TSurfacesPeers, TSurfacesPhantoms: plain programs used by compare_peers.py, the
@@ -30,3 +30,21 @@ foreach(_ts_source IN LISTS TSurfaces_BENCHMARKS)
     target_link_libraries(${_ts_name} PRIVATE benchmark::benchmark)
   endif()
 endforeach()
+
+# The property the defaults are chosen by (issue 13): on the 40 cases of the randomised thin-structure family
+# (curved tubes, spirals, combs, trees, 3-8 voxels wide, 2D and 3D, seeded at an end), the default run's Dice
+# is within 0.01 of the conservative reference configuration's on every case. Needs Debian's Python with
+# numpy and nibabel (setup.sh installs them).
+find_program(TSurfaces_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(TSurfaces_BUILD_TESTING AND TARGET tsurfaces AND TSurfaces_SYSTEM_PYTHON)
+  execute_process(COMMAND ${TSurfaces_SYSTEM_PYTHON} -c "import numpy, nibabel"
+    RESULT_VARIABLE _ts_python_modules OUTPUT_QUIET ERROR_QUIET)
+  if(_ts_python_modules EQUAL 0)
+    add_test(NAME TSurfacesThinStructureFamilyDefaultsKeepTheReference
+      COMMAND ${TSurfaces_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/thin_structures.py
+        --build ${PROJECT_BINARY_DIR} --workdir ${CMAKE_CURRENT_BINARY_DIR}/thin_structures_test --check 0.01)
+    set_tests_properties(TSurfacesThinStructureFamilyDefaultsKeepTheReference PROPERTIES LABELS family)
+  else()
+    message(STATUS "TSurfaces: /usr/bin/python3 lacks numpy or nibabel; the thin-structure family test is not added")
+  endif()
+endif()
