@@ -579,8 +579,8 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::ComputeVelocities(const typ
     {
       sampleAt(edgeForce, forceFits, [&](const Stencil & located) {
         VectorType edge = located.template Vector<VectorType>(edgeForce->GetBufferPointer()) * m_EdgeWeight;
-        // Against the inflation, only the part along the normal: the tangential rest of a noise edge would drag
-        // the nodes of a narrow front sideways.
+        // Against the inflation, only the part along the normal: so measured, narrow fronts passed the mouths of
+        // thin protrusions on the thin-structure family and the phantoms kept their Dice (docs/engine.md).
         const double alongNormal = edge * front.Normals[i];
         if (m_OpposingEdgeForceAlongNormal && alongNormal * inflation < 0.0)
         {
