@@ -414,6 +414,12 @@ public:
   {
     ++m_DeformationStep;
   }
+  /** The deformation steps begun so far. */
+  std::uint32_t
+  GetDeformationStep() const
+  {
+    return m_DeformationStep;
+  }
   /** Temperature (thesis 4.3.4): every active simplex not built in this step ages by one step unless
    * `isMoving(record)`, and those that reach `freezingTemperature` (0: never) leave the active list. */
   template <typename TIsMoving>

@@ -698,8 +698,19 @@ TopologyAdaptiveModelDeformationStep<VDimension>::UpdateTemperatures(const Setti
       m_Advanced[i] = advance > settings.freezingMotion ? 1 : 0;
     }
   });
-  const auto & elements = m_Boundary.GetElements();
-  auto         advanced = [this, &nodes, &elements](const typename BoundaryType::SimplexRecord & record) {
+  // A node that advances by more than FreezingMotion of its edge in each step crosses the edge, which rebuilds
+  // the simplex, within 1 / FreezingMotion steps; a simplex not rebuilt after that many steps for each of its
+  // edges is moving back and forth (noise), and ages however its nodes move.
+  const auto          edgesPerSimplex = static_cast<std::uint32_t>(VDimension * (VDimension + 1) / 2);
+  const std::uint32_t longestMotion =
+    edgesPerSimplex * static_cast<std::uint32_t>(std::ceil(1.0 / settings.freezingMotion));
+  const std::uint32_t now = m_Boundary.GetDeformationStep();
+  const auto &        elements = m_Boundary.GetElements();
+  auto advanced = [this, &nodes, &elements, longestMotion, now](const typename BoundaryType::SimplexRecord & record) {
+    if (now - record.builtInStep > longestMotion)
+    {
+      return false;
+    }
     for (unsigned int e = 0; e < record.numberOfElements; ++e)
     {
       for (const NodeIdentifier id : elements[record.elements[e]].nodes)

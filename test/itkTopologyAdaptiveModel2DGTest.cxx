@@ -103,6 +103,41 @@ TEST(TopologyAdaptiveModel2D, AFrontThatStillAdvancesDoesNotFreeze)
   EXPECT_LT(everyStep, 16.0);
 }
 
+TEST(TopologyAdaptiveModel2D, AFrontMovingBackAndForthStillFreezes)
+{
+  // Half a cell out, half a cell back, step after step: the nodes advance in every other step and never cross
+  // their edges once the first burns are done. With FreezingMotion alone the alternate steps keep the simplices
+  // from freezing (the T1 volume's shrink-wrap ran to the step limit so); a simplex not rebuilt for as many
+  // steps as its edges could each have been crossed in ages anyway.
+  auto model = Model2::New();
+  model->SetGrid(MakeGrid<2>(49));
+  model->SetFreezingTemperature(1);
+  model->SetFreezingMotion(0.15);
+  model->SeedFromSpheres({ MakePoint(24.2, 23.9) }, { 7.3 });
+  unsigned int calls = 0;
+  const auto   backAndForth = [&calls](const Front<2> & front, Vectors<2> & velocities) {
+    // Neighbouring stretches of the front alternate out of phase, so every simplex has an advancing node in
+    // every step.
+    for (std::size_t i = 0; i < front.NumberOfMovingNodes; ++i)
+    {
+      const auto & p = front.Positions[i];
+      const bool   out = (calls + static_cast<unsigned int>(std::floor(0.5 * (p[0] + p[1])))) % 2 == 0;
+      velocities[i] = front.Normals[i] * (out ? 0.5 : -0.5);
+    }
+    ++calls;
+  };
+  int steps = 0;
+  for (; steps < 200 && !model->IsAtEquilibrium(); ++steps)
+  {
+    model->Deform(backAndForth, 1.0, 1);
+  }
+  std::cout << "[ figure ] a front moving half a cell out and back: equilibrium after " << steps << " steps"
+            << std::endl;
+  EXPECT_TRUE(model->IsAtEquilibrium());
+  EXPECT_LE(steps, 3 * 7 + 10) << "3 edges per triangle, each crossed within 1 / 0.15 steps";
+  EXPECT_TRUE(InvariantsHold(*model));
+}
+
 TEST(TopologyAdaptiveModel2D, ShrinkingCircleThroughGridVerticesKeepsRadiusR0MinusT)
 {
   // Centred on a vertex with r = 20, the circle passes exactly through grid vertices (20^2 = 12^2 + 16^2).
