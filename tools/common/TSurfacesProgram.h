@@ -25,6 +25,7 @@
 #include "itkImageIOFactory.h"
 #include "itkMacro.h"
 
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -92,6 +93,25 @@ ParseOutputDirectoryAndOptions(int argc, char * argv[], const char * usage, TApp
   return outputDirectory;
 }
 
+/** `message` on one line: line breaks (ITK's descriptions have them, "... for reading.\nReason: ...") become
+ * spaces, and trailing white space goes. */
+inline std::string
+OneLine(std::string message)
+{
+  for (char & c : message)
+  {
+    if (c == '\n' || c == '\r')
+    {
+      c = ' ';
+    }
+  }
+  while (!message.empty() && std::isspace(static_cast<unsigned char>(message.back())) != 0)
+  {
+    message.pop_back();
+  }
+  return message;
+}
+
 /** Runs `body` (which returns the exit code) and turns an escaping error into "NAME: message" on stderr: a
  * usage error (followed by `usage`, when given) exits with 2, any other error with 1. */
 template <typename TBody>
@@ -104,17 +124,17 @@ RunReportingErrors(const std::string & name, const std::string & usage, TBody bo
   }
   catch (const UsageError & error)
   {
-    std::cerr << name << ": " << error.what() << "\n" << usage;
+    std::cerr << name << ": " << OneLine(error.what()) << "\n" << usage;
     return 2;
   }
   catch (const itk::ExceptionObject & error)
   {
-    std::cerr << name << ": " << error.GetDescription() << std::endl;
+    std::cerr << name << ": " << OneLine(error.GetDescription()) << std::endl;
     return 1;
   }
   catch (const std::exception & error)
   {
-    std::cerr << name << ": " << error.what() << std::endl;
+    std::cerr << name << ": " << OneLine(error.what()) << std::endl;
     return 1;
   }
 }

@@ -24,6 +24,7 @@
 // Exit codes: 0 success, 1 failure (unreadable input, bad image, a model that vanishes, ...), 2 usage.
 
 #include "TSurfacesCommandLine.h"
+#include "TSurfacesInputValidation.h"
 #include "TSurfacesJson.h"
 #include "TSurfacesOutputs.h"
 #include "TSurfacesProcessSetup.h"
@@ -653,7 +654,14 @@ main(int argc, char * argv[])
     {
       itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(options.threads);
     }
+    // Damage some of ITK 5.2's readers answer with abort() or a crash is refused here (issue 20).
+    ValidateImageFile(options.input);
+    if (!options.seedMask.empty())
+    {
+      ValidateImageFile(options.seedMask);
+    }
     const ImageShape shape = ImageShapeOf(options.input);
+    CheckImageFitsInMemory(shape.pixels, options.input);
     PrepareProcessMemory(shape.pixels);
     StartThreadPool();
     const unsigned int dimension = shape.dimension;

@@ -1,0 +1,544 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         https://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#ifndef TSurfacesInputValidation_h
+#define TSurfacesInputValidation_h
+
+// Checks of an input image file made before ITK 5.2's readers see it (issue 20; docs/command-line.md, "What is
+// checked before an image is read"). Some damage makes those readers end the process instead of throwing:
+// - PNG: libpng's errors (a bad chunk CRC, a bad IHDR, a truncated or corrupt compressed stream, a bad row
+//   filter) end in abort(), as ITK's PNG reader sets no recovery point;
+// - JPEG: any error libjpeg raises while ITK probes the file (CanReadFile) crashes the process (SIGSEGV);
+// - MetaImage: a negative NDims makes MetaIO's header parser loop forever.
+// Each check throws std::runtime_error with one line naming the file; a file that passes them is handed to ITK.
+
+#include <cstdio> // before jpeglib.h, which uses FILE and size_t
+
+#include <jpeglib.h>
+#include <zlib.h>
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <csetjmp>
+#include <cstdint>
+#include <cstdlib>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+#if !defined(_WIN32)
+#  include <unistd.h> // sysconf
+#endif
+
+namespace tsurfaces
+{
+
+/** The bytes of a file; a file that cannot be opened yields nothing (ITK's own message names it later). */
+inline std::vector<unsigned char>
+ReadFileBytes(const std::string & path)
+{
+  std::ifstream stream(path, std::ios::binary);
+  if (!stream)
+  {
+    return {};
+  }
+  return std::vector<unsigned char>(std::istreambuf_iterator<char>(stream), std::istreambuf_iterator<char>());
+}
+
+/** A refusal: "the image PATH is a damaged FORMAT file: REASON". */
+[[noreturn]] inline void
+RefuseDamagedImage(const std::string & path, const std::string & format, const std::string & reason)
+{
+  throw std::runtime_error("the image " + path + " is a damaged " + format + " file: " + reason);
+}
+
+inline std::uint32_t
+ReadBigEndian32(const unsigned char * bytes)
+{
+  return (std::uint32_t{ bytes[0] } << 24) | (std::uint32_t{ bytes[1] } << 16) | (std::uint32_t{ bytes[2] } << 8) |
+         std::uint32_t{ bytes[3] };
+}
+
+/** What the PNG container check learns: the IHDR fields and the concatenated IDAT data. */
+struct PngHeader
+{
+  std::uint32_t              width{ 0 };
+  std::uint32_t              height{ 0 };
+  unsigned int               bitDepth{ 0 };
+  unsigned int               colourType{ 0 };
+  bool                       interlaced{ false };
+  std::vector<unsigned char> compressedData;
+};
+
+inline bool
+HasPngSignature(const std::vector<unsigned char> & bytes)
+{
+  static const std::array<unsigned char, 8> signature{ 0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n' };
+  return bytes.size() >= signature.size() && std::equal(signature.begin(), signature.end(), bytes.begin());
+}
+
+/** The IHDR fields as libpng accepts them (its default limits: at most 1,000,000 pixels a side). */
+inline void
+CheckPngImageHeader(const PngHeader & header, const std::string & path)
+{
+  const std::uint32_t largestSide = 1000000;
+  if (header.width == 0 || header.height == 0 || header.width > largestSide || header.height > largestSide)
+  {
+    RefuseDamagedImage(path,
+                       "PNG",
+                       "IHDR gives " + std::to_string(header.width) + " x " + std::to_string(header.height) +
+                         " pixels (each side must be 1 to 1000000)");
+  }
+  const unsigned int depth = header.bitDepth;
+  bool               valid = false;
+  switch (header.colourType)
+  {
+    case 0:
+      valid = depth == 1 || depth == 2 || depth == 4 || depth == 8 || depth == 16;
+      break;
+    case 3:
+      valid = depth == 1 || depth == 2 || depth == 4 || depth == 8;
+      break;
+    case 2:
+    case 4:
+    case 6:
+      valid = depth == 8 || depth == 16;
+      break;
+    default:
+      break;
+  }
+  if (!valid)
+  {
+    RefuseDamagedImage(path,
+                       "PNG",
+                       "IHDR gives colour type " + std::to_string(header.colourType) + " with bit depth " +
+                         std::to_string(depth) + ", which PNG does not define");
+  }
+}
+
+/** The chunk structure: the signature, IHDR first and valid, every chunk's length within the file and its CRC-32
+ * right, only known critical chunks (IHDR, PLTE, IDAT, IEND) in their order, consecutive IDATs, IEND at the end.
+ * Returns the header and the compressed image data. */
+inline PngHeader
+CheckPngChunks(const std::vector<unsigned char> & bytes, const std::string & path)
+{
+  if (!HasPngSignature(bytes))
+  {
+    RefuseDamagedImage(path, "PNG", "no PNG signature");
+  }
+  PngHeader   header;
+  std::size_t position = 8;
+  std::size_t chunkCount = 0;
+  bool        sawPalette = false, sawData = false, dataEnded = false, sawEnd = false;
+  while (!sawEnd)
+  {
+    if (bytes.size() - position < 12)
+    {
+      RefuseDamagedImage(path, "PNG", "it ends after " + std::to_string(bytes.size()) + " bytes, before IEND");
+    }
+    const std::uint32_t   length = ReadBigEndian32(&bytes[position]);
+    const unsigned char * type = &bytes[position + 4];
+    const std::string     name(reinterpret_cast<const char *>(type), 4);
+    std::string           printable;
+    for (const char c : name)
+    {
+      printable += (c >= 33 && c <= 126) ? std::string(1, c) : "?";
+    }
+    for (const unsigned char c : name)
+    {
+      if (!((c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z')))
+      {
+        RefuseDamagedImage(
+          path, "PNG", "chunk " + std::to_string(chunkCount + 1) + " has an invalid type '" + printable + "'");
+      }
+    }
+    if (length > 0x7fffffffu || length > bytes.size() - position - 12)
+    {
+      RefuseDamagedImage(
+        path, "PNG", "chunk " + printable + " claims " + std::to_string(length) + " bytes, beyond the end of the file");
+    }
+    const unsigned char * data = type + 4;
+    const std::uint32_t   stored = ReadBigEndian32(data + length);
+    const auto            computed = static_cast<std::uint32_t>(crc32(crc32(0L, Z_NULL, 0), type, 4 + length));
+    if (stored != computed)
+    {
+      RefuseDamagedImage(path, "PNG", "chunk " + printable + " fails its CRC-32 check");
+    }
+    if (chunkCount == 0 && name != "IHDR")
+    {
+      RefuseDamagedImage(path, "PNG", "the first chunk is " + printable + ", not IHDR");
+    }
+    if (dataEnded && name == "IDAT")
+    {
+      RefuseDamagedImage(path, "PNG", "its IDAT chunks are not consecutive");
+    }
+    if (sawData && name != "IDAT")
+    {
+      dataEnded = true;
+    }
+    if (name == "IHDR")
+    {
+      if (chunkCount != 0 || length != 13)
+      {
+        RefuseDamagedImage(path, "PNG", chunkCount != 0 ? "a second IHDR chunk" : "IHDR is not 13 bytes long");
+      }
+      header.width = ReadBigEndian32(data);
+      header.height = ReadBigEndian32(data + 4);
+      header.bitDepth = data[8];
+      header.colourType = data[9];
+      if (data[10] != 0 || data[11] != 0 || data[12] > 1)
+      {
+        RefuseDamagedImage(path, "PNG", "IHDR gives an unknown compression, filter or interlace method");
+      }
+      header.interlaced = data[12] == 1;
+      CheckPngImageHeader(header, path);
+    }
+    else if (name == "PLTE")
+    {
+      const std::uint32_t entries = length / 3;
+      const std::uint32_t most = header.colourType == 3 ? (1u << header.bitDepth) : 256u;
+      if (sawPalette || sawData || length % 3 != 0 || entries == 0 || entries > most || header.colourType == 0 ||
+          header.colourType == 4)
+      {
+        RefuseDamagedImage(path, "PNG", "its PLTE chunk is misplaced or malformed");
+      }
+      sawPalette = true;
+    }
+    else if (name == "IDAT")
+    {
+      if (header.colourType == 3 && !sawPalette)
+      {
+        RefuseDamagedImage(path, "PNG", "a palette image without a PLTE chunk before its data");
+      }
+      sawData = true;
+      header.compressedData.insert(header.compressedData.end(), data, data + length);
+    }
+    else if (name == "IEND")
+    {
+      sawEnd = true;
+    }
+    else if (name[0] >= 'A' && name[0] <= 'Z')
+    {
+      RefuseDamagedImage(path, "PNG", "unknown critical chunk " + printable);
+    }
+    position += 12 + std::size_t{ length };
+    ++chunkCount;
+  }
+  if (!sawData)
+  {
+    RefuseDamagedImage(path, "PNG", "no IDAT chunk (no image data)");
+  }
+  return header;
+}
+
+/** The compressed image data: a complete zlib stream that inflates to exactly the bytes the header asks for (rows
+ * of every interlace pass), each row starting with a filter type 0 to 4. */
+inline void
+CheckPngImageData(const PngHeader & header, const std::string & path)
+{
+  static const std::array<unsigned int, 4> channelsOfType{ 1, 0, 3, 1 }; // types 0, 2, 3 (4, 6 below)
+  const unsigned int                       channels = header.colourType == 4   ? 2
+                                                      : header.colourType == 6 ? 4
+                                                                               : channelsOfType[header.colourType];
+  // (rows, bytes per row including the filter byte) of each pass.
+  std::vector<std::pair<std::uint64_t, std::uint64_t>> passes;
+  const auto rowBytes = [&](std::uint64_t width) { return 1 + (width * channels * header.bitDepth + 7) / 8; };
+  if (!header.interlaced)
+  {
+    passes.emplace_back(header.height, rowBytes(header.width));
+  }
+  else
+  {
+    static const std::array<unsigned int, 7> startX{ 0, 4, 0, 2, 0, 1, 0 }, stepX{ 8, 8, 4, 4, 2, 2, 1 };
+    static const std::array<unsigned int, 7> startY{ 0, 0, 4, 0, 2, 0, 1 }, stepY{ 8, 8, 8, 4, 4, 2, 2 };
+    for (unsigned int pass = 0; pass < 7; ++pass)
+    {
+      const std::uint64_t width =
+        header.width > startX[pass] ? (header.width - startX[pass] + stepX[pass] - 1) / stepX[pass] : 0;
+      const std::uint64_t height =
+        header.height > startY[pass] ? (header.height - startY[pass] + stepY[pass] - 1) / stepY[pass] : 0;
+      if (width > 0 && height > 0)
+      {
+        passes.emplace_back(height, rowBytes(width));
+      }
+    }
+  }
+  std::uint64_t expected = 0;
+  for (const auto & pass : passes)
+  {
+    expected += pass.first * pass.second;
+  }
+
+  z_stream stream{};
+  if (inflateInit(&stream) != Z_OK)
+  {
+    throw std::runtime_error("cannot check " + path + ": zlib failed to start");
+  }
+  stream.next_in = const_cast<Bytef *>(header.compressedData.data());
+  stream.avail_in = static_cast<uInt>(header.compressedData.size());
+  std::array<unsigned char, 65536> buffer;
+  std::uint64_t                    produced = 0;
+  std::size_t                      passIndex = 0;
+  std::uint64_t                    rowInPass = 0, byteInRow = 0;
+  int                              status = Z_OK;
+  std::string                      problem;
+  while (status == Z_OK)
+  {
+    stream.next_out = buffer.data();
+    stream.avail_out = static_cast<uInt>(buffer.size());
+    status = inflate(&stream, Z_NO_FLUSH);
+    if (status != Z_OK && status != Z_STREAM_END)
+    {
+      problem = status == Z_BUF_ERROR ? "its compressed image data end too early"
+                                      : std::string("its compressed image data are corrupt (zlib: ") +
+                                          (stream.msg != nullptr ? stream.msg : "error") + ")";
+      break;
+    }
+    const std::size_t count = buffer.size() - stream.avail_out;
+    for (std::size_t i = 0; i < count && problem.empty(); ++i, ++produced)
+    {
+      if (passIndex >= passes.size())
+      {
+        problem = "its compressed image data hold more than the " + std::to_string(expected) + " bytes IHDR asks for";
+        break;
+      }
+      if (byteInRow == 0 && buffer[i] > 4)
+      {
+        problem = "a row has the unknown filter type " + std::to_string(buffer[i]);
+      }
+      if (++byteInRow == passes[passIndex].second)
+      {
+        byteInRow = 0;
+        if (++rowInPass == passes[passIndex].first)
+        {
+          rowInPass = 0;
+          ++passIndex;
+        }
+      }
+    }
+    if (!problem.empty())
+    {
+      break;
+    }
+    if (status == Z_OK && stream.avail_in == 0 && stream.avail_out != 0)
+    {
+      problem = "its compressed image data end too early";
+      break;
+    }
+  }
+  inflateEnd(&stream);
+  if (problem.empty() && produced != expected)
+  {
+    problem = "its image data hold " + std::to_string(produced) + " bytes, IHDR asks for " + std::to_string(expected);
+  }
+  if (!problem.empty())
+  {
+    RefuseDamagedImage(path, "PNG", problem);
+  }
+}
+
+/** Refuses an image whose pixels, as floats, would not fit in this machine's memory (a damaged header's absurd
+ * size would otherwise have the reader allocate and fill them for minutes). */
+inline void
+CheckImageFitsInMemory(std::size_t pixels, const std::string & path)
+{
+#if defined(_SC_PHYS_PAGES) && defined(_SC_PAGESIZE)
+  const long pages = sysconf(_SC_PHYS_PAGES), pageSize = sysconf(_SC_PAGESIZE);
+  if (pages > 0 && pageSize > 0 &&
+      static_cast<double>(pixels) * sizeof(float) > static_cast<double>(pages) * static_cast<double>(pageSize))
+  {
+    throw std::runtime_error("the image " + path + " has " + std::to_string(pixels) +
+                             " pixels: as floats they exceed this machine's memory");
+  }
+#else
+  (void)pixels;
+  (void)path;
+#endif
+}
+
+/** libjpeg's errors, caught: the message is kept and control returns to the setjmp point. */
+struct JpegErrorTrap
+{
+  jpeg_error_mgr manager{};
+  std::jmp_buf   jump{};
+  char           message[JMSG_LENGTH_MAX]{};
+};
+
+extern "C" inline void
+TSurfacesJpegErrorExit(j_common_ptr info)
+{
+  auto * trap = reinterpret_cast<JpegErrorTrap *>(info->err);
+  (*info->err->format_message)(info, trap->message);
+  std::longjmp(trap->jump, 1);
+}
+
+extern "C" inline void
+TSurfacesJpegQuietMessage(j_common_ptr, int)
+{}
+
+/** Decodes a JPEG completely with libjpeg (the library ITK's reader uses) under an error handler that returns,
+ * and refuses the file when libjpeg raises an error anywhere: such a file would crash ITK 5.2's reader. */
+inline void
+CheckJpegDecodes(const std::vector<unsigned char> & bytes, const std::string & path)
+{
+  jpeg_decompress_struct info{};
+  JpegErrorTrap          trap;
+  info.err = jpeg_std_error(&trap.manager);
+  trap.manager.error_exit = TSurfacesJpegErrorExit;
+  trap.manager.emit_message = TSurfacesJpegQuietMessage;
+  std::vector<JSAMPLE> row;
+  if (setjmp(trap.jump) != 0)
+  {
+    jpeg_destroy_decompress(&info);
+    std::string reason(trap.message);
+    std::replace(reason.begin(), reason.end(), '\n', ' ');
+    RefuseDamagedImage(path, "JPEG", reason + " (libjpeg)");
+  }
+  jpeg_create_decompress(&info);
+  jpeg_mem_src(&info, bytes.data(), static_cast<unsigned long>(bytes.size()));
+  jpeg_read_header(&info, TRUE);
+  CheckImageFitsInMemory(std::size_t{ info.image_width } * info.image_height, path);
+  jpeg_start_decompress(&info);
+  row.resize(std::size_t{ info.output_width } * info.output_components);
+  while (info.output_scanline < info.output_height)
+  {
+    JSAMPROW rows[1] = { row.data() };
+    jpeg_read_scanlines(&info, rows, 1);
+  }
+  jpeg_finish_decompress(&info);
+  jpeg_destroy_decompress(&info);
+}
+
+/** MetaImage's text header: NDims a whole number 1 to 10, DimSize as many whole positive numbers (MetaIO loops
+ * forever on a negative NDims). Only a header with both fields is checked; MetaIO reports what is missing. */
+inline void
+CheckMetaImageHeader(const std::vector<unsigned char> & bytes, const std::string & path)
+{
+  const std::size_t  headerEnd = std::min<std::size_t>(bytes.size(), 65536);
+  std::istringstream lines(std::string(bytes.begin(), bytes.begin() + headerEnd));
+  std::string        line;
+  long long          dimensions = -1;
+  while (std::getline(lines, line))
+  {
+    const auto equals = line.find('=');
+    if (equals == std::string::npos)
+    {
+      continue;
+    }
+    std::string key = line.substr(0, equals);
+    key.erase(std::remove_if(key.begin(), key.end(), [](unsigned char c) { return std::isspace(c) != 0; }), key.end());
+    std::istringstream value(line.substr(equals + 1));
+    if (key == "NDims")
+    {
+      std::string word, extra;
+      value >> word;
+      char * end = nullptr;
+      dimensions = std::strtoll(word.c_str(), &end, 10);
+      if (word.empty() || *end != '\0' || dimensions < 1 || dimensions > 10 || (value >> extra))
+      {
+        RefuseDamagedImage(
+          path, "MetaImage", "NDims is \"" + line.substr(equals + 1) + "\", not a whole number 1 to 10");
+      }
+    }
+    else if (key == "DimSize" && dimensions > 0)
+    {
+      std::string word;
+      long long   count = 0;
+      while (value >> word)
+      {
+        char *          end = nullptr;
+        const long long size = std::strtoll(word.c_str(), &end, 10);
+        if (*end != '\0' || size < 1 || size > 0x7fffffffLL)
+        {
+          RefuseDamagedImage(path, "MetaImage", "DimSize holds \"" + word + "\", not a whole number 1 to 2147483647");
+        }
+        ++count;
+      }
+      if (count != dimensions)
+      {
+        RefuseDamagedImage(path,
+                           "MetaImage",
+                           "DimSize gives " + std::to_string(count) + " sizes for NDims " + std::to_string(dimensions));
+      }
+    }
+    else if (key == "ElementDataFile")
+    {
+      break; // the data follow
+    }
+  }
+}
+
+inline bool
+EndsWith(const std::string & text, const std::string & ending)
+{
+  if (text.size() < ending.size())
+  {
+    return false;
+  }
+  std::string tail = text.substr(text.size() - ending.size());
+  std::transform(tail.begin(), tail.end(), tail.begin(), [](unsigned char c) { return std::tolower(c); });
+  return tail == ending;
+}
+
+/** Every check that applies to the file at `path`, chosen by its content (PNG and JPEG signatures) or, for
+ * MetaImage, its extension. Throws std::runtime_error (one line) when the file is refused. */
+inline void
+ValidateImageFile(const std::string & path)
+{
+  const bool                 metaImage = EndsWith(path, ".mha") || EndsWith(path, ".mhd");
+  const bool                 jpegName = EndsWith(path, ".jpg") || EndsWith(path, ".jpeg");
+  std::vector<unsigned char> bytes;
+  {
+    std::ifstream                probe(path, std::ios::binary);
+    std::array<unsigned char, 8> start{};
+    if (!probe || !probe.read(reinterpret_cast<char *>(start.data()), start.size()))
+    {
+      if (probe.is_open() && jpegName)
+      {
+        RefuseDamagedImage(path, "JPEG", "it is shorter than 8 bytes");
+      }
+      return; // missing or tiny: ITK's factory says it cannot open or read it
+    }
+    const bool png = HasPngSignature(std::vector<unsigned char>(start.begin(), start.end()));
+    const bool jpeg = start[0] == 0xff && start[1] == 0xd8;
+    if (!png && !jpeg && !metaImage && !jpegName)
+    {
+      return;
+    }
+  }
+  bytes = ReadFileBytes(path);
+  if (HasPngSignature(bytes))
+  {
+    CheckPngImageData(CheckPngChunks(bytes, path), path);
+  }
+  else if ((bytes.size() >= 2 && bytes[0] == 0xff && bytes[1] == 0xd8) || jpegName)
+  {
+    // A .jpg name is enough for ITK's JPEG reader to probe the file, so it is decoded whatever it starts with.
+    CheckJpegDecodes(bytes, path);
+  }
+  else if (metaImage)
+  {
+    CheckMetaImageHeader(bytes, path);
+  }
+}
+
+} // namespace tsurfaces
+
+#endif
