@@ -122,3 +122,22 @@ add_custom_target(tsurfaces-parameter-docs
   DEPENDS tsurfaces
   VERBATIM
   COMMENT "Writing the parameter table of docs/parameters.md and README.md from tsurfaces parameters --markdown")
+
+# Mutation fuzzing of the image formats the tool reads (issue 20): fuzz_image_inputs.py writes damaged copies of
+# small valid images (PNG, MetaImage, NRRD, NIfTI 2D/3D, JPEG and TIFF with Pillow) with a fixed seed and checks
+# every run of the tool on them: exit 0, 1 or 2 (no signal, no timeout), one `tsurfaces: ` line on failure, no
+# output left behind. 50 files per format, about 30 s here. Needs Debian's Python with numpy and nibabel.
+find_program(TSurfaces_FUZZ_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(TSurfaces_FUZZ_PYTHON)
+  execute_process(COMMAND ${TSurfaces_FUZZ_PYTHON} -c "import numpy, nibabel"
+    RESULT_VARIABLE _ts_fuzz_modules OUTPUT_QUIET ERROR_QUIET)
+  if(_ts_fuzz_modules EQUAL 0)
+    add_test(NAME tsurfaces.FuzzedImagesKeepTheContract
+      COMMAND ${TSurfaces_FUZZ_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/fuzz_image_inputs.py
+        --tool $<TARGET_FILE:tsurfaces> --workdir ${_cli_dir}/fuzz --files 50 --seed 20 --timeout 20
+        --json ${_cli_dir}/fuzz.json)
+    set_tests_properties(tsurfaces.FuzzedImagesKeepTheContract PROPERTIES LABELS "fuzz;cli" TIMEOUT 300)
+  else()
+    message(STATUS "TSurfaces: /usr/bin/python3 lacks numpy or nibabel; the fuzz test is not added")
+  endif()
+endif()
