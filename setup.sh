@@ -18,7 +18,7 @@ JOBS="${JOBS:-$(nproc 2>/dev/null || echo 2)}"
 
 PACKAGES=(
   cmake g++ make
-  libinsighttoolkit5-dev libeigen3-dev libfftw3-dev libgdcm-tools
+  libinsighttoolkit5-dev libeigen3-dev libfftw3-dev libgdcm-tools zlib1g-dev libjpeg-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   insighttoolkit5-examples
   python3-numpy python3-scipy python3-nibabel python3-skimage python3-matplotlib
