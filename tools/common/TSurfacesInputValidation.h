@@ -39,6 +39,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -50,16 +51,24 @@
 namespace tsurfaces
 {
 
-/** The bytes of a file; a file that cannot be opened yields nothing (ITK's own message names it later). */
+/** The bytes of a file, at most `limit` of them; a file that cannot be opened yields nothing (ITK's own message
+ * names it later). */
 inline std::vector<unsigned char>
-ReadFileBytes(const std::string & path)
+ReadFileBytes(const std::string & path, std::size_t limit = std::numeric_limits<std::size_t>::max())
 {
   std::ifstream stream(path, std::ios::binary);
   if (!stream)
   {
     return {};
   }
-  return std::vector<unsigned char>(std::istreambuf_iterator<char>(stream), std::istreambuf_iterator<char>());
+  std::vector<unsigned char> bytes;
+  char                       buffer[1 << 16];
+  while (bytes.size() < limit && stream.read(buffer, sizeof(buffer)).gcount() > 0)
+  {
+    const auto count = std::min(static_cast<std::size_t>(stream.gcount()), limit - bytes.size());
+    bytes.insert(bytes.end(), buffer, buffer + count);
+  }
+  return bytes;
 }
 
 /** A refusal: "the image PATH is a damaged FORMAT file: REASON". */
@@ -523,7 +532,8 @@ ValidateImageFile(const std::string & path)
       return;
     }
   }
-  bytes = ReadFileBytes(path);
+  // A MetaImage's text header is all its check reads (a .mha holds its pixels after it).
+  bytes = metaImage && !jpegName ? ReadFileBytes(path, 1 << 20) : ReadFileBytes(path);
   if (HasPngSignature(bytes))
   {
     CheckPngImageData(CheckPngChunks(bytes, path), path);
