@@ -2,6 +2,7 @@
 #   -DCOMMAND="prog|arg|arg..."   the command, arguments separated by |
 #   -DEXPECTED_EXIT=<code>        the exit code it must return
 #   -DEXPECTED_ERROR=<regex>      (optional) a pattern its stderr must match
+#   -DEXPECTED_OUTPUT=<regex>     (optional) a pattern its stdout must match
 #   -DMUST_NOT_EXIST="a|b"        (optional) files that must not exist afterwards (no partial output)
 #   -DMUST_EXIST="a|b"            (optional) files that must exist afterwards
 string(REPLACE "|" ";" command "${COMMAND}")
@@ -19,6 +20,9 @@ if(NOT "${code}" STREQUAL "${EXPECTED_EXIT}")
 endif()
 if(DEFINED EXPECTED_ERROR AND NOT "${err}" MATCHES "${EXPECTED_ERROR}")
   message(FATAL_ERROR "stderr does not match '${EXPECTED_ERROR}':\n${err}")
+endif()
+if(DEFINED EXPECTED_OUTPUT AND NOT "${out}" MATCHES "${EXPECTED_OUTPUT}")
+  message(FATAL_ERROR "stdout does not match '${EXPECTED_OUTPUT}':\n${out}")
 endif()
 if(NOT "${EXPECTED_EXIT}" STREQUAL "0")
   # One clear line first: "tsurfaces: <what went wrong>".

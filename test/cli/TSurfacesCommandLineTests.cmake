@@ -7,13 +7,16 @@ set(_cli_outputs "${_cli_dir}/out.vtk|${_cli_dir}/out.nii.gz|${_cli_dir}/out.jso
 set(_cli_write -o ${_cli_dir}/out.vtk --label ${_cli_dir}/out.nii.gz --report ${_cli_dir}/out.json
   --overlay ${_cli_dir}/out.png --quiet)
 
-# tsurfaces_add_cli_test(NAME n EXIT code [ERROR regex] [ABSENT files] [PRESENT files] ARGS args...)
+# tsurfaces_add_cli_test(NAME n EXIT code [ERROR regex] [OUTPUT regex] [ABSENT files] [PRESENT files] ARGS args...)
 function(tsurfaces_add_cli_test)
-  cmake_parse_arguments(_t "" "NAME;EXIT;ERROR;ABSENT;PRESENT" "ARGS" ${ARGN})
+  cmake_parse_arguments(_t "" "NAME;EXIT;ERROR;OUTPUT;ABSENT;PRESENT" "ARGS" ${ARGN})
   string(REPLACE ";" "|" _command "$<TARGET_FILE:tsurfaces>;${_t_ARGS}")
   set(_defines -DCOMMAND=${_command} -DEXPECTED_EXIT=${_t_EXIT} -DOUTPUT_DIR=${_cli_dir})
   if(DEFINED _t_ERROR)
     list(APPEND _defines "-DEXPECTED_ERROR=${_t_ERROR}")
+  endif()
+  if(DEFINED _t_OUTPUT)
+    list(APPEND _defines "-DEXPECTED_OUTPUT=${_t_OUTPUT}")
   endif()
   if(DEFINED _t_ABSENT)
     list(APPEND _defines "-DMUST_NOT_EXIST=${_t_ABSENT}")
@@ -28,6 +31,10 @@ endfunction()
 tsurfaces_add_cli_test(NAME tsurfaces.SegmentsAndWritesEveryOutput EXIT 0 PRESENT ${_cli_outputs}
   ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seed 24,24 --mean 200 --stddev 10)
 tsurfaces_add_cli_test(NAME tsurfaces.NoArgumentsIsAUsageError EXIT 2 ERROR "no command given" ARGS)
+tsurfaces_add_cli_test(NAME tsurfaces.VersionNamesTheToolAndITK EXIT 0 OUTPUT "^tsurfaces [0-9]+[.][0-9]+[.][0-9]+ [(]ITK [0-9]+[.]"
+  ARGS --version)
+tsurfaces_add_cli_test(NAME tsurfaces.HelpAfterTheCommandPrintsTheUsage EXIT 0 OUTPUT "^usage: tsurfaces segment INPUT"
+  ARGS segment ${_cli_in}/Disk2D.mha --help)
 tsurfaces_add_cli_test(NAME tsurfaces.HelpPrintsTheUsage EXIT 0 ARGS --help)
 tsurfaces_add_cli_test(NAME tsurfaces.UnknownOptionIsAUsageError EXIT 2 ERROR "unknown option '--bogus'"
   ARGS segment ${_cli_in}/Disk2D.mha -o ${_cli_dir}/out.vtk --seed 24,24 --threshold 100 --bogus)

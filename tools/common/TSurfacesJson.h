@@ -41,6 +41,31 @@ JsonNumber(double value)
   return text.str();
 }
 
+/** A string for JSON, quoted, with quotes, backslashes and control characters escaped. */
+inline std::string
+JsonString(const std::string & value)
+{
+  std::ostringstream text;
+  text << '"';
+  for (const char c : value)
+  {
+    if (c == '"' || c == '\\')
+    {
+      text << '\\' << c;
+    }
+    else if (static_cast<unsigned char>(c) < 0x20)
+    {
+      text << "\\u" << std::hex << std::setw(4) << std::setfill('0') << static_cast<int>(c) << std::dec;
+    }
+    else
+    {
+      text << c;
+    }
+  }
+  text << '"';
+  return text.str();
+}
+
 } // namespace tsurfaces
 
 #endif

@@ -4,6 +4,7 @@
 add_executable(tsurfaces tsurfaces.cxx)
 target_link_libraries(tsurfaces PRIVATE TSurfaces::TSurfaces ${ITK_LIBRARIES})
 target_include_directories(tsurfaces PRIVATE ${PROJECT_SOURCE_DIR}/tools/common)
+target_compile_definitions(tsurfaces PRIVATE TSURFACES_VERSION="${PROJECT_VERSION}")
 # zlib and libjpeg for the checks of TSurfacesInputValidation.h (a PNG's CRCs and compressed data, a JPEG's
 # decoding): the same system libraries ITK's PNG and JPEG readers use.
 find_package(ZLIB REQUIRED)

@@ -50,17 +50,19 @@ struct Options
   double                           seedRadius{ Parameters::Default(ParameterId::SeedRadius) };
   std::string                      seedMask;
   bool                             shrink{ false };
-  std::optional<double>            mean, stddev, threshold;
-  double                           k{ Parameters::Default(ParameterId::K) };
-  bool                             estimateStatistics{ false };
-  double                           cellSize{ Parameters::Default(ParameterId::CellSize) };
-  double                           edgeWeight{ Parameters::Default(ParameterId::EdgeWeight) };
-  double                           inflation{ Parameters::Default(ParameterId::InflationWeight) };
-  double                           tension{ Parameters::Default(ParameterId::Tension) };
-  double                           rigidity{ Parameters::Default(ParameterId::Rigidity) };
-  double                           damping{ Parameters::Default(ParameterId::Damping) };
-  double                           timeStep{ Parameters::Default(ParameterId::TimeStep) };
-  unsigned int                     steps{ Parameters::DefaultWholeNumber(ParameterId::StepsPerDeformation) };
+  /** The program's arguments as given, argv[0] first (the report repeats them). */
+  std::vector<std::string> commandLine;
+  std::optional<double>    mean, stddev, threshold;
+  double                   k{ Parameters::Default(ParameterId::K) };
+  bool                     estimateStatistics{ false };
+  double                   cellSize{ Parameters::Default(ParameterId::CellSize) };
+  double                   edgeWeight{ Parameters::Default(ParameterId::EdgeWeight) };
+  double                   inflation{ Parameters::Default(ParameterId::InflationWeight) };
+  double                   tension{ Parameters::Default(ParameterId::Tension) };
+  double                   rigidity{ Parameters::Default(ParameterId::Rigidity) };
+  double                   damping{ Parameters::Default(ParameterId::Damping) };
+  double                   timeStep{ Parameters::Default(ParameterId::TimeStep) };
+  unsigned int             steps{ Parameters::DefaultWholeNumber(ParameterId::StepsPerDeformation) };
   /** Absent: the tool's default of the table (the smallest spacing). */
   std::optional<double> edgeSigma;
   std::optional<double> intensitySigma;
@@ -130,7 +132,9 @@ UsageText()
          ": where the edge force opposes the inflation, its normal part or all of it)\n" +
          "              --threads T --quiet\n" +
          "  MESH by extension: .vtk .obj .off .stl .vtp .gii (2D contours: .vtk .vtp)\n" +
-         "       tsurfaces parameters [--markdown | --list]   every parameter's default, range and meaning\n";
+         "       tsurfaces parameters [--markdown | --list]   every parameter's default, range and meaning\n"
+         "       tsurfaces --version                          the tool's and ITK's versions\n"
+         "  Coordinates (seeds, meshes) are ITK's physical LPS space; --help or -h anywhere prints this.\n";
 }
 
 inline double
@@ -321,7 +325,8 @@ ParseCommandLine(int argc, char * argv[])
   {
     throw UsageError("unknown command '" + arguments[0] + "' (the commands are 'segment' and 'parameters')");
   }
-  Options     options;
+  Options options;
+  options.commandLine.assign(argv, argv + argc);
   std::size_t i = 1;
   auto        value = [&arguments, &i](const std::string & flag) -> std::string {
     if (i + 1 >= arguments.size())

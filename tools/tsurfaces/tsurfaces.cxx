@@ -40,6 +40,7 @@
 #include "itkTSurfaceInflationSpeedImageFilter.h"
 #include "itkTSurfacesMeshMeasures.h"
 #include "itkTSurfaceModelToMesh.h"
+#include "itkVersion.h"
 
 #include <chrono>
 #include <cstdio>
@@ -381,7 +382,15 @@ private:
     std::ostringstream json;
     json << "{\n";
     json << "  \"dimension\": " << D << ",\n";
-    json << "  \"input\": \"" << m_Options.input << "\",\n";
+    json << "  \"input\": " << JsonString(m_Options.input) << ",\n";
+    json << "  \"tsurfaces_version\": " << JsonString(TSURFACES_VERSION)
+         << ", \"itk_version\": " << JsonString(itk::Version::GetITKVersion()) << ",\n";
+    json << "  \"command_line\": [";
+    for (std::size_t a = 0; a < m_Options.commandLine.size(); ++a)
+    {
+      json << (a > 0 ? ", " : "") << JsonString(m_Options.commandLine[a]);
+    }
+    json << "],\n";
     json << "  \"cell_size\": " << JsonNumber(m_CellSize) << ",\n";
     json << "  \"resolution_levels\": { \"requested\": " << m_Options.levels
          << ", \"started_on_level\": " << m_Evolution->GetStartLevel() << ", \"levels\": [";
@@ -635,6 +644,21 @@ int
 main(int argc, char * argv[])
 {
   using namespace tsurfaces;
+  // --help or -h anywhere, and --version, answer before anything else is read.
+  for (int a = 1; a < argc; ++a)
+  {
+    const std::string argument = argv[a];
+    if (argument == "--help" || argument == "-h")
+    {
+      std::cout << UsageText();
+      return 0;
+    }
+    if (argument == "--version")
+    {
+      std::cout << "tsurfaces " << TSURFACES_VERSION << " (ITK " << itk::Version::GetITKVersion() << ")\n";
+      return 0;
+    }
+  }
   if (argc >= 2 && std::string(argv[1]) == "parameters")
   {
     return PrintParameters(argc, argv);
