@@ -63,7 +63,7 @@ struct Options
   double                   damping{ Parameters::Default(ParameterId::Damping) };
   double                   timeStep{ Parameters::Default(ParameterId::TimeStep) };
   unsigned int             steps{ Parameters::DefaultWholeNumber(ParameterId::StepsPerDeformation) };
-  /** Absent: the tool's default of the table (the smallest spacing). */
+  /** Absent: the tool's default of the table (the smallest spacing; 0.66 of it for the 3D intensity test). */
   std::optional<double> edgeSigma;
   std::optional<double> intensitySigma;
   unsigned int          maxDeformations{ Parameters::DefaultWholeNumber(ParameterId::MaximumDeformations) };
