@@ -294,6 +294,16 @@ private:
   /** The seed radius, or twice the finest cell when it is 0. */
   double
   RequestedSeedRadius() const;
+  using GridType = typename ModelType::GridType;
+  using GridIndexType = typename ModelType::GridIndexType;
+  /** The vertex of an isotropic grid nearest a physical point, and its distance (in `distance`). */
+  static GridIndexType
+  NearestVertex(const GridType & grid, const PointType & point, double & distance);
+  /** Calls visit(vertex, its physical point, its distance) for each grid vertex (inside the grid or not) closer
+   * than `radius` to `point`, in index order. */
+  template <typename TVisit>
+  static void
+  ForEachVertexWithin(const GridType & grid, const PointType & point, double radius, TVisit && visit);
   /** Each seed ball shrunk to what fits its structure: short of the nearest vertex of the finest grid where the
    * model would retreat (F <= 0), as long as it still holds the seed's nearest vertex. */
   std::vector<double>

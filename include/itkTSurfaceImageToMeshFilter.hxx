@@ -238,6 +238,50 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SeedModel(ModelType &      
 }
 
 template <typename TSpeedImage, typename TForceImage>
+auto
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::NearestVertex(const GridType &  grid,
+                                                                   const PointType & point,
+                                                                   double &          distance) -> GridIndexType
+{
+  // The grid is isotropic, so the nearest vertex in grid space is the nearest in physical space.
+  const auto    position = grid.PhysicalToGrid(point);
+  GridIndexType nearest{};
+  for (unsigned int axis = 0; axis < ImageDimension; ++axis)
+  {
+    nearest[axis] = static_cast<std::int64_t>(std::llround(position[axis]));
+  }
+  distance = grid.GridToPhysical(GridType::ToGridPoint(nearest)).EuclideanDistanceTo(point);
+  return nearest;
+}
+
+template <typename TSpeedImage, typename TForceImage>
+template <typename TVisit>
+void
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::ForEachVertexWithin(const GridType &  grid,
+                                                                         const PointType & point,
+                                                                         double            radius,
+                                                                         TVisit &&         visit)
+{
+  double        nearestDistance = 0.0;
+  const auto    nearest = NearestVertex(grid, point, nearestDistance);
+  const auto    extent = static_cast<std::int64_t>(std::ceil(radius / grid.GetCellSize()[0])) + 1;
+  GridIndexType lower{}, upper{};
+  for (unsigned int axis = 0; axis < ImageDimension; ++axis)
+  {
+    lower[axis] = nearest[axis] - extent;
+    upper[axis] = nearest[axis] + extent;
+  }
+  SimplicialGridDetail::ForEachIndexInBox<ImageDimension>(lower, upper, [&](const GridIndexType & vertex) {
+    const PointType vertexPoint = grid.GridToPhysical(GridType::ToGridPoint(vertex));
+    const double    distance = vertexPoint.EuclideanDistanceTo(point);
+    if (distance < radius)
+    {
+      visit(vertex, vertexPoint, distance);
+    }
+  });
+}
+
+template <typename TSpeedImage, typename TForceImage>
 std::vector<double>
 TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::FitSeedRadii() const
 {
@@ -251,40 +295,26 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::FitSeedRadii() const
   // a structure thinner than the ball every node of the seed may retreat and the model vanish. A ball that
   // cannot keep out such a vertex and still hold the seed's nearest one stays as requested: the seed then lies
   // outside the intensity model, which CheckSeedIsAccepted() reports.
-  using GridType = typename ModelType::GridType;
   const GridType                         grid = GridOfLevel(0);
   const double                           cell = grid.GetCellSize()[0];
   TSurfacesLinearStencil<ImageDimension> stencil(SpeedImage());
   for (std::size_t s = 0; s < m_SeedPoints.size(); ++s)
   {
-    const PointType &                 seed = m_SeedPoints[s];
-    const auto                        position = grid.PhysicalToGrid(seed);
-    typename ModelType::GridIndexType nearest{}, lower{}, upper{};
-    const auto                        extent = static_cast<std::int64_t>(std::ceil(requested / cell)) + 1;
-    for (unsigned int axis = 0; axis < ImageDimension; ++axis)
-    {
-      nearest[axis] = static_cast<std::int64_t>(std::llround(position[axis]));
-      lower[axis] = nearest[axis] - extent;
-      upper[axis] = nearest[axis] + extent;
-    }
-    if (!grid.IsInside(nearest))
+    const PointType & seed = m_SeedPoints[s];
+    double            nearestDistance = 0.0;
+    if (!grid.IsInside(NearestVertex(grid, seed, nearestDistance)))
     {
       continue; // SeedFromSpheres() reports it
     }
-    const double nearestDistance = grid.GridToPhysical(GridType::ToGridPoint(nearest)).EuclideanDistanceTo(seed);
-    double       retreatDistance = std::numeric_limits<double>::infinity();
-    SimplicialGridDetail::ForEachIndexInBox<ImageDimension>(lower, upper, [&](const auto & vertex) {
-      if (!grid.IsInside(vertex) || grid.IsOnBorder(vertex))
-      {
-        return;
-      }
-      const PointType point = grid.GridToPhysical(GridType::ToGridPoint(vertex));
-      const double    distance = point.EuclideanDistanceTo(seed);
-      if (distance < requested && distance < retreatDistance && !(SpeedAt(stencil, point) > 0.0))
-      {
-        retreatDistance = distance;
-      }
-    });
+    double retreatDistance = std::numeric_limits<double>::infinity();
+    ForEachVertexWithin(
+      grid, seed, requested, [&](const GridIndexType & vertex, const PointType & point, double distance) {
+        if (grid.IsInside(vertex) && !grid.IsOnBorder(vertex) && distance < retreatDistance &&
+            !(SpeedAt(stencil, point) > 0.0))
+        {
+          retreatDistance = distance;
+        }
+      });
     // The surface half a cell short of the retreating vertex, or just past the nearest vertex.
     const double fitted = std::max(retreatDistance - 0.5 * cell, nearestDistance + 0.25 * cell);
     if (retreatDistance < requested && fitted < retreatDistance)
@@ -312,30 +342,19 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SeedsFitGrid(const ModelTyp
   {
     return true; // the domain fits every grid
   }
-  using GridType = typename ModelType::GridType;
   const GridType &                       grid = model.GetGrid();
   const double                           cell = grid.GetCellSize()[0];
   TSurfacesLinearStencil<ImageDimension> stencil(SpeedImage());
-  auto                                   grows = [&](const typename ModelType::GridIndexType & vertex) {
-    return grid.IsInside(vertex) && !grid.IsOnBorder(vertex) &&
-           SpeedAt(stencil, grid.GridToPhysical(GridType::ToGridPoint(vertex))) > 0.0;
-  };
   for (std::size_t s = 0; s < m_SeedPoints.size(); ++s)
   {
-    const PointType & seed = m_SeedPoints[s];
-    const double      radius = fittedRadii[s];
-    // The grid is isotropic, so the nearest vertex in grid space is the nearest in physical space.
-    const auto                        position = grid.PhysicalToGrid(seed);
-    typename ModelType::GridIndexType nearest{}, lower{}, upper{};
-    for (unsigned int axis = 0; axis < ImageDimension; ++axis)
-    {
-      nearest[axis] = static_cast<std::int64_t>(std::llround(position[axis]));
-    }
+    const PointType &   seed = m_SeedPoints[s];
+    const double        radius = fittedRadii[s];
+    double              distance = 0.0;
+    const GridIndexType nearest = NearestVertex(grid, seed, distance);
     if (!grid.IsInside(nearest) || grid.IsOnBorder(nearest))
     {
       return false;
     }
-    const double distance = grid.GridToPhysical(GridType::ToGridPoint(nearest)).EuclideanDistanceTo(seed);
     // A seed ball of a cell or more holds a model that can grow on this grid. A smaller one (or one between the
     // vertices, which then reaches on to just past the nearest one) serves this grid only when the structure
     // around it is at least two cells wide: every vertex within a cell beyond the ball grows (F > 0 there).
@@ -347,17 +366,9 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SeedsFitGrid(const ModelTyp
       continue;
     }
     const double reach = holdsVertex ? radius : distance + 1e-3 * cell;
-    const double room = reach + cell;
-    const auto   extent = static_cast<std::int64_t>(std::ceil(room / cell));
-    for (unsigned int axis = 0; axis < ImageDimension; ++axis)
-    {
-      lower[axis] = nearest[axis] - extent;
-      upper[axis] = nearest[axis] + extent;
-    }
-    bool accepted = true;
-    SimplicialGridDetail::ForEachIndexInBox<ImageDimension>(lower, upper, [&](const auto & vertex) {
-      const PointType point = grid.GridToPhysical(GridType::ToGridPoint(vertex));
-      accepted = accepted && (!(point.EuclideanDistanceTo(seed) < room) || grows(vertex));
+    bool         accepted = true;
+    ForEachVertexWithin(grid, seed, reach + cell, [&](const GridIndexType & vertex, const PointType & point, double) {
+      accepted = accepted && grid.IsInside(vertex) && !grid.IsOnBorder(vertex) && SpeedAt(stencil, point) > 0.0;
     });
     if (!accepted)
     {

@@ -198,8 +198,8 @@ public:
   /** Multi-resolution (thesis 5.1.3, 6.2.2): starts this model as the exact copy of a model on a grid twice
    * as coarse (same origin and direction, twice the cell size); see TopologyAdaptiveModelRefinement. The
    * coarse nodes are preserved; with PreserveTopology on this model the copy keeps the coarse burned set's
-   * topology instead, its surface up to half a coarse edge behind. Throws when the grids do not nest or this
-   * model is already seeded. */
+   * topology, and is exact wherever that allows. Throws when the grids do not nest or this model is already
+   * seeded. */
   void
   SeedFromCoarserModel(const Self & coarse);
   ///@}

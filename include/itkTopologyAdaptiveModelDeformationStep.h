@@ -247,9 +247,9 @@ private:
   /** Temperature: the active simplices not rebuilt in this step age, unless their nodes still move. */
   void
   UpdateTemperatures(const Settings & settings);
-  /** With topology preservation: keeps the swept vertices that the simple-point test did not let burn. */
+  /** With topology preservation: keeps, sorted, the swept vertices that the simple-point test did not let burn. */
   void
-  RememberRefusedBurns(const std::vector<Burning> & swept, const std::vector<Burning> & kept);
+  RememberRefusedBurns(const std::vector<Burning> & refused);
   /** Whether a node's unburned end is a vertex whose burn was refused in this step: the node is held back by
    * its own model, as by a frozen vertex, however far it moved. */
   bool

@@ -60,9 +60,9 @@ TopologyAdaptiveModelDeformationStep<VDimension>::Run(const VelocityFunctionType
   m_RefusedVertices.clear();
   if (settings.preserveTopology)
   {
-    auto kept = TopologyAdaptiveModelSimplePoints<VDimension>::KeepSimplePoints(m_Boundary, burns);
-    RememberRefusedBurns(burns, kept);
-    burns = std::move(kept);
+    std::vector<Burning> refused;
+    burns = TopologyAdaptiveModelSimplePoints<VDimension>::KeepSimplePoints(m_Boundary, burns, &refused);
+    RememberRefusedBurns(refused);
   }
   statistics.newlyBurnedVertices = burns.size();
   // Phase 1 after the labels change: it then records crossings only on the edges that will carry a node.
@@ -729,26 +729,13 @@ TopologyAdaptiveModelDeformationStep<VDimension>::UpdateTemperatures(const Setti
 
 template <unsigned int VDimension>
 void
-TopologyAdaptiveModelDeformationStep<VDimension>::RememberRefusedBurns(const std::vector<Burning> & swept,
-                                                                       const std::vector<Burning> & kept)
+TopologyAdaptiveModelDeformationStep<VDimension>::RememberRefusedBurns(const std::vector<Burning> & refused)
 {
-  for (const Burning & burn : swept)
+  for (const Burning & burn : refused)
   {
     m_RefusedVertices.push_back(burn.first);
   }
-  std::vector<VertexKey> keptVertices;
-  for (const Burning & burn : kept)
-  {
-    keptVertices.push_back(burn.first);
-  }
   std::sort(m_RefusedVertices.begin(), m_RefusedVertices.end());
-  std::sort(keptVertices.begin(), keptVertices.end());
-  const auto last = std::set_difference(m_RefusedVertices.begin(),
-                                        m_RefusedVertices.end(),
-                                        keptVertices.begin(),
-                                        keptVertices.end(),
-                                        m_RefusedVertices.begin());
-  m_RefusedVertices.erase(last, m_RefusedVertices.end());
 }
 
 template <unsigned int VDimension>

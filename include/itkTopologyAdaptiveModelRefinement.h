@@ -58,7 +58,7 @@ public:
   using GridIndexType = typename GridType::GridIndexType;
   using GridPointType = typename GridType::GridPointType;
   using SimplexKey = typename GridType::SimplexKey;
-  using VertexKey = typename GridType::VertexKey;
+  using Burning = typename BoundaryType::Burning;
   using ModelIdentifier = typename BoundaryType::ModelIdentifier;
   using NodeIdentifier = typename BoundaryType::NodeIdentifier;
   using Node = typename BoundaryType::Node;
@@ -149,7 +149,7 @@ private:
   const QueriesType    m_CoarseQueries;
   const bool           m_KeepCoarseTopology;
   /** Per row of fine vertices: the midpoints left to AddSimpleMidpoints(), with the exact copy's label. */
-  std::vector<std::vector<std::pair<VertexKey, ModelIdentifier>>> m_MidpointsOfRow{};
+  std::vector<std::vector<Burning>> m_MidpointsOfRow{};
 };
 
 } // end namespace itk

@@ -254,33 +254,22 @@ void
 TopologyAdaptiveModelRefinement<VDimension>::AddSimpleMidpoints()
 {
   // Each burn of a simple point keeps every model's topology, so the copy keeps the coarse topology however
-  // many are taken; sweeps repeat because a midpoint can become simple once a neighbour has burned.
-  std::vector<std::pair<VertexKey, ModelIdentifier>> midpoints;
+  // many are taken (in Shrink mode the burn that takes a vertex out of the model is a simple point of the
+  // outside, label 0).
+  std::vector<Burning> midpoints;
   for (auto & row : m_MidpointsOfRow)
   {
     midpoints.insert(midpoints.end(), row.begin(), row.end());
   }
   m_MidpointsOfRow.clear();
-  using SimplePoints = TopologyAdaptiveModelSimplePoints<VDimension>;
-  const GridType &               grid = m_Fine.GetGrid();
+  const auto kept = TopologyAdaptiveModelSimplePoints<VDimension>::KeepSimplePoints(m_Fine, midpoints);
   std::vector<ModelIdentifier> & labels = m_Fine.GetVertexLabels();
-  std::vector<bool>              taken(midpoints.size(), false);
   std::size_t                    burned = m_Fine.GetNumberOfBurnedVertices();
-  for (bool changed = true; changed;)
+  for (const auto & [key, label] : kept)
   {
-    changed = false;
-    for (std::size_t i = 0; i < midpoints.size(); ++i)
-    {
-      const auto [key, label] = midpoints[i];
-      // In Shrink mode the burn that removes a vertex from the model is the simple point of the outside.
-      if (!taken[i] && SimplePoints::IsSimplePoint(grid, labels, grid.VertexIndexOf(key), label))
-      {
-        burned = burned + (label != 0 ? 1 : 0) - (labels[key] != 0 ? 1 : 0);
-        labels[key] = label;
-        taken[i] = true;
-        changed = true;
-      }
-    }
+    // Every midpoint changes between 0 and the model's label (the model's in Expand mode, 0 in Shrink mode).
+    burned = label != 0 ? burned + 1 : burned - 1;
+    labels[key] = label;
   }
   m_Fine.SetNumberOfBurnedVertices(burned);
 }

@@ -106,10 +106,13 @@ public:
     return pieces == 1 && euler == 1;
   }
 
-  /** The burns that leave every model's topology unchanged. The labels are changed tentatively while deciding
-   * and restored before returning; the caller burns the kept ones. */
+  /** The burns that leave every model's topology unchanged, in the order they were accepted; the others go to
+   * `refused` when it is given. The labels are changed tentatively while deciding and restored before
+   * returning; the caller burns the kept ones. */
   static std::vector<Burning>
-  KeepSimplePoints(BoundaryType & boundary, const std::vector<Burning> & burns)
+  KeepSimplePoints(BoundaryType &               boundary,
+                   const std::vector<Burning> & burns,
+                   std::vector<Burning> *       refused = nullptr)
   {
     const GridType &               grid = boundary.GetGrid();
     std::vector<ModelIdentifier> & labels = boundary.GetVertexLabels();
@@ -133,6 +136,13 @@ public:
     for (const auto & burn : kept)
     {
       labels[burn.first] = 0;
+    }
+    for (std::size_t i = 0; refused != nullptr && i < burns.size(); ++i)
+    {
+      if (!taken[i])
+      {
+        refused->push_back(burns[i]);
+      }
     }
     return kept;
   }
