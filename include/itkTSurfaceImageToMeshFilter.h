@@ -21,6 +21,7 @@
 #include "itkCovariantVector.h"
 #include "itkImageToMeshFilter.h"
 #include "itkMesh.h"
+#include "itkTSurfaceConstraints.h"
 #include "itkTSurfaceParameters.h"
 #include "itkTSurfacesLinearStencil.h"
 #include "itkTSurfacesCompatibility.h"
@@ -100,6 +101,44 @@ public:
   SetSeedMask(const LabelImageType * mask);
   const LabelImageType *
   GetSeedMask() const;
+
+  /** \name Constraints (thesis 5.2.1, 5.1.7; TSurfaceConstraints)
+   * Forbidden zones (balls and the nonzero voxels of a mask) that no model enters, and anchored springs that pull
+   * the model towards points. Springs may be added, changed and removed between deformation steps (from an
+   * IterationEvent observer) while a run continues: the filter then wakes the frozen part of the model near them. */
+  ///@{
+  using ConstraintsType = TSurfaceConstraints<ImageDimension>;
+  using SpringType = typename ConstraintsType::Spring;
+  void
+  AddForbiddenSphere(const PointType & centre, double radius);
+  void
+  ClearForbiddenSpheres();
+  /** The nonzero voxels of `mask` are forbidden (named input "ForbiddenMask"; optional, any geometry). */
+  void
+  SetForbiddenMask(const LabelImageType * mask);
+  const LabelImageType *
+  GetForbiddenMask() const;
+  /** Adds an anchored spring of stiffness k (force per unit distance) whose pull falls to zero at `reach`
+   * (physical) from the node nearest the anchor; returns its index. */
+  std::size_t
+  AddSpring(const PointType & anchor, double stiffness, double reach);
+  void
+  SetSpring(std::size_t index, const SpringType & spring);
+  void
+  RemoveSpring(std::size_t index);
+  void
+  ClearSprings();
+  const std::vector<SpringType> &
+  GetSprings() const
+  {
+    return m_Constraints.GetSprings();
+  }
+  const ConstraintsType &
+  GetConstraints() const
+  {
+    return m_Constraints;
+  }
+  ///@}
 
   /** Seed points in physical coordinates, all grown as model 1 with radius SeedRadius. */
   void
@@ -197,6 +236,14 @@ public:
    * default 2000. */
   itkSetMacro(MaximumDeformations, unsigned int);
   itkGetConstMacro(MaximumDeformations, unsigned int);
+  /** One model per seed (thesis 5.1.5, Figs 5.10-5.12): seed point i grows as model i + 1, and each nonzero label
+   * of a seed mask as the model of that identifier. The models collide without merging: a model never burns
+   * another's vertex, and a node stops at the middle of a grid edge whose far end another model owns, so two
+   * models meet along a common boundary. The label image holds each voxel's model identifier. Off: every seed,
+   * and every nonzero label of a seed mask, is model 1. At most 254 models. Default off. */
+  itkSetMacro(SeparateModels, bool);
+  itkGetConstMacro(SeparateModels, bool);
+  itkBooleanMacro(SeparateModels);
   /** Keep each model's topology (thesis 5.2.3, 6.3.1): models meet themselves without merging or splitting.
    * Default off (free topology). */
   itkSetMacro(PreserveTopology, bool);
@@ -291,6 +338,9 @@ private:
   /** Seeds the model from the mask, the enclosing domain or the seed balls of radii `seedRadii`. */
   void
   SeedModel(ModelType & model, const std::vector<double> & seedRadii) const;
+  /** The model a seed mask names at a physical point: its label with SeparateModels, else 1 where nonzero. */
+  typename ModelType::LabelFunctionType
+  SeedMaskLabels(const LabelImageType * mask) const;
   /** The seed radius, or twice the finest cell when it is 0. */
   double
   RequestedSeedRadius() const;
@@ -335,12 +385,23 @@ private:
   ComputeVelocities(const typename ModelType::ActiveFront & front, std::vector<VectorType> & velocities) const;
   VectorType
   InternalForce(const typename ModelType::ActiveFront & front, std::size_t node) const;
+  /** The vertices each grid level freezes for the forbidden zones, finest first (TSurfaceConstraints). */
+  void
+  PrepareForbiddenVertices();
+  /** Before a deformation step: wakes the model near springs changed since the last step, and finds where each
+   * spring attaches. */
+  void
+  PrepareSprings(ModelType & model);
   void
   Evolve(ModelType & model);
   void
   WriteOutputs(const ModelType & model);
 
-  std::vector<PointType> m_SeedPoints{};
+  std::vector<PointType>                  m_SeedPoints{};
+  ConstraintsType                         m_Constraints{};
+  std::vector<std::vector<GridIndexType>> m_ForbiddenVertices{};
+  std::vector<PointType>                  m_SpringAttachments{};
+  bool                                    m_SpringsChanged{ false };
   using Parameters = TSurfaceParameters;
   using ParameterId = TSurfaceParameters::Id;
   double       m_SeedRadius{ Parameters::Default(ParameterId::SeedRadius) };
@@ -362,6 +423,7 @@ private:
   unsigned int m_MaximumDeformations{ Parameters::DefaultWholeNumber(ParameterId::MaximumDeformations) };
   PropagationMode m_PropagationMode{ PropagationMode::Expand };
   bool            m_PreserveTopology{ Parameters::DefaultSwitch(ParameterId::PreserveTopology) };
+  bool            m_SeparateModels{ Parameters::DefaultSwitch(ParameterId::SeparateModels) };
 
   unsigned int                 m_DeformationSteps{ 0 };
   bool                         m_Converged{ false };

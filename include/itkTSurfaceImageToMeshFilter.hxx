@@ -22,8 +22,11 @@
 #include "itkTSurfaceModelToMesh.h"
 #include "itkTSurfaceModelSeeding.h"
 
+#include <array>
 #include <chrono>
 #include <cmath>
+#include <numeric>
+#include <string>
 #include <utility>
 
 namespace itk
@@ -87,6 +90,77 @@ auto
 TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::GetSeedMask() const -> const LabelImageType *
 {
   return dynamic_cast<const LabelImageType *>(this->ProcessObject::GetInput("SeedMask"));
+}
+
+template <typename TSpeedImage, typename TForceImage>
+void
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::AddForbiddenSphere(const PointType & centre, double radius)
+{
+  m_Constraints.AddForbiddenSphere(centre, radius);
+  this->Modified();
+}
+
+template <typename TSpeedImage, typename TForceImage>
+void
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::ClearForbiddenSpheres()
+{
+  m_Constraints.ClearForbiddenSpheres();
+  this->Modified();
+}
+
+template <typename TSpeedImage, typename TForceImage>
+void
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SetForbiddenMask(const LabelImageType * mask)
+{
+  this->ProcessObject::SetInput("ForbiddenMask", const_cast<LabelImageType *>(mask));
+}
+
+template <typename TSpeedImage, typename TForceImage>
+auto
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::GetForbiddenMask() const -> const LabelImageType *
+{
+  return dynamic_cast<const LabelImageType *>(this->ProcessObject::GetInput("ForbiddenMask"));
+}
+
+template <typename TSpeedImage, typename TForceImage>
+std::size_t
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::AddSpring(const PointType & anchor, double stiffness, double reach)
+{
+  const std::size_t index = m_Constraints.AddSpring({ anchor, stiffness, reach });
+  m_SpringsChanged = true;
+  this->Modified();
+  return index;
+}
+
+template <typename TSpeedImage, typename TForceImage>
+void
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SetSpring(std::size_t index, const SpringType & spring)
+{
+  m_Constraints.SetSpring(index, spring);
+  m_SpringsChanged = true;
+  this->Modified();
+}
+
+template <typename TSpeedImage, typename TForceImage>
+void
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::RemoveSpring(std::size_t index)
+{
+  if (index >= m_Constraints.GetSprings().size())
+  {
+    itkExceptionMacro("no spring " << index << ": there are " << m_Constraints.GetSprings().size());
+  }
+  m_Constraints.RemoveSpring(index);
+  m_SpringsChanged = true;
+  this->Modified();
+}
+
+template <typename TSpeedImage, typename TForceImage>
+void
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::ClearSprings()
+{
+  m_Constraints.ClearSprings();
+  m_SpringsChanged = true;
+  this->Modified();
 }
 
 template <typename TSpeedImage, typename TForceImage>
@@ -204,7 +278,34 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::CreateModel(unsigned int le
   model->SetFreezingTemperature(m_FreezingTemperature);
   model->SetFreezingMotion(m_FreezingMotion);
   model->SetPreserveTopology(m_PreserveTopology);
+  // Separate models meet on the finest grid: a coarse grid would settle their contact a coarse cell off.
+  model->SetContestedVerticesStayUnburned(m_SeparateModels && level > 0);
+  if (level < m_ForbiddenVertices.size())
+  {
+    for (const GridIndexType & vertex : m_ForbiddenVertices[level])
+    {
+      model->FreezeVertex(vertex);
+    }
+  }
   return model;
+}
+
+template <typename TSpeedImage, typename TForceImage>
+void
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::PrepareForbiddenVertices()
+{
+  m_Constraints.SetForbiddenMask(this->GetForbiddenMask());
+  m_ForbiddenVertices.clear();
+  if (!m_Constraints.HasForbiddenZones())
+  {
+    return;
+  }
+  m_ForbiddenVertices.push_back(m_Constraints.ForbiddenVertices(GridOfLevel(0)));
+  for (unsigned int level = 1; level < m_NumberOfResolutionLevels; ++level)
+  {
+    m_ForbiddenVertices.push_back(
+      ConstraintsType::CoarsenForbiddenVertices(m_ForbiddenVertices.back(), GridOfLevel(level)));
+  }
 }
 
 template <typename TSpeedImage, typename TForceImage>
@@ -222,7 +323,7 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SeedModel(ModelType &      
   const LabelImageType * mask = this->GetSeedMask();
   if (mask != nullptr)
   {
-    TSurfaceModelSeeding<ImageDimension>::FromLabelImage(model, mask);
+    model.SeedFromVertexLabels(SeedMaskLabels(mask));
     return;
   }
   if (m_PropagationMode == PropagationMode::Shrink)
@@ -234,7 +335,42 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SeedModel(ModelType &      
   {
     itkExceptionMacro("no seed: give seed points or a seed mask");
   }
-  model.SeedFromSpheres(m_SeedPoints, seedRadii);
+  for (std::size_t s = 0; s < m_SeedPoints.size(); ++s)
+  {
+    if (m_Constraints.IsForbidden(m_SeedPoints[s]))
+    {
+      itkExceptionMacro("seed " << s + 1 << " at " << m_SeedPoints[s] << " lies in a forbidden zone");
+    }
+  }
+  if (m_SeparateModels && m_SeedPoints.size() > ModelType::MaximumModelIdentifier)
+  {
+    itkExceptionMacro("separate models take at most " << int{ ModelType::MaximumModelIdentifier } << " seeds, got "
+                                                      << m_SeedPoints.size());
+  }
+  if (!m_SeparateModels)
+  {
+    model.SeedFromSpheres(m_SeedPoints, seedRadii);
+    return;
+  }
+  std::vector<typename ModelType::ModelIdentifier> identifiers(m_SeedPoints.size());
+  std::iota(identifiers.begin(), identifiers.end(), typename ModelType::ModelIdentifier{ 1 });
+  model.SeedFromSpheres(m_SeedPoints, seedRadii, identifiers);
+}
+
+template <typename TSpeedImage, typename TForceImage>
+auto
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SeedMaskLabels(const LabelImageType * mask) const ->
+  typename ModelType::LabelFunctionType
+{
+  auto labelAtPoint = TSurfaceModelSeeding<ImageDimension>::LabelAtPoint(mask);
+  if (m_SeparateModels)
+  {
+    return labelAtPoint;
+  }
+  return [labelAtPoint](const PointType & point) {
+    return labelAtPoint(point) != 0 ? typename ModelType::ModelIdentifier{ 1 }
+                                    : typename ModelType::ModelIdentifier{ 0 };
+  };
 }
 
 template <typename TSpeedImage, typename TForceImage>
@@ -431,7 +567,7 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::Refine(const ModelType & co
   if (mask != nullptr && m_PropagationMode == PropagationMode::Expand)
   {
     // Pieces of the mask smaller than a coarse cell were lost on the coarse grid.
-    TSurfaceModelSeeding<ImageDimension>::AddLabelImage(*fine, mask);
+    fine->AddVertexLabels(SeedMaskLabels(mask));
   }
   return fine;
 }
@@ -454,22 +590,29 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::CheckSeedIsAccepted(const M
   }
   const auto &                           nodes = model.GetNodes();
   TSurfacesLinearStencil<ImageDimension> stencil(SpeedImage());
+  // Each model must have a node that moves on (one model, or each of the separate ones).
+  std::array<bool, ModelType::MaximumModelIdentifier + 1> present{}, accepted{};
   for (typename ModelType::NodeIdentifier id = 0; id < nodes.size(); ++id)
   {
-    if (!nodes[id].alive)
+    if (!nodes[id].alive || accepted[nodes[id].model])
     {
       continue;
     }
+    present[nodes[id].model] = true;
     const double value = SpeedAt(stencil, model.GetNodePosition(id));
     // In Expand mode a seed node with F > 0 will grow; in Shrink mode one with F < 0 will shrink.
-    if ((m_PropagationMode == PropagationMode::Expand) == (value > 0.0))
+    accepted[nodes[id].model] = (m_PropagationMode == PropagationMode::Expand) == (value > 0.0);
+  }
+  for (unsigned int identifier = 1; identifier < present.size(); ++identifier)
+  {
+    if (present[identifier] && !accepted[identifier])
     {
-      return;
+      itkExceptionMacro("the model vanished: the intensity model makes every seed"
+                        << (m_SeparateModels ? " of model " + std::to_string(identifier) : std::string{})
+                        << " retreat (F " << (m_PropagationMode == PropagationMode::Expand ? "< 0" : "> 0")
+                        << " at every node of the seed); check the mean / standard deviation or threshold");
     }
   }
-  itkExceptionMacro("the model vanished: the intensity model makes every seed retreat (F "
-                    << (m_PropagationMode == PropagationMode::Expand ? "< 0" : "> 0")
-                    << " at every node of the seed); check the mean / standard deviation or threshold");
 }
 
 template <typename TSpeedImage, typename TForceImage>
@@ -556,10 +699,18 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::ComputeVelocities(const typ
   const Stencil grid(speed);
   const bool    potentialFits = potential == nullptr || grid.Fits(potential);
   const bool    forceFits = edgeForce == nullptr || grid.Fits(edgeForce);
+  const bool    forbiddenZones = m_Constraints.HasForbiddenZones();
+  const bool    springs = !m_SpringAttachments.empty();
   auto          velocityOf = [&](SizeValueType i) {
     const PointType & x = front.Positions[i];
-    Stencil           stencil = grid;
-    const bool        inside = stencil.Locate(x);
+    // A node that entered a forbidden zone stops there (thesis 5.2.1), and its elements cool and freeze.
+    if (forbiddenZones && m_Constraints.IsForbidden(x))
+    {
+      velocities[i].Fill(0.0);
+      return;
+    }
+    Stencil    stencil = grid;
+    const bool inside = stencil.Locate(x);
     // Samples an image with the shared stencil, or with one of its own when the image lies on another grid.
     auto sampleAt = [&](const auto * image, bool fits, auto read) {
       if (fits)
@@ -601,11 +752,36 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::ComputeVelocities(const typ
       });
     }
     force += InternalForce(front, i);
+    if (springs)
+    {
+      force += m_Constraints.SpringForce(x, m_SpringAttachments);
+    }
     velocities[i] = force * inverseDamping;
   };
   // Every node's velocity is independent: the same result on any number of threads.
   const std::size_t count = front.NumberOfMovingNodes;
   TSurfacesDetail::ForEachIndex(count, count >= TSurfacesDetail::MinimumItemsForThreads, velocityOf);
+}
+
+template <typename TSpeedImage, typename TForceImage>
+void
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::PrepareSprings(ModelType & model)
+{
+  const auto & springs = m_Constraints.GetSprings();
+  if (springs.empty())
+  {
+    m_SpringAttachments.clear();
+    return;
+  }
+  m_SpringAttachments = m_Constraints.AttachmentPoints(model);
+  if (m_SpringsChanged)
+  {
+    for (std::size_t s = 0; s < springs.size(); ++s)
+    {
+      model.ActivateNear(m_SpringAttachments[s], springs[s].Reach);
+    }
+    m_SpringsChanged = false;
+  }
 }
 
 template <typename TSpeedImage, typename TForceImage>
@@ -618,8 +794,10 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::Evolve(ModelType & model)
     ComputeVelocities(front, velocities);
   };
   m_Converged = false;
+  m_SpringsChanged = true; // a new level's model attaches every spring afresh
   while (m_DeformationSteps < m_MaximumDeformations)
   {
+    PrepareSprings(model);
     if (model.IsAtEquilibrium())
     {
       m_Converged = true;
@@ -680,6 +858,7 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::GenerateData()
   auto start = Clock::now();
   auto secondsSince = [](Clock::time_point from) { return std::chrono::duration<double>(Clock::now() - from).count(); };
   unsigned int level = 0;
+  PrepareForbiddenVertices();
   m_FittedSeedRadii = FitSeedRadii();
   m_Model = SeedCoarsestLevel(m_FittedSeedRadii, level);
   m_StartLevel = level;
@@ -734,6 +913,15 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::PrintSelf(std::ostream & os
   os << indent << "PropagationMode: " << (m_PropagationMode == PropagationMode::Expand ? "Expand" : "Shrink")
      << std::endl;
   os << indent << "PreserveTopology: " << (m_PreserveTopology ? "On" : "Off") << std::endl;
+  os << indent << "SeparateModels: " << (m_SeparateModels ? "On" : "Off") << std::endl;
+  os << indent << "Constraints:" << std::endl;
+  m_Constraints.Print(os, indent.GetNextIndent());
+  os << indent << "ForbiddenVertices (per level):";
+  for (const auto & vertices : m_ForbiddenVertices)
+  {
+    os << ' ' << vertices.size();
+  }
+  os << std::endl;
   os << indent << "DeformationSteps: " << m_DeformationSteps << std::endl;
   os << indent << "Converged: " << (m_Converged ? "true" : "false") << std::endl;
   os << indent << "ClampedNodeSteps: " << m_ClampedNodeSteps << std::endl;

@@ -163,6 +163,13 @@ public:
   itkGetConstMacro(PreserveTopology, bool);
   itkBooleanMacro(PreserveTopology);
 
+  /** A vertex that several models sweep in the same deformation step burns for none of them. On a coarse grid
+   * of a coarse-to-fine schedule this leaves the contact between separate models to the finer grids, where it is
+   * resolved within their cell; off, the smallest identifier takes it. Default off. */
+  itkSetMacro(ContestedVerticesStayUnburned, bool);
+  itkGetConstMacro(ContestedVerticesStayUnburned, bool);
+  itkBooleanMacro(ContestedVerticesStayUnburned);
+
   /** Smallest distance, in cells, a node keeps from the ends of its grid edge; avoids zero-length
    * elements. Clamped to [1e-9, 0.25]. Default 1e-3. */
   void
@@ -185,6 +192,14 @@ public:
    * outside the domain or a non-positive radius. */
   void
   SeedFromSpheres(const std::vector<PointType> & centres, const std::vector<double> & radii, ModelIdentifier model = 1);
+  /** Seeds balls of the given physical centres and radii, ball i as model `models[i]`: several models at once
+   * (thesis 5.1.5), visiting only the vertices in the balls' bounding boxes. A node is placed where its own
+   * model's balls end. Expand mode only. Throws for a centre outside the domain, a non-positive radius, an
+   * identifier out of range, or a ball that holds no free grid vertex. */
+  void
+  SeedFromSpheres(const std::vector<PointType> &       centres,
+                  const std::vector<double> &          radii,
+                  const std::vector<ModelIdentifier> & models);
   /** Shrink mode start: the model is the whole domain inside the grid border. */
   void
   SeedEnclosingDomain();
@@ -266,6 +281,11 @@ public:
   /** Deformation steps since the element's simplex became a boundary simplex. */
   unsigned int
   GetElementAge(ElementIdentifier element) const;
+  /** Wakes the model near a point: every boundary simplex holding a node within `radius` (physical) of it is
+   * active again with age 0, so a constraint added or moved while the model evolves acts on a part that had
+   * frozen. Visits every node. Returns the number of nodes within the radius. */
+  std::size_t
+  ActivateNear(const PointType & point, double radius);
   /** Locks a vertex: it never changes state (for constraints). */
   void
   FreezeVertex(const GridIndexType & vertex);
@@ -320,9 +340,16 @@ private:
   {
     return shrinking ? value >= 0.0 : value < 0.0;
   }
+  /** Throws unless every centre lies in the grid's domain and every radius is positive and finite. */
+  void
+  VerifySeedBalls(const std::vector<PointType> & centres, const std::vector<double> & radii) const;
   /** Places each new node of a seeding at the zero crossing of f along its edge (bisection). */
   void
   PlaceNodesOnZeroCrossings(const std::vector<NodeIdentifier> & newNodes, const ImplicitFunctionType & function);
+  /** The same with one function per model: `functionOf(model)` is f for that model's nodes. */
+  template <typename TFunctionOfModel>
+  void
+  PlaceNodesOnZeroCrossingsOfTheirModel(const std::vector<NodeIdentifier> & newNodes, TFunctionOfModel && functionOf);
   /** Burns the vertices a label function names (the outside of the labels in Shrink mode); new nodes at edge
    * midpoints. Returns the number burned. */
   std::size_t
@@ -334,6 +361,7 @@ private:
   unsigned int        m_FreezingTemperature{ 0 };
   double              m_FreezingMotion{ 0.0 };
   bool                m_PreserveTopology{ false };
+  bool                m_ContestedVerticesStayUnburned{ false };
   std::size_t         m_DeformationStepsDone{ 0 };
 };
 

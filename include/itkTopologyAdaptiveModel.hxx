@@ -87,6 +87,32 @@ TopologyAdaptiveModel<VDimension>::FreezeVertex(const GridIndexType & vertex)
 }
 
 template <unsigned int VDimension>
+std::size_t
+TopologyAdaptiveModel<VDimension>::ActivateNear(const PointType & point, double radius)
+{
+  const auto & nodes = m_Boundary.GetNodes();
+  const auto & elements = m_Boundary.GetElements();
+  std::size_t  nodesNear = 0;
+  for (NodeIdentifier id = 0; id < nodes.size(); ++id)
+  {
+    if (!nodes[id].alive || GetNodePosition(id).EuclideanDistanceTo(point) > radius)
+    {
+      continue;
+    }
+    ++nodesNear;
+    for (const ElementIdentifier element : nodes[id].elements)
+    {
+      m_Boundary.Reactivate(elements[element].simplex);
+    }
+  }
+  if (nodesNear > 0)
+  {
+    this->Modified();
+  }
+  return nodesNear;
+}
+
+template <unsigned int VDimension>
 unsigned int
 TopologyAdaptiveModel<VDimension>::GetElementAge(ElementIdentifier element) const
 {
@@ -159,6 +185,16 @@ void
 TopologyAdaptiveModel<VDimension>::PlaceNodesOnZeroCrossings(const std::vector<NodeIdentifier> & newNodes,
                                                              const ImplicitFunctionType &        function)
 {
+  PlaceNodesOnZeroCrossingsOfTheirModel(
+    newNodes, [&function](ModelIdentifier) -> const ImplicitFunctionType & { return function; });
+}
+
+template <unsigned int VDimension>
+template <typename TFunctionOfModel>
+void
+TopologyAdaptiveModel<VDimension>::PlaceNodesOnZeroCrossingsOfTheirModel(const std::vector<NodeIdentifier> & newNodes,
+                                                                         TFunctionOfModel &&                 functionOf)
+{
   const GridType & grid = m_Boundary.GetGrid();
   const bool       shrinking = m_Boundary.GetPropagationMode() == PropagationMode::Shrink;
   auto &           nodes = m_Boundary.GetNodes();
@@ -170,10 +206,11 @@ TopologyAdaptiveModel<VDimension>::PlaceNodesOnZeroCrossings(const std::vector<N
     {
       continue;
     }
-    const auto ends = m_Boundary.InsideAndOutsideEnds(node);
-    const auto inside = grid.GridToPhysical(ends.first);
-    const auto outside = grid.GridToPhysical(ends.second);
-    double     low = 0.0, high = 1.0;
+    const auto & function = functionOf(node.model);
+    const auto   ends = m_Boundary.InsideAndOutsideEnds(node);
+    const auto   inside = grid.GridToPhysical(ends.first);
+    const auto   outside = grid.GridToPhysical(ends.second);
+    double       low = 0.0, high = 1.0;
     for (unsigned int iteration = 0; iteration < 48; ++iteration)
     {
       const double middle = 0.5 * (low + high);
@@ -196,6 +233,24 @@ TopologyAdaptiveModel<VDimension>::SeedFromSpheres(const std::vector<PointType> 
                                                    const std::vector<double> &    radii,
                                                    ModelIdentifier                model)
 {
+  VerifySeedBalls(centres, radii);
+  SeedFromImplicitFunction(
+    [&centres, &radii](const PointType & point) {
+      double value = std::numeric_limits<double>::infinity();
+      for (std::size_t i = 0; i < centres.size(); ++i)
+      {
+        value = std::min(value, point.EuclideanDistanceTo(centres[i]) - radii[i]);
+      }
+      return value;
+    },
+    model);
+}
+
+template <unsigned int VDimension>
+void
+TopologyAdaptiveModel<VDimension>::VerifySeedBalls(const std::vector<PointType> & centres,
+                                                   const std::vector<double> &    radii) const
+{
   if (centres.empty() || centres.size() != radii.size())
   {
     itkExceptionMacro("SeedFromSpheres needs one radius per centre and at least one centre");
@@ -216,16 +271,84 @@ TopologyAdaptiveModel<VDimension>::SeedFromSpheres(const std::vector<PointType> 
       }
     }
   }
-  SeedFromImplicitFunction(
-    [&centres, &radii](const PointType & point) {
-      double value = std::numeric_limits<double>::infinity();
-      for (std::size_t i = 0; i < centres.size(); ++i)
+}
+
+template <unsigned int VDimension>
+void
+TopologyAdaptiveModel<VDimension>::SeedFromSpheres(const std::vector<PointType> &       centres,
+                                                   const std::vector<double> &          radii,
+                                                   const std::vector<ModelIdentifier> & models)
+{
+  if (models.size() != centres.size())
+  {
+    itkExceptionMacro("SeedFromSpheres needs one model identifier per centre");
+  }
+  for (const ModelIdentifier model : models)
+  {
+    VerifySeedModel(model);
+  }
+  if (m_Boundary.GetPropagationMode() != PropagationMode::Expand)
+  {
+    itkExceptionMacro("several seed models need Expand mode");
+  }
+  VerifySeedBalls(centres, radii);
+  const GridType &                            grid = m_Boundary.GetGrid();
+  std::vector<typename BoundaryType::Burning> burns;
+  for (std::size_t ball = 0; ball < centres.size(); ++ball)
+  {
+    // A ball is an axis-aligned ellipsoid in grid coordinates (the grid is a rotation and a scaling per axis).
+    const GridPointType centre = grid.PhysicalToGrid(centres[ball]);
+    GridIndexType       lower{}, upper{};
+    for (unsigned int axis = 0; axis < VDimension; ++axis)
+    {
+      const double reach = radii[ball] / grid.GetCellSize()[axis];
+      lower[axis] = std::max<std::int64_t>(0, static_cast<std::int64_t>(std::floor(centre[axis] - reach)));
+      upper[axis] = std::min<std::int64_t>(static_cast<std::int64_t>(grid.GetNumberOfVertices()[axis]) - 1,
+                                           static_cast<std::int64_t>(std::ceil(centre[axis] + reach)));
+    }
+    std::size_t freeVertices = 0;
+    SimplicialGridDetail::ForEachIndexInBox<VDimension>(lower, upper, [&](const GridIndexType & vertex) {
+      const VertexKey key = grid.VertexKeyOf(vertex);
+      if (grid.GridToPhysical(GridType::ToGridPoint(vertex)).EuclideanDistanceTo(centres[ball]) < radii[ball] &&
+          m_Boundary.CanBurn(vertex, key))
       {
-        value = std::min(value, point.EuclideanDistanceTo(centres[i]) - radii[i]);
+        ++freeVertices;
+        burns.emplace_back(key, models[ball]);
+      }
+    });
+    if (freeVertices == 0)
+    {
+      itkExceptionMacro("seed " << ball + 1 << " (model " << int{ models[ball] } << " at " << centres[ball]
+                                << ") contains no free grid vertex: make it larger than a cell or the cell size "
+                                   "smaller");
+    }
+  }
+  // A vertex in two balls goes to the first; grid order keeps the rebuild independent of the order of the balls.
+  std::stable_sort(
+    burns.begin(), burns.end(), [](const auto & first, const auto & second) { return first.first < second.first; });
+  burns.erase(std::unique(burns.begin(),
+                          burns.end(),
+                          [](const auto & first, const auto & second) { return first.first == second.first; }),
+              burns.end());
+  std::vector<ImplicitFunctionType> functionOfModel(MaximumModelIdentifier + 1);
+  for (const ModelIdentifier model : models)
+  {
+    functionOfModel[model] = [&centres, &radii, &models, model](const PointType & point) {
+      double value = std::numeric_limits<double>::infinity();
+      for (std::size_t ball = 0; ball < centres.size(); ++ball)
+      {
+        if (models[ball] == model)
+        {
+          value = std::min(value, point.EuclideanDistanceTo(centres[ball]) - radii[ball]);
+        }
       }
       return value;
-    },
-    model);
+    };
+  }
+  PlaceNodesOnZeroCrossingsOfTheirModel(
+    m_Boundary.BurnAndRebuild(burns).newNodes,
+    [&functionOfModel](ModelIdentifier model) -> const ImplicitFunctionType & { return functionOfModel[model]; });
+  this->Modified();
 }
 
 template <unsigned int VDimension>
@@ -345,6 +468,7 @@ TopologyAdaptiveModel<VDimension>::Deform(const VelocityFunctionType & velocity,
   settings.freezingTemperature = m_FreezingTemperature;
   settings.freezingMotion = m_FreezingMotion;
   settings.preserveTopology = m_PreserveTopology;
+  settings.contestedVerticesStayUnburned = m_ContestedVerticesStayUnburned;
   const DeformationStatistics statistics = m_Step.Run(velocity, settings);
   ++m_DeformationStepsDone;
   this->Modified();
@@ -365,6 +489,7 @@ TopologyAdaptiveModel<VDimension>::PrintSelf(std::ostream & os, Indent indent) c
   os << indent << "FreezingMotion: " << m_FreezingMotion << std::endl;
   os << indent << "EdgeMargin: " << m_Boundary.GetEdgeMargin() << std::endl;
   os << indent << "PreserveTopology: " << (m_PreserveTopology ? "On" : "Off") << std::endl;
+  os << indent << "ContestedVerticesStayUnburned: " << (m_ContestedVerticesStayUnburned ? "On" : "Off") << std::endl;
   os << indent << "NumberOfBurnedVertices: " << m_Boundary.GetNumberOfBurnedVertices() << std::endl;
   os << indent << "FrozenVertices: " << m_Boundary.GetNumberOfFrozenVertices() << std::endl;
   os << indent << "Nodes: " << GetNumberOfNodes() << " (" << m_Boundary.GetNumberOfFreeNodeSlots() << " free slots)"

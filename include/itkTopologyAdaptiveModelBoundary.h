@@ -408,6 +408,20 @@ public:
   /** Builds the elements of a simplex that no record holds yet, when it is a boundary simplex. */
   void
   BuildNewSimplex(const GridIndexType & corner, unsigned int permutation, std::vector<NodeIdentifier> & newNodes);
+  /** Makes a boundary simplex active again with age 0, as if just built (for constraints that change while a
+   * model evolves); false when it is not a boundary simplex. */
+  bool
+  Reactivate(SimplexKey simplex)
+  {
+    const RecordIdentifier * found = m_Simplices.Find(simplex);
+    if (found == nullptr)
+    {
+      return false;
+    }
+    m_SimplexRecords[*found].age = 0;
+    Activate(*found);
+    return true;
+  }
   /** Starts a deformation step: the records built from now on are this step's. */
   void
   BeginDeformationStep()

@@ -129,6 +129,9 @@ public:
      * (grid units); 0 ages it in every step it is not rebuilt. */
     double freezingMotion{ 0.0 };
     bool   preserveTopology{ false };
+    /** A vertex that several models sweep in the same step burns for none of them (else for the smallest
+     * identifier). */
+    bool contestedVerticesStayUnburned{ false };
   };
 
   explicit TopologyAdaptiveModelDeformationStep(BoundaryType & boundary) : m_Boundary(boundary) {}
@@ -190,9 +193,10 @@ private:
   template <typename TResult, typename TVisit, typename TAlongside = TSurfacesDetail::NothingAlongside>
   void
   MapSweptElements(TVisit visit, std::vector<std::vector<TResult>> & lists, TAlongside && alongside = {}) const;
-  /** Phase 2: the vertices swept forward, each once, to the smallest model identifier that swept it. */
+  /** Phase 2: the vertices swept forward, each once, to the smallest model identifier that swept it, or, when
+   * `contestedVerticesStayUnburned`, to none when several models swept it. */
   std::vector<Burning>
-  FindSweptVertices();
+  FindSweptVertices(bool contestedVerticesStayUnburned);
   void
   FindVerticesSweptBy(const Element & element, std::vector<Burning> & burns) const;
   /** Phase 1: the crossings of the moved swept elements with the grid edges, into m_Crossings. It reads only

@@ -56,7 +56,7 @@ TopologyAdaptiveModelDeformationStep<VDimension>::Run(const VelocityFunctionType
   }
   statistics.clampedNodes = static_cast<std::size_t>(std::count(m_Clamped.begin(), m_Clamped.end(), 1));
   CommitMovedPositions();
-  auto burns = FindSweptVertices();
+  auto burns = FindSweptVertices(settings.contestedVerticesStayUnburned);
   m_RefusedVertices.clear();
   if (settings.preserveTopology)
   {
@@ -382,7 +382,8 @@ TopologyAdaptiveModelDeformationStep<VDimension>::MapSweptElements(TVisit       
 
 template <unsigned int VDimension>
 auto
-TopologyAdaptiveModelDeformationStep<VDimension>::FindSweptVertices() -> std::vector<Burning>
+TopologyAdaptiveModelDeformationStep<VDimension>::FindSweptVertices(bool contestedVerticesStayUnburned)
+  -> std::vector<Burning>
 {
   const auto & elements = m_Boundary.GetElements();
   MapSweptElements<Burning>(
@@ -393,8 +394,27 @@ TopologyAdaptiveModelDeformationStep<VDimension>::FindSweptVertices() -> std::ve
   {
     burns.insert(burns.end(), list.begin(), list.end());
   }
-  // A vertex swept by several models goes to the smallest identifier, whatever the order of the sweep.
+  // A vertex swept by several models goes to the smallest identifier, whatever the order of the sweep, or, when
+  // contested vertices stay unburned, to none.
   std::sort(burns.begin(), burns.end());
+  if (contestedVerticesStayUnburned)
+  {
+    std::size_t kept = 0;
+    for (std::size_t first = 0, last = 0; first < burns.size(); first = last)
+    {
+      bool contested = false;
+      for (last = first + 1; last < burns.size() && burns[last].first == burns[first].first; ++last)
+      {
+        contested = contested || burns[last].second != burns[first].second;
+      }
+      if (!contested)
+      {
+        burns[kept++] = burns[first];
+      }
+    }
+    burns.resize(kept);
+    return burns;
+  }
   burns.erase(
     std::unique(burns.begin(), burns.end(), [](const auto & a, const auto & b) { return a.first == b.first; }),
     burns.end());

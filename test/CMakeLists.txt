@@ -20,6 +20,7 @@ set(TSurfaces_GTESTS
   itkTopologyAdaptiveModel3DGTest.cxx
   itkPhantomImageSourceGTest.cxx
   itkTSurfaceFiltersGTest.cxx
+  itkTSurfaceConstraintsGTest.cxx
   itkTSurfacesWorkerTeamGTest.cxx
   itkTSurfacesSystemInformationGTest.cxx
   itkTSurfaceParametersGTest.cxx

@@ -50,6 +50,10 @@ struct Options
   double                           seedRadius{ Parameters::Default(ParameterId::SeedRadius) };
   std::string                      seedMask;
   bool                             shrink{ false };
+  /** Constraints as given, X,Y[,Z] then R or K: the image's dimension decides how many numbers they need. */
+  std::vector<std::vector<double>> forbiddenSpheres;
+  std::string                      forbiddenMask;
+  std::vector<std::vector<double>> springs;
   /** The program's arguments as given, argv[0] first (the report repeats them). */
   std::vector<std::string> commandLine;
   std::optional<double>    mean, stddev, threshold;
@@ -72,6 +76,7 @@ struct Options
   unsigned int          refinedFreeze{ Parameters::DefaultWholeNumber(ParameterId::RefinedFreezingTemperature) };
   double                freezeMotion{ Parameters::Default(ParameterId::FreezingMotion) };
   std::string           topology{ Parameters::DefaultSwitch(ParameterId::PreserveTopology) ? "preserve" : "free" };
+  std::string           models{ Parameters::DefaultSwitch(ParameterId::SeparateModels) ? "separate" : "one" };
   std::string  opposingEdgeForce{ Parameters::DefaultSwitch(ParameterId::OpposingEdgeForceAlongNormal) ? "normal"
                                                                                                        : "full" };
   unsigned int threads{ 0 };
@@ -112,6 +117,10 @@ UsageText()
   auto defaultOf = [](ParameterId id) { return Parameters::DefaultText(id); };
   return "usage: tsurfaces segment INPUT -o MESH [--label LABEL_IMAGE] [--report REPORT.json] [--overlay PICTURE.png]\n"
          "  seeds:      --seed X,Y[,Z] (physical, repeatable) [--seed-radius R] | --seed-mask IMAGE | --shrink\n"
+         "  constraints (repeatable): --forbid-sphere X,Y[,Z],R | --forbid-mask IMAGE (zones no model enters)\n"
+         "              --spring X,Y[,Z],K (an anchored spring of stiffness K, 0 < K <= 10, pulls the nearest nodes)\n"
+         "              --models one|separate (one: every seed is one model; separate: one model per seed (per label\n"
+         "              of the seed mask), which collide without merging; the label image holds their identifiers)\n"
          "  intensity:  --mean M --stddev S [--k K] | --estimate-statistics [--k K] | --threshold T\n"
          "  grid:       --cell-size H (physical; default: the smallest spacing) --levels L (" +
          defaultOf(ParameterId::NumberOfResolutionLevels) + ": coarse-to-fine grids)\n" +
@@ -193,6 +202,24 @@ ParsePoint(const std::string & text)
     throw UsageError("--seed expects X,Y or X,Y,Z, got '" + text + "'");
   }
   return coordinates;
+}
+
+/** A point and a number, "X,Y,V" or "X,Y,Z,V" (forbidden spheres, springs). */
+inline std::vector<double>
+ParsePointAndValue(const std::string & flag, const std::string & text)
+{
+  std::vector<double> numbers;
+  std::stringstream   stream(text);
+  std::string         part;
+  while (std::getline(stream, part, ','))
+  {
+    numbers.push_back(ParseNumber(flag, part));
+  }
+  if (numbers.size() < 3 || numbers.size() > 4)
+  {
+    throw UsageError(flag + " expects X,Y,V or X,Y,Z,V, got '" + text + "'");
+  }
+  return numbers;
 }
 
 /** A usage error when a real value given for the table's entry `id` lies outside its range. */
@@ -302,6 +329,18 @@ CheckOptionsAgree(const Options & options)
   {
     throw UsageError("--topology expects 'free' or 'preserve', got '" + options.topology + "'");
   }
+  if (options.models != "one" && options.models != "separate")
+  {
+    throw UsageError("--models expects 'one' or 'separate', got '" + options.models + "'");
+  }
+  if (options.models == "separate" && options.shrink)
+  {
+    throw UsageError("--models separate grows one model per seed; --shrink shrinks one model");
+  }
+  if (options.models == "separate" && options.seeds.size() > 254)
+  {
+    throw UsageError("--models separate takes at most 254 seeds, got " + std::to_string(options.seeds.size()));
+  }
   if (options.opposingEdgeForce != "normal" && options.opposingEdgeForce != "full")
   {
     throw UsageError("--opposing-edge-force expects 'normal' or 'full', got '" + options.opposingEdgeForce + "'");
@@ -364,6 +403,14 @@ ParseCommandLine(int argc, char * argv[])
       options.estimateStatistics = true;
     else if (flag == "--topology")
       options.topology = value(flag);
+    else if (flag == "--models")
+      options.models = value(flag);
+    else if (flag == "--forbid-sphere")
+      options.forbiddenSpheres.push_back(ParsePointAndValue(flag, value(flag)));
+    else if (flag == "--forbid-mask")
+      options.forbiddenMask = value(flag);
+    else if (flag == "--spring")
+      options.springs.push_back(ParsePointAndValue(flag, value(flag)));
     else if (flag == "--opposing-edge-force")
       options.opposingEdgeForce = value(flag);
     else if (flag == "--threads")

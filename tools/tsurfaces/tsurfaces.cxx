@@ -141,10 +141,36 @@ public:
     progress->Finish();
     m_EvolutionSeconds = SecondsSince(evolutionStart);
     m_Measures = itk::TSurfacesMeshMeasures<D>::Compute(m_Evolution->GetOutput());
+    MeasureEachModel();
     WriteOutputs(start);
   }
 
 private:
+  /** With separate models, the measures of each model's own mesh, by identifier. */
+  void
+  MeasureEachModel()
+  {
+    m_ModelMeasures.clear();
+    if (m_Options.models != "separate")
+    {
+      return;
+    }
+    const auto *          model = m_Evolution->GetModel();
+    std::array<bool, 256> present{};
+    for (const auto & node : model->GetNodes())
+    {
+      present[node.model] = present[node.model] || node.alive;
+    }
+    for (unsigned int identifier = 1; identifier < present.size(); ++identifier)
+    {
+      if (present[identifier])
+      {
+        const auto mesh = itk::TSurfaceModelToMesh<D>::Build(*model, static_cast<std::uint8_t>(identifier));
+        m_ModelMeasures.emplace_back(identifier, itk::TSurfacesMeshMeasures<D>::Compute(mesh));
+      }
+    }
+  }
+
   void
   ReadAndCheckImage()
   {
@@ -223,6 +249,57 @@ private:
     }
     m_CellSize = m_Options.cellSize > 0.0 ? m_Options.cellSize : m_SmallestSpacing;
     m_SeedRadius = m_Options.seedRadius > 0.0 ? m_Options.seedRadius : 2.0 * m_CellSize;
+  }
+
+  /** A constraint's point and value (X,Y[,Z],V) for this image's dimension. */
+  std::pair<PointType, double>
+  ConstraintPoint(const std::string & flag, const std::vector<double> & numbers) const
+  {
+    if (numbers.size() != D + 1)
+    {
+      throw UsageError(flag + " takes " + std::to_string(D + 1) + " numbers for a " + std::to_string(D) +
+                       "D image, got " + std::to_string(numbers.size()));
+    }
+    PointType point;
+    for (unsigned int axis = 0; axis < D; ++axis)
+    {
+      point[axis] = numbers[axis];
+    }
+    return { point, numbers[D] };
+  }
+
+  /** Forbidden zones and springs (thesis 5.2.1, 5.1.7), checked and handed to the evolution filter. */
+  void
+  PrepareConstraints()
+  {
+    for (const auto & numbers : m_Options.forbiddenSpheres)
+    {
+      const auto [centre, radius] = ConstraintPoint("--forbid-sphere", numbers);
+      if (!(radius > 0.0))
+      {
+        throw UsageError("--forbid-sphere needs a positive radius, got " + JsonNumber(radius));
+      }
+      m_Evolution->AddForbiddenSphere(centre, radius);
+    }
+    if (!m_Options.forbiddenMask.empty())
+    {
+      auto reader = itk::ImageFileReader<LabelImageType>::New();
+      reader->SetFileName(m_Options.forbiddenMask);
+      reader->Update();
+      m_ForbiddenMask = reader->GetOutput();
+      m_Evolution->SetForbiddenMask(m_ForbiddenMask);
+    }
+    for (const auto & numbers : m_Options.springs)
+    {
+      const auto [anchor, stiffness] = ConstraintPoint("--spring", numbers);
+      if (!(stiffness > 0.0 && stiffness <= 10.0))
+      {
+        throw UsageError("--spring needs a stiffness K in (0, 10], got " + JsonNumber(stiffness));
+      }
+      // The pull falls to zero three cells from the node nearest the anchor: a small neighbourhood, as the thesis's
+      // mouse spring (5.1.7).
+      m_Evolution->AddSpring(anchor, stiffness, 3.0 * m_CellSize);
+    }
   }
 
   /** Pixels of the seed region on the image grid: the seed mask, or the seed balls. */
@@ -326,6 +403,8 @@ private:
     m_Evolution->SetFreezingMotion(m_Options.freezeMotion);
     m_Evolution->SetMaximumDeformations(m_Options.maxDeformations);
     m_Evolution->SetPreserveTopology(m_Options.topology == "preserve");
+    m_Evolution->SetSeparateModels(m_Options.models == "separate");
+    PrepareConstraints();
     m_Evolution->SetOpposingEdgeForceAlongNormal(m_Options.opposingEdgeForce == "normal");
   }
 
@@ -426,6 +505,17 @@ private:
       json << "  \"volume\": " << JsonNumber(m_Measures.measure) << ",\n";
       json << "  \"surface_area\": " << JsonNumber(m_Measures.boundaryMeasure) << ",\n";
     }
+    if (!m_ModelMeasures.empty())
+    {
+      json << "  \"models\": [";
+      for (const auto & [identifier, measures] : m_ModelMeasures)
+      {
+        json << (identifier == m_ModelMeasures.front().first ? "" : ", ") << "{ \"identifier\": " << identifier
+             << ", \"components\": " << measures.components << (D == 2 ? ", \"holes\": " : ", \"genus\": ")
+             << measures.holes << (D == 2 ? ", \"area\": " : ", \"volume\": ") << JsonNumber(measures.measure) << " }";
+      }
+      json << "],\n";
+    }
     json << "  \"closed_manifold_oriented\": "
          << (m_Measures.closed && m_Measures.manifold && m_Measures.oriented ? "true" : "false") << ",\n";
     json << "  \"clamped_node_steps\": " << m_Evolution->GetClampedNodeSteps() << ",\n";
@@ -450,6 +540,9 @@ private:
          << ", \"freeze\": " << m_Options.freeze << ", \"levels\": " << m_Options.levels
          << ", \"refined_freeze\": " << m_Options.refinedFreeze
          << ", \"freeze_motion\": " << JsonNumber(m_Options.freezeMotion) << ", \"topology\": \"" << m_Options.topology
+         << "\", \"forbidden_spheres\": " << m_Options.forbiddenSpheres.size()
+         << ", \"forbidden_mask\": " << JsonString(m_Options.forbiddenMask)
+         << ", \"springs\": " << m_Options.springs.size() << ", \"models\": \"" << m_Options.models
          << "\", \"opposing_edge_force\": \"" << m_Options.opposingEdgeForce
          << "\", \"shrink\": " << (m_Options.shrink ? "true" : "false") << ", \"seeds\": " << m_Seeds.size() << " },\n";
     // Each seed ball as seeded: the seed radius, or smaller where the ball did not fit its structure.
@@ -529,15 +622,26 @@ private:
           RGBPixel colour;
           colour.Fill(static_cast<unsigned char>(grey));
           const unsigned char label = labels->GetPixel(index);
+          PointType           point;
+          m_Image->TransformIndexToPhysicalPoint(index, point);
           if (label != 0 && IsLabelBoundary(labels, index, axes))
           {
             colour.Set(255, 220, 0);
           }
           else if (label != 0)
           {
-            colour.Set(static_cast<unsigned char>(0.7 * grey),
-                       static_cast<unsigned char>(0.7 * grey + 50),
-                       static_cast<unsigned char>(0.7 * grey + 76));
+            // A tint per model (separate models), the first blue.
+            static constexpr std::array<std::array<unsigned char, 3>, 4> tints{
+              { { 0, 50, 76 }, { 76, 40, 0 }, { 20, 76, 20 }, { 76, 0, 60 } }
+            };
+            const auto & tint = tints[(label - 1) % tints.size()];
+            colour.Set(static_cast<unsigned char>(0.7 * grey + tint[0]),
+                       static_cast<unsigned char>(0.7 * grey + tint[1]),
+                       static_cast<unsigned char>(0.7 * grey + tint[2]));
+          }
+          else if (m_Evolution->GetConstraints().IsForbidden(point))
+          {
+            colour.Set(static_cast<unsigned char>(0.5 * grey + 110), 0, 0);
           }
           picture->SetPixel({ { static_cast<long>(left + x), static_cast<long>(panelHeight - 1 - y) } }, colour);
         }
@@ -606,7 +710,10 @@ private:
   typename SpeedFilterType::Pointer     m_Speed;
   typename EdgeFilterType::Pointer      m_Edge;
   typename EvolutionFilterType::Pointer m_Evolution;
+  typename LabelImageType::Pointer      m_ForbiddenMask;
   Measures                              m_Measures;
+  /** Each model's identifier and measures, with --models separate. */
+  std::vector<std::pair<unsigned int, Measures>> m_ModelMeasures;
 };
 
 /** A command line the parser refused: an empty message asks for the usage (`--help`, exit 0), any other is one

@@ -1,0 +1,254 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         https://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#ifndef itkTSurfaceConstraints_h
+#define itkTSurfaceConstraints_h
+
+#include "itkImage.h"
+#include "itkTopologyAdaptiveModel.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+namespace itk
+{
+
+/** \class TSurfaceConstraints
+ * \brief The geometric constraints of a T-snake / T-surface run: forbidden zones and anchored springs.
+ *
+ * McInerney's thesis, section 5.2.1 (hard constraints: "forbidden zones", implicit shapes a model may not
+ * enter) and section 5.1.7 (soft constraints: "anchored springs" that pull the model towards a point).
+ *
+ * **Forbidden zones** are balls and the nonzero voxels of a mask. They act on the grid and on the nodes:
+ *  - the grid vertices in a zone are frozen before seeding, so no model burns them, and the models stop at the
+ *    zone's boundary;
+ *  - a node inside a zone does not move (the thesis's "instantly frozen"), so its elements cool and freeze.
+ *  On a coarse grid of the coarse-to-fine schedule a vertex is frozen when a vertex of the next finer grid within
+ *  half a coarse cell of it (a box of 3^D fine vertices) is: every coarse grid edge then has a frozen end where
+ *  its two fine halves have one, so a zone that separates the finest grid's vertices separates every coarser
+ *  grid's too, and a coarse model cannot leak past a zone thinner than its cell.
+ *
+ * **Anchored springs** pull the nodes nearest an anchor point with the force k w (anchor - x), where w falls
+ * linearly from 1 at the model node nearest the anchor (found among all nodes, frozen ones included, at the
+ * start of each deformation step) to 0 at the spring's reach. Springs may be added, moved and removed between
+ * deformation steps; the evolution filter wakes the frozen simplices near a changed spring.
+ *
+ * \ingroup TSurfaces
+ */
+template <unsigned int VDimension>
+class TSurfaceConstraints
+{
+public:
+  using ModelType = TopologyAdaptiveModel<VDimension>;
+  using PointType = typename ModelType::PointType;
+  using VectorType = typename ModelType::VectorType;
+  using GridType = typename ModelType::GridType;
+  using GridIndexType = typename ModelType::GridIndexType;
+  using MaskImageType = Image<unsigned char, VDimension>;
+
+  struct ForbiddenSphere
+  {
+    PointType Centre{};
+    double    Radius{ 0.0 };
+  };
+
+  struct Spring
+  {
+    /** The point the spring pulls towards, physical coordinates. */
+    PointType Anchor{};
+    /** k: force per unit of distance (thesis 5.1.7). */
+    double Stiffness{ 0.0 };
+    /** Physical distance, from the node nearest the anchor, over which the pull falls to zero. */
+    double Reach{ 0.0 };
+  };
+
+  /** \name Forbidden zones (thesis 5.2.1) */
+  ///@{
+  void
+  AddForbiddenSphere(const PointType & centre, double radius)
+  {
+    if (!(radius > 0.0) || !std::isfinite(radius))
+    {
+      itkGenericExceptionMacro("a forbidden sphere needs a positive, finite radius, got " << radius);
+    }
+    m_ForbiddenSpheres.push_back({ centre, radius });
+  }
+  const std::vector<ForbiddenSphere> &
+  GetForbiddenSpheres() const
+  {
+    return m_ForbiddenSpheres;
+  }
+  void
+  ClearForbiddenSpheres()
+  {
+    m_ForbiddenSpheres.clear();
+  }
+  /** The nonzero voxels of `mask` are forbidden (any geometry; nullptr for none). */
+  void
+  SetForbiddenMask(const MaskImageType * mask)
+  {
+    m_ForbiddenMask = mask;
+  }
+  const MaskImageType *
+  GetForbiddenMask() const
+  {
+    return m_ForbiddenMask;
+  }
+  bool
+  HasForbiddenZones() const
+  {
+    return !m_ForbiddenSpheres.empty() || m_ForbiddenMask != nullptr;
+  }
+  /** Whether a physical point lies in a forbidden zone. */
+  bool
+  IsForbidden(const PointType & point) const
+  {
+    for (const auto & sphere : m_ForbiddenSpheres)
+    {
+      if (point.EuclideanDistanceTo(sphere.Centre) < sphere.Radius)
+      {
+        return true;
+      }
+    }
+    return m_ForbiddenMask != nullptr && MaskAt(point) != 0;
+  }
+  /** The vertices of `grid` that lie in a forbidden zone; visits the zones, not the grid. */
+  std::vector<GridIndexType>
+  ForbiddenVertices(const GridType & grid) const;
+  /** The vertices to freeze on the grid of twice the cell, from those frozen on the finer grid (see the class
+   * description), sorted and each once. */
+  static std::vector<GridIndexType>
+  CoarsenForbiddenVertices(const std::vector<GridIndexType> & fineVertices, const GridType & coarseGrid);
+  ///@}
+
+  /** \name Anchored springs (thesis 5.1.7) */
+  ///@{
+  /** Adds a spring; returns its index. Throws for a negative or non-finite stiffness or reach. */
+  std::size_t
+  AddSpring(const Spring & spring)
+  {
+    VerifySpring(spring);
+    m_Springs.push_back(spring);
+    return m_Springs.size() - 1;
+  }
+  void
+  SetSpring(std::size_t index, const Spring & spring)
+  {
+    VerifySpring(spring);
+    m_Springs.at(index) = spring;
+  }
+  void
+  RemoveSpring(std::size_t index)
+  {
+    m_Springs.erase(m_Springs.begin() + static_cast<std::ptrdiff_t>(index));
+  }
+  void
+  ClearSprings()
+  {
+    m_Springs.clear();
+  }
+  const std::vector<Spring> &
+  GetSprings() const
+  {
+    return m_Springs;
+  }
+  /** For each spring, the position of the model node nearest its anchor (all nodes, frozen or not); the
+   * anchor itself when the model has no node. */
+  std::vector<PointType>
+  AttachmentPoints(const ModelType & model) const;
+  /** The springs' force on a node at `position`, given the attachment points of AttachmentPoints(). */
+  VectorType
+  SpringForce(const PointType & position, const std::vector<PointType> & attachments) const
+  {
+    VectorType force(0.0);
+    for (std::size_t s = 0; s < m_Springs.size(); ++s)
+    {
+      const Spring & spring = m_Springs[s];
+      const double   distance = position.EuclideanDistanceTo(attachments[s]);
+      if (distance < spring.Reach || (spring.Reach == 0.0 && distance == 0.0))
+      {
+        const double weight = spring.Reach > 0.0 ? 1.0 - distance / spring.Reach : 1.0;
+        force += (spring.Anchor - position) * (spring.Stiffness * weight);
+      }
+    }
+    return force;
+  }
+  ///@}
+
+  void
+  Print(std::ostream & os, Indent indent) const
+  {
+    os << indent << "ForbiddenSpheres: " << m_ForbiddenSpheres.size() << std::endl;
+    for (const auto & sphere : m_ForbiddenSpheres)
+    {
+      os << indent.GetNextIndent() << sphere.Centre << " radius " << sphere.Radius << std::endl;
+    }
+    os << indent << "ForbiddenMask: " << m_ForbiddenMask.GetPointer() << std::endl;
+    os << indent << "Springs: " << m_Springs.size() << std::endl;
+    for (const auto & spring : m_Springs)
+    {
+      os << indent.GetNextIndent() << spring.Anchor << " stiffness " << spring.Stiffness << " reach " << spring.Reach
+         << std::endl;
+    }
+  }
+
+private:
+  static void
+  VerifySpring(const Spring & spring)
+  {
+    if (!(spring.Stiffness >= 0.0) || !std::isfinite(spring.Stiffness) || !(spring.Reach >= 0.0) ||
+        !std::isfinite(spring.Reach))
+    {
+      itkGenericExceptionMacro("a spring needs a finite stiffness >= 0 and a finite reach >= 0, got stiffness "
+                               << spring.Stiffness << " and reach " << spring.Reach);
+    }
+    for (unsigned int axis = 0; axis < VDimension; ++axis)
+    {
+      if (!std::isfinite(spring.Anchor[axis]))
+      {
+        itkGenericExceptionMacro("a spring's anchor must be finite, got " << spring.Anchor);
+      }
+    }
+  }
+
+  /** The mask's value in the voxel holding `point`, 0 outside the mask. */
+  unsigned char
+  MaskAt(const PointType & point) const
+  {
+    typename MaskImageType::IndexType index;
+    if (!m_ForbiddenMask->TransformPhysicalPointToIndex(point, index) ||
+        !m_ForbiddenMask->GetBufferedRegion().IsInside(index))
+    {
+      return 0;
+    }
+    return m_ForbiddenMask->GetPixel(index);
+  }
+
+  std::vector<ForbiddenSphere>         m_ForbiddenSpheres{};
+  typename MaskImageType::ConstPointer m_ForbiddenMask{};
+  std::vector<Spring>                  m_Springs{};
+};
+
+} // end namespace itk
+
+#ifndef ITK_MANUAL_INSTANTIATION
+#  include "itkTSurfaceConstraints.hxx"
+#endif
+
+#endif

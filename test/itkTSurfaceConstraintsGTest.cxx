@@ -1,0 +1,509 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         https://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+
+// Models and constraints (thesis 5.1.5, 5.1.7, 5.2.1): separate models, forbidden zones, anchored springs. Each
+// test runs the same case with and without the capability and asserts the difference.
+
+#include "itkCommand.h"
+#include "itkImageRegionConstIteratorWithIndex.h"
+#include "itkPhantomImageSource.h"
+#include "itkPhantomShape.h"
+#include "itkTSurfaceEdgePotentialImageFilter.h"
+#include "itkTSurfaceImageToMeshFilter.h"
+#include "itkTSurfaceInflationSpeedImageFilter.h"
+#include "itkTSurfaceModelToMesh.h"
+#include "itkTSurfacesMeshMeasures.h"
+#include "itkTopologyAdaptiveModelTestUtilities.h"
+
+#include "gtest/gtest.h"
+
+#include <array>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <set>
+
+namespace
+{
+template <unsigned int D>
+using FloatImage = itk::Image<float, D>;
+template <unsigned int D>
+using MaskImage = itk::Image<unsigned char, D>;
+template <unsigned int D>
+using Shape = itk::PhantomShape<D>;
+template <unsigned int D>
+using Point = typename Shape<D>::PointType;
+template <unsigned int D>
+using Filter = itk::TSurfaceImageToMeshFilter<FloatImage<D>>;
+
+template <unsigned int D>
+Point<D>
+MakePoint(const std::array<double, D> & coordinates)
+{
+  Point<D> point;
+  for (unsigned int axis = 0; axis < D; ++axis)
+  {
+    point[axis] = coordinates[axis];
+  }
+  return point;
+}
+
+/** A blurred, noisy image of `shape` (inside 200, outside 50) on `size` unit voxels per axis, and its mask. */
+template <unsigned int D>
+struct Picture
+{
+  typename FloatImage<D>::Pointer image;
+  typename MaskImage<D>::Pointer  truth;
+};
+
+template <unsigned int D>
+Picture<D>
+Draw(const Shape<D> * shape, unsigned int size)
+{
+  auto                             source = itk::PhantomImageSource<FloatImage<D>>::New();
+  typename FloatImage<D>::SizeType imageSize;
+  imageSize.Fill(size);
+  source->SetSize(imageSize);
+  source->SetShape(shape);
+  source->SetBlurSigma(1.0);
+  source->SetNoiseStandardDeviation(20.0);
+  source->SetRandomSeed(23);
+  source->Update();
+  return { source->GetOutput(), source->GetMask() };
+}
+
+/** The default pipeline, intensity model 200 +- 2.5 * 20, as the tool builds it. */
+template <unsigned int D>
+struct Pipeline
+{
+  typename itk::TSurfaceInflationSpeedImageFilter<FloatImage<D>>::Pointer speed;
+  typename itk::TSurfaceEdgePotentialImageFilter<FloatImage<D>>::Pointer  edge;
+  typename Filter<D>::Pointer                                             evolution;
+};
+
+template <unsigned int D>
+Pipeline<D>
+MakePipeline(const FloatImage<D> * image, const std::vector<Point<D>> & seeds)
+{
+  Pipeline<D> pipeline{ itk::TSurfaceInflationSpeedImageFilter<FloatImage<D>>::New(),
+                        itk::TSurfaceEdgePotentialImageFilter<FloatImage<D>>::New(),
+                        Filter<D>::New() };
+  pipeline.speed->SetInput(image);
+  pipeline.speed->SetMean(200.0);
+  pipeline.speed->SetStandardDeviation(20.0);
+  pipeline.speed->SetK(2.5);
+  pipeline.speed->SetSmoothingSigma(1.0);
+  pipeline.edge->SetInput(image);
+  pipeline.evolution->SetInput(pipeline.speed->GetOutput());
+  pipeline.evolution->SetEdgeForceImage(pipeline.edge->GetOutput());
+  pipeline.evolution->SetEdgePotentialImage(pipeline.edge->GetPotential());
+  pipeline.evolution->SetSeedPoints(seeds);
+  return pipeline;
+}
+
+/** How many voxels carry each label value. */
+template <unsigned int D>
+std::array<std::size_t, 256>
+LabelCounts(const MaskImage<D> * labels)
+{
+  std::array<std::size_t, 256>                counts{};
+  itk::ImageRegionConstIterator<MaskImage<D>> it(labels, labels->GetBufferedRegion());
+  for (; !it.IsAtEnd(); ++it)
+  {
+    ++counts[it.Get()];
+  }
+  return counts;
+}
+
+/** Dice of the nonzero labels against the truth. */
+template <unsigned int D>
+double
+Dice(const MaskImage<D> * labels, const MaskImage<D> * truth)
+{
+  std::size_t                                 both = 0, a = 0, b = 0;
+  itk::ImageRegionConstIterator<MaskImage<D>> il(labels, labels->GetBufferedRegion()),
+    it(truth, truth->GetBufferedRegion());
+  for (; !il.IsAtEnd(); ++il, ++it)
+  {
+    both += (il.Get() != 0 && it.Get() != 0) ? 1 : 0;
+    a += il.Get() != 0 ? 1 : 0;
+    b += it.Get() != 0 ? 1 : 0;
+  }
+  return 2.0 * static_cast<double>(both) / static_cast<double>(a + b);
+}
+
+/** The fraction of the voxels inside `region` (a shape) that carry a nonzero label. */
+template <unsigned int D>
+double
+FractionLabelled(const MaskImage<D> * labels, const Shape<D> * region)
+{
+  std::size_t                                          inside = 0, labelled = 0;
+  itk::ImageRegionConstIteratorWithIndex<MaskImage<D>> it(labels, labels->GetBufferedRegion());
+  for (; !it.IsAtEnd(); ++it)
+  {
+    Point<D> point;
+    labels->TransformIndexToPhysicalPoint(it.GetIndex(), point);
+    if (region->IsInside(point))
+    {
+      ++inside;
+      labelled += it.Get() != 0 ? 1 : 0;
+    }
+  }
+  return static_cast<double>(labelled) / static_cast<double>(inside);
+}
+
+/** The smallest distance from a point to a node of the output mesh. */
+template <unsigned int D>
+double
+NearestNodeDistance(const typename Filter<D>::OutputMeshType * mesh, const Point<D> & point)
+{
+  double nearest = std::numeric_limits<double>::infinity();
+  for (auto it = mesh->GetPoints()->Begin(); it != mesh->GetPoints()->End(); ++it)
+  {
+    nearest = std::min(nearest, it.Value().EuclideanDistanceTo(point));
+  }
+  return nearest;
+}
+
+template <unsigned int D>
+typename Shape<D>::Pointer
+Ball(const std::array<double, D> & centre, double radius)
+{
+  return Shape<D>::Ball(MakePoint<D>(centre), radius);
+}
+
+/** Two balls of radius 13 whose centres are 24 apart: one object of the intensity model, two anatomical parts. */
+template <unsigned int D>
+void
+SeparateModelsMeetAlongACommonBoundary()
+{
+  const unsigned int    size = D == 2 ? 80 : 56;
+  std::array<double, D> first{}, second{};
+  first.fill(0.5 * (size - 1));
+  second.fill(0.5 * (size - 1));
+  first[0] -= 12.0;
+  second[0] += 12.0;
+  const auto                  shape = Shape<D>::Union(Ball<D>(first, 13.0), Ball<D>(second, 13.0));
+  const auto                  picture = Draw<D>(shape, size);
+  const std::vector<Point<D>> seeds{ MakePoint<D>(first), MakePoint<D>(second) };
+
+  auto one = MakePipeline<D>(picture.image, seeds);
+  one.evolution->Update();
+  const auto oneCounts = LabelCounts<D>(one.evolution->GetLabelImage());
+  EXPECT_GT(oneCounts[1], 0u);
+  EXPECT_EQ(oneCounts[2], 0u);
+  EXPECT_EQ(itk::TSurfacesMeshMeasures<D>::Compute(one.evolution->GetOutput()).components, 1u)
+    << "two seeds of one model merge";
+
+  auto separate = MakePipeline<D>(picture.image, seeds);
+  separate.evolution->SetSeparateModels(true);
+  separate.evolution->Update();
+  const auto * labels = separate.evolution->GetLabelImage();
+  const auto   counts = LabelCounts<D>(labels);
+  EXPECT_GT(counts[1], 0u);
+  EXPECT_GT(counts[2], 0u);
+  EXPECT_EQ(counts[3], 0u);
+  EXPECT_GT(Dice<D>(labels, picture.truth), 0.95);
+  EXPECT_NEAR(Dice<D>(labels, picture.truth), Dice<D>(one.evolution->GetLabelImage(), picture.truth), 0.02);
+  // Each model is one closed piece, and the models meet near the plane between the two centres.
+  const auto * model = separate.evolution->GetModel();
+  for (std::uint8_t identifier = 1; identifier <= 2; ++identifier)
+  {
+    const auto measures =
+      itk::TSurfacesMeshMeasures<D>::Compute(itk::TSurfaceModelToMesh<D>::Build(*model, identifier));
+    EXPECT_EQ(measures.components, 1u) << "model " << int{ identifier };
+    EXPECT_TRUE(measures.closed && measures.manifold && measures.oriented) << "model " << int{ identifier };
+  }
+  std::size_t                                          onTheirSide = 0, labelled = 0;
+  itk::ImageRegionConstIteratorWithIndex<MaskImage<D>> it(labels, labels->GetBufferedRegion());
+  const double                                         middle = 0.5 * (size - 1);
+  for (; !it.IsAtEnd(); ++it)
+  {
+    if (it.Get() != 0)
+    {
+      ++labelled;
+      const double x = static_cast<double>(it.GetIndex()[0]);
+      onTheirSide += ((it.Get() == 1) == (x < middle)) ? 1 : 0;
+    }
+  }
+  EXPECT_GT(static_cast<double>(onTheirSide) / static_cast<double>(labelled), 0.97);
+}
+
+TEST(TSurfaceConstraints, SeparateModelsMeetAlongACommonBoundary2D) { SeparateModelsMeetAlongACommonBoundary<2>(); }
+
+TEST(TSurfaceConstraints, SeparateModelsMeetAlongACommonBoundary3D) { SeparateModelsMeetAlongACommonBoundary<3>(); }
+
+/** A dumbbell: two balls joined by a bridge (5 voxels wide unless told); the seed is in the first ball. */
+template <unsigned int D>
+struct Dumbbell
+{
+  typename Shape<D>::Pointer near, far, whole;
+  Point<D>                   seed, bridgeCentre;
+  unsigned int               size{ 0 };
+};
+
+template <unsigned int D>
+Dumbbell<D>
+MakeDumbbell(double bridgeRadius = 2.5)
+{
+  Dumbbell<D> dumbbell;
+  dumbbell.size = D == 2 ? 100 : 64;
+  const double          middle = 0.5 * (dumbbell.size - 1);
+  const double          offset = D == 2 ? 28.0 : 18.0, radius = D == 2 ? 15.0 : 11.0;
+  std::array<double, D> first{}, second{};
+  first.fill(middle);
+  second.fill(middle);
+  first[0] -= offset;
+  second[0] += offset;
+  dumbbell.near = Ball<D>(first, radius);
+  dumbbell.far = Ball<D>(second, radius);
+  const auto bridge = Shape<D>::Tube({ MakePoint<D>(first), MakePoint<D>(second) }, bridgeRadius);
+  dumbbell.whole = Shape<D>::Union(Shape<D>::Union(dumbbell.near, dumbbell.far), bridge);
+  dumbbell.seed = MakePoint<D>(first);
+  std::array<double, D> centre{};
+  centre.fill(middle);
+  dumbbell.bridgeCentre = MakePoint<D>(centre);
+  return dumbbell;
+}
+
+template <unsigned int D>
+void
+AForbiddenSphereStopsALeakThroughABridge()
+{
+  const auto dumbbell = MakeDumbbell<D>();
+  const auto picture = Draw<D>(dumbbell.whole, dumbbell.size);
+
+  auto free = MakePipeline<D>(picture.image, { dumbbell.seed });
+  free.evolution->Update();
+  EXPECT_GT(FractionLabelled<D>(free.evolution->GetLabelImage(), dumbbell.far), 0.9) << "the model leaks";
+  const double nearCovered = FractionLabelled<D>(free.evolution->GetLabelImage(), dumbbell.near);
+
+  auto zoned = MakePipeline<D>(picture.image, { dumbbell.seed });
+  zoned.evolution->AddForbiddenSphere(dumbbell.bridgeCentre, 4.0);
+  zoned.evolution->Update();
+  EXPECT_LT(FractionLabelled<D>(zoned.evolution->GetLabelImage(), dumbbell.far), 0.01);
+  EXPECT_GT(FractionLabelled<D>(zoned.evolution->GetLabelImage(), dumbbell.near), 0.9);
+  EXPECT_NEAR(FractionLabelled<D>(zoned.evolution->GetLabelImage(), dumbbell.near), nearCovered, 0.01);
+  EXPECT_TRUE(zoned.evolution->GetConverged());
+  // No node lies inside the zone by more than half a cell.
+  const auto * mesh = zoned.evolution->GetOutput();
+  EXPECT_GT(NearestNodeDistance<D>(mesh, dumbbell.bridgeCentre), 4.0 - 0.5);
+}
+
+TEST(TSurfaceConstraints, AForbiddenSphereStopsALeakThroughABridge2D) { AForbiddenSphereStopsALeakThroughABridge<2>(); }
+
+TEST(TSurfaceConstraints, AForbiddenSphereStopsALeakThroughABridge3D) { AForbiddenSphereStopsALeakThroughABridge<3>(); }
+
+TEST(TSurfaceConstraints, AForbiddenMaskThinnerThanTheCoarseCellsStopsTheLeakOnEveryLevel)
+{
+  constexpr unsigned int D = 2;
+  // A bridge 12 voxels wide, which the cell-4 grid passes.
+  const auto dumbbell = MakeDumbbell<D>(6.0);
+  const auto picture = Draw<D>(dumbbell.whole, dumbbell.size);
+  auto       free = MakePipeline<D>(picture.image, { dumbbell.seed });
+  free.evolution->Update();
+  ASSERT_EQ(free.evolution->GetStartLevel(), 2u) << "the test needs a run that starts on the cell-4 grid";
+  EXPECT_GT(FractionLabelled<D>(free.evolution->GetLabelImage(), dumbbell.far), 0.9) << "the model leaks";
+  // A wall one voxel thick across the bridge, at x = 51: no vertex of the cell-2 and cell-4 grids lies in it.
+  auto wall = MaskImage<D>::New();
+  wall->CopyInformation(picture.truth);
+  wall->SetRegions(picture.truth->GetLargestPossibleRegion());
+  wall->Allocate();
+  wall->FillBuffer(0);
+  for (unsigned int y = 0; y < dumbbell.size; ++y)
+  {
+    wall->SetPixel({ { 51, static_cast<itk::IndexValueType>(y) } }, 1);
+  }
+  auto zoned = MakePipeline<D>(picture.image, { dumbbell.seed });
+  zoned.evolution->SetForbiddenMask(wall);
+  ASSERT_EQ(zoned.evolution->GetNumberOfResolutionLevels(), 3u);
+  zoned.evolution->Update();
+  EXPECT_EQ(zoned.evolution->GetStartLevel(), 2u);
+  EXPECT_LT(FractionLabelled<D>(zoned.evolution->GetLabelImage(), dumbbell.far), 0.01);
+  EXPECT_GT(FractionLabelled<D>(zoned.evolution->GetLabelImage(), dumbbell.near), 0.95);
+}
+
+/** Every coarse grid edge whose two fine halves have a frozen end has a frozen end itself: a zone that separates
+ * the fine grid's vertices separates the coarse grid's. */
+template <unsigned int D>
+void
+CoarsenedZonesBlockEveryCoarseEdgeTheirFineHalvesBlock()
+{
+  using Constraints = itk::TSurfaceConstraints<D>;
+  using Index = typename Constraints::GridIndexType;
+  const auto   fineGrid = TopologyAdaptiveTest::MakeGrid<D>(D == 2 ? 41 : 17, 1.0, 0.3);
+  const auto   coarseGrid = TopologyAdaptiveTest::MakeGrid<D>(D == 2 ? 21 : 9, 2.0, 0.3);
+  std::mt19937 random(5);
+  for (unsigned int trial = 0; trial < 20; ++trial)
+  {
+    std::set<std::uint64_t>     fineFrozen;
+    std::vector<Index>          fine;
+    std::bernoulli_distribution frozen(0.03 + 0.01 * trial);
+    for (std::uint64_t key = 0; key < fineGrid.GetTotalNumberOfVertices(); ++key)
+    {
+      if (frozen(random))
+      {
+        fineFrozen.insert(key);
+        fine.push_back(fineGrid.VertexIndexOf(key));
+      }
+    }
+    std::set<std::uint64_t> coarseFrozen;
+    for (const Index & vertex : Constraints::CoarsenForbiddenVertices(fine, coarseGrid))
+    {
+      coarseFrozen.insert(coarseGrid.VertexKeyOf(vertex));
+    }
+    std::size_t blocked = 0;
+    for (std::uint64_t key = 0; key < coarseGrid.GetTotalNumberOfVertices(); ++key)
+    {
+      const Index start = coarseGrid.VertexIndexOf(key);
+      for (unsigned int bits = 1; bits < (1u << D); ++bits) // the Freudenthal edges run along binary vectors
+      {
+        Index end = start, fineStart{}, fineMiddle{}, fineEnd{};
+        for (unsigned int axis = 0; axis < D; ++axis)
+        {
+          const std::int64_t step = (bits >> axis) & 1u;
+          end[axis] += step;
+          fineStart[axis] = 2 * start[axis];
+          fineMiddle[axis] = 2 * start[axis] + step;
+          fineEnd[axis] = 2 * end[axis];
+        }
+        if (!coarseGrid.IsInside(end))
+        {
+          continue;
+        }
+        const bool fineBlocked = fineFrozen.count(fineGrid.VertexKeyOf(fineStart)) != 0 ||
+                                 fineFrozen.count(fineGrid.VertexKeyOf(fineMiddle)) != 0 ||
+                                 fineFrozen.count(fineGrid.VertexKeyOf(fineEnd)) != 0;
+        const bool coarseBlocked = coarseFrozen.count(key) != 0 || coarseFrozen.count(coarseGrid.VertexKeyOf(end)) != 0;
+        ASSERT_TRUE(!fineBlocked || coarseBlocked) << "trial " << trial << " coarse vertex " << key;
+        blocked += fineBlocked ? 1 : 0;
+      }
+    }
+    EXPECT_GT(blocked, 0u);
+  }
+}
+
+TEST(TSurfaceConstraints, CoarsenedZonesBlockEveryCoarseEdgeTheirFineHalvesBlock2D)
+{
+  CoarsenedZonesBlockEveryCoarseEdgeTheirFineHalvesBlock<2>();
+}
+
+TEST(TSurfaceConstraints, CoarsenedZonesBlockEveryCoarseEdgeTheirFineHalvesBlock3D)
+{
+  CoarsenedZonesBlockEveryCoarseEdgeTheirFineHalvesBlock<3>();
+}
+
+TEST(TSurfaceConstraints, ASeedInAForbiddenZoneIsAnError)
+{
+  constexpr unsigned int D = 2;
+  const auto             dumbbell = MakeDumbbell<D>();
+  const auto             picture = Draw<D>(dumbbell.whole, dumbbell.size);
+  auto                   zoned = MakePipeline<D>(picture.image, { dumbbell.seed });
+  zoned.evolution->AddForbiddenSphere(dumbbell.seed, 3.0);
+  EXPECT_THROW(zoned.evolution->Update(), itk::ExceptionObject);
+  EXPECT_THROW(zoned.evolution->AddForbiddenSphere(dumbbell.seed, -1.0), itk::ExceptionObject);
+}
+
+/** A disk of radius 15; the anchor lies 10 outside its top. */
+struct SpringCase
+{
+  itk::PhantomShape<2>::Pointer disk = Ball<2>({ 40.0, 45.0 }, 15.0);
+  Point<2>                      anchor = MakePoint<2>({ 40.0, 20.0 });
+  Point<2>                      seed = MakePoint<2>({ 40.0, 45.0 });
+};
+
+TEST(TSurfaceConstraints, ASpringPullsTheModelTowardsItsAnchor)
+{
+  const SpringCase spring;
+  const auto       picture = Draw<2>(spring.disk, 80);
+  auto             plain = MakePipeline<2>(picture.image, { spring.seed });
+  plain.evolution->Update();
+  const double plainDistance = NearestNodeDistance<2>(plain.evolution->GetOutput(), spring.anchor);
+  EXPECT_NEAR(plainDistance, 10.0, 1.0);
+
+  auto pulled = MakePipeline<2>(picture.image, { spring.seed });
+  pulled.evolution->AddSpring(spring.anchor, 1.0, 3.0);
+  pulled.evolution->Update();
+  const double pulledDistance = NearestNodeDistance<2>(pulled.evolution->GetOutput(), spring.anchor);
+  EXPECT_LT(pulledDistance, plainDistance - 3.0);
+  const auto measures = itk::TSurfacesMeshMeasures<2>::Compute(pulled.evolution->GetOutput());
+  EXPECT_EQ(measures.components, 1u);
+  EXPECT_TRUE(measures.closed && measures.manifold && measures.oriented);
+  // Only the neighbourhood of the spring moves: the rest of the disk is where it was.
+  EXPECT_GT(Dice<2>(pulled.evolution->GetLabelImage(), picture.truth), 0.95);
+}
+
+TEST(TSurfaceConstraints, ASpringAddedWhileTheRunContinuesWakesTheFrozenModel)
+{
+  const SpringCase spring;
+  const auto       picture = Draw<2>(spring.disk, 80);
+  auto             plain = MakePipeline<2>(picture.image, { spring.seed });
+  plain.evolution->SetNumberOfResolutionLevels(1);
+  plain.evolution->Update();
+  const unsigned int steps = plain.evolution->GetDeformationSteps();
+  ASSERT_TRUE(plain.evolution->GetConverged());
+
+  // The same run, with the spring added by an observer one step before it would have converged, when the part
+  // of the model near the anchor has long frozen.
+  auto late = MakePipeline<2>(picture.image, { spring.seed });
+  late.evolution->SetNumberOfResolutionLevels(1);
+  Filter<2> * evolution = late.evolution;
+  auto        addSpring = itk::CStyleCommand::New();
+  struct Context
+  {
+    Filter<2> *  evolution;
+    unsigned int when;
+    Point<2>     anchor;
+    bool         added;
+  } context{ evolution, steps - 1, spring.anchor, false };
+  addSpring->SetClientData(&context);
+  addSpring->SetCallback([](itk::Object *, const itk::EventObject &, void * data) {
+    auto * c = static_cast<Context *>(data);
+    if (!c->added && c->evolution->GetDeformationSteps() == c->when)
+    {
+      c->evolution->AddSpring(c->anchor, 1.0, 3.0);
+      c->added = true;
+    }
+  });
+  late.evolution->AddObserver(itk::IterationEvent(), addSpring);
+  late.evolution->Update();
+  ASSERT_TRUE(context.added);
+  EXPECT_GT(late.evolution->GetDeformationSteps(), steps) << "the woken part moves on";
+  EXPECT_LT(NearestNodeDistance<2>(late.evolution->GetOutput(), spring.anchor),
+            NearestNodeDistance<2>(plain.evolution->GetOutput(), spring.anchor) - 3.0);
+}
+
+TEST(TSurfaceConstraints, ShrinkWrappingTwoSpheresWithPreservedTopologyDoesNotSplit)
+{
+  constexpr unsigned int D = 3;
+  const auto separated = Shape<D>::Union(Ball<D>({ 14.0, 24.0, 24.0 }, 8.0), Ball<D>({ 34.0, 24.0, 24.0 }, 8.0));
+  const auto picture = Draw<D>(separated, 48);
+  for (const bool preserve : { false, true })
+  {
+    auto pipeline = MakePipeline<D>(picture.image, {});
+    pipeline.evolution->SetPropagationMode(Filter<D>::PropagationMode::Shrink);
+    pipeline.evolution->SetPreserveTopology(preserve);
+    pipeline.evolution->Update();
+    const auto measures = itk::TSurfacesMeshMeasures<D>::Compute(pipeline.evolution->GetOutput());
+    EXPECT_EQ(measures.components, preserve ? 1u : 2u) << (preserve ? "preserved" : "free");
+    EXPECT_EQ(measures.eulerCharacteristic, preserve ? 2 : 4) << (preserve ? "preserved" : "free");
+    EXPECT_TRUE(measures.closed && measures.manifold && measures.oriented);
+  }
+}
+
+} // namespace
