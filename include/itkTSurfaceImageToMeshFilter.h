@@ -102,6 +102,19 @@ public:
   const LabelImageType *
   GetSeedMask() const;
 
+  /** \name Models created and destroyed while a run continues (thesis 5.1.5)
+   * Called between deformation steps, from an IterationEvent observer; they act on the model of the current grid
+   * level, which the finer levels inherit. Outside a run they throw: seed points start the models of a run. */
+  ///@{
+  /** Starts a new model, with the smallest identifier no model uses, from a ball of the given physical centre and
+   * radius (vertices other models hold stay theirs); returns its identifier. */
+  typename ModelType::ModelIdentifier
+  AddModel(const PointType & centre, double radius);
+  /** Removes a model as a whole (TopologyAdaptiveModel::RemoveModel); the others may grow into its place. */
+  void
+  RemoveModel(typename ModelType::ModelIdentifier model);
+  ///@}
+
   /** \name Constraints (thesis 5.2.1, 5.1.7; TSurfaceConstraints)
    * Forbidden zones (balls and the nonzero voxels of a mask) that no model enters, and anchored springs that pull
    * the model towards points. Springs may be added, changed and removed between deformation steps (from an
@@ -154,6 +167,21 @@ public:
   /** Radius of the seed discs / balls, physical units; 0 stands for two cells. Range [0, 1e9]; default 0. */
   itkSetMacro(SeedRadius, double);
   itkGetConstMacro(SeedRadius, double);
+
+  /** Automatic segmentation (thesis 5.1.5, Fig 5.13): seeds of radius SeedRadius on a grid of this spacing
+   * (physical units) along the image's axes replace the seed points. A seed is kept only where the intensity
+   * model accepts every vertex of the finest grid within it (F > 0): the thesis lets rejected seeds shrink and
+   * vanish, which the entropy condition (a burned vertex stays burned) does not allow, so they are never started.
+   * The kept seeds grow, merge and split as one model (as separate models with SeparateModels, at most 254).
+   * 0 means no seed grid. Range [0, 1e9]; default 0. */
+  itkSetMacro(SeedGridSpacing, double);
+  itkGetConstMacro(SeedGridSpacing, double);
+  /** The seeds of the last run: the seed points, or those the seed grid kept. */
+  const std::vector<PointType> &
+  GetSeedsOfLastRun() const
+  {
+    return m_Seeds;
+  }
 
   /** p: weight of the edge force -p grad P (thesis eq. 4.6). The force is normalised to a unit maximum, so
    * p = 3 q stops the model at every edge of at least a third of the strongest edge's contrast, and weaker
@@ -354,6 +382,9 @@ private:
   template <typename TVisit>
   static void
   ForEachVertexWithin(const GridType & grid, const PointType & point, double radius, TVisit && visit);
+  /** The seeds of the seed grid the intensity model accepts (see SeedGridSpacing). */
+  std::vector<PointType>
+  PlaceSeedGrid() const;
   /** Each seed ball shrunk to what fits its structure: short of the nearest vertex of the finest grid where the
    * model would retreat (F <= 0), as long as it still holds the seed's nearest vertex. */
   std::vector<double>
@@ -397,14 +428,19 @@ private:
   void
   WriteOutputs(const ModelType & model);
 
-  std::vector<PointType>                  m_SeedPoints{};
+  std::vector<PointType> m_SeedPoints{};
+  /** The seeds of the run: the seed points or the seed grid's. */
+  std::vector<PointType>                  m_Seeds{};
   ConstraintsType                         m_Constraints{};
   std::vector<std::vector<GridIndexType>> m_ForbiddenVertices{};
   std::vector<PointType>                  m_SpringAttachments{};
   bool                                    m_SpringsChanged{ false };
+  /** Whether Evolve() runs: AddModel and RemoveModel act only then. */
+  bool m_Evolving{ false };
   using Parameters = TSurfaceParameters;
   using ParameterId = TSurfaceParameters::Id;
   double       m_SeedRadius{ Parameters::Default(ParameterId::SeedRadius) };
+  double       m_SeedGridSpacing{ Parameters::Default(ParameterId::SeedGridSpacing) };
   double       m_EdgeWeight{ Parameters::Default(ParameterId::EdgeWeight) };
   double       m_InflationWeight{ Parameters::Default(ParameterId::InflationWeight) };
   double       m_Tension{ Parameters::Default(ParameterId::Tension) };

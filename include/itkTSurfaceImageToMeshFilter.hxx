@@ -93,6 +93,43 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::GetSeedMask() const -> cons
 }
 
 template <typename TSpeedImage, typename TForceImage>
+auto
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::AddModel(const PointType & centre, double radius) ->
+  typename ModelType::ModelIdentifier
+{
+  if (m_Model.IsNull() || !m_Evolving)
+  {
+    itkExceptionMacro("AddModel acts between the deformation steps of a run (from an IterationEvent observer)");
+  }
+  const auto                          used = m_Model->GetModelIdentifiers();
+  typename ModelType::ModelIdentifier identifier = 1;
+  while (std::find(used.begin(), used.end(), identifier) != used.end())
+  {
+    if (identifier == ModelType::MaximumModelIdentifier)
+    {
+      itkExceptionMacro("all " << int{ ModelType::MaximumModelIdentifier } << " model identifiers are in use");
+    }
+    ++identifier;
+  }
+  m_Model->SeedFromSpheres({ centre }, { radius }, { identifier });
+  return identifier;
+}
+
+template <typename TSpeedImage, typename TForceImage>
+void
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::RemoveModel(typename ModelType::ModelIdentifier model)
+{
+  if (m_Model.IsNull() || !m_Evolving)
+  {
+    itkExceptionMacro("RemoveModel acts between the deformation steps of a run (from an IterationEvent observer)");
+  }
+  m_Model->RemoveModel(model);
+  // Where the removed model met the others, their frozen fronts may now move on.
+  m_Model->ActivateNear(m_Model->GetGrid().GridToPhysical(typename ModelType::GridPointType{}),
+                        std::numeric_limits<double>::infinity());
+}
+
+template <typename TSpeedImage, typename TForceImage>
 void
 TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::AddForbiddenSphere(const PointType & centre, double radius)
 {
@@ -206,6 +243,7 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::VerifyParameters() const
   using Id = TSurfaceParameters::Id;
   const std::pair<Id, double> values[] = {
     { Id::SeedRadius, m_SeedRadius },
+    { Id::SeedGridSpacing, m_SeedGridSpacing },
     { Id::CellSize, m_CellSize },
     { Id::EdgeWeight, m_EdgeWeight },
     { Id::InflationWeight, m_InflationWeight },
@@ -331,30 +369,30 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SeedModel(ModelType &      
     model.SeedEnclosingDomain();
     return;
   }
-  if (m_SeedPoints.empty())
+  if (m_Seeds.empty())
   {
     itkExceptionMacro("no seed: give seed points or a seed mask");
   }
-  for (std::size_t s = 0; s < m_SeedPoints.size(); ++s)
+  for (std::size_t s = 0; s < m_Seeds.size(); ++s)
   {
-    if (m_Constraints.IsForbidden(m_SeedPoints[s]))
+    if (m_Constraints.IsForbidden(m_Seeds[s]))
     {
-      itkExceptionMacro("seed " << s + 1 << " at " << m_SeedPoints[s] << " lies in a forbidden zone");
+      itkExceptionMacro("seed " << s + 1 << " at " << m_Seeds[s] << " lies in a forbidden zone");
     }
   }
-  if (m_SeparateModels && m_SeedPoints.size() > ModelType::MaximumModelIdentifier)
+  if (m_SeparateModels && m_Seeds.size() > ModelType::MaximumModelIdentifier)
   {
     itkExceptionMacro("separate models take at most " << int{ ModelType::MaximumModelIdentifier } << " seeds, got "
-                                                      << m_SeedPoints.size());
+                                                      << m_Seeds.size());
   }
   if (!m_SeparateModels)
   {
-    model.SeedFromSpheres(m_SeedPoints, seedRadii);
+    model.SeedFromSpheres(m_Seeds, seedRadii);
     return;
   }
-  std::vector<typename ModelType::ModelIdentifier> identifiers(m_SeedPoints.size());
+  std::vector<typename ModelType::ModelIdentifier> identifiers(m_Seeds.size());
   std::iota(identifiers.begin(), identifiers.end(), typename ModelType::ModelIdentifier{ 1 });
-  model.SeedFromSpheres(m_SeedPoints, seedRadii, identifiers);
+  model.SeedFromSpheres(m_Seeds, seedRadii, identifiers);
 }
 
 template <typename TSpeedImage, typename TForceImage>
@@ -418,11 +456,73 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::ForEachVertexWithin(const G
 }
 
 template <typename TSpeedImage, typename TForceImage>
+auto
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::PlaceSeedGrid() const -> std::vector<PointType>
+{
+  if (this->GetSeedMask() != nullptr || m_PropagationMode == PropagationMode::Shrink)
+  {
+    itkExceptionMacro("a seed grid starts models in Expand mode, without a seed mask");
+  }
+  // Points SeedGridSpacing apart along the image's axes, centred in the extent of its voxel centres.
+  const SpeedImageType *                   speed = SpeedImage();
+  const auto                               region = speed->GetLargestPossibleRegion();
+  std::array<std::int64_t, ImageDimension> lower{}, upper{};
+  std::array<double, ImageDimension>       first{}, step{};
+  for (unsigned int axis = 0; axis < ImageDimension; ++axis)
+  {
+    const double extent = static_cast<double>(region.GetSize(axis) - 1) * speed->GetSpacing()[axis];
+    const auto   count = static_cast<std::int64_t>(std::floor(extent / m_SeedGridSpacing)) + 1;
+    upper[axis] = count - 1;
+    step[axis] = m_SeedGridSpacing / speed->GetSpacing()[axis];
+    first[axis] = static_cast<double>(region.GetIndex(axis)) +
+                  0.5 * (extent - static_cast<double>(count - 1) * m_SeedGridSpacing) / speed->GetSpacing()[axis];
+  }
+  // A seed is kept where the intensity model accepts every vertex of the finest grid within its ball: a seed
+  // that would retreat cannot vanish once started (a burned vertex stays burned), so it is never started.
+  const GridType                         grid = GridOfLevel(0);
+  const double                           radius = RequestedSeedRadius();
+  TSurfacesLinearStencil<ImageDimension> stencil(speed);
+  std::vector<PointType>                 seeds;
+  SimplicialGridDetail::ForEachIndexInBox<ImageDimension>(lower, upper, [&](const GridIndexType & cell) {
+    ContinuousIndex<double, ImageDimension> index;
+    for (unsigned int axis = 0; axis < ImageDimension; ++axis)
+    {
+      index[axis] = first[axis] + static_cast<double>(cell[axis]) * step[axis];
+    }
+    PointType seed;
+    speed->TransformContinuousIndexToPhysicalPoint(index, seed);
+    bool accepted = !m_Constraints.IsForbidden(seed);
+    bool holdsVertex = false;
+    ForEachVertexWithin(grid, seed, radius, [&](const GridIndexType & vertex, const PointType & point, double) {
+      holdsVertex = true;
+      accepted = accepted && grid.IsInside(vertex) && !grid.IsOnBorder(vertex) && SpeedAt(stencil, point) > 0.0;
+    });
+    if (accepted && holdsVertex)
+    {
+      seeds.push_back(seed);
+    }
+  });
+  if (seeds.empty())
+  {
+    itkExceptionMacro("the seed grid of spacing " << m_SeedGridSpacing << " holds no seed the intensity model accepts"
+                                                  << " (F > 0 within the seed radius " << radius
+                                                  << "); check the intensity model or use a smaller spacing");
+  }
+  if (m_SeparateModels && seeds.size() > ModelType::MaximumModelIdentifier)
+  {
+    itkExceptionMacro("the seed grid keeps " << seeds.size() << " seeds, more than the "
+                                             << int{ ModelType::MaximumModelIdentifier }
+                                             << " separate models allow; use a larger spacing or one model");
+  }
+  return seeds;
+}
+
+template <typename TSpeedImage, typename TForceImage>
 std::vector<double>
 TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::FitSeedRadii() const
 {
   const double        requested = RequestedSeedRadius();
-  std::vector<double> radii(m_SeedPoints.size(), requested);
+  std::vector<double> radii(m_Seeds.size(), requested);
   if (this->GetSeedMask() != nullptr || m_PropagationMode == PropagationMode::Shrink)
   {
     return {};
@@ -434,9 +534,9 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::FitSeedRadii() const
   const GridType                         grid = GridOfLevel(0);
   const double                           cell = grid.GetCellSize()[0];
   TSurfacesLinearStencil<ImageDimension> stencil(SpeedImage());
-  for (std::size_t s = 0; s < m_SeedPoints.size(); ++s)
+  for (std::size_t s = 0; s < m_Seeds.size(); ++s)
   {
-    const PointType & seed = m_SeedPoints[s];
+    const PointType & seed = m_Seeds[s];
     double            nearestDistance = 0.0;
     if (!grid.IsInside(NearestVertex(grid, seed, nearestDistance)))
     {
@@ -481,9 +581,9 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SeedsFitGrid(const ModelTyp
   const GridType &                       grid = model.GetGrid();
   const double                           cell = grid.GetCellSize()[0];
   TSurfacesLinearStencil<ImageDimension> stencil(SpeedImage());
-  for (std::size_t s = 0; s < m_SeedPoints.size(); ++s)
+  for (std::size_t s = 0; s < m_Seeds.size(); ++s)
   {
-    const PointType &   seed = m_SeedPoints[s];
+    const PointType &   seed = m_Seeds[s];
     const double        radius = fittedRadii[s];
     double              distance = 0.0;
     const GridIndexType nearest = NearestVertex(grid, seed, distance);
@@ -794,6 +894,7 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::Evolve(ModelType & model)
     ComputeVelocities(front, velocities);
   };
   m_Converged = false;
+  m_Evolving = true;
   m_SpringsChanged = true; // a new level's model attaches every spring afresh
   while (m_DeformationSteps < m_MaximumDeformations)
   {
@@ -814,6 +915,7 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::Evolve(ModelType & model)
     this->InvokeEvent(IterationEvent());
   }
   m_Converged = m_Converged || model.IsAtEquilibrium();
+  m_Evolving = false;
 }
 
 template <typename TSpeedImage, typename TForceImage>
@@ -853,12 +955,14 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::GenerateData()
   }
   m_DeformationSteps = 0;
   m_ClampedNodeSteps = 0;
+  m_Evolving = false;
   m_Levels.clear();
   using Clock = std::chrono::steady_clock;
   auto start = Clock::now();
   auto secondsSince = [](Clock::time_point from) { return std::chrono::duration<double>(Clock::now() - from).count(); };
   unsigned int level = 0;
   PrepareForbiddenVertices();
+  m_Seeds = m_SeedGridSpacing > 0.0 ? PlaceSeedGrid() : m_SeedPoints;
   m_FittedSeedRadii = FitSeedRadii();
   m_Model = SeedCoarsestLevel(m_FittedSeedRadii, level);
   m_StartLevel = level;
@@ -893,6 +997,8 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::PrintSelf(std::ostream & os
 {
   Superclass::PrintSelf(os, indent);
   os << indent << "SeedPoints: " << m_SeedPoints.size() << std::endl;
+  os << indent << "SeedGridSpacing: " << m_SeedGridSpacing << std::endl;
+  os << indent << "Seeds (of the last run): " << m_Seeds.size() << std::endl;
   os << indent << "SeedRadius: " << m_SeedRadius << std::endl;
   os << indent << "EdgeWeight (p): " << m_EdgeWeight << std::endl;
   os << indent << "InflationWeight (q): " << m_InflationWeight << std::endl;

@@ -60,6 +60,7 @@ public:
   enum class Id : std::uint8_t
   {
     SeedRadius,
+    SeedGridSpacing,
     CellSize,
     EdgeWeight,
     InflationWeight,
@@ -293,6 +294,9 @@ private:
     { Id::SeedRadius, MeshFilter, "SeedRadius", "--seed-radius", "", Real,
       0.0, 0.0, Closed, 1e9, Closed, "two cells", "",
       "radius of the seed discs or balls around the seed points, physical units" },
+    { Id::SeedGridSpacing, MeshFilter, "SeedGridSpacing", "--seed-grid", "", Real,
+      0.0, 0.0, Closed, 1e9, Closed, "no seed grid", "",
+      "automatic segmentation: seeds on a grid of this spacing, kept where the intensity model accepts them (5.1.5)" },
     { Id::CellSize, MeshFilter, "CellSize", "--cell-size", "h", Real,
       0.0, 0.0, Closed, 1e9, Closed, "the smallest image spacing", "",
       "grid cell size, physical units, the same along every axis: the resolution of the result" },

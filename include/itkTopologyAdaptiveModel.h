@@ -195,7 +195,7 @@ public:
   /** Seeds balls of the given physical centres and radii, ball i as model `models[i]`: several models at once
    * (thesis 5.1.5), visiting only the vertices in the balls' bounding boxes. A node is placed where its own
    * model's balls end. Expand mode only. Throws for a centre outside the domain, a non-positive radius, an
-   * identifier out of range, or a ball that holds no free grid vertex. */
+   * identifier out of range, or a model whose balls hold no free grid vertex. */
   void
   SeedFromSpheres(const std::vector<PointType> &       centres,
                   const std::vector<double> &          radii,
@@ -281,6 +281,15 @@ public:
   /** Deformation steps since the element's simplex became a boundary simplex. */
   unsigned int
   GetElementAge(ElementIdentifier element) const;
+  /** Removes a model as a whole between deformation steps (thesis 5.1.5: models created and destroyed
+   * dynamically): its burned vertices, found from its nodes by flooding over its own label, are unburned and the
+   * simplices around them rebuilt, so the models it touched are open to the freed region. Expand mode only.
+   * Returns the number of vertices unburned (0 when the model has no node). */
+  std::size_t
+  RemoveModel(ModelIdentifier model);
+  /** The identifiers of the models that have nodes, ascending. */
+  std::vector<ModelIdentifier>
+  GetModelIdentifiers() const;
   /** Wakes the model near a point: every boundary simplex holding a node within `radius` (physical) of it is
    * active again with age 0, so a constraint added or moved while the model evolves acts on a part that had
    * frozen. Visits every node. Returns the number of nodes within the radius. */

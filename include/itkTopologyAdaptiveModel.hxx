@@ -87,6 +87,97 @@ TopologyAdaptiveModel<VDimension>::FreezeVertex(const GridIndexType & vertex)
 }
 
 template <unsigned int VDimension>
+auto
+TopologyAdaptiveModel<VDimension>::GetModelIdentifiers() const -> std::vector<ModelIdentifier>
+{
+  std::array<bool, MaximumModelIdentifier + 1> present{};
+  for (const Node & node : m_Boundary.GetNodes())
+  {
+    present[node.model] = present[node.model] || node.alive;
+  }
+  std::vector<ModelIdentifier> identifiers;
+  for (unsigned int identifier = 1; identifier <= MaximumModelIdentifier; ++identifier)
+  {
+    if (present[identifier])
+    {
+      identifiers.push_back(static_cast<ModelIdentifier>(identifier));
+    }
+  }
+  return identifiers;
+}
+
+template <unsigned int VDimension>
+std::size_t
+TopologyAdaptiveModel<VDimension>::RemoveModel(ModelIdentifier model)
+{
+  if (m_Boundary.GetPropagationMode() != PropagationMode::Expand)
+  {
+    itkExceptionMacro("models are removed in Expand mode only");
+  }
+  if (model == 0)
+  {
+    itkExceptionMacro("model identifiers run from 1 to " << int{ MaximumModelIdentifier });
+  }
+  // Every component of a model's burned set has a boundary, and so a node whose inside end lies in it.
+  const GridType &                            grid = m_Boundary.GetGrid();
+  const auto &                                labels = m_Boundary.GetVertexLabels();
+  std::vector<typename BoundaryType::Burning> unburns;
+  std::vector<GridIndexType>                  pending;
+  TSurfacesKeyTable<std::uint8_t>             visited;
+  auto                                        visit = [&](const GridIndexType & vertex) {
+    if (!grid.IsInside(vertex))
+    {
+      return;
+    }
+    const VertexKey key = grid.VertexKeyOf(vertex);
+    if (labels[key] == model && visited.Insert(key))
+    {
+      unburns.emplace_back(key, ModelIdentifier{ 0 });
+      pending.push_back(vertex);
+    }
+  };
+  for (const Node & node : m_Boundary.GetNodes())
+  {
+    if (node.alive && node.model == model)
+    {
+      const GridPointType inside = m_Boundary.InsideAndOutsideEnds(node).first;
+      GridIndexType       vertex{};
+      for (unsigned int axis = 0; axis < VDimension; ++axis)
+      {
+        vertex[axis] = static_cast<std::int64_t>(std::llround(inside[axis]));
+      }
+      visit(vertex);
+    }
+  }
+  const auto offsets = GridType::NeighbourOffsets();
+  while (!pending.empty())
+  {
+    const GridIndexType vertex = pending.back();
+    pending.pop_back();
+    for (const auto & offset : offsets)
+    {
+      GridIndexType neighbour = vertex;
+      for (unsigned int axis = 0; axis < VDimension; ++axis)
+      {
+        neighbour[axis] += offset[axis];
+      }
+      visit(neighbour);
+    }
+  }
+  std::sort(unburns.begin(), unburns.end());
+  auto & nodes = m_Boundary.GetNodes();
+  for (const NodeIdentifier id : m_Boundary.BurnAndRebuild(unburns).newNodes)
+  {
+    if (nodes[id].alive)
+    {
+      m_Boundary.PlaceNodeOnEdge(nodes[id], 0.5);
+    }
+  }
+  this->Modified();
+  return unburns.size();
+}
+
+template <unsigned int VDimension>
 std::size_t
 TopologyAdaptiveModel<VDimension>::ActivateNear(const PointType & point, double radius)
 {
@@ -234,6 +325,12 @@ TopologyAdaptiveModel<VDimension>::SeedFromSpheres(const std::vector<PointType> 
                                                    ModelIdentifier                model)
 {
   VerifySeedBalls(centres, radii);
+  if (m_Boundary.GetPropagationMode() == PropagationMode::Expand)
+  {
+    // The same burns and node positions as the implicit function below, from the balls' boxes only.
+    SeedFromSpheres(centres, radii, std::vector<ModelIdentifier>(centres.size(), model));
+    return;
+  }
   SeedFromImplicitFunction(
     [&centres, &radii](const PointType & point) {
       double value = std::numeric_limits<double>::infinity();
@@ -294,6 +391,7 @@ TopologyAdaptiveModel<VDimension>::SeedFromSpheres(const std::vector<PointType> 
   VerifySeedBalls(centres, radii);
   const GridType &                            grid = m_Boundary.GetGrid();
   std::vector<typename BoundaryType::Burning> burns;
+  std::vector<std::size_t>                    freeVerticesOfModel(MaximumModelIdentifier + 1, 0);
   for (std::size_t ball = 0; ball < centres.size(); ++ball)
   {
     // A ball is an axis-aligned ellipsoid in grid coordinates (the grid is a rotation and a scaling per axis).
@@ -306,21 +404,23 @@ TopologyAdaptiveModel<VDimension>::SeedFromSpheres(const std::vector<PointType> 
       upper[axis] = std::min<std::int64_t>(static_cast<std::int64_t>(grid.GetNumberOfVertices()[axis]) - 1,
                                            static_cast<std::int64_t>(std::ceil(centre[axis] + reach)));
     }
-    std::size_t freeVertices = 0;
     SimplicialGridDetail::ForEachIndexInBox<VDimension>(lower, upper, [&](const GridIndexType & vertex) {
       const VertexKey key = grid.VertexKeyOf(vertex);
       if (grid.GridToPhysical(GridType::ToGridPoint(vertex)).EuclideanDistanceTo(centres[ball]) < radii[ball] &&
           m_Boundary.CanBurn(vertex, key))
       {
-        ++freeVertices;
+        ++freeVerticesOfModel[models[ball]];
         burns.emplace_back(key, models[ball]);
       }
     });
-    if (freeVertices == 0)
+  }
+  for (const ModelIdentifier model : models)
+  {
+    if (freeVerticesOfModel[model] == 0)
     {
-      itkExceptionMacro("seed " << ball + 1 << " (model " << int{ models[ball] } << " at " << centres[ball]
-                                << ") contains no free grid vertex: make it larger than a cell or the cell size "
-                                   "smaller");
+      itkExceptionMacro("the seed region of model " << int{ model }
+                                                    << " contains no free grid vertex: make the seed larger than a "
+                                                       "cell or the cell size smaller");
     }
   }
   // A vertex in two balls goes to the first; grid order keeps the rebuild independent of the order of the balls.

@@ -314,7 +314,7 @@ public:
     }
     return !m_Grid.IsOnBorder(vertex);
   }
-  /** Gives the vertices their new labels. */
+  /** Gives the vertices their new labels (0 unburns). */
   void
   Burn(const std::vector<Burning> & burns);
   /** Rebuilds the simplices around burned vertices from the labels. */

@@ -100,9 +100,14 @@ TopologyAdaptiveModelBoundary<VDimension>::Burn(const std::vector<Burning> & bur
 {
   for (const auto & burn : burns)
   {
-    if (m_VertexLabel[burn.first] == 0)
+    // A label of 0 unburns (a model removed as a whole, TopologyAdaptiveModel::RemoveModel).
+    if (m_VertexLabel[burn.first] == 0 && burn.second != 0)
     {
       ++m_NumberOfBurnedVertices;
+    }
+    else if (m_VertexLabel[burn.first] != 0 && burn.second == 0)
+    {
+      --m_NumberOfBurnedVertices;
     }
     m_VertexLabel[burn.first] = burn.second;
   }

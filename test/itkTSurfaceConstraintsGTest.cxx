@@ -33,6 +33,7 @@
 #include "gtest/gtest.h"
 
 #include <array>
+#include <functional>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -247,6 +248,136 @@ SeparateModelsMeetAlongACommonBoundary()
 TEST(TSurfaceConstraints, SeparateModelsMeetAlongACommonBoundary2D) { SeparateModelsMeetAlongACommonBoundary<2>(); }
 
 TEST(TSurfaceConstraints, SeparateModelsMeetAlongACommonBoundary3D) { SeparateModelsMeetAlongACommonBoundary<3>(); }
+
+/** Calls `act(filter)` once, from an IterationEvent observer, after deformation step `when`. */
+template <unsigned int D, typename TAct>
+void
+ActAfterStep(Filter<D> * filter, unsigned int when, TAct act)
+{
+  struct Observer : itk::Command
+  {
+    ITK_DISALLOW_COPY_AND_MOVE(Observer);
+    Observer() = default;
+    Filter<D> *           filter{ nullptr };
+    unsigned int          when{ 0 };
+    std::function<void()> action;
+    bool                  done{ false };
+    void
+    Execute(itk::Object * caller, const itk::EventObject & event) override
+    {
+      Execute(static_cast<const itk::Object *>(caller), event);
+    }
+    void
+    Execute(const itk::Object *, const itk::EventObject &) override
+    {
+      if (!done && filter->GetDeformationSteps() == when)
+      {
+        done = true;
+        action();
+      }
+    }
+  };
+  auto observer = itk::SmartPointer<Observer>(new Observer);
+  observer->UnRegister();
+  observer->filter = filter;
+  observer->when = when;
+  observer->action = [filter, act] { act(filter); };
+  filter->AddObserver(itk::IterationEvent(), observer);
+}
+
+TEST(TSurfaceConstraints, ModelsAddedAndRemovedBetweenStepsAppearAndDisappear)
+{
+  constexpr unsigned int D = 2;
+  const Point<D>         left = MakePoint<D>({ 25.0, 40.0 }), right = MakePoint<D>({ 60.0, 40.0 });
+  const auto             shape = Shape<D>::Union(Ball<D>({ 25.0, 40.0 }, 13.0), Ball<D>({ 60.0, 40.0 }, 13.0));
+  const auto             picture = Draw<D>(shape, 80);
+  const auto             rightBall = Ball<D>({ 60.0, 40.0 }, 12.0);
+
+  // One seed on the left; a second model started at the right after step 3 grows there as model 2.
+  auto added = MakePipeline<D>(picture.image, { left });
+  added.evolution->SetSeparateModels(true);
+  typename Filter<D>::ModelType::ModelIdentifier identifier = 0;
+  ActAfterStep<D>(
+    added.evolution, 3, [&identifier, right](Filter<D> * filter) { identifier = filter->AddModel(right, 3.0); });
+  added.evolution->Update();
+  EXPECT_EQ(identifier, 2);
+  const auto addedCounts = LabelCounts<D>(added.evolution->GetLabelImage());
+  EXPECT_GT(addedCounts[1], 400u);
+  EXPECT_GT(addedCounts[2], 400u);
+  EXPECT_GT(FractionLabelled<D>(added.evolution->GetLabelImage(), rightBall), 0.95);
+
+  // Two seeds; model 2 removed after step 3: the right ball is empty at the end.
+  auto removed = MakePipeline<D>(picture.image, { left, right });
+  removed.evolution->SetSeparateModels(true);
+  ActAfterStep<D>(removed.evolution, 3, [](Filter<D> * filter) { filter->RemoveModel(2); });
+  removed.evolution->Update();
+  const auto removedCounts = LabelCounts<D>(removed.evolution->GetLabelImage());
+  EXPECT_GT(removedCounts[1], 400u);
+  EXPECT_EQ(removedCounts[2], 0u);
+  EXPECT_LT(FractionLabelled<D>(removed.evolution->GetLabelImage(), rightBall), 0.01);
+  const auto measures = itk::TSurfacesMeshMeasures<D>::Compute(removed.evolution->GetOutput());
+  EXPECT_EQ(measures.components, 1u);
+  EXPECT_TRUE(measures.closed && measures.manifold && measures.oriented);
+
+  // Outside a run they are refused.
+  EXPECT_THROW(removed.evolution->AddModel(right, 3.0), itk::ExceptionObject);
+}
+
+/** Objects with holes, found from a seed grid without a seed point: 2D, an annulus, a disk and a disk with two
+ * holes; 3D, a torus and a ball. Without the seed grid a seed point finds its own object only. */
+template <unsigned int D>
+void
+ASeedGridFindsEveryObjectAndHole()
+{
+  typename Shape<D>::Pointer shape;
+  unsigned int               size = 0, components = 0, holes = 0;
+  Point<D>                   inFirstObject;
+  if constexpr (D == 2)
+  {
+    size = 120;
+    const auto annulus = Shape<D>::Difference(Ball<D>({ 30.0, 30.0 }, 20.0), Ball<D>({ 30.0, 30.0 }, 9.0));
+    const auto holed = Shape<D>::Difference(
+      Shape<D>::Difference(Ball<D>({ 60.0, 85.0 }, 25.0), Ball<D>({ 50.0, 85.0 }, 6.0)), Ball<D>({ 72.0, 85.0 }, 6.0));
+    shape = Shape<D>::Union(Shape<D>::Union(annulus, Ball<D>({ 85.0, 30.0 }, 16.0)), holed);
+    components = 3;
+    holes = 3;
+    inFirstObject = MakePoint<D>({ 30.0, 15.0 });
+  }
+  else
+  {
+    size = 64;
+    typename Shape<D>::VectorType axis;
+    axis.Fill(0.0);
+    axis[2] = 1.0;
+    const auto torus = Shape<D>::Torus(MakePoint<D>({ 22.0, 22.0, 32.0 }), 12.0, 5.0, axis);
+    shape = Shape<D>::Union(torus, Ball<D>({ 46.0, 44.0, 32.0 }, 11.0));
+    components = 2;
+    holes = 1;
+    inFirstObject = MakePoint<D>({ 10.0, 22.0, 32.0 });
+  }
+  const auto picture = Draw<D>(shape, size);
+
+  auto pointSeeded = MakePipeline<D>(picture.image, { inFirstObject });
+  pointSeeded.evolution->Update();
+  EXPECT_EQ(itk::TSurfacesMeshMeasures<D>::Compute(pointSeeded.evolution->GetOutput()).components, D == 2 ? 2u : 1u);
+
+  auto gridSeeded = MakePipeline<D>(picture.image, {});
+  // Finer than the structures: a seed must fit inside the torus's tube (radius 5) to start.
+  gridSeeded.evolution->SetSeedGridSpacing(D == 2 ? 8.0 : 4.0);
+  gridSeeded.evolution->Update();
+  const auto measures = itk::TSurfacesMeshMeasures<D>::Compute(gridSeeded.evolution->GetOutput());
+  // 2D: components counts the contours, outer and inner; holes the inner ones.
+  EXPECT_EQ(measures.components, D == 2 ? components + holes : components);
+  EXPECT_EQ(measures.holes, holes);
+  EXPECT_TRUE(measures.closed && measures.manifold && measures.oriented);
+  EXPECT_GT(Dice<D>(gridSeeded.evolution->GetLabelImage(), picture.truth), 0.95);
+  EXPECT_GT(gridSeeded.evolution->GetSeedsOfLastRun().size(), components);
+  EXPECT_TRUE(gridSeeded.evolution->GetConverged());
+}
+
+TEST(TSurfaceConstraints, ASeedGridFindsEveryObjectAndHole2D) { ASeedGridFindsEveryObjectAndHole<2>(); }
+
+TEST(TSurfaceConstraints, ASeedGridFindsEveryObjectAndHole3D) { ASeedGridFindsEveryObjectAndHole<3>(); }
 
 /** A dumbbell: two balls joined by a bridge (5 voxels wide unless told); the seed is in the first ball. */
 template <unsigned int D>

@@ -69,6 +69,30 @@ tsurfaces_add_cli_test(NAME tsurfaces.UnwritableOutputFails EXIT 1 ERROR "tsurfa
 tsurfaces_add_cli_test(NAME tsurfaces.UnknownMeshFormatFails EXIT 1 ERROR "cannot write a contour mesh as '.xyz'"
   ABSENT ${_cli_dir}/out.xyz
   ARGS segment ${_cli_in}/Disk2D.mha -o ${_cli_dir}/out.xyz --seed 24,24 --threshold 100 --quiet)
+# Models and constraints (docs/constraints.md).
+tsurfaces_add_cli_test(NAME tsurfaces.SeparateModelsWriteEveryOutput EXIT 0 PRESENT ${_cli_outputs}
+  ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seed 20,24 --seed 28,24 --mean 200 --stddev 10 --models separate)
+tsurfaces_add_cli_test(NAME tsurfaces.SeedGridSegmentsWithoutASeedPoint EXIT 0 PRESENT ${_cli_outputs}
+  ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seed-grid 6 --mean 200 --stddev 10)
+tsurfaces_add_cli_test(NAME tsurfaces.ConstraintsWriteEveryOutput EXIT 0 PRESENT ${_cli_outputs}
+  ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seed 24,24 --mean 200 --stddev 10 --forbid-sphere 30,24,2
+  --forbid-mask ${_cli_in}/ForbiddenBar2D.mha --spring 24,10,0.5)
+tsurfaces_add_cli_test(NAME tsurfaces.SeedGridWithSeedPointsIsAUsageError EXIT 2 ERROR "--seed-grid places the seeds itself"
+  ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seed-grid 6 --seed 24,24 --threshold 100)
+tsurfaces_add_cli_test(NAME tsurfaces.SeparateModelsWithShrinkIsAUsageError EXIT 2 ERROR "--models separate"
+  ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --shrink --models separate --threshold 100)
+tsurfaces_add_cli_test(NAME tsurfaces.UnknownModelsChoiceIsAUsageError EXIT 2 ERROR "--models expects 'one' or 'separate'"
+  ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seed 24,24 --models many --threshold 100)
+tsurfaces_add_cli_test(NAME tsurfaces.ConstraintOfTheWrongDimensionIsAUsageError EXIT 2 ERROR "--forbid-sphere takes 3 numbers"
+  ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seed 24,24 --threshold 100 --forbid-sphere 1,2,3,4)
+tsurfaces_add_cli_test(NAME tsurfaces.SpringStiffnessOutOfRangeIsAUsageError EXIT 2 ERROR "--spring needs a stiffness"
+  ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seed 24,24 --threshold 100 --spring 1,2,50)
+tsurfaces_add_cli_test(NAME tsurfaces.SeedInAForbiddenZoneFails EXIT 1 ERROR "lies in a forbidden zone" ABSENT ${_cli_outputs}
+  ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seed 24,24 --threshold 100 --forbid-sphere 24,24,3)
+tsurfaces_add_cli_test(NAME tsurfaces.MissingForbiddenMaskFails EXIT 1 ERROR "NoSuchMask.mha" ABSENT ${_cli_outputs}
+  ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seed 24,24 --threshold 100 --forbid-mask ${_cli_in}/NoSuchMask.mha)
+tsurfaces_add_cli_test(NAME tsurfaces.SeedGridThatKeepsNoSeedFails EXIT 1 ERROR "holds no seed" ABSENT ${_cli_outputs}
+  ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seed-grid 6 --mean 10 --stddev 1)
 
 # Regression tests on ITK's example data: the label images against stored baselines. The tolerance allows a
 # few boundary pixels to differ; label values differ by 1, so the intensity tolerance must be 0 (a different compiler or CPU may round a node differently).

@@ -48,6 +48,7 @@ struct Options
   std::string                      overlay;
   std::vector<std::vector<double>> seeds;
   double                           seedRadius{ Parameters::Default(ParameterId::SeedRadius) };
+  double                           seedGrid{ Parameters::Default(ParameterId::SeedGridSpacing) };
   std::string                      seedMask;
   bool                             shrink{ false };
   /** Constraints as given, X,Y[,Z] then R or K: the image's dimension decides how many numbers they need. */
@@ -90,6 +91,7 @@ void
 ForEachTableOption(TOptions & options, TVisit visit)
 {
   visit(ParameterId::SeedRadius, options.seedRadius);
+  visit(ParameterId::SeedGridSpacing, options.seedGrid);
   visit(ParameterId::CellSize, options.cellSize);
   visit(ParameterId::EdgeWeight, options.edgeWeight);
   visit(ParameterId::InflationWeight, options.inflation);
@@ -117,6 +119,8 @@ UsageText()
   auto defaultOf = [](ParameterId id) { return Parameters::DefaultText(id); };
   return "usage: tsurfaces segment INPUT -o MESH [--label LABEL_IMAGE] [--report REPORT.json] [--overlay PICTURE.png]\n"
          "  seeds:      --seed X,Y[,Z] (physical, repeatable) [--seed-radius R] | --seed-mask IMAGE | --shrink\n"
+         "              | --seed-grid SPACING (automatic: small seeds every SPACING, kept where the intensity model\n"
+         "              accepts them)\n"
          "  constraints (repeatable): --forbid-sphere X,Y[,Z],R | --forbid-mask IMAGE (zones no model enters)\n"
          "              --spring X,Y[,Z],K (an anchored spring of stiffness K, 0 < K <= 10, pulls the nearest nodes)\n"
          "              --models one|separate (one: every seed is one model; separate: one model per seed (per label\n"
@@ -316,9 +320,17 @@ CheckOptionsAgree(const Options & options)
   }
   RequireInRange(ParameterId::StandardDeviation, options.stddev);
   RequireInRange(ParameterId::K, options.k);
-  if (options.seeds.empty() && options.seedMask.empty() && !options.shrink)
+  if (options.seeds.empty() && options.seedMask.empty() && !options.shrink && options.seedGrid == 0.0)
   {
-    throw UsageError("no seed: give --seed X,Y[,Z], --seed-mask IMAGE or --shrink");
+    throw UsageError("no seed: give --seed X,Y[,Z], --seed-mask IMAGE, --seed-grid SPACING or --shrink");
+  }
+  if (options.seedGrid != 0.0 && (!options.seeds.empty() || !options.seedMask.empty() || options.shrink))
+  {
+    throw UsageError("--seed-grid places the seeds itself: give it without --seed, --seed-mask or --shrink");
+  }
+  if (options.seedGrid != 0.0 && options.estimateStatistics)
+  {
+    throw UsageError("--seed-grid needs the intensity model given (--mean and --stddev, or --threshold)");
   }
   if (options.estimateStatistics && options.seeds.empty() && options.seedMask.empty())
   {

@@ -383,6 +383,7 @@ private:
     m_Evolution->SetEdgePotentialImage(m_Edge->GetPotential());
     m_Evolution->SetSeedPoints(m_Seeds);
     m_Evolution->SetSeedRadius(m_SeedRadius);
+    m_Evolution->SetSeedGridSpacing(m_Options.seedGrid);
     if (m_SeedMask)
     {
       m_Evolution->SetSeedMask(m_SeedMask);
@@ -545,6 +546,11 @@ private:
          << ", \"springs\": " << m_Options.springs.size() << ", \"models\": \"" << m_Options.models
          << "\", \"opposing_edge_force\": \"" << m_Options.opposingEdgeForce
          << "\", \"shrink\": " << (m_Options.shrink ? "true" : "false") << ", \"seeds\": " << m_Seeds.size() << " },\n";
+    if (m_Options.seedGrid > 0.0)
+    {
+      json << "  \"seed_grid\": { \"spacing\": " << JsonNumber(m_Options.seedGrid)
+           << ", \"seeds_kept\": " << m_Evolution->GetSeedsOfLastRun().size() << " },\n";
+    }
     // Each seed ball as seeded: the seed radius, or smaller where the ball did not fit its structure.
     json << "  \"fitted_seed_radii\": [";
     const auto & fitted = m_Evolution->GetFittedSeedRadii();
