@@ -25,6 +25,7 @@ set(TSurfaces_GTESTS
   itkTSurfacesSystemInformationGTest.cxx
   itkTSurfaceParametersGTest.cxx
   TSurfacesNumberTextGTest.cxx
+  TSurfacesSeedFilesGTest.cxx
   )
 
 # ITK-style test files (one executable; each file's base name is its function name).

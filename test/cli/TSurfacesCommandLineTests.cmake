@@ -69,6 +69,11 @@ tsurfaces_add_cli_test(NAME tsurfaces.UnwritableOutputFails EXIT 1 ERROR "tsurfa
 tsurfaces_add_cli_test(NAME tsurfaces.UnknownMeshFormatFails EXIT 1 ERROR "cannot write a contour mesh as '.xyz'"
   ABSENT ${_cli_dir}/out.xyz
   ARGS segment ${_cli_in}/Disk2D.mha -o ${_cli_dir}/out.xyz --seed 24,24 --threshold 100 --quiet)
+tsurfaces_add_cli_test(NAME tsurfaces.SeedsFromASlicerMarkupsFileInRas EXIT 0 PRESENT ${_cli_outputs}
+  ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seeds ${_cli_in}/DiskSeedRAS.mrk.json --mean 200 --stddev 10)
+tsurfaces_add_cli_test(NAME tsurfaces.UnreadableSeedsFileFails EXIT 1 ERROR "the seeds file .*NotAnImage.png, line 1" ABSENT ${_cli_outputs}
+  ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seeds ${_cli_in}/NotAnImage.png --mean 200 --stddev 10)
+
 # Models and constraints (docs/constraints.md).
 tsurfaces_add_cli_test(NAME tsurfaces.SeparateModelsWriteEveryOutput EXIT 0 PRESENT ${_cli_outputs}
   ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seed 20,24 --seed 28,24 --mean 200 --stddev 10 --models separate)

@@ -47,10 +47,12 @@ struct Options
   std::string                      report;
   std::string                      overlay;
   std::vector<std::vector<double>> seeds;
-  double                           seedRadius{ Parameters::Default(ParameterId::SeedRadius) };
-  double                           seedGrid{ Parameters::Default(ParameterId::SeedGridSpacing) };
-  std::string                      seedMask;
-  bool                             shrink{ false };
+  /** --seeds files (Slicer markups, fiducial CSV, plain text), read once the image's dimension is known. */
+  std::vector<std::string> seedFiles;
+  double                   seedRadius{ Parameters::Default(ParameterId::SeedRadius) };
+  double                   seedGrid{ Parameters::Default(ParameterId::SeedGridSpacing) };
+  std::string              seedMask;
+  bool                     shrink{ false };
   /** Constraints as given, X,Y[,Z] then R or K: the image's dimension decides how many numbers they need. */
   std::vector<std::vector<double>> forbiddenSpheres;
   std::string                      forbiddenMask;
@@ -119,6 +121,9 @@ UsageText()
   auto defaultOf = [](ParameterId id) { return Parameters::DefaultText(id); };
   return "usage: tsurfaces segment INPUT -o MESH [--label LABEL_IMAGE] [--report REPORT.json] [--overlay PICTURE.png]\n"
          "  seeds:      --seed X,Y[,Z] (physical, repeatable) [--seed-radius R] | --seed-mask IMAGE | --shrink\n"
+         "              --seeds FILE (repeatable: Slicer markups .mrk.json or .fcsv, RAS or LPS as they say; or "
+         "x,y[,z]\n"
+         "              a line, LPS)\n"
          "              | --seed-grid SPACING (automatic: small seeds every SPACING, kept where the intensity model\n"
          "              accepts them)\n"
          "  constraints (repeatable): --forbid-sphere X,Y[,Z],R | --forbid-mask IMAGE (zones no model enters)\n"
@@ -320,19 +325,20 @@ CheckOptionsAgree(const Options & options)
   }
   RequireInRange(ParameterId::StandardDeviation, options.stddev);
   RequireInRange(ParameterId::K, options.k);
-  if (options.seeds.empty() && options.seedMask.empty() && !options.shrink && options.seedGrid == 0.0)
+  const bool seedPoints = !options.seeds.empty() || !options.seedFiles.empty();
+  if (!seedPoints && options.seedMask.empty() && !options.shrink && options.seedGrid == 0.0)
   {
-    throw UsageError("no seed: give --seed X,Y[,Z], --seed-mask IMAGE, --seed-grid SPACING or --shrink");
+    throw UsageError("no seed: give --seed X,Y[,Z], --seeds FILE, --seed-mask IMAGE, --seed-grid SPACING or --shrink");
   }
-  if (options.seedGrid != 0.0 && (!options.seeds.empty() || !options.seedMask.empty() || options.shrink))
+  if (options.seedGrid != 0.0 && (seedPoints || !options.seedMask.empty() || options.shrink))
   {
-    throw UsageError("--seed-grid places the seeds itself: give it without --seed, --seed-mask or --shrink");
+    throw UsageError("--seed-grid places the seeds itself: give it without --seed, --seeds, --seed-mask or --shrink");
   }
   if (options.seedGrid != 0.0 && options.estimateStatistics)
   {
     throw UsageError("--seed-grid needs the intensity model given (--mean and --stddev, or --threshold)");
   }
-  if (options.estimateStatistics && options.seeds.empty() && options.seedMask.empty())
+  if (options.estimateStatistics && !seedPoints && options.seedMask.empty())
   {
     throw UsageError("--estimate-statistics needs seeds (--seed or --seed-mask) to estimate from");
   }
@@ -407,6 +413,8 @@ ParseCommandLine(int argc, char * argv[])
       options.overlay = value(flag);
     else if (flag == "--seed")
       options.seeds.push_back(ParsePoint(value(flag)));
+    else if (flag == "--seeds")
+      options.seedFiles.push_back(value(flag));
     else if (flag == "--seed-mask")
       options.seedMask = value(flag);
     else if (flag == "--shrink")

@@ -28,6 +28,7 @@
 #include "TSurfacesJson.h"
 #include "TSurfacesOutputs.h"
 #include "TSurfacesProcessSetup.h"
+#include "TSurfacesSeedFiles.h"
 
 #include "itkCommand.h"
 #include "itkImageFileReader.h"
@@ -204,10 +205,30 @@ private:
     }
   }
 
+  /** The seed points of the flags and of the --seeds files; a file's points lose their third coordinate for a 2D
+   * image (Slicer writes three). */
+  std::vector<std::vector<double>>
+  AllSeedPoints() const
+  {
+    std::vector<std::vector<double>> points = m_Options.seeds;
+    for (const auto & file : m_Options.seedFiles)
+    {
+      for (auto point : ReadSeedFile(file))
+      {
+        if (D == 2 && point.size() == 3)
+        {
+          point.pop_back();
+        }
+        points.push_back(point);
+      }
+    }
+    return points;
+  }
+
   void
   PrepareSeeds()
   {
-    for (const auto & coordinates : m_Options.seeds)
+    for (const auto & coordinates : AllSeedPoints())
     {
       if (coordinates.size() != D)
       {
