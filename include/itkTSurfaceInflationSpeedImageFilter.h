@@ -40,6 +40,13 @@ namespace itk
  * With `SmoothWidth` w > 0 the step becomes tanh(distance-to-threshold / w), a smooth variant; the default
  * 0 keeps the thesis's binary form. The output is a float image of the input's geometry.
  *
+ * With `AdaptiveStatisticsRadius` R > 0 (Statistics model only) mu and sigma become images, re-estimated around
+ * every pixel in a box of half-width R (physical units) from the pixels the model accepts and blended with the
+ * global values where few are accepted (TSurfacesLocalIntensityStatistics, which says how and why): a model then
+ * follows an object whose brightness drifts across the image (thesis 7.2.2, 7.3.5), while a neighbour of clearly
+ * different intensity stays rejected. GetLocalMean() and GetLocalStandardDeviation() hold the images after an
+ * update. The default 0 is the thesis's global model, unchanged.
+ *
  * \ingroup TSurfaces
  */
 template <typename TInputImage, typename TOutputImage = Image<float, TInputImage::ImageDimension>>
@@ -96,6 +103,25 @@ public:
    * default 0. */
   itkSetMacro(SmoothWidth, double);
   itkGetConstMacro(SmoothWidth, double);
+  /** R: half-width, physical units, of the box in which mu and sigma are re-estimated around each pixel (Statistics
+   * model); 0 keeps the global mu and sigma everywhere. Range [0, 1e9]; default 0. */
+  itkSetMacro(AdaptiveStatisticsRadius, double);
+  itkGetConstMacro(AdaptiveStatisticsRadius, double);
+
+  using FloatImageType = Image<float, ImageDimension>;
+  /** The local mu and sigma of the last update with AdaptiveStatisticsRadius > 0 (else null), and the rounds of
+   * re-estimation it took. */
+  const FloatImageType *
+  GetLocalMean() const
+  {
+    return m_LocalMean.GetPointer();
+  }
+  const FloatImageType *
+  GetLocalStandardDeviation() const
+  {
+    return m_LocalStandardDeviation.GetPointer();
+  }
+  itkGetConstMacro(AdaptiveStatisticsRounds, unsigned int);
 
   /** Sets Mean and StandardDeviation from the input pixels where `mask` is nonzero (the mask must have the
    * input's geometry). Switches to the Statistics model. Throws when the mask selects no pixel. */
@@ -123,12 +149,18 @@ private:
   /** The image the test reads: the input as floats, or its smoothed copy. */
   typename Image<float, ImageDimension>::ConstPointer
   PrepareTestedImage() const;
+  /** With AdaptiveStatisticsRadius > 0: the local mu and sigma of the tested image (else it clears them). */
+  void
+  EstimateLocalStatistics(const FloatImageType * tested);
   void
   ApplyIntensityTest(const Image<float, ImageDimension> * tested, TOutputImage * output) const;
 
   /** Signed distance, in intensity units, from the model's boundary: positive inside the object's range. */
   double
   SignedMargin(double intensity) const;
+  /** The same for the Statistics model with a given (local) mean and standard deviation. */
+  double
+  SignedMargin(double intensity, double mean, double standardDeviation) const;
 
   IntensityModel m_IntensityModel{ IntensityModel::Statistics };
   double         m_Mean{ TSurfaceParameters::Default(TSurfaceParameters::Id::Mean) };
@@ -137,6 +169,10 @@ private:
   double         m_Threshold{ TSurfaceParameters::Default(TSurfaceParameters::Id::Threshold) };
   double         m_SmoothWidth{ TSurfaceParameters::Default(TSurfaceParameters::Id::SmoothWidth) };
   double         m_SmoothingSigma{ TSurfaceParameters::Default(TSurfaceParameters::Id::SmoothingSigma) };
+  double m_AdaptiveStatisticsRadius{ TSurfaceParameters::Default(TSurfaceParameters::Id::AdaptiveStatisticsRadius) };
+  typename FloatImageType::Pointer m_LocalMean{};
+  typename FloatImageType::Pointer m_LocalStandardDeviation{};
+  unsigned int                     m_AdaptiveStatisticsRounds{ 0 };
 };
 
 } // end namespace itk

@@ -19,6 +19,7 @@
 #define itkTSurfaceInflationSpeedImageFilter_hxx
 
 #include "itkImageRegionConstIterator.h"
+#include "itkTSurfacesLocalIntensityStatistics.h"
 #include "itkTSurfacesSeparableGaussian.h"
 #include "itkTSurfacesWorkerTeam.h"
 
@@ -73,8 +74,9 @@ void
 TSurfaceInflationSpeedImageFilter<TInputImage, TOutputImage>::GenerateInputRequestedRegion()
 {
   Superclass::GenerateInputRequestedRegion();
-  // The smoothing reads the whole image; without it the test is pixel by pixel.
-  if (auto * input = const_cast<TInputImage *>(this->GetInput()); input != nullptr && m_SmoothingSigma > 0.0)
+  // The smoothing and the local statistics read the whole image; without them the test is pixel by pixel.
+  if (auto * input = const_cast<TInputImage *>(this->GetInput());
+      input != nullptr && (m_SmoothingSigma > 0.0 || m_AdaptiveStatisticsRadius > 0.0))
   {
     input->SetRequestedRegionToLargestPossibleRegion();
   }
@@ -86,6 +88,7 @@ TSurfaceInflationSpeedImageFilter<TInputImage, TOutputImage>::GenerateData()
 {
   this->AllocateOutputs();
   const auto tested = PrepareTestedImage();
+  EstimateLocalStatistics(tested);
   ApplyIntensityTest(tested, this->GetOutput());
   this->UpdateProgress(1.0f);
 }
@@ -104,6 +107,7 @@ TSurfaceInflationSpeedImageFilter<TInputImage, TOutputImage>::VerifyParameters()
     { Id::Threshold, m_Threshold },
     { Id::SmoothingSigma, m_SmoothingSigma },
     { Id::SmoothWidth, m_SmoothWidth },
+    { Id::AdaptiveStatisticsRadius, m_AdaptiveStatisticsRadius },
   };
   for (const auto & [id, value] : values)
   {
@@ -112,6 +116,28 @@ TSurfaceInflationSpeedImageFilter<TInputImage, TOutputImage>::VerifyParameters()
       itkExceptionMacro(<< TSurfaceParameters::OutOfRangeMessage(id, value));
     }
   }
+  if (!statistics && m_AdaptiveStatisticsRadius > 0.0)
+  {
+    itkExceptionMacro("AdaptiveStatisticsRadius re-estimates mu and sigma: it needs the Statistics intensity model");
+  }
+}
+
+template <typename TInputImage, typename TOutputImage>
+void
+TSurfaceInflationSpeedImageFilter<TInputImage, TOutputImage>::EstimateLocalStatistics(const FloatImageType * tested)
+{
+  m_LocalMean = nullptr;
+  m_LocalStandardDeviation = nullptr;
+  m_AdaptiveStatisticsRounds = 0;
+  if (m_AdaptiveStatisticsRadius <= 0.0)
+  {
+    return;
+  }
+  const auto local = TSurfacesLocalIntensityStatistics<ImageDimension>::Estimate(
+    tested, m_Mean, m_StandardDeviation, m_K, m_AdaptiveStatisticsRadius);
+  m_LocalMean = local.Mean;
+  m_LocalStandardDeviation = local.StandardDeviation;
+  m_AdaptiveStatisticsRounds = local.Rounds;
 }
 
 template <typename TInputImage, typename TOutputImage>
@@ -141,7 +167,10 @@ TSurfaceInflationSpeedImageFilter<TInputImage, TOutputImage>::ApplyIntensityTest
   const SizeValueType         lines = region.GetNumberOfPixels() / std::max<SizeValueType>(lineLength, 1);
   const float *               from = tested->GetBufferPointer();
   OutputPixelType *           to = output->GetBufferPointer();
-  auto                        testLine = [&](std::size_t line) {
+  // The local statistics share the tested image's buffer layout (null without them).
+  const float * localMean = m_LocalMean ? m_LocalMean->GetBufferPointer() : nullptr;
+  const float * localDeviation = m_LocalStandardDeviation ? m_LocalStandardDeviation->GetBufferPointer() : nullptr;
+  auto          testLine = [&](std::size_t line) {
     // The index of the line's first pixel, axis 0 at the region's start.
     typename OutputImageRegionType::IndexType index = region.GetIndex();
     const auto within = TSurfacesDetail::LineStart<ImageDimension>(line, region.GetSize());
@@ -149,11 +178,15 @@ TSurfaceInflationSpeedImageFilter<TInputImage, TOutputImage>::ApplyIntensityTest
     {
       index[axis] += static_cast<IndexValueType>(within[axis]);
     }
-    const float *     in = from + tested->ComputeOffset(index);
+    const auto        testedOffset = tested->ComputeOffset(index);
+    const float *     in = from + testedOffset;
     OutputPixelType * out = to + output->ComputeOffset(index);
     for (SizeValueType x = 0; x < lineLength; ++x)
     {
-      const double margin = SignedMargin(static_cast<double>(in[x]));
+      const double margin = localMean == nullptr ? SignedMargin(static_cast<double>(in[x]))
+                                                          : SignedMargin(static_cast<double>(in[x]),
+                                                                static_cast<double>(localMean[testedOffset + x]),
+                                                                static_cast<double>(localDeviation[testedOffset + x]));
       double       speed;
       if (m_SmoothWidth > 0.0)
       {
@@ -183,6 +216,15 @@ TSurfaceInflationSpeedImageFilter<TInputImage, TOutputImage>::SignedMargin(doubl
 }
 
 template <typename TInputImage, typename TOutputImage>
+double
+TSurfaceInflationSpeedImageFilter<TInputImage, TOutputImage>::SignedMargin(double intensity,
+                                                                           double mean,
+                                                                           double standardDeviation) const
+{
+  return m_K * standardDeviation - std::abs(intensity - mean);
+}
+
+template <typename TInputImage, typename TOutputImage>
 void
 TSurfaceInflationSpeedImageFilter<TInputImage, TOutputImage>::PrintSelf(std::ostream & os, Indent indent) const
 {
@@ -195,6 +237,10 @@ TSurfaceInflationSpeedImageFilter<TInputImage, TOutputImage>::PrintSelf(std::ost
   os << indent << "Threshold: " << m_Threshold << std::endl;
   os << indent << "SmoothWidth: " << m_SmoothWidth << std::endl;
   os << indent << "SmoothingSigma: " << m_SmoothingSigma << std::endl;
+  os << indent << "AdaptiveStatisticsRadius: " << m_AdaptiveStatisticsRadius << std::endl;
+  os << indent << "LocalMean: " << m_LocalMean.GetPointer() << std::endl;
+  os << indent << "LocalStandardDeviation: " << m_LocalStandardDeviation.GetPointer() << std::endl;
+  os << indent << "AdaptiveStatisticsRounds: " << m_AdaptiveStatisticsRounds << std::endl;
 }
 
 } // end namespace itk

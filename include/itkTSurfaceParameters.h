@@ -85,6 +85,7 @@ public:
     Threshold,
     SmoothingSigma,
     SmoothWidth,
+    AdaptiveStatisticsRadius,
     NumberOfParameters
   };
 
@@ -369,6 +370,10 @@ private:
     { Id::SmoothWidth, SpeedFilter, "SmoothWidth", "", "w", Real,
       0.0, 0.0, Closed, Infinity, Open, "the binary step", "",
       "width, intensity units, of the optional tanh transition of F" },
+    { Id::AdaptiveStatisticsRadius, SpeedFilter, "AdaptiveStatisticsRadius", "--adaptive-statistics", "R", Real,
+      0.0, 0.0, Closed, 1e9, Closed, "the global mu and sigma everywhere", "",
+      "half-width, physical units, of the box in which mu and sigma are re-estimated around each pixel from the "
+      "pixels the model accepts, for drifting brightness (thesis 7.2.2, 7.3.5)" },
   } };
   // clang-format on
 };

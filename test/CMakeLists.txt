@@ -23,6 +23,7 @@ set(TSurfaces_GTESTS
   itkTSurfacesWorkerTeamGTest.cxx
   itkTSurfacesSystemInformationGTest.cxx
   itkTSurfaceParametersGTest.cxx
+  itkTSurfaceAdaptiveStatisticsGTest.cxx
   TSurfacesNumberTextGTest.cxx
   )
 

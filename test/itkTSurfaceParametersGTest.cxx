@@ -105,7 +105,8 @@ SpeedFilterAccessors()
            TSURFACES_ACCESSOR(SpeedFilter, K, double),
            TSURFACES_ACCESSOR(SpeedFilter, Threshold, double),
            TSURFACES_ACCESSOR(SpeedFilter, SmoothingSigma, double),
-           TSURFACES_ACCESSOR(SpeedFilter, SmoothWidth, double) };
+           TSURFACES_ACCESSOR(SpeedFilter, SmoothWidth, double),
+           TSURFACES_ACCESSOR(SpeedFilter, AdaptiveStatisticsRadius, double) };
 }
 
 std::vector<Accessor<EdgeFilter>>

@@ -66,6 +66,8 @@ struct Options
   /** Absent: the tool's default of the table (the smallest spacing; 0.66 of it for the 3D intensity test). */
   std::optional<double> edgeSigma;
   std::optional<double> intensitySigma;
+  /** --adaptive-statistics R: mu and sigma re-estimated in boxes of half-width R (0: the global model). */
+  double adaptiveStatisticsRadius{ Parameters::Default(ParameterId::AdaptiveStatisticsRadius) };
   unsigned int          maxDeformations{ Parameters::DefaultWholeNumber(ParameterId::MaximumDeformations) };
   unsigned int          freeze{ Parameters::DefaultWholeNumber(ParameterId::FreezingTemperature) };
   unsigned int          levels{ Parameters::DefaultWholeNumber(ParameterId::NumberOfResolutionLevels) };
@@ -104,6 +106,7 @@ ForEachTableOption(TOptions & options, TVisit visit)
   visit(ParameterId::K, options.k);
   visit(ParameterId::Threshold, options.threshold);
   visit(ParameterId::SmoothingSigma, options.intensitySigma);
+  visit(ParameterId::AdaptiveStatisticsRadius, options.adaptiveStatisticsRadius);
 }
 
 inline std::string
@@ -113,6 +116,8 @@ UsageText()
   return "usage: tsurfaces segment INPUT -o MESH [--label LABEL_IMAGE] [--report REPORT.json] [--overlay PICTURE.png]\n"
          "  seeds:      --seed X,Y[,Z] (physical, repeatable) [--seed-radius R] | --seed-mask IMAGE | --shrink\n"
          "  intensity:  --mean M --stddev S [--k K] | --estimate-statistics [--k K] | --threshold T\n"
+         "              --adaptive-statistics R (mu and sigma re-estimated in boxes of half-width R, physical, for "
+         "drifting brightness; 0 = off)\n"
          "  grid:       --cell-size H (physical; default: the smallest spacing) --levels L (" +
          defaultOf(ParameterId::NumberOfResolutionLevels) + ": coarse-to-fine grids)\n" +
          "  forces:     --edge-weight P (" + defaultOf(ParameterId::EdgeWeight) + ") --inflation Q (" +
@@ -289,6 +294,11 @@ CheckOptionsAgree(const Options & options)
   }
   RequireInRange(ParameterId::StandardDeviation, options.stddev);
   RequireInRange(ParameterId::K, options.k);
+  if (options.threshold && options.adaptiveStatisticsRadius > 0.0)
+  {
+    throw UsageError("--adaptive-statistics re-estimates mean and standard deviation: it needs --mean/--stddev or "
+                     "--estimate-statistics, not --threshold");
+  }
   if (options.seeds.empty() && options.seedMask.empty() && !options.shrink)
   {
     throw UsageError("no seed: give --seed X,Y[,Z], --seed-mask IMAGE or --shrink");

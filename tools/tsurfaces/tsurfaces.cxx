@@ -300,6 +300,7 @@ private:
       m_Speed->SetMean(*m_Options.mean);
       m_Speed->SetStandardDeviation(*m_Options.stddev);
     }
+    m_Speed->SetAdaptiveStatisticsRadius(m_Options.adaptiveStatisticsRadius);
     m_Evolution = EvolutionFilterType::New();
     m_Evolution->SetInput(m_Speed->GetOutput());
     m_Evolution->SetEdgeForceImage(m_Edge->GetOutput());
@@ -438,7 +439,9 @@ private:
     {
       json << "\"type\": \"statistics\", \"mean\": " << JsonNumber(m_Speed->GetMean())
            << ", \"stddev\": " << JsonNumber(m_Speed->GetStandardDeviation()) << ", \"k\": " << JsonNumber(m_Options.k)
-           << ", \"estimated\": " << (m_Options.estimateStatistics ? "true" : "false");
+           << ", \"estimated\": " << (m_Options.estimateStatistics ? "true" : "false")
+           << ", \"adaptive_statistics_radius\": " << JsonNumber(m_Options.adaptiveStatisticsRadius)
+           << ", \"adaptive_statistics_rounds\": " << m_Speed->GetAdaptiveStatisticsRounds();
     }
     json << " },\n";
     json << "  \"parameters\": { \"edge_weight\": " << JsonNumber(m_Options.edgeWeight)
