@@ -23,6 +23,9 @@
 #include "itkTopologyAdaptiveModel.h"
 
 #include <algorithm>
+#include <cmath>
+#include <deque>
+#include <unordered_set>
 #include <vector>
 
 namespace itk
@@ -31,9 +34,15 @@ namespace itk
 /** \class TSurfaceModelSeeding
  * \brief Starts a TopologyAdaptiveModel from a label image or from a closed mesh.
  *
- * Thesis section 5.1.4 (conversion from a classical snake / deformable surface back to a T-snake / T-surface
- * needs only an inside test) and 5.1.5 (several seeds). Points with radii and implicit functions are seeded
- * by the model itself (SeedFromSpheres, SeedFromImplicitFunction).
+ * Thesis section 5.1.4 (conversion from a classical snake / deformable surface back to a T-snake / T-surface)
+ * and 5.1.5 (several seeds). Points with radii and implicit functions are seeded by the model itself
+ * (SeedFromSpheres, SeedFromImplicitFunction).
+ *
+ * Two ways back from a closed mesh. FromMesh decides inside by even-odd crossing counts, which is right for a
+ * mesh that does not cross itself. The thesis asks for a point inside the snake because a classical snake may
+ * cross itself, and even-odd then takes the overlap of two lobes for outside: FromMeshAndInsidePoints burns the
+ * grid vertices reachable from the given inside points along grid edges that the mesh does not cross (a flood
+ * fill), which is the region the user points at whatever the mesh does elsewhere.
  *
  * \ingroup TSurfaces
  */
@@ -141,8 +150,292 @@ public:
     });
   }
 
+  /** Burns, for model `identifier`, the grid vertices reachable from any of `insidePoints` (physical) along grid
+   * edges the closed mesh does not meet (thesis 5.1.4: "converting a closed snake back to a T-snake requires the
+   * specification of a point inside the snake"). Nodes start at the crossed edges' midpoints, as with FromMesh, and
+   * the model resumes from there. Throws when an inside point lies outside the grid, when the mesh meets every
+   * grid edge from the point to the corners of its cell (the point is too close to the mesh for the grid), and when
+   * the fill reaches the grid's border (the point is outside the mesh, or the mesh is not closed). */
+  static void
+  FromMeshAndInsidePoints(ModelType &                    model,
+                          const MeshType *               mesh,
+                          const std::vector<PointType> & insidePoints,
+                          ModelIdentifier                identifier = 1)
+  {
+    if (mesh == nullptr || mesh->GetNumberOfCells() == 0)
+    {
+      itkGenericExceptionMacro("TSurfaceModelSeeding: the seed mesh is empty");
+    }
+    if (insidePoints.empty())
+    {
+      itkGenericExceptionMacro("TSurfaceModelSeeding: give at least one point inside the mesh");
+    }
+    const auto &                            grid = model.GetGrid();
+    const std::vector<Corners>              cells = CellsInGridSpace(grid, mesh);
+    const std::unordered_set<std::uint64_t> blocked = BlockedEdges(grid, cells);
+    std::vector<std::uint8_t>               reached(grid.GetTotalNumberOfVertices(), 0);
+    for (const PointType & point : insidePoints)
+    {
+      Fill(grid, blocked, StartVertex(grid, cells, point), reached);
+    }
+    model.SeedFromVertexLabels([&grid, &reached, identifier](const PointType & point) -> ModelIdentifier {
+      const auto                        g = grid.PhysicalToGrid(point);
+      typename ModelType::GridIndexType index{};
+      for (unsigned int axis = 0; axis < VDimension; ++axis)
+      {
+        index[axis] = static_cast<std::int64_t>(std::llround(g[axis]));
+      }
+      return grid.IsInside(index) && reached[grid.VertexKeyOf(index)] ? identifier : ModelIdentifier{ 0 };
+    });
+  }
+
 private:
   using Predicates = SimplicialGridPredicates<VDimension - 1>;
+  using GridType = typename ModelType::GridType;
+  using GridPoint = typename ModelType::GridPointType;
+  using GridIndex = typename ModelType::GridIndexType;
+  /** A mesh cell's corners in grid coordinates (2D: a segment; 3D: a triangle). */
+  using Corners = std::array<GridPoint, VDimension>;
+
+  static std::vector<Corners>
+  CellsInGridSpace(const GridType & grid, const MeshType * mesh)
+  {
+    std::vector<GridPoint> points(mesh->GetNumberOfPoints());
+    for (auto it = mesh->GetPoints()->Begin(); it != mesh->GetPoints()->End(); ++it)
+    {
+      if (it.Index() >= points.size())
+      {
+        itkGenericExceptionMacro("TSurfaceModelSeeding: the mesh's point identifiers must run from 0 to its size - 1");
+      }
+      points[it.Index()] = grid.PhysicalToGrid(it.Value());
+    }
+    std::vector<Corners> cells;
+    for (auto it = mesh->GetCells()->Begin(); it != mesh->GetCells()->End(); ++it)
+    {
+      const auto * cell = it.Value();
+      if (cell == nullptr || cell->GetNumberOfPoints() != VDimension)
+      {
+        itkGenericExceptionMacro("TSurfaceModelSeeding: seed mesh cells must have " << VDimension << " points");
+      }
+      Corners corners{};
+      for (unsigned int k = 0; k < VDimension; ++k)
+      {
+        const auto id = static_cast<std::size_t>(cell->GetPointIds()[k]);
+        if (id >= points.size())
+        {
+          itkGenericExceptionMacro("TSurfaceModelSeeding: a cell names point " << id << ", beyond the mesh's points");
+        }
+        corners[k] = points[id];
+      }
+      cells.push_back(corners);
+    }
+    return cells;
+  }
+
+  /** The keys of the grid edges that a mesh cell meets (touching counts: a node on a grid edge blocks it). */
+  static std::unordered_set<std::uint64_t>
+  BlockedEdges(const GridType & grid, const std::vector<Corners> & cells)
+  {
+    std::unordered_set<std::uint64_t> blocked;
+    const auto &                      counts = grid.GetNumberOfVertices();
+    for (const Corners & corners : cells)
+    {
+      GridIndex lower{}, upper{};
+      for (unsigned int axis = 0; axis < VDimension; ++axis)
+      {
+        double smallest = corners[0][axis], largest = corners[0][axis];
+        for (unsigned int k = 1; k < VDimension; ++k)
+        {
+          smallest = std::min(smallest, corners[k][axis]);
+          largest = std::max(largest, corners[k][axis]);
+        }
+        // An edge from v reaches v + 1 along each axis: start one vertex below the box.
+        lower[axis] = std::max<std::int64_t>(0, static_cast<std::int64_t>(std::floor(smallest)) - 1);
+        upper[axis] = std::min<std::int64_t>(static_cast<std::int64_t>(counts[axis]) - 1,
+                                             static_cast<std::int64_t>(std::ceil(largest)));
+      }
+      ForEachVertexInBox(lower, upper, [&](const GridIndex & vertex) {
+        for (unsigned int mask = 1; mask <= GridType::EdgeDirectionsPerVertex; ++mask)
+        {
+          const GridIndex offset = GridType::EdgeOffset(mask);
+          GridIndex       other{};
+          GridPoint       from{}, to{};
+          for (unsigned int axis = 0; axis < VDimension; ++axis)
+          {
+            other[axis] = vertex[axis] + offset[axis];
+            from[axis] = static_cast<double>(vertex[axis]);
+            to[axis] = static_cast<double>(other[axis]);
+          }
+          if (grid.IsInside(other) && SegmentMeetsCell(from, to, corners))
+          {
+            blocked.insert(grid.EdgeKeyOf(vertex, other));
+          }
+        }
+      });
+    }
+    return blocked;
+  }
+
+  template <typename TVisit>
+  static void
+  ForEachVertexInBox(const GridIndex & lower, const GridIndex & upper, TVisit && visit)
+  {
+    GridIndex vertex = lower;
+    while (true)
+    {
+      visit(vertex);
+      unsigned int axis = 0;
+      for (; axis < VDimension; ++axis)
+      {
+        if (++vertex[axis] <= upper[axis])
+        {
+          break;
+        }
+        vertex[axis] = lower[axis];
+      }
+      if (axis == VDimension)
+      {
+        return;
+      }
+    }
+  }
+
+  /** Twice the signed area of (a, b, c) in the plane. */
+  static double
+  Orientation2(const GridPoint & a, const GridPoint & b, const GridPoint & c)
+  {
+    return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+  }
+
+  /** Six times the signed volume of (a, b, c, d). */
+  static double
+  Orientation3(const GridPoint & a, const GridPoint & b, const GridPoint & c, const GridPoint & d)
+  {
+    const double u0 = b[0] - a[0], u1 = b[1] - a[1], u2 = b[2] - a[2];
+    const double v0 = c[0] - a[0], v1 = c[1] - a[1], v2 = c[2] - a[2];
+    const double w0 = d[0] - a[0], w1 = d[1] - a[1], w2 = d[2] - a[2];
+    return u0 * (v1 * w2 - v2 * w1) - u1 * (v0 * w2 - v2 * w0) + u2 * (v0 * w1 - v1 * w0);
+  }
+
+  /** Whether the closed segment [p, q] meets the closed cell (2D: segment; 3D: triangle). Floating point: a cell
+   * that only grazes an edge within rounding may count either way, and a 3D cell in the edge's plane counts as
+   * meeting it (such an edge is never needed to reach the inside). */
+  static bool
+  SegmentMeetsCell(const GridPoint & p, const GridPoint & q, const Corners & cell)
+  {
+    if constexpr (VDimension == 2)
+    {
+      const double pa = Orientation2(p, q, cell[0]), pb = Orientation2(p, q, cell[1]);
+      const double ap = Orientation2(cell[0], cell[1], p), aq = Orientation2(cell[0], cell[1], q);
+      if (pa == 0.0 && pb == 0.0)
+      {
+        // Collinear: they meet when their extents overlap along both axes.
+        for (unsigned int axis = 0; axis < 2; ++axis)
+        {
+          if (std::max(p[axis], q[axis]) < std::min(cell[0][axis], cell[1][axis]) ||
+              std::max(cell[0][axis], cell[1][axis]) < std::min(p[axis], q[axis]))
+          {
+            return false;
+          }
+        }
+        return true;
+      }
+      return pa * pb <= 0.0 && ap * aq <= 0.0;
+    }
+    else
+    {
+      const double sp = Orientation3(cell[0], cell[1], cell[2], p), sq = Orientation3(cell[0], cell[1], cell[2], q);
+      if (sp * sq > 0.0)
+      {
+        return false;
+      }
+      if (sp == 0.0 && sq == 0.0)
+      {
+        return true;
+      }
+      const double e0 = Orientation3(p, q, cell[0], cell[1]), e1 = Orientation3(p, q, cell[1], cell[2]),
+                   e2 = Orientation3(p, q, cell[2], cell[0]);
+      return (e0 >= 0.0 && e1 >= 0.0 && e2 >= 0.0) || (e0 <= 0.0 && e1 <= 0.0 && e2 <= 0.0);
+    }
+  }
+
+  /** A corner of the grid cube holding `point` that the point sees without crossing the mesh. */
+  static GridIndex
+  StartVertex(const GridType & grid, const std::vector<Corners> & cells, const PointType & point)
+  {
+    const GridPoint g = grid.PhysicalToGrid(point);
+    GridIndex       base{};
+    for (unsigned int axis = 0; axis < VDimension; ++axis)
+    {
+      if (!(g[axis] >= 0.0 && g[axis] <= static_cast<double>(grid.GetNumberOfVertices()[axis] - 1)))
+      {
+        itkGenericExceptionMacro("TSurfaceModelSeeding: the inside point " << point << " lies outside the grid");
+      }
+      base[axis] = std::min<std::int64_t>(static_cast<std::int64_t>(std::floor(g[axis])),
+                                          static_cast<std::int64_t>(grid.GetNumberOfVertices()[axis]) - 2);
+    }
+    for (unsigned int corner = 0; corner < (1u << VDimension); ++corner)
+    {
+      GridIndex vertex{};
+      GridPoint at{};
+      for (unsigned int axis = 0; axis < VDimension; ++axis)
+      {
+        vertex[axis] = base[axis] + ((corner >> axis) & 1u);
+        at[axis] = static_cast<double>(vertex[axis]);
+      }
+      const bool seen =
+        std::none_of(cells.begin(), cells.end(), [&](const Corners & cell) { return SegmentMeetsCell(g, at, cell); });
+      if (seen)
+      {
+        return vertex;
+      }
+    }
+    itkGenericExceptionMacro("TSurfaceModelSeeding: the inside point " << point
+                                                                       << " is too close to the mesh for the grid: "
+                                                                          "move it inwards or use a finer grid");
+  }
+
+  /** Marks the vertices reachable from `start` along unblocked grid edges; throws at the grid's border. */
+  static void
+  Fill(const GridType &                          grid,
+       const std::unordered_set<std::uint64_t> & blocked,
+       const GridIndex &                         start,
+       std::vector<std::uint8_t> &               reached)
+  {
+    std::deque<GridIndex> queue;
+    auto                  visit = [&](const GridIndex & vertex) {
+      auto & mark = reached[grid.VertexKeyOf(vertex)];
+      if (mark == 0)
+      {
+        if (grid.IsOnBorder(vertex))
+        {
+          itkGenericExceptionMacro("TSurfaceModelSeeding: from an inside point the grid's border is reached without "
+                                                    "crossing the mesh: the point is outside the mesh, or the mesh is not closed");
+        }
+        mark = 1;
+        queue.push_back(vertex);
+      }
+    };
+    visit(start);
+    const auto offsets = GridType::NeighbourOffsets();
+    while (!queue.empty())
+    {
+      const GridIndex vertex = queue.front();
+      queue.pop_front();
+      for (const auto & offset : offsets)
+      {
+        GridIndex neighbour{};
+        for (unsigned int axis = 0; axis < VDimension; ++axis)
+        {
+          neighbour[axis] = vertex[axis] + offset[axis];
+        }
+        if (grid.IsInside(neighbour) && blocked.count(grid.EdgeKeyOf(vertex, neighbour)) == 0)
+        {
+          visit(neighbour);
+        }
+      }
+    }
+  }
 
   /** Adds where the row lines (integer coordinates on axes 1..D-1) pass through the cell projected along
    * axis 0; ties are broken by symbolic perturbation so that shared edges count once. */

@@ -86,6 +86,13 @@ public:
     SmoothingSigma,
     SmoothWidth,
     AdaptiveStatisticsRadius,
+    ClassicalTension,
+    ClassicalRigidity,
+    ClassicalEdgeWeight,
+    ClassicalInflationWeight,
+    ClassicalDamping,
+    ClassicalTimeStep,
+    ClassicalNumberOfTimeSteps,
     NumberOfParameters
   };
 
@@ -284,6 +291,7 @@ private:
   static constexpr const char * MeshFilter = "TSurfaceImageToMeshFilter";
   static constexpr const char * EdgeFilter = "TSurfaceEdgePotentialImageFilter";
   static constexpr const char * SpeedFilter = "TSurfaceInflationSpeedImageFilter";
+  static constexpr const char * ClassicalFilter = "TSurfaceClassicalModelMeshFilter";
   static constexpr Kind         Real = Kind::Real;
   static constexpr Kind         Whole = Kind::WholeNumber;
   static constexpr Kind         Switch = Kind::Switch;
@@ -374,6 +382,27 @@ private:
       0.0, 0.0, Closed, 1e9, Closed, "the global mu and sigma everywhere", "",
       "half-width, physical units, of the box in which mu and sigma are re-estimated around each pixel from the "
       "pixels the model accepts, for drifting brightness (thesis 7.2.2, 7.3.5)" },
+    { Id::ClassicalTension, ClassicalFilter, "Tension", "", "a", Real,
+      2.0, 0.0, Closed, 10.0, Closed, "", "",
+      "classical model: spring constant of the tension towards the component's mean element length (thesis 5.1.4)" },
+    { Id::ClassicalRigidity, ClassicalFilter, "Rigidity", "", "b", Real,
+      0.4, 0.0, Closed, 10.0, Closed, "", "",
+      "classical model: weight of the pull towards the neighbours' centroid, per mean element length" },
+    { Id::ClassicalEdgeWeight, ClassicalFilter, "EdgeWeight", "", "p", Real,
+      3.0, 0.0, Closed, 10.0, Closed, "", "",
+      "classical model: weight of the edge force -p grad P" },
+    { Id::ClassicalInflationWeight, ClassicalFilter, "InflationWeight", "", "q", Real,
+      1.0, 0.0, Closed, 10.0, Closed, "", "",
+      "classical model: weight of the inflation q F n" },
+    { Id::ClassicalDamping, ClassicalFilter, "Damping", "", "γ", Real,
+      1.0, 0.0, Open, 100.0, Closed, "", "",
+      "classical model: damping, a node's velocity is the sum of its forces divided by gamma" },
+    { Id::ClassicalTimeStep, ClassicalFilter, "TimeStep", "", "Δt", Real,
+      0.0, 0.0, Closed, 1e6, Closed, "half the explicit Euler stability bound of the internal forces", "",
+      "classical model: time step of the explicit Euler integration" },
+    { Id::ClassicalNumberOfTimeSteps, ClassicalFilter, "NumberOfTimeSteps", "", "N", Whole,
+      200.0, 0.0, Closed, 1e7, Closed, "", "",
+      "classical model: explicit Euler steps of one update (thesis 5.1.4, 6.2.2)" },
   } };
   // clang-format on
 };

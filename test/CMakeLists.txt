@@ -24,6 +24,7 @@ set(TSurfaces_GTESTS
   itkTSurfacesSystemInformationGTest.cxx
   itkTSurfaceParametersGTest.cxx
   itkTSurfaceAdaptiveStatisticsGTest.cxx
+  itkTSurfaceClassicalModelGTest.cxx
   TSurfacesNumberTextGTest.cxx
   )
 
