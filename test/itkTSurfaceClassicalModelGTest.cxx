@@ -34,6 +34,7 @@
 #include "gtest/gtest.h"
 
 #include <cmath>
+#include <fstream>
 #include <map>
 
 namespace
@@ -172,6 +173,31 @@ DeepInside(const MaskImage<D> * mask, int radius)
     deep->SetPixel(pixel.GetIndex(), all ? 1 : 0);
   }
   return deep;
+}
+
+/** Writes the loops' points, one "x,y,loop" line each in loop order, for docs/images/make_pictures.py. */
+void
+WriteLoops(const MeshType<2> * mesh, const std::string & path)
+{
+  std::ofstream                      file(path);
+  std::map<std::size_t, std::size_t> next;
+  for (auto it = mesh->GetCells()->Begin(); it != mesh->GetCells()->End(); ++it)
+  {
+    next[it.Value()->GetPointIds()[0]] = it.Value()->GetPointIds()[1];
+  }
+  std::size_t loop = 0;
+  while (!next.empty())
+  {
+    std::size_t point = next.begin()->first;
+    while (next.count(point) != 0)
+    {
+      file << mesh->GetPoint(point)[0] << ',' << mesh->GetPoint(point)[1] << ',' << loop << '\n';
+      const std::size_t following = next[point];
+      next.erase(point);
+      point = following;
+    }
+    ++loop;
+  }
 }
 
 template <unsigned int D>
@@ -362,6 +388,8 @@ TEST(TSurfaceClassicalModel, NodesSpreadEvenlyWhileTheShapeStays2D)
     std::cout << "[ figure ] 2D " << name << ": edge length variation " << before << " -> " << after << " ("
               << before / after << "x), Dice " << diceBefore << " -> " << diceAfter << ", area "
               << measuresBefore.measure << " -> " << measuresAfter.measure << std::endl;
+    WriteLoops(segmentation.mesh, std::string(TSurfaces_TEST_OUTPUT_DIR) + "/classical_" + name + "_before.csv");
+    WriteLoops(classical, std::string(TSurfaces_TEST_OUTPUT_DIR) + "/classical_" + name + "_after.csv");
     EXPECT_LT(after, before / 1.8) << name;
     EXPECT_GT(diceAfter, 0.96) << name;
     EXPECT_GT(diceAfter, diceBefore - 0.02) << name;
