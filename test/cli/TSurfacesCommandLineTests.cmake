@@ -70,6 +70,14 @@ tsurfaces_add_cli_test(NAME tsurfaces.UnknownMeshFormatFails EXIT 1 ERROR "canno
   ABSENT ${_cli_dir}/out.xyz
   ARGS segment ${_cli_in}/Disk2D.mha -o ${_cli_dir}/out.xyz --seed 24,24 --threshold 100 --quiet)
 
+# Adaptive intensity statistics (docs/adaptive-statistics.md): they run, and they need the statistics model.
+tsurfaces_add_cli_test(NAME tsurfaces.AdaptiveStatisticsSegment EXIT 0 PRESENT ${_cli_dir}/adaptive.vtk
+  ARGS segment ${_cli_in}/Disk2D.mha -o ${_cli_dir}/adaptive.vtk --seed 24,24 --mean 200 --stddev 10
+  --adaptive-statistics 6 --quiet)
+tsurfaces_add_cli_test(NAME tsurfaces.AdaptiveStatisticsWithAThresholdIsAUsageError EXIT 2
+  ERROR "--adaptive-statistics re-estimates mean and standard deviation"
+  ARGS segment ${_cli_in}/Disk2D.mha -o ${_cli_dir}/out.vtk --seed 24,24 --threshold 100 --adaptive-statistics 6)
+
 # Regression tests on ITK's example data: the label images against stored baselines. The tolerance allows a
 # few boundary pixels to differ; label values differ by 1, so the intensity tolerance must be 0 (a different compiler or CPU may round a node differently).
 find_program(TSurfaces_ITK_TEST_DRIVER itkTestDriver)
