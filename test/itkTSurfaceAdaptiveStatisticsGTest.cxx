@@ -33,11 +33,13 @@
 
 namespace
 {
-using FloatImage = itk::Image<float, 2>;
-using MaskImage = itk::Image<unsigned char, 2>;
+template <unsigned int D>
+using FloatImageOf = itk::Image<float, D>;
+template <unsigned int D>
+using MaskImageOf = itk::Image<unsigned char, D>;
+using FloatImage = FloatImageOf<2>;
+using MaskImage = MaskImageOf<2>;
 using SpeedFilter = itk::TSurfaceInflationSpeedImageFilter<FloatImage>;
-using EdgeFilter = itk::TSurfaceEdgePotentialImageFilter<FloatImage>;
-using MeshFilter = itk::TSurfaceImageToMeshFilter<FloatImage>;
 
 /** How the phantom's brightness changes from left (x = 0) to right (x = 1, as a fraction of the width). */
 struct Brightness
@@ -45,12 +47,14 @@ struct Brightness
   double insideLeft, insideRight, outsideLeft, outsideRight;
 };
 
-struct Phantom
+template <unsigned int D>
+struct PhantomOf
 {
-  FloatImage::Pointer image;
-  MaskImage::Pointer  truth;
-  MaskImage::Pointer  seed;
+  typename FloatImageOf<D>::Pointer image;
+  typename MaskImageOf<D>::Pointer  truth;
+  typename MaskImageOf<D>::Pointer  seed;
 };
+using Phantom = PhantomOf<2>;
 
 /** An ellipse across most of a 128 x 96 image (spacing 0.8 x 1, so that physical units matter), its brightness
  * `ramp` from left to right, white noise of deviation 8; optionally a disc touching its lower edge, 50 below the
@@ -97,11 +101,12 @@ MakePhantom(const Brightness & ramp, double neighbour)
   return phantom;
 }
 
+template <unsigned int D>
 double
-Dice(const MaskImage * a, const MaskImage * b)
+Dice(const MaskImageOf<D> * a, const MaskImageOf<D> * b)
 {
-  std::size_t                              both = 0, sizeA = 0, sizeB = 0;
-  itk::ImageRegionConstIterator<MaskImage> ia(a, a->GetBufferedRegion()), ib(b, b->GetBufferedRegion());
+  std::size_t                                   both = 0, sizeA = 0, sizeB = 0;
+  itk::ImageRegionConstIterator<MaskImageOf<D>> ia(a, a->GetBufferedRegion()), ib(b, b->GetBufferedRegion());
   for (; !ia.IsAtEnd(); ++ia, ++ib)
   {
     const bool inA = ia.Get() != 0, inB = ib.Get() != 0;
@@ -114,19 +119,20 @@ Dice(const MaskImage * a, const MaskImage * b)
 
 /** The whole pipeline, mu and sigma estimated from the seed region as the tool's --estimate-statistics does,
  * k = 2.5, intensity smoothing 1; `radius` is AdaptiveStatisticsRadius. Returns the Dice of the label image. */
+template <unsigned int D>
 double
-SegmentedDice(const Phantom & phantom, double radius, unsigned int * rounds = nullptr)
+SegmentedDice(const PhantomOf<D> & phantom, double radius, unsigned int * rounds = nullptr)
 {
-  auto speed = SpeedFilter::New();
+  auto speed = itk::TSurfaceInflationSpeedImageFilter<FloatImageOf<D>>::New();
   speed->SetInput(phantom.image);
   speed->EstimateStatistics(phantom.image, phantom.seed);
   speed->SetK(2.5);
   speed->SetSmoothingSigma(1.0);
   speed->SetAdaptiveStatisticsRadius(radius);
-  auto edge = EdgeFilter::New();
+  auto edge = itk::TSurfaceEdgePotentialImageFilter<FloatImageOf<D>>::New();
   edge->SetInput(phantom.image);
   edge->SetSigma(1.0);
-  auto evolution = MeshFilter::New();
+  auto evolution = itk::TSurfaceImageToMeshFilter<FloatImageOf<D>>::New();
   evolution->SetInput(speed->GetOutput());
   evolution->SetEdgeForceImage(edge->GetOutput());
   evolution->SetEdgePotentialImage(edge->GetPotential());
@@ -136,7 +142,69 @@ SegmentedDice(const Phantom & phantom, double radius, unsigned int * rounds = nu
   {
     *rounds = speed->GetAdaptiveStatisticsRounds();
   }
-  return Dice(evolution->GetLabelImage(), phantom.truth);
+  return Dice<D>(evolution->GetLabelImage(), phantom.truth);
+}
+
+/** 3D: an ellipsoid (semi-axes 26, 12, 10 physical) across a 64 x 32 x 20 image of spacing 1 x 1 x 1.5 in a rotated
+ * frame (direction: 0.3 rad about the third axis), inside 200 -> 120 and outside 50 -> 0 along the ellipsoid's long
+ * axis, noise 8; the seed is a ball of radius 4 near its bright end. */
+PhantomOf<3>
+MakeRampEllipsoid()
+{
+  using Image3 = FloatImageOf<3>;
+  Image3::SizeType    size{ { 64, 32, 20 } };
+  Image3::SpacingType spacing;
+  spacing[0] = 1.0;
+  spacing[1] = 1.0;
+  spacing[2] = 1.5;
+  Image3::DirectionType direction;
+  direction.SetIdentity();
+  direction[0][0] = std::cos(0.3);
+  direction[0][1] = -std::sin(0.3);
+  direction[1][0] = std::sin(0.3);
+  direction[1][1] = std::cos(0.3);
+  PhantomOf<3> phantom{ Image3::New(), MaskImageOf<3>::New(), MaskImageOf<3>::New() };
+  for (itk::ImageBase<3> * image : std::initializer_list<itk::ImageBase<3> *>{
+         phantom.image.GetPointer(), phantom.truth.GetPointer(), phantom.seed.GetPointer() })
+  {
+    image->SetRegions(size);
+    image->SetSpacing(spacing);
+    image->SetDirection(direction);
+  }
+  phantom.image->Allocate();
+  phantom.truth->Allocate();
+  phantom.seed->Allocate();
+  // The ellipsoid's centre, at the image's centre, and its long axis, the image's first axis (rotated).
+  Image3::PointType centre;
+  phantom.image->TransformContinuousIndexToPhysicalPoint(
+    itk::ContinuousIndex<double, 3>(std::array<double, 3>{ { 31.5, 15.5, 9.5 } }.data()), centre);
+  std::mt19937                              generator(13);
+  std::normal_distribution<>                noise(0.0, 8.0);
+  itk::ImageRegionIteratorWithIndex<Image3> pixel(phantom.image, phantom.image->GetBufferedRegion());
+  for (; !pixel.IsAtEnd(); ++pixel)
+  {
+    Image3::PointType point;
+    phantom.image->TransformIndexToPhysicalPoint(pixel.GetIndex(), point);
+    // Coordinates along the image's own axes, relative to the centre.
+    double local[3];
+    for (unsigned int axis = 0; axis < 3; ++axis)
+    {
+      local[axis] = 0.0;
+      for (unsigned int k = 0; k < 3; ++k)
+      {
+        local[axis] += direction[k][axis] * (point[k] - centre[k]);
+      }
+    }
+    const double e = std::pow(local[0] / 26.0, 2) + std::pow(local[1] / 12.0, 2) + std::pow(local[2] / 10.0, 2);
+    const bool   inside = e <= 1.0;
+    const double fraction = (local[0] + 32.0) / 64.0;
+    const double value = inside ? 200.0 - 80.0 * fraction : 50.0 - 50.0 * fraction;
+    pixel.Set(static_cast<float>(value + noise(generator)));
+    phantom.truth->SetPixel(pixel.GetIndex(), inside ? 1 : 0);
+    const double s = std::pow(local[0] + 18.0, 2) + local[1] * local[1] + local[2] * local[2];
+    phantom.seed->SetPixel(pixel.GetIndex(), s <= 16.0 ? 1 : 0);
+  }
+  return phantom;
 }
 } // namespace
 
@@ -146,8 +214,8 @@ TEST(TSurfaceAdaptiveStatistics, ADriftingObjectIsFollowedThatTheGlobalModelLose
   // global model (k sigma about 20) rejects the object beyond about a third of its length.
   const Phantom phantom = MakePhantom({ 200.0, 120.0, 50.0, 0.0 }, 0.0);
   unsigned int  rounds = 0;
-  const double  global = SegmentedDice(phantom, 0.0);
-  const double  adaptive = SegmentedDice(phantom, 8.0, &rounds);
+  const double  global = SegmentedDice<2>(phantom, 0.0);
+  const double  adaptive = SegmentedDice<2>(phantom, 8.0, &rounds);
   std::cout << "[ figure ] ramp 200->120 / 50->0: Dice global " << global << ", adaptive (R = 8) " << adaptive
             << " after " << rounds << " rounds" << std::endl;
   EXPECT_LT(global, 0.8);
@@ -159,8 +227,8 @@ TEST(TSurfaceAdaptiveStatistics, AMultiplicativeDriftIsFollowedToo)
 {
   // Brightness times 1 -> 0.55 (inside 200 -> 110, outside 40 -> 22): the contrast shrinks with it.
   const Phantom phantom = MakePhantom({ 200.0, 110.0, 40.0, 22.0 }, 0.0);
-  const double  global = SegmentedDice(phantom, 0.0);
-  const double  adaptive = SegmentedDice(phantom, 8.0);
+  const double  global = SegmentedDice<2>(phantom, 0.0);
+  const double  adaptive = SegmentedDice<2>(phantom, 8.0);
   std::cout << "[ figure ] multiplicative ramp 1 -> 0.55: Dice global " << global << ", adaptive " << adaptive
             << std::endl;
   EXPECT_LT(global, 0.8);
@@ -174,11 +242,11 @@ TEST(TSurfaceAdaptiveStatistics, WithoutDriftTheResultIsTheGlobalModelsAndTheNei
   for (const double neighbour : { -50.0, -40.0, 40.0, -30.0 })
   {
     const Phantom phantom = MakePhantom({ 180.0, 180.0, 30.0, 30.0 }, neighbour);
-    const double  global = SegmentedDice(phantom, 0.0);
+    const double  global = SegmentedDice<2>(phantom, 0.0);
     std::cout << "[ figure ] no drift, neighbour " << neighbour << ": Dice global " << global;
     for (const double radius : { 3.0, 8.0, 16.0, 30.0 })
     {
-      const double adaptive = SegmentedDice(phantom, radius);
+      const double adaptive = SegmentedDice<2>(phantom, radius);
       std::cout << ", R = " << radius << " " << adaptive;
       // A box of a few pixels is no wider than the smoothed edge: at a neighbour only 1.5 k sigma away the model
       // then creeps through the edge's intermediate values (docs/adaptive-statistics.md). It is reported, not
@@ -191,6 +259,19 @@ TEST(TSurfaceAdaptiveStatistics, WithoutDriftTheResultIsTheGlobalModelsAndTheNei
     std::cout << std::endl;
     EXPECT_GT(global, 0.95);
   }
+}
+
+TEST(TSurfaceAdaptiveStatistics, ADriftingObjectIsFollowedIn3DOnARotatedAnisotropicGrid)
+{
+  const PhantomOf<3> phantom = MakeRampEllipsoid();
+  unsigned int       rounds = 0;
+  const double       global = SegmentedDice<3>(phantom, 0.0);
+  const double       adaptive = SegmentedDice<3>(phantom, 6.0, &rounds);
+  std::cout << "[ figure ] 3D ramp 200->120 / 50->0, spacing 1 x 1 x 1.5, rotated: Dice global " << global
+            << ", adaptive (R = 6) " << adaptive << " after " << rounds << " rounds" << std::endl;
+  EXPECT_LT(global, 0.8);
+  EXPECT_GT(adaptive, 0.9);
+  EXPECT_GT(adaptive - global, 0.15);
 }
 
 TEST(TSurfaceAdaptiveStatistics, TheDefaultIsTheGlobalTestPixelForPixel)
