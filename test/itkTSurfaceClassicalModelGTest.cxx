@@ -35,6 +35,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <map>
 
 namespace
@@ -570,4 +571,63 @@ TEST(TSurfaceClassicalModel, BadMeshesAndParametersGiveOneClearError)
   noDamping->SetInput(RegularPolygon(12, 5.0));
   noDamping->SetDamping(0.0);
   EXPECT_THROW(noDamping->Update(), itk::ExceptionObject);
+}
+
+TEST(TSurfaceClassicalModel, MembersStartAtTheTableDefaultsAndValuesOutsideItAreRefused)
+{
+  using Id = itk::TSurfaceParameters::Id;
+  using Parameters = itk::TSurfaceParameters;
+  using Filter = Classical<2>;
+  struct Accessor
+  {
+    Id                                    identifier;
+    std::function<double(const Filter &)> get;
+    std::function<void(Filter &, double)> set;
+  };
+  const std::vector<Accessor> accessors = {
+    { Id::ClassicalTension,
+      [](const Filter & f) { return f.GetTension(); },
+      [](Filter & f, double v) { f.SetTension(v); } },
+    { Id::ClassicalRigidity,
+      [](const Filter & f) { return f.GetRigidity(); },
+      [](Filter & f, double v) { f.SetRigidity(v); } },
+    { Id::ClassicalEdgeWeight,
+      [](const Filter & f) { return f.GetEdgeWeight(); },
+      [](Filter & f, double v) { f.SetEdgeWeight(v); } },
+    { Id::ClassicalInflationWeight,
+      [](const Filter & f) { return f.GetInflationWeight(); },
+      [](Filter & f, double v) { f.SetInflationWeight(v); } },
+    { Id::ClassicalDamping,
+      [](const Filter & f) { return f.GetDamping(); },
+      [](Filter & f, double v) { f.SetDamping(v); } },
+    { Id::ClassicalTimeStep,
+      [](const Filter & f) { return f.GetTimeStep(); },
+      [](Filter & f, double v) { f.SetTimeStep(v); } },
+  };
+  for (const auto & accessor : accessors)
+  {
+    const auto & entry = Parameters::Get(accessor.identifier);
+    EXPECT_EQ(std::string(entry.Filter), "TSurfaceClassicalModelMeshFilter");
+    EXPECT_EQ(accessor.get(*Filter::New()), entry.Default) << entry.Name;
+    const double outside[] = { entry.MinimumIncluded ? entry.Minimum - 1e-3 : entry.Minimum,
+                               entry.MaximumIncluded ? entry.Maximum * 1.5 + 1.0 : entry.Maximum };
+    for (const double value : outside)
+    {
+      auto filter = Filter::New();
+      filter->SetInput(RegularPolygon(12, 5.0));
+      accessor.set(*filter, value);
+      try
+      {
+        filter->Update();
+        ADD_FAILURE() << entry.Name << " = " << value << " was accepted";
+      }
+      catch (const itk::ExceptionObject & error)
+      {
+        EXPECT_NE(std::string(error.GetDescription()).find(Parameters::OutOfRangeMessage(accessor.identifier, value)),
+                  std::string::npos)
+          << error.GetDescription();
+      }
+    }
+  }
+  EXPECT_EQ(Filter::New()->GetNumberOfTimeSteps(), Parameters::DefaultWholeNumber(Id::ClassicalNumberOfTimeSteps));
 }
