@@ -66,8 +66,6 @@ struct Options
   /** Absent: the tool's default of the table (the smallest spacing; 0.66 of it for the 3D intensity test). */
   std::optional<double> edgeSigma;
   std::optional<double> intensitySigma;
-  /** --adaptive-statistics R: mu and sigma re-estimated in boxes of half-width R (0: the global model). */
-  double adaptiveStatisticsRadius{ Parameters::Default(ParameterId::AdaptiveStatisticsRadius) };
   unsigned int          maxDeformations{ Parameters::DefaultWholeNumber(ParameterId::MaximumDeformations) };
   unsigned int          freeze{ Parameters::DefaultWholeNumber(ParameterId::FreezingTemperature) };
   unsigned int          levels{ Parameters::DefaultWholeNumber(ParameterId::NumberOfResolutionLevels) };
@@ -78,6 +76,9 @@ struct Options
                                                                                                        : "full" };
   unsigned int threads{ 0 };
   bool         quiet{ false };
+
+  /** --adaptive-statistics R: mu and sigma re-estimated in boxes of half-width R (0: the global model). */
+  double adaptiveStatisticsRadius{ Parameters::Default(ParameterId::AdaptiveStatisticsRadius) };
 };
 
 /** Calls visit(id, field) for every option of `segment` whose flag, default and range the parameter table
