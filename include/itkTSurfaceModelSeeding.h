@@ -151,8 +151,8 @@ public:
   }
 
   /** Burns, for model `identifier`, the grid vertices reachable from any of `insidePoints` (physical) along grid
-   * edges the closed mesh does not meet (thesis 5.1.4: "converting a closed snake back to a T-snake requires the
-   * specification of a point inside the snake"). Nodes start at the crossed edges' midpoints, as with FromMesh, and
+   * edges the closed mesh does not meet (thesis 5.1.4: the way back from a classical snake needs a point inside it).
+   * Nodes start at the crossed edges' midpoints, as with FromMesh, and
    * the model resumes from there. Throws when an inside point lies outside the grid, when the mesh meets every
    * grid edge from the point to the corners of its cell (the point is too close to the mesh for the grid), and when
    * the fill reaches the grid's border (the point is outside the mesh, or the mesh is not closed). */
