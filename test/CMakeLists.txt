@@ -24,6 +24,8 @@ set(TSurfaces_GTESTS
   itkTSurfacesWorkerTeamGTest.cxx
   itkTSurfacesSystemInformationGTest.cxx
   itkTSurfaceParametersGTest.cxx
+  itkTSurfaceAdaptiveStatisticsGTest.cxx
+  itkTSurfaceClassicalModelGTest.cxx
   TSurfacesNumberTextGTest.cxx
   TSurfacesSeedFilesGTest.cxx
   )

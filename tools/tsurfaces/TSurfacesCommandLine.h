@@ -84,6 +84,9 @@ struct Options
                                                                                                        : "full" };
   unsigned int threads{ 0 };
   bool         quiet{ false };
+
+  /** --adaptive-statistics R: mu and sigma re-estimated in boxes of half-width R (0: the global model). */
+  double adaptiveStatisticsRadius{ Parameters::Default(ParameterId::AdaptiveStatisticsRadius) };
 };
 
 /** Calls visit(id, field) for every option of `segment` whose flag, default and range the parameter table
@@ -113,6 +116,7 @@ ForEachTableOption(TOptions & options, TVisit visit)
   visit(ParameterId::K, options.k);
   visit(ParameterId::Threshold, options.threshold);
   visit(ParameterId::SmoothingSigma, options.intensitySigma);
+  visit(ParameterId::AdaptiveStatisticsRadius, options.adaptiveStatisticsRadius);
 }
 
 inline std::string
@@ -131,6 +135,8 @@ UsageText()
          "              --models one|separate (one: every seed is one model; separate: one model per seed (per label\n"
          "              of the seed mask), which collide without merging; the label image holds their identifiers)\n"
          "  intensity:  --mean M --stddev S [--k K] | --estimate-statistics [--k K] | --threshold T\n"
+         "              --adaptive-statistics R (mu and sigma re-estimated in boxes of half-width R, physical, for "
+         "drifting brightness; 0 = off)\n"
          "  grid:       --cell-size H (physical; default: the smallest spacing) --levels L (" +
          defaultOf(ParameterId::NumberOfResolutionLevels) + ": coarse-to-fine grids)\n" +
          "  forces:     --edge-weight P (" + defaultOf(ParameterId::EdgeWeight) + ") --inflation Q (" +
@@ -150,7 +156,8 @@ UsageText()
          ": where the edge force opposes the inflation, its normal part or all of it)\n" +
          "              --threads T --quiet\n" +
          "  MESH by extension: .vtk .obj .off .stl .vtp .gii (2D contours: .vtk .vtp)\n" +
-         "       tsurfaces parameters [--markdown | --list]   every parameter's default, range and meaning\n"
+         "       tsurfaces parameters [--markdown | --markdown-flags | --list]   every parameter's default, range and "
+         "meaning\n"
          "       tsurfaces --version                          the tool's and ITK's versions\n"
          "  Coordinates (seeds, meshes) are ITK's physical LPS space; --help or -h anywhere prints this.\n";
 }
@@ -325,6 +332,11 @@ CheckOptionsAgree(const Options & options)
   }
   RequireInRange(ParameterId::StandardDeviation, options.stddev);
   RequireInRange(ParameterId::K, options.k);
+  if (options.threshold && options.adaptiveStatisticsRadius > 0.0)
+  {
+    throw UsageError("--adaptive-statistics re-estimates mean and standard deviation: it needs --mean/--stddev or "
+                     "--estimate-statistics, not --threshold");
+  }
   const bool seedPoints = !options.seeds.empty() || !options.seedFiles.empty();
   if (!seedPoints && options.seedMask.empty() && !options.shrink && options.seedGrid == 0.0)
   {
@@ -453,6 +465,8 @@ enum class TableFormat
 {
   Text,
   Markdown,
+  /** The Markdown table of the parameters the tool sets, those with a flag (the README's). */
+  MarkdownOfTheToolsFlags,
   List
 };
 
@@ -502,12 +516,16 @@ RangeCell(const Parameters::Entry & entry)
 }
 
 inline void
-WriteParameterTableAsMarkdown(std::ostream & out)
+WriteParameterTableAsMarkdown(std::ostream & out, bool onlyTheToolsFlags = false)
 {
   out << "| filter | parameter | flag | symbol | default | range | meaning |\n";
   out << "|---|---|---|---|---|---|---|\n";
   for (const auto & entry : Parameters::Table())
   {
+    if (onlyTheToolsFlags && entry.Flag[0] == '\0')
+    {
+      continue;
+    }
     out << "| " << Quoted(entry.Filter) << " | " << Quoted(entry.Name) << " | " << Quoted(entry.Flag) << " | "
         << entry.Symbol << " | " << EscapeMarkdownCell(DefaultCell(entry)) << " | "
         << EscapeMarkdownCell(RangeCell(entry)) << " | " << EscapeMarkdownCell(entry.Meaning) << " |\n";
@@ -540,13 +558,13 @@ WriteParameterTableAsText(std::ostream & out)
   }
 }
 
-/** Parses `parameters [--markdown | --list]`. */
+/** Parses `parameters [--markdown | --markdown-flags | --list]`. */
 inline TableFormat
 ParseParametersCommand(int argc, char * argv[])
 {
   if (argc > 3)
   {
-    throw UsageError("'parameters' takes one option at most: --markdown or --list");
+    throw UsageError("'parameters' takes one option at most: --markdown, --markdown-flags or --list");
   }
   const std::string option = argc == 3 ? argv[2] : "";
   if (option.empty())
@@ -557,6 +575,10 @@ ParseParametersCommand(int argc, char * argv[])
   {
     return TableFormat::Markdown;
   }
+  if (option == "--markdown-flags")
+  {
+    return TableFormat::MarkdownOfTheToolsFlags;
+  }
   if (option == "--list")
   {
     return TableFormat::List;
@@ -565,7 +587,7 @@ ParseParametersCommand(int argc, char * argv[])
   {
     throw UsageError("");
   }
-  throw UsageError("unknown option '" + option + "' of 'parameters' (--markdown or --list)");
+  throw UsageError("unknown option '" + option + "' of 'parameters' (--markdown, --markdown-flags or --list)");
 }
 
 inline void
@@ -575,6 +597,9 @@ WriteParameterTable(std::ostream & out, TableFormat format)
   {
     case TableFormat::Markdown:
       WriteParameterTableAsMarkdown(out);
+      break;
+    case TableFormat::MarkdownOfTheToolsFlags:
+      WriteParameterTableAsMarkdown(out, true);
       break;
     case TableFormat::List:
       WriteParameterTableAsList(out);
