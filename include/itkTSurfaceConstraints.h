@@ -46,8 +46,10 @@ namespace itk
  *
  * **Anchored springs** pull the nodes nearest an anchor point with the force k w (anchor - x), where w falls
  * linearly from 1 at the model node nearest the anchor (found among all nodes, frozen ones included, at the
- * start of each deformation step) to 0 at the spring's reach. Springs may be added, moved and removed between
- * deformation steps; the evolution filter wakes the frozen simplices near a changed spring.
+ * start of each deformation step) to 0 at the spring's reach. **Volcanos** (thesis 5.1.7) push the nodes near a
+ * point away from it: k w (x - p) / |x - p|, w falling linearly from 1 at p to 0 at the reach. Springs and
+ * volcanos may be added, moved and removed between deformation steps; the evolution filter wakes the frozen
+ * simplices near a changed one.
  *
  * \ingroup TSurfaces
  */
@@ -68,14 +70,23 @@ public:
     double    Radius{ 0.0 };
   };
 
+  /** An anchored spring pulls the model towards its anchor; a volcano pushes it away from it. */
+  enum class SpringKind : std::uint8_t
+  {
+    Anchored,
+    Volcano
+  };
+
   struct Spring
   {
-    /** The point the spring pulls towards, physical coordinates. */
+    /** The point the spring pulls towards (a volcano pushes away from), physical coordinates. */
     PointType Anchor{};
     /** k: force per unit of distance (thesis 5.1.7). */
     double Stiffness{ 0.0 };
-    /** Physical distance, from the node nearest the anchor, over which the pull falls to zero. */
-    double Reach{ 0.0 };
+    /** Physical distance, from the node nearest the anchor (a volcano: from the anchor), over which the force
+     * falls to zero. */
+    double     Reach{ 0.0 };
+    SpringKind Kind{ SpringKind::Anchored };
   };
 
   /** \name Forbidden zones (thesis 5.2.1) */
@@ -180,7 +191,17 @@ public:
     for (std::size_t s = 0; s < m_Springs.size(); ++s)
     {
       const Spring & spring = m_Springs[s];
-      const double   distance = position.EuclideanDistanceTo(attachments[s]);
+      if (spring.Kind == SpringKind::Volcano)
+      {
+        const VectorType away = position - spring.Anchor;
+        const double     distance = away.GetNorm();
+        if (distance > 0.0 && distance < spring.Reach)
+        {
+          force += away * (spring.Stiffness * (1.0 - distance / spring.Reach) / distance);
+        }
+        continue;
+      }
+      const double distance = position.EuclideanDistanceTo(attachments[s]);
       if (distance < spring.Reach || (spring.Reach == 0.0 && distance == 0.0))
       {
         const double weight = spring.Reach > 0.0 ? 1.0 - distance / spring.Reach : 1.0;
@@ -203,8 +224,8 @@ public:
     os << indent << "Springs: " << m_Springs.size() << std::endl;
     for (const auto & spring : m_Springs)
     {
-      os << indent.GetNextIndent() << spring.Anchor << " stiffness " << spring.Stiffness << " reach " << spring.Reach
-         << std::endl;
+      os << indent.GetNextIndent() << (spring.Kind == SpringKind::Volcano ? "volcano " : "spring ") << spring.Anchor
+         << " stiffness " << spring.Stiffness << " reach " << spring.Reach << std::endl;
     }
   }
 

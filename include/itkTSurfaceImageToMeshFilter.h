@@ -135,6 +135,10 @@ public:
    * (physical) from the node nearest the anchor; returns its index. */
   std::size_t
   AddSpring(const PointType & anchor, double stiffness, double reach);
+  /** Adds a volcano (thesis 5.1.7) that pushes the nodes within `reach` of `centre` away from it with a force of
+   * at most `stiffness`; returns its index among the springs. */
+  std::size_t
+  AddVolcano(const PointType & centre, double stiffness, double reach);
   void
   SetSpring(std::size_t index, const SpringType & spring);
   void

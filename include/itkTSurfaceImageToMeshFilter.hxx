@@ -170,6 +170,18 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::AddSpring(const PointType &
 }
 
 template <typename TSpeedImage, typename TForceImage>
+std::size_t
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::AddVolcano(const PointType & centre,
+                                                                double            stiffness,
+                                                                double            reach)
+{
+  const std::size_t index = m_Constraints.AddSpring({ centre, stiffness, reach, ConstraintsType::SpringKind::Volcano });
+  m_SpringsChanged = true;
+  this->Modified();
+  return index;
+}
+
+template <typename TSpeedImage, typename TForceImage>
 void
 TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SetSpring(std::size_t index, const SpringType & spring)
 {
@@ -323,6 +335,26 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::CreateModel(unsigned int le
     for (const GridIndexType & vertex : m_ForbiddenVertices[level])
     {
       model->FreezeVertex(vertex);
+    }
+  }
+  if (level > 0)
+  {
+    // A coarse front crosses a volcano's ball faster than its push acts, and what it burns stays burned: the
+    // coarse grids keep out of the ball, and the finest grid settles where the push balances the inflation.
+    for (const SpringType & spring : m_Constraints.GetSprings())
+    {
+      if (spring.Kind == ConstraintsType::SpringKind::Volcano)
+      {
+        ForEachVertexWithin(model->GetGrid(),
+                            spring.Anchor,
+                            spring.Reach,
+                            [&model](const GridIndexType & vertex, const PointType &, double) {
+                              if (model->GetGrid().IsInside(vertex))
+                              {
+                                model->FreezeVertex(vertex);
+                              }
+                            });
+      }
     }
   }
   return model;
@@ -878,7 +910,9 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::PrepareSprings(ModelType & 
   {
     for (std::size_t s = 0; s < springs.size(); ++s)
     {
-      model.ActivateNear(m_SpringAttachments[s], springs[s].Reach);
+      // A volcano acts around its centre, a spring around the node it attaches to.
+      const bool volcano = springs[s].Kind == ConstraintsType::SpringKind::Volcano;
+      model.ActivateNear(volcano ? springs[s].Anchor : m_SpringAttachments[s], springs[s].Reach);
     }
     m_SpringsChanged = false;
   }

@@ -619,6 +619,28 @@ TEST(TSurfaceConstraints, ASpringAddedWhileTheRunContinuesWakesTheFrozenModel)
             NearestNodeDistance<2>(plain.evolution->GetOutput(), spring.anchor) - 3.0);
 }
 
+TEST(TSurfaceConstraints, AVolcanoKeepsTheModelOutOfItsBall)
+{
+  const auto     disk = Ball<2>({ 40.0, 40.0 }, 20.0);
+  const auto     picture = Draw<2>(disk, 80);
+  const Point<2> crater = MakePoint<2>({ 40.0, 24.0 }); // 4 inside the disk's edge
+  const Point<2> seed = MakePoint<2>({ 40.0, 40.0 });
+  auto           plain = MakePipeline<2>(picture.image, { seed });
+  plain.evolution->Update();
+  auto pushed = MakePipeline<2>(picture.image, { seed });
+  pushed.evolution->AddVolcano(crater, 2.0, 6.0);
+  pushed.evolution->Update();
+  const auto inCrater = Ball<2>({ 40.0, 24.0 }, 2.5);
+  EXPECT_GT(FractionLabelled<2>(plain.evolution->GetLabelImage(), inCrater), 0.95);
+  EXPECT_LT(FractionLabelled<2>(pushed.evolution->GetLabelImage(), inCrater), 0.05);
+  // The push 2 (1 - d / 6) balances the inflation 1 at d = 3, less what tension and rigidity add.
+  EXPECT_GT(NearestNodeDistance<2>(pushed.evolution->GetOutput(), crater), 2.5);
+  EXPECT_GT(Dice<2>(pushed.evolution->GetLabelImage(), picture.truth), 0.93);
+  const auto measures = itk::TSurfacesMeshMeasures<2>::Compute(pushed.evolution->GetOutput());
+  EXPECT_EQ(measures.components, 1u);
+  EXPECT_TRUE(measures.closed && measures.manifold && measures.oriented);
+}
+
 TEST(TSurfaceConstraints, ShrinkWrappingTwoSpheresWithPreservedTopologyDoesNotSplit)
 {
   constexpr unsigned int D = 3;

@@ -81,7 +81,7 @@ tsurfaces_add_cli_test(NAME tsurfaces.SeedGridSegmentsWithoutASeedPoint EXIT 0 P
   ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seed-grid 6 --mean 200 --stddev 10)
 tsurfaces_add_cli_test(NAME tsurfaces.ConstraintsWriteEveryOutput EXIT 0 PRESENT ${_cli_outputs}
   ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seed 24,24 --mean 200 --stddev 10 --forbid-sphere 30,24,2
-  --forbid-mask ${_cli_in}/ForbiddenBar2D.mha --spring 24,10,0.5)
+  --forbid-mask ${_cli_in}/ForbiddenBar2D.mha --spring 24,10,0.5 --volcano 14,24,3)
 tsurfaces_add_cli_test(NAME tsurfaces.SeedGridWithSeedPointsIsAUsageError EXIT 2 ERROR "--seed-grid places the seeds itself"
   ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seed-grid 6 --seed 24,24 --threshold 100)
 tsurfaces_add_cli_test(NAME tsurfaces.SeparateModelsWithShrinkIsAUsageError EXIT 2 ERROR "--models separate"

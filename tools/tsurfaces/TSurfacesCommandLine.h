@@ -57,6 +57,7 @@ struct Options
   std::vector<std::vector<double>> forbiddenSpheres;
   std::string                      forbiddenMask;
   std::vector<std::vector<double>> springs;
+  std::vector<std::vector<double>> volcanos;
   /** The program's arguments as given, argv[0] first (the report repeats them). */
   std::vector<std::string> commandLine;
   std::optional<double>    mean, stddev, threshold;
@@ -132,6 +133,7 @@ UsageText()
          "              accepts them)\n"
          "  constraints (repeatable): --forbid-sphere X,Y[,Z],R | --forbid-mask IMAGE (zones no model enters)\n"
          "              --spring X,Y[,Z],K (an anchored spring of stiffness K, 0 < K <= 10, pulls the nearest nodes)\n"
+         "              --volcano X,Y[,Z],R (pushes the model out of the ball of radius R)\n"
          "              --models one|separate (one: every seed is one model; separate: one model per seed (per label\n"
          "              of the seed mask), which collide without merging; the label image holds their identifiers)\n"
          "  intensity:  --mean M --stddev S [--k K] | --estimate-statistics [--k K] | --threshold T\n"
@@ -443,6 +445,8 @@ ParseCommandLine(int argc, char * argv[])
       options.forbiddenMask = value(flag);
     else if (flag == "--spring")
       options.springs.push_back(ParsePointAndValue(flag, value(flag)));
+    else if (flag == "--volcano")
+      options.volcanos.push_back(ParsePointAndValue(flag, value(flag)));
     else if (flag == "--opposing-edge-force")
       options.opposingEdgeForce = value(flag);
     else if (flag == "--threads")

@@ -321,6 +321,16 @@ private:
       // mouse spring (5.1.7).
       m_Evolution->AddSpring(anchor, stiffness, 3.0 * m_CellSize);
     }
+    for (const auto & numbers : m_Options.volcanos)
+    {
+      const auto [centre, radius] = ConstraintPoint("--volcano", numbers);
+      if (!(radius > 0.0))
+      {
+        throw UsageError("--volcano needs a positive radius, got " + JsonNumber(radius));
+      }
+      // Twice the inflation at the centre: the front stops inside the ball, where the push has fallen to q.
+      m_Evolution->AddVolcano(centre, 2.0 * m_Options.inflation, radius);
+    }
   }
 
   /** Pixels of the seed region on the image grid: the seed mask, or the seed balls. */
@@ -567,8 +577,8 @@ private:
          << ", \"freeze_motion\": " << JsonNumber(m_Options.freezeMotion) << ", \"topology\": \"" << m_Options.topology
          << "\", \"forbidden_spheres\": " << m_Options.forbiddenSpheres.size()
          << ", \"forbidden_mask\": " << JsonString(m_Options.forbiddenMask)
-         << ", \"springs\": " << m_Options.springs.size() << ", \"models\": \"" << m_Options.models
-         << "\", \"opposing_edge_force\": \"" << m_Options.opposingEdgeForce
+         << ", \"springs\": " << m_Options.springs.size() << ", \"volcanos\": " << m_Options.volcanos.size()
+         << ", \"models\": \"" << m_Options.models << "\", \"opposing_edge_force\": \"" << m_Options.opposingEdgeForce
          << "\", \"shrink\": " << (m_Options.shrink ? "true" : "false") << ", \"seeds\": " << m_Seeds.size() << " },\n";
     if (m_Options.seedGrid > 0.0)
     {
