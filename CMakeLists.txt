@@ -114,6 +114,9 @@ message(STATUS "TSurfaces: using ITK ${ITK_VERSION} from ${ITK_DIR}")
 itk_module_config(TSurfaces_ITK_LIBRARY ${TSurfaces_ITK_COMPONENTS})
 
 find_package(Threads REQUIRED)
+# Eigen 3.4 does the superquadric cells' linear algebra (include/itkSuperquadric*); header-only, and public,
+# since those headers use it. Debian: libeigen3-dev. ITK's own copy of Eigen is internal and is not used.
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
 # The library: the headers of include/ and the compiled sources of src/ (src/CMakeLists.txt). Added before
 # the instruction-set options below, which are the programs' only.

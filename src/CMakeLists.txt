@@ -20,6 +20,9 @@ set(TSurfaces_SRCS
 
 if(COMMAND itk_module_add_library)
   itk_module_add_library(TSurfaces ${TSurfaces_SRCS})
+  # The superquadric cells' headers use Eigen 3.4 (libeigen3-dev), not ITK's internal copy.
+  find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+  target_link_libraries(TSurfaces PUBLIC Eigen3::Eigen)
   return()
 endif()
 
@@ -31,9 +34,9 @@ target_include_directories(TSurfaces PUBLIC
   $<BUILD_INTERFACE:${TSurfaces_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/TSurfaces>
   )
-# The library's ITK modules only (TSurfaces_ITK_COMPONENTS, with what they need), and the threads of the
-# worker team; both are public, since the headers use them.
-target_link_libraries(TSurfaces PUBLIC ${TSurfaces_ITK_LIBRARY_LIBRARIES} Threads::Threads)
+# The library's ITK modules only (TSurfaces_ITK_COMPONENTS, with what they need), the threads of the worker
+# team and Eigen (the superquadric cells); all public, since the headers use them.
+target_link_libraries(TSurfaces PUBLIC ${TSurfaces_ITK_LIBRARY_LIBRARIES} Threads::Threads Eigen3::Eigen)
 
 # Position-independent either way: a static TSurfaces may end up inside a user's shared library.
 set_target_properties(TSurfaces PROPERTIES

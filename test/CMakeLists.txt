@@ -24,6 +24,8 @@ set(TSurfaces_GTESTS
   itkTSurfacesSystemInformationGTest.cxx
   itkTSurfaceParametersGTest.cxx
   TSurfacesNumberTextGTest.cxx
+  itkSuperquadricCellGTest.cxx
+  itkSuperquadricCellFitterGTest.cxx
   )
 
 # ITK-style test files (one executable; each file's base name is its function name).

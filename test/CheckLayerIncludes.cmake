@@ -4,8 +4,9 @@
 #   cmake -DSOURCE_DIR=<repository> -P CheckLayerIncludes.cmake
 #
 # Layers by file name (include/ and src/): 1 support itkTSurfaces* and TSurfacesExport.h, 2 geometry
-# itkSimplicialGrid*, 3 engine itkTopologyAdaptiveModel*, 4 adapters itkTSurfaceModel*, 5 filters (the other
-# itkTSurface* files: the filters and their parameters); test/support/ is layer 6 and may include any of them.
+# itkSimplicialGrid*, 3 engine itkTopologyAdaptiveModel*, 4 adapters itkTSurfaceModel*, 5 cells
+# itkSuperquadric* (the superquadric cells and their fitting), 6 filters (the other itkTSurface* files: the
+# filters and their parameters); test/support/ is layer 7 and may include any of them.
 cmake_minimum_required(VERSION 3.16)
 
 if(NOT SOURCE_DIR)
@@ -22,14 +23,16 @@ function(tsurfaces_layer_of name out)
     set(${out} 3 PARENT_SCOPE)
   elseif(name MATCHES "^itkTSurfaceModel")
     set(${out} 4 PARENT_SCOPE)
-  elseif(name MATCHES "^itkTSurface")
+  elseif(name MATCHES "^itkSuperquadric")
     set(${out} 5 PARENT_SCOPE)
+  elseif(name MATCHES "^itkTSurface")
+    set(${out} 6 PARENT_SCOPE)
   else()
     set(${out} 0 PARENT_SCOPE)
   endif()
 endfunction()
 
-set(layer_names "" support geometry engine adapters filters "test support")
+set(layer_names "" support geometry engine adapters cells filters "test support")
 
 file(GLOB test_support_files RELATIVE "${SOURCE_DIR}/test/support" "${SOURCE_DIR}/test/support/*.h"
   "${SOURCE_DIR}/test/support/*.hxx")

@@ -1,0 +1,245 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         https://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#ifndef itkSuperquadricCellFitter_h
+#define itkSuperquadricCellFitter_h
+
+#include "itkCovariantVector.h"
+#include "itkImage.h"
+#include "itkObject.h"
+#include "itkObjectFactory.h"
+#include "itkSuperquadricCell.h"
+#include "itkSuperquadricCellSkin.h"
+#include "itkTSurfacesCompatibility.h"
+
+#include <Eigen/Dense>
+
+namespace itk
+{
+
+/** \class SuperquadricCellFitter
+ * \brief Fits one superquadric cell to an image with the first-order dynamics of thesis App. C.1: the region
+ * force of the inflation speed image over the cell and the edge force image over its skin, integrated on the
+ * generalised coordinates by explicit Euler, with bounds on every parameter.
+ *
+ * The thesis (after Metaxas and Terzopoulos) writes the skin point as X(u) = c + R T(e(u)) and the generalised
+ * coordinates q = (q_c, q_theta, q_s): centre, rotation and the global shape parameters. Its displayed formulas
+ * were lost in the OCR; this is our reconstruction:
+ * - the Jacobian J(u) = dX/dq: the identity for the centre; omega x (X - c) for an infinitesimal rotation omega
+ *   (in 2D the perpendicular of X - c); central finite differences of X at fixed u for the shape parameters;
+ * - the generalised force f_q = integral over the skin of J^T f ds, with the applied force (thesis 4.2.2)
+ *   f = q F(I(X)) n + p (-grad P)(X), n the outward normal. The pressure q F n on the skin is the region
+ *   force: by the transport theorem its generalised force is exactly d/dq of the integral of q F over the
+ *   cell's interior, so the cell grows over the pixels whose intensity fits the model and retreats from
+ *   the others (a test checks f_q against the derivatives of the closed-form area);
+ * - first-order (massless) motion D dq/dt = f_q with the damping matrix D = gamma integral J^T J ds, so the
+ *   generalised velocity is the least-squares fit of the cell's modes to the force field on the skin; explicit
+ *   Euler q <- q + dt dq/dt, with the step cut so that no skin point moves farther than MaximumDisplacement.
+ * The skin is re-sampled evenly (SuperquadricCellSkin) at every step.
+ *
+ * Two phases, as the thesis's cells are born (5.2.4): GrowthIterations steps with the centre and the global
+ * scale only (the cell stays a circle / sphere and centres itself), then the cell is oriented along the
+ * principal axes of the inflation force on its skin (largest along the last, the main axis) and every
+ * parameter moves. The time step cools geometrically over the last half of the iterations, so that the
+ * binary speed's dithering about the boundary dies out. Parameters are clamped to their bounds after
+ * each step. A skin point outside the image feels F = -1 and no edge force.
+ *
+ * All geometry is physical: the images' origin, spacing and direction are honoured.
+ *
+ * \ingroup TSurfaces
+ */
+template <unsigned int VDimension>
+class ITK_TEMPLATE_EXPORT SuperquadricCellFitter : public Object
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(SuperquadricCellFitter);
+
+  using Self = SuperquadricCellFitter;
+  using Superclass = Object;
+  using Pointer = SmartPointer<Self>;
+  using ConstPointer = SmartPointer<const Self>;
+
+  itkNewMacro(Self);
+  itkTSurfacesTypeMacro(SuperquadricCellFitter, Object);
+
+  static constexpr unsigned int Dimension = VDimension;
+  using CellType = SuperquadricCell<VDimension>;
+  using SkinType = SuperquadricCellSkin<VDimension>;
+  using VectorType = typename CellType::VectorType;
+  using SpeedImageType = Image<float, VDimension>;
+  using EdgeForceImageType = Image<CovariantVector<float, VDimension>, VDimension>;
+
+  /** Number of generalised coordinates: centre (D), rotation (1 or 3), shape (CellType::ShapeParameters). */
+  static constexpr unsigned int Coordinates = VDimension + CellType::RotationDegrees + CellType::ShapeParameters;
+  using JacobianType = Eigen::Matrix<double, VDimension, Coordinates>;
+  using CoordinateVectorType = Eigen::Matrix<double, Coordinates, 1>;
+
+  /** F(I): the inflation speed image (TSurfaceInflationSpeedImageFilter), required. */
+  itkSetConstObjectMacro(SpeedImage, SpeedImageType);
+  itkGetConstObjectMacro(SpeedImage, SpeedImageType);
+  /** -grad P: the edge force image (TSurfaceEdgePotentialImageFilter, output 0); optional. */
+  itkSetConstObjectMacro(EdgeForceImage, EdgeForceImageType);
+  itkGetConstObjectMacro(EdgeForceImage, EdgeForceImageType);
+
+  /** q: weight of the region (inflation) force. Default 1. */
+  itkSetMacro(InflationWeight, double);
+  itkGetConstMacro(InflationWeight, double);
+  /** p: weight of the edge force (normalised to a unit maximum by its filter). Default 1. */
+  itkSetMacro(EdgeWeight, double);
+  itkGetConstMacro(EdgeWeight, double);
+  /** gamma: damping of the generalised coordinates. Default 1. */
+  itkSetMacro(Damping, double);
+  itkGetConstMacro(Damping, double);
+  /** dt: time step, physical length per unit force; 0 (default) takes a quarter of the smallest spacing. */
+  itkSetMacro(TimeStep, double);
+  itkGetConstMacro(TimeStep, double);
+  /** The largest motion of a skin point in one step, physical; 0 (default) takes the smallest spacing. */
+  itkSetMacro(MaximumDisplacement, double);
+  itkGetConstMacro(MaximumDisplacement, double);
+  /** Steps of the whole fit. Default 600. */
+  itkSetMacro(MaximumIterations, unsigned int);
+  itkGetConstMacro(MaximumIterations, unsigned int);
+  /** Steps of the first phase (centre and global scale a0 only). Default 150. */
+  itkSetMacro(GrowthIterations, unsigned int);
+  itkGetConstMacro(GrowthIterations, unsigned int);
+  /** Elements of the sampled skin around the contour / the equator. Default 128 in 2D, 48 in 3D. */
+  itkSetMacro(SkinResolution, unsigned int);
+  itkGetConstMacro(SkinResolution, unsigned int);
+  /** Whether the squareness eps, the tapering t and the bending b move in the second phase. Default on. */
+  itkSetMacro(FitSquareness, bool);
+  itkGetConstMacro(FitSquareness, bool);
+  itkBooleanMacro(FitSquareness);
+  itkSetMacro(FitTapering, bool);
+  itkGetConstMacro(FitTapering, bool);
+  itkBooleanMacro(FitTapering);
+  itkSetMacro(FitBending, bool);
+  itkGetConstMacro(FitBending, bool);
+  itkBooleanMacro(FitBending);
+  /** Whether the cell is turned along the principal axes of the inflation force when the second phase starts.
+   * Default on. */
+  itkSetMacro(OrientAfterGrowth, bool);
+  itkGetConstMacro(OrientAfterGrowth, bool);
+  itkBooleanMacro(OrientAfterGrowth);
+
+  /** Bounds. Semi-axes: [MinimumSemiAxis, MaximumSemiAxis], physical; 0 (default) takes the smallest spacing
+   * and the image's diagonal. Squareness eps: [MinimumSquareness, MaximumSquareness], default [0.1, 2].
+   * Tapering |t| <= MaximumTapering, default 0.8. Bending |b| <= MaximumBending, radians, default 1.2 (and
+   * always below the cell's curl limit, see SuperquadricCell::Problem()). */
+  itkSetMacro(MinimumSemiAxis, double);
+  itkGetConstMacro(MinimumSemiAxis, double);
+  itkSetMacro(MaximumSemiAxis, double);
+  itkGetConstMacro(MaximumSemiAxis, double);
+  itkSetMacro(MinimumSquareness, double);
+  itkGetConstMacro(MinimumSquareness, double);
+  itkSetMacro(MaximumSquareness, double);
+  itkGetConstMacro(MaximumSquareness, double);
+  itkSetMacro(MaximumTapering, double);
+  itkGetConstMacro(MaximumTapering, double);
+  itkSetMacro(MaximumBending, double);
+  itkGetConstMacro(MaximumBending, double);
+
+  /** Fits `initial` (usually CellType::Ball at a seed) and returns the fitted cell. Throws an ExceptionObject
+   * with one clear sentence when the speed image is missing, the images disagree in geometry, the initial
+   * cell is invalid or its centre lies outside the image. */
+  CellType
+  Fit(const CellType & initial);
+
+  /** After Fit(): the steps taken and the largest skin motion of the last one (physical). */
+  itkGetConstMacro(Iterations, unsigned int);
+  itkGetConstMacro(LastDisplacement, double);
+
+  /** The generalised force f_q = sum over the skin's elements of |A_e| J^T f (with the force of the images),
+   * and the damping matrix D = gamma sum |A_e| J^T J. Public for the tests. */
+  void
+  GeneralizedForce(const CellType &                                  cell,
+                   CoordinateVectorType &                            force,
+                   Eigen::Matrix<double, Coordinates, Coordinates> & damping) const;
+
+  /** J(u) = dX/dq at one material point (see the class description). Public for the tests. */
+  static JacobianType
+  Jacobian(const CellType & cell, const typename CellType::MaterialPointType & material);
+
+protected:
+  SuperquadricCellFitter() = default;
+  ~SuperquadricCellFitter() override = default;
+
+  void
+  PrintSelf(std::ostream & os, Indent indent) const override;
+
+private:
+  using BasisType = Eigen::Matrix<double, Coordinates, Eigen::Dynamic>;
+
+  /** Throws unless the inputs and the initial cell can be fitted. */
+  void
+  VerifyInputs(const CellType & initial) const;
+  /** The applied force f = q F n + p E at a skin point with outward unit normal `normal`. */
+  VectorType
+  AppliedForce(const VectorType & point, const VectorType & normal) const;
+  /** The modes that move in each phase, as columns over the generalised coordinates. */
+  BasisType
+  GrowthBasis(const CellType & cell) const;
+  BasisType
+  FullBasis() const;
+  /** One explicit Euler step in the span of `basis`; returns the largest skin motion. */
+  double
+  Step(CellType & cell, const BasisType & basis, double timeStep) const;
+  /** Applies a step of the generalised coordinates and clamps the parameters to their bounds. */
+  void
+  Displace(CellType & cell, const CoordinateVectorType & step) const;
+  void
+  ClampToBounds(CellType & cell) const;
+  /** Turns the cell so that its axes follow the principal axes of the inflation force on its skin. */
+  void
+  OrientAlongForces(CellType & cell) const;
+  bool
+  CentreIsInsideTheImage(const VectorType & centre) const;
+  double
+  SmallestSpacing() const;
+  double
+  ImageDiagonal() const;
+
+  typename SpeedImageType::ConstPointer     m_SpeedImage{};
+  typename EdgeForceImageType::ConstPointer m_EdgeForceImage{};
+  double                                    m_InflationWeight{ 1.0 };
+  double                                    m_EdgeWeight{ 1.0 };
+  double                                    m_Damping{ 1.0 };
+  double                                    m_TimeStep{ 0.0 };
+  double                                    m_MaximumDisplacement{ 0.0 };
+  unsigned int                              m_MaximumIterations{ 600 };
+  unsigned int                              m_GrowthIterations{ 150 };
+  unsigned int                              m_SkinResolution{ VDimension == 2 ? 128u : 48u };
+  bool                                      m_FitSquareness{ true };
+  bool                                      m_FitTapering{ true };
+  bool                                      m_FitBending{ true };
+  bool                                      m_OrientAfterGrowth{ true };
+  double                                    m_MinimumSemiAxis{ 0.0 };
+  double                                    m_MaximumSemiAxis{ 0.0 };
+  double                                    m_MinimumSquareness{ 0.1 };
+  double                                    m_MaximumSquareness{ 2.0 };
+  double                                    m_MaximumTapering{ 0.8 };
+  double                                    m_MaximumBending{ 1.2 };
+  unsigned int                              m_Iterations{ 0 };
+  double                                    m_LastDisplacement{ 0.0 };
+};
+
+} // end namespace itk
+
+#ifndef ITK_MANUAL_INSTANTIATION
+#  include "itkSuperquadricCellFitter.hxx"
+#endif
+
+#endif
