@@ -240,6 +240,20 @@ public:
   void
   Print(std::ostream & os) const;
 
+  /** Exact equality of every parameter (SimpleDataObjectDecorator compares before it sets). */
+  bool
+  operator==(const SuperquadricCell & other) const
+  {
+    return m_Center == other.m_Center && m_Quaternion.coeffs() == other.m_Quaternion.coeffs() &&
+           m_Scale == other.m_Scale && m_AspectRatios == other.m_AspectRatios && m_Squareness == other.m_Squareness &&
+           m_Tapering == other.m_Tapering && m_Bending == other.m_Bending;
+  }
+  bool
+  operator!=(const SuperquadricCell & other) const
+  {
+    return !(*this == other);
+  }
+
 private:
   /** kappa = b / A_last, the curvature of the bent main axis. */
   double

@@ -56,7 +56,8 @@ namespace itk
  * principal axes of the inflation force on its skin (largest along the last, the main axis) and every
  * parameter moves. The time step cools geometrically over the last half of the iterations, so that the
  * binary speed's dithering about the boundary dies out. Parameters are clamped to their bounds after
- * each step. A skin point outside the image feels F = -1 and no edge force.
+ * each step. A skin point outside the image feels F = -1 and no edge force, and so does one inside an
+ * excluded cell (SetExcludedCells()).
  *
  * All geometry is physical: the images' origin, spacing and direction are honoured.
  *
@@ -152,6 +153,21 @@ public:
   itkSetMacro(MaximumBending, double);
   itkGetConstMacro(MaximumBending, double);
 
+  /** Cells already fitted to other parts of the object: the region inside them counts as F = -1 for this
+   * cell, so that cells of one object share it instead of each growing over the whole (the inflation
+   * image is +1 over every part). Default none. */
+  void
+  SetExcludedCells(const std::vector<CellType> & cells)
+  {
+    m_ExcludedCells = cells;
+    this->Modified();
+  }
+  const std::vector<CellType> &
+  GetExcludedCells() const
+  {
+    return m_ExcludedCells;
+  }
+
   /** Fits `initial` (usually CellType::Ball at a seed) and returns the fitted cell. Throws an ExceptionObject
    * with one clear sentence when the speed image is missing, the images disagree in geometry, the initial
    * cell is invalid or its centre lies outside the image. */
@@ -186,9 +202,10 @@ private:
   /** Throws unless the inputs and the initial cell can be fitted. */
   void
   VerifyInputs(const CellType & initial) const;
-  /** The applied force f = q F n + p E at a skin point with outward unit normal `normal`. */
-  VectorType
-  AppliedForce(const VectorType & point, const VectorType & normal) const;
+  /** F at a skin point: the speed image's, -1 outside the image and inside the excluded cells. */
+  template <typename TSampler>
+  double
+  RegionSpeed(TSampler & sampler, const VectorType & point) const;
   /** The modes that move in each phase, as columns over the generalised coordinates. */
   BasisType
   GrowthBasis(const CellType & cell) const;
@@ -214,6 +231,7 @@ private:
 
   typename SpeedImageType::ConstPointer     m_SpeedImage{};
   typename EdgeForceImageType::ConstPointer m_EdgeForceImage{};
+  std::vector<CellType>                     m_ExcludedCells{};
   double                                    m_InflationWeight{ 1.0 };
   double                                    m_EdgeWeight{ 1.0 };
   double                                    m_Damping{ 1.0 };

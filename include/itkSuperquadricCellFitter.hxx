@@ -122,12 +122,7 @@ SuperquadricCellFitter<VDimension>::GeneralizedForce(const CellType &           
     const VectorType   normal = element.areaVector / measure;
     const JacobianType jacobian = Jacobian(cell, element.material);
     // The applied force of thesis 4.2.2 at the element: inflation along the normal, edge attraction.
-    double speed = -1.0;
-    if (sampler.speedStencil.Locate(sampler.ToPoint(element.point)))
-    {
-      speed = sampler.speedStencil.Scalar(sampler.speedBuffer);
-    }
-    VectorType applied = m_InflationWeight * speed * normal;
+    VectorType applied = m_InflationWeight * RegionSpeed(sampler, element.point) * normal;
     if (sampler.edgeBuffer != nullptr && sampler.edgeStencil.Locate(sampler.ToPoint(element.point)))
     {
       const auto edge = sampler.edgeStencil.template Vector<Vector<double, VDimension>>(sampler.edgeBuffer);
@@ -139,6 +134,25 @@ SuperquadricCellFitter<VDimension>::GeneralizedForce(const CellType &           
     force.noalias() += measure * jacobian.transpose() * applied;
     damping.noalias() += m_Damping * measure * jacobian.transpose() * jacobian;
   }
+}
+
+template <unsigned int VDimension>
+template <typename TSampler>
+double
+SuperquadricCellFitter<VDimension>::RegionSpeed(TSampler & sampler, const VectorType & point) const
+{
+  for (const CellType & excluded : m_ExcludedCells)
+  {
+    if (excluded.IsInside(point))
+    {
+      return -1.0;
+    }
+  }
+  if (!sampler.speedStencil.Locate(sampler.ToPoint(point)))
+  {
+    return -1.0;
+  }
+  return sampler.speedStencil.Scalar(sampler.speedBuffer);
 }
 
 template <unsigned int VDimension>
@@ -259,15 +273,10 @@ SuperquadricCellFitter<VDimension>::OrientAlongForces(CellType & cell) const
   for (const auto & element : skin.GetElements())
   {
     const double measure = element.areaVector.norm();
-    double       speed = -1.0;
-    if (measure > 0.0 && sampler.speedStencil.Locate(sampler.ToPoint(element.point)))
-    {
-      speed = sampler.speedStencil.Scalar(sampler.speedBuffer);
-    }
     if (measure > 0.0)
     {
       const VectorType normal = element.areaVector / measure;
-      moment += measure * speed * normal * normal.transpose();
+      moment += measure * RegionSpeed(sampler, element.point) * normal * normal.transpose();
     }
   }
   // Ascending eigenvalues: the direction that pushes out most becomes the last axis, the one tapering and
@@ -399,6 +408,7 @@ SuperquadricCellFitter<VDimension>::PrintSelf(std::ostream & os, Indent indent) 
   Superclass::PrintSelf(os, indent);
   os << indent << "SpeedImage: " << m_SpeedImage.GetPointer() << std::endl;
   os << indent << "EdgeForceImage: " << m_EdgeForceImage.GetPointer() << std::endl;
+  os << indent << "ExcludedCells: " << m_ExcludedCells.size() << std::endl;
   os << indent << "InflationWeight: " << m_InflationWeight << std::endl;
   os << indent << "EdgeWeight: " << m_EdgeWeight << std::endl;
   os << indent << "Damping: " << m_Damping << std::endl;

@@ -26,6 +26,7 @@ set(TSurfaces_GTESTS
   TSurfacesNumberTextGTest.cxx
   itkSuperquadricCellGTest.cxx
   itkSuperquadricCellFitterGTest.cxx
+  itkTSurfaceSuperquadricCellFittingImageFilterGTest.cxx
   )
 
 # ITK-style test files (one executable; each file's base name is its function name).

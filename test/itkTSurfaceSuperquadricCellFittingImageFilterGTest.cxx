@@ -1,0 +1,238 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         https://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+
+// The superelliptic blend of cells (itkSuperquadricCellBlend.h) against closed forms, and the cell-fitting
+// filter (itkTSurfaceSuperquadricCellFittingImageFilter.h) composed with the module's speed and edge filters.
+
+#include "itkPhantomSuperquadricImage.h"
+#include "itkSuperquadricCellBlend.h"
+#include "itkTSurfaceEdgePotentialImageFilter.h"
+#include "itkTSurfaceInflationSpeedImageFilter.h"
+#include "itkTSurfaceSuperquadricCellFittingImageFilter.h"
+
+#include "itkImageRegionConstIteratorWithIndex.h"
+#include "gtest/gtest.h"
+
+#include <cmath>
+
+namespace
+{
+using Cell2 = itk::SuperquadricCell<2>;
+using Blend2 = itk::SuperquadricCellBlend<2>;
+using ImageType = itk::Image<float, 2>;
+using MaskType = itk::Image<unsigned char, 2>;
+using CellFilter = itk::TSurfaceSuperquadricCellFittingImageFilter<ImageType>;
+
+double
+LatticeArea(const Blend2 & blend, double halfWidth, int n)
+{
+  const double step = 2.0 * halfWidth / n;
+  int          inside = 0;
+  for (int i = 0; i < n; ++i)
+  {
+    for (int j = 0; j < n; ++j)
+    {
+      inside += blend.IsInside(Eigen::Vector2d(-halfWidth + (i + 0.5) * step, -halfWidth + (j + 0.5) * step)) ? 1 : 0;
+    }
+  }
+  return inside * step * step;
+}
+
+Cell2
+Ellipse(double x, double y, double a, double b, double angle, double eps = 1.0)
+{
+  Cell2 cell;
+  cell.SetCenter(Eigen::Vector2d(x, y));
+  cell.SetAngle(angle);
+  cell.SetSemiAxes(Eigen::Vector2d(a, b));
+  cell.SetSquareness(Cell2::ProfileType::Constant(eps));
+  return cell;
+}
+
+/** A noisy two-valued phantom of `cells` on an oblique, anisotropic grid, and its speed and edge force. */
+struct Phantom
+{
+  ImageType::Pointer                                     image;
+  ImageType::Pointer                                     speed;
+  itk::Image<itk::CovariantVector<float, 2>, 2>::Pointer edge;
+};
+
+Phantom
+MakePhantom(const std::vector<Cell2> & cells)
+{
+  itk::PhantomSuperquadricImage<2> phantom;
+  phantom.size.Fill(80);
+  phantom.spacing[0] = 0.8;
+  phantom.spacing[1] = 1.1;
+  phantom.direction[0][0] = std::cos(0.3);
+  phantom.direction[0][1] = -std::sin(0.3);
+  phantom.direction[1][0] = std::sin(0.3);
+  phantom.direction[1][1] = std::cos(0.3);
+  phantom.origin[0] = -25.0;
+  phantom.origin[1] = -40.0;
+  phantom.cells = cells;
+  phantom.noiseStandardDeviation = 15.0;
+  Phantom result;
+  result.image = phantom.Make();
+  auto speed = itk::TSurfaceInflationSpeedImageFilter<ImageType>::New();
+  speed->SetInput(result.image);
+  speed->SetMean(200.0);
+  speed->SetStandardDeviation(15.0);
+  speed->SetK(5.0);
+  speed->SetSmoothingSigma(0.8);
+  speed->Update();
+  auto edge = itk::TSurfaceEdgePotentialImageFilter<ImageType>::New();
+  edge->SetInput(result.image);
+  edge->SetSigma(0.8);
+  edge->Update();
+  result.speed = speed->GetOutput();
+  result.edge = edge->GetOutput();
+  return result;
+}
+
+itk::Point<double, 2>
+At(double x, double y)
+{
+  itk::Point<double, 2> point;
+  point[0] = x;
+  point[1] = y;
+  return point;
+}
+} // namespace
+
+// One cell: the blend is the cell. n coincident cells: B = n^(-1/rho) F, whose inside is the cell swollen by
+// lambda = n^(eps/(2 rho)) along its rays, of area lambda^2 times the cell's.
+TEST(SuperquadricCellBlend, MatchesItsClosedFormsForCoincidentCells)
+{
+  const Cell2  cell = Ellipse(1.0, -2.0, 6.0, 3.0, 0.4, 0.6);
+  const Blend2 single({ cell }, 4.0);
+  for (int k = 0; k < 50; ++k)
+  {
+    const Eigen::Vector2d point(1.0 + 8.0 * std::sin(0.7 * k), -2.0 + 5.0 * std::cos(1.3 * k));
+    EXPECT_NEAR(single.Evaluate(point), cell.InsideOutside(point), 1e-12 * cell.InsideOutside(point));
+  }
+  const double          rho = 3.0;
+  const Blend2          triple({ cell, cell, cell }, rho);
+  const Eigen::Vector2d point(2.0, -1.0);
+  EXPECT_NEAR(triple.Evaluate(point), std::pow(3.0, -1.0 / rho) * cell.InsideOutside(point), 1e-12);
+  const double ellipseArea = 4.0 * 18.0 * std::pow(std::tgamma(1.3), 2) / std::tgamma(1.6);
+  const double lambda = std::pow(3.0, 0.6 / (2.0 * rho));
+  EXPECT_NEAR(LatticeArea(triple, 12.0, 1200) / (lambda * lambda * ellipseArea), 1.0, 3e-3);
+}
+
+// A tight blend of two overlapping disks is their union: 2 pi r^2 minus the lens 2 r^2 acos(d / 2r) -
+// (d / 2) sqrt(4 r^2 - d^2); a loose one is larger, and the bounding box holds the whole blend.
+TEST(SuperquadricCellBlend, TightBlendIsTheUnion)
+{
+  const double r = 4.0, d = 5.0;
+  const Cell2  first = Cell2::Ball(Eigen::Vector2d(-0.5 * d, 0.0), r);
+  const Cell2  second = Cell2::Ball(Eigen::Vector2d(0.5 * d, 0.0), r);
+  const double lens = 2.0 * r * r * std::acos(d / (2.0 * r)) - 0.5 * d * std::sqrt(4.0 * r * r - d * d);
+  const double unionArea = 2.0 * M_PI * r * r - lens;
+  EXPECT_NEAR(LatticeArea(Blend2({ first, second }, 200.0), 10.0, 1000) / unionArea, 1.0, 3e-3);
+  const Blend2 loose({ first, second }, 2.0);
+  EXPECT_GT(LatticeArea(loose, 10.0, 1000), 1.02 * unionArea);
+  Eigen::Vector2d lowest, highest;
+  loose.BoundingBox(lowest, highest);
+  for (int i = 0; i < 400; ++i)
+  {
+    for (int j = 0; j < 400; ++j)
+    {
+      const Eigen::Vector2d point(-10.0 + 0.05 * i, -10.0 + 0.05 * j);
+      if (loose.IsInside(point))
+      {
+        EXPECT_TRUE((point.array() >= lowest.array()).all() && (point.array() <= highest.array()).all()) << point;
+      }
+    }
+  }
+}
+
+// Two cells joined at their tips (a V), one seed in each: each cell is recovered, and the blended seed mask
+// covers the phantom's truth (Dice >= 0.95) on the speed image's grid. (Where true cells overlap much, the
+// fitted cells share the overlap instead, since each excludes the others' interiors.)
+TEST(TSurfaceSuperquadricCellFittingImageFilter, FitsTwoCellsAndBlendsThem)
+{
+  const std::vector<Cell2> truth = { Ellipse(0.0, 0.0, 6.0, 16.0, 0.3), Ellipse(14.5, -10.3, 5.0, 12.0, -1.1) };
+  const Phantom            phantom = MakePhantom(truth);
+  auto                     filter = CellFilter::New();
+  filter->SetInput(phantom.speed);
+  filter->SetEdgeForceImage(phantom.edge);
+  filter->SetFitTapering(false);
+  filter->SetFitBending(false);
+  filter->AddSeed(At(0.5, 3.0));
+  filter->AddSeed(At(16.0, -9.0));
+  filter->SetBlendTightness(8.0);
+  filter->Update();
+  const auto & cells = filter->GetCells();
+  ASSERT_EQ(cells.size(), 2u);
+  for (unsigned int k = 0; k < 2; ++k)
+  {
+    std::cout << "truth " << truth[k] << "\nfitted " << cells[k] << std::endl;
+    EXPECT_LT((cells[k].GetCenter() - truth[k].GetCenter()).norm(), 1.0) << k;
+    // The joint belongs to one cell only: the other comes out up to a tip's length shorter (measured: 16.7 for
+    // 16 and 10.8 for 12).
+    EXPECT_NEAR(cells[k].GetSemiAxes().maxCoeff(), truth[k].GetSemiAxes().maxCoeff(), 1.5) << k;
+    EXPECT_NEAR(cells[k].GetSemiAxes().minCoeff(), truth[k].GetSemiAxes().minCoeff(), 0.6) << k;
+  }
+  const MaskType * mask = filter->GetOutput();
+  EXPECT_EQ(mask->GetOrigin(), phantom.speed->GetOrigin());
+  EXPECT_EQ(mask->GetSpacing(), phantom.speed->GetSpacing());
+  EXPECT_EQ(mask->GetDirection(), phantom.speed->GetDirection());
+  EXPECT_EQ(mask->GetLargestPossibleRegion(), phantom.speed->GetLargestPossibleRegion());
+  std::size_t both = 0, inMask = 0, inTruth = 0;
+  for (itk::ImageRegionConstIteratorWithIndex<MaskType> it(mask, mask->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it)
+  {
+    itk::Point<double, 2> point;
+    mask->TransformIndexToPhysicalPoint(it.GetIndex(), point);
+    const Eigen::Vector2d at(point[0], point[1]);
+    const bool            inside = truth[0].IsInside(at) || truth[1].IsInside(at);
+    both += (inside && it.Get() != 0) ? 1 : 0;
+    inMask += it.Get() != 0 ? 1 : 0;
+    inTruth += inside ? 1 : 0;
+  }
+  const double dice = 2.0 * both / static_cast<double>(inMask + inTruth);
+  std::cout << "Dice of the blended seed mask: " << dice << std::endl;
+  EXPECT_GE(dice, 0.95);
+}
+
+TEST(TSurfaceSuperquadricCellFittingImageFilter, BadInputGivesOneClearError)
+{
+  const Phantom phantom = MakePhantom({ Ellipse(0.0, 0.0, 6.0, 10.0, 0.0) });
+  auto          filter = CellFilter::New();
+  filter->SetInput(phantom.speed);
+  auto expectError = [&filter](const char * words) {
+    try
+    {
+      filter->Update();
+      ADD_FAILURE() << "no error; expected one with '" << words << "'";
+    }
+    catch (const itk::ExceptionObject & error)
+    {
+      EXPECT_NE(std::string(error.GetDescription()).find(words), std::string::npos) << error.GetDescription();
+    }
+  };
+  expectError("at least one seed");
+  filter->AddSeed(At(500.0, 0.0));
+  expectError("outside the image");
+  filter->SetSeeds({ At(0.0, 0.0), At(1.0, 1.0) });
+  filter->SetMaximumNumberOfCells(1);
+  expectError("at most 1 cells");
+  filter->SetMaximumNumberOfCells(4);
+  filter->SetBlendTightness(-1.0);
+  expectError("blend tightness");
+}
