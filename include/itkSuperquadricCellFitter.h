@@ -99,7 +99,7 @@ public:
   /** q: weight of the region (inflation) force. Default 1. */
   itkSetMacro(InflationWeight, double);
   itkGetConstMacro(InflationWeight, double);
-  /** p: weight of the edge force (normalised to a unit maximum by its filter). Default 1. */
+  /** p: weight of the edge force (normalised to a unit maximum by its filter). Default 3, as the T-snake's. */
   itkSetMacro(EdgeWeight, double);
   itkGetConstMacro(EdgeWeight, double);
   /** gamma: damping of the generalised coordinates. Default 1. */
@@ -233,7 +233,7 @@ private:
   typename EdgeForceImageType::ConstPointer m_EdgeForceImage{};
   std::vector<CellType>                     m_ExcludedCells{};
   double                                    m_InflationWeight{ 1.0 };
-  double                                    m_EdgeWeight{ 1.0 };
+  double                                    m_EdgeWeight{ 3.0 };
   double                                    m_Damping{ 1.0 };
   double                                    m_TimeStep{ 0.0 };
   double                                    m_MaximumDisplacement{ 0.0 };

@@ -111,7 +111,7 @@ public:
   /** q: weight of the region (inflation) force on the cells. Default 1. */
   itkSetMacro(InflationWeight, double);
   itkGetConstMacro(InflationWeight, double);
-  /** p: weight of the edge force on the cells. Default 1. */
+  /** p: weight of the edge force on the cells. Default 3, as the T-snake's. */
   itkSetMacro(EdgeWeight, double);
   itkGetConstMacro(EdgeWeight, double);
   /** Steps of each cell's fit. Default 600. */
@@ -169,7 +169,7 @@ private:
   unsigned int m_MaximumNumberOfCells{ 16 };
   double       m_BlendTightness{ 4.0 };
   double       m_InflationWeight{ 1.0 };
-  double       m_EdgeWeight{ 1.0 };
+  double       m_EdgeWeight{ 3.0 };
   unsigned int m_MaximumIterations{ 600 };
   unsigned int m_GrowthIterations{ 150 };
   bool         m_FitSquareness{ true };

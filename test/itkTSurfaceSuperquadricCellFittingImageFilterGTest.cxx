@@ -184,9 +184,8 @@ TEST(TSurfaceSuperquadricCellFittingImageFilter, FitsTwoCellsAndBlendsThem)
   {
     std::cout << "truth " << truth[k] << "\nfitted " << cells[k] << std::endl;
     EXPECT_LT((cells[k].GetCenter() - truth[k].GetCenter()).norm(), 1.0) << k;
-    // The joint belongs to one cell only: the other comes out up to a tip's length shorter (measured: 16.7 for
-    // 16 and 10.8 for 12).
-    EXPECT_NEAR(cells[k].GetSemiAxes().maxCoeff(), truth[k].GetSemiAxes().maxCoeff(), 1.5) << k;
+    // Measured: 15.9 for 16 and 12.0 for 12 (the joint is shared, the edge force places both tips).
+    EXPECT_NEAR(cells[k].GetSemiAxes().maxCoeff(), truth[k].GetSemiAxes().maxCoeff(), 1.0) << k;
     EXPECT_NEAR(cells[k].GetSemiAxes().minCoeff(), truth[k].GetSemiAxes().minCoeff(), 0.6) << k;
   }
   const MaskType * mask = filter->GetOutput();

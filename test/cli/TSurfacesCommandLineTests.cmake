@@ -70,6 +70,37 @@ tsurfaces_add_cli_test(NAME tsurfaces.UnknownMeshFormatFails EXIT 1 ERROR "canno
   ABSENT ${_cli_dir}/out.xyz
   ARGS segment ${_cli_in}/Disk2D.mha -o ${_cli_dir}/out.xyz --seed 24,24 --threshold 100 --quiet)
 
+# tsurfaces cells (superquadric cells, docs/superquadric-cells.md): CELLS.json and the overlay, the errors.
+set(_cells_outputs "${_cli_dir}/cells.json|${_cli_dir}/cells.png")
+tsurfaces_add_cli_test(NAME tsurfaces.CellsWritesCellsJsonAndOverlay EXIT 0 PRESENT ${_cells_outputs}
+  ARGS cells ${_cli_in}/Disk2D.mha -o ${_cli_dir}/cells.json --overlay ${_cli_dir}/cells.png --seed 22,25
+  --mean 200 --stddev 10 --quiet)
+add_test(NAME tsurfaces.CellsJsonHoldsTheDisk
+  COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:tsurfaces> -DINPUT=${_cli_in}/Disk2D.mha
+  -DOUTPUT=${_cli_dir}/cells-disk.json -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/CheckCellsJson.cmake)
+set_tests_properties(tsurfaces.CellsJsonHoldsTheDisk PROPERTIES LABELS cli RUN_SERIAL TRUE)
+tsurfaces_add_cli_test(NAME tsurfaces.CellsHelpPrintsItsUsage EXIT 0 OUTPUT "^usage: tsurfaces cells INPUT"
+  ARGS cells ${_cli_in}/Disk2D.mha --help)
+tsurfaces_add_cli_test(NAME tsurfaces.CellsWithoutSeedIsAUsageError EXIT 2 ERROR "no seed"
+  ARGS cells ${_cli_in}/Disk2D.mha -o ${_cli_dir}/cells.json --threshold 100)
+tsurfaces_add_cli_test(NAME tsurfaces.CellsMoreSeedsThanCellsIsAUsageError EXIT 2 ERROR "2 seeds but --max-cells 1"
+  ARGS cells ${_cli_in}/Disk2D.mha -o ${_cli_dir}/cells.json --threshold 100 --seed 20,20 --seed 24,24 --max-cells 1)
+tsurfaces_add_cli_test(NAME tsurfaces.CellsUnknownOptionIsAUsageError EXIT 2 ERROR "unknown option '--bogus' of 'cells'"
+  ARGS cells ${_cli_in}/Disk2D.mha -o ${_cli_dir}/cells.json --threshold 100 --seed 24,24 --bogus)
+tsurfaces_add_cli_test(NAME tsurfaces.CellsSeedOutsideTheImageFails EXIT 1 ERROR "lies outside the image"
+  ABSENT ${_cells_outputs}
+  ARGS cells ${_cli_in}/Disk2D.mha -o ${_cli_dir}/cells.json --overlay ${_cli_dir}/cells.png --threshold 100
+  --seed 240,24)
+tsurfaces_add_cli_test(NAME tsurfaces.CellsMissingFileFails EXIT 1 ERROR "cannot open .*NoSuchFile.png"
+  ABSENT ${_cells_outputs}
+  ARGS cells ${_cli_in}/NoSuchFile.png -o ${_cli_dir}/cells.json --overlay ${_cli_dir}/cells.png --threshold 100
+  --seed 24,24)
+tsurfaces_add_cli_test(NAME tsurfaces.CellsEmptyImageFails EXIT 1 ERROR "is empty" ABSENT ${_cells_outputs}
+  ARGS cells ${_cli_in}/Constant.mha -o ${_cli_dir}/cells.json --overlay ${_cli_dir}/cells.png --threshold 100
+  --seed 8,8)
+tsurfaces_add_cli_test(NAME tsurfaces.CellsUnwritableOutputFails EXIT 1 ERROR "tsurfaces: "
+  ARGS cells ${_cli_in}/Disk2D.mha -o /nonexistent-folder/cells.json --seed 24,24 --threshold 100 --quiet)
+
 # Regression tests on ITK's example data: the label images against stored baselines. The tolerance allows a
 # few boundary pixels to differ; label values differ by 1, so the intensity tolerance must be 0 (a different compiler or CPU may round a node differently).
 find_program(TSurfaces_ITK_TEST_DRIVER itkTestDriver)

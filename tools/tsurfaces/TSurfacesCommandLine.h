@@ -132,6 +132,10 @@ UsageText()
          ": where the edge force opposes the inflation, its normal part or all of it)\n" +
          "              --threads T --quiet\n" +
          "  MESH by extension: .vtk .obj .off .stl .vtp .gii (2D contours: .vtk .vtp)\n" +
+         "       tsurfaces cells INPUT -o CELLS.json [--overlay PICTURE.png] --seed X,Y[,Z] ... <intensity> "
+         "[--max-cells N]\n"
+         "                                                    superquadric cells at the seeds (tsurfaces cells "
+         "--help)\n"
          "       tsurfaces parameters [--markdown | --list]   every parameter's default, range and meaning\n"
          "       tsurfaces --version                          the tool's and ITK's versions\n"
          "  Coordinates (seeds, meshes) are ITK's physical LPS space; --help or -h anywhere prints this.\n";
@@ -323,7 +327,7 @@ ParseCommandLine(int argc, char * argv[])
   }
   if (arguments[0] != "segment")
   {
-    throw UsageError("unknown command '" + arguments[0] + "' (the commands are 'segment' and 'parameters')");
+    throw UsageError("unknown command '" + arguments[0] + "' (the commands are 'segment', 'cells' and 'parameters')");
   }
   Options options;
   options.commandLine.assign(argv, argv + argc);

@@ -23,6 +23,7 @@
 //
 // Exit codes: 0 success, 1 failure (unreadable input, bad image, a model that vanishes, ...), 2 usage.
 
+#include "TSurfacesCellsCommand.h"
 #include "TSurfacesCommandLine.h"
 #include "TSurfacesInputValidation.h"
 #include "TSurfacesJson.h"
@@ -644,6 +645,11 @@ int
 main(int argc, char * argv[])
 {
   using namespace tsurfaces;
+  // The cells command answers its own --help (TSurfacesCellsCommand.h).
+  if (argc >= 2 && std::string(argv[1]) == "cells")
+  {
+    return RunCellsCommand(argc, argv);
+  }
   // --help or -h anywhere, and --version, answer before anything else is read.
   for (int a = 1; a < argc; ++a)
   {

@@ -1,0 +1,38 @@
+# Runs `tsurfaces cells` on the 48 x 48 test disk (centre (24, 24), 437 pixels: radius 11.8) and checks
+# CELLS.json (DESIGN.md section 4): the keys of every cell, and one cell of the disk's centre and radius.
+#
+#   cmake -DTOOL=<tsurfaces> -DINPUT=<Disk2D.mha> -DOUTPUT=<cells.json> -P CheckCellsJson.cmake
+cmake_minimum_required(VERSION 3.19)
+file(REMOVE "${OUTPUT}")
+execute_process(COMMAND "${TOOL}" cells "${INPUT}" -o "${OUTPUT}" --seed 22,25 --mean 200 --stddev 10 --quiet
+  RESULT_VARIABLE code ERROR_VARIABLE err TIMEOUT 300)
+if(NOT code EQUAL 0)
+  message(FATAL_ERROR "tsurfaces cells failed (${code}): ${err}")
+endif()
+file(READ "${OUTPUT}" json)
+string(JSON count LENGTH "${json}" cells)
+if(NOT count EQUAL 1)
+  message(FATAL_ERROR "expected 1 cell, found ${count}")
+endif()
+foreach(key center semi_axes rotation squareness bending tapering parent)
+  string(JSON type ERROR_VARIABLE missing TYPE "${json}" cells 0 ${key})
+  if(missing)
+    message(FATAL_ERROR "cell 0 has no '${key}': ${json}")
+  endif()
+endforeach()
+string(JSON parent GET "${json}" cells 0 parent)
+if(NOT parent EQUAL -1)
+  message(FATAL_ERROR "a seed cell's parent must be -1, got ${parent}")
+endif()
+foreach(axis 0 1)
+  string(JSON centre GET "${json}" cells 0 center ${axis})
+  string(JSON semi GET "${json}" cells 0 semi_axes ${axis})
+  # CMake has no floating point: compare through the leading digits, [23.5, 24.5) and [11.3, 12.3).
+  if(NOT centre MATCHES "^(23[.][5-9]|24$|24[.][0-4])")
+    message(FATAL_ERROR "centre coordinate ${axis} is ${centre}, expected 24 +- 0.5")
+  endif()
+  if(NOT semi MATCHES "^(11[.][3-9]|12$|12[.][0-2])")
+    message(FATAL_ERROR "semi-axis ${axis} is ${semi}, expected 11.8 +- 0.5")
+  endif()
+endforeach()
+message(STATUS "CELLS.json: ${json}")

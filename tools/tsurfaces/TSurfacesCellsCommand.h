@@ -1,0 +1,564 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         https://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#ifndef TSurfacesCellsCommand_h
+#define TSurfacesCellsCommand_h
+
+// `tsurfaces cells INPUT -o CELLS.json [--overlay PICTURE.png] --seed ... <intensity model> [--max-cells N]`
+// (../shared/DESIGN.md section 4, docs/superquadric-cells.md): fits a superquadric cell at each seed and
+// writes them as CELLS.json. Self-contained: its options, parsing, run and outputs are here; tsurfaces.cxx only
+// dispatches to RunCellsCommand().
+
+#include "TSurfacesCommandLine.h"
+#include "TSurfacesInputValidation.h"
+#include "TSurfacesJson.h"
+#include "TSurfacesOutputs.h"
+#include "TSurfacesProgram.h"
+
+#include "itkImageFileReader.h"
+#include "itkImageRegionConstIterator.h"
+#include "itkImageRegionIteratorWithIndex.h"
+#include "itkMultiThreaderBase.h"
+#include "itkTSurfaceEdgePotentialImageFilter.h"
+#include "itkTSurfaceInflationSpeedImageFilter.h"
+#include "itkTSurfaceSuperquadricCellFittingImageFilter.h"
+#include "itkVersion.h"
+
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace tsurfaces
+{
+
+struct CellsOptions
+{
+  std::string                      input;
+  std::string                      output;
+  std::string                      overlay;
+  std::vector<std::vector<double>> seeds;
+  double                           seedRadius{ 0.0 };
+  std::optional<double>            mean, stddev, threshold;
+  double                           k{ Parameters::Default(ParameterId::K) };
+  bool                             estimateStatistics{ false };
+  std::optional<double>            edgeSigma, intensitySigma;
+  double                           edgeWeight{ 3.0 };
+  double                           inflation{ 1.0 };
+  double                           blendTightness{ 4.0 };
+  unsigned int                     maxCells{ 16 };
+  unsigned int                     iterations{ 600 };
+  unsigned int                     threads{ 0 };
+  bool                             quiet{ false };
+};
+
+inline std::string
+CellsUsageText()
+{
+  return "usage: tsurfaces cells INPUT -o CELLS.json [--overlay PICTURE.png] --seed X,Y[,Z] (repeatable)\n"
+         "         --mean M --stddev S [--k K] | --estimate-statistics [--k K] | --threshold T   intensity model\n"
+         "         [--max-cells N (16)] [--seed-radius R (3 smallest spacings)] [--edge-weight P (3)] [--inflation Q "
+         "(1)]\n"
+         "         [--edge-sigma S] [--intensity-sigma S] [--blend-tightness RHO (4)] [--iterations N (600)]\n"
+         "         [--threads T] [--quiet]\n"
+         "  One superquadric cell is fitted at each seed (physical LPS coordinates); CELLS.json lists them in\n"
+         "  physical space (docs/superquadric-cells.md). The overlay shows the blended cells on the image.\n";
+}
+
+/** Parses `cells INPUT ...`; throws UsageError for anything malformed or out of range, and an empty UsageError for
+ * --help, -h or --version anywhere. */
+inline CellsOptions
+ParseCellsCommand(int argc, char * argv[])
+{
+  std::vector<std::string> arguments(argv + 1, argv + argc);
+  CellsOptions             options;
+  std::size_t              i = 1;
+  auto                     value = [&arguments, &i](const std::string & flag) -> std::string {
+    if (i + 1 >= arguments.size())
+    {
+      throw UsageError(flag + " needs a value");
+    }
+    return arguments[++i];
+  };
+  auto positive = [](const std::string & flag, double number) {
+    if (!(number > 0.0))
+    {
+      throw UsageError(flag + " must be positive, got " + JsonNumber(number));
+    }
+    return number;
+  };
+  for (const std::string & argument : arguments)
+  {
+    if (argument == "--help" || argument == "-h" || argument == "--version")
+    {
+      throw UsageError("");
+    }
+  }
+  for (; i < arguments.size(); ++i)
+  {
+    const std::string flag = arguments[i];
+    if (flag == "-o" || flag == "--output")
+      options.output = value(flag);
+    else if (flag == "--overlay")
+      options.overlay = value(flag);
+    else if (flag == "--seed")
+      options.seeds.push_back(ParsePoint(value(flag)));
+    else if (flag == "--seed-radius")
+      options.seedRadius = positive(flag, ParseNumber(flag, value(flag)));
+    else if (flag == "--mean")
+      options.mean = ParseNumber(flag, value(flag));
+    else if (flag == "--stddev")
+      options.stddev = ParseNumber(flag, value(flag));
+    else if (flag == "--k")
+      options.k = ParseNumber(flag, value(flag));
+    else if (flag == "--threshold")
+      options.threshold = ParseNumber(flag, value(flag));
+    else if (flag == "--estimate-statistics")
+      options.estimateStatistics = true;
+    else if (flag == "--edge-sigma")
+      options.edgeSigma = positive(flag, ParseNumber(flag, value(flag)));
+    else if (flag == "--intensity-sigma")
+      options.intensitySigma = ParseNumber(flag, value(flag));
+    else if (flag == "--edge-weight")
+      options.edgeWeight = ParseNumber(flag, value(flag));
+    else if (flag == "--inflation")
+      options.inflation = ParseNumber(flag, value(flag));
+    else if (flag == "--blend-tightness")
+      options.blendTightness = positive(flag, ParseNumber(flag, value(flag)));
+    else if (flag == "--max-cells")
+      options.maxCells = ParseCount(flag, value(flag), 1, 1000);
+    else if (flag == "--iterations")
+      options.iterations = ParseCount(flag, value(flag), 1, 100000);
+    else if (flag == "--threads")
+      options.threads = ParseCount(flag, value(flag), 1, 1024);
+    else if (flag == "--quiet" || flag == "-q")
+      options.quiet = true;
+    else if (flag.rfind("-", 0) == 0)
+      throw UsageError("unknown option '" + flag + "' of 'cells'");
+    else if (options.input.empty())
+      options.input = flag;
+    else
+      throw UsageError("unexpected argument '" + flag + "' (one INPUT only)");
+  }
+  if (options.input.empty())
+  {
+    throw UsageError("no INPUT image");
+  }
+  if (options.output.empty())
+  {
+    throw UsageError("no output: give -o CELLS.json");
+  }
+  if (options.seeds.empty())
+  {
+    throw UsageError("no seed: give --seed X,Y[,Z] (one cell grows at each)");
+  }
+  if (options.seeds.size() > options.maxCells)
+  {
+    throw UsageError(std::to_string(options.seeds.size()) + " seeds but --max-cells " +
+                     std::to_string(options.maxCells));
+  }
+  const int models =
+    (options.threshold ? 1 : 0) + (options.estimateStatistics ? 1 : 0) + ((options.mean || options.stddev) ? 1 : 0);
+  if (models != 1)
+  {
+    throw UsageError("give exactly one intensity model: --mean M --stddev S [--k K], --estimate-statistics, or "
+                     "--threshold T");
+  }
+  if (options.mean.has_value() != options.stddev.has_value())
+  {
+    throw UsageError("--mean and --stddev go together");
+  }
+  RequireInRange(ParameterId::StandardDeviation, options.stddev);
+  RequireInRange(ParameterId::K, options.k);
+  RequireInRange(ParameterId::SmoothingSigma, options.intensitySigma);
+  if (!(options.edgeWeight >= 0.0 && options.edgeWeight <= 10.0) ||
+      !(options.inflation >= 0.0 && options.inflation <= 10.0))
+  {
+    throw UsageError("--edge-weight and --inflation must lie in [0, 10]");
+  }
+  return options;
+}
+
+template <unsigned int D>
+class CellsCommand
+{
+public:
+  using ImageType = itk::Image<float, D>;
+  using MaskType = itk::Image<unsigned char, D>;
+  using PointType = itk::Point<double, D>;
+  using SpeedFilterType = itk::TSurfaceInflationSpeedImageFilter<ImageType>;
+  using EdgeFilterType = itk::TSurfaceEdgePotentialImageFilter<ImageType>;
+  using CellFilterType = itk::TSurfaceSuperquadricCellFittingImageFilter<ImageType, MaskType>;
+  using CellType = itk::SuperquadricCell<D>;
+
+  explicit CellsCommand(const CellsOptions & options) : m_Options(options) {}
+
+  void
+  Run()
+  {
+    ReadAndCheckImage();
+    PrepareSeeds();
+    BuildPipeline();
+    m_Cells->Update();
+    WriteOutputs();
+  }
+
+private:
+  void
+  ReadAndCheckImage()
+  {
+    auto reader = itk::ImageFileReader<ImageType>::New();
+    reader->SetFileName(m_Options.input);
+    reader->Update();
+    m_Image = reader->GetOutput();
+    const auto size = m_Image->GetLargestPossibleRegion().GetSize();
+    for (unsigned int axis = 0; axis < D; ++axis)
+    {
+      if (size[axis] < 2)
+      {
+        throw std::runtime_error("the image " + m_Options.input + " is empty or too small");
+      }
+    }
+    double lowest = std::numeric_limits<double>::infinity(), highest = -lowest;
+    for (itk::ImageRegionConstIterator<ImageType> it(m_Image, m_Image->GetBufferedRegion()); !it.IsAtEnd(); ++it)
+    {
+      if (!std::isfinite(it.Get()))
+      {
+        throw std::runtime_error("the image " + m_Options.input + " has NaN or infinite pixels");
+      }
+      lowest = std::min<double>(lowest, it.Get());
+      highest = std::max<double>(highest, it.Get());
+    }
+    if (lowest == highest)
+    {
+      throw std::runtime_error("the image " + m_Options.input + " is empty: every pixel is " + JsonNumber(lowest));
+    }
+    const auto & spacing = m_Image->GetSpacing();
+    m_SmallestSpacing = *std::min_element(spacing.Begin(), spacing.End());
+  }
+
+  void
+  PrepareSeeds()
+  {
+    for (const auto & coordinates : m_Options.seeds)
+    {
+      if (coordinates.size() != D)
+      {
+        throw UsageError("a seed has " + std::to_string(coordinates.size()) + " coordinates; the image is " +
+                         std::to_string(D) + "D");
+      }
+      PointType point;
+      std::copy(coordinates.begin(), coordinates.end(), point.Begin());
+      itk::ContinuousIndex<double, D> index;
+      m_Image->TransformPhysicalPointToContinuousIndex(point, index);
+      const auto region = m_Image->GetLargestPossibleRegion();
+      for (unsigned int axis = 0; axis < D; ++axis)
+      {
+        if (!(index[axis] >= region.GetIndex(axis) &&
+              index[axis] <= region.GetIndex(axis) + region.GetSize(axis) - 1.0))
+        {
+          std::ostringstream message;
+          message << "the seed " << point << " lies outside the image (physical extent of " << m_Options.input << ")";
+          throw std::runtime_error(message.str());
+        }
+      }
+      m_Seeds.push_back(point);
+    }
+    m_SeedRadius = m_Options.seedRadius > 0.0 ? m_Options.seedRadius : 3.0 * m_SmallestSpacing;
+  }
+
+  /** The seed balls on the image grid: the region --estimate-statistics reads. */
+  typename MaskType::Pointer
+  SeedRegion() const
+  {
+    auto region = MaskType::New();
+    region->CopyInformation(m_Image);
+    region->SetRegions(m_Image->GetLargestPossibleRegion());
+    region->Allocate();
+    for (itk::ImageRegionIteratorWithIndex<MaskType> it(region, region->GetBufferedRegion()); !it.IsAtEnd(); ++it)
+    {
+      PointType point;
+      region->TransformIndexToPhysicalPoint(it.GetIndex(), point);
+      bool inside = false;
+      for (const auto & seed : m_Seeds)
+      {
+        inside = inside || point.EuclideanDistanceTo(seed) <= m_SeedRadius;
+      }
+      it.Set(inside ? 1 : 0);
+    }
+    return region;
+  }
+
+  /** The speed and edge filters as `segment` sets them up (the same defaults), then the cell fitting. */
+  void
+  BuildPipeline()
+  {
+    m_Edge = EdgeFilterType::New();
+    m_Edge->SetInput(m_Image);
+    m_Edge->SetSigma(m_Options.edgeSigma.value_or(m_SmallestSpacing));
+    m_Speed = SpeedFilterType::New();
+    m_Speed->SetInput(m_Image);
+    m_Speed->SetK(m_Options.k);
+    m_Speed->SetSmoothingSigma(m_Options.intensitySigma.value_or(
+      D == 2 ? m_SmallestSpacing : m_SmallestSpacing / std::cbrt(2.0 * std::sqrt(M_PI))));
+    if (m_Options.threshold)
+    {
+      m_Speed->SetIntensityModel(SpeedFilterType::IntensityModel::Threshold);
+      m_Speed->SetThreshold(*m_Options.threshold);
+    }
+    else if (m_Options.estimateStatistics)
+    {
+      m_Speed->EstimateStatistics(m_Image, SeedRegion());
+    }
+    else
+    {
+      m_Speed->SetMean(*m_Options.mean);
+      m_Speed->SetStandardDeviation(*m_Options.stddev);
+    }
+    m_Cells = CellFilterType::New();
+    m_Cells->SetInput(m_Speed->GetOutput());
+    m_Cells->SetEdgeForceImage(m_Edge->GetOutput());
+    m_Cells->SetSeeds(m_Seeds);
+    m_Cells->SetSeedRadius(m_SeedRadius);
+    m_Cells->SetMaximumNumberOfCells(m_Options.maxCells);
+    m_Cells->SetBlendTightness(m_Options.blendTightness);
+    m_Cells->SetEdgeWeight(m_Options.edgeWeight);
+    m_Cells->SetInflationWeight(m_Options.inflation);
+    m_Cells->SetMaximumIterations(m_Options.iterations);
+    m_Cells->SetGrowthIterations(std::min(150u, m_Options.iterations / 4));
+  }
+
+  template <typename TVector>
+  static std::string
+  JsonArray(const TVector & values)
+  {
+    std::string text = "[";
+    for (Eigen::Index k = 0; k < values.size(); ++k)
+    {
+      text += (k == 0 ? "" : ", ") + JsonNumber(values[k]);
+    }
+    return text + "]";
+  }
+
+  /** CELLS.json (DESIGN.md section 4): physical space; `rotation` row by row, its columns the cell's axes. */
+  std::string
+  CellsJson() const
+  {
+    std::ostringstream out;
+    out << "{\n  \"dimension\": " << D
+        << ",\n  \"squareness_convention\": \"barr\",\n  \"blend_tightness\": " << JsonNumber(m_Options.blendTightness)
+        << ",\n  \"cells\": [";
+    const auto & cells = m_Cells->GetCells();
+    for (std::size_t c = 0; c < cells.size(); ++c)
+    {
+      const CellType & cell = cells[c];
+      const auto       rotation = cell.GetRotation();
+      out << (c == 0 ? "\n" : ",\n") << "    {\"center\": " << JsonArray(cell.GetCenter())
+          << ", \"semi_axes\": " << JsonArray(cell.GetSemiAxes()) << ", \"rotation\": [";
+      for (unsigned int row = 0; row < D; ++row)
+      {
+        out << (row == 0 ? "" : ", ") << JsonArray(rotation.row(row).transpose().eval());
+      }
+      out << "], \"squareness\": " << JsonArray(cell.GetSquareness())
+          << ", \"bending\": " << JsonNumber(cell.GetBending()) << ", \"tapering\": " << JsonArray(cell.GetTapering())
+          << ", \"parent\": -1}";
+    }
+    out << "\n  ]\n}\n";
+    return out.str();
+  }
+
+  /** The display range: the 1st and 99th percentiles of the image. */
+  std::pair<double, double>
+  DisplayRange() const
+  {
+    std::vector<float> values(m_Image->GetBufferPointer(),
+                              m_Image->GetBufferPointer() + m_Image->GetBufferedRegion().GetNumberOfPixels());
+    std::nth_element(values.begin(), values.begin() + values.size() / 100, values.end());
+    const double low = values[values.size() / 100];
+    std::nth_element(values.begin(), values.begin() + values.size() * 99 / 100, values.end());
+    const double high = values[values.size() * 99 / 100];
+    return { low, high > low ? high : low + 1.0 };
+  }
+
+  /** The image's voxel grid (2D; in 3D the three planes through the first cell's centre, side by side) with the
+   * blended cells tinted and their outline in yellow. */
+  RGBImage::Pointer
+  Overlay() const
+  {
+    const MaskType * mask = m_Cells->GetOutput();
+    const auto       size = m_Image->GetLargestPossibleRegion().GetSize();
+    const auto       range = DisplayRange();
+    itk::Index<D>    centre;
+    PointType        first;
+    const auto &     cell = m_Cells->GetCells().front();
+    std::copy(cell.GetCenter().data(), cell.GetCenter().data() + D, first.Begin());
+    m_Image->TransformPhysicalPointToIndex(first, centre);
+    std::vector<std::array<unsigned int, 2>> panels = { { 0, 1 } };
+    if (D == 3)
+    {
+      panels = { { 0, 1 }, { 0, 2 }, { 1, 2 } };
+    }
+    unsigned int width = 0, height = 0;
+    for (const auto & axes : panels)
+    {
+      width += size[axes[0]] + 4;
+      height = std::max<unsigned int>(height, size[axes[1]]);
+    }
+    auto picture = RGBImage::New();
+    picture->SetRegions(RGBImage::SizeType{ { width, height } });
+    picture->Allocate();
+    RGBPixel black;
+    black.Fill(0);
+    picture->FillBuffer(black);
+    unsigned int left = 0;
+    for (const auto & axes : panels)
+    {
+      for (unsigned int y = 0; y < size[axes[1]]; ++y)
+      {
+        for (unsigned int x = 0; x < size[axes[0]]; ++x)
+        {
+          auto index = centre;
+          index[axes[0]] = x;
+          index[axes[1]] = y;
+          const double grey =
+            std::clamp(255.0 * (m_Image->GetPixel(index) - range.first) / (range.second - range.first), 0.0, 255.0);
+          RGBPixel colour;
+          colour.Fill(static_cast<unsigned char>(grey));
+          if (mask->GetPixel(index) != 0)
+          {
+            colour.Set(static_cast<unsigned char>(0.7 * grey + 76),
+                       static_cast<unsigned char>(0.7 * grey + 30),
+                       static_cast<unsigned char>(0.7 * grey));
+            if (IsOutline(mask, index, axes))
+            {
+              colour.Set(255, 220, 0);
+            }
+          }
+          picture->SetPixel({ { static_cast<long>(left + x), static_cast<long>(size[axes[1]] - 1 - y) } }, colour);
+        }
+      }
+      left += size[axes[0]] + 4;
+    }
+    return picture;
+  }
+
+  static bool
+  IsOutline(const MaskType * mask, const itk::Index<D> & index, const std::array<unsigned int, 2> & axes)
+  {
+    const auto region = mask->GetLargestPossibleRegion();
+    for (const unsigned int axis : axes)
+    {
+      for (const int step : { -1, 1 })
+      {
+        auto neighbour = index;
+        neighbour[axis] += step;
+        if (!region.IsInside(neighbour) || mask->GetPixel(neighbour) == 0)
+        {
+          return true;
+        }
+      }
+    }
+    return false;
+  }
+
+  void
+  WriteOutputs() const
+  {
+    PendingFiles pending;
+    {
+      std::ofstream out(pending.Reserve(m_Options.output));
+      out << CellsJson();
+      if (!out)
+      {
+        throw std::runtime_error("cannot write " + m_Options.output);
+      }
+    }
+    if (!m_Options.overlay.empty())
+    {
+      WritePicture(Overlay(), pending.Reserve(m_Options.overlay));
+    }
+    pending.Commit();
+    if (!m_Options.quiet)
+    {
+      std::cout << m_Cells->GetCells().size() << " cell(s) written to " << m_Options.output << "\n";
+    }
+  }
+
+  const CellsOptions &              m_Options;
+  typename ImageType::Pointer       m_Image;
+  std::vector<PointType>            m_Seeds;
+  double                            m_SmallestSpacing{ 1.0 };
+  double                            m_SeedRadius{ 3.0 };
+  typename SpeedFilterType::Pointer m_Speed;
+  typename EdgeFilterType::Pointer  m_Edge;
+  typename CellFilterType::Pointer  m_Cells;
+};
+
+/** `tsurfaces cells ...`: exit 0 on success, 2 for usage errors (one line, then the usage), 1 for failures. */
+inline int
+RunCellsCommand(int argc, char * argv[])
+{
+  CellsOptions options;
+  try
+  {
+    options = ParseCellsCommand(argc, argv);
+  }
+  catch (const UsageError & error)
+  {
+    if (std::string(error.what()).empty())
+    {
+      // --help, -h or --version anywhere after the command.
+      const bool version = std::find(argv + 1, argv + argc, std::string("--version")) != argv + argc;
+      std::cout << (version
+                      ? "tsurfaces " TSURFACES_VERSION " (ITK " + std::string(itk::Version::GetITKVersion()) + ")\n"
+                      : CellsUsageText());
+      return 0;
+    }
+    std::cerr << "tsurfaces: " << OneLine(error.what()) << "\n" << CellsUsageText();
+    return 2;
+  }
+  return RunReportingErrors("tsurfaces", "", [&]() -> int {
+    if (options.threads > 0)
+    {
+      itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(options.threads);
+    }
+    ValidateImageFile(options.input);
+    const ImageShape shape = ImageShapeOf(options.input);
+    CheckImageFitsInMemory(shape.pixels, options.input);
+    if (shape.dimension == 2)
+    {
+      CellsCommand<2>(options).Run();
+    }
+    else if (shape.dimension == 3)
+    {
+      CellsCommand<3>(options).Run();
+    }
+    else
+    {
+      throw std::runtime_error("the image " + options.input + " is " + std::to_string(shape.dimension) +
+                               "D; tsurfaces fits cells in 2D and 3D images");
+    }
+    return 0;
+  });
+}
+
+} // namespace tsurfaces
+
+#endif
