@@ -20,6 +20,8 @@
 // against the derivatives of the closed-form area / volume, and the recovery of known cells from noisy phantoms
 // through the module's own speed and edge filters, in physical space (non-unit spacing, rotated direction).
 
+#include "itkPhantomImageSource.h"
+#include "itkPhantomShape.h"
 #include "itkPhantomSuperquadricImage.h"
 #include "itkSuperquadricCellFitter.h"
 #include "itkTSurfaceEdgePotentialImageFilter.h"
@@ -356,4 +358,85 @@ TEST(SuperquadricCellFitter, RecoversARotatedRoundedBox3D)
   ExpectSameAxes<3>(truth, fitted, 0.6, 3.0 * M_PI / 180.0);
   EXPECT_NEAR(fitted.GetSquareness()[0], 0.4, 0.12);
   EXPECT_NEAR(fitted.GetSquareness()[1], 0.4, 0.12);
+}
+
+// An independent phantom: the test support's axis-aligned box (PhantomImageSource, its own rasteriser, voxel
+// centres, no partial volume) on an oblique grid. The fit is a nearly square cell with the box's half-extents.
+TEST(SuperquadricCellFitter, RecoversABoxOfThePhantomSource2D)
+{
+  using Source = itk::PhantomImageSource<itk::Image<float, 2>>;
+  using Shape = itk::PhantomShape<2>;
+  Shape::PointType lowest, highest;
+  lowest[0] = -14.0;
+  lowest[1] = -8.0;
+  highest[0] = 14.0;
+  highest[1] = 8.0;
+  auto source = Source::New();
+  source->SetShape(Shape::Box(lowest, highest));
+  itk::Size<2> size = { { 56, 48 } };
+  source->SetSize(size);
+  source->SetSpacing(Spacing<2>({ 0.7, 0.9 }));
+  source->SetDirection(Oblique<2>(0.4));
+  Source::PointType origin;
+  origin[0] = -10.0;
+  origin[1] = -28.0;
+  source->SetOrigin(origin);
+  source->SetInsideValue(200.0);
+  source->SetOutsideValue(50.0);
+  source->SetNoiseStandardDeviation(15.0);
+  source->Update();
+  const auto forces = MakeForces<2>(source->GetOutput(), 200.0, 50.0, 15.0);
+  auto       fitter = Fitter<2>::New();
+  fitter->SetSpeedImage(forces.speed);
+  fitter->SetEdgeForceImage(forces.edge);
+  fitter->SetFitTapering(false);
+  fitter->SetFitBending(false);
+  const Cell<2> fitted = fitter->Fit(Cell<2>::Ball(Eigen::Vector2d(2.0, -1.0), 2.1));
+  std::cout << "fitted " << fitted << std::endl;
+  Cell<2> truth;
+  truth.SetSemiAxes(Eigen::Vector2d(14.0, 8.0));
+  EXPECT_LT(fitted.GetCenter().norm(), 0.5);
+  // Voxel centres inside the box: the digital box is up to a voxel short of the true one.
+  ExpectSameAxes<2>(truth, fitted, 0.7, 2.0 * M_PI / 180.0);
+  EXPECT_LT(fitted.GetSquareness()[0], 0.35);
+}
+
+TEST(SuperquadricCellFitter, BadInputGivesOneClearError)
+{
+  auto fitter = Fitter<2>::New();
+  auto expectError = [&fitter](const Cell<2> & cell, const char * words) {
+    try
+    {
+      fitter->Fit(cell);
+      ADD_FAILURE() << "no error; expected one with '" << words << "'";
+    }
+    catch (const itk::ExceptionObject & error)
+    {
+      EXPECT_NE(std::string(error.GetDescription()).find(words), std::string::npos) << error.GetDescription();
+    }
+  };
+  const Cell<2> ball = Cell<2>::Ball(Eigen::Vector2d(0.0, 0.0), 3.0);
+  expectError(ball, "needs an inflation speed image");
+  fitter->SetSpeedImage(UniformSpeed<2>(10.0));
+  expectError(Cell<2>::Ball(Eigen::Vector2d(40.0, 0.0), 3.0), "outside the image");
+  expectError(Cell<2>::Ball(Eigen::Vector2d(0.0, 0.0), -3.0), "semi-axes must be positive");
+  fitter->SetMaximumTapering(1.5);
+  expectError(ball, "maximum tapering < 1");
+}
+
+// Growth, then every parameter, stays within the bounds: a cell in a uniform speed grows to the largest
+// semi-axis allowed and no further.
+TEST(SuperquadricCellFitter, ParametersStayWithinTheirBounds)
+{
+  auto fitter = Fitter<2>::New();
+  fitter->SetSpeedImage(UniformSpeed<2>(30.0));
+  fitter->SetMaximumSemiAxis(9.0);
+  fitter->SetMaximumIterations(300);
+  const Cell<2> fitted = fitter->Fit(Cell<2>::Ball(Eigen::Vector2d(0.0, 0.0), 3.0));
+  EXPECT_LE(fitted.GetSemiAxes().maxCoeff(), 9.0);
+  EXPECT_NEAR(fitted.GetSemiAxes().minCoeff(), 9.0, 1e-6);
+  EXPECT_LE(fitted.GetSquareness()[0], 2.0);
+  EXPECT_GE(fitted.GetSquareness()[0], 0.1);
+  EXPECT_LE(std::abs(fitted.GetTapering()[0]), 0.8);
+  EXPECT_LE(std::abs(fitted.GetBending()), 1.2);
 }
