@@ -320,7 +320,7 @@ TEST(SuperquadricCell, SkinIsSampledEvenly)
     total += element.areaVector;
   }
   // Equal arc lengths; a chord across a nearly right-angled corner (eps = 0.2) is down to 1/sqrt(2) of its arc.
-  // (Barr's u taken evenly gives a ratio above 60 here.)
+  // (Re-spaced over Barr's u itself instead of the polar angle, the ratio was 63 here.)
   EXPECT_LT(longest / shortest, 1.45);
   EXPECT_LT(total.norm(), 1e-12);
 
