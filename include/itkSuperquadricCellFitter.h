@@ -53,11 +53,11 @@ namespace itk
  *
  * Two phases, as the thesis's cells are born (5.2.4): GrowthIterations steps with the centre and the global
  * scale only (the cell stays a circle / sphere and centres itself), then the cell is oriented along the
- * principal axes of the inflation force on its skin (largest along the last, the main axis) and every
- * parameter moves. The time step cools geometrically over the last half of the iterations, so that the
- * binary speed's dithering about the boundary dies out. Parameters are clamped to their bounds after
- * each step. A skin point outside the image feels F = -1 and no edge force, and so does one inside an
- * excluded cell (SetExcludedCells()).
+ * principal axes of the inflation force on its skin (largest along the last, the main axis; or along a given
+ * growth axis) and every parameter moves; a cell that is no longer round keeps its orientation. The time step cools
+ * geometrically over the last half of the iterations, so that the binary speed's dithering about the boundary dies out.
+ * Parameters are clamped to their bounds after each step. A skin point outside the image feels F = -1 and no edge
+ * force, and so does one inside an excluded cell (SetExcludedCells()).
  *
  * All geometry is physical: the images' origin, spacing and direction are honoured.
  *
@@ -168,6 +168,40 @@ public:
     return m_ExcludedCells;
   }
 
+  /** A point-to-point constraint (thesis App. C.2, "displacement constraints"): after every step the cell is
+   * moved, a few times if need be, until its skin passes within `tolerance` of `point` (a child stays on the
+   * constraint point of its parent). */
+  void
+  SetAnchor(const VectorType & point, double tolerance)
+  {
+    m_Anchor = point;
+    m_AnchorTolerance = tolerance;
+    m_HasAnchor = true;
+    this->Modified();
+  }
+  void
+  RemoveAnchor()
+  {
+    m_HasAnchor = false;
+    this->Modified();
+  }
+  /** When set, a cell still round at the end of its growth phase turns its main (last) axis along `axis` (a
+   * child along the axis from its parent's constraint point to its centre, thesis 5.2.4) instead of the
+   * principal axes of the inflation force. */
+  void
+  SetGrowthAxis(const VectorType & axis)
+  {
+    m_GrowthAxis = axis.normalized();
+    m_HasGrowthAxis = true;
+    this->Modified();
+  }
+  void
+  RemoveGrowthAxis()
+  {
+    m_HasGrowthAxis = false;
+    this->Modified();
+  }
+
   /** Fits `initial` (usually CellType::Ball at a seed) and returns the fitted cell. Throws an ExceptionObject
    * with one clear sentence when the speed image is missing, the images disagree in geometry, the initial
    * cell is invalid or its centre lies outside the image. */
@@ -222,6 +256,12 @@ private:
   /** Turns the cell so that its axes follow the principal axes of the inflation force on its skin. */
   void
   OrientAlongForces(CellType & cell) const;
+  /** Turns the cell so that its last axis follows the growth axis. */
+  void
+  OrientAlongGrowthAxis(CellType & cell) const;
+  /** Moves the cell until its skin passes within the anchor's tolerance of the anchor (App. C.2). */
+  void
+  SatisfyAnchor(CellType & cell) const;
   bool
   CentreIsInsideTheImage(const VectorType & centre) const;
   double
@@ -232,6 +272,11 @@ private:
   typename SpeedImageType::ConstPointer     m_SpeedImage{};
   typename EdgeForceImageType::ConstPointer m_EdgeForceImage{};
   std::vector<CellType>                     m_ExcludedCells{};
+  VectorType                                m_Anchor{ VectorType::Zero() };
+  double                                    m_AnchorTolerance{ 0.0 };
+  bool                                      m_HasAnchor{ false };
+  VectorType                                m_GrowthAxis{ VectorType::Unit(VDimension - 1) };
+  bool                                      m_HasGrowthAxis{ false };
   double                                    m_InflationWeight{ 1.0 };
   double                                    m_EdgeWeight{ 3.0 };
   double                                    m_Damping{ 1.0 };

@@ -244,6 +244,56 @@ SuperquadricCellFitter<VDimension>::Displace(CellType & cell, const CoordinateVe
   cell.Rotate(step.template segment<CellType::RotationDegrees>(VDimension));
   cell.SetShapeVector(cell.GetShapeVector() + step.template tail<CellType::ShapeParameters>());
   ClampToBounds(cell);
+  if (m_HasAnchor)
+  {
+    SatisfyAnchor(cell);
+  }
+}
+
+template <unsigned int VDimension>
+void
+SuperquadricCellFitter<VDimension>::SatisfyAnchor(CellType & cell) const
+{
+  // The displacement constraint of Gleicher and Witkin as the thesis uses it: the constraint is met by moving
+  // the cell after the force step, uncoupled from the forces; a few rounds, since the nearest skin point moves.
+  for (unsigned int round = 0; round < 8; ++round)
+  {
+    const SkinType skin(cell, m_SkinResolution);
+    VectorType     nearest = skin.GetNodes().front();
+    for (const VectorType & node : skin.GetNodes())
+    {
+      if ((node - m_Anchor).squaredNorm() < (nearest - m_Anchor).squaredNorm())
+      {
+        nearest = node;
+      }
+    }
+    const double gap = (m_Anchor - nearest).norm() - m_AnchorTolerance;
+    if (!(gap > 0.0))
+    {
+      return;
+    }
+    const VectorType centre = cell.GetCenter() + gap * (m_Anchor - nearest).normalized();
+    if (!CentreIsInsideTheImage(centre))
+    {
+      return;
+    }
+    cell.SetCenter(centre);
+  }
+}
+
+template <unsigned int VDimension>
+void
+SuperquadricCellFitter<VDimension>::OrientAlongGrowthAxis(CellType & cell) const
+{
+  if constexpr (VDimension == 2)
+  {
+    // The last axis (R's second column, (-sin, cos)) along the growth axis.
+    cell.SetAngle(std::atan2(-m_GrowthAxis[0], m_GrowthAxis[1]));
+  }
+  else
+  {
+    cell.SetQuaternion(Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), m_GrowthAxis));
+  }
 }
 
 template <unsigned int VDimension>
@@ -381,9 +431,18 @@ SuperquadricCellFitter<VDimension>::Fit(const CellType & initial) -> CellType
   for (unsigned int iteration = 0; iteration < m_MaximumIterations; ++iteration)
   {
     const bool growing = iteration < growthEnd;
-    if (iteration == growthEnd && m_OrientAfterGrowth)
+    // Only a round cell has no orientation of its own (a refit of a fitted cell keeps its axes).
+    const bool round = cell.GetAspectRatios().minCoeff() > 0.99 * cell.GetAspectRatios().maxCoeff();
+    if (iteration == growthEnd && m_OrientAfterGrowth && round)
     {
-      OrientAlongForces(cell);
+      if (m_HasGrowthAxis)
+      {
+        OrientAlongGrowthAxis(cell);
+      }
+      else
+      {
+        OrientAlongForces(cell);
+      }
     }
     // Cooling over the second half of the second phase: the step falls geometrically to 2% of dt.
     const double secondPhase = static_cast<double>(m_MaximumIterations - growthEnd);
@@ -409,6 +468,9 @@ SuperquadricCellFitter<VDimension>::PrintSelf(std::ostream & os, Indent indent) 
   os << indent << "SpeedImage: " << m_SpeedImage.GetPointer() << std::endl;
   os << indent << "EdgeForceImage: " << m_EdgeForceImage.GetPointer() << std::endl;
   os << indent << "ExcludedCells: " << m_ExcludedCells.size() << std::endl;
+  os << indent << "Anchor: " << (m_HasAnchor ? "" : "none ") << m_Anchor.transpose() << ", tolerance "
+     << m_AnchorTolerance << std::endl;
+  os << indent << "GrowthAxis: " << (m_HasGrowthAxis ? "" : "none ") << m_GrowthAxis.transpose() << std::endl;
   os << indent << "InflationWeight: " << m_InflationWeight << std::endl;
   os << indent << "EdgeWeight: " << m_EdgeWeight << std::endl;
   os << indent << "Damping: " << m_Damping << std::endl;

@@ -23,6 +23,7 @@
 #include "itkSuperquadricCell.h"
 #include "itkSuperquadricCellBlend.h"
 #include "itkSuperquadricCellFitter.h"
+#include "itkSuperquadricCellGrowth.h"
 #include "itkTSurfacesCompatibility.h"
 
 #include <vector>
@@ -44,8 +45,9 @@ namespace itk
  * TSurfaceImageToMeshFilter (SetSeedMask), so the T-snake / T-surface starts from the cells. Output 1
  * (GetCellsOutput()) holds the fitted cells, in the order of the seeds, in physical space.
  *
- * Growing and splitting (children seeded at the skin's displacement maxima) is not done yet: one cell per
- * seed, at most MaximumNumberOfCells of them.
+ * With GrowAndSplit on, the seed cells grow children where their skin, deformed locally, moves far from them
+ * (SuperquadricCellGrowth, thesis 5.2.4), up to MaximumNumberOfCells cells; GetCellParents() says whose child
+ * each cell is. Off (the default), one cell per seed.
  *
  * \ingroup TSurfaces
  */
@@ -108,6 +110,10 @@ public:
   /** rho: tightness of the superelliptic blend (App. C.3); larger wraps the cells more tightly. Default 4. */
   itkSetMacro(BlendTightness, double);
   itkGetConstMacro(BlendTightness, double);
+  /** Whether the seed cells grow and split into children (thesis 5.2.4). Default off. */
+  itkSetMacro(GrowAndSplit, bool);
+  itkGetConstMacro(GrowAndSplit, bool);
+  itkBooleanMacro(GrowAndSplit);
   /** q: weight of the region (inflation) force on the cells. Default 1. */
   itkSetMacro(InflationWeight, double);
   itkGetConstMacro(InflationWeight, double);
@@ -136,6 +142,12 @@ public:
   GetCellsOutput();
   const CellListType &
   GetCells() const;
+  /** After Update(): the index of each cell's parent, -1 for a seed cell. */
+  const std::vector<int> &
+  GetCellParents() const
+  {
+    return m_CellParents;
+  }
 
 protected:
   TSurfaceSuperquadricCellFittingImageFilter();
@@ -158,23 +170,28 @@ protected:
 private:
   void
   VerifyParameters() const;
+  /** The fitted cells, and their parents in m_CellParents. */
   CellListType
-  FitCells() const;
+  FitCells();
+  typename FitterType::Pointer
+  MakeFitter() const;
   /** 1 where the voxel centre lies inside the blend, over the blend's bounding box only. */
   void
   RasterizeBlend(const SuperquadricCellBlend<ImageDimension> & blend, OutputImageType * output) const;
 
-  SeedListType m_Seeds{};
-  double       m_SeedRadius{ 0.0 };
-  unsigned int m_MaximumNumberOfCells{ 16 };
-  double       m_BlendTightness{ 4.0 };
-  double       m_InflationWeight{ 1.0 };
-  double       m_EdgeWeight{ 3.0 };
-  unsigned int m_MaximumIterations{ 600 };
-  unsigned int m_GrowthIterations{ 150 };
-  bool         m_FitSquareness{ true };
-  bool         m_FitTapering{ true };
-  bool         m_FitBending{ true };
+  SeedListType     m_Seeds{};
+  double           m_SeedRadius{ 0.0 };
+  unsigned int     m_MaximumNumberOfCells{ 16 };
+  double           m_BlendTightness{ 4.0 };
+  double           m_InflationWeight{ 1.0 };
+  double           m_EdgeWeight{ 3.0 };
+  unsigned int     m_MaximumIterations{ 600 };
+  unsigned int     m_GrowthIterations{ 150 };
+  bool             m_FitSquareness{ true };
+  bool             m_FitTapering{ true };
+  bool             m_FitBending{ true };
+  bool             m_GrowAndSplit{ false };
+  std::vector<int> m_CellParents{};
 };
 
 } // end namespace itk

@@ -130,13 +130,11 @@ TSurfaceSuperquadricCellFittingImageFilter<TSpeedImage, TOutputImage>::VerifyPar
 
 template <typename TSpeedImage, typename TOutputImage>
 auto
-TSurfaceSuperquadricCellFittingImageFilter<TSpeedImage, TOutputImage>::FitCells() const -> CellListType
+TSurfaceSuperquadricCellFittingImageFilter<TSpeedImage, TOutputImage>::MakeFitter() const ->
+  typename FitterType::Pointer
 {
-  const SpeedImageType * speed = this->GetInput();
-  const auto &           spacing = speed->GetSpacing();
-  const double radius = m_SeedRadius > 0.0 ? m_SeedRadius : 3.0 * *std::min_element(spacing.Begin(), spacing.End());
-  auto         fitter = FitterType::New();
-  fitter->SetSpeedImage(speed);
+  auto fitter = FitterType::New();
+  fitter->SetSpeedImage(this->GetInput());
   fitter->SetEdgeForceImage(GetEdgeForceImage());
   fitter->SetInflationWeight(m_InflationWeight);
   fitter->SetEdgeWeight(m_EdgeWeight);
@@ -145,8 +143,17 @@ TSurfaceSuperquadricCellFittingImageFilter<TSpeedImage, TOutputImage>::FitCells(
   fitter->SetFitSquareness(m_FitSquareness);
   fitter->SetFitTapering(m_FitTapering);
   fitter->SetFitBending(m_FitBending);
+  return fitter;
+}
+
+template <typename TSpeedImage, typename TOutputImage>
+auto
+TSurfaceSuperquadricCellFittingImageFilter<TSpeedImage, TOutputImage>::FitCells() -> CellListType
+{
+  const auto & spacing = this->GetInput()->GetSpacing();
+  const double radius = m_SeedRadius > 0.0 ? m_SeedRadius : 3.0 * *std::min_element(spacing.Begin(), spacing.End());
   // Every cell is born before any grows, so that a seed inside another's final place is still honoured.
-  CellListType cells;
+  CellListType seeds;
   for (const PointType & seed : m_Seeds)
   {
     typename CellType::VectorType centre;
@@ -154,23 +161,18 @@ TSurfaceSuperquadricCellFittingImageFilter<TSpeedImage, TOutputImage>::FitCells(
     {
       centre[axis] = seed[axis];
     }
-    cells.push_back(CellType::Ball(centre, radius));
+    seeds.push_back(CellType::Ball(centre, radius));
   }
   // The speed image is +1 over every part of the object, so each cell is fitted with the others' interiors
-  // excluded: in the first pass the cells fitted so far and the newborn ones, in the second every other
-  // cell as it then is, which undoes the first pass's advantage of the earlier seeds.
-  const unsigned int passes = cells.size() > 1 ? 2 : 1;
-  for (unsigned int pass = 0; pass < passes; ++pass)
-  {
-    for (std::size_t k = 0; k < cells.size(); ++k)
-    {
-      CellListType others = cells;
-      others.erase(others.begin() + static_cast<std::ptrdiff_t>(k));
-      fitter->SetExcludedCells(others);
-      cells[k] = fitter->Fit(cells[k]);
-    }
-  }
-  return cells;
+  // excluded (SuperquadricCellGrowth: two passes over the seeds, which undoes the first pass's advantage of the
+  // earlier seeds); children grow only with GrowAndSplit.
+  auto growth = SuperquadricCellGrowth<ImageDimension>::New();
+  growth->SetFitter(MakeFitter());
+  growth->SetBirthRadius(radius);
+  growth->SetMaximumNumberOfCells(m_GrowAndSplit ? m_MaximumNumberOfCells : static_cast<unsigned int>(seeds.size()));
+  growth->Grow(seeds);
+  m_CellParents = growth->GetParents();
+  return growth->GetCells();
 }
 
 template <typename TSpeedImage, typename TOutputImage>
@@ -268,6 +270,8 @@ TSurfaceSuperquadricCellFittingImageFilter<TSpeedImage, TOutputImage>::PrintSelf
   os << indent << "FitSquareness: " << (m_FitSquareness ? "On" : "Off") << std::endl;
   os << indent << "FitTapering: " << (m_FitTapering ? "On" : "Off") << std::endl;
   os << indent << "FitBending: " << (m_FitBending ? "On" : "Off") << std::endl;
+  os << indent << "GrowAndSplit: " << (m_GrowAndSplit ? "On" : "Off") << std::endl;
+  os << indent << "CellParents: " << m_CellParents.size() << std::endl;
 }
 
 } // end namespace itk

@@ -19,9 +19,12 @@
 // The superelliptic blend of cells (itkSuperquadricCellBlend.h) against closed forms, and the cell-fitting
 // filter (itkTSurfaceSuperquadricCellFittingImageFilter.h) composed with the module's speed and edge filters.
 
+#include "itkPhantomImageSource.h"
+#include "itkPhantomShape.h"
 #include "itkPhantomSuperquadricImage.h"
 #include "itkSuperquadricCellBlend.h"
 #include "itkTSurfaceEdgePotentialImageFilter.h"
+#include "itkTSurfaceImageToMeshFilter.h"
 #include "itkTSurfaceInflationSpeedImageFilter.h"
 #include "itkTSurfaceSuperquadricCellFittingImageFilter.h"
 
@@ -234,4 +237,129 @@ TEST(TSurfaceSuperquadricCellFittingImageFilter, BadInputGivesOneClearError)
   filter->SetMaximumNumberOfCells(4);
   filter->SetBlendTightness(-1.0);
   expectError("blend tightness");
+}
+
+namespace
+{
+double
+Dice(const MaskType * first, const MaskType * second)
+{
+  std::size_t                             both = 0, sum = 0;
+  itk::ImageRegionConstIterator<MaskType> a(first, first->GetLargestPossibleRegion());
+  itk::ImageRegionConstIterator<MaskType> b(second, second->GetLargestPossibleRegion());
+  for (; !a.IsAtEnd(); ++a, ++b)
+  {
+    both += (a.Get() != 0 && b.Get() != 0) ? 1 : 0;
+    sum += (a.Get() != 0 ? 1 : 0) + (b.Get() != 0 ? 1 : 0);
+  }
+  return 2.0 * both / static_cast<double>(sum);
+}
+} // namespace
+
+// Growing and splitting (thesis 5.2.4): a Y of three thick tubes (the test support's own tubes, its own
+// rasteriser, noise, an oblique anisotropic grid) from one seed at the junction: the seed cell takes one arm,
+// the protrusions of its skin seed children in the two others; the blend seeds a T-snake that covers the Y.
+TEST(TSurfaceSuperquadricCellFittingImageFilter, GrowsAndSplitsAlongAY)
+{
+  using Shape = itk::PhantomShape<2>;
+  using Source = itk::PhantomImageSource<ImageType>;
+  Shape::Pointer y = Shape::New();
+  for (const double angle : { 0.5 * M_PI, 0.5 * M_PI + 2.0 * M_PI / 3.0, 0.5 * M_PI - 2.0 * M_PI / 3.0 })
+  {
+    Shape::PointType centre, end;
+    centre.Fill(0.0);
+    end[0] = 26.0 * std::cos(angle);
+    end[1] = 26.0 * std::sin(angle);
+    y = Shape::Union(y, Shape::Tube({ centre, end }, 5.0));
+  }
+  auto source = Source::New();
+  source->SetShape(y);
+  itk::Size<2> size = { { 80, 72 } };
+  source->SetSize(size);
+  ImageType::SpacingType spacing;
+  spacing[0] = 0.9;
+  spacing[1] = 1.0;
+  source->SetSpacing(spacing);
+  ImageType::DirectionType direction;
+  direction[0][0] = std::cos(0.2);
+  direction[0][1] = -std::sin(0.2);
+  direction[1][0] = std::sin(0.2);
+  direction[1][1] = std::cos(0.2);
+  source->SetDirection(direction);
+  ImageType::PointType origin;
+  origin[0] = -28.0;
+  origin[1] = -42.0;
+  source->SetOrigin(origin);
+  source->SetInsideValue(200.0);
+  source->SetOutsideValue(50.0);
+  source->SetNoiseStandardDeviation(15.0);
+  source->Update();
+
+  auto speed = itk::TSurfaceInflationSpeedImageFilter<ImageType>::New();
+  speed->SetInput(source->GetOutput());
+  speed->SetMean(200.0);
+  speed->SetStandardDeviation(15.0);
+  speed->SetK(5.0);
+  speed->SetSmoothingSigma(0.9);
+  auto edge = itk::TSurfaceEdgePotentialImageFilter<ImageType>::New();
+  edge->SetInput(source->GetOutput());
+  edge->SetSigma(0.9);
+  auto cells = CellFilter::New();
+  cells->SetInput(speed->GetOutput());
+  cells->SetEdgeForceImage(edge->GetOutput());
+  cells->AddSeed(At(1.0, 1.0));
+  cells->SetGrowAndSplit(true);
+  cells->SetMaximumNumberOfCells(6);
+  cells->SetFitTapering(false);
+  cells->SetFitBending(false);
+  cells->SetBlendTightness(8.0);
+  cells->Update();
+  const auto & fitted = cells->GetCells();
+  for (std::size_t k = 0; k < fitted.size(); ++k)
+  {
+    std::cout << "cell " << k << " (parent " << cells->GetCellParents()[k] << "): " << fitted[k] << std::endl;
+  }
+  ASSERT_GE(fitted.size(), 3u);
+  EXPECT_EQ(cells->GetCellParents()[0], -1);
+  for (std::size_t k = 1; k < fitted.size(); ++k)
+  {
+    const int parent = cells->GetCellParents()[k];
+    ASSERT_GE(parent, 0);
+    EXPECT_LT(parent, static_cast<int>(k));
+    // The point-to-point constraint (App. C.2): the child's skin passes within the anchor's tolerance (one
+    // spacing) of a node of its parent's skin, here within 1.5 spacings of the parent's sampled skin.
+    double closest = 1e30;
+    for (const auto & node : itk::SuperquadricCellSkin<2>(fitted[k], 256).GetNodes())
+    {
+      for (const auto & other : itk::SuperquadricCellSkin<2>(fitted[parent], 256).GetNodes())
+      {
+        closest = std::min(closest, (node - other).norm());
+      }
+    }
+    EXPECT_LT(closest, 1.35) << "child " << k;
+  }
+  // Each arm's far half holds a cell's centre.
+  for (const double angle : { 0.5 * M_PI, 0.5 * M_PI + 2.0 * M_PI / 3.0, 0.5 * M_PI - 2.0 * M_PI / 3.0 })
+  {
+    const Eigen::Vector2d direction2(std::cos(angle), std::sin(angle));
+    const bool            held = std::any_of(fitted.begin(), fitted.end(), [&](const Cell2 & cell) {
+      const double along = cell.GetCenter().dot(direction2);
+      const double across = (cell.GetCenter() - along * direction2).norm();
+      return along > 6.0 && across < 3.0;
+    });
+    EXPECT_TRUE(held) << "no cell along the arm at " << angle;
+  }
+  const double blendDice = Dice(cells->GetOutput(), source->GetMask());
+  std::cout << fitted.size() << " cells; Dice of the blended seed mask " << blendDice << std::endl;
+  EXPECT_GE(blendDice, 0.93);
+
+  auto evolution = itk::TSurfaceImageToMeshFilter<ImageType>::New();
+  evolution->SetInput(speed->GetOutput());
+  evolution->SetEdgeForceImage(edge->GetOutput());
+  evolution->SetEdgePotentialImage(edge->GetPotential());
+  evolution->SetSeedMask(cells->GetOutput());
+  evolution->Update();
+  const double modelDice = Dice(evolution->GetLabelImage(), source->GetMask());
+  std::cout << "Dice of the T-snake seeded by the blend " << modelDice << std::endl;
+  EXPECT_GE(modelDice, 0.95);
 }

@@ -19,9 +19,9 @@
 #define TSurfacesCellsCommand_h
 
 // `tsurfaces cells INPUT -o CELLS.json [--overlay PICTURE.png] --seed ... <intensity model> [--max-cells N]`
-// (../shared/DESIGN.md section 4, docs/superquadric-cells.md): fits a superquadric cell at each seed and
-// writes them as CELLS.json. Self-contained: its options, parsing, run and outputs are here; tsurfaces.cxx only
-// dispatches to RunCellsCommand().
+// (../shared/DESIGN.md section 4, docs/superquadric-cells.md): fits a superquadric cell at each seed, grows and
+// splits them up to N cells, and writes them as CELLS.json. Self-contained: its options, parsing, run and outputs are
+// here; tsurfaces.cxx only dispatches to RunCellsCommand().
 
 #include "TSurfacesCommandLine.h"
 #include "TSurfacesInputValidation.h"
@@ -78,8 +78,9 @@ CellsUsageText()
          "(1)]\n"
          "         [--edge-sigma S] [--intensity-sigma S] [--blend-tightness RHO (4)] [--iterations N (600)]\n"
          "         [--threads T] [--quiet]\n"
-         "  One superquadric cell is fitted at each seed (physical LPS coordinates); CELLS.json lists them in\n"
-         "  physical space (docs/superquadric-cells.md). The overlay shows the blended cells on the image.\n";
+         "  A superquadric cell is fitted at each seed (physical LPS coordinates); cells whose skin protrudes\n"
+         "  grow children, up to --max-cells cells. CELLS.json lists them in physical space with their parents\n"
+         "  (docs/superquadric-cells.md). The overlay shows the blended cells on the image.\n";
 }
 
 /** Parses `cells INPUT ...`; throws UsageError for anything malformed or out of range, and an empty UsageError for
@@ -338,6 +339,8 @@ private:
     m_Cells->SetSeeds(m_Seeds);
     m_Cells->SetSeedRadius(m_SeedRadius);
     m_Cells->SetMaximumNumberOfCells(m_Options.maxCells);
+    // DESIGN.md section 4: the seed cells grow and split, up to --max-cells cells.
+    m_Cells->SetGrowAndSplit(true);
     m_Cells->SetBlendTightness(m_Options.blendTightness);
     m_Cells->SetEdgeWeight(m_Options.edgeWeight);
     m_Cells->SetInflationWeight(m_Options.inflation);
@@ -378,7 +381,7 @@ private:
       }
       out << "], \"squareness\": " << JsonArray(cell.GetSquareness())
           << ", \"bending\": " << JsonNumber(cell.GetBending()) << ", \"tapering\": " << JsonArray(cell.GetTapering())
-          << ", \"parent\": -1}";
+          << ", \"parent\": " << m_Cells->GetCellParents()[c] << "}";
     }
     out << "\n  ]\n}\n";
     return out.str();

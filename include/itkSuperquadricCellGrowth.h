@@ -1,0 +1,168 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         https://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#ifndef itkSuperquadricCellGrowth_h
+#define itkSuperquadricCellGrowth_h
+
+#include "itkSuperquadricCellFitter.h"
+
+#include <vector>
+
+namespace itk
+{
+
+/** \class SuperquadricCellGrowth
+ * \brief The cell growing and splitting of thesis 5.2.4 (2D) and 6.3.2 (3D): seed cells fit globally, their skin
+ * then deforms locally, and the sections of the skin that move far from the cell seed child cells, until no
+ * seed site remains or the preset number of cells is reached.
+ *
+ * Our reading of the thesis's steps, with what it leaves open chosen here:
+ * 1. The seed cells are fitted (SuperquadricCellFitter), each with the others' interiors excluded.
+ * 2. Local skin deformation: each node of the fitted cell's sampled skin moves out along the outward normal
+ *    (the gradient of the inside-outside function) while the inflation speed stays positive, up to
+ *    MaximumSkinDisplacement, stopping at the image's border and at other cells; the displacements are then
+ *    smoothed over the node grid (SmoothingPasses rounds of neighbour averaging, the thesis's internal
+ *    smoothness). This is the equilibrium of the inflating skin without the edge force, found by marching.
+ * 3. Seed sites: the connected sections of the skin whose displacement exceeds SeedDisplacement; a section's
+ *    seed site is the mean of its nodes moved half way out (the middle of the protrusion), and its constraint
+ *    point the parent's skin node nearest the site.
+ * 4. A child is born as a circle / sphere of BirthRadius touching the parent at the constraint point, grows by
+ *    scale and translation only, is anchored to the constraint point (App. C.2, within AnchorTolerance), is
+ *    then turned along the axis from the constraint point to the site and fitted fully, with every other cell
+ *    excluded. It is kept when its largest semi-axis reaches MinimumChildGrowth times its birth radius and its
+ *    centre lies in no other cell; kept children are examined for seed sites in turn (breadth first).
+ * Children inherit the parent's image model (the same speed and edge images); the adaptive intensity statistics
+ * of thesis 7.2.2 are not done.
+ *
+ * \ingroup TSurfaces
+ */
+template <unsigned int VDimension>
+class ITK_TEMPLATE_EXPORT SuperquadricCellGrowth : public Object
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(SuperquadricCellGrowth);
+
+  using Self = SuperquadricCellGrowth;
+  using Superclass = Object;
+  using Pointer = SmartPointer<Self>;
+  using ConstPointer = SmartPointer<const Self>;
+
+  itkNewMacro(Self);
+  itkTSurfacesTypeMacro(SuperquadricCellGrowth, Object);
+
+  using FitterType = SuperquadricCellFitter<VDimension>;
+  using CellType = typename FitterType::CellType;
+  using VectorType = typename CellType::VectorType;
+
+  /** The fitter, with its images and weights set; required. Its excluded cells, anchor and growth axis are
+   * set here for each fit. */
+  itkSetObjectMacro(Fitter, FitterType);
+  itkGetModifiableObjectMacro(Fitter, FitterType);
+
+  /** The most cells, seeds included (thesis 5.2.4: a preset maximum). Default 16. */
+  itkSetMacro(MaximumNumberOfCells, unsigned int);
+  itkGetConstMacro(MaximumNumberOfCells, unsigned int);
+  /** The least smoothed skin displacement, physical, that makes a seed site; 0 (default) takes four smallest
+   * spacings. */
+  itkSetMacro(SeedDisplacement, double);
+  itkGetConstMacro(SeedDisplacement, double);
+  /** How far a skin node may move out, physical; 0 (default) takes twice the cell's largest semi-axis. */
+  itkSetMacro(MaximumSkinDisplacement, double);
+  itkGetConstMacro(MaximumSkinDisplacement, double);
+  /** Rounds of neighbour averaging of the skin displacements. Default 2. */
+  itkSetMacro(SmoothingPasses, unsigned int);
+  itkGetConstMacro(SmoothingPasses, unsigned int);
+  /** Radius of a newborn child, physical; 0 (default) takes three smallest spacings. */
+  itkSetMacro(BirthRadius, double);
+  itkGetConstMacro(BirthRadius, double);
+  /** How close a child's skin stays to its constraint point, physical; 0 (default) takes one smallest spacing. */
+  itkSetMacro(AnchorTolerance, double);
+  itkGetConstMacro(AnchorTolerance, double);
+  /** A child is kept when its largest semi-axis reaches this many birth radii. Default 1.5. */
+  itkSetMacro(MinimumChildGrowth, double);
+  itkGetConstMacro(MinimumChildGrowth, double);
+
+  /** Fits the seed cells and grows children from them; throws as the fitter does. */
+  void
+  Grow(const std::vector<CellType> & seeds);
+
+  /** After Grow(): the cells (seeds first) and each one's parent (-1 for a seed). */
+  const std::vector<CellType> &
+  GetCells() const
+  {
+    return m_Cells;
+  }
+  const std::vector<int> &
+  GetParents() const
+  {
+    return m_Parents;
+  }
+
+  /** A seed site of a cell: the middle of a protruding skin section and the parent's nearest skin node. */
+  struct SeedSite
+  {
+    VectorType site;
+    VectorType constraint;
+  };
+  /** The seed sites of cells[index] among `cells` (step 2 and 3 of the class description). Public for the tests. */
+  std::vector<SeedSite>
+  FindSeedSites(const std::vector<CellType> & cells, std::size_t index) const;
+
+protected:
+  SuperquadricCellGrowth() = default;
+  ~SuperquadricCellGrowth() override = default;
+
+  void
+  PrintSelf(std::ostream & os, Indent indent) const override;
+
+private:
+  /** The seeds fitted in two passes, each with the others excluded. */
+  void
+  FitSeeds(const std::vector<CellType> & seeds);
+  /** Born, anchored, fitted; false when it does not grow or lands in another cell. */
+  bool
+  GrowChild(const SeedSite & site, CellType & child) const;
+  /** How far the skin node at `point` moves out along `normal` while the speed stays positive. */
+  template <typename TStencil>
+  double
+  MarchOut(TStencil &                    stencil,
+           const std::vector<CellType> & others,
+           const VectorType &            point,
+           const VectorType &            normal,
+           double                        reach) const;
+  double
+  SmallestSpacing() const;
+
+  typename FitterType::Pointer m_Fitter{};
+  unsigned int                 m_MaximumNumberOfCells{ 16 };
+  double                       m_SeedDisplacement{ 0.0 };
+  double                       m_MaximumSkinDisplacement{ 0.0 };
+  unsigned int                 m_SmoothingPasses{ 2 };
+  double                       m_BirthRadius{ 0.0 };
+  double                       m_AnchorTolerance{ 0.0 };
+  double                       m_MinimumChildGrowth{ 1.5 };
+  std::vector<CellType>        m_Cells{};
+  std::vector<int>             m_Parents{};
+};
+
+} // end namespace itk
+
+#ifndef ITK_MANUAL_INSTANTIATION
+#  include "itkSuperquadricCellGrowth.hxx"
+#endif
+
+#endif
