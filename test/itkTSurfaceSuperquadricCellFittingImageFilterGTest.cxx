@@ -351,7 +351,7 @@ TEST(TSurfaceSuperquadricCellFittingImageFilter, GrowsAndSplitsAlongAY)
   }
   const double blendDice = Dice(cells->GetOutput(), source->GetMask());
   std::cout << fitted.size() << " cells; Dice of the blended seed mask " << blendDice << std::endl;
-  EXPECT_GE(blendDice, 0.93);
+  EXPECT_GE(blendDice, 0.93); // measured 0.964
 
   auto evolution = itk::TSurfaceImageToMeshFilter<ImageType>::New();
   evolution->SetInput(speed->GetOutput());
@@ -361,5 +361,92 @@ TEST(TSurfaceSuperquadricCellFittingImageFilter, GrowsAndSplitsAlongAY)
   evolution->Update();
   const double modelDice = Dice(evolution->GetLabelImage(), source->GetMask());
   std::cout << "Dice of the T-snake seeded by the blend " << modelDice << std::endl;
-  EXPECT_GE(modelDice, 0.95);
+  EXPECT_GE(modelDice, 0.95); // measured 0.985
+}
+
+// The same in 3D (thesis 6.3.2): a Y of three tubes in a tilted plane, one seed, superellipsoidal cells.
+TEST(TSurfaceSuperquadricCellFittingImageFilter, GrowsAndSplitsAlongAY3D)
+{
+  using Image3 = itk::Image<float, 3>;
+  using Mask3 = itk::Image<unsigned char, 3>;
+  using Shape = itk::PhantomShape<3>;
+  using Source = itk::PhantomImageSource<Image3>;
+  const Eigen::Vector3d        normal = Eigen::Vector3d(0.3, 1.0, 0.2).normalized();
+  const Eigen::Vector3d        first = normal.cross(Eigen::Vector3d::UnitX()).normalized();
+  const Eigen::Vector3d        second = normal.cross(first);
+  std::vector<Eigen::Vector3d> arms;
+  Shape::Pointer               y = Shape::New();
+  for (const double angle : { 0.0, 2.0 * M_PI / 3.0, 4.0 * M_PI / 3.0 })
+  {
+    arms.push_back(std::cos(angle) * first + std::sin(angle) * second);
+    Shape::PointType centre, end;
+    centre.Fill(0.0);
+    for (unsigned int axis = 0; axis < 3; ++axis)
+    {
+      end[axis] = 20.0 * arms.back()[axis];
+    }
+    y = Shape::Union(y, Shape::Tube({ centre, end }, 4.5));
+  }
+  auto source = Source::New();
+  source->SetShape(y);
+  itk::Size<3> size = { { 48, 48, 44 } };
+  source->SetSize(size);
+  Image3::SpacingType spacing;
+  spacing[0] = 1.0;
+  spacing[1] = 1.0;
+  spacing[2] = 1.1;
+  source->SetSpacing(spacing);
+  Image3::PointType origin;
+  origin.Fill(-24.0);
+  source->SetOrigin(origin);
+  source->SetInsideValue(200.0);
+  source->SetOutsideValue(50.0);
+  source->SetNoiseStandardDeviation(15.0);
+  source->Update();
+  auto speed = itk::TSurfaceInflationSpeedImageFilter<Image3>::New();
+  speed->SetInput(source->GetOutput());
+  speed->SetMean(200.0);
+  speed->SetStandardDeviation(15.0);
+  speed->SetK(5.0);
+  speed->SetSmoothingSigma(1.0);
+  auto edge = itk::TSurfaceEdgePotentialImageFilter<Image3>::New();
+  edge->SetInput(source->GetOutput());
+  edge->SetSigma(1.0);
+  auto cells = itk::TSurfaceSuperquadricCellFittingImageFilter<Image3>::New();
+  cells->SetInput(speed->GetOutput());
+  cells->SetEdgeForceImage(edge->GetOutput());
+  itk::Point<double, 3> seed;
+  seed.Fill(0.5);
+  cells->AddSeed(seed);
+  cells->SetGrowAndSplit(true);
+  cells->SetMaximumNumberOfCells(6);
+  cells->SetFitTapering(false);
+  cells->SetFitBending(false);
+  cells->SetBlendTightness(8.0);
+  cells->Update();
+  const auto & fitted = cells->GetCells();
+  for (std::size_t k = 0; k < fitted.size(); ++k)
+  {
+    std::cout << "cell " << k << " (parent " << cells->GetCellParents()[k] << "): " << fitted[k] << std::endl;
+  }
+  ASSERT_GE(fitted.size(), 3u);
+  for (const Eigen::Vector3d & arm : arms)
+  {
+    const bool held = std::any_of(fitted.begin(), fitted.end(), [&](const itk::SuperquadricCell<3> & cell) {
+      const double along = cell.GetCenter().dot(arm);
+      return along > 5.0 && (cell.GetCenter() - along * arm).norm() < 3.0;
+    });
+    EXPECT_TRUE(held) << "no cell along the arm " << arm.transpose();
+  }
+  std::size_t                          both = 0, sum = 0;
+  itk::ImageRegionConstIterator<Mask3> a(cells->GetOutput(), cells->GetOutput()->GetLargestPossibleRegion());
+  itk::ImageRegionConstIterator<Mask3> b(source->GetMask(), source->GetMask()->GetLargestPossibleRegion());
+  for (; !a.IsAtEnd(); ++a, ++b)
+  {
+    both += (a.Get() != 0 && b.Get() != 0) ? 1 : 0;
+    sum += (a.Get() != 0 ? 1 : 0) + (b.Get() != 0 ? 1 : 0);
+  }
+  const double dice = 2.0 * both / static_cast<double>(sum);
+  std::cout << fitted.size() << " cells; Dice of the blended seed mask " << dice << std::endl;
+  EXPECT_GE(dice, 0.88); // measured 0.906
 }
