@@ -28,6 +28,9 @@ set(TSurfaces_GTESTS
   itkTSurfaceClassicalModelGTest.cxx
   TSurfacesNumberTextGTest.cxx
   TSurfacesSeedFilesGTest.cxx
+  itkSuperquadricCellGTest.cxx
+  itkSuperquadricCellFitterGTest.cxx
+  itkTSurfaceSuperquadricCellFittingImageFilterGTest.cxx
   )
 
 # ITK-style test files (one executable; each file's base name is its function name).
