@@ -24,6 +24,7 @@
 // here; tsurfaces.cxx only dispatches to RunCellsCommand().
 
 #include "TSurfacesCommandLine.h"
+#include "TSurfacesImageViews.h"
 #include "TSurfacesInputValidation.h"
 #include "TSurfacesJson.h"
 #include "TSurfacesOutputs.h"
@@ -225,32 +226,7 @@ private:
   void
   ReadAndCheckImage()
   {
-    auto reader = itk::ImageFileReader<ImageType>::New();
-    reader->SetFileName(m_Options.input);
-    reader->Update();
-    m_Image = reader->GetOutput();
-    const auto size = m_Image->GetLargestPossibleRegion().GetSize();
-    for (unsigned int axis = 0; axis < D; ++axis)
-    {
-      if (size[axis] < 2)
-      {
-        throw std::runtime_error("the image " + m_Options.input + " is empty or too small");
-      }
-    }
-    double lowest = std::numeric_limits<double>::infinity(), highest = -lowest;
-    for (itk::ImageRegionConstIterator<ImageType> it(m_Image, m_Image->GetBufferedRegion()); !it.IsAtEnd(); ++it)
-    {
-      if (!std::isfinite(it.Get()))
-      {
-        throw std::runtime_error("the image " + m_Options.input + " has NaN or infinite pixels");
-      }
-      lowest = std::min<double>(lowest, it.Get());
-      highest = std::max<double>(highest, it.Get());
-    }
-    if (lowest == highest)
-    {
-      throw std::runtime_error("the image " + m_Options.input + " is empty: every pixel is " + JsonNumber(lowest));
-    }
+    m_Image = ReadCheckedImage<ImageType>(m_Options.input);
     const auto & spacing = m_Image->GetSpacing();
     m_SmallestSpacing = *std::min_element(spacing.Begin(), spacing.End());
   }
@@ -258,30 +234,7 @@ private:
   void
   PrepareSeeds()
   {
-    for (const auto & coordinates : m_Options.seeds)
-    {
-      if (coordinates.size() != D)
-      {
-        throw UsageError("a seed has " + std::to_string(coordinates.size()) + " coordinates; the image is " +
-                         std::to_string(D) + "D");
-      }
-      PointType point;
-      std::copy(coordinates.begin(), coordinates.end(), point.Begin());
-      itk::ContinuousIndex<double, D> index;
-      m_Image->TransformPhysicalPointToContinuousIndex(point, index);
-      const auto region = m_Image->GetLargestPossibleRegion();
-      for (unsigned int axis = 0; axis < D; ++axis)
-      {
-        if (!(index[axis] >= region.GetIndex(axis) &&
-              index[axis] <= region.GetIndex(axis) + region.GetSize(axis) - 1.0))
-        {
-          std::ostringstream message;
-          message << "the seed " << point << " lies outside the image (physical extent of " << m_Options.input << ")";
-          throw std::runtime_error(message.str());
-        }
-      }
-      m_Seeds.push_back(point);
-    }
+    m_Seeds = SeedPointsInImage(m_Image.GetPointer(), m_Options.seeds, m_Options.input);
     m_SeedRadius = m_Options.seedRadius > 0.0 ? m_Options.seedRadius : 3.0 * m_SmallestSpacing;
   }
 
@@ -387,98 +340,19 @@ private:
     return out.str();
   }
 
-  /** The display range: the 1st and 99th percentiles of the image. */
-  std::pair<double, double>
-  DisplayRange() const
-  {
-    std::vector<float> values(m_Image->GetBufferPointer(),
-                              m_Image->GetBufferPointer() + m_Image->GetBufferedRegion().GetNumberOfPixels());
-    std::nth_element(values.begin(), values.begin() + values.size() / 100, values.end());
-    const double low = values[values.size() / 100];
-    std::nth_element(values.begin(), values.begin() + values.size() * 99 / 100, values.end());
-    const double high = values[values.size() * 99 / 100];
-    return { low, high > low ? high : low + 1.0 };
-  }
-
-  /** The image's voxel grid (2D; in 3D the three planes through the first cell's centre, side by side) with the
-   * blended cells tinted and their outline in yellow. */
+  /** The image (2D; in 3D the three planes through the first cell's centre, side by side) with the blended cells
+   * tinted and their outline in yellow. */
   RGBImage::Pointer
   Overlay() const
   {
-    const MaskType * mask = m_Cells->GetOutput();
-    const auto       size = m_Image->GetLargestPossibleRegion().GetSize();
-    const auto       range = DisplayRange();
-    itk::Index<D>    centre;
-    PointType        first;
-    const auto &     cell = m_Cells->GetCells().front();
+    itk::Index<D> centre;
+    PointType     first;
+    const auto &  cell = m_Cells->GetCells().front();
     std::copy(cell.GetCenter().data(), cell.GetCenter().data() + D, first.Begin());
     m_Image->TransformPhysicalPointToIndex(first, centre);
-    std::vector<std::array<unsigned int, 2>> panels = { { 0, 1 } };
-    if (D == 3)
-    {
-      panels = { { 0, 1 }, { 0, 2 }, { 1, 2 } };
-    }
-    unsigned int width = 0, height = 0;
-    for (const auto & axes : panels)
-    {
-      width += size[axes[0]] + 4;
-      height = std::max<unsigned int>(height, size[axes[1]]);
-    }
-    auto picture = RGBImage::New();
-    picture->SetRegions(RGBImage::SizeType{ { width, height } });
-    picture->Allocate();
-    RGBPixel black;
-    black.Fill(0);
-    picture->FillBuffer(black);
-    unsigned int left = 0;
-    for (const auto & axes : panels)
-    {
-      for (unsigned int y = 0; y < size[axes[1]]; ++y)
-      {
-        for (unsigned int x = 0; x < size[axes[0]]; ++x)
-        {
-          auto index = centre;
-          index[axes[0]] = x;
-          index[axes[1]] = y;
-          const double grey =
-            std::clamp(255.0 * (m_Image->GetPixel(index) - range.first) / (range.second - range.first), 0.0, 255.0);
-          RGBPixel colour;
-          colour.Fill(static_cast<unsigned char>(grey));
-          if (mask->GetPixel(index) != 0)
-          {
-            colour.Set(static_cast<unsigned char>(0.7 * grey + 76),
-                       static_cast<unsigned char>(0.7 * grey + 30),
-                       static_cast<unsigned char>(0.7 * grey));
-            if (IsOutline(mask, index, axes))
-            {
-              colour.Set(255, 220, 0);
-            }
-          }
-          picture->SetPixel({ { static_cast<long>(left + x), static_cast<long>(size[axes[1]] - 1 - y) } }, colour);
-        }
-      }
-      left += size[axes[0]] + 4;
-    }
-    return picture;
-  }
-
-  static bool
-  IsOutline(const MaskType * mask, const itk::Index<D> & index, const std::array<unsigned int, 2> & axes)
-  {
-    const auto region = mask->GetLargestPossibleRegion();
-    for (const unsigned int axis : axes)
-    {
-      for (const int step : { -1, 1 })
-      {
-        auto neighbour = index;
-        neighbour[axis] += step;
-        if (!region.IsInside(neighbour) || mask->GetPixel(neighbour) == 0)
-        {
-          return true;
-        }
-      }
-    }
-    return false;
+    return DrawOverlay(
+      m_Image.GetPointer(), m_Cells->GetOutput(), centre, { { 76, 30, 0 } }, [](const PointType &, double, RGBPixel &) {
+      });
   }
 
   void

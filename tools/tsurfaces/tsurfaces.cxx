@@ -26,6 +26,7 @@
 #include "TSurfacesCellsCommand.h"
 #include "TSurfacesCommandLine.h"
 #include "TSurfacesInputValidation.h"
+#include "TSurfacesImageViews.h"
 #include "TSurfacesJson.h"
 #include "TSurfacesOutputs.h"
 #include "TSurfacesProcessSetup.h"
@@ -176,34 +177,7 @@ private:
   void
   ReadAndCheckImage()
   {
-    auto reader = itk::ImageFileReader<ImageType>::New();
-    reader->SetFileName(m_Options.input);
-    reader->Update();
-    m_Image = reader->GetOutput();
-    const auto size = m_Image->GetLargestPossibleRegion().GetSize();
-    for (unsigned int axis = 0; axis < D; ++axis)
-    {
-      if (size[axis] < 2)
-      {
-        throw std::runtime_error("the image " + m_Options.input + " is empty or too small (" +
-                                 std::to_string(size[axis]) + " pixels along axis " + std::to_string(axis) + ")");
-      }
-    }
-    double lowest = std::numeric_limits<double>::infinity(), highest = -lowest;
-    for (itk::ImageRegionConstIterator<ImageType> it(m_Image, m_Image->GetBufferedRegion()); !it.IsAtEnd(); ++it)
-    {
-      const double value = it.Get();
-      if (!std::isfinite(value))
-      {
-        throw std::runtime_error("the image " + m_Options.input + " has NaN or infinite pixels");
-      }
-      lowest = std::min(lowest, value);
-      highest = std::max(highest, value);
-    }
-    if (lowest == highest)
-    {
-      throw std::runtime_error("the image " + m_Options.input + " is empty: every pixel is " + JsonNumber(lowest));
-    }
+    m_Image = ReadCheckedImage<ImageType>(m_Options.input);
   }
 
   /** The seed points of the flags and of the --seeds files; a file's points lose their third coordinate for a 2D
@@ -229,33 +203,7 @@ private:
   void
   PrepareSeeds()
   {
-    for (const auto & coordinates : AllSeedPoints())
-    {
-      if (coordinates.size() != D)
-      {
-        throw UsageError("a seed has " + std::to_string(coordinates.size()) + " coordinates; the image is " +
-                         std::to_string(D) + "D");
-      }
-      PointType point;
-      for (unsigned int axis = 0; axis < D; ++axis)
-      {
-        point[axis] = coordinates[axis];
-      }
-      itk::ContinuousIndex<double, D> index;
-      m_Image->TransformPhysicalPointToContinuousIndex(point, index);
-      const auto region = m_Image->GetLargestPossibleRegion();
-      for (unsigned int axis = 0; axis < D; ++axis)
-      {
-        if (!(index[axis] >= region.GetIndex(axis) &&
-              index[axis] <= region.GetIndex(axis) + region.GetSize(axis) - 1.0))
-        {
-          std::ostringstream message;
-          message << "the seed " << point << " lies outside the image (physical extent of " << m_Options.input << ")";
-          throw std::runtime_error(message.str());
-        }
-      }
-      m_Seeds.push_back(point);
-    }
+    m_Seeds = SeedPointsInImage(m_Image.GetPointer(), AllSeedPoints(), m_Options.input);
     if (!m_Options.seedMask.empty())
     {
       auto reader = itk::ImageFileReader<LabelImageType>::New();
@@ -598,119 +546,24 @@ private:
     return json.str();
   }
 
-  /** Grey values of the image mapped to 0..255 between its 1st and 99th percentile. */
-  std::pair<double, double>
-  DisplayRange() const
-  {
-    std::vector<float> values(m_Image->GetBufferPointer(),
-                              m_Image->GetBufferPointer() + m_Image->GetBufferedRegion().GetNumberOfPixels());
-    std::nth_element(values.begin(), values.begin() + values.size() / 100, values.end());
-    const double low = values[values.size() / 100];
-    std::nth_element(values.begin(), values.begin() + values.size() * 99 / 100, values.end());
-    const double high = values[values.size() * 99 / 100];
-    return { low, high > low ? high : low + 1.0 };
-  }
-
-  /** 2D: the contours over the image. 3D: three orthogonal slices through the model's centre, side by
-   * side, with the model's cross-sections outlined. Pixels are resampled to square physical size. */
+  /** 2D: the contours over the image. 3D: three orthogonal slices through the model's centre, side by side, with
+   * the model's cross-sections outlined; a tint per model (separate models, the first blue), forbidden zones red. */
   RGBImage::Pointer
   Overlay() const
   {
-    const auto                    range = DisplayRange();
-    const auto                    labels = m_Evolution->GetLabelImage();
-    const auto                    size = m_Image->GetLargestPossibleRegion().GetSize();
     typename ImageType::IndexType centre;
     ModelCentre(centre);
-    // Each panel shows two axes (u, v) of the volume at the centre's index on the third.
-    std::vector<std::array<unsigned int, 2>> panels;
-    if (D == 2)
-    {
-      panels.push_back({ 0, 1 });
-    }
-    else
-    {
-      panels = { { 0, 1 }, { 0, 2 }, { 1, 2 } };
-    }
-    const auto   spacing = m_Image->GetSpacing();
-    const double pixel = m_SmallestSpacing;
-    unsigned int width = 0, height = 0;
-    for (const auto & axes : panels)
-    {
-      width += static_cast<unsigned int>(std::ceil(size[axes[0]] * spacing[axes[0]] / pixel)) + 4;
-      height = std::max(height, static_cast<unsigned int>(std::ceil(size[axes[1]] * spacing[axes[1]] / pixel)));
-    }
-    auto               picture = RGBImage::New();
-    RGBImage::SizeType pictureSize = { { width, height } };
-    picture->SetRegions(pictureSize);
-    picture->Allocate();
-    RGBPixel black;
-    black.Fill(0);
-    picture->FillBuffer(black);
-    unsigned int left = 0;
-    for (const auto & axes : panels)
-    {
-      const unsigned int panelWidth = static_cast<unsigned int>(std::ceil(size[axes[0]] * spacing[axes[0]] / pixel));
-      const unsigned int panelHeight = static_cast<unsigned int>(std::ceil(size[axes[1]] * spacing[axes[1]] / pixel));
-      for (unsigned int y = 0; y < panelHeight; ++y)
-      {
-        for (unsigned int x = 0; x < panelWidth; ++x)
-        {
-          typename ImageType::IndexType index = centre;
-          index[axes[0]] = std::min<long>(size[axes[0]] - 1, static_cast<long>(x * pixel / spacing[axes[0]]));
-          index[axes[1]] = std::min<long>(size[axes[1]] - 1, static_cast<long>(y * pixel / spacing[axes[1]]));
-          const double grey = std::min(
-            255.0, std::max(0.0, 255.0 * (m_Image->GetPixel(index) - range.first) / (range.second - range.first)));
-          RGBPixel colour;
-          colour.Fill(static_cast<unsigned char>(grey));
-          const unsigned char label = labels->GetPixel(index);
-          PointType           point;
-          m_Image->TransformIndexToPhysicalPoint(index, point);
-          if (label != 0 && IsLabelBoundary(labels, index, axes))
-          {
-            colour.Set(255, 220, 0);
-          }
-          else if (label != 0)
-          {
-            // A tint per model (separate models), the first blue.
-            static constexpr std::array<std::array<unsigned char, 3>, 4> tints{
-              { { 0, 50, 76 }, { 76, 40, 0 }, { 20, 76, 20 }, { 76, 0, 60 } }
-            };
-            const auto & tint = tints[(label - 1) % tints.size()];
-            colour.Set(static_cast<unsigned char>(0.7 * grey + tint[0]),
-                       static_cast<unsigned char>(0.7 * grey + tint[1]),
-                       static_cast<unsigned char>(0.7 * grey + tint[2]));
-          }
-          else if (m_Evolution->GetConstraints().IsForbidden(point))
-          {
-            colour.Set(static_cast<unsigned char>(0.5 * grey + 110), 0, 0);
-          }
-          picture->SetPixel({ { static_cast<long>(left + x), static_cast<long>(panelHeight - 1 - y) } }, colour);
-        }
-      }
-      left += panelWidth + 4;
-    }
-    return picture;
-  }
-
-  static bool
-  IsLabelBoundary(const LabelImageType *                     labels,
-                  const typename LabelImageType::IndexType & index,
-                  const std::array<unsigned int, 2> &        axes)
-  {
-    const auto region = labels->GetLargestPossibleRegion();
-    for (const unsigned int axis : axes)
-    {
-      for (const int step : { -1, 1 })
-      {
-        auto neighbour = index;
-        neighbour[axis] += step;
-        if (!region.IsInside(neighbour) || labels->GetPixel(neighbour) != labels->GetPixel(index))
-        {
-          return true;
-        }
-      }
-    }
-    return false;
+    const auto & constraints = m_Evolution->GetConstraints();
+    return DrawOverlay(m_Image.GetPointer(),
+                       m_Evolution->GetLabelImage(),
+                       centre,
+                       { { 0, 50, 76 }, { 76, 40, 0 }, { 20, 76, 20 }, { 76, 0, 60 } },
+                       [&constraints](const PointType & point, double grey, RGBPixel & colour) {
+                         if (constraints.IsForbidden(point))
+                         {
+                           colour.Set(static_cast<unsigned char>(0.5 * grey + 110), 0, 0);
+                         }
+                       });
   }
 
   /** The voxel nearest the centroid of the model's nodes. */

@@ -1,0 +1,236 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         https://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#ifndef TSurfacesImageViews_h
+#define TSurfacesImageViews_h
+
+// What the tool's commands (`segment`, `cells`) share about their input image: reading it with its checks, the
+// seed points inside it, and the overlay picture of a label image over it.
+
+#include "TSurfacesJson.h"
+#include "TSurfacesOutputs.h"
+#include "TSurfacesProgram.h"
+
+#include "itkContinuousIndex.h"
+#include "itkImageFileReader.h"
+#include "itkImageRegionConstIterator.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace tsurfaces
+{
+
+/** Reads an image (already validated as a file) and refuses one with an axis of fewer than 2 pixels, NaN or
+ * infinite pixels, or one value everywhere. */
+template <typename TImage>
+typename TImage::Pointer
+ReadCheckedImage(const std::string & path)
+{
+  auto reader = itk::ImageFileReader<TImage>::New();
+  reader->SetFileName(path);
+  reader->Update();
+  typename TImage::Pointer image = reader->GetOutput();
+  const auto               size = image->GetLargestPossibleRegion().GetSize();
+  for (unsigned int axis = 0; axis < TImage::ImageDimension; ++axis)
+  {
+    if (size[axis] < 2)
+    {
+      throw std::runtime_error("the image " + path + " is empty or too small (" + std::to_string(size[axis]) +
+                               " pixels along axis " + std::to_string(axis) + ")");
+    }
+  }
+  double lowest = std::numeric_limits<double>::infinity(), highest = -lowest;
+  for (itk::ImageRegionConstIterator<TImage> it(image, image->GetBufferedRegion()); !it.IsAtEnd(); ++it)
+  {
+    const double value = it.Get();
+    if (!std::isfinite(value))
+    {
+      throw std::runtime_error("the image " + path + " has NaN or infinite pixels");
+    }
+    lowest = std::min(lowest, value);
+    highest = std::max(highest, value);
+  }
+  if (lowest == highest)
+  {
+    throw std::runtime_error("the image " + path + " is empty: every pixel is " + JsonNumber(lowest));
+  }
+  return image;
+}
+
+/** The seed points as physical points of the image's dimension: a usage error for a point with the wrong number
+ * of coordinates, a failure for one outside the image's extent (named after `path`). */
+template <typename TImage>
+std::vector<itk::Point<double, TImage::ImageDimension>>
+SeedPointsInImage(const TImage * image, const std::vector<std::vector<double>> & seeds, const std::string & path)
+{
+  constexpr unsigned int             D = TImage::ImageDimension;
+  std::vector<itk::Point<double, D>> points;
+  const auto                         region = image->GetLargestPossibleRegion();
+  for (const auto & coordinates : seeds)
+  {
+    if (coordinates.size() != D)
+    {
+      throw UsageError("a seed has " + std::to_string(coordinates.size()) + " coordinates; the image is " +
+                       std::to_string(D) + "D");
+    }
+    itk::Point<double, D> point;
+    std::copy(coordinates.begin(), coordinates.end(), point.Begin());
+    itk::ContinuousIndex<double, D> index;
+    image->TransformPhysicalPointToContinuousIndex(point, index);
+    for (unsigned int axis = 0; axis < D; ++axis)
+    {
+      if (!(index[axis] >= region.GetIndex(axis) && index[axis] <= region.GetIndex(axis) + region.GetSize(axis) - 1.0))
+      {
+        std::ostringstream message;
+        message << "the seed " << point << " lies outside the image (physical extent of " << path << ")";
+        throw std::runtime_error(message.str());
+      }
+    }
+    points.push_back(point);
+  }
+  return points;
+}
+
+/** The grey range of a picture: the image's 1st and 99th percentiles. */
+template <typename TImage>
+std::pair<double, double>
+DisplayRange(const TImage * image)
+{
+  std::vector<float> values(image->GetBufferPointer(),
+                            image->GetBufferPointer() + image->GetBufferedRegion().GetNumberOfPixels());
+  std::nth_element(values.begin(), values.begin() + values.size() / 100, values.end());
+  const double low = values[values.size() / 100];
+  std::nth_element(values.begin(), values.begin() + values.size() * 99 / 100, values.end());
+  const double high = values[values.size() * 99 / 100];
+  return { low, high > low ? high : low + 1.0 };
+}
+
+/** Whether a labelled voxel has, along one of the panel's axes, a neighbour of another label or none. */
+template <typename TLabelImage>
+bool
+IsLabelBoundary(const TLabelImage *                     labels,
+                const typename TLabelImage::IndexType & index,
+                const std::array<unsigned int, 2> &     axes)
+{
+  const auto region = labels->GetLargestPossibleRegion();
+  for (const unsigned int axis : axes)
+  {
+    for (const int step : { -1, 1 })
+    {
+      auto neighbour = index;
+      neighbour[axis] += step;
+      if (!region.IsInside(neighbour) || labels->GetPixel(neighbour) != labels->GetPixel(index))
+      {
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+/** A picture of `labels` over `image`: 2D, the whole image; 3D, the three orthogonal planes through `centre`,
+ * side by side. Pixels are resampled to square physical size, grey values mapped between the 1st and 99th
+ * percentiles, label boundaries drawn in yellow and labelled voxels tinted with `tints[(label - 1) % size]`;
+ * `unlabelled(point, grey, colour)` may colour the other voxels (it gets their physical point). */
+template <typename TImage, typename TLabelImage, typename TUnlabelled>
+RGBImage::Pointer
+DrawOverlay(const TImage *                                    image,
+            const TLabelImage *                               labels,
+            const typename TImage::IndexType &                centre,
+            const std::vector<std::array<unsigned char, 3>> & tints,
+            TUnlabelled &&                                    unlabelled)
+{
+  constexpr unsigned int D = TImage::ImageDimension;
+  const auto             range = DisplayRange(image);
+  const auto             size = image->GetLargestPossibleRegion().GetSize();
+  // Each panel shows two axes (u, v) of the volume at the centre's index on the third.
+  std::vector<std::array<unsigned int, 2>> panels;
+  if (D == 2)
+  {
+    panels.push_back({ 0, 1 });
+  }
+  else
+  {
+    panels = { { 0, 1 }, { 0, 2 }, { 1, 2 } };
+  }
+  const auto   spacing = image->GetSpacing();
+  const double pixel = *std::min_element(spacing.Begin(), spacing.End());
+  unsigned int width = 0, height = 0;
+  for (const auto & axes : panels)
+  {
+    width += static_cast<unsigned int>(std::ceil(size[axes[0]] * spacing[axes[0]] / pixel)) + 4;
+    height = std::max(height, static_cast<unsigned int>(std::ceil(size[axes[1]] * spacing[axes[1]] / pixel)));
+  }
+  auto               picture = RGBImage::New();
+  RGBImage::SizeType pictureSize = { { width, height } };
+  picture->SetRegions(pictureSize);
+  picture->Allocate();
+  RGBPixel black;
+  black.Fill(0);
+  picture->FillBuffer(black);
+  unsigned int left = 0;
+  for (const auto & axes : panels)
+  {
+    const unsigned int panelWidth = static_cast<unsigned int>(std::ceil(size[axes[0]] * spacing[axes[0]] / pixel));
+    const unsigned int panelHeight = static_cast<unsigned int>(std::ceil(size[axes[1]] * spacing[axes[1]] / pixel));
+    for (unsigned int y = 0; y < panelHeight; ++y)
+    {
+      for (unsigned int x = 0; x < panelWidth; ++x)
+      {
+        typename TImage::IndexType index = centre;
+        index[axes[0]] = std::min<long>(size[axes[0]] - 1, static_cast<long>(x * pixel / spacing[axes[0]]));
+        index[axes[1]] = std::min<long>(size[axes[1]] - 1, static_cast<long>(y * pixel / spacing[axes[1]]));
+        const double grey =
+          std::min(255.0, std::max(0.0, 255.0 * (image->GetPixel(index) - range.first) / (range.second - range.first)));
+        RGBPixel colour;
+        colour.Fill(static_cast<unsigned char>(grey));
+        const unsigned char label = labels->GetPixel(index);
+        if (label != 0 && IsLabelBoundary(labels, index, axes))
+        {
+          colour.Set(255, 220, 0);
+        }
+        else if (label != 0)
+        {
+          const auto & tint = tints[(label - 1) % tints.size()];
+          colour.Set(static_cast<unsigned char>(0.7 * grey + tint[0]),
+                     static_cast<unsigned char>(0.7 * grey + tint[1]),
+                     static_cast<unsigned char>(0.7 * grey + tint[2]));
+        }
+        else
+        {
+          itk::Point<double, D> point;
+          image->TransformIndexToPhysicalPoint(index, point);
+          unlabelled(point, grey, colour);
+        }
+        picture->SetPixel({ { static_cast<long>(left + x), static_cast<long>(panelHeight - 1 - y) } }, colour);
+      }
+    }
+    left += panelWidth + 4;
+  }
+  return picture;
+}
+
+} // namespace tsurfaces
+
+#endif
