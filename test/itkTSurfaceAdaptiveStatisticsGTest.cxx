@@ -26,6 +26,8 @@
 #include "itkTSurfaceInflationSpeedImageFilter.h"
 #include "itkTSurfacesLocalIntensityStatistics.h"
 
+#include "itkLabelImageOverlap.h"
+
 #include "gtest/gtest.h"
 
 #include <cmath>
@@ -101,22 +103,6 @@ MakePhantom(const Brightness & ramp, double neighbour)
   return phantom;
 }
 
-template <unsigned int D>
-double
-Dice(const MaskImageOf<D> * a, const MaskImageOf<D> * b)
-{
-  std::size_t                                   both = 0, sizeA = 0, sizeB = 0;
-  itk::ImageRegionConstIterator<MaskImageOf<D>> ia(a, a->GetBufferedRegion()), ib(b, b->GetBufferedRegion());
-  for (; !ia.IsAtEnd(); ++ia, ++ib)
-  {
-    const bool inA = ia.Get() != 0, inB = ib.Get() != 0;
-    both += (inA && inB) ? 1 : 0;
-    sizeA += inA ? 1 : 0;
-    sizeB += inB ? 1 : 0;
-  }
-  return 2.0 * both / static_cast<double>(sizeA + sizeB);
-}
-
 /** The whole pipeline, mu and sigma estimated from the seed region as the tool's --estimate-statistics does,
  * k = 2.5, intensity smoothing 1; `radius` is AdaptiveStatisticsRadius. Returns the Dice of the label image. */
 template <unsigned int D>
@@ -142,7 +128,7 @@ SegmentedDice(const PhantomOf<D> & phantom, double radius, unsigned int * rounds
   {
     *rounds = speed->GetAdaptiveStatisticsRounds();
   }
-  return Dice<D>(evolution->GetLabelImage(), phantom.truth);
+  return itk::LabelImageDice(evolution->GetLabelImage(), phantom.truth);
 }
 
 /** 3D: an ellipsoid (semi-axes 26, 12, 10 physical) across a 64 x 32 x 20 image of spacing 1 x 1 x 1.5 in a rotated

@@ -31,6 +31,8 @@
 #include "itkTSurfaceModelToMesh.h"
 #include "itkTSurfacesMeshMeasures.h"
 
+#include "itkLabelImageOverlap.h"
+
 #include "gtest/gtest.h"
 
 #include <cmath>
@@ -99,22 +101,6 @@ EdgeLengthVariation(const MeshType<D> * mesh)
   const double n = static_cast<double>(lengths.size());
   const double mean = sum / n;
   return std::sqrt(std::max(0.0, squares / n - mean * mean)) / mean;
-}
-
-template <unsigned int D>
-double
-Dice(const MaskImage<D> * a, const MaskImage<D> * b)
-{
-  std::size_t                                 both = 0, sizeA = 0, sizeB = 0;
-  itk::ImageRegionConstIterator<MaskImage<D>> ia(a, a->GetBufferedRegion()), ib(b, b->GetBufferedRegion());
-  for (; !ia.IsAtEnd(); ++ia, ++ib)
-  {
-    const bool inA = ia.Get() != 0, inB = ib.Get() != 0;
-    both += (inA && inB) ? 1 : 0;
-    sizeA += inA ? 1 : 0;
-    sizeB += inB ? 1 : 0;
-  }
-  return 2.0 * both / static_cast<double>(sizeA + sizeB);
 }
 
 /** 2D: the pixels whose centres lie inside the closed loops (even-odd), independent of the module's code. */
@@ -382,8 +368,9 @@ TEST(TSurfaceClassicalModel, NodesSpreadEvenlyWhileTheShapeStays2D)
     const auto   classical = ToClassical<2>(segmentation, 200);
     const double before = EdgeLengthVariation<2>(segmentation.mesh);
     const double after = EdgeLengthVariation<2>(classical);
-    const double diceBefore = Dice<2>(RasterizeLoops(segmentation.mesh, segmentation.truth), segmentation.truth);
-    const double diceAfter = Dice<2>(RasterizeLoops(classical, segmentation.truth), segmentation.truth);
+    const double diceBefore =
+      itk::LabelImageDice(RasterizeLoops(segmentation.mesh, segmentation.truth), segmentation.truth);
+    const double diceAfter = itk::LabelImageDice(RasterizeLoops(classical, segmentation.truth), segmentation.truth);
     const auto   measuresBefore = itk::TSurfacesMeshMeasures<2>::Compute(segmentation.mesh);
     const auto   measuresAfter = itk::TSurfacesMeshMeasures<2>::Compute(classical);
     std::cout << "[ figure ] 2D " << name << ": edge length variation " << before << " -> " << after << " ("
@@ -420,7 +407,7 @@ TEST(TSurfaceClassicalModel, NodesSpreadEvenlyWhileTheShapeStays3D)
   labels->SetRegions(segmentation.truth->GetBufferedRegion());
   labels->Allocate();
   itk::TSurfaceModelToMesh<3>::Rasterize(*model, labels.GetPointer());
-  const double dice = Dice<3>(labels, segmentation.truth);
+  const double dice = itk::LabelImageDice(labels, segmentation.truth);
   std::cout << "[ figure ] 3D sphere: edge length variation " << before << " -> " << after << " (" << before / after
             << "x), volume " << measuresBefore.measure << " -> " << measuresAfter.measure << " (truth " << truthVolume
             << "), Dice after the round trip " << dice << std::endl;

@@ -30,6 +30,8 @@
 #include "itkTSurfacesMeshMeasures.h"
 #include "itkTopologyAdaptiveModelTestUtilities.h"
 
+#include "itkLabelImageOverlap.h"
+
 #include "gtest/gtest.h"
 
 #include <array>
@@ -131,23 +133,6 @@ LabelCounts(const MaskImage<D> * labels)
   return counts;
 }
 
-/** Dice of the nonzero labels against the truth. */
-template <unsigned int D>
-double
-Dice(const MaskImage<D> * labels, const MaskImage<D> * truth)
-{
-  std::size_t                                 both = 0, a = 0, b = 0;
-  itk::ImageRegionConstIterator<MaskImage<D>> il(labels, labels->GetBufferedRegion()),
-    it(truth, truth->GetBufferedRegion());
-  for (; !il.IsAtEnd(); ++il, ++it)
-  {
-    both += (il.Get() != 0 && it.Get() != 0) ? 1 : 0;
-    a += il.Get() != 0 ? 1 : 0;
-    b += it.Get() != 0 ? 1 : 0;
-  }
-  return 2.0 * static_cast<double>(both) / static_cast<double>(a + b);
-}
-
 /** The fraction of the voxels inside `region` (a shape) that carry a nonzero label. */
 template <unsigned int D>
 double
@@ -219,8 +204,10 @@ SeparateModelsMeetAlongACommonBoundary()
   EXPECT_GT(counts[1], 0u);
   EXPECT_GT(counts[2], 0u);
   EXPECT_EQ(counts[3], 0u);
-  EXPECT_GT(Dice<D>(labels, picture.truth), 0.95);
-  EXPECT_NEAR(Dice<D>(labels, picture.truth), Dice<D>(one.evolution->GetLabelImage(), picture.truth), 0.02);
+  EXPECT_GT(itk::LabelImageDice(labels, picture.truth), 0.95);
+  EXPECT_NEAR(itk::LabelImageDice(labels, picture.truth),
+              itk::LabelImageDice(one.evolution->GetLabelImage(), picture.truth),
+              0.02);
   // Each model is one closed piece, and the models meet near the plane between the two centres.
   const auto * model = separate.evolution->GetModel();
   for (std::uint8_t identifier = 1; identifier <= 2; ++identifier)
@@ -370,7 +357,7 @@ ASeedGridFindsEveryObjectAndHole()
   EXPECT_EQ(measures.components, D == 2 ? components + holes : components);
   EXPECT_EQ(measures.holes, holes);
   EXPECT_TRUE(measures.closed && measures.manifold && measures.oriented);
-  EXPECT_GT(Dice<D>(gridSeeded.evolution->GetLabelImage(), picture.truth), 0.95);
+  EXPECT_GT(itk::LabelImageDice(gridSeeded.evolution->GetLabelImage(), picture.truth), 0.95);
   EXPECT_GT(gridSeeded.evolution->GetSeedsOfLastRun().size(), components);
   EXPECT_TRUE(gridSeeded.evolution->GetConverged());
 }
@@ -576,7 +563,7 @@ TEST(TSurfaceConstraints, ASpringPullsTheModelTowardsItsAnchor)
   EXPECT_EQ(measures.components, 1u);
   EXPECT_TRUE(measures.closed && measures.manifold && measures.oriented);
   // Only the neighbourhood of the spring moves: the rest of the disk is where it was.
-  EXPECT_GT(Dice<2>(pulled.evolution->GetLabelImage(), picture.truth), 0.95);
+  EXPECT_GT(itk::LabelImageDice(pulled.evolution->GetLabelImage(), picture.truth), 0.95);
 }
 
 TEST(TSurfaceConstraints, ASpringAddedWhileTheRunContinuesWakesTheFrozenModel)
@@ -635,7 +622,7 @@ TEST(TSurfaceConstraints, AVolcanoKeepsTheModelOutOfItsBall)
   EXPECT_LT(FractionLabelled<2>(pushed.evolution->GetLabelImage(), inCrater), 0.05);
   // The push 2 (1 - d / 6) balances the inflation 1 at d = 3, less what tension and rigidity add.
   EXPECT_GT(NearestNodeDistance<2>(pushed.evolution->GetOutput(), crater), 2.5);
-  EXPECT_GT(Dice<2>(pushed.evolution->GetLabelImage(), picture.truth), 0.93);
+  EXPECT_GT(itk::LabelImageDice(pushed.evolution->GetLabelImage(), picture.truth), 0.93);
   const auto measures = itk::TSurfacesMeshMeasures<2>::Compute(pushed.evolution->GetOutput());
   EXPECT_EQ(measures.components, 1u);
   EXPECT_TRUE(measures.closed && measures.manifold && measures.oriented);

@@ -35,6 +35,8 @@
 #include "itkImageRegionConstIteratorWithIndex.h"
 #include "itkImageRegionIteratorWithIndex.h"
 
+#include "itkLabelImageOverlap.h"
+
 #include "gtest/gtest.h"
 
 #include <cmath>
@@ -104,22 +106,6 @@ MakePhantom(const std::string & name, unsigned int size, double noise, double ro
   phantom.components = description.components;
   phantom.holes = description.holes;
   return phantom;
-}
-
-template <unsigned int D>
-double
-Dice(const MaskImage<D> * a, const MaskImage<D> * b)
-{
-  std::size_t                                 both = 0, sizeA = 0, sizeB = 0;
-  itk::ImageRegionConstIterator<MaskImage<D>> ia(a, a->GetBufferedRegion()), ib(b, b->GetBufferedRegion());
-  for (; !ia.IsAtEnd(); ++ia, ++ib)
-  {
-    const bool inA = ia.Get() != 0, inB = ib.Get() != 0;
-    both += (inA && inB) ? 1 : 0;
-    sizeA += inA ? 1 : 0;
-    sizeB += inB ? 1 : 0;
-  }
-  return 2.0 * both / static_cast<double>(sizeA + sizeB);
 }
 
 /** The truth eroded by a few voxels: a seed region inside every component. */
@@ -421,7 +407,7 @@ TEST(TSurfaceImageToMeshFilter, SegmentsNoisy2DPhantomsWithTheirTopology)
   {
     const auto   phantom = MakePhantom<2>(name, 200, noise);
     const auto   result = Segment<2>(phantom, noise);
-    const double dice = Dice<2>(result.labels, phantom.truth);
+    const double dice = itk::LabelImageDice(result.labels, phantom.truth);
     std::cout << "[ figure ] 2D " << name << ": Dice " << dice << ", contours " << result.measures.components
               << ", holes " << result.measures.holes << " (truth " << phantom.components << ", " << phantom.holes
               << "), " << result.steps << " steps" << std::endl;
@@ -442,11 +428,11 @@ TEST(TSurfaceImageToMeshFilter, CoarseToFineGridsGiveTheSingleGridSegmentation)
     for (const unsigned int levels : { 2u, 3u })
     {
       const auto   result = Segment<2>(phantom, noise, false, false, levels);
-      const double agreement = Dice<2>(result.labels, single.labels);
-      const double dice = Dice<2>(result.labels, phantom.truth);
+      const double agreement = itk::LabelImageDice(result.labels, single.labels);
+      const double dice = itk::LabelImageDice(result.labels, phantom.truth);
       std::cout << "[ figure ] 2D " << name << ", " << levels << " levels: Dice vs one grid " << agreement
-                << ", vs truth " << dice << " (one grid " << Dice<2>(single.labels, phantom.truth) << "), steps "
-                << result.steps << " (one grid " << single.steps << ")" << std::endl;
+                << ", vs truth " << dice << " (one grid " << itk::LabelImageDice(single.labels, phantom.truth)
+                << "), steps " << result.steps << " (one grid " << single.steps << ")" << std::endl;
       EXPECT_TRUE(result.converged) << name;
       // Without the split time steps of grids coarser than twice the cell, three levels overshoot (SpiralTube:
       // agreement 0.968) and fail here.
@@ -559,7 +545,7 @@ TEST(TSurfaceImageToMeshFilter, SeedMaskPiecesSmallerThanACoarseCellAreKept)
   EXPECT_EQ(evolution->GetStartLevel(), 1u);
   EXPECT_EQ(measures.components - measures.holes, phantom.components) << "both blobs, one grown from a pixel";
   EXPECT_EQ(measures.holes, 0u);
-  EXPECT_GT(Dice<2>(evolution->GetLabelImage(), phantom.truth), 0.97);
+  EXPECT_GT(itk::LabelImageDice(evolution->GetLabelImage(), phantom.truth), 0.97);
 }
 
 TEST(TSurfaceImageToMeshFilter, RotatedAnisotropicImageGivesTheSameSegmentation)
@@ -568,7 +554,7 @@ TEST(TSurfaceImageToMeshFilter, RotatedAnisotropicImageGivesTheSameSegmentation)
   const auto   plain = Segment<2>(MakePhantom<2>("Annulus", 160, noise), noise);
   const auto   rotatedPhantom = MakePhantom<2>("Annulus", 160, noise, 0.6, 0.8);
   const auto   rotated = Segment<2>(rotatedPhantom, noise);
-  const double dice = Dice<2>(rotated.labels, rotatedPhantom.truth);
+  const double dice = itk::LabelImageDice(rotated.labels, rotatedPhantom.truth);
   std::cout << "[ figure ] 2D annulus, rotated 0.6 rad with spacing 0.8 x 1: Dice " << dice << ", area "
             << rotated.measures.measure << " vs " << plain.measures.measure << std::endl;
   EXPECT_GT(dice, 0.985);
@@ -583,7 +569,7 @@ TEST(TSurfaceImageToMeshFilter, SegmentsNoisy3DPhantomsWithTheirTopology)
   {
     const auto   phantom = MakePhantom<3>(name, 64, noise);
     const auto   result = Segment<3>(phantom, noise);
-    const double dice = Dice<3>(result.labels, phantom.truth);
+    const double dice = itk::LabelImageDice(result.labels, phantom.truth);
     std::size_t  inTruth = 0, inResult = 0;
     for (itk::ImageRegionConstIterator<MaskImage<3>> t(phantom.truth, phantom.truth->GetBufferedRegion()),
          r(result.labels, result.labels->GetBufferedRegion());
@@ -610,7 +596,7 @@ TEST(TSurfaceImageToMeshFilter, ShrinkWrapsFromTheDomain)
   const double noise = 20.0;
   const auto   phantom = MakePhantom<2>("Blobs", 128, noise);
   const auto   result = Segment<2>(phantom, noise, false, true);
-  const double dice = Dice<2>(result.labels, phantom.truth);
+  const double dice = itk::LabelImageDice(result.labels, phantom.truth);
   std::cout << "[ figure ] 2D blobs shrink-wrapped: Dice " << dice << std::endl;
   EXPECT_GT(dice, 0.985);
   EXPECT_EQ(result.measures.components, phantom.components);
@@ -649,7 +635,7 @@ TEST(TSurfaceImageToMeshFilter, PreservedTopologyKeepsOneContourAroundTheAnnulus
     evolution->SetPreserveTopology(preserve);
     evolution->Update();
     const auto   measures = itk::TSurfacesMeshMeasures<2>::Compute(evolution->GetOutput());
-    const double dice = Dice<2>(evolution->GetLabelImage(), phantom.truth);
+    const double dice = itk::LabelImageDice(evolution->GetLabelImage(), phantom.truth);
     std::cout << "[ figure ] annulus from one seed, topology " << (preserve ? "preserved" : "free") << ": contours "
               << measures.components << ", holes " << measures.holes << ", Dice " << dice << std::endl;
     EXPECT_EQ(measures.components, preserve ? 1u : 2u);
@@ -686,7 +672,7 @@ TEST(TSurfaceImageToMeshFilter, PreservedTopologyRunsOnTheCoarseToFineGrids)
     pipeline.evolution->SetPreserveTopology(preserve);
     pipeline.evolution->Update();
     const auto measures = itk::TSurfacesMeshMeasures<3>::Compute(pipeline.evolution->GetOutput());
-    diceOf[preserve] = Dice<3>(pipeline.evolution->GetLabelImage(), phantom.truth);
+    diceOf[preserve] = itk::LabelImageDice(pipeline.evolution->GetLabelImage(), phantom.truth);
     std::cout << "[ figure ] 3D torus from one seed, topology " << (preserve ? "preserved" : "free") << ": surfaces "
               << measures.components << ", genus " << measures.holes << ", Dice " << diceOf[preserve]
               << ", started on level " << pipeline.evolution->GetStartLevel() << ", "
@@ -782,7 +768,7 @@ TEST(TSurfaceImageToMeshFilter, SeedBallShrinksToFitAThinStructure)
   evolution->Update();
   ASSERT_EQ(evolution->GetFittedSeedRadii().size(), 1u);
   const double fitted = evolution->GetFittedSeedRadii()[0];
-  const double dice = Dice<3>(evolution->GetLabelImage(), phantom.truth);
+  const double dice = itk::LabelImageDice(evolution->GetLabelImage(), phantom.truth);
   const auto   measures = itk::TSurfacesMeshMeasures<3>::Compute(evolution->GetOutput());
   std::cout << "[ figure ] seed ball of radius 4 in a tube of radius 1.6: fitted radius " << fitted << ", Dice " << dice
             << ", started on level " << evolution->GetStartLevel() << std::endl;
@@ -885,7 +871,7 @@ TEST(TSurfaceImageToMeshFilter, ThinStructuresAreFollowedFromASeedAtTheirEnd)
       }
       evolution->Update();
       EXPECT_TRUE(evolution->GetConverged());
-      return Dice<2>(evolution->GetLabelImage(), source->GetMask());
+      return itk::LabelImageDice(evolution->GetLabelImage(), source->GetMask());
     };
     const double followed = dice(false);
     const double reference = dice(true);

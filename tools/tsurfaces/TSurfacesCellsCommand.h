@@ -272,20 +272,7 @@ private:
     m_Speed->SetK(m_Options.k);
     m_Speed->SetSmoothingSigma(m_Options.intensitySigma.value_or(
       D == 2 ? m_SmallestSpacing : m_SmallestSpacing / std::cbrt(2.0 * std::sqrt(M_PI))));
-    if (m_Options.threshold)
-    {
-      m_Speed->SetIntensityModel(SpeedFilterType::IntensityModel::Threshold);
-      m_Speed->SetThreshold(*m_Options.threshold);
-    }
-    else if (m_Options.estimateStatistics)
-    {
-      m_Speed->EstimateStatistics(m_Image, SeedRegion());
-    }
-    else
-    {
-      m_Speed->SetMean(*m_Options.mean);
-      m_Speed->SetStandardDeviation(*m_Options.stddev);
-    }
+    SetIntensityModel(*m_Speed, m_Options, m_Image.GetPointer(), [this] { return SeedRegion(); });
     m_Cells = CellFilterType::New();
     m_Cells->SetInput(m_Speed->GetOutput());
     m_Cells->SetEdgeForceImage(m_Edge->GetOutput());

@@ -112,6 +112,28 @@ SeedPointsInImage(const TImage * image, const std::vector<std::vector<double>> &
   return points;
 }
 
+/** Gives the speed filter the intensity model of the command line: the threshold, the mean and standard deviation
+ * estimated from `seedRegion()` (a function, called only then), or the given ones. */
+template <typename TSpeedFilter, typename TOptions, typename TImage, typename TSeedRegion>
+void
+SetIntensityModel(TSpeedFilter & speed, const TOptions & options, const TImage * image, TSeedRegion && seedRegion)
+{
+  if (options.threshold)
+  {
+    speed.SetIntensityModel(TSpeedFilter::IntensityModel::Threshold);
+    speed.SetThreshold(*options.threshold);
+  }
+  else if (options.estimateStatistics)
+  {
+    speed.EstimateStatistics(image, seedRegion());
+  }
+  else
+  {
+    speed.SetMean(*options.mean);
+    speed.SetStandardDeviation(*options.stddev);
+  }
+}
+
 /** The grey range of a picture: the image's 1st and 99th percentiles. */
 template <typename TImage>
 std::pair<double, double>

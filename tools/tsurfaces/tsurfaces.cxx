@@ -343,20 +343,7 @@ private:
       m_Speed->SetInput(m_Image);
       m_Speed->SetSmoothingSigma(m_IntensitySigma);
     }
-    if (m_Options.threshold)
-    {
-      m_Speed->SetIntensityModel(SpeedFilterType::IntensityModel::Threshold);
-      m_Speed->SetThreshold(*m_Options.threshold);
-    }
-    else if (m_Options.estimateStatistics)
-    {
-      m_Speed->EstimateStatistics(m_Image, SeedRegion());
-    }
-    else
-    {
-      m_Speed->SetMean(*m_Options.mean);
-      m_Speed->SetStandardDeviation(*m_Options.stddev);
-    }
+    SetIntensityModel(*m_Speed, m_Options, m_Image.GetPointer(), [this] { return SeedRegion(); });
     m_Speed->SetAdaptiveStatisticsRadius(m_Options.adaptiveStatisticsRadius);
     m_Evolution = EvolutionFilterType::New();
     m_Evolution->SetInput(m_Speed->GetOutput());
