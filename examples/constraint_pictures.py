@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The pictures of docs/constraints.md: each capability of issue 16 on a small noisy 2D phantom, with and without it.
 
-    python3 examples/constraint_pictures.py [--tool build/tools/tsurfaces/tsurfaces] [--out docs/pictures]
+    python3 examples/constraint_pictures.py [--tool build/tools/tsurfaces/tsurfaces] [--out docs/images]
 
 Writes the phantoms (MetaImage, float) to a temporary folder, runs `tsurfaces segment ... --overlay` on them and
 prints, per run, the report's contours, holes, area and models. Needs numpy.
@@ -70,7 +70,7 @@ RUNS = [
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--tool", default=os.path.join(REPO, "build", "tools", "tsurfaces", "tsurfaces"))
-    parser.add_argument("--out", default=os.path.join(REPO, "docs", "pictures"))
+    parser.add_argument("--out", default=os.path.join(REPO, "docs", "images"))
     args = parser.parse_args()
     os.makedirs(args.out, exist_ok=True)
     with tempfile.TemporaryDirectory() as work:
