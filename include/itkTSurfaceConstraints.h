@@ -23,6 +23,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <string>
 #include <limits>
 #include <vector>
 
@@ -50,6 +52,10 @@ namespace itk
  * point away from it: k w (x - p) / |x - p|, w falling linearly from 1 at p to 0 at the reach. Springs and
  * volcanos may be added, moved and removed between deformation steps; the evolution filter wakes the frozen
  * simplices near a changed one.
+ *
+ * **A skin spring** (thesis 5.2.4, the cells' springs) ties every node to the level 1 of an inside-outside
+ * function B (B < 1 inside, 1 on the skin; the superelliptic blend of superquadric cells) with the force
+ * k (s - x), s = x - (B(x) - 1) grad B / |grad B|^2 the Newton step onto the skin, grad B by central differences.
  *
  * \ingroup TSurfaces
  */
@@ -212,6 +218,63 @@ public:
   }
   ///@}
 
+  /** \name The skin spring (thesis 5.2.4) */
+  ///@{
+  using SkinFunctionType = std::function<double(const PointType &)>;
+  /** Ties the nodes to the skin B = 1 of `skin` with stiffness k; `step` is the physical step of the central
+   * differences (a fraction of a cell). An empty function or k = 0 removes it. */
+  void
+  SetSkinSpring(SkinFunctionType skin, double stiffness, double step)
+  {
+    if (!(stiffness >= 0.0) || !std::isfinite(stiffness) || !(step > 0.0) || !std::isfinite(step))
+    {
+      itkGenericExceptionMacro("a skin spring needs a finite stiffness >= 0 and a positive step, got "
+                               << stiffness << " and " << step);
+    }
+    m_Skin = std::move(skin);
+    m_SkinStiffness = stiffness;
+    m_SkinStep = step;
+  }
+  bool
+  HasSkinSpring() const
+  {
+    return static_cast<bool>(m_Skin) && m_SkinStiffness > 0.0;
+  }
+  /** The point of the skin nearest `position` to first order (one Newton step); false where B is not finite or
+   * flat. */
+  bool
+  SkinPointNear(const PointType & position, PointType & skinPoint) const
+  {
+    const double value = m_Skin(position);
+    VectorType   gradient;
+    for (unsigned int axis = 0; axis < VDimension; ++axis)
+    {
+      PointType ahead = position, behind = position;
+      ahead[axis] += m_SkinStep;
+      behind[axis] -= m_SkinStep;
+      gradient[axis] = (m_Skin(ahead) - m_Skin(behind)) / (2.0 * m_SkinStep);
+    }
+    const double squaredNorm = gradient.GetSquaredNorm();
+    if (!std::isfinite(value) || !(squaredNorm > 0.0) || !std::isfinite(squaredNorm))
+    {
+      return false;
+    }
+    skinPoint = position - gradient * ((value - 1.0) / squaredNorm);
+    return true;
+  }
+  /** k (s - x) towards the skin, or zero where the skin point is undefined. */
+  VectorType
+  SkinForce(const PointType & position) const
+  {
+    PointType skinPoint;
+    if (!HasSkinSpring() || !SkinPointNear(position, skinPoint))
+    {
+      return VectorType(0.0);
+    }
+    return (skinPoint - position) * m_SkinStiffness;
+  }
+  ///@}
+
   void
   Print(std::ostream & os, Indent indent) const
   {
@@ -221,6 +284,8 @@ public:
       os << indent.GetNextIndent() << sphere.Centre << " radius " << sphere.Radius << std::endl;
     }
     os << indent << "ForbiddenMask: " << m_ForbiddenMask.GetPointer() << std::endl;
+    os << indent << "SkinSpring: " << (HasSkinSpring() ? "stiffness " + std::to_string(m_SkinStiffness) : "none")
+       << std::endl;
     os << indent << "Springs: " << m_Springs.size() << std::endl;
     for (const auto & spring : m_Springs)
     {
@@ -264,6 +329,9 @@ private:
   std::vector<ForbiddenSphere>         m_ForbiddenSpheres{};
   typename MaskImageType::ConstPointer m_ForbiddenMask{};
   std::vector<Spring>                  m_Springs{};
+  SkinFunctionType                     m_Skin{};
+  double                               m_SkinStiffness{ 0.0 };
+  double                               m_SkinStep{ 1.0 };
 };
 
 } // end namespace itk

@@ -139,6 +139,10 @@ public:
    * at most `stiffness`; returns its index among the springs. */
   std::size_t
   AddVolcano(const PointType & centre, double stiffness, double reach);
+  /** Ties every node to the skin B = 1 of an inside-outside function (B < 1 inside; e.g. the blend of superquadric
+   * cells, TSurfaceSuperquadricCellFittingImageFilter) with stiffness k (thesis 5.2.4); k = 0 removes it. */
+  void
+  SetSkinSpring(typename ConstraintsType::SkinFunctionType skin, double stiffness);
   void
   SetSpring(std::size_t index, const SpringType & spring);
   void

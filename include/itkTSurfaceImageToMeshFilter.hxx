@@ -183,6 +183,17 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::AddVolcano(const PointType 
 
 template <typename TSpeedImage, typename TForceImage>
 void
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SetSkinSpring(typename ConstraintsType::SkinFunctionType skin,
+                                                                   double                                     stiffness)
+{
+  // Central differences over a quarter of the finest cell: fine against the cells, coarse against rounding.
+  const double step = 0.25 * (SpeedImage() != nullptr ? FinestCellSize() : 1.0);
+  m_Constraints.SetSkinSpring(std::move(skin), stiffness, step);
+  this->Modified();
+}
+
+template <typename TSpeedImage, typename TForceImage>
+void
 TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SetSpring(std::size_t index, const SpringType & spring)
 {
   m_Constraints.SetSpring(index, spring);
@@ -833,6 +844,7 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::ComputeVelocities(const typ
   const bool    forceFits = edgeForce == nullptr || grid.Fits(edgeForce);
   const bool    forbiddenZones = m_Constraints.HasForbiddenZones();
   const bool    springs = !m_SpringAttachments.empty();
+  const bool    skinSpring = m_Constraints.HasSkinSpring();
   auto          velocityOf = [&](SizeValueType i) {
     const PointType & x = front.Positions[i];
     // A node that entered a forbidden zone stops there (thesis 5.2.1), and its elements cool and freeze.
@@ -887,6 +899,10 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::ComputeVelocities(const typ
     if (springs)
     {
       force += m_Constraints.SpringForce(x, m_SpringAttachments);
+    }
+    if (skinSpring)
+    {
+      force += m_Constraints.SkinForce(x);
     }
     velocities[i] = force * inverseDamping;
   };

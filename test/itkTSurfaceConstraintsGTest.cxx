@@ -23,10 +23,12 @@
 #include "itkImageRegionConstIteratorWithIndex.h"
 #include "itkPhantomImageSource.h"
 #include "itkPhantomShape.h"
+#include "itkSuperquadricCellBlend.h"
 #include "itkTSurfaceEdgePotentialImageFilter.h"
 #include "itkTSurfaceImageToMeshFilter.h"
 #include "itkTSurfaceInflationSpeedImageFilter.h"
 #include "itkTSurfaceModelToMesh.h"
+#include "itkTSurfaceSuperquadricCellFittingImageFilter.h"
 #include "itkTSurfacesMeshMeasures.h"
 #include "itkTopologyAdaptiveModelTestUtilities.h"
 
@@ -426,6 +428,36 @@ AForbiddenSphereStopsALeakThroughABridge()
 TEST(TSurfaceConstraints, AForbiddenSphereStopsALeakThroughABridge2D) { AForbiddenSphereStopsALeakThroughABridge<2>(); }
 
 TEST(TSurfaceConstraints, AForbiddenSphereStopsALeakThroughABridge3D) { AForbiddenSphereStopsALeakThroughABridge<3>(); }
+
+TEST(TSurfaceConstraints, ACellSeededSpringTiedRunDoesNotLeakThroughABridge)
+{
+  // Issue 15's leak case: a bridge 5 pixels wide joins the target to a neighbour of the same intensity. The plain
+  // T-snake leaks (AForbiddenSphereStopsALeakThroughABridge2D asserts it on this phantom); started from the blend of
+  // the superquadric cells fitted at the seed and tied to their skin by springs, it does not.
+  constexpr unsigned int D = 2;
+  const auto             dumbbell = MakeDumbbell<D>();
+  const auto             picture = Draw<D>(dumbbell.whole, dumbbell.size);
+  auto                   pipeline = MakePipeline<D>(picture.image, { dumbbell.seed });
+  using CellFilter = itk::TSurfaceSuperquadricCellFittingImageFilter<FloatImage<D>, MaskImage<D>>;
+  auto cells = CellFilter::New();
+  cells->SetInput(pipeline.speed->GetOutput());
+  cells->SetEdgeForceImage(pipeline.edge->GetOutput());
+  cells->SetSeeds({ dumbbell.seed });
+  cells->Update();
+  const itk::SuperquadricCellBlend<D> blend(cells->GetCells(), cells->GetBlendTightness());
+  pipeline.evolution->SetSeedMask(cells->GetOutput());
+  pipeline.evolution->SetSkinSpring(
+    [&blend](const Point<D> & point) {
+      return blend.Evaluate(typename itk::SuperquadricCell<D>::VectorType(point[0], point[1]));
+    },
+    1.0);
+  pipeline.evolution->Update();
+  EXPECT_LT(FractionLabelled<D>(pipeline.evolution->GetLabelImage(), dumbbell.far), 0.01);
+  EXPECT_GT(FractionLabelled<D>(pipeline.evolution->GetLabelImage(), dumbbell.near), 0.95);
+  const auto measures = itk::TSurfacesMeshMeasures<D>::Compute(pipeline.evolution->GetOutput());
+  EXPECT_EQ(measures.components, 1u);
+  EXPECT_TRUE(measures.closed && measures.manifold && measures.oriented);
+}
 
 TEST(TSurfaceConstraints, AForbiddenMaskThinnerThanTheCoarseCellsStopsTheLeakOnEveryLevel)
 {

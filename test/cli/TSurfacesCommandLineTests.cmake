@@ -82,6 +82,14 @@ tsurfaces_add_cli_test(NAME tsurfaces.SeedGridSegmentsWithoutASeedPoint EXIT 0 P
 tsurfaces_add_cli_test(NAME tsurfaces.ConstraintsWriteEveryOutput EXIT 0 PRESENT ${_cli_outputs}
   ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seed 24,24 --mean 200 --stddev 10 --forbid-sphere 30,24,2
   --forbid-mask ${_cli_in}/ForbiddenBar2D.mha --spring 24,10,0.5 --volcano 14,24,3)
+tsurfaces_add_cli_test(NAME tsurfaces.CellSeededSpringTiedRunWritesItsCells EXIT 0
+  PRESENT "${_cli_outputs}|${_cli_dir}/cells.json"
+  ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seed 24,24 --mean 200 --stddev 10 --cells --max-cells 4
+  --cell-springs 1 --cells-out ${_cli_dir}/cells.json)
+tsurfaces_add_cli_test(NAME tsurfaces.CellSpringsWithoutCellsIsAUsageError EXIT 2 ERROR "go with --cells"
+  ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seed 24,24 --threshold 100 --cell-springs 1)
+tsurfaces_add_cli_test(NAME tsurfaces.CellsWithASeedGridIsAUsageError EXIT 2 ERROR "--cells fits a cell at each seed point"
+  ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seed-grid 6 --threshold 100 --cells)
 tsurfaces_add_cli_test(NAME tsurfaces.SeedGridWithSeedPointsIsAUsageError EXIT 2 ERROR "--seed-grid places the seeds itself"
   ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seed-grid 6 --seed 24,24 --threshold 100)
 tsurfaces_add_cli_test(NAME tsurfaces.SeparateModelsWithShrinkIsAUsageError EXIT 2 ERROR "--models separate"

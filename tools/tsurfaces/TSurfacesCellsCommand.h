@@ -198,6 +198,58 @@ ParseCellsCommand(int argc, char * argv[])
   return options;
 }
 
+/** Eigen values as a JSON array. */
+template <typename TVector>
+std::string
+JsonArray(const TVector & values)
+{
+  std::string text = "[";
+  for (Eigen::Index k = 0; k < values.size(); ++k)
+  {
+    text += (k == 0 ? "" : ", ") + JsonNumber(values[k]);
+  }
+  return text + "]";
+}
+
+/** The cells as the JSON list of CELLS.json (DESIGN.md section 4), physical space: `rotation` row by row, its
+ * columns the cell's axes; `parent` -1 for a seed cell, else the index of the cell it grew from. */
+template <typename TCell, typename TParents>
+std::string
+CellListJson(const std::vector<TCell> & cells, const TParents & parents, const std::string & indent)
+{
+  constexpr unsigned int D = TCell::Dimension;
+  std::ostringstream     out;
+  out << "[";
+  for (std::size_t c = 0; c < cells.size(); ++c)
+  {
+    const TCell & cell = cells[c];
+    const auto    rotation = cell.GetRotation();
+    out << (c == 0 ? "\n" : ",\n") << indent << "{\"center\": " << JsonArray(cell.GetCenter())
+        << ", \"semi_axes\": " << JsonArray(cell.GetSemiAxes()) << ", \"rotation\": [";
+    for (unsigned int row = 0; row < D; ++row)
+    {
+      out << (row == 0 ? "" : ", ") << JsonArray(rotation.row(row).transpose().eval());
+    }
+    out << "], \"squareness\": " << JsonArray(cell.GetSquareness())
+        << ", \"bending\": " << JsonNumber(cell.GetBending()) << ", \"tapering\": " << JsonArray(cell.GetTapering())
+        << ", \"parent\": " << parents[c] << "}";
+  }
+  out << "\n" << indent.substr(0, indent.size() >= 2 ? indent.size() - 2 : 0) << "]";
+  return out.str();
+}
+
+/** The whole CELLS.json document: the cells and the conventions a reader needs. */
+template <typename TCell, typename TParents>
+std::string
+CellsJsonDocument(const std::vector<TCell> & cells, const TParents & parents, double blendTightness)
+{
+  std::ostringstream out;
+  out << "{\n  \"dimension\": " << TCell::Dimension
+      << ",\n  \"squareness_convention\": \"barr\",\n  \"blend_tightness\": " << JsonNumber(blendTightness)
+      << ",\n  \"cells\": " << CellListJson(cells, parents, "    ") << "\n}\n";
+  return out.str();
+}
+
 template <unsigned int D>
 class CellsCommand
 {
@@ -288,43 +340,11 @@ private:
     m_Cells->SetGrowthIterations(std::min(150u, m_Options.iterations / 4));
   }
 
-  template <typename TVector>
-  static std::string
-  JsonArray(const TVector & values)
-  {
-    std::string text = "[";
-    for (Eigen::Index k = 0; k < values.size(); ++k)
-    {
-      text += (k == 0 ? "" : ", ") + JsonNumber(values[k]);
-    }
-    return text + "]";
-  }
-
-  /** CELLS.json (DESIGN.md section 4): physical space; `rotation` row by row, its columns the cell's axes. */
+  /** CELLS.json (DESIGN.md section 4). */
   std::string
   CellsJson() const
   {
-    std::ostringstream out;
-    out << "{\n  \"dimension\": " << D
-        << ",\n  \"squareness_convention\": \"barr\",\n  \"blend_tightness\": " << JsonNumber(m_Options.blendTightness)
-        << ",\n  \"cells\": [";
-    const auto & cells = m_Cells->GetCells();
-    for (std::size_t c = 0; c < cells.size(); ++c)
-    {
-      const CellType & cell = cells[c];
-      const auto       rotation = cell.GetRotation();
-      out << (c == 0 ? "\n" : ",\n") << "    {\"center\": " << JsonArray(cell.GetCenter())
-          << ", \"semi_axes\": " << JsonArray(cell.GetSemiAxes()) << ", \"rotation\": [";
-      for (unsigned int row = 0; row < D; ++row)
-      {
-        out << (row == 0 ? "" : ", ") << JsonArray(rotation.row(row).transpose().eval());
-      }
-      out << "], \"squareness\": " << JsonArray(cell.GetSquareness())
-          << ", \"bending\": " << JsonNumber(cell.GetBending()) << ", \"tapering\": " << JsonArray(cell.GetTapering())
-          << ", \"parent\": " << m_Cells->GetCellParents()[c] << "}";
-    }
-    out << "\n  ]\n}\n";
-    return out.str();
+    return CellsJsonDocument(m_Cells->GetCells(), m_Cells->GetCellParents(), m_Options.blendTightness);
   }
 
   /** The image (2D; in 3D the three planes through the first cell's centre, side by side) with the blended cells

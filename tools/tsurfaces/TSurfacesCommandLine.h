@@ -58,6 +58,11 @@ struct Options
   std::string                      forbiddenMask;
   std::vector<std::vector<double>> springs;
   std::vector<std::vector<double>> volcanos;
+  /** --cells: the model starts from the blend of superquadric cells fitted at the seeds (thesis 5.2.4). */
+  bool         cells{ false };
+  unsigned int maxCells{ 16 };
+  double       cellSprings{ 0.0 };
+  std::string  cellsOut;
   /** The program's arguments as given, argv[0] first (the report repeats them). */
   std::vector<std::string> commandLine;
   std::optional<double>    mean, stddev, threshold;
@@ -134,6 +139,9 @@ UsageText()
          "  constraints (repeatable): --forbid-sphere X,Y[,Z],R | --forbid-mask IMAGE (zones no model enters)\n"
          "              --spring X,Y[,Z],K (an anchored spring of stiffness K, 0 < K <= 10, pulls the nearest nodes)\n"
          "              --volcano X,Y[,Z],R (pushes the model out of the ball of radius R)\n"
+         "  cells:      --cells [--max-cells N (16)] [--cell-springs K] [--cells-out CELLS.json] (start from "
+         "superquadric\n"
+         "              cells fitted at the seeds, tied to their blended skin by springs of stiffness K)\n"
          "              --models one|separate (one: every seed is one model; separate: one model per seed (per label\n"
          "              of the seed mask), which collide without merging; the label image holds their identifiers)\n"
          "  intensity:  --mean M --stddev S [--k K] | --estimate-statistics [--k K] | --threshold T\n"
@@ -377,6 +385,19 @@ CheckOptionsAgree(const Options & options)
   {
     throw UsageError("--models separate takes at most 254 seeds, got " + std::to_string(options.seeds.size()));
   }
+  if (!options.cells && (options.cellSprings != 0.0 || !options.cellsOut.empty() || options.maxCells != 16))
+  {
+    throw UsageError("--max-cells, --cell-springs and --cells-out go with --cells");
+  }
+  if (options.cells && (!seedPoints || !options.seedMask.empty() || options.seedGrid != 0.0 || options.shrink))
+  {
+    throw UsageError("--cells fits a cell at each seed point: give --seed or --seeds, without --seed-mask, --seed-grid "
+                     "or --shrink");
+  }
+  if (!(options.cellSprings >= 0.0 && options.cellSprings <= 10.0))
+  {
+    throw UsageError("--cell-springs needs a stiffness K in [0, 10], got " + std::to_string(options.cellSprings));
+  }
   if (options.opposingEdgeForce != "normal" && options.opposingEdgeForce != "full")
   {
     throw UsageError("--opposing-edge-force expects 'normal' or 'full', got '" + options.opposingEdgeForce + "'");
@@ -449,6 +470,14 @@ ParseCommandLine(int argc, char * argv[])
       options.forbiddenMask = value(flag);
     else if (flag == "--spring")
       options.springs.push_back(ParsePointAndValue(flag, value(flag)));
+    else if (flag == "--cells")
+      options.cells = true;
+    else if (flag == "--max-cells")
+      options.maxCells = ParseCount(flag, value(flag), 1, 254);
+    else if (flag == "--cell-springs")
+      options.cellSprings = ParseNumber(flag, value(flag));
+    else if (flag == "--cells-out")
+      options.cellsOut = value(flag);
     else if (flag == "--volcano")
       options.volcanos.push_back(ParsePointAndValue(flag, value(flag)));
     else if (flag == "--opposing-edge-force")

@@ -38,14 +38,17 @@
 #include "itkImageRegionConstIteratorWithIndex.h"
 #include "itkImageRegionIteratorWithIndex.h"
 #include "itkMultiThreaderBase.h"
+#include "itkSuperquadricCellBlend.h"
 #include "itkTSurfaceEdgePotentialImageFilter.h"
 #include "itkTSurfaceImageToMeshFilter.h"
 #include "itkTSurfaceInflationSpeedImageFilter.h"
 #include "itkTSurfacesMeshMeasures.h"
 #include "itkTSurfaceModelToMesh.h"
+#include "itkTSurfaceSuperquadricCellFittingImageFilter.h"
 #include "itkVersion.h"
 
 #include <chrono>
+#include <memory>
 #include <cstdio>
 #include <iomanip>
 #include <iostream>
@@ -134,6 +137,12 @@ public:
     m_Speed->Update();
     m_Edge->Update();
     m_FiltersSeconds = SecondsSince(filtersStart);
+    if (m_Options.cells)
+    {
+      const auto cellsStart = Clock::now();
+      StartFromCells();
+      m_CellsSeconds = SecondsSince(cellsStart);
+    }
     const auto evolutionStart = Clock::now();
     auto       progress = ProgressBar::New();
     if (!m_Options.quiet && isatty(STDERR_FILENO))
@@ -149,6 +158,69 @@ public:
   }
 
 private:
+  using CellFilterType = itk::TSurfaceSuperquadricCellFittingImageFilter<ImageType, LabelImageType>;
+  using CellType = itk::SuperquadricCell<D>;
+  using BlendType = itk::SuperquadricCellBlend<D>;
+
+  /** --cells (thesis 5.2.4): superquadric cells grown and split from the seeds; the model starts from their blend
+   * and, with --cell-springs, is tied to the blended skin. */
+  void
+  StartFromCells()
+  {
+    m_CellFilter = CellFilterType::New();
+    m_CellFilter->SetInput(m_Speed->GetOutput());
+    m_CellFilter->SetEdgeForceImage(m_Edge->GetOutput());
+    m_CellFilter->SetSeeds(m_Seeds);
+    m_CellFilter->SetGrowAndSplit(true);
+    m_CellFilter->SetMaximumNumberOfCells(m_Options.maxCells);
+    m_CellFilter->Update();
+    m_Blend = std::make_unique<BlendType>(m_CellFilter->GetCells(), m_CellFilter->GetBlendTightness());
+    m_Evolution->SetSeedMask(m_CellFilter->GetOutput());
+    if (m_Options.cellSprings > 0.0)
+    {
+      const BlendType * blend = m_Blend.get();
+      m_Evolution->SetSkinSpring([blend](const PointType & point) { return blend->Evaluate(ToVector(point)); },
+                                 m_Options.cellSprings);
+    }
+  }
+
+  static typename CellType::VectorType
+  ToVector(const PointType & point)
+  {
+    typename CellType::VectorType vector;
+    for (unsigned int axis = 0; axis < D; ++axis)
+    {
+      vector[axis] = point[axis];
+    }
+    return vector;
+  }
+
+  /** The thesis's shape abnormality (5.2.4): each node's displacement from the blended skin, to first order
+   * |B - 1| / |grad B|; mean and largest over the nodes. */
+  std::pair<double, double>
+  ShapeAbnormality() const
+  {
+    itk::TSurfaceConstraints<D> skin;
+    const BlendType *           blend = m_Blend.get();
+    skin.SetSkinSpring(
+      [blend](const PointType & point) { return blend->Evaluate(ToVector(point)); }, 1.0, 0.25 * m_CellSize);
+    double       sum = 0.0, largest = 0.0;
+    std::size_t  count = 0;
+    const auto * mesh = m_Evolution->GetOutput();
+    for (auto it = mesh->GetPoints()->Begin(); it != mesh->GetPoints()->End(); ++it)
+    {
+      PointType skinPoint;
+      if (skin.SkinPointNear(it.Value(), skinPoint))
+      {
+        const double displacement = skinPoint.EuclideanDistanceTo(it.Value());
+        sum += displacement;
+        largest = std::max(largest, displacement);
+        ++count;
+      }
+    }
+    return { count > 0 ? sum / static_cast<double>(count) : 0.0, largest };
+  }
+
   /** With separate models, the measures of each model's own mesh, by identifier. */
   void
   MeasureEachModel()
@@ -403,6 +475,16 @@ private:
     {
       WritePicture(Overlay(), pending.Reserve(m_Options.overlay));
     }
+    if (!m_Options.cellsOut.empty())
+    {
+      std::ofstream out(pending.Reserve(m_Options.cellsOut));
+      out << CellsJsonDocument(
+        m_CellFilter->GetCells(), m_CellFilter->GetCellParents(), m_CellFilter->GetBlendTightness());
+      if (!out)
+      {
+        throw std::runtime_error("cannot write " + m_Options.cellsOut);
+      }
+    }
     const double total = SecondsSince(start);
     if (!m_Options.report.empty())
     {
@@ -454,8 +536,9 @@ private:
     json << "  \"converged\": " << (m_Evolution->GetConverged() ? "true" : "false") << ",\n";
     json << "  \"seconds\": { \"total\": " << JsonNumber(totalSeconds)
          << ", \"evolution\": " << JsonNumber(m_EvolutionSeconds) << ", \"reading\": " << JsonNumber(m_ReadSeconds)
-         << ", \"force_images\": " << JsonNumber(m_FiltersSeconds)
-         << ", \"outputs\": " << JsonNumber(totalSeconds - m_ReadSeconds - m_FiltersSeconds - m_EvolutionSeconds)
+         << ", \"force_images\": " << JsonNumber(m_FiltersSeconds) << ", \"cells\": " << JsonNumber(m_CellsSeconds)
+         << ", \"outputs\": "
+         << JsonNumber(totalSeconds - m_ReadSeconds - m_FiltersSeconds - m_CellsSeconds - m_EvolutionSeconds)
          << " },\n";
     json << "  \"nodes\": " << model->GetNumberOfNodes() << ",\n";
     json << "  \"elements\": " << model->GetNumberOfElements() << ",\n";
@@ -516,6 +599,13 @@ private:
          << ", \"springs\": " << m_Options.springs.size() << ", \"volcanos\": " << m_Options.volcanos.size()
          << ", \"models\": \"" << m_Options.models << "\", \"opposing_edge_force\": \"" << m_Options.opposingEdgeForce
          << "\", \"shrink\": " << (m_Options.shrink ? "true" : "false") << ", \"seeds\": " << m_Seeds.size() << " },\n";
+    if (m_CellFilter)
+    {
+      const auto abnormality = ShapeAbnormality();
+      json << "  \"cells\": " << CellListJson(m_CellFilter->GetCells(), m_CellFilter->GetCellParents(), "    ")
+           << ",\n  \"shape_abnormality\": { \"mean\": " << JsonNumber(abnormality.first)
+           << ", \"max\": " << JsonNumber(abnormality.second) << " },\n";
+    }
     if (m_Options.seedGrid > 0.0)
     {
       json << "  \"seed_grid\": { \"spacing\": " << JsonNumber(m_Options.seedGrid)
@@ -592,6 +682,9 @@ private:
   typename EdgeFilterType::Pointer      m_Edge;
   typename EvolutionFilterType::Pointer m_Evolution;
   typename LabelImageType::Pointer      m_ForbiddenMask;
+  typename CellFilterType::Pointer      m_CellFilter;
+  std::unique_ptr<BlendType>            m_Blend;
+  double                                m_CellsSeconds{ 0.0 };
   Measures                              m_Measures;
   /** Each model's identifier and measures, with --models separate. */
   std::vector<std::pair<unsigned int, Measures>> m_ModelMeasures;
