@@ -944,7 +944,16 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::Evolve(ModelType & model)
     ComputeVelocities(front, velocities);
   };
   m_Converged = false;
-  m_Evolving = true;
+  // AddModel and RemoveModel act only while this runs, also when a step throws.
+  struct EvolvingWhileInScope
+  {
+    bool & evolving;
+    explicit EvolvingWhileInScope(bool & flag) : evolving(flag) { evolving = true; }
+    ~EvolvingWhileInScope() { evolving = false; }
+    EvolvingWhileInScope(const EvolvingWhileInScope &) = delete;
+    EvolvingWhileInScope &
+    operator=(const EvolvingWhileInScope &) = delete;
+  } evolvingWhileInScope(m_Evolving);
   m_SpringsChanged = true; // a new level's model attaches every spring afresh
   while (m_DeformationSteps < m_MaximumDeformations)
   {
@@ -965,7 +974,6 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::Evolve(ModelType & model)
     this->InvokeEvent(IterationEvent());
   }
   m_Converged = m_Converged || model.IsAtEquilibrium();
-  m_Evolving = false;
 }
 
 template <typename TSpeedImage, typename TForceImage>

@@ -5,8 +5,9 @@
 #
 # Layers by file name (include/ and src/): 1 support itkTSurfaces* and TSurfacesExport.h, 2 geometry
 # itkSimplicialGrid*, 3 engine itkTopologyAdaptiveModel*, 4 adapters itkTSurfaceModel*, 5 cells
-# itkSuperquadric* (the superquadric cells and their fitting), 6 filters (the other itkTSurface* files: the
-# filters and their parameters); test/support/ is layer 7 and may include any of them.
+# itkSuperquadric* (the superquadric cells and their fitting), 6 approximation itkPointCloud* and itkBSpline* (the
+# B-snakes and B-spline surfaces of point clouds, Liao and Medioni), 7 filters (the other itkTSurface* files: the
+# filters and their parameters); test/support/ is layer 8 and may include any of them.
 cmake_minimum_required(VERSION 3.16)
 
 if(NOT SOURCE_DIR)
@@ -25,14 +26,16 @@ function(tsurfaces_layer_of name out)
     set(${out} 4 PARENT_SCOPE)
   elseif(name MATCHES "^itkSuperquadric")
     set(${out} 5 PARENT_SCOPE)
-  elseif(name MATCHES "^itkTSurface")
+  elseif(name MATCHES "^itkPointCloud" OR name MATCHES "^itkBSpline")
     set(${out} 6 PARENT_SCOPE)
+  elseif(name MATCHES "^itkTSurface")
+    set(${out} 7 PARENT_SCOPE)
   else()
     set(${out} 0 PARENT_SCOPE)
   endif()
 endfunction()
 
-set(layer_names "" support geometry engine adapters cells filters "test support")
+set(layer_names "" support geometry engine adapters cells approximation filters "test support")
 
 file(GLOB test_support_files RELATIVE "${SOURCE_DIR}/test/support" "${SOURCE_DIR}/test/support/*.h"
   "${SOURCE_DIR}/test/support/*.hxx")
