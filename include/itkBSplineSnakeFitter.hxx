@@ -1,0 +1,362 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         https://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#ifndef itkBSplineSnakeFitter_hxx
+#define itkBSplineSnakeFitter_hxx
+
+#include <Eigen/Sparse>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace itk
+{
+
+template <unsigned int VDimension>
+auto
+BSplineSnakeFitter<VDimension>::InitialCurve(const std::vector<PointType> & points,
+                                             unsigned int                   directions,
+                                             double                         margin,
+                                             double                         controlPointSpacing) -> CurveType
+{
+  static_assert(VDimension == 2, "directions around the centre of mass are sampled in the plane");
+  PointType centre;
+  centre.Fill(0.0);
+  for (const auto & point : points)
+  {
+    for (unsigned int axis = 0; axis < VDimension; ++axis)
+    {
+      centre[axis] += point[axis] / static_cast<double>(points.size());
+    }
+  }
+  // The farthest point of each angular sector.
+  constexpr double    twoPi = 6.283185307179586;
+  std::vector<double> radius(directions, -1.0);
+  for (const auto & point : points)
+  {
+    const double dx = point[0] - centre[0];
+    const double dy = point[1] - centre[1];
+    double       angle = std::atan2(dy, dx);
+    if (angle < 0.0)
+    {
+      angle += twoPi;
+    }
+    const auto sector = std::min<std::size_t>(directions - 1, static_cast<std::size_t>(angle / twoPi * directions));
+    radius[sector] = std::max(radius[sector], std::sqrt(dx * dx + dy * dy));
+  }
+  double found = 0.0;
+  double count = 0.0;
+  for (const double r : radius)
+  {
+    if (r >= 0.0)
+    {
+      found += r;
+      count += 1.0;
+    }
+  }
+  const double defaultRadius = count > 0.0 ? found / count : 1.0;
+  for (double & r : radius)
+  {
+    r = r >= 0.0 ? r : defaultRadius;
+  }
+  // Each direction takes the largest radius of its two neighbours on either side: where sparse data leave a
+  // direction with only an inner point, the polygon still passes outside the cloud instead of dipping in.
+  std::vector<double> widened(directions);
+  for (unsigned int sector = 0; sector < directions; ++sector)
+  {
+    widened[sector] = radius[sector];
+    for (unsigned int offset = 1; offset <= 2; ++offset)
+    {
+      widened[sector] = std::max({ widened[sector],
+                                   radius[(sector + offset) % directions],
+                                   radius[(sector + directions - offset) % directions] });
+    }
+  }
+  std::vector<PointType> polygon;
+  for (unsigned int sector = 0; sector < directions; ++sector)
+  {
+    // The sector's middle direction at its farthest radius: a star-shaped polygon around the centre.
+    const double angle = (static_cast<double>(sector) + 0.5) * twoPi / directions;
+    const double r = widened[sector] + margin;
+    PointType    vertex;
+    vertex[0] = centre[0] + r * std::cos(angle);
+    vertex[1] = centre[1] + r * std::sin(angle);
+    polygon.push_back(vertex);
+  }
+  // Control points evenly spaced along the polygon.
+  double perimeter = 0.0;
+  for (std::size_t i = 0; i < polygon.size(); ++i)
+  {
+    perimeter += polygon[i].EuclideanDistanceTo(polygon[(i + 1) % polygon.size()]);
+  }
+  const auto count_ = std::max<std::size_t>(8, static_cast<std::size_t>(std::round(perimeter / controlPointSpacing)));
+  std::vector<PointType> controlPoints;
+  std::size_t            edge = 0;
+  double                 edgeStart = 0.0;
+  for (std::size_t k = 0; k < count_; ++k)
+  {
+    const double along = perimeter * static_cast<double>(k) / static_cast<double>(count_);
+    while (edge + 1 < polygon.size() &&
+           edgeStart + polygon[edge].EuclideanDistanceTo(polygon[(edge + 1) % polygon.size()]) < along)
+    {
+      edgeStart += polygon[edge].EuclideanDistanceTo(polygon[(edge + 1) % polygon.size()]);
+      ++edge;
+    }
+    const PointType & a = polygon[edge];
+    const PointType & b = polygon[(edge + 1) % polygon.size()];
+    const double      length = a.EuclideanDistanceTo(b);
+    const double      fraction = length > 0.0 ? std::min(1.0, (along - edgeStart) / length) : 0.0;
+    PointType         point;
+    for (unsigned int axis = 0; axis < VDimension; ++axis)
+    {
+      point[axis] = a[axis] + fraction * (b[axis] - a[axis]);
+    }
+    controlPoints.push_back(point);
+  }
+  return CurveType(controlPoints);
+}
+
+template <unsigned int VDimension>
+auto
+BSplineSnakeFitter<VDimension>::Fit(const CurveType & initial, const NeighbourhoodType & data, Mode mode) const
+  -> CurveType
+{
+  CurveType         curve = initial;
+  const std::size_t n = curve.GetNumberOfControlPoints();
+  if (n < 4)
+  {
+    throw std::invalid_argument("a B-snake needs at least four control points");
+  }
+  const auto & points = data.GetPoints();
+  const double tolerance = m_Settings.tolerance;
+  using Triplet = Eigen::Triplet<double>;
+  // Enclose: the curve first shrinks onto the cloud's outer side by the attraction field alone; then, for a few
+  // solves, the data within the tolerance centre it in the noise band. Only a few, because each solve brings more
+  // points within reach and the curve would creep into every cavity.
+  bool         centring = mode == Mode::Refit;
+  unsigned int centringSolves = 0;
+  for (unsigned int iteration = 0; iteration < m_Settings.maximumIterations; ++iteration)
+  {
+    std::vector<Triplet>                              triplets;
+    Eigen::Matrix<double, Eigen::Dynamic, VDimension> rightHandSide =
+      Eigen::Matrix<double, Eigen::Dynamic, VDimension>::Zero(static_cast<Eigen::Index>(n), VDimension);
+    double terms = 0.0;
+    auto   addTerm = [&](double t, const PointType & target, double weight) {
+      const auto stencil = curve.StencilAt(t);
+      for (std::size_t a = 0; a < 4; ++a)
+      {
+        const auto row = static_cast<Eigen::Index>(stencil.controlPoints[a]);
+        for (std::size_t b = 0; b < 4; ++b)
+        {
+          triplets.emplace_back(
+            row, static_cast<Eigen::Index>(stencil.controlPoints[b]), weight * stencil.weights[a] * stencil.weights[b]);
+        }
+        for (unsigned int axis = 0; axis < VDimension; ++axis)
+        {
+          rightHandSide(row, axis) += weight * stencil.weights[a] * target[axis];
+        }
+      }
+      terms += weight;
+    };
+    // Curve -> data: each sample toward its nearest data point.
+    for (const double t : curve.SampleParameters(0.5 * m_Settings.unit))
+    {
+      double     distance = 0.0;
+      const auto nearest = data.Nearest(curve.Evaluate(t), distance);
+      const bool pulls = mode == Mode::Enclose || distance <= tolerance;
+      if (nearest != NeighbourhoodType::NoPoint && pulls)
+      {
+        addTerm(t, points[nearest], 1.0);
+      }
+    }
+    // Data -> curve: each data point pulls its foot point.
+    if (centring)
+    {
+      const FootPoints feet = FindFootPoints(curve, points);
+      for (std::size_t i = 0; i < points.size(); ++i)
+      {
+        if (mode == Mode::Refit)
+        {
+          addTerm(feet.parameters[i], points[i], 1.0);
+        }
+        else if (feet.distances[i] < tolerance)
+        {
+          const double falloff = 1.0 - feet.distances[i] / tolerance;
+          addTerm(feet.parameters[i], points[i], falloff * falloff);
+        }
+      }
+      ++centringSolves;
+    }
+    // W_int on the control polygon's second differences, and a small damping toward the current control points
+    // that keeps the system definite.
+    const double bending = m_Settings.smoothness * terms / static_cast<double>(n);
+    const double damping = 1e-3 * terms / static_cast<double>(n) + 1e-9;
+    const auto & old = curve.GetControlPoints();
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      const std::array<std::size_t, 3> stencil = { (i + n - 1) % n, i, (i + 1) % n };
+      const std::array<double, 3>      weights = { 1.0, -2.0, 1.0 };
+      for (std::size_t a = 0; a < 3; ++a)
+      {
+        for (std::size_t b = 0; b < 3; ++b)
+        {
+          triplets.emplace_back(static_cast<Eigen::Index>(stencil[a]),
+                                static_cast<Eigen::Index>(stencil[b]),
+                                bending * weights[a] * weights[b]);
+        }
+      }
+      triplets.emplace_back(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i), damping);
+      for (unsigned int axis = 0; axis < VDimension; ++axis)
+      {
+        rightHandSide(static_cast<Eigen::Index>(i), axis) += damping * old[i][axis];
+      }
+    }
+    Eigen::SparseMatrix<double> normal(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+    normal.setFromTriplets(triplets.begin(), triplets.end());
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(normal);
+    if (solver.info() != Eigen::Success)
+    {
+      throw std::runtime_error("the B-snake's least-squares system could not be factorised");
+    }
+    const Eigen::Matrix<double, Eigen::Dynamic, VDimension> solution = solver.solve(rightHandSide);
+    std::vector<PointType>                                  moved(n);
+    double                                                  largestMove = 0.0;
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      for (unsigned int axis = 0; axis < VDimension; ++axis)
+      {
+        moved[i][axis] = solution(static_cast<Eigen::Index>(i), axis);
+        if (!std::isfinite(moved[i][axis]))
+        {
+          throw std::runtime_error("the B-snake's fit diverged");
+        }
+      }
+      largestMove = std::max(largestMove, moved[i].EuclideanDistanceTo(old[i]));
+    }
+    // A step of at most two units: a curve far from the data moves in as a front, not by jumps that would send a
+    // spike through the middle of a cavity's mouth.
+    const double largestStep = m_Settings.maximumStep * m_Settings.unit;
+    if (largestMove > largestStep)
+    {
+      const double scale = largestStep / largestMove;
+      for (std::size_t i = 0; i < n; ++i)
+      {
+        for (unsigned int axis = 0; axis < VDimension; ++axis)
+        {
+          moved[i][axis] = old[i][axis] + scale * (moved[i][axis] - old[i][axis]);
+        }
+      }
+      largestMove = largestStep;
+    }
+    curve.SetControlPoints(std::move(moved));
+    if (mode == Mode::Enclose && centringSolves >= m_Settings.centringSolves)
+    {
+      break;
+    }
+    if (largestMove < 1e-3 * m_Settings.unit)
+    {
+      if (centring)
+      {
+        break;
+      }
+      centring = true;
+    }
+  }
+  return curve;
+}
+
+template <unsigned int VDimension>
+auto
+BSplineSnakeFitter<VDimension>::FindFootPoints(const CurveType & curve, const std::vector<PointType> & points) const
+  -> FootPoints
+{
+  const auto              parameters = curve.SampleParameters(0.25 * m_Settings.unit);
+  const NeighbourhoodType samples(curve.Sample(parameters), m_Settings.unit);
+  FootPoints              feet;
+  feet.parameters.resize(points.size());
+  feet.distances.resize(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i)
+  {
+    double       distance = 0.0;
+    const auto   nearest = samples.Nearest(points[i], distance);
+    const double t = curve.RefineClosestParameter(points[i], parameters[nearest]);
+    const double refined = curve.Evaluate(t).EuclideanDistanceTo(points[i]);
+    // Newton may wander to another local minimum; keep the sample's answer then.
+    feet.parameters[i] = refined <= distance ? t : parameters[nearest];
+    feet.distances[i] = std::min(refined, distance);
+  }
+  return feet;
+}
+
+template <unsigned int VDimension>
+std::vector<double>
+BSplineSnakeFitter<VDimension>::DistancesToCurve(const CurveType & curve, const std::vector<PointType> & points) const
+{
+  return FindFootPoints(curve, points).distances;
+}
+
+template <unsigned int VDimension>
+auto
+BSplineSnakeFitter<VDimension>::FindResiduals(const CurveType & curve, const NeighbourhoodType & data) const
+  -> Residuals
+{
+  Residuals residuals;
+  residuals.distances = DistancesToCurve(curve, data.GetPoints());
+  double sum = 0.0;
+  for (std::size_t i = 0; i < residuals.distances.size(); ++i)
+  {
+    sum += residuals.distances[i];
+    if (residuals.distances[i] > m_Settings.tolerance)
+    {
+      residuals.residualPoints.push_back(i);
+    }
+  }
+  residuals.meanDistance = residuals.distances.empty() ? 0.0 : sum / static_cast<double>(residuals.distances.size());
+  // Runs of bad samples along the curve; a run through the parameter origin is joined to the last one.
+  bool startsBad = false;
+  bool previousBad = false;
+  for (const double t : curve.SampleParameters(0.5 * m_Settings.unit))
+  {
+    const PointType sample = curve.Evaluate(t);
+    double          distance = 0.0;
+    data.Nearest(sample, distance);
+    const bool bad = distance > m_Settings.tolerance;
+    if (bad)
+    {
+      if (!previousBad)
+      {
+        startsBad = startsBad || (t == 0.0);
+        residuals.badSpans.emplace_back();
+      }
+      residuals.badSpans.back().push_back(sample);
+    }
+    previousBad = bad;
+  }
+  if (startsBad && previousBad && residuals.badSpans.size() > 1)
+  {
+    auto & last = residuals.badSpans.back();
+    last.insert(last.end(), residuals.badSpans.front().begin(), residuals.badSpans.front().end());
+    residuals.badSpans.erase(residuals.badSpans.begin());
+  }
+  return residuals;
+}
+
+} // namespace itk
+
+#endif
