@@ -19,6 +19,7 @@
 // The B-snake approximation of 2D point clouds (Liao and Medioni, sections 3 and 5): the curve, the fitter, the
 // point-cloud queries and the decomposition into a Boolean tree, on clouds with exact boundaries.
 
+#include "itkBSplineApproximationPointSetToMeshFilter.h"
 #include "itkBSplineCurveDecomposition.h"
 #include "itkPointCloudClusters.h"
 #include "itkPointCloudPhantoms.h"
@@ -244,4 +245,59 @@ TEST(BSplineCurveDecomposition, RefusesCloudsItCannotApproximate)
     line.push_back(Phantoms::P(i, 2.0));
   }
   EXPECT_THROW(Decomposition(line, {}).Run(), std::runtime_error);
+}
+
+TEST(BSplineApproximationPointSetToMeshFilter, GivesClosedCountedLoopsAndTheTreeInAPipeline)
+{
+  using PointSet = itk::PointSet<float, 2>;
+  using Mesh = itk::Mesh<double, 2>;
+  using Filter = itk::BSplineApproximationPointSetToMeshFilter<PointSet, Mesh>;
+  auto        points = PointSet::New();
+  const auto  scene = Phantoms::Ring();
+  std::size_t id = 0;
+  for (const auto & point : Phantoms::Sample(scene, 1.0, 1.0, 0.0, 9))
+  {
+    PointSet::PointType p;
+    p[0] = static_cast<float>(point[0]);
+    p[1] = static_cast<float>(point[1]);
+    points->SetPoint(id++, p);
+  }
+  auto filter = Filter::New();
+  filter->SetInput(points);
+  filter->Update();
+  EXPECT_EQ(filter->GetNumberOfObjects(), 1u);
+  EXPECT_EQ(filter->GetNumberOfHoles(), 1u);
+  EXPECT_LT(filter->GetMaximumDistance(), 0.5);
+  const Mesh * mesh = filter->GetOutput();
+  ASSERT_GT(mesh->GetNumberOfCells(), 0u);
+  // Every point starts one line cell and ends one: closed loops; no segment longer than half a unit.
+  std::vector<int> starts(mesh->GetNumberOfPoints(), 0), ends(mesh->GetNumberOfPoints(), 0);
+  for (auto cell = mesh->GetCells()->Begin(); cell != mesh->GetCells()->End(); ++cell)
+  {
+    const auto * ids = cell.Value()->GetPointIds();
+    ++starts[ids[0]];
+    ++ends[ids[1]];
+    EXPECT_LE(mesh->GetPoint(ids[0]).EuclideanDistanceTo(mesh->GetPoint(ids[1])), 0.5 + 1e-9);
+  }
+  for (std::size_t i = 0; i < starts.size(); ++i)
+  {
+    EXPECT_EQ(starts[i], 1);
+    EXPECT_EQ(ends[i], 1);
+  }
+  const auto & elements = filter->GetElementTree()->GetElements();
+  ASSERT_EQ(elements.size(), 2u);
+  EXPECT_EQ(elements[0].parent, -1);
+  EXPECT_EQ(elements[1].parent, 0);
+  EXPECT_EQ(elements[1].sign, -1);
+  // Too few points: an ITK exception, no crash.
+  auto few = PointSet::New();
+  for (unsigned int i = 0; i < 5; ++i)
+  {
+    PointSet::PointType p;
+    p[0] = static_cast<float>(i);
+    p[1] = static_cast<float>(i * i);
+    few->SetPoint(i, p);
+  }
+  filter->SetInput(few);
+  EXPECT_THROW(filter->Update(), itk::ExceptionObject);
 }

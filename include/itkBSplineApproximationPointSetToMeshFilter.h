@@ -1,0 +1,169 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         https://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#ifndef itkBSplineApproximationPointSetToMeshFilter_h
+#define itkBSplineApproximationPointSetToMeshFilter_h
+
+#include "itkBSplineCurveDecomposition.h"
+#include "itkBSplineElementTree.h"
+#include "itkMeshSource.h"
+#include "itkTSurfacesCompatibility.h"
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace itk
+{
+
+/** \class BSplineApproximationPointSetToMeshFilter
+ * \brief Approximates a point cloud of unknown topology by B-splines, the method of Liao and Medioni ("Surface
+ * approximation and complex object segmentation", sections 3-4): an itk::PointSet of boundary points in, an
+ * itk::Mesh out (output 0), and the Boolean tree of the elements found (output 1, a BSplineElementTree).
+ *
+ * 2D: closed B-snakes (BSplineCurveDecomposition); the mesh is the final curves sampled at most min(1, unit) / 2
+ * apart, as closed loops of line cells counter-clockwise around each object's inside (holes run clockwise).
+ * The filter's parameters are those of the decomposition: Unit (0: the data's median nearest-neighbour spacing),
+ * Tolerance tau (0: from the unit and the noise), the control-point spacings, W_int, the tree's depth and the
+ * smallest cluster.
+ *
+ * \ingroup TSurfaces
+ */
+template <typename TInputPointSet, typename TOutputMesh>
+class BSplineApproximationPointSetToMeshFilter : public MeshSource<TOutputMesh>
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(BSplineApproximationPointSetToMeshFilter);
+
+  using Self = BSplineApproximationPointSetToMeshFilter;
+  using Superclass = MeshSource<TOutputMesh>;
+  using Pointer = SmartPointer<Self>;
+  using ConstPointer = SmartPointer<const Self>;
+
+  static constexpr unsigned int Dimension = TOutputMesh::PointDimension;
+  static_assert(TInputPointSet::PointDimension == Dimension, "the points and the mesh share their dimension");
+  static_assert(Dimension == 2, "BSplineApproximationPointSetToMeshFilter approximates planar point clouds");
+
+  using InputPointSetType = TInputPointSet;
+  using OutputMeshType = TOutputMesh;
+  using DecompositionType = BSplineCurveDecomposition<Dimension>;
+
+  itkNewMacro(Self);
+  itkTSurfacesTypeMacro(BSplineApproximationPointSetToMeshFilter, MeshSource);
+
+  using Superclass::SetInput;
+  void
+  SetInput(const InputPointSetType * points)
+  {
+    this->ProcessObject::SetNthInput(0, const_cast<InputPointSetType *>(points));
+  }
+  const InputPointSetType *
+  GetInput() const
+  {
+    return itkDynamicCastInDebugMode<const InputPointSetType *>(this->ProcessObject::GetInput(0));
+  }
+
+  /** Output 1: the Boolean tree of the elements. */
+  const BSplineElementTree *
+  GetElementTree() const
+  {
+    return itkDynamicCastInDebugMode<const BSplineElementTree *>(this->ProcessObject::GetOutput(1));
+  }
+
+  /** The data's unit length; 0 (default): the median nearest-neighbour spacing. */
+  itkSetMacro(Unit, double);
+  itkGetConstMacro(Unit, double);
+  /** tau, the distance within which a point counts as fitted; 0 (default): max(2.5 units, 2.5 x the noise). */
+  itkSetMacro(Tolerance, double);
+  itkGetConstMacro(Tolerance, double);
+  /** The elements' control-point spacing in units (default 4; at least 2 tau). */
+  itkSetMacro(ControlPointSpacing, double);
+  itkGetConstMacro(ControlPointSpacing, double);
+  /** The final contours' control-point spacing in units (default 2; at least 0.8 tau). */
+  itkSetMacro(RefitControlPointSpacing, double);
+  itkGetConstMacro(RefitControlPointSpacing, double);
+  /** W_int, the weight of the control polygon's bending (default 0.05). */
+  itkSetMacro(Smoothness, double);
+  itkGetConstMacro(Smoothness, double);
+  /** The depth of the Boolean tree at most (default 6). */
+  itkSetMacro(MaximumDepth, unsigned int);
+  itkGetConstMacro(MaximumDepth, unsigned int);
+  /** The data points a cluster needs to become an element; 0 (default): max(8, 2 tau / unit). */
+  itkSetMacro(MinimumClusterPoints, SizeValueType);
+  itkGetConstMacro(MinimumClusterPoints, SizeValueType);
+
+  /** After Update(): the unit and tolerance used, what was found, and the distances from the data to it. */
+  itkGetConstMacro(UnitUsed, double);
+  itkGetConstMacro(ToleranceUsed, double);
+  itkGetConstMacro(NumberOfObjects, unsigned int);
+  itkGetConstMacro(NumberOfHoles, unsigned int);
+  itkGetConstMacro(MeanDistance, double);
+  itkGetConstMacro(MaximumDistance, double);
+  const std::vector<std::pair<std::string, double>> &
+  GetStageSeconds() const
+  {
+    return m_StageSeconds;
+  }
+
+protected:
+  BSplineApproximationPointSetToMeshFilter();
+  ~BSplineApproximationPointSetToMeshFilter() override = default;
+
+  using DataObjectPointerArraySizeType = ProcessObject::DataObjectPointerArraySizeType;
+  using Superclass::MakeOutput;
+  DataObject::Pointer
+  MakeOutput(DataObjectPointerArraySizeType index) override;
+
+  void
+  GenerateOutputInformation() override
+  {}
+
+  void
+  GenerateData() override;
+
+  void
+  PrintSelf(std::ostream & os, Indent indent) const override;
+
+private:
+  typename DecompositionType::Settings
+  DecompositionSettings() const;
+  std::vector<typename DecompositionType::PointType>
+  InputPoints() const;
+
+  double                                      m_Unit{ 0.0 };
+  double                                      m_Tolerance{ 0.0 };
+  double                                      m_ControlPointSpacing{ 4.0 };
+  double                                      m_RefitControlPointSpacing{ 2.0 };
+  double                                      m_Smoothness{ 0.05 };
+  unsigned int                                m_MaximumDepth{ 6 };
+  SizeValueType                               m_MinimumClusterPoints{ 0 };
+  double                                      m_UnitUsed{ 0.0 };
+  double                                      m_ToleranceUsed{ 0.0 };
+  unsigned int                                m_NumberOfObjects{ 0 };
+  unsigned int                                m_NumberOfHoles{ 0 };
+  double                                      m_MeanDistance{ 0.0 };
+  double                                      m_MaximumDistance{ 0.0 };
+  std::vector<std::pair<std::string, double>> m_StageSeconds{};
+};
+
+} // namespace itk
+
+#ifndef ITK_MANUAL_INSTANTIATION
+#  include "itkBSplineApproximationPointSetToMeshFilter.hxx"
+#endif
+
+#endif
