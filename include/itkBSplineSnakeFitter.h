@@ -21,7 +21,9 @@
 #include "itkBSplineClosedCurve.h"
 #include "itkPointCloudNeighbourhood.h"
 
+#include <array>
 #include <cstddef>
+#include <utility>
 #include <vector>
 
 namespace itk
@@ -38,9 +40,9 @@ namespace itk
  *
  * The paper minimises with Powell's method. Here the nearest points are re-found and the control points solved
  * for in closed form, again and again (a Gauss-Newton scheme on foot points): each solve is a banded least-squares
- * problem (every curve point depends on four control points), so it costs O(n) with a sparse Cholesky
- * factorisation, where Powell needs O(n) line searches of the whole energy per sweep. It converges in tens of
- * solves.
+ * problem (every curve point depends on four control points, so the normal matrix has seven diagonals, cyclic),
+ * solved by preconditioned conjugate gradients from the current control points in a few sweeps of O(n), where
+ * Powell needs O(n) line searches of the whole energy per sweep. A fit converges in tens of solves.
  *
  * Two modes. Enclose (the outer contour and every element of the decomposition): every curve sample is pulled
  * to its nearest data point until the curve stops, and then, for a few solves, the data points within the
@@ -114,6 +116,20 @@ public:
   DistancesToCurve(const CurveType & curve, const std::vector<PointType> & points) const;
 
 private:
+  /** The normal equations of one solve: sparse symmetric rows (at most seven entries each) and a right-hand side
+   * per coordinate. */
+  struct NormalEquations
+  {
+    explicit NormalEquations(std::size_t size) : rows(size), rightHandSide(size, std::array<double, VDimension>{}) {}
+    void
+    Add(std::size_t row, std::size_t column, double value);
+    std::vector<PointType>
+    Solve(const std::vector<PointType> & start) const;
+
+    std::vector<std::vector<std::pair<std::size_t, double>>> rows;
+    std::vector<std::array<double, VDimension>>              rightHandSide;
+  };
+
   struct FootPoints
   {
     std::vector<double> parameters{};

@@ -18,8 +18,6 @@
 #ifndef itkBSplineSnakeFitter_hxx
 #define itkBSplineSnakeFitter_hxx
 
-#include <Eigen/Sparse>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -133,6 +131,115 @@ BSplineSnakeFitter<VDimension>::InitialCurve(const std::vector<PointType> & poin
 }
 
 template <unsigned int VDimension>
+void
+BSplineSnakeFitter<VDimension>::NormalEquations::Add(std::size_t row, std::size_t column, double value)
+{
+  for (auto & entry : rows[row])
+  {
+    if (entry.first == column)
+    {
+      entry.second += value;
+      return;
+    }
+  }
+  rows[row].emplace_back(column, value);
+}
+
+template <unsigned int VDimension>
+auto
+BSplineSnakeFitter<VDimension>::NormalEquations::Solve(const std::vector<PointType> & start) const
+  -> std::vector<PointType>
+{
+  // Conjugate gradients with a diagonal preconditioner, per coordinate, from the current control points: the
+  // matrix is symmetric positive definite (the damping sees to it) with at most seven entries a row.
+  const std::size_t      n = rows.size();
+  std::vector<PointType> solution = start;
+  std::vector<double>    diagonal(n, 1.0);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    for (const auto & entry : rows[i])
+    {
+      if (entry.first == i && entry.second > 0.0)
+      {
+        diagonal[i] = entry.second;
+      }
+    }
+  }
+  auto multiply = [this, n](const std::vector<double> & x, std::vector<double> & y) {
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      double sum = 0.0;
+      for (const auto & entry : rows[i])
+      {
+        sum += entry.second * x[entry.first];
+      }
+      y[i] = sum;
+    }
+  };
+  std::vector<double> x(n), residual(n), preconditioned(n), direction(n), product(n);
+  for (unsigned int axis = 0; axis < VDimension; ++axis)
+  {
+    double norm = 0.0;
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      x[i] = start[i][axis];
+      norm += rightHandSide[i][axis] * rightHandSide[i][axis];
+    }
+    multiply(x, product);
+    double rho = 0.0;
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      residual[i] = rightHandSide[i][axis] - product[i];
+      preconditioned[i] = residual[i] / diagonal[i];
+      direction[i] = preconditioned[i];
+      rho += residual[i] * preconditioned[i];
+    }
+    const double goal = 1e-24 * std::max(norm, 1e-300);
+    for (std::size_t iteration = 0; iteration < 4 * n + 50; ++iteration)
+    {
+      double residualNorm = 0.0;
+      for (std::size_t i = 0; i < n; ++i)
+      {
+        residualNorm += residual[i] * residual[i];
+      }
+      if (residualNorm <= goal)
+      {
+        break;
+      }
+      multiply(direction, product);
+      double curvature = 0.0;
+      for (std::size_t i = 0; i < n; ++i)
+      {
+        curvature += direction[i] * product[i];
+      }
+      if (!(curvature > 0.0))
+      {
+        break;
+      }
+      const double step = rho / curvature;
+      double       nextRho = 0.0;
+      for (std::size_t i = 0; i < n; ++i)
+      {
+        x[i] += step * direction[i];
+        residual[i] -= step * product[i];
+        preconditioned[i] = residual[i] / diagonal[i];
+        nextRho += residual[i] * preconditioned[i];
+      }
+      for (std::size_t i = 0; i < n; ++i)
+      {
+        direction[i] = preconditioned[i] + (nextRho / rho) * direction[i];
+      }
+      rho = nextRho;
+    }
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      solution[i][axis] = x[i];
+    }
+  }
+  return solution;
+}
+
+template <unsigned int VDimension>
 auto
 BSplineSnakeFitter<VDimension>::Fit(const CurveType & initial, const NeighbourhoodType & data, Mode mode) const
   -> CurveType
@@ -145,7 +252,6 @@ BSplineSnakeFitter<VDimension>::Fit(const CurveType & initial, const Neighbourho
   }
   const auto & points = data.GetPoints();
   const double tolerance = m_Settings.tolerance;
-  using Triplet = Eigen::Triplet<double>;
   // Enclose: the curve first shrinks onto the cloud's outer side by the attraction field alone; then, for a few
   // solves, the data within the tolerance centre it in the noise band. Only a few, because each solve brings more
   // points within reach and the curve would creep into every cavity.
@@ -153,23 +259,20 @@ BSplineSnakeFitter<VDimension>::Fit(const CurveType & initial, const Neighbourho
   unsigned int centringSolves = 0;
   for (unsigned int iteration = 0; iteration < m_Settings.maximumIterations; ++iteration)
   {
-    std::vector<Triplet>                              triplets;
-    Eigen::Matrix<double, Eigen::Dynamic, VDimension> rightHandSide =
-      Eigen::Matrix<double, Eigen::Dynamic, VDimension>::Zero(static_cast<Eigen::Index>(n), VDimension);
-    double terms = 0.0;
-    auto   addTerm = [&](double t, const PointType & target, double weight) {
+    NormalEquations normal(n);
+    double          terms = 0.0;
+    auto            addTerm = [&](double t, const PointType & target, double weight) {
       const auto stencil = curve.StencilAt(t);
       for (std::size_t a = 0; a < 4; ++a)
       {
-        const auto row = static_cast<Eigen::Index>(stencil.controlPoints[a]);
+        const std::size_t row = stencil.controlPoints[a];
         for (std::size_t b = 0; b < 4; ++b)
         {
-          triplets.emplace_back(
-            row, static_cast<Eigen::Index>(stencil.controlPoints[b]), weight * stencil.weights[a] * stencil.weights[b]);
+          normal.Add(row, stencil.controlPoints[b], weight * stencil.weights[a] * stencil.weights[b]);
         }
         for (unsigned int axis = 0; axis < VDimension; ++axis)
         {
-          rightHandSide(row, axis) += weight * stencil.weights[a] * target[axis];
+          normal.rightHandSide[row][axis] += weight * stencil.weights[a] * target[axis];
         }
       }
       terms += weight;
@@ -216,32 +319,23 @@ BSplineSnakeFitter<VDimension>::Fit(const CurveType & initial, const Neighbourho
       {
         for (std::size_t b = 0; b < 3; ++b)
         {
-          triplets.emplace_back(static_cast<Eigen::Index>(stencil[a]),
-                                static_cast<Eigen::Index>(stencil[b]),
-                                bending * weights[a] * weights[b]);
+          normal.Add(stencil[a], stencil[b], bending * weights[a] * weights[b]);
         }
       }
-      triplets.emplace_back(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i), damping);
+      normal.Add(i, i, damping);
       for (unsigned int axis = 0; axis < VDimension; ++axis)
       {
-        rightHandSide(static_cast<Eigen::Index>(i), axis) += damping * old[i][axis];
+        normal.rightHandSide[i][axis] += damping * old[i][axis];
       }
     }
-    Eigen::SparseMatrix<double> normal(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
-    normal.setFromTriplets(triplets.begin(), triplets.end());
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(normal);
-    if (solver.info() != Eigen::Success)
-    {
-      throw std::runtime_error("the B-snake's least-squares system could not be factorised");
-    }
-    const Eigen::Matrix<double, Eigen::Dynamic, VDimension> solution = solver.solve(rightHandSide);
-    std::vector<PointType>                                  moved(n);
-    double                                                  largestMove = 0.0;
+    const std::vector<PointType> solution = normal.Solve(old);
+    std::vector<PointType>       moved(n);
+    double                       largestMove = 0.0;
     for (std::size_t i = 0; i < n; ++i)
     {
       for (unsigned int axis = 0; axis < VDimension; ++axis)
       {
-        moved[i][axis] = solution(static_cast<Eigen::Index>(i), axis);
+        moved[i][axis] = solution[i][axis];
         if (!std::isfinite(moved[i][axis]))
         {
           throw std::runtime_error("the B-snake's fit diverged");

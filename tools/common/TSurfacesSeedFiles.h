@@ -418,7 +418,10 @@ SplitFields(const std::string & line, std::vector<std::string> & fields, bool co
 }
 
 inline double
-ParseCoordinate(const std::string & text, const std::string & path, std::size_t lineNumber)
+ParseCoordinate(const std::string & text,
+                const std::string & path,
+                std::size_t         lineNumber,
+                const std::string & what = "seeds file")
 {
   std::size_t used = 0;
   double      value = 0.0;
@@ -432,7 +435,7 @@ ParseCoordinate(const std::string & text, const std::string & path, std::size_t 
   }
   if (used == 0 || used != text.size() || !std::isfinite(value))
   {
-    throw std::runtime_error("the seeds file " + path + ", line " + std::to_string(lineNumber) + ": '" + text +
+    throw std::runtime_error("the " + what + " " + path + ", line " + std::to_string(lineNumber) + ": '" + text +
                              "' is not a coordinate");
   }
   return value;
@@ -509,9 +512,10 @@ ReadFiducialCsv(const std::string & path)
   return points;
 }
 
-/** Plain text: one point a line, "x,y[,z]" or "x y [z]", LPS; '#' starts a comment line. */
+/** Plain text: one point a line, "x,y[,z]" or "x y [z]", LPS; '#' starts a comment line. `what` names the file in
+ * errors. */
 inline std::vector<std::vector<double>>
-ReadPointText(const std::string & path)
+ReadPointText(const std::string & path, const std::string & what = "seeds file")
 {
   std::istringstream               text(ReadWholeFile(path));
   std::string                      line;
@@ -527,13 +531,13 @@ ReadPointText(const std::string & path)
     }
     if (fields.size() < 2 || fields.size() > 3)
     {
-      throw std::runtime_error("the seeds file " + path + ", line " + std::to_string(lineNumber) +
+      throw std::runtime_error("the " + what + " " + path + ", line " + std::to_string(lineNumber) +
                                ": expected x,y or x,y,z");
     }
     std::vector<double> point;
     for (const auto & field : fields)
     {
-      point.push_back(ParseCoordinate(field, path, lineNumber));
+      point.push_back(ParseCoordinate(field, path, lineNumber, what));
     }
     points.push_back(point);
   }

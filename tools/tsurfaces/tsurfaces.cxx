@@ -23,6 +23,7 @@
 //
 // Exit codes: 0 success, 1 failure (unreadable input, bad image, a model that vanishes, ...), 2 usage.
 
+#include "TSurfacesApproximateCommand.h"
 #include "TSurfacesCellsCommand.h"
 #include "TSurfacesCommandLine.h"
 #include "TSurfacesInputValidation.h"
@@ -725,10 +726,15 @@ int
 main(int argc, char * argv[])
 {
   using namespace tsurfaces;
-  // The cells command answers its own --help (TSurfacesCellsCommand.h).
+  // The cells and approximate commands answer their own --help (TSurfacesCellsCommand.h,
+  // TSurfacesApproximateCommand.h).
   if (argc >= 2 && std::string(argv[1]) == "cells")
   {
     return RunCellsCommand(argc, argv);
+  }
+  if (argc >= 2 && std::string(argv[1]) == "approximate")
+  {
+    return RunApproximateCommand(argc, argv);
   }
   // --help or -h anywhere, and --version, answer before anything else is read.
   for (int a = 1; a < argc; ++a)

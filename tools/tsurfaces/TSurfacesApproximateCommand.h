@@ -1,0 +1,377 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         https://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#ifndef TSurfacesApproximateCommand_h
+#define TSurfacesApproximateCommand_h
+
+// `tsurfaces approximate POINTS -o MESH [--report REPORT.json] [--overlay PICTURE.png]` (../shared/DESIGN.md
+// section 4, docs/point-clouds.md): approximates a point cloud of unknown topology by B-splines (Liao and Medioni)
+// and writes the closed curves (2D) as MESH. Self-contained: options, parsing, run and outputs are here;
+// tsurfaces.cxx only dispatches to RunApproximateCommand().
+
+// First: the B-spline headers include Eigen 3.4's sparse module, which must come before any ITK header that pulls
+// in ITK's internal copy of Eigen's core.
+#include "itkBSplineApproximationPointSetToMeshFilter.h"
+
+#include "TSurfacesCommandLine.h"
+#include "TSurfacesJson.h"
+#include "TSurfacesOutputs.h"
+#include "TSurfacesPointFiles.h"
+#include "TSurfacesProgram.h"
+
+#include "itkImageRegionIterator.h"
+#include "itkLineCell.h"
+#include "itkPointSet.h"
+#include "itkVersion.h"
+
+#include <chrono>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace tsurfaces
+{
+
+struct ApproximateOptions
+{
+  std::string  input;
+  std::string  output;
+  std::string  report;
+  std::string  overlay;
+  double       unit{ 0.0 };
+  double       tolerance{ 0.0 };
+  double       controlPointSpacing{ 4.0 };
+  unsigned int maxDepth{ 6 };
+  bool         quiet{ false };
+};
+
+inline std::string
+ApproximateUsageText()
+{
+  return "usage: tsurfaces approximate POINTS -o MESH [--report REPORT.json] [--overlay PICTURE.png]\n"
+         "         [--unit U (median spacing)] [--tolerance T (max(2.5 U, 2.5 x noise))] [--control-spacing S (4)]\n"
+         "         [--max-depth N (6)] [--quiet]\n"
+         "  POINTS: one point a line (x y or x y z; spaces or commas; .xyz, .txt, .csv) or VTK polydata points\n"
+         "  (.vtk ASCII, .vtp ASCII). 2D clouds give closed B-snakes: MESH (.vtk or .vtp) holds the closed curves,\n"
+         "  counter-clockwise around each object (holes clockwise), sampled at most half a unit apart. The report\n"
+         "  lists the objects, holes, the Boolean tree of elements and the distances from the data to the result\n"
+         "  (docs/point-clouds.md).\n";
+}
+
+/** Parses `approximate POINTS ...`; throws UsageError for anything malformed or out of range, and an empty UsageError
+ * for --help, -h or --version anywhere. */
+inline ApproximateOptions
+ParseApproximateCommand(int argc, char * argv[])
+{
+  std::vector<std::string> arguments(argv + 1, argv + argc);
+  ApproximateOptions       options;
+  for (const std::string & argument : arguments)
+  {
+    if (argument == "--help" || argument == "-h" || argument == "--version")
+    {
+      throw UsageError("");
+    }
+  }
+  std::size_t i = 1;
+  auto        value = [&arguments, &i](const std::string & flag) -> std::string {
+    if (i + 1 >= arguments.size())
+    {
+      throw UsageError(flag + " needs a value");
+    }
+    return arguments[++i];
+  };
+  auto positive = [](const std::string & flag, double number) {
+    if (!(number > 0.0) || number > 1e12)
+    {
+      throw UsageError(flag + " must be positive, got " + JsonNumber(number));
+    }
+    return number;
+  };
+  for (; i < arguments.size(); ++i)
+  {
+    const std::string flag = arguments[i];
+    if (flag == "-o" || flag == "--output")
+      options.output = value(flag);
+    else if (flag == "--report")
+      options.report = value(flag);
+    else if (flag == "--overlay")
+      options.overlay = value(flag);
+    else if (flag == "--unit")
+      options.unit = positive(flag, ParseNumber(flag, value(flag)));
+    else if (flag == "--tolerance")
+      options.tolerance = positive(flag, ParseNumber(flag, value(flag)));
+    else if (flag == "--control-spacing")
+      options.controlPointSpacing = positive(flag, ParseNumber(flag, value(flag)));
+    else if (flag == "--max-depth")
+      options.maxDepth = ParseCount(flag, value(flag), 0, 32);
+    else if (flag == "--quiet" || flag == "-q")
+      options.quiet = true;
+    else if (flag.rfind("-", 0) == 0)
+      throw UsageError("unknown option '" + flag + "' of 'approximate'");
+    else if (options.input.empty())
+      options.input = flag;
+    else
+      throw UsageError("unexpected argument '" + flag + "' (one POINTS file only)");
+  }
+  if (options.input.empty())
+  {
+    throw UsageError("no POINTS file");
+  }
+  if (options.output.empty())
+  {
+    throw UsageError("no output: give -o MESH");
+  }
+  return options;
+}
+
+/** The run of `approximate` on a 2D cloud. */
+class PlanarApproximation
+{
+public:
+  using PointSetType = itk::PointSet<double, 2>;
+  using MeshType = itk::Mesh<double, 2>;
+  using FilterType = itk::BSplineApproximationPointSetToMeshFilter<PointSetType, MeshType>;
+
+  PlanarApproximation(const ApproximateOptions & options, const PointCloudFile & cloud)
+      : m_Options(options), m_Cloud(cloud)
+  {}
+
+  void
+  Run()
+  {
+    const auto start = std::chrono::steady_clock::now();
+    auto       points = PointSetType::New();
+    for (std::size_t i = 0; i < m_Cloud.points.size(); ++i)
+    {
+      PointSetType::PointType point;
+      point[0] = m_Cloud.points[i][0];
+      point[1] = m_Cloud.points[i][1];
+      points->SetPoint(i, point);
+    }
+    m_Filter = FilterType::New();
+    m_Filter->SetInput(points);
+    m_Filter->SetUnit(m_Options.unit);
+    m_Filter->SetTolerance(m_Options.tolerance);
+    m_Filter->SetControlPointSpacing(m_Options.controlPointSpacing);
+    m_Filter->SetMaximumDepth(m_Options.maxDepth);
+    m_Filter->Update();
+    m_Seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    WriteOutputs();
+  }
+
+private:
+  void
+  WriteOutputs() const
+  {
+    PendingFiles pending;
+    WriteMesh(PlanarMesh().GetPointer(), true, m_Options.output, pending.Reserve(m_Options.output));
+    if (!m_Options.report.empty())
+    {
+      std::ofstream out(pending.Reserve(m_Options.report));
+      out << ReportJson();
+      if (!out)
+      {
+        throw std::runtime_error("cannot write " + m_Options.report);
+      }
+    }
+    if (!m_Options.overlay.empty())
+    {
+      WritePicture(Overlay().GetPointer(), pending.Reserve(m_Options.overlay));
+    }
+    pending.Commit();
+    if (!m_Options.quiet)
+    {
+      std::cout << m_Filter->GetNumberOfObjects() << " object(s), " << m_Filter->GetNumberOfHoles() << " hole(s) from "
+                << m_Cloud.points.size() << " points written to " << m_Options.output << "\n";
+    }
+  }
+
+  /** The curves in the plane z = 0 of a 3D mesh, for the writers. */
+  SurfaceMesh::Pointer
+  PlanarMesh() const
+  {
+    const MeshType * mesh = m_Filter->GetOutput();
+    auto             planar = SurfaceMesh::New();
+    for (auto point = mesh->GetPoints()->Begin(); point != mesh->GetPoints()->End(); ++point)
+    {
+      SurfaceMesh::PointType embedded;
+      embedded[0] = point.Value()[0];
+      embedded[1] = point.Value()[1];
+      embedded[2] = 0.0;
+      planar->SetPoint(point.Index(), embedded);
+    }
+    for (auto cell = mesh->GetCells()->Begin(); cell != mesh->GetCells()->End(); ++cell)
+    {
+      SurfaceMesh::CellAutoPointer line;
+      line.TakeOwnership(new itk::LineCell<SurfaceMesh::CellType>);
+      line->SetPointId(0, cell.Value()->GetPointIds()[0]);
+      line->SetPointId(1, cell.Value()->GetPointIds()[1]);
+      planar->SetCell(cell.Index(), line);
+    }
+    return planar;
+  }
+
+  std::string
+  ReportJson() const
+  {
+    std::ostringstream json;
+    json << "{\n  \"command\": \"approximate\",\n  \"input\": " << JsonString(m_Options.input)
+         << ",\n  \"dimension\": 2,\n  \"points\": " << m_Cloud.points.size()
+         << ",\n  \"components\": " << m_Filter->GetNumberOfObjects()
+         << ",\n  \"holes\": " << m_Filter->GetNumberOfHoles() << ",\n  \"elements\": [";
+    const auto & elements = m_Filter->GetElementTree()->GetElements();
+    for (std::size_t e = 0; e < elements.size(); ++e)
+    {
+      const auto & element = elements[e];
+      json << (e ? "," : "") << "\n    {\"sign\": " << element.sign << ", \"parent\": " << element.parent
+           << ", \"depth\": " << element.depth << ", \"points\": " << element.points
+           << ", \"control_points\": " << element.controlPoints
+           << ", \"mean_distance\": " << JsonNumber(element.meanDistance) << "}";
+    }
+    json << "\n  ],\n  \"mean_distance\": " << JsonNumber(m_Filter->GetMeanDistance())
+         << ",\n  \"max_distance\": " << JsonNumber(m_Filter->GetMaximumDistance())
+         << ",\n  \"unit\": " << JsonNumber(m_Filter->GetUnitUsed())
+         << ",\n  \"tolerance\": " << JsonNumber(m_Filter->GetToleranceUsed())
+         << ",\n  \"control_spacing\": " << JsonNumber(m_Options.controlPointSpacing)
+         << ",\n  \"max_depth\": " << m_Options.maxDepth << ",\n  \"seconds\": {\"total\": " << JsonNumber(m_Seconds);
+    for (const auto & stage : m_Filter->GetStageSeconds())
+    {
+      json << ", " << JsonString(stage.first) << ": " << JsonNumber(stage.second);
+    }
+    json << "}\n}\n";
+    return json.str();
+  }
+
+  /** The data points (grey) and the curves (objects blue, holes red) on white, about 800 pixels wide. */
+  RGBImage::Pointer
+  Overlay() const
+  {
+    double lowX = m_Cloud.points[0][0], highX = lowX, lowY = m_Cloud.points[0][1], highY = lowY;
+    for (const auto & point : m_Cloud.points)
+    {
+      lowX = std::min(lowX, point[0]);
+      highX = std::max(highX, point[0]);
+      lowY = std::min(lowY, point[1]);
+      highY = std::max(highY, point[1]);
+    }
+    const double pixel = std::max(highX - lowX, highY - lowY) / 760.0;
+    const auto   width = static_cast<std::size_t>((highX - lowX) / pixel) + 41;
+    const auto   height = static_cast<std::size_t>((highY - lowY) / pixel) + 41;
+    auto         picture = RGBImage::New();
+    picture->SetRegions(RGBImage::SizeType{ { width, height } });
+    picture->Allocate();
+    RGBPixel white;
+    white.Set(255, 255, 255);
+    picture->FillBuffer(white);
+    auto plot = [&](double x, double y, unsigned char r, unsigned char g, unsigned char b) {
+      // y up, as in the data.
+      const long column = std::lround((x - lowX) / pixel) + 20;
+      const long row = static_cast<long>(height) - 1 - (std::lround((y - lowY) / pixel) + 20);
+      if (column >= 0 && row >= 0 && column < static_cast<long>(width) && row < static_cast<long>(height))
+      {
+        RGBPixel colour;
+        colour.Set(r, g, b);
+        picture->SetPixel({ { column, row } }, colour);
+      }
+    };
+    for (const auto & point : m_Cloud.points)
+    {
+      for (int dx = -1; dx <= 1; ++dx)
+      {
+        for (int dy = -1; dy <= 1; ++dy)
+        {
+          plot(point[0] + dx * pixel, point[1] + dy * pixel, 130, 130, 130);
+        }
+      }
+    }
+    const MeshType * mesh = m_Filter->GetOutput();
+    // The signed area of each loop says whether it bounds an object or a hole.
+    std::vector<double>      twiceArea;
+    std::vector<std::size_t> loopOfCell;
+    for (auto cell = mesh->GetCells()->Begin(); cell != mesh->GetCells()->End(); ++cell)
+    {
+      const auto * ids = cell.Value()->GetPointIds();
+      // Loops follow one another, each cell starting where the one before it ended.
+      if (twiceArea.empty() || mesh->GetCells()->ElementAt(cell.Index() - 1)->GetPointIds()[1] != ids[0])
+      {
+        twiceArea.push_back(0.0);
+      }
+      const auto a = mesh->GetPoint(ids[0]);
+      const auto b = mesh->GetPoint(ids[1]);
+      twiceArea.back() += a[0] * b[1] - a[1] * b[0];
+      loopOfCell.push_back(twiceArea.size() - 1);
+    }
+    for (auto cell = mesh->GetCells()->Begin(); cell != mesh->GetCells()->End(); ++cell)
+    {
+      const auto * ids = cell.Value()->GetPointIds();
+      const auto   a = mesh->GetPoint(ids[0]);
+      const auto   b = mesh->GetPoint(ids[1]);
+      const bool   hole = twiceArea[loopOfCell[cell.Index()]] < 0.0;
+      const auto   steps = static_cast<int>(std::ceil(a.EuclideanDistanceTo(b) / (0.5 * pixel))) + 1;
+      for (int s = 0; s <= steps; ++s)
+      {
+        const double t = static_cast<double>(s) / steps;
+        plot(a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), hole ? 220 : 20, 40, hole ? 40 : 220);
+      }
+    }
+    return picture;
+  }
+
+  const ApproximateOptions & m_Options;
+  const PointCloudFile &     m_Cloud;
+  FilterType::Pointer        m_Filter;
+  double                     m_Seconds{ 0.0 };
+};
+
+/** `tsurfaces approximate ...`: exit 0 on success, 2 for usage errors (one line, then the usage), 1 for failures. */
+inline int
+RunApproximateCommand(int argc, char * argv[])
+{
+  ApproximateOptions options;
+  try
+  {
+    options = ParseApproximateCommand(argc, argv);
+  }
+  catch (const UsageError & error)
+  {
+    if (std::string(error.what()).empty())
+    {
+      const bool version = std::find(argv + 1, argv + argc, std::string("--version")) != argv + argc;
+      std::cout << (version
+                      ? "tsurfaces " TSURFACES_VERSION " (ITK " + std::string(itk::Version::GetITKVersion()) + ")\n"
+                      : ApproximateUsageText());
+      return 0;
+    }
+    std::cerr << "tsurfaces: " << OneLine(error.what()) << "\n" << ApproximateUsageText();
+    return 2;
+  }
+  return RunReportingErrors("tsurfaces", "", [&]() -> int {
+    const PointCloudFile cloud = ReadPointCloudFile(options.input);
+    if (cloud.dimension == 2)
+    {
+      PlanarApproximation(options, cloud).Run();
+      return 0;
+    }
+    throw std::runtime_error("the points of " + options.input + " are 3D; this build approximates 2D point clouds");
+  });
+}
+
+} // namespace tsurfaces
+
+#endif
