@@ -224,3 +224,32 @@ if(TSurfaces_FUZZ_PYTHON)
     message(STATUS "TSurfaces: /usr/bin/python3 lacks numpy or nibabel; the fuzz test is not added")
   endif()
 endif()
+
+# tsurfaces approximate (B-splines fitted to point clouds, docs/point-clouds.md): the ring's object and hole, the
+# noisy comb and frame's two objects and hole, and the errors.
+set(_approximate_outputs "${_cli_dir}/approximate.vtp|${_cli_dir}/approximate.json|${_cli_dir}/approximate.png")
+tsurfaces_add_cli_test(NAME tsurfaces.ApproximateFindsTheRingsObjectAndHole EXIT 0 PRESENT ${_approximate_outputs}
+  OUTPUT "^1 object[(]s[)], 1 hole[(]s[)] from 347 points"
+  ARGS approximate ${_cli_in}/RingPoints2D.xyz -o ${_cli_dir}/approximate.vtp --report ${_cli_dir}/approximate.json
+  --overlay ${_cli_dir}/approximate.png)
+tsurfaces_add_cli_test(NAME tsurfaces.ApproximateFindsTheNoisyCombAndFrame EXIT 0
+  OUTPUT "^2 object[(]s[)], 1 hole[(]s[)]"
+  ARGS approximate ${_cli_in}/CombAndFrameNoisyPoints2D.csv -o ${_cli_dir}/approximate-noisy.vtk)
+tsurfaces_add_cli_test(NAME tsurfaces.ApproximateHelpPrintsItsUsage EXIT 0 OUTPUT "^usage: tsurfaces approximate POINTS"
+  ARGS approximate --help)
+tsurfaces_add_cli_test(NAME tsurfaces.ApproximateWithoutOutputIsAUsageError EXIT 2 ERROR "no output"
+  ARGS approximate ${_cli_in}/RingPoints2D.xyz)
+tsurfaces_add_cli_test(NAME tsurfaces.ApproximateNegativeToleranceIsAUsageError EXIT 2 ERROR "--tolerance must be positive"
+  ARGS approximate ${_cli_in}/RingPoints2D.xyz -o ${_cli_dir}/approximate.vtp --tolerance -1)
+tsurfaces_add_cli_test(NAME tsurfaces.ApproximateMissingFileFails EXIT 1 ERROR "cannot open the points file"
+  ABSENT ${_approximate_outputs}
+  ARGS approximate ${_cli_in}/NoSuchPoints.xyz -o ${_cli_dir}/approximate.vtp --report ${_cli_dir}/approximate.json)
+tsurfaces_add_cli_test(NAME tsurfaces.ApproximateBadCoordinateFails EXIT 1 ERROR "line 3: 'x' is not a coordinate"
+  ABSENT ${_approximate_outputs}
+  ARGS approximate ${_cli_in}/BadPoints.txt -o ${_cli_dir}/approximate.vtp)
+tsurfaces_add_cli_test(NAME tsurfaces.ApproximateMixedDimensionsFail EXIT 1 ERROR "mixes 2D and 3D points"
+  ABSENT ${_approximate_outputs}
+  ARGS approximate ${_cli_in}/MixedPoints.txt -o ${_cli_dir}/approximate.vtp)
+tsurfaces_add_cli_test(NAME tsurfaces.ApproximateTooFewPointsFails EXIT 1 ERROR "at least 10 points"
+  ABSENT ${_approximate_outputs}
+  ARGS approximate ${_cli_in}/FewPoints.txt -o ${_cli_dir}/approximate.vtp --unit 1 -q)
