@@ -21,7 +21,9 @@
 
 #include "itkBSplineApproximationPointSetToMeshFilter.h"
 #include "itkBSplineCurveDecomposition.h"
+#include "itkImageRegionIteratorWithIndex.h"
 #include "itkPointCloudClusters.h"
+#include "itkPointCloudFromImage.h"
 #include "itkPointCloudPhantoms.h"
 
 #include "gtest/gtest.h"
@@ -300,4 +302,47 @@ TEST(BSplineApproximationPointSetToMeshFilter, GivesClosedCountedLoopsAndTheTree
   }
   filter->SetInput(few);
   EXPECT_THROW(filter->Update(), itk::ExceptionObject);
+}
+
+TEST(PointCloudFromImage, TheBoundaryOfAnAnnulusInPhysicalSpaceGivesItsObjectAndHole)
+{
+  // An annulus (radii 30 and 12) on a grid with anisotropic spacing, a rotated direction and an offset origin.
+  using Image = itk::Image<unsigned char, 2>;
+  auto               image = Image::New();
+  Image::SpacingType spacing;
+  spacing[0] = 0.8;
+  spacing[1] = 1.1;
+  Image::DirectionType direction;
+  const double         angle = 0.3;
+  direction(0, 0) = std::cos(angle);
+  direction(0, 1) = -std::sin(angle);
+  direction(1, 0) = std::sin(angle);
+  direction(1, 1) = std::cos(angle);
+  image->SetRegions(Image::SizeType{ { 100, 80 } });
+  image->SetSpacing(spacing);
+  image->SetDirection(direction);
+  image->SetOrigin(Phantoms::P(-10.0, 5.0));
+  image->Allocate();
+  PointType centre;
+  image->TransformContinuousIndexToPhysicalPoint(
+    itk::ContinuousIndex<double, 2>(std::array<double, 2>{ 50.0, 40.0 }.data()), centre);
+  for (itk::ImageRegionIteratorWithIndex<Image> pixel(image, image->GetBufferedRegion()); !pixel.IsAtEnd(); ++pixel)
+  {
+    PointType point;
+    image->TransformIndexToPhysicalPoint(pixel.GetIndex(), point);
+    const double r = point.EuclideanDistanceTo(centre);
+    pixel.Set(r <= 30.0 && r >= 12.0 ? 1 : 0);
+  }
+  const auto points = itk::PointCloudFromImage<Image>::NonzeroBoundary(image);
+  for (const auto & point : points)
+  {
+    const double r = point.EuclideanDistanceTo(centre);
+    // Half a pixel diagonal at most from the true circles.
+    EXPECT_LT(std::min(std::abs(r - 30.0), std::abs(r - 12.0)), 0.5 * std::hypot(0.8, 1.1) + 1e-9);
+  }
+  Decomposition decomposition(points, {});
+  decomposition.Run();
+  EXPECT_EQ(decomposition.GetNumberOfObjects(), 1u);
+  EXPECT_EQ(decomposition.GetNumberOfHoles(), 1u);
+  EXPECT_LT(decomposition.GetMeanDistance(), 0.5);
 }

@@ -253,3 +253,11 @@ tsurfaces_add_cli_test(NAME tsurfaces.ApproximateMixedDimensionsFail EXIT 1 ERRO
 tsurfaces_add_cli_test(NAME tsurfaces.ApproximateTooFewPointsFails EXIT 1 ERROR "at least 10 points"
   ABSENT ${_approximate_outputs}
   ARGS approximate ${_cli_in}/FewPoints.txt -o ${_cli_dir}/approximate.vtp --unit 1 -q)
+tsurfaces_add_cli_test(NAME tsurfaces.ApproximateTakesTheBoundaryOfAnImagesRegion EXIT 0
+  OUTPUT "^1 object[(]s[)], 0 hole[(]s[)]"
+  ARGS approximate ${_cli_in}/Disk2D.mha --threshold 100 -o ${_cli_dir}/approximate-disk.vtp)
+tsurfaces_add_cli_test(NAME tsurfaces.ApproximateThresholdOfAPointFileIsAUsageError EXIT 2 ERROR "is not one"
+  ARGS approximate ${_cli_in}/RingPoints2D.xyz --threshold 100 -o ${_cli_dir}/approximate.vtp)
+tsurfaces_add_cli_test(NAME tsurfaces.ApproximateConstantImageFails EXIT 1 ERROR "is empty"
+  ABSENT ${_approximate_outputs}
+  ARGS approximate ${_cli_in}/Constant.mha -o ${_cli_dir}/approximate.vtp)

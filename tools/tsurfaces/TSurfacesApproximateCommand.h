@@ -28,12 +28,15 @@
 #include "itkBSplineApproximationPointSetToMeshFilter.h"
 
 #include "TSurfacesCommandLine.h"
+#include "TSurfacesImageViews.h"
+#include "TSurfacesInputValidation.h"
 #include "TSurfacesJson.h"
 #include "TSurfacesOutputs.h"
 #include "TSurfacesPointFiles.h"
 #include "TSurfacesProgram.h"
 
 #include "itkImageRegionIterator.h"
+#include "itkPointCloudFromImage.h"
 #include "itkLineCell.h"
 #include "itkPointSet.h"
 #include "itkVersion.h"
@@ -41,6 +44,7 @@
 #include <chrono>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -59,6 +63,10 @@ struct ApproximateOptions
   double       controlPointSpacing{ 4.0 };
   unsigned int maxDepth{ 6 };
   bool         quiet{ false };
+  /** An image as POINTS: the boundary of the pixels >= threshold (default: of the nonzero pixels), or with
+   * `edges` the centres of its nonzero pixels. */
+  std::optional<double> threshold;
+  bool                  edges{ false };
 };
 
 inline std::string
@@ -66,12 +74,74 @@ ApproximateUsageText()
 {
   return "usage: tsurfaces approximate POINTS -o MESH [--report REPORT.json] [--overlay PICTURE.png]\n"
          "         [--unit U (median spacing)] [--tolerance T (max(2.5 U, 2.5 x noise))] [--control-spacing S (4)]\n"
-         "         [--max-depth N (6)] [--quiet]\n"
+         "         [--max-depth N (6)] [--threshold T | --edges] [--quiet]\n"
          "  POINTS: one point a line (x y or x y z; spaces or commas; .xyz, .txt, .csv) or VTK polydata points\n"
-         "  (.vtk ASCII, .vtp ASCII). 2D clouds give closed B-snakes: MESH (.vtk or .vtp) holds the closed curves,\n"
+         "  (.vtk ASCII, .vtp ASCII), or an image (.nii, .nii.gz, .mha, .mhd, .nrrd, .png, .tif, ...): the boundary "
+         "of\n"
+         "  its nonzero pixels, of its pixels >= T with --threshold T, or with --edges the centres of its nonzero\n"
+         "  pixels (an edge map, e.g. Canny's). 2D clouds give closed B-snakes: MESH (.vtk or .vtp) holds the closed "
+         "curves,\n"
          "  counter-clockwise around each object (holes clockwise), sampled at most half a unit apart. The report\n"
          "  lists the objects, holes, the Boolean tree of elements and the distances from the data to the result\n"
          "  (docs/point-clouds.md).\n";
+}
+
+/** Whether POINTS names an image (by its extension) rather than a point file. */
+inline bool
+IsImagePath(const std::string & path)
+{
+  std::string lower = path;
+  for (auto & c : lower)
+  {
+    c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  }
+  for (const char * extension : { ".nii",
+                                  ".nii.gz",
+                                  ".mha",
+                                  ".mhd",
+                                  ".nrrd",
+                                  ".nhdr",
+                                  ".png",
+                                  ".tif",
+                                  ".tiff",
+                                  ".jpg",
+                                  ".jpeg",
+                                  ".bmp",
+                                  ".hdr" })
+  {
+    if (SeedFileDetail::HasSuffix(lower, extension))
+    {
+      return true;
+    }
+  }
+  return false;
+}
+
+/** The point cloud of an image: its region's boundary or its edge pixels, in physical space. */
+template <unsigned int VDimension>
+PointCloudFile
+PointCloudOfImage(const ApproximateOptions & options)
+{
+  using ImageType = itk::Image<float, VDimension>;
+  const auto image = ReadCheckedImage<ImageType>(options.input);
+  using Points = itk::PointCloudFromImage<ImageType>;
+  const double   threshold = options.threshold.value_or(0.0);
+  const auto     points = options.edges ? Points::EdgePixels(image)
+                          : options.threshold
+                            ? Points::RegionBoundary(image, [threshold](float v) { return v >= threshold; })
+                            : Points::NonzeroBoundary(image);
+  PointCloudFile cloud;
+  cloud.dimension = VDimension;
+  for (const auto & point : points)
+  {
+    cloud.points.push_back({ point[0], point[1], VDimension > 2 ? point[VDimension - 1] : 0.0 });
+  }
+  if (cloud.points.empty())
+  {
+    throw std::runtime_error("the image " + options.input +
+                             " gives no point: " + (options.edges ? "no nonzero pixel" : "no region boundary"));
+  }
+  return cloud;
 }
 
 /** Parses `approximate POINTS ...`; throws UsageError for anything malformed or out of range, and an empty UsageError
@@ -120,6 +190,10 @@ ParseApproximateCommand(int argc, char * argv[])
       options.controlPointSpacing = positive(flag, ParseNumber(flag, value(flag)));
     else if (flag == "--max-depth")
       options.maxDepth = ParseCount(flag, value(flag), 0, 32);
+    else if (flag == "--threshold")
+      options.threshold = ParseNumber(flag, value(flag));
+    else if (flag == "--edges")
+      options.edges = true;
     else if (flag == "--quiet" || flag == "-q")
       options.quiet = true;
     else if (flag.rfind("-", 0) == 0)
@@ -136,6 +210,14 @@ ParseApproximateCommand(int argc, char * argv[])
   if (options.output.empty())
   {
     throw UsageError("no output: give -o MESH");
+  }
+  if (options.threshold && options.edges)
+  {
+    throw UsageError("--threshold and --edges exclude each other");
+  }
+  if ((options.threshold || options.edges) && !IsImagePath(options.input))
+  {
+    throw UsageError("--threshold and --edges take points from an image; " + options.input + " is not one");
   }
   return options;
 }
@@ -362,7 +444,23 @@ RunApproximateCommand(int argc, char * argv[])
     return 2;
   }
   return RunReportingErrors("tsurfaces", "", [&]() -> int {
-    const PointCloudFile cloud = ReadPointCloudFile(options.input);
+    PointCloudFile cloud;
+    if (IsImagePath(options.input))
+    {
+      ValidateImageFile(options.input);
+      const ImageShape shape = ImageShapeOf(options.input);
+      CheckImageFitsInMemory(shape.pixels, options.input);
+      if (shape.dimension != 2 && shape.dimension != 3)
+      {
+        throw std::runtime_error("the image " + options.input + " is " + std::to_string(shape.dimension) +
+                                 "D; tsurfaces approximates 2D and 3D point clouds");
+      }
+      cloud = shape.dimension == 2 ? PointCloudOfImage<2>(options) : PointCloudOfImage<3>(options);
+    }
+    else
+    {
+      cloud = ReadPointCloudFile(options.input);
+    }
     if (cloud.dimension == 2)
     {
       PlanarApproximation(options, cloud).Run();
