@@ -277,16 +277,19 @@ BSplineSnakeFitter<VDimension>::Fit(const CurveType & initial, const Neighbourho
       }
       terms += weight;
     };
-    // Curve -> data: each sample toward its nearest data point.
+    // Curve -> data: each sample toward its nearest data point. Enclosing, a sample farther than the tolerance
+    // pulls with the weight (tau / d)^2: many samples of a span between two objects have the same nearest point,
+    // and full weights would gather the span's control points there; weakly pulled, the span stays taut.
     for (const double t : curve.SampleParameters(0.5 * m_Settings.unit))
     {
       double     distance = 0.0;
       const auto nearest = data.Nearest(curve.Evaluate(t), distance);
-      const bool pulls = mode == Mode::Enclose || distance <= tolerance;
-      if (nearest != NeighbourhoodType::NoPoint && pulls)
+      if (nearest == NeighbourhoodType::NoPoint || (mode == Mode::Refit && distance > tolerance))
       {
-        addTerm(t, points[nearest], 1.0);
+        continue;
       }
+      const double weight = distance <= tolerance ? 1.0 : (tolerance / distance) * (tolerance / distance);
+      addTerm(t, points[nearest], weight);
     }
     // Data -> curve: each data point pulls its foot point.
     if (centring)
