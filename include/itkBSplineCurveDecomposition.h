@@ -130,6 +130,12 @@ public:
   {
     return m_Tolerance;
   }
+  /** The noise: the median spread of the points about their local line. */
+  double
+  GetNoise() const
+  {
+    return m_Noise;
+  }
   unsigned int
   GetNumberOfObjects() const
   {
@@ -204,6 +210,7 @@ private:
   Settings                                    m_Settings{};
   double                                      m_Unit{ 1.0 };
   double                                      m_Tolerance{ 2.5 };
+  double                                      m_Noise{ 0.0 };
   std::vector<BSplineElement>                 m_Elements{};
   std::vector<CurveType>                      m_ElementCurves{};
   std::vector<CurveType>                      m_Contours{};

@@ -170,8 +170,6 @@ BSplineCurveDecomposition<VDimension>::EstimateUnitAndTolerance()
     std::nth_element(nearest.begin(), nearest.begin() + nearest.size() / 2, nearest.end());
     m_Unit = nearest[nearest.size() / 2];
   }
-  m_Tolerance = m_Settings.tolerance;
-  if (!(m_Tolerance > 0.0))
   {
     // The noise: the spread of the points about their local line (PCA within six units), median over the cloud.
     const double                              radius = 6.0 * m_Unit;
@@ -207,8 +205,9 @@ BSplineCurveDecomposition<VDimension>::EstimateUnitAndTolerance()
       std::nth_element(spreads.begin(), spreads.begin() + spreads.size() / 2, spreads.end());
       noise = spreads[spreads.size() / 2];
     }
-    m_Tolerance = std::max(2.5 * m_Unit, 2.5 * noise);
+    m_Noise = noise;
   }
+  m_Tolerance = m_Settings.tolerance > 0.0 ? m_Settings.tolerance : std::max(2.5 * m_Unit, 2.5 * m_Noise);
 }
 
 template <unsigned int VDimension>
@@ -691,7 +690,7 @@ BSplineCurveDecomposition<VDimension>::RefitContours(const std::vector<std::vect
     const auto count =
       std::max<std::size_t>(8,
                             static_cast<std::size_t>(std::round(
-                              perimeter / std::max(m_Settings.refitControlPointSpacing * m_Unit, 0.8 * m_Tolerance))));
+                              perimeter / std::max(m_Settings.refitControlPointSpacing * m_Unit, 4.0 * m_Noise))));
     std::vector<PointType> controlPoints;
     double                 walked = 0.0;
     std::size_t            edge = 0;
