@@ -189,6 +189,8 @@ private:
   ChildGroups(const Group & group, const CurveType & curve) const;
   int
   SignInside(const CurveType & child, const CurveType & parent) const;
+  static bool
+  InsidePolygon(const std::vector<PointType> & polygon, const PointType & point);
   Raster
   ChooseRaster() const;
   Mask

@@ -356,8 +356,19 @@ BSplineCurveDecomposition<VDimension>::ChildGroups(const Group & group, const Cu
   {
     if (clusterOfSpan[s] >= 0)
     {
-      auto & spans = groups[find(static_cast<std::size_t>(clusterOfSpan[s]))].spans;
-      spans.insert(spans.end(), residuals.badSpans[s].begin(), residuals.badSpans[s].end());
+      // The span moves out through the parent's skin by tau, so that a child taken away opens the mouth it
+      // spans instead of leaving a sliver across it.
+      auto &       spans = groups[find(static_cast<std::size_t>(clusterOfSpan[s]))].spans;
+      const double outward = curve.SignedArea(m_Unit) > 0.0 ? 1.0 : -1.0;
+      for (const double t : residuals.badSpanParameters[s])
+      {
+        auto tangent = curve.Derivative(t);
+        tangent.Normalize();
+        PointType moved = curve.Evaluate(t);
+        moved[0] += outward * m_Tolerance * tangent[1];
+        moved[1] -= outward * m_Tolerance * tangent[0];
+        spans.push_back(moved);
+      }
     }
   }
   const std::size_t  minimum = MinimumClusterPoints();
@@ -377,27 +388,54 @@ template <unsigned int VDimension>
 int
 BSplineCurveDecomposition<VDimension>::SignInside(const CurveType & child, const CurveType & parent) const
 {
-  const auto        polygon = parent.Sample(parent.SampleParameters(0.5 * m_Unit));
-  const auto        samples = child.Sample(child.SampleParameters(0.5 * m_Unit));
-  const std::size_t stride = std::max<std::size_t>(1, samples.size() / 256);
-  std::size_t       inside = 0;
-  std::size_t       tested = 0;
-  for (std::size_t s = 0; s < samples.size(); s += stride, ++tested)
+  // By area: the share of the child's inside (on a grid of about 64 x 64 points over its box) that lies inside
+  // the parent. Its outline would mislead: a child's mouth reaches through the parent's skin on purpose.
+  const auto childPolygon = child.Sample(child.SampleParameters(0.5 * m_Unit));
+  const auto parentPolygon = parent.Sample(parent.SampleParameters(0.5 * m_Unit));
+  PointType  lowest = childPolygon[0];
+  PointType  highest = childPolygon[0];
+  for (const auto & point : childPolygon)
   {
-    const PointType & q = samples[s];
-    bool              odd = false;
-    for (std::size_t i = 0, j = polygon.size() - 1; i < polygon.size(); j = i++)
+    for (unsigned int axis = 0; axis < VDimension; ++axis)
     {
-      const PointType & a = polygon[i];
-      const PointType & b = polygon[j];
-      if ((a[1] > q[1]) != (b[1] > q[1]) && q[0] < (b[0] - a[0]) * (q[1] - a[1]) / (b[1] - a[1]) + a[0])
+      lowest[axis] = std::min(lowest[axis], point[axis]);
+      highest[axis] = std::max(highest[axis], point[axis]);
+    }
+  }
+  std::size_t inChild = 0;
+  std::size_t inBoth = 0;
+  for (int row = 0; row < 64; ++row)
+  {
+    for (int column = 0; column < 64; ++column)
+    {
+      PointType q;
+      q[0] = lowest[0] + (column + 0.5) / 64.0 * (highest[0] - lowest[0]);
+      q[1] = lowest[1] + (row + 0.5) / 64.0 * (highest[1] - lowest[1]);
+      if (InsidePolygon(childPolygon, q))
       {
-        odd = !odd;
+        ++inChild;
+        inBoth += InsidePolygon(parentPolygon, q) ? 1u : 0u;
       }
     }
-    inside += odd ? 1u : 0u;
   }
-  return 2 * inside > tested ? -1 : 1;
+  return 2 * inBoth > inChild ? -1 : 1;
+}
+
+template <unsigned int VDimension>
+bool
+BSplineCurveDecomposition<VDimension>::InsidePolygon(const std::vector<PointType> & polygon, const PointType & q)
+{
+  bool odd = false;
+  for (std::size_t i = 0, j = polygon.size() - 1; i < polygon.size(); j = i++)
+  {
+    const PointType & a = polygon[i];
+    const PointType & b = polygon[j];
+    if ((a[1] > q[1]) != (b[1] > q[1]) && q[0] < (b[0] - a[0]) * (q[1] - a[1]) / (b[1] - a[1]) + a[0])
+    {
+      odd = !odd;
+    }
+  }
+  return odd;
 }
 
 template <unsigned int VDimension>

@@ -90,6 +90,7 @@ public:
   {
     std::vector<std::size_t>            residualPoints{};
     std::vector<std::vector<PointType>> badSpans{};
+    std::vector<std::vector<double>>    badSpanParameters{};
     std::vector<double>                 distances{};
     double                              meanDistance{ 0.0 };
   };

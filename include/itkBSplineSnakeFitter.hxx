@@ -440,8 +440,10 @@ BSplineSnakeFitter<VDimension>::FindResiduals(const CurveType & curve, const Nei
       {
         startsBad = startsBad || (t == 0.0);
         residuals.badSpans.emplace_back();
+        residuals.badSpanParameters.emplace_back();
       }
       residuals.badSpans.back().push_back(sample);
+      residuals.badSpanParameters.back().push_back(t);
     }
     previousBad = bad;
   }
@@ -450,6 +452,10 @@ BSplineSnakeFitter<VDimension>::FindResiduals(const CurveType & curve, const Nei
     auto & last = residuals.badSpans.back();
     last.insert(last.end(), residuals.badSpans.front().begin(), residuals.badSpans.front().end());
     residuals.badSpans.erase(residuals.badSpans.begin());
+    auto & lastParameters = residuals.badSpanParameters.back();
+    lastParameters.insert(
+      lastParameters.end(), residuals.badSpanParameters.front().begin(), residuals.badSpanParameters.front().end());
+    residuals.badSpanParameters.erase(residuals.badSpanParameters.begin());
   }
   return residuals;
 }
