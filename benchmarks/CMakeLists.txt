@@ -48,3 +48,20 @@ if(TSurfaces_BUILD_TESTING AND TARGET tsurfaces AND TSurfaces_SYSTEM_PYTHON)
     message(STATUS "TSurfaces: /usr/bin/python3 lacks numpy or nibabel; the thin-structure family test is not added")
   endif()
 endif()
+
+# The approximation of point clouds (issue 17) on clouds no one tuned it to: ten cases of the randomised 2D family
+# of benchmarks/point_clouds.py (1-3 smooth blobs with holes and slots, 8-30 units apart), every clean cloud with
+# the truth's objects and holes and both 95th-percentile distances within one unit. Needs numpy, scipy and
+# scikit-image (setup.sh installs them).
+if(TSurfaces_BUILD_TESTING AND TARGET tsurfaces AND TSurfaces_SYSTEM_PYTHON)
+  execute_process(COMMAND ${TSurfaces_SYSTEM_PYTHON} -c "import numpy, scipy, skimage"
+    RESULT_VARIABLE _ts_point_cloud_modules OUTPUT_QUIET ERROR_QUIET)
+  if(_ts_point_cloud_modules EQUAL 0)
+    add_test(NAME TSurfacesPointCloudFamilyKeepsTopologyAndBound
+      COMMAND ${TSurfaces_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/point_clouds.py
+        --build ${PROJECT_BINARY_DIR} --work ${CMAKE_CURRENT_BINARY_DIR}/point_clouds_test --count 10 --first 101 --check)
+    set_tests_properties(TSurfacesPointCloudFamilyKeepsTopologyAndBound PROPERTIES LABELS family)
+  else()
+    message(STATUS "TSurfaces: /usr/bin/python3 lacks numpy, scipy or scikit-image; the point-cloud family test is not added")
+  endif()
+endif()

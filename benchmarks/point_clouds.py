@@ -3,7 +3,7 @@
 
 Run with Debian's Python (numpy, scipy, scikit-image):
 
-    /usr/bin/python3 benchmarks/point_clouds.py [--build build] [--count 20] [--first 1] [--work DIR]
+    /usr/bin/python3 benchmarks/point_clouds.py [--build build] [--count 20] [--first 1] [--work DIR] [--check]
 
 Each case (seeded, reproducible) is a scene of one to three objects, 8-30 units apart, each a smooth random blob
 (radius 25-45) with up to two holes and up to two slots cut in from its outline (8-16 wide, 15-35 deep). Walls,
@@ -14,6 +14,9 @@ those points and shifts each coordinate by up to 3 units (Liao and Medioni's Fig
 Per case and cloud: whether the tool reports the truth's objects and holes, the 95th percentile and maximum of
 the distances from the result to the true boundary and from the true boundary to the result, and the seconds.
 The paper's bound is one unit for clean clouds and half the jitter plus one (2.5) for noisy ones.
+
+--check (the test TSurfacesPointCloudFamilyKeepsTopologyAndBound): exit 1 unless every clean cloud gives the
+truth's objects and holes with both 95th percentiles within one unit.
 """
 
 import argparse
@@ -132,7 +135,9 @@ def main():
     parser.add_argument("--count", type=int, default=20)
     parser.add_argument("--first", type=int, default=1)
     parser.add_argument("--work", default=None)
+    parser.add_argument("--check", action="store_true")
     arguments = parser.parse_args()
+    clean_failures = []
     tool = os.path.join(arguments.build, "tools", "tsurfaces", "tsurfaces")
     work = arguments.work or tempfile.mkdtemp(prefix="tsurfaces-point-clouds-")
     os.makedirs(work, exist_ok=True)
@@ -156,6 +161,8 @@ def main():
             totals[name][1] += 1
             if run.returncode != 0:
                 print(f"{seed:>5} {name:>6} {objects:>3},{holes:<3} failed: {run.stderr.strip()}")
+                if name == "clean":
+                    clean_failures.append(seed)
                 continue
             result = json.load(open(report))
             samples = read_vtp_points(mesh)
@@ -163,12 +170,18 @@ def main():
             backward = nearest_distances(truth, samples)
             right = result["components"] == objects and result["holes"] == holes
             totals[name][0] += right
+            if name == "clean" and not (right and np.percentile(forward, 95) <= bound and
+                                        np.percentile(backward, 95) <= bound):
+                clean_failures.append(seed)
             print(f"{seed:>5} {name:>6} {objects:>3},{holes:<3} {result['components']:>3},{result['holes']:<3} "
                   f"{np.percentile(forward, 95):7.2f}/{forward.max():<7.2f} "
                   f"{np.percentile(backward, 95):7.2f}/{backward.max():<7.2f} {result['seconds']['total']:6.2f}"
                   f"{'' if right else '  TOPOLOGY'}")
     for name, (right, count) in totals.items():
         print(f"{name}: {right} of {count} with the truth's objects and holes")
+    if arguments.check and clean_failures:
+        print(f"check failed: clean cases {clean_failures} lose the topology or the one-unit bound")
+        return 1
     return 0
 
 
