@@ -31,6 +31,7 @@ set(TSurfaces_GTESTS
   itkSuperquadricCellGTest.cxx
   itkSuperquadricCellFitterGTest.cxx
   itkTSurfaceSuperquadricCellFittingImageFilterGTest.cxx
+  itkBSplineSurfaceApproximationGTest.cxx
   )
 
 # ITK-style test files (one executable; each file's base name is its function name).

@@ -1,0 +1,236 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         https://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#ifndef itkBSplineSurfaceDecomposition_h
+#define itkBSplineSurfaceDecomposition_h
+
+#include "itkBSplineClosedSurface.h"
+#include "itkBSplineElementTree.h"
+#include "itkBSplineSurfaceElementFitter.h"
+#include "itkMesh.h"
+#include "itkPointCloudClusters.h"
+#include "itkPointCloudNeighbourhood.h"
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace itk
+{
+
+/** \class BSplineSurfaceDecomposition
+ * \brief Approximates a 3D point cloud of closed objects of any genus by a Boolean tree of closed B-spline surface
+ * elements and turns the result into one closed, oriented, manifold triangle mesh (Liao and Medioni, sections 3.1,
+ * 4.2 and 4.4.5).
+ *
+ * Run():
+ * 1. checks the input (at least 20 finite points, not all on a plane or a line) and finds the unit (the median
+ *    nearest-neighbour spacing, unless given);
+ * 2. splits the cloud into its physically separate parts (single linkage at three tolerances) and fits one outer
+ *    element to each (BSplineSurfaceElementFitter). The paper fits one outer element to all the points and
+ *    separates objects later by a difference (Figs. 2d-e, 20); separating what single linkage already separates
+ *    gives each object an element of its own and the difference is left for what is really connected. These outer
+ *    elements are the roots of the tree (parent -1);
+ * 3. the tolerance, unless given, is three times the median data-to-surface distance of the outer fits, kept
+ *    between 2 and 4 units: the fit's spread sets how far a point may be and still be "well fitted";
+ * 4. decomposition (4.2): the residual data points of an element (farther than the tolerance) and its bad-patch
+ *    samples (no data point within the tolerance) are clustered together (PointCloudClusters, linked at twice the
+ *    tolerance plus a unit, which bridges the band along a mouth where neither kind occurs); groups without
+ *    residual data, or with fewer residual points than minimumClusterPoints, are dropped; each remaining group is
+ *    fitted as a new element, recursively, down to maximumDepth;
+ * 5. an element whose inside lies mostly inside its parent's is negative (B = B \ P), otherwise positive
+ *    (B = B u P) (3.1; the paper compares gray levels of the two regions, we count raster voxels). The sign is
+ *    relative to the parent; the absolute polarity is the product of the signs on the path to the root, which is
+ *    what evaluating the tree bottom-up composes (4.4.5: a negative element of a negative element is positive);
+ * 6. composition: every element's inside is rasterised (winding number of its sampled triangles along voxel rows)
+ *    on one voxel raster of half a unit; a child is dilated by a unit where it meets its parent's surface (the
+ *    band within a unit of it), so that a negative element cuts the parent's skin across a mouth without leaving
+ *    a sliver and a positive one overlaps its parent at the junction; the tree is evaluated bottom-up, and specks
+ *    and cavities smaller than a small ball are removed;
+ * 7. the composed raster becomes a mesh through the engine (SimplicialGrid on the raster, TopologyAdaptiveModel
+ *    seeded from the labels, TSurfaceModelToMesh), which is closed, manifold and outward by construction;
+ * 8. every vertex is moved, in a few passes, onto the plane of the data near it (Gaussian-weighted centroid and
+ *    principal normal within two units) with a tangential Laplacian term for even triangles; a move that would
+ *    flip a triangle or stretch an edge beyond one unit is halved, then dropped.
+ *
+ * Not built: the paper's Bezier connecting surfaces with G1 junctions between elements (4.4.1-4.4.4, 4.4.6-4.4.7).
+ * The junctions here come from the raster composition and the final vertex move onto the data, so they are as
+ * smooth as the data near them, not G1 by construction.
+ *
+ * \ingroup TSurfaces
+ */
+template <unsigned int VDimension = 3>
+class BSplineSurfaceDecomposition
+{
+public:
+  static_assert(VDimension == 3, "BSplineSurfaceDecomposition approximates 3D point clouds");
+
+  using PointType = Point<double, 3>;
+  using VectorType = Eigen::Vector3d;
+  using MeshType = Mesh<double, 3>;
+  using SurfaceType = BSplineClosedSurface;
+
+  struct Settings
+  {
+    /** 0: the median nearest-neighbour spacing of the data. */
+    double unit{ 0.0 };
+    /** 0: derived from the unit and the fit's spread. */
+    double       tolerance{ 0.0 };
+    unsigned int maximumDepth{ 4 };
+    /** 0: derived (1% of the element's points, at least 12). */
+    std::size_t  minimumClusterPoints{ 0 };
+    unsigned int meridians{ 12 };
+    unsigned int rows{ 12 };
+  };
+
+  BSplineSurfaceDecomposition(std::vector<PointType> points, Settings settings);
+
+  /** Throws std::runtime_error with one sentence for fewer than 20 points, non-finite coordinates, points all on a
+   * plane or a line, or a fit that fails. */
+  void
+  Run();
+
+  /** Closed, manifold, outward triangles (right-hand rule). */
+  typename MeshType::Pointer
+  GetMesh() const
+  {
+    return m_Mesh;
+  }
+
+  const std::vector<BSplineElement> &
+  GetElements() const
+  {
+    return m_Elements;
+  }
+
+  /** The fitted surfaces, in the order of GetElements(). */
+  const std::vector<SurfaceType> &
+  GetSurfaces() const
+  {
+    return m_Surfaces;
+  }
+
+  /** Seconds per stage, in order: "initialise" (checks, unit, components, initial surfaces are inside "fit"),
+   * "fit" (element fitting, all elements), "decompose" (residuals, bad patches, clusters, signs), "compose"
+   * (rasters and the Boolean tree), "mesh" (the engine's mesh), "refine" (vertices onto the data). */
+  std::vector<std::pair<std::string, double>>
+  GetStageSeconds() const
+  {
+    return m_StageSeconds;
+  }
+
+  double
+  GetUnit() const
+  {
+    return m_Unit;
+  }
+  double
+  GetTolerance() const
+  {
+    return m_Tolerance;
+  }
+
+private:
+  using Mask = std::vector<std::uint8_t>;
+  using FitterType = BSplineSurfaceElementFitter<3>;
+
+  struct Raster
+  {
+    VectorType                 origin{ VectorType::Zero() };
+    double                     spacing{ 1.0 };
+    std::array<std::size_t, 3> size{ { 0, 0, 0 } };
+
+    std::size_t
+    Count() const
+    {
+      return size[0] * size[1] * size[2];
+    }
+    std::size_t
+    Index(std::size_t i, std::size_t j, std::size_t k) const
+    {
+      return i + size[0] * (j + size[1] * k);
+    }
+  };
+
+  struct Pending
+  {
+    std::vector<PointType> points{};
+    long                   parent{ -1 };
+    unsigned int           depth{ 0 };
+  };
+
+  void
+  CheckInput() const;
+
+  double
+  MedianSpacing() const;
+
+  void
+  ChooseRaster();
+
+  typename FitterType::Settings
+  FitterSettings(double tolerance) const;
+
+  std::size_t
+  AddElement(const Pending & pending, const SurfaceType & surface, double meanDistance, int sign);
+
+  void
+  Decompose(std::size_t element, const FitterType & fitter);
+
+  Mask
+  Rasterize(const SurfaceType & surface) const;
+
+  Mask
+  Dilate(const Mask & mask, double radius) const;
+
+  Mask
+  Region(std::size_t element) const;
+
+  void
+  RemoveSmallPieces(Mask & mask) const;
+
+  void
+  BuildMesh(const Mask & inside);
+
+  void
+  RefineMesh();
+
+  void
+  AddSeconds(const std::string & stage, double seconds);
+
+  std::vector<PointType>                      m_Points{};
+  Settings                                    m_Settings{};
+  double                                      m_Unit{ 0.0 };
+  double                                      m_Tolerance{ 0.0 };
+  Raster                                      m_Raster{};
+  std::vector<BSplineElement>                 m_Elements{};
+  std::vector<SurfaceType>                    m_Surfaces{};
+  std::vector<Mask>                           m_Insides{};
+  std::vector<std::vector<std::size_t>>       m_Children{};
+  typename MeshType::Pointer                  m_Mesh{};
+  std::vector<std::pair<std::string, double>> m_StageSeconds{};
+};
+
+} // namespace itk
+
+#ifndef ITK_MANUAL_INSTANTIATION
+#  include "itkBSplineSurfaceDecomposition.hxx"
+#endif
+
+#endif
