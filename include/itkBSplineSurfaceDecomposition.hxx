@@ -240,12 +240,16 @@ BSplineSurfaceDecomposition<VDimension>::Decompose(std::size_t element, const Fi
     pool.push_back(fitter.GetPoints()[i]);
     isData.push_back(true);
   }
-  for (const auto & sample : classification.badSamples)
+  for (std::size_t k = 0; k < classification.badSamples.size(); ++k)
   {
-    PointType point;
+    // A bad patch is moved out by a tolerance along its normal, so that the element fitted to it reaches through
+    // the parent's skin: a negative element then opens the mouth it spans instead of leaving a lid, and its
+    // rounded ends fall outside the parent.
+    const VectorType moved = classification.badSamples[k] + m_Tolerance * classification.badNormals[k];
+    PointType        point;
     for (unsigned int axis = 0; axis < 3; ++axis)
     {
-      point[axis] = sample[axis];
+      point[axis] = moved[axis];
     }
     pool.push_back(point);
     isData.push_back(false);

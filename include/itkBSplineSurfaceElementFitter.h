@@ -116,8 +116,10 @@ public:
     std::vector<Foot>        feet{};
     std::vector<std::size_t> residual{};
     std::vector<VectorType>  badSamples{};
-    double                   meanDistance{ 0.0 };
-    double                   medianDistance{ 0.0 };
+    /** The outward unit normal of the surface at each bad sample. */
+    std::vector<VectorType> badNormals{};
+    double                  meanDistance{ 0.0 };
+    double                  medianDistance{ 0.0 };
   };
 
   struct Result

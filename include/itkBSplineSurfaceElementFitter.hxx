@@ -445,13 +445,14 @@ BSplineSurfaceElementFitter<VDimension>::Classify(const SurfaceType & surface, d
     std::nth_element(distances.begin(), distances.begin() + distances.size() / 2, distances.end());
     classification.medianDistance = distances[distances.size() / 2];
   }
-  for (const auto & sample : dense.points)
+  for (std::size_t k = 0; k < dense.points.size(); ++k)
   {
     double distance = 0.0;
-    m_Neighbourhood.Nearest(ToPoint(sample), distance);
+    m_Neighbourhood.Nearest(ToPoint(dense.points[k]), distance);
     if (distance > tolerance)
     {
-      classification.badSamples.push_back(sample);
+      classification.badSamples.push_back(dense.points[k]);
+      classification.badNormals.push_back(surface.Normal(dense.parameters[k][0], dense.parameters[k][1]));
     }
   }
   return classification;

@@ -34,6 +34,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <iostream>
 #include <limits>
 #include <random>
@@ -261,17 +262,49 @@ PointsToMesh(const Cloud & points, const MeshType * mesh)
   return Summarise(distances);
 }
 
-/** Distances from each mesh vertex to a dense sampling of the true surface. */
-Figures
-MeshToTruth(const MeshType * mesh, const Cloud & truth)
+/** The exact distance to a true surface. */
+using Truth = std::function<double(const Vector &)>;
+
+Truth
+SphereTruth(const Vector & centre, double radius)
 {
-  const itk::PointCloudNeighbourhood<3> near(truth, 1.0);
-  std::vector<double>                   distances;
+  return [centre, radius](const Vector & p) { return std::abs((p - centre).norm() - radius); };
+}
+
+Truth
+TorusTruth(const Vector & centre, double major, double minor)
+{
+  return [centre, major, minor](const Vector & p) {
+    const Vector q = p - centre;
+    return std::abs(std::hypot(std::hypot(q[0], q[1]) - major, q[2]) - minor);
+  };
+}
+
+/** The sphere's part outside the tunnel and the tunnel's wall inside the sphere. */
+Truth
+SphereWithTunnelTruth(double radius, double tunnel)
+{
+  return [radius, tunnel](const Vector & p) {
+    const double half = std::sqrt(radius * radius - tunnel * tunnel);
+    const double across = std::hypot(p[1], p[2]);
+    const double rim = std::hypot(std::abs(p[0]) - half, across - tunnel);
+    // The sphere's nearest point is the radial one, unless that falls in the tunnel's mouth; then it is on the rim.
+    const Vector radial = radius * p.normalized();
+    const double sphere = std::hypot(radial[1], radial[2]) >= tunnel ? std::abs(p.norm() - radius) : rim;
+    const double wall = std::abs(p[0]) <= half ? std::abs(across - tunnel) : rim;
+    return std::min(sphere, wall);
+  };
+}
+
+/** Distances from each mesh vertex to the true surface. */
+Figures
+MeshToTruth(const MeshType * mesh, const Truth & truth)
+{
+  std::vector<double> distances;
   for (std::size_t i = 0; i < mesh->GetNumberOfPoints(); ++i)
   {
-    double distance = 0.0;
-    near.Nearest(mesh->GetPoint(i), distance);
-    distances.push_back(distance);
+    const auto p = mesh->GetPoint(i);
+    distances.push_back(truth(Vector(p[0], p[1], p[2])));
   }
   return Summarise(distances);
 }
@@ -303,7 +336,7 @@ struct Outcome
 
 /** Runs the decomposition, prints its figures and checks what every result must be. */
 Outcome
-Approximate(const std::string & name, const Cloud & points, const Cloud & truth, const Cloud & clean)
+Approximate(const std::string & name, const Cloud & points, const Truth & truth, const Cloud & clean)
 {
   Decomposition decomposition(points, Decomposition::Settings{});
   decomposition.Run();
@@ -430,7 +463,7 @@ TEST(BSplineSurfaceApproximation, ASphereIsOneElementOfGenusZero)
 {
   // About 4400 points, the paper's Table 1 case (4413 points on a sphere), here 1 unit apart.
   const Cloud   cloud = SpherePoints(Vector(2.0, 1.0, -3.0), 18.7, 1.0);
-  const Outcome outcome = Approximate("sphere", cloud, SpherePoints(Vector(2.0, 1.0, -3.0), 18.7, 0.2), cloud);
+  const Outcome outcome = Approximate("sphere", cloud, SphereTruth(Vector(2.0, 1.0, -3.0), 18.7), cloud);
   EXPECT_EQ(outcome.elements.size(), 1u);
   EXPECT_EQ(outcome.measures.components, 1u);
   EXPECT_EQ(outcome.measures.holes, 0u);
@@ -443,11 +476,12 @@ TEST(BSplineSurfaceApproximation, ASphereIsOneElementOfGenusZero)
 
 TEST(BSplineSurfaceApproximation, TwoToriAreTwoComponentsOfGenusTwo)
 {
-  const Cloud first = TorusPoints(Vector(-15.0, 0.0, 0.0), 10.0, 4.0, 1.0);
-  const Cloud second = TorusPoints(Vector(15.0, 2.0, 1.0), 10.0, 4.0, 1.0);
-  const Cloud cloud = Join(first, second);
-  const Cloud truth =
-    Join(TorusPoints(Vector(-15.0, 0.0, 0.0), 10.0, 4.0, 0.2), TorusPoints(Vector(15.0, 2.0, 1.0), 10.0, 4.0, 0.2));
+  const Cloud   first = TorusPoints(Vector(-18.0, 0.0, 0.0), 10.0, 4.0, 1.0);
+  const Cloud   second = TorusPoints(Vector(18.0, 2.0, 1.0), 10.0, 4.0, 1.0);
+  const Cloud   cloud = Join(first, second);
+  const Truth   firstTruth = TorusTruth(Vector(-18.0, 0.0, 0.0), 10.0, 4.0);
+  const Truth   secondTruth = TorusTruth(Vector(18.0, 2.0, 1.0), 10.0, 4.0);
+  const Truth   truth = [&](const Vector & p) { return std::min(firstTruth(p), secondTruth(p)); };
   const Outcome outcome = Approximate("two tori", cloud, truth, cloud);
   EXPECT_EQ(outcome.measures.components, 2u);
   EXPECT_EQ(outcome.measures.holes, 2u);
@@ -465,7 +499,7 @@ TEST(BSplineSurfaceApproximation, TwoToriAreTwoComponentsOfGenusTwo)
 TEST(BSplineSurfaceApproximation, ASphereWithATunnelHasGenusOne)
 {
   const Cloud   cloud = SphereWithTunnelPoints(16.0, 5.0, 1.0);
-  const Outcome outcome = Approximate("sphere with a tunnel", cloud, SphereWithTunnelPoints(16.0, 5.0, 0.2), cloud);
+  const Outcome outcome = Approximate("sphere with a tunnel", cloud, SphereWithTunnelTruth(16.0, 5.0), cloud);
   EXPECT_EQ(outcome.measures.components, 1u);
   EXPECT_EQ(outcome.measures.holes, 1u);
   EXPECT_EQ(outcome.measures.eulerCharacteristic, 0);
@@ -485,7 +519,7 @@ TEST(BSplineSurfaceApproximation, AJitteredHalvedTorusKeepsItsGenus)
   const Cloud   clean = TorusPoints(Vector(1.0, 2.0, 3.0), 11.0, 4.5, 0.7);
   const Cloud   cloud = Perturb(clean, 0.2, 0.5, 17);
   const Outcome outcome =
-    Approximate("jittered halved torus", cloud, TorusPoints(Vector(1.0, 2.0, 3.0), 11.0, 4.5, 0.2), clean);
+    Approximate("jittered halved torus", cloud, TorusTruth(Vector(1.0, 2.0, 3.0), 11.0, 4.5), clean);
   EXPECT_EQ(outcome.measures.components, 1u);
   EXPECT_EQ(outcome.measures.holes, 1u);
   EXPECT_LT(outcome.meshToTruth.mean, 0.5 * outcome.unit);
