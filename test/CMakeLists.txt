@@ -32,6 +32,7 @@ set(TSurfaces_GTESTS
   itkSuperquadricCellFitterGTest.cxx
   itkTSurfaceSuperquadricCellFittingImageFilterGTest.cxx
   itkBSplineCurveDecompositionGTest.cxx
+  itkBSplineSurfaceApproximationGTest.cxx
   )
 
 # ITK-style test files (one executable; each file's base name is its function name).
