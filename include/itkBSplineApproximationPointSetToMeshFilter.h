@@ -20,10 +20,12 @@
 
 #include "itkBSplineCurveDecomposition.h"
 #include "itkBSplineElementTree.h"
+#include "itkBSplineSurfaceDecomposition.h"
 #include "itkMeshSource.h"
 #include "itkTSurfacesCompatibility.h"
 
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -37,9 +39,11 @@ namespace itk
  *
  * 2D: closed B-snakes (BSplineCurveDecomposition); the mesh is the final curves sampled at most min(1, unit) / 2
  * apart, as closed loops of line cells counter-clockwise around each object's inside (holes run clockwise).
- * The filter's parameters are those of the decomposition: Unit (0: the data's median nearest-neighbour spacing),
- * Tolerance tau (0: from the unit and the noise), the control-point spacings, W_int, the tree's depth and the
- * smallest cluster.
+ * 3D: closed B-spline surface elements (BSplineSurfaceDecomposition); the mesh is a closed, manifold surface of
+ * outward triangles (right-hand rule).
+ * The filter's parameters are those of the decompositions: Unit (0: the data's median nearest-neighbour
+ * spacing), Tolerance tau (0: from the unit and the noise), the tree's depth and the smallest cluster; in 2D the
+ * control-point spacings and W_int, in 3D the control mesh (meridians x rows).
  *
  * \ingroup TSurfaces
  */
@@ -56,11 +60,13 @@ public:
 
   static constexpr unsigned int Dimension = TOutputMesh::PointDimension;
   static_assert(TInputPointSet::PointDimension == Dimension, "the points and the mesh share their dimension");
-  static_assert(Dimension == 2, "BSplineApproximationPointSetToMeshFilter approximates planar point clouds");
+  static_assert(Dimension == 2 || Dimension == 3,
+                "BSplineApproximationPointSetToMeshFilter approximates 2D and 3D clouds");
 
   using InputPointSetType = TInputPointSet;
   using OutputMeshType = TOutputMesh;
-  using DecompositionType = BSplineCurveDecomposition<Dimension>;
+  using DecompositionType =
+    std::conditional_t<Dimension == 2, BSplineCurveDecomposition<2>, BSplineSurfaceDecomposition<3>>;
 
   itkNewMacro(Self);
   itkTSurfacesTypeMacro(BSplineApproximationPointSetToMeshFilter, MeshSource);
@@ -102,14 +108,22 @@ public:
   /** The depth of the Boolean tree at most (default 6). */
   itkSetMacro(MaximumDepth, unsigned int);
   itkGetConstMacro(MaximumDepth, unsigned int);
-  /** The data points a cluster needs to become an element; 0 (default): max(8, 2 tau / unit). */
+  /** The data points a cluster needs to become an element; 0 (default): 2D max(8, 2 tau / unit), 3D 1% of the
+   * element's points and at least 12. */
   itkSetMacro(MinimumClusterPoints, SizeValueType);
   itkGetConstMacro(MinimumClusterPoints, SizeValueType);
+  /** 3D: the control mesh of each element, meridians around and rows from pole to pole (default 12 x 12, the
+   * paper's section 5). */
+  itkSetMacro(Meridians, unsigned int);
+  itkGetConstMacro(Meridians, unsigned int);
+  itkSetMacro(Rows, unsigned int);
+  itkGetConstMacro(Rows, unsigned int);
 
   /** After Update(): the unit and tolerance used, what was found, and the distances from the data to it. */
   itkGetConstMacro(UnitUsed, double);
   itkGetConstMacro(ToleranceUsed, double);
   itkGetConstMacro(NumberOfObjects, unsigned int);
+  /** 2D: the contours that bound holes; 3D: the genus summed over the objects. */
   itkGetConstMacro(NumberOfHoles, unsigned int);
   itkGetConstMacro(MeanDistance, double);
   itkGetConstMacro(MaximumDistance, double);
@@ -141,6 +155,10 @@ protected:
 private:
   typename DecompositionType::Settings
   DecompositionSettings() const;
+  void
+  CopyMesh(const Mesh<double, Dimension> * mesh);
+  void
+  MeasureSurface(const Mesh<double, Dimension> * mesh, const std::vector<Point<double, Dimension>> & points);
   std::vector<typename DecompositionType::PointType>
   InputPoints() const;
 
@@ -151,6 +169,8 @@ private:
   double                                      m_Smoothness{ 0.05 };
   unsigned int                                m_MaximumDepth{ 6 };
   SizeValueType                               m_MinimumClusterPoints{ 0 };
+  unsigned int                                m_Meridians{ 12 };
+  unsigned int                                m_Rows{ 12 };
   double                                      m_UnitUsed{ 0.0 };
   double                                      m_ToleranceUsed{ 0.0 };
   unsigned int                                m_NumberOfObjects{ 0 };

@@ -18,6 +18,10 @@
 #ifndef itkBSplineApproximationPointSetToMeshFilter_hxx
 #define itkBSplineApproximationPointSetToMeshFilter_hxx
 
+#include "itkPointCloudNeighbourhood.h"
+#include "itkTSurfacesMeshMeasures.h"
+#include "itkTriangleCell.h"
+
 #include <stdexcept>
 
 namespace itk
@@ -55,11 +59,23 @@ BSplineApproximationPointSetToMeshFilter<TInputPointSet, TOutputMesh>::Decomposi
   typename DecompositionType::Settings settings;
   settings.unit = m_Unit;
   settings.tolerance = m_Tolerance;
-  settings.controlPointSpacing = m_ControlPointSpacing;
-  settings.refitControlPointSpacing = m_RefitControlPointSpacing;
-  settings.smoothness = m_Smoothness;
   settings.maximumDepth = m_MaximumDepth;
   settings.minimumClusterPoints = m_MinimumClusterPoints;
+  if constexpr (Dimension == 2)
+  {
+    settings.controlPointSpacing = m_ControlPointSpacing;
+    settings.refitControlPointSpacing = m_RefitControlPointSpacing;
+    settings.smoothness = m_Smoothness;
+  }
+  else
+  {
+    if (m_Meridians < 4 || m_Rows < 4)
+    {
+      itkExceptionMacro("Meridians and Rows must be at least 4");
+    }
+    settings.meridians = m_Meridians;
+    settings.rows = m_Rows;
+  }
   return settings;
 }
 
@@ -100,7 +116,30 @@ BSplineApproximationPointSetToMeshFilter<TInputPointSet, TOutputMesh>::GenerateD
   {
     itkExceptionMacro(<< error.what());
   }
-  const auto       mesh = decomposition.GetMesh();
+  const auto mesh = decomposition.GetMesh();
+  CopyMesh(mesh.GetPointer());
+  auto * tree = itkDynamicCastInDebugMode<BSplineElementTree *>(this->ProcessObject::GetOutput(1));
+  tree->SetElements(decomposition.GetElements());
+  m_UnitUsed = decomposition.GetUnit();
+  m_ToleranceUsed = decomposition.GetTolerance();
+  m_StageSeconds = decomposition.GetStageSeconds();
+  if constexpr (Dimension == 2)
+  {
+    m_NumberOfObjects = decomposition.GetNumberOfObjects();
+    m_NumberOfHoles = decomposition.GetNumberOfHoles();
+    m_MeanDistance = decomposition.GetMeanDistance();
+    m_MaximumDistance = decomposition.GetMaximumDistance();
+  }
+  else
+  {
+    MeasureSurface(mesh.GetPointer(), InputPoints());
+  }
+}
+
+template <typename TInputPointSet, typename TOutputMesh>
+void
+BSplineApproximationPointSetToMeshFilter<TInputPointSet, TOutputMesh>::CopyMesh(const Mesh<double, Dimension> * mesh)
+{
   OutputMeshType * output = this->GetOutput();
   output->Initialize();
   for (auto point = mesh->GetPoints()->Begin(); point != mesh->GetPoints()->End(); ++point)
@@ -114,21 +153,51 @@ BSplineApproximationPointSetToMeshFilter<TInputPointSet, TOutputMesh>::GenerateD
   }
   for (auto cell = mesh->GetCells()->Begin(); cell != mesh->GetCells()->End(); ++cell)
   {
+    // 2D: line cells of the closed loops; 3D: triangles.
     typename OutputMeshType::CellAutoPointer copy;
-    copy.TakeOwnership(new LineCell<typename OutputMeshType::CellType>);
-    copy->SetPointId(0, cell.Value()->GetPointIds()[0]);
-    copy->SetPointId(1, cell.Value()->GetPointIds()[1]);
+    if constexpr (Dimension == 2)
+    {
+      copy.TakeOwnership(new LineCell<typename OutputMeshType::CellType>);
+    }
+    else
+    {
+      copy.TakeOwnership(new TriangleCell<typename OutputMeshType::CellType>);
+    }
+    for (unsigned int corner = 0; corner < Dimension; ++corner)
+    {
+      copy->SetPointId(corner, cell.Value()->GetPointIds()[corner]);
+    }
     output->SetCell(cell.Index(), copy);
   }
-  auto * tree = itkDynamicCastInDebugMode<BSplineElementTree *>(this->ProcessObject::GetOutput(1));
-  tree->SetElements(decomposition.GetElements());
-  m_UnitUsed = decomposition.GetUnit();
-  m_ToleranceUsed = decomposition.GetTolerance();
-  m_NumberOfObjects = decomposition.GetNumberOfObjects();
-  m_NumberOfHoles = decomposition.GetNumberOfHoles();
-  m_MeanDistance = decomposition.GetMeanDistance();
-  m_MaximumDistance = decomposition.GetMaximumDistance();
-  m_StageSeconds = decomposition.GetStageSeconds();
+}
+
+template <typename TInputPointSet, typename TOutputMesh>
+void
+BSplineApproximationPointSetToMeshFilter<TInputPointSet, TOutputMesh>::MeasureSurface(
+  const Mesh<double, Dimension> *               mesh,
+  const std::vector<Point<double, Dimension>> & points)
+{
+  // The objects and the genus from the mesh's Euler characteristic; the distances from the data to the nearest
+  // mesh vertex (the mesh's edges are at most a unit long, so this is within half a unit of the distance to it).
+  const auto measures = TSurfacesMeshMeasures<Dimension>::Compute(mesh);
+  m_NumberOfObjects = measures.components;
+  m_NumberOfHoles = measures.holes;
+  std::vector<Point<double, Dimension>> vertices;
+  for (auto point = mesh->GetPoints()->Begin(); point != mesh->GetPoints()->End(); ++point)
+  {
+    vertices.push_back(point.Value());
+  }
+  const PointCloudNeighbourhood<Dimension> nearest(vertices, std::max(m_UnitUsed, 1e-9) * 2.0);
+  double                                   sum = 0.0;
+  m_MaximumDistance = 0.0;
+  for (const auto & point : points)
+  {
+    double distance = 0.0;
+    nearest.Nearest(point, distance);
+    sum += distance;
+    m_MaximumDistance = std::max(m_MaximumDistance, distance);
+  }
+  m_MeanDistance = points.empty() ? 0.0 : sum / static_cast<double>(points.size());
 }
 
 template <typename TInputPointSet, typename TOutputMesh>
@@ -143,6 +212,8 @@ BSplineApproximationPointSetToMeshFilter<TInputPointSet, TOutputMesh>::PrintSelf
   os << indent << "Smoothness: " << m_Smoothness << std::endl;
   os << indent << "MaximumDepth: " << m_MaximumDepth << std::endl;
   os << indent << "MinimumClusterPoints: " << m_MinimumClusterPoints << std::endl;
+  os << indent << "Meridians: " << m_Meridians << std::endl;
+  os << indent << "Rows: " << m_Rows << std::endl;
   os << indent << "UnitUsed: " << m_UnitUsed << std::endl;
   os << indent << "ToleranceUsed: " << m_ToleranceUsed << std::endl;
   os << indent << "NumberOfObjects: " << m_NumberOfObjects << std::endl;

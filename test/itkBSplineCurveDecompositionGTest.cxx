@@ -24,6 +24,7 @@
 #include "itkImageRegionIteratorWithIndex.h"
 #include "itkPointCloudClusters.h"
 #include "itkPointCloudFromImage.h"
+#include "itkTSurfacesMeshMeasures.h"
 #include "itkPointCloudPhantoms.h"
 
 #include "gtest/gtest.h"
@@ -345,4 +346,39 @@ TEST(PointCloudFromImage, TheBoundaryOfAnAnnulusInPhysicalSpaceGivesItsObjectAnd
   EXPECT_EQ(decomposition.GetNumberOfObjects(), 1u);
   EXPECT_EQ(decomposition.GetNumberOfHoles(), 1u);
   EXPECT_LT(decomposition.GetMeanDistance(), 0.5);
+}
+
+TEST(BSplineApproximationPointSetToMeshFilter, GivesAClosedOutwardSurfaceOfTheRightGenusIn3D)
+{
+  // A torus (radii 12 and 5) sampled about a unit apart.
+  using PointSet = itk::PointSet<double, 3>;
+  using Mesh = itk::Mesh<double, 3>;
+  using Filter = itk::BSplineApproximationPointSetToMeshFilter<PointSet, Mesh>;
+  auto        points = PointSet::New();
+  std::size_t id = 0;
+  for (int i = 0; i < 75; ++i)
+  {
+    for (int j = 0; j < 31; ++j)
+    {
+      const double        u = 6.283185307179586 * i / 75.0;
+      const double        v = 6.283185307179586 * j / 31.0;
+      PointSet::PointType p;
+      p[0] = (12.0 + 5.0 * std::cos(v)) * std::cos(u);
+      p[1] = (12.0 + 5.0 * std::cos(v)) * std::sin(u);
+      p[2] = 5.0 * std::sin(v);
+      points->SetPoint(id++, p);
+    }
+  }
+  auto filter = Filter::New();
+  filter->SetInput(points);
+  filter->Update();
+  EXPECT_EQ(filter->GetNumberOfObjects(), 1u);
+  EXPECT_EQ(filter->GetNumberOfHoles(), 1u); // the genus
+  EXPECT_LT(filter->GetMaximumDistance(), 1.0);
+  const auto measures = itk::TSurfacesMeshMeasures<3>::Compute(filter->GetOutput());
+  EXPECT_TRUE(measures.closed);
+  EXPECT_TRUE(measures.oriented);
+  EXPECT_GT(measures.measure, 0.0); // outward: positive enclosed volume
+  EXPECT_NEAR(measures.measure, 2.0 * 3.141592653589793 * 3.141592653589793 * 12.0 * 25.0, 0.05 * 5921.8);
+  EXPECT_GE(filter->GetElementTree()->GetElements().size(), 2u);
 }

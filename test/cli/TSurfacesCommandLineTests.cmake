@@ -261,3 +261,8 @@ tsurfaces_add_cli_test(NAME tsurfaces.ApproximateThresholdOfAPointFileIsAUsageEr
 tsurfaces_add_cli_test(NAME tsurfaces.ApproximateConstantImageFails EXIT 1 ERROR "is empty"
   ABSENT ${_approximate_outputs}
   ARGS approximate ${_cli_in}/Constant.mha -o ${_cli_dir}/approximate.vtp)
+tsurfaces_add_cli_test(NAME tsurfaces.ApproximateFindsTheGenusOfATorusCloud EXIT 0
+  PRESENT "${_cli_dir}/approximate-torus.stl|${_cli_dir}/approximate-torus.png"
+  OUTPUT "^1 object[(]s[)], genus 1 from 2325 points"
+  ARGS approximate ${_cli_in}/TorusPoints3D.xyz -o ${_cli_dir}/approximate-torus.stl
+  --overlay ${_cli_dir}/approximate-torus.png)

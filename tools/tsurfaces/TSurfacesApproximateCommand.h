@@ -20,8 +20,8 @@
 
 // `tsurfaces approximate POINTS -o MESH [--report REPORT.json] [--overlay PICTURE.png]` (../shared/DESIGN.md
 // section 4, docs/point-clouds.md): approximates a point cloud of unknown topology by B-splines (Liao and Medioni)
-// and writes the closed curves (2D) as MESH. Self-contained: options, parsing, run and outputs are here;
-// tsurfaces.cxx only dispatches to RunApproximateCommand().
+// and writes the closed curves (2D) or closed surfaces (3D) as MESH. Self-contained: options, parsing, run and outputs
+// are here; tsurfaces.cxx only dispatches to RunApproximateCommand().
 
 // First: the B-spline headers include Eigen 3.4's sparse module, which must come before any ITK header that pulls
 // in ITK's internal copy of Eigen's core.
@@ -39,11 +39,13 @@
 #include "itkPointCloudFromImage.h"
 #include "itkLineCell.h"
 #include "itkPointSet.h"
+#include "itkTriangleCell.h"
 #include "itkVersion.h"
 
 #include <chrono>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -79,11 +81,11 @@ ApproximateUsageText()
          "  (.vtk ASCII, .vtp ASCII), or an image (.nii, .nii.gz, .mha, .mhd, .nrrd, .png, .tif, ...): the boundary "
          "of\n"
          "  its nonzero pixels, of its pixels >= T with --threshold T, or with --edges the centres of its nonzero\n"
-         "  pixels (an edge map, e.g. Canny's). 2D clouds give closed B-snakes: MESH (.vtk or .vtp) holds the closed "
-         "curves,\n"
-         "  counter-clockwise around each object (holes clockwise), sampled at most half a unit apart. The report\n"
-         "  lists the objects, holes, the Boolean tree of elements and the distances from the data to the result\n"
-         "  (docs/point-clouds.md).\n";
+         "  pixels (an edge map, e.g. Canny's). 2D clouds give closed B-snakes: MESH (.vtk or .vtp) holds the\n"
+         "  closed curves, counter-clockwise around each object (holes clockwise), sampled at most half a unit\n"
+         "  apart. 3D clouds give closed B-spline surfaces: MESH (.vtk .vtp .stl .obj .off) a closed, outward\n"
+         "  triangle surface. The report lists the objects, holes (2D) or genus (3D), the Boolean tree of\n"
+         "  elements and the distances from the data to the result (docs/point-clouds.md).\n";
 }
 
 /** Whether POINTS names an image (by its extension) rather than a point file. */
@@ -222,15 +224,16 @@ ParseApproximateCommand(int argc, char * argv[])
   return options;
 }
 
-/** The run of `approximate` on a 2D cloud. */
-class PlanarApproximation
+/** The run of `approximate` on a 2D or 3D cloud. */
+template <unsigned int VDimension>
+class PointCloudApproximation
 {
 public:
-  using PointSetType = itk::PointSet<double, 2>;
-  using MeshType = itk::Mesh<double, 2>;
+  using PointSetType = itk::PointSet<double, VDimension>;
+  using MeshType = itk::Mesh<double, VDimension>;
   using FilterType = itk::BSplineApproximationPointSetToMeshFilter<PointSetType, MeshType>;
 
-  PlanarApproximation(const ApproximateOptions & options, const PointCloudFile & cloud)
+  PointCloudApproximation(const ApproximateOptions & options, const PointCloudFile & cloud)
       : m_Options(options), m_Cloud(cloud)
   {}
 
@@ -241,9 +244,11 @@ public:
     auto       points = PointSetType::New();
     for (std::size_t i = 0; i < m_Cloud.points.size(); ++i)
     {
-      PointSetType::PointType point;
-      point[0] = m_Cloud.points[i][0];
-      point[1] = m_Cloud.points[i][1];
+      typename PointSetType::PointType point;
+      for (unsigned int axis = 0; axis < VDimension; ++axis)
+      {
+        point[axis] = m_Cloud.points[i][axis];
+      }
       points->SetPoint(i, point);
     }
     m_Filter = FilterType::New();
@@ -262,7 +267,7 @@ private:
   WriteOutputs() const
   {
     PendingFiles pending;
-    WriteMesh(PlanarMesh().GetPointer(), true, m_Options.output, pending.Reserve(m_Options.output));
+    WriteMesh(SurfaceMeshOfOutput().GetPointer(), VDimension == 2, m_Options.output, pending.Reserve(m_Options.output));
     if (!m_Options.report.empty())
     {
       std::ofstream out(pending.Reserve(m_Options.report));
@@ -279,34 +284,46 @@ private:
     pending.Commit();
     if (!m_Options.quiet)
     {
-      std::cout << m_Filter->GetNumberOfObjects() << " object(s), " << m_Filter->GetNumberOfHoles() << " hole(s) from "
+      std::cout << m_Filter->GetNumberOfObjects() << " object(s), " << (VDimension == 2 ? "" : "genus ")
+                << m_Filter->GetNumberOfHoles() << (VDimension == 2 ? " hole(s)" : "") << " from "
                 << m_Cloud.points.size() << " points written to " << m_Options.output << "\n";
     }
   }
 
-  /** The curves in the plane z = 0 of a 3D mesh, for the writers. */
+  /** The output as the writers' 3D mesh: 2D curves in the plane z = 0, 3D surfaces as they are. */
   SurfaceMesh::Pointer
-  PlanarMesh() const
+  SurfaceMeshOfOutput() const
   {
     const MeshType * mesh = m_Filter->GetOutput();
-    auto             planar = SurfaceMesh::New();
+    auto             embedded = SurfaceMesh::New();
     for (auto point = mesh->GetPoints()->Begin(); point != mesh->GetPoints()->End(); ++point)
     {
-      SurfaceMesh::PointType embedded;
-      embedded[0] = point.Value()[0];
-      embedded[1] = point.Value()[1];
-      embedded[2] = 0.0;
-      planar->SetPoint(point.Index(), embedded);
+      SurfaceMesh::PointType position;
+      position.Fill(0.0);
+      for (unsigned int axis = 0; axis < VDimension; ++axis)
+      {
+        position[axis] = point.Value()[axis];
+      }
+      embedded->SetPoint(point.Index(), position);
     }
     for (auto cell = mesh->GetCells()->Begin(); cell != mesh->GetCells()->End(); ++cell)
     {
-      SurfaceMesh::CellAutoPointer line;
-      line.TakeOwnership(new itk::LineCell<SurfaceMesh::CellType>);
-      line->SetPointId(0, cell.Value()->GetPointIds()[0]);
-      line->SetPointId(1, cell.Value()->GetPointIds()[1]);
-      planar->SetCell(cell.Index(), line);
+      SurfaceMesh::CellAutoPointer copy;
+      if constexpr (VDimension == 2)
+      {
+        copy.TakeOwnership(new itk::LineCell<SurfaceMesh::CellType>);
+      }
+      else
+      {
+        copy.TakeOwnership(new itk::TriangleCell<SurfaceMesh::CellType>);
+      }
+      for (unsigned int corner = 0; corner < VDimension; ++corner)
+      {
+        copy->SetPointId(corner, cell.Value()->GetPointIds()[corner]);
+      }
+      embedded->SetCell(cell.Index(), copy);
     }
-    return planar;
+    return embedded;
   }
 
   std::string
@@ -314,9 +331,9 @@ private:
   {
     std::ostringstream json;
     json << "{\n  \"command\": \"approximate\",\n  \"input\": " << JsonString(m_Options.input)
-         << ",\n  \"dimension\": 2,\n  \"points\": " << m_Cloud.points.size()
-         << ",\n  \"components\": " << m_Filter->GetNumberOfObjects()
-         << ",\n  \"holes\": " << m_Filter->GetNumberOfHoles() << ",\n  \"elements\": [";
+         << ",\n  \"dimension\": " << VDimension << ",\n  \"points\": " << m_Cloud.points.size()
+         << ",\n  \"components\": " << m_Filter->GetNumberOfObjects() << ",\n  \""
+         << (VDimension == 2 ? "holes" : "genus") << "\": " << m_Filter->GetNumberOfHoles() << ",\n  \"elements\": [";
     const auto & elements = m_Filter->GetElementTree()->GetElements();
     for (std::size_t e = 0; e < elements.size(); ++e)
     {
@@ -330,7 +347,7 @@ private:
          << ",\n  \"max_distance\": " << JsonNumber(m_Filter->GetMaximumDistance())
          << ",\n  \"unit\": " << JsonNumber(m_Filter->GetUnitUsed())
          << ",\n  \"tolerance\": " << JsonNumber(m_Filter->GetToleranceUsed())
-         << ",\n  \"control_spacing\": " << JsonNumber(m_Options.controlPointSpacing)
+         << (VDimension == 2 ? ",\n  \"control_spacing\": " + JsonNumber(m_Options.controlPointSpacing) : std::string())
          << ",\n  \"max_depth\": " << m_Options.maxDepth << ",\n  \"seconds\": {\"total\": " << JsonNumber(m_Seconds);
     for (const auto & stage : m_Filter->GetStageSeconds())
     {
@@ -340,7 +357,8 @@ private:
     return json.str();
   }
 
-  /** The data points (grey) and the curves (objects blue, holes red) on white, about 800 pixels wide. */
+  /** The data points (grey) and the curves (objects blue, holes red; 3D: the surface's edges, blue, seen along z)
+   * on white, about 800 pixels wide. */
   RGBImage::Pointer
   Overlay() const
   {
@@ -382,8 +400,21 @@ private:
         }
       }
     }
+    auto segment = [&](const auto & a, const auto & b, bool hole) {
+      const auto steps = static_cast<int>(std::ceil(a.EuclideanDistanceTo(b) / (0.5 * pixel))) + 1;
+      for (int s = 0; s <= steps; ++s)
+      {
+        const double t = static_cast<double>(s) / steps;
+        plot(a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), hole ? 220 : 20, 40, hole ? 40 : 220);
+      }
+    };
     const MeshType * mesh = m_Filter->GetOutput();
-    // The signed area of each loop says whether it bounds an object or a hole.
+    if constexpr (VDimension == 3)
+    {
+      ShadeSurface(*mesh, lowX, lowY, pixel, *picture);
+      return picture;
+    }
+    // 2D: the signed area of each loop says whether it bounds an object or a hole.
     std::vector<double>      twiceArea;
     std::vector<std::size_t> loopOfCell;
     for (auto cell = mesh->GetCells()->Begin(); cell != mesh->GetCells()->End(); ++cell)
@@ -402,23 +433,78 @@ private:
     for (auto cell = mesh->GetCells()->Begin(); cell != mesh->GetCells()->End(); ++cell)
     {
       const auto * ids = cell.Value()->GetPointIds();
-      const auto   a = mesh->GetPoint(ids[0]);
-      const auto   b = mesh->GetPoint(ids[1]);
-      const bool   hole = twiceArea[loopOfCell[cell.Index()]] < 0.0;
-      const auto   steps = static_cast<int>(std::ceil(a.EuclideanDistanceTo(b) / (0.5 * pixel))) + 1;
-      for (int s = 0; s <= steps; ++s)
-      {
-        const double t = static_cast<double>(s) / steps;
-        plot(a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), hole ? 220 : 20, 40, hole ? 40 : 220);
-      }
+      segment(mesh->GetPoint(ids[0]), mesh->GetPoint(ids[1]), twiceArea[loopOfCell[cell.Index()]] < 0.0);
     }
     return picture;
   }
 
-  const ApproximateOptions & m_Options;
-  const PointCloudFile &     m_Cloud;
-  FilterType::Pointer        m_Filter;
-  double                     m_Seconds{ 0.0 };
+  /** 3D: the surface seen from +z, flat-shaded by the triangles' slope, nearest triangle in front. */
+  static void
+  ShadeSurface(const MeshType & mesh, double lowX, double lowY, double pixel, RGBImage & picture)
+  {
+    const auto          size = picture.GetBufferedRegion().GetSize();
+    std::vector<double> depth(size[0] * size[1], -std::numeric_limits<double>::infinity());
+    for (auto cell = mesh.GetCells()->Begin(); cell != mesh.GetCells()->End(); ++cell)
+    {
+      const auto * ids = cell.Value()->GetPointIds();
+      const auto   a = mesh.GetPoint(ids[0]);
+      const auto   b = mesh.GetPoint(ids[1]);
+      const auto   c = mesh.GetPoint(ids[2]);
+      auto         normal = itk::CrossProduct(b - a, c - a);
+      const double length = normal.GetNorm();
+      if (!(length > 0.0))
+      {
+        continue;
+      }
+      const auto shade = static_cast<unsigned char>(60.0 + 190.0 * std::abs(normal[2]) / length);
+      // The triangle in picture coordinates (column, row from the top), filled by barycentric tests.
+      auto toPicture = [&](const auto & p) {
+        return std::array<double, 3>{ (p[0] - lowX) / pixel + 20.0,
+                                      static_cast<double>(size[1]) - 1.0 - ((p[1] - lowY) / pixel + 20.0),
+                                      p[2] };
+      };
+      const auto   pa = toPicture(a), pb = toPicture(b), pc = toPicture(c);
+      const double area = (pb[0] - pa[0]) * (pc[1] - pa[1]) - (pc[0] - pa[0]) * (pb[1] - pa[1]);
+      if (area == 0.0)
+      {
+        continue;
+      }
+      const long firstColumn = std::max(0L, static_cast<long>(std::floor(std::min({ pa[0], pb[0], pc[0] }))));
+      const long lastColumn =
+        std::min(static_cast<long>(size[0]) - 1, static_cast<long>(std::ceil(std::max({ pa[0], pb[0], pc[0] }))));
+      const long firstRow = std::max(0L, static_cast<long>(std::floor(std::min({ pa[1], pb[1], pc[1] }))));
+      const long lastRow =
+        std::min(static_cast<long>(size[1]) - 1, static_cast<long>(std::ceil(std::max({ pa[1], pb[1], pc[1] }))));
+      for (long row = firstRow; row <= lastRow; ++row)
+      {
+        for (long column = firstColumn; column <= lastColumn; ++column)
+        {
+          const double x = static_cast<double>(column), y = static_cast<double>(row);
+          const double wa = ((pb[0] - x) * (pc[1] - y) - (pc[0] - x) * (pb[1] - y)) / area;
+          const double wb = ((pc[0] - x) * (pa[1] - y) - (pa[0] - x) * (pc[1] - y)) / area;
+          const double wc = 1.0 - wa - wb;
+          if (wa < 0.0 || wb < 0.0 || wc < 0.0)
+          {
+            continue;
+          }
+          const double z = wa * pa[2] + wb * pb[2] + wc * pc[2];
+          auto &       nearest = depth[static_cast<std::size_t>(row) * size[0] + static_cast<std::size_t>(column)];
+          if (z > nearest)
+          {
+            nearest = z;
+            RGBPixel colour;
+            colour.Set(static_cast<unsigned char>(shade / 5), static_cast<unsigned char>(shade / 3), shade);
+            picture.SetPixel({ { column, row } }, colour);
+          }
+        }
+      }
+    }
+  }
+
+  const ApproximateOptions &   m_Options;
+  const PointCloudFile &       m_Cloud;
+  typename FilterType::Pointer m_Filter;
+  double                       m_Seconds{ 0.0 };
 };
 
 /** `tsurfaces approximate ...`: exit 0 on success, 2 for usage errors (one line, then the usage), 1 for failures. */
@@ -463,10 +549,13 @@ RunApproximateCommand(int argc, char * argv[])
     }
     if (cloud.dimension == 2)
     {
-      PlanarApproximation(options, cloud).Run();
-      return 0;
+      PointCloudApproximation<2>(options, cloud).Run();
     }
-    throw std::runtime_error("the points of " + options.input + " are 3D; this build approximates 2D point clouds");
+    else
+    {
+      PointCloudApproximation<3>(options, cloud).Run();
+    }
+    return 0;
   });
 }
 
