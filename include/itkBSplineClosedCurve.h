@@ -57,6 +57,42 @@ public:
   BSplineClosedCurve() = default;
   explicit BSplineClosedCurve(std::vector<PointType> controlPoints) : m_ControlPoints(std::move(controlPoints)) {}
 
+  /** A curve whose control points lie evenly along a closed polygon, about `spacing` apart and at least
+   * `minimum` of them: the control polygon of a dense polygon is close to its curve, so this starts a fit on it. */
+  static BSplineClosedCurve
+  FromPolygon(const std::vector<PointType> & polygon, double spacing, std::size_t minimum = 8)
+  {
+    double perimeter = 0.0;
+    for (std::size_t i = 0; i < polygon.size(); ++i)
+    {
+      perimeter += polygon[i].EuclideanDistanceTo(polygon[(i + 1) % polygon.size()]);
+    }
+    const auto             count = std::max(minimum, static_cast<std::size_t>(std::round(perimeter / spacing)));
+    std::vector<PointType> controlPoints;
+    std::size_t            edge = 0;
+    double                 walked = 0.0;
+    for (std::size_t k = 0; k < count; ++k)
+    {
+      const double along = perimeter * static_cast<double>(k) / static_cast<double>(count);
+      while (edge + 1 < polygon.size() && walked + polygon[edge].EuclideanDistanceTo(polygon[edge + 1]) < along)
+      {
+        walked += polygon[edge].EuclideanDistanceTo(polygon[edge + 1]);
+        ++edge;
+      }
+      const PointType & a = polygon[edge];
+      const PointType & b = polygon[(edge + 1) % polygon.size()];
+      const double      length = a.EuclideanDistanceTo(b);
+      const double      fraction = length > 0.0 ? std::min(1.0, (along - walked) / length) : 0.0;
+      PointType         point;
+      for (unsigned int axis = 0; axis < VDimension; ++axis)
+      {
+        point[axis] = a[axis] + fraction * (b[axis] - a[axis]);
+      }
+      controlPoints.push_back(point);
+    }
+    return BSplineClosedCurve(controlPoints);
+  }
+
   std::size_t
   GetNumberOfControlPoints() const
   {

@@ -181,6 +181,12 @@ private:
   EstimateUnitAndTolerance();
   long
   FitElement(const Group & group, long parent, unsigned int depth);
+  /** A group's data points followed by its spans. */
+  std::vector<PointType>
+  GroupPoints(const Group & group) const;
+  /** A fitter with this decomposition's unit, tolerance and W_int. */
+  FitterType
+  MakeFitter() const;
   std::size_t
   MinimumClusterPoints() const;
   double

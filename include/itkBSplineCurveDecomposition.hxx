@@ -214,20 +214,10 @@ template <unsigned int VDimension>
 long
 BSplineCurveDecomposition<VDimension>::FitElement(const Group & group, long parent, unsigned int depth)
 {
-  std::vector<PointType> points;
-  points.reserve(group.data.size() + group.spans.size());
-  for (const std::size_t index : group.data)
-  {
-    points.push_back(m_Points[index]);
-  }
-  points.insert(points.end(), group.spans.begin(), group.spans.end());
+  const std::vector<PointType>              points = GroupPoints(group);
   const PointCloudNeighbourhood<VDimension> neighbourhood(points, 2.0 * m_Unit);
-  typename FitterType::Settings             settings;
-  settings.unit = m_Unit;
-  settings.tolerance = m_Tolerance;
-  settings.smoothness = m_Settings.smoothness;
-  const FitterType   fitter(settings);
-  const unsigned int directions =
+  const FitterType                          fitter = MakeFitter();
+  const unsigned int                        directions =
     static_cast<unsigned int>(std::min<std::size_t>(64, std::max<std::size_t>(16, points.size() / 8)));
   const CurveType initial = FitterType::InitialCurve(points, directions, 2.0 * m_Unit, ElementControlPointSpacing());
   const CurveType curve = fitter.Fit(initial, neighbourhood, FitterType::Mode::Enclose);
@@ -259,6 +249,31 @@ BSplineCurveDecomposition<VDimension>::FitElement(const Group & group, long pare
 }
 
 template <unsigned int VDimension>
+auto
+BSplineCurveDecomposition<VDimension>::GroupPoints(const Group & group) const -> std::vector<PointType>
+{
+  std::vector<PointType> points;
+  points.reserve(group.data.size() + group.spans.size());
+  for (const std::size_t index : group.data)
+  {
+    points.push_back(m_Points[index]);
+  }
+  points.insert(points.end(), group.spans.begin(), group.spans.end());
+  return points;
+}
+
+template <unsigned int VDimension>
+auto
+BSplineCurveDecomposition<VDimension>::MakeFitter() const -> FitterType
+{
+  typename FitterType::Settings settings;
+  settings.unit = m_Unit;
+  settings.tolerance = m_Tolerance;
+  settings.smoothness = m_Settings.smoothness;
+  return FitterType(settings);
+}
+
+template <unsigned int VDimension>
 std::size_t
 BSplineCurveDecomposition<VDimension>::MinimumClusterPoints() const
 {
@@ -280,17 +295,9 @@ auto
 BSplineCurveDecomposition<VDimension>::ChildGroups(const Group & group, const CurveType & curve) const
   -> std::vector<Group>
 {
-  std::vector<PointType> points;
-  for (const std::size_t index : group.data)
-  {
-    points.push_back(m_Points[index]);
-  }
-  points.insert(points.end(), group.spans.begin(), group.spans.end());
+  const std::vector<PointType>              points = GroupPoints(group);
   const PointCloudNeighbourhood<VDimension> neighbourhood(points, 2.0 * m_Unit);
-  typename FitterType::Settings             settings;
-  settings.unit = m_Unit;
-  settings.tolerance = m_Tolerance;
-  const auto residuals = FitterType(settings).FindResiduals(curve, neighbourhood);
+  const auto                                residuals = MakeFitter().FindResiduals(curve, neighbourhood);
 
   // The residual points (data and the parent's spans) in clusters; a bad span joins the clusters near it (section
   // 3.1: "for each span, we check whether there is a group of residual data points associated with it"), and a
@@ -711,46 +718,9 @@ BSplineCurveDecomposition<VDimension>::RefitContours(const std::vector<std::vect
       dataOfLoop[loopOfVertex[nearest]].push_back(point);
     }
   }
-  typename FitterType::Settings settings;
-  settings.unit = m_Unit;
-  settings.tolerance = m_Tolerance;
-  settings.smoothness = m_Settings.smoothness;
-  const FitterType fitter(settings);
+  const FitterType fitter = MakeFitter();
   for (std::size_t l = 0; l < loops.size(); ++l)
   {
-    // Control points evenly spaced along the loop.
-    const auto & loop = loops[l];
-    double       perimeter = 0.0;
-    for (std::size_t i = 0; i < loop.size(); ++i)
-    {
-      perimeter += loop[i].EuclideanDistanceTo(loop[(i + 1) % loop.size()]);
-    }
-    const auto count =
-      std::max<std::size_t>(8,
-                            static_cast<std::size_t>(std::round(
-                              perimeter / std::max(m_Settings.refitControlPointSpacing * m_Unit, 4.0 * m_Noise))));
-    std::vector<PointType> controlPoints;
-    double                 walked = 0.0;
-    std::size_t            edge = 0;
-    for (std::size_t k = 0; k < count; ++k)
-    {
-      const double along = perimeter * static_cast<double>(k) / static_cast<double>(count);
-      while (edge + 1 < loop.size() && walked + loop[edge].EuclideanDistanceTo(loop[edge + 1]) < along)
-      {
-        walked += loop[edge].EuclideanDistanceTo(loop[edge + 1]);
-        ++edge;
-      }
-      const PointType & a = loop[edge];
-      const PointType & b = loop[(edge + 1) % loop.size()];
-      const double      length = a.EuclideanDistanceTo(b);
-      const double      fraction = length > 0.0 ? std::min(1.0, (along - walked) / length) : 0.0;
-      PointType         point;
-      for (unsigned int axis = 0; axis < VDimension; ++axis)
-      {
-        point[axis] = a[axis] + fraction * (b[axis] - a[axis]);
-      }
-      controlPoints.push_back(point);
-    }
     // A loop with fewer data points than an element needs is a sliver of the composition (where two elements'
     // fits cross), not a contour of the data.
     if (dataOfLoop[l].size() < MinimumClusterPoints())
@@ -758,7 +728,8 @@ BSplineCurveDecomposition<VDimension>::RefitContours(const std::vector<std::vect
       continue;
     }
     const PointCloudNeighbourhood<VDimension> data(dataOfLoop[l], 2.0 * m_Unit);
-    m_Contours.push_back(fitter.Fit(CurveType(controlPoints), data, FitterType::Mode::Refit));
+    const double spacing = std::max(m_Settings.refitControlPointSpacing * m_Unit, 4.0 * m_Noise);
+    m_Contours.push_back(fitter.Fit(CurveType::FromPolygon(loops[l], spacing), data, FitterType::Mode::Refit));
   }
 }
 
@@ -775,9 +746,7 @@ BSplineCurveDecomposition<VDimension>::Measure()
     const auto points = contour.Sample(contour.SampleParameters(0.25 * m_Unit));
     samples.insert(samples.end(), points.begin(), points.end());
   }
-  typename FitterType::Settings settings;
-  settings.unit = m_Unit;
-  const FitterType fitter(settings);
+  const FitterType fitter = MakeFitter();
   double           sum = 0.0;
   m_MaximumDistance = 0.0;
   std::vector<double> best(m_Points.size(), std::numeric_limits<double>::infinity());

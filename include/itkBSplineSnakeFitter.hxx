@@ -97,37 +97,7 @@ BSplineSnakeFitter<VDimension>::InitialCurve(const std::vector<PointType> & poin
     vertex[1] = centre[1] + r * std::sin(angle);
     polygon.push_back(vertex);
   }
-  // Control points evenly spaced along the polygon.
-  double perimeter = 0.0;
-  for (std::size_t i = 0; i < polygon.size(); ++i)
-  {
-    perimeter += polygon[i].EuclideanDistanceTo(polygon[(i + 1) % polygon.size()]);
-  }
-  const auto count_ = std::max<std::size_t>(8, static_cast<std::size_t>(std::round(perimeter / controlPointSpacing)));
-  std::vector<PointType> controlPoints;
-  std::size_t            edge = 0;
-  double                 edgeStart = 0.0;
-  for (std::size_t k = 0; k < count_; ++k)
-  {
-    const double along = perimeter * static_cast<double>(k) / static_cast<double>(count_);
-    while (edge + 1 < polygon.size() &&
-           edgeStart + polygon[edge].EuclideanDistanceTo(polygon[(edge + 1) % polygon.size()]) < along)
-    {
-      edgeStart += polygon[edge].EuclideanDistanceTo(polygon[(edge + 1) % polygon.size()]);
-      ++edge;
-    }
-    const PointType & a = polygon[edge];
-    const PointType & b = polygon[(edge + 1) % polygon.size()];
-    const double      length = a.EuclideanDistanceTo(b);
-    const double      fraction = length > 0.0 ? std::min(1.0, (along - edgeStart) / length) : 0.0;
-    PointType         point;
-    for (unsigned int axis = 0; axis < VDimension; ++axis)
-    {
-      point[axis] = a[axis] + fraction * (b[axis] - a[axis]);
-    }
-    controlPoints.push_back(point);
-  }
-  return CurveType(controlPoints);
+  return CurveType::FromPolygon(polygon, controlPointSpacing);
 }
 
 template <unsigned int VDimension>

@@ -511,52 +511,34 @@ private:
 inline int
 RunApproximateCommand(int argc, char * argv[])
 {
-  ApproximateOptions options;
-  try
-  {
-    options = ParseApproximateCommand(argc, argv);
-  }
-  catch (const UsageError & error)
-  {
-    if (std::string(error.what()).empty())
-    {
-      const bool version = std::find(argv + 1, argv + argc, std::string("--version")) != argv + argc;
-      std::cout << (version
-                      ? "tsurfaces " TSURFACES_VERSION " (ITK " + std::string(itk::Version::GetITKVersion()) + ")\n"
-                      : ApproximateUsageText());
-      return 0;
-    }
-    std::cerr << "tsurfaces: " << OneLine(error.what()) << "\n" << ApproximateUsageText();
-    return 2;
-  }
-  return RunReportingErrors("tsurfaces", "", [&]() -> int {
-    PointCloudFile cloud;
-    if (IsImagePath(options.input))
-    {
-      ValidateImageFile(options.input);
-      const ImageShape shape = ImageShapeOf(options.input);
-      CheckImageFitsInMemory(shape.pixels, options.input);
-      if (shape.dimension != 2 && shape.dimension != 3)
+  return RunCommandWithOwnUsage(
+    argc, argv, ApproximateUsageText(), ParseApproximateCommand, [](const ApproximateOptions & options) {
+      PointCloudFile cloud;
+      if (IsImagePath(options.input))
       {
-        throw std::runtime_error("the image " + options.input + " is " + std::to_string(shape.dimension) +
-                                 "D; tsurfaces approximates 2D and 3D point clouds");
+        ValidateImageFile(options.input);
+        const ImageShape shape = ImageShapeOf(options.input);
+        CheckImageFitsInMemory(shape.pixels, options.input);
+        if (shape.dimension != 2 && shape.dimension != 3)
+        {
+          throw std::runtime_error("the image " + options.input + " is " + std::to_string(shape.dimension) +
+                                   "D; tsurfaces approximates 2D and 3D point clouds");
+        }
+        cloud = shape.dimension == 2 ? PointCloudOfImage<2>(options) : PointCloudOfImage<3>(options);
       }
-      cloud = shape.dimension == 2 ? PointCloudOfImage<2>(options) : PointCloudOfImage<3>(options);
-    }
-    else
-    {
-      cloud = ReadPointCloudFile(options.input);
-    }
-    if (cloud.dimension == 2)
-    {
-      PointCloudApproximation<2>(options, cloud).Run();
-    }
-    else
-    {
-      PointCloudApproximation<3>(options, cloud).Run();
-    }
-    return 0;
-  });
+      else
+      {
+        cloud = ReadPointCloudFile(options.input);
+      }
+      if (cloud.dimension == 2)
+      {
+        PointCloudApproximation<2>(options, cloud).Run();
+      }
+      else
+      {
+        PointCloudApproximation<3>(options, cloud).Run();
+      }
+    });
 }
 
 } // namespace tsurfaces

@@ -399,26 +399,7 @@ private:
 inline int
 RunCellsCommand(int argc, char * argv[])
 {
-  CellsOptions options;
-  try
-  {
-    options = ParseCellsCommand(argc, argv);
-  }
-  catch (const UsageError & error)
-  {
-    if (std::string(error.what()).empty())
-    {
-      // --help, -h or --version anywhere after the command.
-      const bool version = std::find(argv + 1, argv + argc, std::string("--version")) != argv + argc;
-      std::cout << (version
-                      ? "tsurfaces " TSURFACES_VERSION " (ITK " + std::string(itk::Version::GetITKVersion()) + ")\n"
-                      : CellsUsageText());
-      return 0;
-    }
-    std::cerr << "tsurfaces: " << OneLine(error.what()) << "\n" << CellsUsageText();
-    return 2;
-  }
-  return RunReportingErrors("tsurfaces", "", [&]() -> int {
+  return RunCommandWithOwnUsage(argc, argv, CellsUsageText(), ParseCellsCommand, [](const CellsOptions & options) {
     if (options.threads > 0)
     {
       itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(options.threads);
@@ -439,7 +420,6 @@ RunCellsCommand(int argc, char * argv[])
       throw std::runtime_error("the image " + options.input + " is " + std::to_string(shape.dimension) +
                                "D; tsurfaces fits cells in 2D and 3D images");
     }
-    return 0;
   });
 }
 

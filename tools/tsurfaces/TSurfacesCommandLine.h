@@ -23,8 +23,11 @@
 
 #include "TSurfacesProgram.h"
 #include "itkTSurfaceParameters.h"
+#include "itkVersion.h"
 
+#include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <optional>
 #include <ostream>
 #include <sstream>
@@ -648,6 +651,37 @@ WriteParameterTable(std::ostream & out, TableFormat format)
       WriteParameterTableAsText(out);
       break;
   }
+}
+
+/** Runs a command that answers its own --help (`cells`, `approximate`): `parse(argc, argv)` returns the options or
+ * throws UsageError (empty for --help, -h or --version anywhere), `run(options)` does the work. Exit 0 on success
+ * and for --help, -h and --version; 2 for a usage error (its line, then `usage`); 1 for a failure (one line). */
+template <typename TParse, typename TRun>
+int
+RunCommandWithOwnUsage(int argc, char * argv[], const std::string & usage, TParse && parse, TRun && run)
+{
+  decltype(parse(argc, argv)) options;
+  try
+  {
+    options = parse(argc, argv);
+  }
+  catch (const UsageError & error)
+  {
+    if (std::string(error.what()).empty())
+    {
+      const bool version = std::find(argv + 1, argv + argc, std::string("--version")) != argv + argc;
+      std::cout << (version
+                      ? "tsurfaces " TSURFACES_VERSION " (ITK " + std::string(itk::Version::GetITKVersion()) + ")\n"
+                      : usage);
+      return 0;
+    }
+    std::cerr << "tsurfaces: " << OneLine(error.what()) << "\n" << usage;
+    return 2;
+  }
+  return RunReportingErrors("tsurfaces", "", [&]() -> int {
+    run(options);
+    return 0;
+  });
 }
 
 } // namespace tsurfaces
