@@ -22,6 +22,7 @@
 #include "itkImageToMeshFilter.h"
 #include "itkMesh.h"
 #include "itkTSurfaceConstraints.h"
+#include "itkTSurfaceFixedPoints.h"
 #include "itkTSurfaceParameters.h"
 #include "itkTSurfacesLinearStencil.h"
 #include "itkTSurfacesCompatibility.h"
@@ -158,6 +159,40 @@ public:
   GetConstraints() const
   {
     return m_Constraints;
+  }
+  ///@}
+
+  /** \name Hard fixed points (thesis 5.2.1, Fig. 5.16)
+   * The result passes through each point: during the run a spring of stiffness FixedPointStiffness pulls the
+   * nodes near it there, and the output mesh then takes the point as a vertex on its nearest segment or triangle
+   * (TSurfaceFixedPoints). A point outside the image, two points closer than a cell, or a result that ends
+   * farther than two cells from a point is an error. The label image is the model's, without the points. */
+  ///@{
+  void
+  AddFixedPoint(const PointType & point)
+  {
+    m_FixedPoints.push_back(point);
+    this->Modified();
+  }
+  void
+  ClearFixedPoints()
+  {
+    m_FixedPoints.clear();
+    this->Modified();
+  }
+  const std::vector<PointType> &
+  GetFixedPoints() const
+  {
+    return m_FixedPoints;
+  }
+  /** The spring's stiffness k toward each fixed point (default 2). */
+  itkSetMacro(FixedPointStiffness, double);
+  itkGetConstMacro(FixedPointStiffness, double);
+  /** After Update(): each fixed point's distance to the model's mesh before it was inserted. */
+  const std::vector<double> &
+  GetFixedPointDistances() const
+  {
+    return m_FixedPointDistances;
   }
   ///@}
 
@@ -431,6 +466,10 @@ private:
    * spring attaches. */
   void
   PrepareSprings(ModelType & model);
+  /** Checks the fixed points against the image and each other and adds their springs; returns how many springs
+   * there were before. */
+  std::size_t
+  AttachFixedPoints();
   void
   Evolve(ModelType & model);
   void
@@ -440,6 +479,9 @@ private:
   /** The seeds of the run: the seed points or the seed grid's. */
   std::vector<PointType>                  m_Seeds{};
   ConstraintsType                         m_Constraints{};
+  std::vector<PointType>                  m_FixedPoints{};
+  double                                  m_FixedPointStiffness{ 2.0 };
+  std::vector<double>                     m_FixedPointDistances{};
   std::vector<std::vector<GridIndexType>> m_ForbiddenVertices{};
   std::vector<PointType>                  m_SpringAttachments{};
   bool                                    m_SpringsChanged{ false };

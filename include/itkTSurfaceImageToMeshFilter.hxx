@@ -912,6 +912,43 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::ComputeVelocities(const typ
 }
 
 template <typename TSpeedImage, typename TForceImage>
+std::size_t
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::AttachFixedPoints()
+{
+  const std::size_t before = m_Constraints.GetSprings().size();
+  m_FixedPointDistances.clear();
+  const double cell = FinestCellSize();
+  for (std::size_t i = 0; i < m_FixedPoints.size(); ++i)
+  {
+    typename SpeedImageType::IndexType index;
+    SpeedImage()->TransformPhysicalPointToIndex(m_FixedPoints[i], index);
+    if (!SpeedImage()->GetLargestPossibleRegion().IsInside(index))
+    {
+      itkExceptionMacro("the fixed point " << m_FixedPoints[i] << " lies outside the image");
+    }
+    for (std::size_t j = 0; j < i; ++j)
+    {
+      if (m_FixedPoints[i].EuclideanDistanceTo(m_FixedPoints[j]) < cell)
+      {
+        itkExceptionMacro("the fixed points " << m_FixedPoints[j] << " and " << m_FixedPoints[i]
+                                              << " are closer than a cell (" << cell
+                                              << "); one grid simplex cannot hold both");
+      }
+    }
+    if (!(m_FixedPointStiffness > 0.0 && m_FixedPointStiffness <= 10.0))
+    {
+      itkExceptionMacro("FixedPointStiffness must lie in (0, 10], got " << m_FixedPointStiffness);
+    }
+  }
+  for (const PointType & point : m_FixedPoints)
+  {
+    m_Constraints.AddSpring({ point, m_FixedPointStiffness, 3.0 * cell });
+  }
+  m_SpringsChanged = m_SpringsChanged || !m_FixedPoints.empty();
+  return before;
+}
+
+template <typename TSpeedImage, typename TForceImage>
 void
 TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::PrepareSprings(ModelType & model)
 {
@@ -1019,6 +1056,20 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::GenerateData()
   auto start = Clock::now();
   auto secondsSince = [](Clock::time_point from) { return std::chrono::duration<double>(Clock::now() - from).count(); };
   unsigned int level = 0;
+  // The fixed points' springs act during this run only.
+  const std::size_t userSprings = AttachFixedPoints();
+  struct RemoveFixedPointSprings
+  {
+    ConstraintsType & constraints;
+    std::size_t       keep;
+    ~RemoveFixedPointSprings()
+    {
+      while (constraints.GetSprings().size() > keep)
+      {
+        constraints.RemoveSpring(constraints.GetSprings().size() - 1);
+      }
+    }
+  } removeFixedPointSprings{ m_Constraints, userSprings };
   PrepareForbiddenVertices();
   m_Seeds = m_SeedGridSpacing > 0.0 ? PlaceSeedGrid() : m_SeedPoints;
   m_FittedSeedRadii = FitSeedRadii();
@@ -1045,6 +1096,15 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::GenerateData()
   }
   start = Clock::now();
   WriteOutputs(*m_Model);
+  try
+  {
+    m_FixedPointDistances =
+      TSurfaceFixedPoints<ImageDimension>::PassThrough(*this->GetOutput(), m_FixedPoints, 2.0 * FinestCellSize());
+  }
+  catch (const std::runtime_error & error)
+  {
+    itkExceptionMacro(<< error.what());
+  }
   m_OutputSeconds = secondsSince(start);
   this->UpdateProgress(1.0f);
 }
@@ -1058,6 +1118,9 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::PrintSelf(std::ostream & os
   os << indent << "SeedGridSpacing: " << m_SeedGridSpacing << std::endl;
   os << indent << "Seeds (of the last run): " << m_Seeds.size() << std::endl;
   os << indent << "SeedRadius: " << m_SeedRadius << std::endl;
+  os << indent << "FixedPoints: " << m_FixedPoints.size() << std::endl;
+  os << indent << "FixedPointStiffness: " << m_FixedPointStiffness << std::endl;
+  os << indent << "FixedPointDistances (of the last run): " << m_FixedPointDistances.size() << std::endl;
   os << indent << "EdgeWeight (p): " << m_EdgeWeight << std::endl;
   os << indent << "InflationWeight (q): " << m_InflationWeight << std::endl;
   os << indent << "Tension (a): " << m_Tension << std::endl;

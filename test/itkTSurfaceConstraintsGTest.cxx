@@ -679,3 +679,74 @@ TEST(TSurfaceConstraints, ShrinkWrappingTwoSpheresWithPreservedTopologyDoesNotSp
 }
 
 } // namespace
+
+namespace
+{
+/** A disk (ball) of radius 15 and a fixed point two units outside its edge, off the grid's edges. */
+template <unsigned int D>
+void
+AFixedPointOffTheEdgeIsAVertexOfTheResult()
+{
+  std::array<double, D> centre{};
+  centre.fill(40.0);
+  const auto picture = Draw<D>(Ball<D>(centre, 15.0), 80);
+  auto       fixedCoordinates = centre;
+  fixedCoordinates[0] += 17.3;
+  fixedCoordinates[1] += 0.35;
+  const Point<D> fixed = MakePoint<D>(fixedCoordinates);
+
+  auto plain = MakePipeline<D>(picture.image, { MakePoint<D>(centre) });
+  plain.evolution->Update();
+  EXPECT_GT(NearestNodeDistance<D>(plain.evolution->GetOutput(), fixed), 1.5);
+
+  auto held = MakePipeline<D>(picture.image, { MakePoint<D>(centre) });
+  held.evolution->AddFixedPoint(fixed);
+  held.evolution->Update();
+  // The mesh's coordinates are floats.
+  EXPECT_LT(NearestNodeDistance<D>(held.evolution->GetOutput(), fixed), 1e-4);
+  ASSERT_EQ(held.evolution->GetFixedPointDistances().size(), 1u);
+  EXPECT_LT(held.evolution->GetFixedPointDistances()[0], 2.0);
+  const auto measures = itk::TSurfacesMeshMeasures<D>::Compute(held.evolution->GetOutput());
+  EXPECT_EQ(measures.components, 1u);
+  EXPECT_TRUE(measures.closed && measures.manifold && measures.oriented) << measures.problem;
+  EXPECT_GT(itk::LabelImageDice(held.evolution->GetLabelImage(), picture.truth), 0.95);
+  // The filter's springs are its own: the user's list is as it was.
+  EXPECT_TRUE(held.evolution->GetSprings().empty());
+}
+} // namespace
+
+TEST(TSurfaceConstraints, AFixedPointOffTheEdgeIsAVertexOfTheResult2D)
+{
+  AFixedPointOffTheEdgeIsAVertexOfTheResult<2>();
+}
+
+TEST(TSurfaceConstraints, AFixedPointOffTheEdgeIsAVertexOfTheResult3D)
+{
+  AFixedPointOffTheEdgeIsAVertexOfTheResult<3>();
+}
+
+TEST(TSurfaceConstraints, ImpossibleFixedPointsAreErrors)
+{
+  const auto picture = Draw<2>(Ball<2>({ 40.0, 40.0 }, 15.0), 80);
+  auto       expectError = [&picture](const std::vector<Point<2>> & fixedPoints, const std::string & fragment) {
+    auto pipeline = MakePipeline<2>(picture.image, { MakePoint<2>({ 40.0, 40.0 }) });
+    for (const auto & point : fixedPoints)
+    {
+      pipeline.evolution->AddFixedPoint(point);
+    }
+    try
+    {
+      pipeline.evolution->Update();
+      ADD_FAILURE() << "no error for " << fragment;
+    }
+    catch (const itk::ExceptionObject & error)
+    {
+      EXPECT_NE(std::string(error.GetDescription()).find(fragment), std::string::npos) << error.GetDescription();
+    }
+    EXPECT_TRUE(pipeline.evolution->GetSprings().empty());
+  };
+  expectError({ MakePoint<2>({ 140.0, 40.0 }) }, "lies outside the image");
+  expectError({ MakePoint<2>({ 55.0, 40.0 }), MakePoint<2>({ 55.3, 40.2 }) }, "closer than a cell");
+  // The spring reaches three cells; the model stops at the disk's edge, 34 units away.
+  expectError({ MakePoint<2>({ 75.0, 75.0 }) }, "from a fixed point");
+}

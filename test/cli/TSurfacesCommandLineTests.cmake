@@ -266,3 +266,13 @@ tsurfaces_add_cli_test(NAME tsurfaces.ApproximateFindsTheGenusOfATorusCloud EXIT
   OUTPUT "^1 object[(]s[)], genus 1 from 2325 points"
   ARGS approximate ${_cli_in}/TorusPoints3D.xyz -o ${_cli_dir}/approximate-torus.stl
   --overlay ${_cli_dir}/approximate-torus.png)
+
+# Hard fixed points (docs/constraints.md): the result passes through the point; impossible points are errors.
+tsurfaces_add_cli_test(NAME tsurfaces.FixedPointRunWritesEveryOutput EXIT 0 PRESENT ${_cli_outputs}
+  ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seed 24,24 --mean 200 --stddev 10 --fixed-point 24,38.3)
+tsurfaces_add_cli_test(NAME tsurfaces.FixedPointOutsideTheImageFails EXIT 1
+  ERROR "the fixed point .* lies outside the image" ABSENT ${_cli_outputs}
+  ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seed 24,24 --mean 200 --stddev 10 --fixed-point 24,70)
+tsurfaces_add_cli_test(NAME tsurfaces.FixedPointOfTheWrongDimensionIsAUsageError EXIT 2
+  ERROR "a fixed point has 3 coordinates; the image is 2D"
+  ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seed 24,24 --mean 200 --stddev 10 --fixed-point 24,30,1)

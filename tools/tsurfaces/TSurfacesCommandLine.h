@@ -60,6 +60,7 @@ struct Options
   std::vector<std::vector<double>> forbiddenSpheres;
   std::string                      forbiddenMask;
   std::vector<std::vector<double>> springs;
+  std::vector<std::vector<double>> fixedPoints;
   std::vector<std::vector<double>> volcanos;
   /** --cells: the model starts from the blend of superquadric cells fitted at the seeds (thesis 5.2.4). */
   bool         cells{ false };
@@ -141,6 +142,7 @@ UsageText()
          "              accepts them)\n"
          "  constraints (repeatable): --forbid-sphere X,Y[,Z],R | --forbid-mask IMAGE (zones no model enters)\n"
          "              --spring X,Y[,Z],K (an anchored spring of stiffness K, 0 < K <= 10, pulls the nearest nodes)\n"
+         "              --fixed-point X,Y[,Z] (the result passes through the point: a vertex of the mesh)\n"
          "              --volcano X,Y[,Z],R (pushes the model out of the ball of radius R)\n"
          "  cells:      --cells [--max-cells N (16)] [--cell-springs K] [--cells-out CELLS.json] (start from "
          "superquadric\n"
@@ -476,6 +478,8 @@ ParseCommandLine(int argc, char * argv[])
       options.forbiddenMask = value(flag);
     else if (flag == "--spring")
       options.springs.push_back(ParsePointAndValue(flag, value(flag)));
+    else if (flag == "--fixed-point")
+      options.fixedPoints.push_back(ParsePoint(value(flag)));
     else if (flag == "--cells")
       options.cells = true;
     else if (flag == "--max-cells")

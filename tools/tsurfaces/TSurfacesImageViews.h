@@ -78,11 +78,14 @@ ReadCheckedImage(const std::string & path)
   return image;
 }
 
-/** The seed points as physical points of the image's dimension: a usage error for a point with the wrong number
- * of coordinates, a failure for one outside the image's extent (named after `path`). */
+/** The seed points (or other points, named by `what`) as physical points of the image's dimension: a usage error for a
+ * point with the wrong number of coordinates, a failure for one outside the image's extent (named after `path`). */
 template <typename TImage>
 std::vector<itk::Point<double, TImage::ImageDimension>>
-SeedPointsInImage(const TImage * image, const std::vector<std::vector<double>> & seeds, const std::string & path)
+SeedPointsInImage(const TImage *                           image,
+                  const std::vector<std::vector<double>> & seeds,
+                  const std::string &                      path,
+                  const std::string &                      what = "seed")
 {
   constexpr unsigned int             D = TImage::ImageDimension;
   std::vector<itk::Point<double, D>> points;
@@ -91,7 +94,7 @@ SeedPointsInImage(const TImage * image, const std::vector<std::vector<double>> &
   {
     if (coordinates.size() != D)
     {
-      throw UsageError("a seed has " + std::to_string(coordinates.size()) + " coordinates; the image is " +
+      throw UsageError("a " + what + " has " + std::to_string(coordinates.size()) + " coordinates; the image is " +
                        std::to_string(D) + "D");
     }
     itk::Point<double, D> point;
@@ -103,7 +106,7 @@ SeedPointsInImage(const TImage * image, const std::vector<std::vector<double>> &
       if (!(index[axis] >= region.GetIndex(axis) && index[axis] <= region.GetIndex(axis) + region.GetSize(axis) - 1.0))
       {
         std::ostringstream message;
-        message << "the seed " << point << " lies outside the image (physical extent of " << path << ")";
+        message << "the " << what << " " << point << " lies outside the image (physical extent of " << path << ")";
         throw std::runtime_error(message.str());
       }
     }

@@ -343,6 +343,11 @@ private:
       // mouse spring (5.1.7).
       m_Evolution->AddSpring(anchor, stiffness, 3.0 * m_CellSize);
     }
+    for (const auto & point :
+         SeedPointsInImage(m_Image.GetPointer(), m_Options.fixedPoints, m_Options.input, "fixed point"))
+    {
+      m_Evolution->AddFixedPoint(point);
+    }
     for (const auto & numbers : m_Options.volcanos)
     {
       const auto [centre, radius] = ConstraintPoint("--volcano", numbers);
@@ -598,8 +603,25 @@ private:
          << "\", \"forbidden_spheres\": " << m_Options.forbiddenSpheres.size()
          << ", \"forbidden_mask\": " << JsonString(m_Options.forbiddenMask)
          << ", \"springs\": " << m_Options.springs.size() << ", \"volcanos\": " << m_Options.volcanos.size()
-         << ", \"models\": \"" << m_Options.models << "\", \"opposing_edge_force\": \"" << m_Options.opposingEdgeForce
+         << ", \"fixed_points\": " << m_Options.fixedPoints.size() << ", \"models\": \"" << m_Options.models
+         << "\", \"opposing_edge_force\": \"" << m_Options.opposingEdgeForce
          << "\", \"shrink\": " << (m_Options.shrink ? "true" : "false") << ", \"seeds\": " << m_Seeds.size() << " },\n";
+    if (!m_Options.fixedPoints.empty())
+    {
+      // Each point and the result's distance from it before it became a vertex.
+      json << "  \"fixed_points\": [";
+      const auto & distances = m_Evolution->GetFixedPointDistances();
+      for (std::size_t i = 0; i < distances.size(); ++i)
+      {
+        json << (i ? ", " : "") << "{\"point\": [";
+        for (unsigned int axis = 0; axis < D; ++axis)
+        {
+          json << (axis ? ", " : "") << JsonNumber(m_Options.fixedPoints[i][axis]);
+        }
+        json << "], \"distance\": " << JsonNumber(distances[i]) << "}";
+      }
+      json << "],\n";
+    }
     if (m_CellFilter)
     {
       const auto abnormality = ShapeAbnormality();
