@@ -276,3 +276,6 @@ tsurfaces_add_cli_test(NAME tsurfaces.FixedPointOutsideTheImageFails EXIT 1
 tsurfaces_add_cli_test(NAME tsurfaces.FixedPointOfTheWrongDimensionIsAUsageError EXIT 2
   ERROR "a fixed point has 3 coordinates; the image is 2D"
   ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seed 24,24 --mean 200 --stddev 10 --fixed-point 24,30,1)
+tsurfaces_add_cli_test(NAME tsurfaces.ApproximateReadsVtkPolydataPoints EXIT 0
+  OUTPUT "^1 object[(]s[)], 1 hole[(]s[)] from 347 points"
+  ARGS approximate ${_cli_in}/RingPoints2D.vtk -o ${_cli_dir}/approximate-vtk.vtp)

@@ -27,6 +27,7 @@
 
 #include <array>
 #include <cctype>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -68,7 +69,19 @@ ParseTriples(std::istream & text, std::size_t count, const std::string & path)
       {
         throw std::runtime_error("the points file " + path + " ends before its " + std::to_string(count) + " points");
       }
-      coordinate = SeedFileDetail::ParseCoordinate(word, path, 0, "points file");
+      std::size_t used = 0;
+      try
+      {
+        coordinate = std::stod(word, &used);
+      }
+      catch (const std::exception &)
+      {
+        used = 0;
+      }
+      if (used == 0 || used != word.size() || !std::isfinite(coordinate))
+      {
+        throw std::runtime_error("the points file " + path + ": '" + word + "' is not a coordinate");
+      }
     }
   }
   return points;
