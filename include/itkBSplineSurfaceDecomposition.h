@@ -173,7 +173,13 @@ private:
     std::vector<PointType> points{};
     long                   parent{ -1 };
     unsigned int           depth{ 0 };
+    int                    sign{ 1 };
   };
+
+  /** Data points within this many tolerances of a group's bad patches are its rim and join the group's fit. */
+  static constexpr double RimFactor = 1.5;
+  /** A child grows by this many units where it meets its parent's surface. */
+  static constexpr double BandDilation = 0.5;
 
   void
   CheckInput() const;
@@ -198,6 +204,18 @@ private:
 
   Mask
   Dilate(const Mask & mask, double radius) const;
+
+  bool
+  IsInside(const Mask & mask, const PointType & point) const;
+
+  static Mask
+  Complement(const Mask & mask);
+
+  Mask
+  Open(const Mask & mask, double radius) const;
+
+  Mask
+  Close(const Mask & mask, double radius) const;
 
   Mask
   Region(std::size_t element) const;

@@ -39,6 +39,17 @@ namespace itk
 
 namespace BSplineSurfaceDecompositionDetail
 {
+inline Point<double, 3>
+ToPoint(const Eigen::Vector3d & vector)
+{
+  Point<double, 3> point;
+  for (unsigned int axis = 0; axis < 3; ++axis)
+  {
+    point[axis] = vector[axis];
+  }
+  return point;
+}
+
 /** Seconds since `start`. */
 inline double
 SecondsSince(std::chrono::steady_clock::time_point start)
@@ -223,6 +234,7 @@ void
 BSplineSurfaceDecomposition<VDimension>::Decompose(std::size_t element, const FitterType & fitter)
 {
   using BSplineSurfaceDecompositionDetail::SecondsSince;
+  using BSplineSurfaceDecompositionDetail::ToPoint;
   auto       start = std::chrono::steady_clock::now();
   const auto classification = fitter.Classify(m_Surfaces[element], m_Tolerance);
   m_Elements[element].meanDistance = classification.meanDistance;
@@ -271,9 +283,45 @@ BSplineSurfaceDecomposition<VDimension>::Decompose(std::size_t element, const Fi
     Pending child;
     child.parent = static_cast<long>(element);
     child.depth = m_Elements[element].depth + 1;
+    // Negative when most of the group's residual data lies inside the parent (3.1: "if P is inside B"): the parent
+    // covers data it should not, a cavity, a hole or a gap; positive when the data lies outside, a missing part.
+    // The residual data decides, not the element's own inside, which reaches out through the skin by design.
+    std::size_t inside = 0;
+    for (const std::size_t i : group)
+    {
+      inside += isData[i] && IsInside(m_Insides[element], pool[i]) ? 1 : 0;
+    }
+    child.sign = 2 * inside > residual ? -1 : 1;
+    std::vector<PointType> patch;
     for (const std::size_t i : group)
     {
       child.points.push_back(pool[i]);
+      if (!isData[i])
+      {
+        patch.push_back(ToPoint(classification.badSamples[i - classification.residual.size()]));
+      }
+    }
+    // The rim: the well fitted data points next to the group's bad patches (the nearest data of a bad sample is
+    // just over a tolerance away). With them the element's side passes through the rim of the mouth it spans
+    // instead of tapering inside it, which would leave a thin, broken lip of the parent across the mouth.
+    if (!patch.empty())
+    {
+      const PointCloudNeighbourhood<3> nearPatch(std::move(patch), m_Tolerance);
+      std::vector<bool>                residualPoint(fitter.GetPoints().size(), false);
+      for (const std::size_t i : classification.residual)
+      {
+        residualPoint[i] = true;
+      }
+      for (std::size_t i = 0; i < fitter.GetPoints().size(); ++i)
+      {
+        double distance = 0.0;
+        if (!residualPoint[i] &&
+            nearPatch.Nearest(fitter.GetPoints()[i], distance) != PointCloudNeighbourhood<3>::NoPoint &&
+            distance <= RimFactor * m_Tolerance)
+        {
+          child.points.push_back(fitter.GetPoints()[i]);
+        }
+      }
     }
     children.push_back(std::move(child));
   }
@@ -290,17 +338,7 @@ BSplineSurfaceDecomposition<VDimension>::Decompose(std::size_t element, const Fi
     AddSeconds("fit", SecondsSince(start));
     start = std::chrono::steady_clock::now();
     const std::size_t index = AddElement(child, fitted.surface, 0.0, 1);
-    // Negative when most of the child's inside is inside its parent's (3.1).
-    const Mask & inside = m_Insides[index];
-    const Mask & parentInside = m_Insides[element];
-    std::size_t  own = 0;
-    std::size_t  shared = 0;
-    for (std::size_t v = 0; v < inside.size(); ++v)
-    {
-      own += inside[v];
-      shared += inside[v] & parentInside[v];
-    }
-    m_Elements[index].sign = 2 * shared > own ? -1 : 1;
+    m_Elements[index].sign = child.sign;
     AddSeconds("decompose", SecondsSince(start));
     Decompose(index, childFitter);
   }
@@ -443,6 +481,57 @@ BSplineSurfaceDecomposition<VDimension>::Dilate(const Mask & mask, double radius
 }
 
 template <unsigned int VDimension>
+bool
+BSplineSurfaceDecomposition<VDimension>::IsInside(const Mask & mask, const PointType & point) const
+{
+  std::array<std::size_t, 3> index{};
+  for (unsigned int axis = 0; axis < 3; ++axis)
+  {
+    const double voxel = std::round((point[axis] - m_Raster.origin[axis]) / m_Raster.spacing);
+    if (voxel < 0.0 || voxel >= static_cast<double>(m_Raster.size[axis]))
+    {
+      return false;
+    }
+    index[axis] = static_cast<std::size_t>(voxel);
+  }
+  return mask[m_Raster.Index(index[0], index[1], index[2])] != 0;
+}
+
+template <unsigned int VDimension>
+auto
+BSplineSurfaceDecomposition<VDimension>::Complement(const Mask & mask) -> Mask
+{
+  Mask complement(mask.size());
+  for (std::size_t v = 0; v < mask.size(); ++v)
+  {
+    complement[v] = mask[v] ? 0 : 1;
+  }
+  return complement;
+}
+
+template <unsigned int VDimension>
+auto
+BSplineSurfaceDecomposition<VDimension>::Open(const Mask & mask, double radius) const -> Mask
+{
+  if (radius <= 0.0)
+  {
+    return mask;
+  }
+  return Dilate(Complement(Dilate(Complement(mask), radius)), radius);
+}
+
+template <unsigned int VDimension>
+auto
+BSplineSurfaceDecomposition<VDimension>::Close(const Mask & mask, double radius) const -> Mask
+{
+  if (radius <= 0.0)
+  {
+    return mask;
+  }
+  return Complement(Open(Complement(mask), radius));
+}
+
+template <unsigned int VDimension>
 auto
 BSplineSurfaceDecomposition<VDimension>::Region(std::size_t element) const -> Mask
 {
@@ -453,14 +542,14 @@ BSplineSurfaceDecomposition<VDimension>::Region(std::size_t element) const -> Ma
     // Grow the child by a unit, but only within a unit of its parent's surface: that closes the gap a smooth fit
     // leaves across a mouth or a junction without moving the rest of the child.
     const Mask & parentInside = m_Insides[static_cast<std::size_t>(parent)];
-    const Mask   grown = Dilate(region, m_Unit);
-    const Mask   outerBand = Dilate(parentInside, m_Unit);
+    const Mask   grown = Dilate(region, BandDilation * m_Unit);
+    const Mask   outerBand = Dilate(parentInside, BandDilation * m_Unit);
     Mask         outside(parentInside.size());
     for (std::size_t v = 0; v < outside.size(); ++v)
     {
       outside[v] = parentInside[v] ? 0 : 1;
     }
-    const Mask innerBandComplement = Dilate(outside, m_Unit);
+    const Mask innerBandComplement = Dilate(outside, BandDilation * m_Unit);
     for (std::size_t v = 0; v < region.size(); ++v)
     {
       region[v] |= grown[v] & outerBand[v] & innerBandComplement[v];
@@ -854,6 +943,7 @@ BSplineSurfaceDecomposition<VDimension>::Run()
       inside[v] |= region[v];
     }
   }
+  inside = Open(Close(inside, m_Raster.spacing), m_Raster.spacing);
   RemoveSmallPieces(inside);
   if (std::find(inside.begin(), inside.end(), std::uint8_t{ 1 }) == inside.end())
   {
