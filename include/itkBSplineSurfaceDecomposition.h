@@ -42,32 +42,42 @@ namespace itk
  * Run():
  * 1. checks the input (at least 20 finite points, not all on a plane or a line) and finds the unit (the median
  *    nearest-neighbour spacing, unless given);
- * 2. splits the cloud into its physically separate parts (single linkage at three tolerances) and fits one outer
- *    element to each (BSplineSurfaceElementFitter). The paper fits one outer element to all the points and
- *    separates objects later by a difference (Figs. 2d-e, 20); separating what single linkage already separates
- *    gives each object an element of its own and the difference is left for what is really connected. These outer
- *    elements are the roots of the tree (parent -1);
+ * 2. splits the cloud into its physically separate parts (single linkage at three first tolerances, 6 units) and
+ *    fits one outer element to each (BSplineSurfaceElementFitter). The paper fits one outer element to all the
+ *    points and separates objects later by a difference (Figs. 2d-e, 20); separating what single linkage already
+ *    separates gives each object an element of its own and leaves the difference for what is really connected.
+ *    These outer elements are the roots of the tree (parent -1);
  * 3. the tolerance, unless given, is three times the median data-to-surface distance of the outer fits, kept
  *    between 2 and 4 units: the fit's spread sets how far a point may be and still be "well fitted";
  * 4. decomposition (4.2): the residual data points of an element (farther than the tolerance) and its bad-patch
  *    samples (no data point within the tolerance) are clustered together (PointCloudClusters, linked at twice the
- *    tolerance plus a unit, which bridges the band along a mouth where neither kind occurs); groups without
- *    residual data, or with fewer residual points than minimumClusterPoints, are dropped; each remaining group is
- *    fitted as a new element, recursively, down to maximumDepth;
- * 5. an element whose inside lies mostly inside its parent's is negative (B = B \ P), otherwise positive
- *    (B = B u P) (3.1; the paper compares gray levels of the two regions, we count raster voxels). The sign is
- *    relative to the parent; the absolute polarity is the product of the signs on the path to the root, which is
- *    what evaluating the tree bottom-up composes (4.4.5: a negative element of a negative element is positive);
- * 6. composition: every element's inside is rasterised (winding number of its sampled triangles along voxel rows)
- *    on one voxel raster of half a unit; a child is dilated by a unit where it meets its parent's surface (the
- *    band within a unit of it), so that a negative element cuts the parent's skin across a mouth without leaving
- *    a sliver and a positive one overlaps its parent at the junction; the tree is evaluated bottom-up, and specks
- *    and cavities smaller than a small ball are removed;
+ *    tolerance plus a unit, which bridges the band along a mouth where neither kind occurs); groups with fewer
+ *    residual points than minimumClusterPoints (0: 1% of the element's points, at least 12), bad patches alone
+ *    included, are dropped (3.1: such a bad span is "acceptable because no data points are nearby"); each
+ *    remaining group is fitted as a new element, recursively, down to maximumDepth (at most 64 elements). The
+ *    group's bad-patch samples are moved out by a tolerance along the parent's normal and the data along the rim of
+ *    the patches (within 1.5 tolerances of them) join the group, so that the element passes through the parent's
+ *    skin where the two meet, across the whole mouth;
+ * 5. a group whose residual data lies mostly inside its parent gives a negative element (B = B \ P), otherwise a
+ *    positive one (B = B u P) (3.1; the paper compares gray levels of the two regions, we look the residual points up
+ *    in the parent's raster). The sign is relative to the parent; the absolute polarity is the product of the signs
+ *    on the path to the root, which is what evaluating the tree bottom-up composes (4.4.5: a negative element of a
+ *    negative element is positive);
+ * 6. composition: every element's inside is rasterised (winding number of its sampled triangles along voxel rows,
+ *    so a surface that folds over itself still has a well defined inside) on one raster of half a unit; a child
+ *    grows by half a unit where it meets its parent's skin (within half a unit of it); the tree is evaluated
+ *    bottom-up (positive children first, then negative ones); the result is closed, then opened, by one voxel (a
+ *    lip one voxel thin touching the rest diagonally became a handle in the engine's triangulation), and specks and
+ *    cavities smaller than a ball of 1.5 units are removed;
  * 7. the composed raster becomes a mesh through the engine (SimplicialGrid on the raster, TopologyAdaptiveModel
  *    seeded from the labels, TSurfaceModelToMesh), which is closed, manifold and outward by construction;
- * 8. every vertex is moved, in a few passes, onto the plane of the data near it (Gaussian-weighted centroid and
+ * 8. every vertex is moved, in five passes, onto the plane of the data near it (Gaussian-weighted centroid and
  *    principal normal within two units) with a tangential Laplacian term for even triangles; a move that would
- *    flip a triangle or stretch an edge beyond one unit is halved, then dropped.
+ *    flip a triangle or stretch an edge beyond one unit is halved, then dropped. The topology of step 7 is kept.
+ *
+ * Known limit: two objects closer than the linkage distance (Fig. 20's tori, 2 units apart) get one outer element,
+ * which squeezes through their holes; the residual data of each hole then lies outside it and the holes come out
+ * positive (filled). The paper's single negative element separating the two is not found.
  *
  * Not built: the paper's Bezier connecting surfaces with G1 junctions between elements (4.4.1-4.4.4, 4.4.6-4.4.7).
  * The junctions here come from the raster composition and the final vertex move onto the data, so they are as

@@ -952,7 +952,15 @@ BSplineSurfaceDecomposition<VDimension>::Run()
   AddSeconds("compose", SecondsSince(start));
 
   start = std::chrono::steady_clock::now();
-  BuildMesh(inside);
+  try
+  {
+    BuildMesh(inside);
+  }
+  catch (const ExceptionObject & error)
+  {
+    throw std::runtime_error(std::string("the mesh of the fitted elements could not be built: ") +
+                             error.GetDescription());
+  }
   AddSeconds("mesh", SecondsSince(start));
   start = std::chrono::steady_clock::now();
   RefineMesh();

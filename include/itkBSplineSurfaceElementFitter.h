@@ -98,7 +98,7 @@ public:
     double wrapAttraction{ 1.0 };
     /** Solves of the shrink-wrap, then of the fit (at most). */
     unsigned int wrapIterations{ 10 };
-    unsigned int maximumIterations{ 40 };
+    unsigned int maximumIterations{ 12 };
     /** How far outside the farthest data the initial surface starts, in units. */
     double margin{ 1.5 };
   };
@@ -164,6 +164,9 @@ private:
     Eigen::Matrix3d axes{ Eigen::Matrix3d::Identity() };
     VectorType      extents{ VectorType::Ones() };
   };
+
+  /** A phase stops when no control point moved more than this many units in a solve. */
+  static constexpr double StoppingMove = 0.02;
 
   /** The weights of one phase of the fit. */
   struct Phase

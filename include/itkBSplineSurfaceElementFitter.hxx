@@ -37,7 +37,7 @@ constexpr double Pi = 3.141592653589793238462643;
 
 template <unsigned int VDimension>
 BSplineSurfaceElementFitter<VDimension>::BSplineSurfaceElementFitter(std::vector<PointType> points, Settings settings)
-    : m_Points(std::move(points)), m_Settings(settings), m_Neighbourhood(m_Points, 2.0 * settings.unit)
+    : m_Points(std::move(points)), m_Settings(settings), m_Neighbourhood(m_Points, 3.0 * settings.unit)
 {
   m_Vectors.reserve(m_Points.size());
   for (const auto & point : m_Points)
@@ -221,7 +221,7 @@ BSplineSurfaceElementFitter<VDimension>::FeetOf(const SurfaceType &             
   {
     samples.push_back(ToPoint(p));
   }
-  const Neighbourhood nearSamples(std::move(samples), 2.0 * m_Settings.unit);
+  const Neighbourhood nearSamples(std::move(samples), 3.0 * m_Settings.unit);
   std::vector<Foot>   feet(m_Points.size());
   for (std::size_t i = 0; i < m_Points.size(); ++i)
   {
@@ -308,8 +308,8 @@ BSplineSurfaceElementFitter<VDimension>::Step(SurfaceType &                   su
   const auto         unknowns = static_cast<Eigen::Index>(surface.GetNumberOfControlPoints());
   const unsigned int perSpan = SamplesPerSpan(surface, unit);
   const auto         coarse = surface.Sample(std::max(2u, perSpan / 2), std::max(2u, perSpan / 2));
-  const auto         dense = surface.Sample(perSpan, perSpan);
-  const auto         feet = FeetOf(surface, dense);
+  // Foot points start from the nearest coarse sample (about two units apart) and Gauss-Newton finishes them.
+  const auto feet = FeetOf(surface, coarse);
 
   Eigen::MatrixXd               normal = Eigen::MatrixXd::Zero(unknowns, unknowns);
   Eigen::MatrixXd               right = Eigen::MatrixXd::Zero(unknowns, 3);
@@ -382,7 +382,7 @@ BSplineSurfaceElementFitter<VDimension>::Fit() const -> Result
   for (; iteration < m_Settings.wrapIterations; ++iteration)
   {
     result.lastMove = Step(surface, wrap, everyPoint, m_Neighbourhood, m_Vectors);
-    if (result.lastMove < 0.01)
+    if (result.lastMove < StoppingMove)
     {
       break;
     }
@@ -404,12 +404,12 @@ BSplineSurfaceElementFitter<VDimension>::Fit() const -> Result
   }
   if (inlierPoints.size() >= 4)
   {
-    const Neighbourhood inliers(inlierPoints, 2.0 * m_Settings.unit);
+    const Neighbourhood inliers(inlierPoints, 3.0 * m_Settings.unit);
     const Phase         fit{ m_Settings.smoothness, 2.0 * m_Settings.tolerance, 4.0 };
     for (; iteration < m_Settings.wrapIterations + m_Settings.maximumIterations; ++iteration)
     {
       result.lastMove = Step(surface, fit, inlier, inliers, inlierVectors);
-      if (result.lastMove < 0.01)
+      if (result.lastMove < StoppingMove)
       {
         break;
       }

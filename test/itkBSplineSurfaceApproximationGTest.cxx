@@ -125,6 +125,43 @@ SphereWithTunnelPoints(double radius, double tunnel, double spacing)
   return cloud;
 }
 
+/** A sphere with two perpendicular tunnels of radius `tunnel` crossing at its centre, along x and y (Fig. 21 without
+ * the bar): genus 3. */
+Cloud
+CrossTunnelPoints(double radius, double tunnel, double spacing)
+{
+  auto  outsideX = [tunnel](const PointType & p) { return p[1] * p[1] + p[2] * p[2] > tunnel * tunnel; };
+  auto  outsideY = [tunnel](const PointType & p) { return p[0] * p[0] + p[2] * p[2] > tunnel * tunnel; };
+  Cloud cloud;
+  for (const auto & p : SpherePoints(Vector::Zero(), radius, spacing))
+  {
+    if (outsideX(p) && outsideY(p))
+    {
+      cloud.push_back(p);
+    }
+  }
+  const double half = std::sqrt(radius * radius - tunnel * tunnel);
+  const auto   steps = static_cast<unsigned int>(std::round(2.0 * Pi * tunnel / spacing));
+  for (double t = -half + 0.5 * spacing; t < half; t += spacing)
+  {
+    for (unsigned int a = 0; a < steps; ++a)
+    {
+      const double    theta = 2.0 * Pi * (a + 0.5 * (static_cast<int>(std::floor(t / spacing)) % 2)) / steps;
+      const PointType alongX = MakePoint(t, tunnel * std::cos(theta), tunnel * std::sin(theta));
+      const PointType alongY = MakePoint(tunnel * std::cos(theta), t, tunnel * std::sin(theta));
+      if (outsideY(alongX))
+      {
+        cloud.push_back(alongX);
+      }
+      if (outsideX(alongY))
+      {
+        cloud.push_back(alongY);
+      }
+    }
+  }
+  return cloud;
+}
+
 /** Moves every point by up to `jitter` along each axis and keeps each with probability `keep`. */
 Cloud
 Perturb(const Cloud & cloud, double jitter, double keep, unsigned int seed)
@@ -343,7 +380,10 @@ Approximate(const std::string & name, const Cloud & points, const Truth & truth,
   Outcome outcome;
   outcome.measures = itk::TSurfacesMeshMeasures<3>::Compute(decomposition.GetMesh());
   outcome.dataToMesh = PointsToMesh(clean, decomposition.GetMesh());
-  outcome.meshToTruth = MeshToTruth(decomposition.GetMesh(), truth);
+  if (truth)
+  {
+    outcome.meshToTruth = MeshToTruth(decomposition.GetMesh(), truth);
+  }
   outcome.longestEdge = LongestEdge(decomposition.GetMesh());
   outcome.elements = decomposition.GetElements();
   outcome.unit = decomposition.GetUnit();
@@ -357,8 +397,13 @@ Approximate(const std::string & name, const Cloud & points, const Truth & truth,
             << outcome.measures.eulerCharacteristic << ", volume " << outcome.measures.measure << ", vertices "
             << decomposition.GetMesh()->GetNumberOfPoints() << ", longest edge " << outcome.longestEdge
             << "; data->mesh mean " << outcome.dataToMesh.mean << " p95 " << outcome.dataToMesh.p95 << " max "
-            << outcome.dataToMesh.maximum << "; mesh->truth mean " << outcome.meshToTruth.mean << " p95 "
-            << outcome.meshToTruth.p95 << " max " << outcome.meshToTruth.maximum << "; seconds";
+            << outcome.dataToMesh.maximum;
+  if (truth)
+  {
+    std::cout << "; mesh->truth mean " << outcome.meshToTruth.mean << " p95 " << outcome.meshToTruth.p95 << " max "
+              << outcome.meshToTruth.maximum;
+  }
+  std::cout << "; seconds";
   for (const auto & stage : decomposition.GetStageSeconds())
   {
     std::cout << " " << stage.first << " " << stage.second;
@@ -511,6 +556,18 @@ TEST(BSplineSurfaceApproximation, ASphereWithATunnelHasGenusOne)
   EXPECT_LT(outcome.dataToMesh.p95, outcome.unit);
   EXPECT_LT(outcome.meshToTruth.mean, 0.3 * outcome.unit);
   EXPECT_LT(outcome.meshToTruth.p95, outcome.unit);
+}
+
+TEST(BSplineSurfaceApproximation, ASphereWithACrossTunnelHasGenusThree)
+{
+  // One negative element takes both tunnels: the 12 x 12 net bends into the cross.
+  const Cloud   cloud = CrossTunnelPoints(18.0, 4.0, 1.0);
+  const Outcome outcome = Approximate("sphere with a cross tunnel", cloud, nullptr, cloud);
+  EXPECT_EQ(outcome.measures.components, 1u);
+  EXPECT_EQ(outcome.measures.holes, 3u);
+  EXPECT_EQ(outcome.measures.eulerCharacteristic, -4);
+  EXPECT_LT(outcome.dataToMesh.mean, 0.3 * outcome.unit);
+  EXPECT_LT(outcome.dataToMesh.p95, outcome.unit);
 }
 
 TEST(BSplineSurfaceApproximation, AJitteredHalvedTorusKeepsItsGenus)
