@@ -504,6 +504,32 @@ TEST(BSplineSurfaceApproximation, TheFitterShrinksOntoASphere)
   EXPECT_TRUE(end.badSamples.empty());
 }
 
+TEST(BSplineSurfaceApproximation, TheFitterLeavesATorusHoleToTheDecomposition)
+{
+  // A genus-0 element cannot follow a torus through its hole: it spans the hole (bad patches, no data within the
+  // tolerance, all over the hole) and leaves the inner wall at the waist as residual data.
+  const Vector                                  centre(1.0, 2.0, 3.0);
+  const Cloud                                   cloud = TorusPoints(centre, 10.0, 4.0, 1.0);
+  itk::BSplineSurfaceElementFitter<3>::Settings settings;
+  const itk::BSplineSurfaceElementFitter<3>     fitter(cloud, settings);
+  const auto                                    fitted = fitter.Classify(fitter.Fit().surface, settings.tolerance);
+  auto axial = [&centre](const Vector & p) { return std::hypot(p[0] - centre[0], p[1] - centre[1]); };
+  std::cout << "[ figure ] fitter on a torus (R 10, r 4, " << cloud.size() << " points): " << fitted.residual.size()
+            << " residual points, " << fitted.badSamples.size() << " bad samples, median distance "
+            << fitted.medianDistance << std::endl;
+  EXPECT_GE(fitted.residual.size(), 12u);
+  for (const std::size_t i : fitted.residual)
+  {
+    EXPECT_LT(axial(Vector(cloud[i][0], cloud[i][1], cloud[i][2])), 10.0) << "a residual point off the inner wall";
+  }
+  EXPECT_GE(fitted.badSamples.size(), 100u);
+  for (const auto & sample : fitted.badSamples)
+  {
+    EXPECT_LT(axial(sample), 6.0) << "a bad patch outside the hole";
+  }
+  EXPECT_LT(fitted.medianDistance, 0.1);
+}
+
 TEST(BSplineSurfaceApproximation, ASphereIsOneElementOfGenusZero)
 {
   // About 4400 points, the paper's Table 1 case (4413 points on a sphere), here 1 unit apart.
