@@ -55,9 +55,9 @@ namespace itk
  *    residual points than minimumClusterPoints (0: 1% of the element's points, at least 12), bad patches alone
  *    included, are dropped (3.1: such a bad span is "acceptable because no data points are nearby"); each
  *    remaining group is fitted as a new element, recursively, down to maximumDepth (at most 64 elements). The
- *    group's bad-patch samples are moved out by a tolerance along the parent's normal and the data along the rim of
- *    the patches (within 1.5 tolerances of them) join the group, so that the element passes through the parent's
- *    skin where the two meet, across the whole mouth;
+ *    group's bad-patch samples are moved out by a tolerance along the parent's normal, and the well fitted data
+ *    within 1.5 tolerances of the group (its rim and its junction) join it, so that the element passes through the
+ *    parent's skin where the two meet: across a whole mouth, or into the wall a bar in a tunnel stands on;
  * 5. a group whose residual data lies mostly inside its parent gives a negative element (B = B \ P), otherwise a
  *    positive one (B = B u P) (3.1; the paper compares gray levels of the two regions, we look the residual points up
  *    in the parent's raster). The sign is relative to the parent; the absolute polarity is the product of the signs
@@ -186,8 +186,9 @@ private:
     int                    sign{ 1 };
   };
 
-  /** Data points within this many tolerances of a group's bad patches are its rim and join the group's fit. */
-  static constexpr double RimFactor = 1.5;
+  /** Well fitted data points within this many tolerances of a group's bad patches (its rim) or of its residual
+   * data (its junction) join the group's fit. */
+  static constexpr double JoiningFactor = 1.5;
   /** A child grows by this many units where it meets its parent's surface. */
   static constexpr double BandDilation = 0.5;
 

@@ -266,10 +266,16 @@ BSplineSurfaceDecomposition<VDimension>::Decompose(std::size_t element, const Fi
     pool.push_back(point);
     isData.push_back(false);
   }
-  const auto           groups = PointCloudClusters<3>::Find(pool, 2.0 * m_Tolerance + m_Unit);
-  const std::size_t    minimum = m_Settings.minimumClusterPoints > 0
-                                   ? m_Settings.minimumClusterPoints
-                                   : std::max<std::size_t>(12, fitter.GetPoints().size() / 100);
+  const auto                       groups = PointCloudClusters<3>::Find(pool, 2.0 * m_Tolerance + m_Unit);
+  const std::size_t                minimum = m_Settings.minimumClusterPoints > 0
+                                               ? m_Settings.minimumClusterPoints
+                                               : std::max<std::size_t>(12, fitter.GetPoints().size() / 100);
+  const PointCloudNeighbourhood<3> elementPoints(fitter.GetPoints(), m_Tolerance);
+  std::vector<bool>                residualPoint(fitter.GetPoints().size(), false);
+  for (const std::size_t i : classification.residual)
+  {
+    residualPoint[i] = true;
+  }
   std::vector<Pending> children;
   for (const auto & group : groups)
   {
@@ -292,35 +298,28 @@ BSplineSurfaceDecomposition<VDimension>::Decompose(std::size_t element, const Fi
       inside += isData[i] && IsInside(m_Insides[element], pool[i]) ? 1 : 0;
     }
     child.sign = 2 * inside > residual ? -1 : 1;
-    std::vector<PointType> patch;
+    // The rim and the junction: the well fitted data points next to the group's bad patches (the nearest data of a
+    // bad sample is just over a tolerance away) and next to its residual data join the group. With them the element
+    // passes through the rim of a mouth it spans instead of tapering inside it (which would leave a thin, broken
+    // lip of the parent across the mouth), and an element added inside a cavity (a bar across a tunnel) reaches the
+    // cavity's wall instead of floating a tolerance short of it. Measured on a sphere with a cross tunnel and a bar
+    // across the crossing (genus 4): 1.5 tolerances gives genus 4 with bars of radius 2 and 3; 1 tolerance gives 9
+    // and 3, without the junction 2 (the bar floats).
+    std::vector<bool> joins(fitter.GetPoints().size(), false);
+    auto              join = [&](const PointType & anchor) {
+      elementPoints.ForEachWithin(
+        anchor, JoiningFactor * m_Tolerance, [&](std::size_t j, double) { joins[j] = !residualPoint[j]; });
+    };
     for (const std::size_t i : group)
     {
       child.points.push_back(pool[i]);
-      if (!isData[i])
-      {
-        patch.push_back(ToPoint(classification.badSamples[i - classification.residual.size()]));
-      }
+      join(isData[i] ? pool[i] : ToPoint(classification.badSamples[i - classification.residual.size()]));
     }
-    // The rim: the well fitted data points next to the group's bad patches (the nearest data of a bad sample is
-    // just over a tolerance away). With them the element's side passes through the rim of the mouth it spans
-    // instead of tapering inside it, which would leave a thin, broken lip of the parent across the mouth.
-    if (!patch.empty())
+    for (std::size_t j = 0; j < joins.size(); ++j)
     {
-      const PointCloudNeighbourhood<3> nearPatch(std::move(patch), m_Tolerance);
-      std::vector<bool>                residualPoint(fitter.GetPoints().size(), false);
-      for (const std::size_t i : classification.residual)
+      if (joins[j])
       {
-        residualPoint[i] = true;
-      }
-      for (std::size_t i = 0; i < fitter.GetPoints().size(); ++i)
-      {
-        double distance = 0.0;
-        if (!residualPoint[i] &&
-            nearPatch.Nearest(fitter.GetPoints()[i], distance) != PointCloudNeighbourhood<3>::NoPoint &&
-            distance <= RimFactor * m_Tolerance)
-        {
-          child.points.push_back(fitter.GetPoints()[i]);
-        }
+        child.points.push_back(fitter.GetPoints()[j]);
       }
     }
     children.push_back(std::move(child));

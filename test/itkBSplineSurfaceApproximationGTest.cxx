@@ -162,6 +162,31 @@ CrossTunnelPoints(double radius, double tunnel, double spacing)
   return cloud;
 }
 
+/** The cross tunnel with a bar of radius `bar` along z across the crossing, from the tunnels' floor to their ceiling
+ * (Fig. 21: "in this cross-like tunnel, there is another bar"): genus 4. */
+Cloud
+CrossTunnelWithBarPoints(double radius, double tunnel, double bar, double spacing)
+{
+  Cloud cloud;
+  for (const auto & p : CrossTunnelPoints(radius, tunnel, spacing))
+  {
+    if (p[0] * p[0] + p[1] * p[1] > bar * bar)
+    {
+      cloud.push_back(p);
+    }
+  }
+  const auto steps = static_cast<unsigned int>(std::round(2.0 * Pi * bar / spacing));
+  for (double z = -tunnel + 0.5 * spacing; z < tunnel; z += spacing)
+  {
+    for (unsigned int a = 0; a < steps; ++a)
+    {
+      const double theta = 2.0 * Pi * (a + 0.5 * (static_cast<int>(std::floor(z / spacing)) % 2)) / steps;
+      cloud.push_back(MakePoint(bar * std::cos(theta), bar * std::sin(theta), z));
+    }
+  }
+  return cloud;
+}
+
 /** Moves every point by up to `jitter` along each axis and keeps each with probability `keep`. */
 Cloud
 Perturb(const Cloud & cloud, double jitter, double keep, unsigned int seed)
@@ -592,6 +617,25 @@ TEST(BSplineSurfaceApproximation, ASphereWithACrossTunnelHasGenusThree)
   EXPECT_EQ(outcome.measures.components, 1u);
   EXPECT_EQ(outcome.measures.holes, 3u);
   EXPECT_EQ(outcome.measures.eulerCharacteristic, -4);
+  EXPECT_LT(outcome.dataToMesh.mean, 0.3 * outcome.unit);
+  EXPECT_LT(outcome.dataToMesh.p95, outcome.unit);
+}
+
+TEST(BSplineSurfaceApproximation, ABarAcrossTheCrossTunnelIsANegativeElementOfTheNegativeOne)
+{
+  // Fig. 21: the sphere is positive, the cross tunnel negative in it, and the bar across the crossing negative in the
+  // tunnel, so positive in all (4.4.5); it adds a handle: genus 4.
+  const Cloud   cloud = CrossTunnelWithBarPoints(18.0, 4.5, 2.0, 1.0);
+  const Outcome outcome = Approximate("sphere with a cross tunnel and a bar", cloud, nullptr, cloud);
+  EXPECT_EQ(outcome.measures.components, 1u);
+  EXPECT_EQ(outcome.measures.holes, 4u);
+  EXPECT_EQ(outcome.measures.eulerCharacteristic, -6);
+  ASSERT_GE(outcome.elements.size(), 3u);
+  EXPECT_EQ(outcome.elements[1].sign, -1);
+  // Some element at depth 2 under the tunnel is negative there: the bar.
+  EXPECT_TRUE(std::any_of(outcome.elements.begin(), outcome.elements.end(), [](const itk::BSplineElement & e) {
+    return e.depth == 2 && e.parent == 1 && e.sign < 0;
+  }));
   EXPECT_LT(outcome.dataToMesh.mean, 0.3 * outcome.unit);
   EXPECT_LT(outcome.dataToMesh.p95, outcome.unit);
 }
