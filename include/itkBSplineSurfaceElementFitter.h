@@ -54,15 +54,24 @@ namespace itk
  * repeated (an iterated closest-point scheme). That takes a few tens of solves instead of the thousands of energy
  * evaluations Powell's direction set needs for hundreds of variables, and needs no splitting into strips. Terms:
  * - shrink-wrap: each surface sample is pulled to its nearest data point, fully within the tolerance and with a
- *   weight falling as (tolerance / distance)^2 beyond, so that the surface over a hole or a gap (a "bad patch") is
+ *   weight falling as (tolerance / distance)^p beyond, so that the surface over a hole or a gap (a "bad patch") is
  *   left to the bending term and spans it instead of being sucked in;
- * - data to surface: each data point within twice the tolerance of the surface pulls its foot point (the nearest
- *   surface point, found by Gauss-Newton from the nearest sample), so the surface covers the data evenly; points
- *   farther away are residuals left for the decomposition;
+ * - data to surface: each data point near the surface pulls its foot point (the nearest surface point, found by
+ *   Gauss-Newton from the nearest sample), so the surface covers the data evenly; points farther away are
+ *   residuals left for the decomposition;
  * - bending: second differences of the control net along the rings (periodic), along the meridians and across each
- *   pole (ring point, pole, opposite ring point), weighted by W_int (Settings::smoothness);
+ *   pole (ring point, pole, opposite ring point), weighted by W_int;
  * - a small damping towards the previous control points, which keeps the solve well posed when a part of the
  *   surface has no data near it.
+ *
+ * The solves run in two phases. The shrink-wrap (wrapIterations solves, W_int = wrapSmoothness, p = wrapFalloff,
+ * data within one tolerance pull) brings a stiff surface down onto the data from outside. Then the points it reached
+ * (within the tolerance: the inliers) are fitted closely (at most maximumIterations solves, W_int = smoothness, p = 4,
+ * inliers within two tolerances pull, samples are drawn to inliers only). Fixing the inliers is what keeps the
+ * surface out of tunnels and holes: with one phase of W_int 0.02 each solve brought more of a tunnel's wall within
+ * reach and the surface of a sphere with a tunnel (R 16, r 5) crept through it to 0.75 units of the centre; with the
+ * two phases it stops at the mouth (14.2 units from the centre, the mouth being at 15.2) and leaves the wall as
+ * residual data. A phase also ends when no control point moves more than StoppingMove units in a solve.
  *
  * Classify() reports the residual data points (farther than the tolerance from the surface) and the bad patches
  * (samples of the surface, about one per unit length, with no data point within the tolerance): the input of the
