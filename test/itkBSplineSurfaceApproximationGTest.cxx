@@ -570,6 +570,38 @@ TEST(BSplineSurfaceApproximation, ASphereIsOneElementOfGenusZero)
   EXPECT_LT(outcome.meshToTruth.p95, outcome.unit);
 }
 
+TEST(BSplineSurfaceApproximation, TheTableOneSphereOfNoisyVoxels)
+{
+  // Section 6, Fig. 25: the voxels of a 50^3 cube that a sphere of radius 23 passes through (here: centre within
+  // 0.34 of it), each moved by a uniform random amount in [0, 1) along every axis; 4278 points (the paper: 4413).
+  std::mt19937                           random(25);
+  std::uniform_real_distribution<double> noise(0.0, 1.0);
+  const Vector                           centre(25.0, 25.0, 25.0);
+  Cloud                                  cloud;
+  for (int k = 0; k < 50; ++k)
+  {
+    for (int j = 0; j < 50; ++j)
+    {
+      for (int i = 0; i < 50; ++i)
+      {
+        if (std::abs((Vector(i, j, k) - centre).norm() - 23.0) < 0.34)
+        {
+          cloud.push_back(MakePoint(i + noise(random), j + noise(random), k + noise(random)));
+        }
+      }
+    }
+  }
+  // The noise moves the sphere's centre by half a voxel along each axis on average.
+  const Outcome outcome =
+    Approximate("Table 1 sphere of noisy voxels", cloud, SphereTruth(centre + Vector::Constant(0.5), 23.0), cloud);
+  EXPECT_EQ(outcome.elements.size(), 1u);
+  EXPECT_EQ(outcome.measures.components, 1u);
+  EXPECT_EQ(outcome.measures.holes, 0u);
+  EXPECT_LT(outcome.dataToMesh.mean, 0.3 * outcome.unit);
+  EXPECT_LT(outcome.dataToMesh.p95, 0.6 * outcome.unit);
+  EXPECT_LT(outcome.meshToTruth.p95, 0.5 * outcome.unit);
+}
+
 TEST(BSplineSurfaceApproximation, TwoToriAreTwoComponentsOfGenusTwo)
 {
   const Cloud   first = TorusPoints(Vector(-18.0, 0.0, 0.0), 10.0, 4.0, 1.0);
