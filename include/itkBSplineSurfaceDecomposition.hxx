@@ -257,13 +257,7 @@ BSplineSurfaceDecomposition<VDimension>::Decompose(std::size_t element, const Fi
     // A bad patch is moved out by a tolerance along its normal, so that the element fitted to it reaches through
     // the parent's skin: a negative element then opens the mouth it spans instead of leaving a lid, and its
     // rounded ends fall outside the parent.
-    const VectorType moved = classification.badSamples[k] + m_Tolerance * classification.badNormals[k];
-    PointType        point;
-    for (unsigned int axis = 0; axis < 3; ++axis)
-    {
-      point[axis] = moved[axis];
-    }
-    pool.push_back(point);
+    pool.push_back(ToPoint(classification.badSamples[k] + m_Tolerance * classification.badNormals[k]));
     isData.push_back(false);
   }
   const auto                       groups = PointCloudClusters<3>::Find(pool, 2.0 * m_Tolerance + m_Unit);
@@ -336,8 +330,7 @@ BSplineSurfaceDecomposition<VDimension>::Decompose(std::size_t element, const Fi
     const auto       fitted = childFitter.Fit();
     AddSeconds("fit", SecondsSince(start));
     start = std::chrono::steady_clock::now();
-    const std::size_t index = AddElement(child, fitted.surface, 0.0, 1);
-    m_Elements[index].sign = child.sign;
+    const std::size_t index = AddElement(child, fitted.surface, 0.0, child.sign);
     AddSeconds("decompose", SecondsSince(start));
     Decompose(index, childFitter);
   }
