@@ -75,9 +75,16 @@ namespace itk
  *    principal normal within two units) with a tangential Laplacian term for even triangles; a move that would
  *    flip a triangle or stretch an edge beyond one unit is halved, then dropped. The topology of step 7 is kept.
  *
- * Known limit: two objects closer than the linkage distance (Fig. 20's tori, 2 units apart) get one outer element,
- * which squeezes through their holes; the residual data of each hole then lies outside it and the holes come out
- * positive (filled). The paper's single negative element separating the two is not found.
+ * Known limits (measured):
+ * - two objects closer than the linkage distance (Fig. 20's tori, 2 units apart) get one outer element, which
+ *   squeezes through their holes; the residual data of each hole then lies outside it and the holes come out
+ *   positive (filled): genus 0 instead of 2. The paper's single negative element separating the two is not found;
+ * - a hole the outer element wraps through with both sheets on the data leaves no residual, and a group of bad
+ *   patches alone is dropped (as 3.1 says), so the hole is missed: a sphere (R 12) with a handle of tube radius 2.5
+ *   came out genus 0 (with tube radius 3, genus 1), and so did a torus whose hole is narrower than about two
+ *   tolerances (R 6, r 4: a 4-unit hole);
+ * - objects smaller than a ball of about 1.5 units are removed with the specks;
+ * - each element keeps a byte raster (up to 2^24 voxels), so memory grows with elements x raster.
  *
  * Not built: the paper's Bezier connecting surfaces with G1 junctions between elements (4.4.1-4.4.4, 4.4.6-4.4.7).
  * The junctions here come from the raster composition and the final vertex move onto the data, so they are as
