@@ -65,7 +65,8 @@ namespace itk
  *    negative element is positive);
  * 6. composition: every element's inside is rasterised (winding number of its sampled triangles along voxel rows,
  *    so a surface that folds over itself still has a well defined inside) on one raster of half a unit; a child
- *    grows by half a unit where it meets its parent's skin (within half a unit of it); the tree is evaluated
+ *    grows where it meets its parent's skin (within that distance of it), by half a unit if positive, by 1.5 units
+ *    if negative (a parent sagging into a wide mouth would otherwise keep a lid there); the tree is evaluated
  *    bottom-up (positive children first, then negative ones); the result is closed, then opened, by one voxel (a
  *    lip one voxel thin touching the rest diagonally became a handle in the engine's triangulation), and specks and
  *    cavities smaller than a ball of 1.5 units are removed;
@@ -196,8 +197,9 @@ private:
   /** Well fitted data points within this many tolerances of a group's bad patches (its rim) or of its residual
    * data (its junction) join the group's fit. */
   static constexpr double JoiningFactor = 1.5;
-  /** A child grows by this many units where it meets its parent's surface. */
+  /** A positive child grows by this many units where it meets its parent's surface, a negative one by the second. */
   static constexpr double BandDilation = 0.5;
+  static constexpr double NegativeBandDilation = 1.5;
 
   void
   CheckInput() const;

@@ -531,17 +531,22 @@ BSplineSurfaceDecomposition<VDimension>::Region(std::size_t element) const -> Ma
   const long parent = m_Elements[element].parent;
   if (parent >= 0)
   {
-    // Grow the child by a unit, but only within a unit of its parent's surface: that closes the gap a smooth fit
-    // leaves across a mouth or a junction without moving the rest of the child.
+    // Grow the child, but only near its parent's surface: that closes the gap a smooth fit leaves across a mouth
+    // or a junction without moving the rest of the child. A negative child grows more: where the parent sags into a
+    // wide mouth the child ends short of the parent's skin and a lid is left (a sphere of radius 12 with a tunnel of
+    // radius 5 or 6 came out genus 23 or 13 with half a unit, genus 1 with 1.5 units; 2 units gave a cross tunnel
+    // with a bar genus 6 instead of 4). The band cut costs some accuracy at the rims (tunnel R 16, r 5: data->mesh
+    // p95 0.05 -> 0.12 units).
     const Mask & parentInside = m_Insides[static_cast<std::size_t>(parent)];
-    const Mask   grown = Dilate(region, BandDilation * m_Unit);
-    const Mask   outerBand = Dilate(parentInside, BandDilation * m_Unit);
+    const double band = (m_Elements[element].sign < 0 ? NegativeBandDilation : BandDilation) * m_Unit;
+    const Mask   grown = Dilate(region, band);
+    const Mask   outerBand = Dilate(parentInside, band);
     Mask         outside(parentInside.size());
     for (std::size_t v = 0; v < outside.size(); ++v)
     {
       outside[v] = parentInside[v] ? 0 : 1;
     }
-    const Mask innerBandComplement = Dilate(outside, BandDilation * m_Unit);
+    const Mask innerBandComplement = Dilate(outside, band);
     for (std::size_t v = 0; v < region.size(); ++v)
     {
       region[v] |= grown[v] & outerBand[v] & innerBandComplement[v];

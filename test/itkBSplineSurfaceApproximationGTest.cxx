@@ -641,6 +641,28 @@ TEST(BSplineSurfaceApproximation, ASphereWithATunnelHasGenusOne)
   EXPECT_LT(outcome.meshToTruth.p95, outcome.unit);
 }
 
+TEST(BSplineSurfaceApproximation, AWideTunnelAtAnAngleHasGenusOne)
+{
+  // A tunnel half as wide as the sphere, turned off the axes: the outer element sags into the wide mouths, so the
+  // tunnel's element ends short of the skin there unless it grows through it (genus 13 before it did).
+  const Eigen::Matrix3d rotation = Eigen::AngleAxisd(0.7, Vector(1.0, 2.0, 3.0).normalized()).toRotationMatrix();
+  Cloud                 cloud;
+  for (const auto & p : SphereWithTunnelPoints(12.0, 6.0, 1.0))
+  {
+    const Vector q = rotation * Vector(p[0], p[1], p[2]);
+    cloud.push_back(MakePoint(q[0], q[1], q[2]));
+  }
+  const Truth truth = [&rotation](const Vector & p) {
+    return SphereWithTunnelTruth(12.0, 6.0)(rotation.transpose() * p);
+  };
+  const Outcome outcome = Approximate("wide tunnel at an angle", cloud, truth, cloud);
+  EXPECT_EQ(outcome.measures.components, 1u);
+  EXPECT_EQ(outcome.measures.holes, 1u);
+  EXPECT_LT(outcome.dataToMesh.mean, 0.3 * outcome.unit);
+  EXPECT_LT(outcome.dataToMesh.p95, outcome.unit);
+  EXPECT_LT(outcome.meshToTruth.p95, outcome.unit);
+}
+
 TEST(BSplineSurfaceApproximation, ASphereWithACrossTunnelHasGenusThree)
 {
   // One negative element takes both tunnels: the 12 x 12 net bends into the cross.
