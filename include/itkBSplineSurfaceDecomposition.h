@@ -42,32 +42,50 @@ namespace itk
  * Run():
  * 1. checks the input (at least 20 finite points, not all on a plane or a line) and finds the unit (the median
  *    nearest-neighbour spacing, unless given);
- * 2. splits the cloud into its physically separate parts (single linkage at three tolerances) and fits one outer
- *    element to each (BSplineSurfaceElementFitter). The paper fits one outer element to all the points and
- *    separates objects later by a difference (Figs. 2d-e, 20); separating what single linkage already separates
- *    gives each object an element of its own and the difference is left for what is really connected. These outer
- *    elements are the roots of the tree (parent -1);
+ * 2. splits the cloud into its physically separate parts (single linkage at three first tolerances, 6 units) and
+ *    fits one outer element to each (BSplineSurfaceElementFitter). The paper fits one outer element to all the
+ *    points and separates objects later by a difference (Figs. 2d-e, 20); separating what single linkage already
+ *    separates gives each object an element of its own and leaves the difference for what is really connected.
+ *    These outer elements are the roots of the tree (parent -1);
  * 3. the tolerance, unless given, is three times the median data-to-surface distance of the outer fits, kept
  *    between 2 and 4 units: the fit's spread sets how far a point may be and still be "well fitted";
  * 4. decomposition (4.2): the residual data points of an element (farther than the tolerance) and its bad-patch
  *    samples (no data point within the tolerance) are clustered together (PointCloudClusters, linked at twice the
- *    tolerance plus a unit, which bridges the band along a mouth where neither kind occurs); groups without
- *    residual data, or with fewer residual points than minimumClusterPoints, are dropped; each remaining group is
- *    fitted as a new element, recursively, down to maximumDepth;
- * 5. an element whose inside lies mostly inside its parent's is negative (B = B \ P), otherwise positive
- *    (B = B u P) (3.1; the paper compares gray levels of the two regions, we count raster voxels). The sign is
- *    relative to the parent; the absolute polarity is the product of the signs on the path to the root, which is
- *    what evaluating the tree bottom-up composes (4.4.5: a negative element of a negative element is positive);
- * 6. composition: every element's inside is rasterised (winding number of its sampled triangles along voxel rows)
- *    on one voxel raster of half a unit; a child is dilated by a unit where it meets its parent's surface (the
- *    band within a unit of it), so that a negative element cuts the parent's skin across a mouth without leaving
- *    a sliver and a positive one overlaps its parent at the junction; the tree is evaluated bottom-up, and specks
- *    and cavities smaller than a small ball are removed;
+ *    tolerance plus a unit, which bridges the band along a mouth where neither kind occurs); groups with fewer
+ *    residual points than minimumClusterPoints (0: 1% of the element's points, at least 12), bad patches alone
+ *    included, are dropped (3.1: such a bad span is "acceptable because no data points are nearby"); each
+ *    remaining group is fitted as a new element, recursively, down to maximumDepth (at most 64 elements). The
+ *    group's bad-patch samples are moved out by a tolerance along the parent's normal, and the well fitted data
+ *    within 1.5 tolerances of the group (its rim and its junction) join it, so that the element passes through the
+ *    parent's skin where the two meet: across a whole mouth, or into the wall a bar in a tunnel stands on;
+ * 5. a group whose residual data lies mostly inside its parent gives a negative element (B = B \ P), otherwise a
+ *    positive one (B = B u P) (3.1; the paper compares gray levels of the two regions, we look the residual points up
+ *    in the parent's raster). The sign is relative to the parent; the absolute polarity is the product of the signs
+ *    on the path to the root, which is what evaluating the tree bottom-up composes (4.4.5: a negative element of a
+ *    negative element is positive);
+ * 6. composition: every element's inside is rasterised (winding number of its sampled triangles along voxel rows,
+ *    so a surface that folds over itself still has a well defined inside) on one raster of half a unit; a child
+ *    grows where it meets its parent's skin (within that distance of it), by half a unit if positive, by 1.5 units
+ *    if negative (a parent sagging into a wide mouth would otherwise keep a lid there); the tree is evaluated
+ *    bottom-up (positive children first, then negative ones); the result is closed, then opened, by one voxel (a
+ *    lip one voxel thin touching the rest diagonally became a handle in the engine's triangulation), and specks and
+ *    cavities smaller than a ball of 1.5 units are removed;
  * 7. the composed raster becomes a mesh through the engine (SimplicialGrid on the raster, TopologyAdaptiveModel
  *    seeded from the labels, TSurfaceModelToMesh), which is closed, manifold and outward by construction;
- * 8. every vertex is moved, in a few passes, onto the plane of the data near it (Gaussian-weighted centroid and
+ * 8. every vertex is moved, in five passes, onto the plane of the data near it (Gaussian-weighted centroid and
  *    principal normal within two units) with a tangential Laplacian term for even triangles; a move that would
- *    flip a triangle or stretch an edge beyond one unit is halved, then dropped.
+ *    flip a triangle or stretch an edge beyond one unit is halved, then dropped. The topology of step 7 is kept.
+ *
+ * Known limits (measured):
+ * - two objects closer than the linkage distance (Fig. 20's tori, 2 units apart) get one outer element, which
+ *   squeezes through their holes; the residual data of each hole then lies outside it and the holes come out
+ *   positive (filled): genus 0 instead of 2. The paper's single negative element separating the two is not found;
+ * - a hole the outer element wraps through with both sheets on the data leaves no residual, and a group of bad
+ *   patches alone is dropped (as 3.1 says), so the hole is missed: a sphere (R 12) with a handle of tube radius 2.5
+ *   came out genus 0 (with tube radius 3, genus 1), and so did a torus whose hole is narrower than about two
+ *   tolerances (R 6, r 4: a 4-unit hole);
+ * - objects smaller than a ball of about 1.5 units are removed with the specks;
+ * - each element keeps a byte raster (up to 2^24 voxels), so memory grows with elements x raster.
  *
  * Not built: the paper's Bezier connecting surfaces with G1 junctions between elements (4.4.1-4.4.4, 4.4.6-4.4.7).
  * The junctions here come from the raster composition and the final vertex move onto the data, so they are as
@@ -173,7 +191,15 @@ private:
     std::vector<PointType> points{};
     long                   parent{ -1 };
     unsigned int           depth{ 0 };
+    int                    sign{ 1 };
   };
+
+  /** Well fitted data points within this many tolerances of a group's bad patches (its rim) or of its residual
+   * data (its junction) join the group's fit. */
+  static constexpr double JoiningFactor = 1.5;
+  /** A positive child grows by this many units where it meets its parent's surface, a negative one by the second. */
+  static constexpr double BandDilation = 0.5;
+  static constexpr double NegativeBandDilation = 1.5;
 
   void
   CheckInput() const;
@@ -198,6 +224,18 @@ private:
 
   Mask
   Dilate(const Mask & mask, double radius) const;
+
+  bool
+  IsInside(const Mask & mask, const PointType & point) const;
+
+  static Mask
+  Complement(const Mask & mask);
+
+  Mask
+  Open(const Mask & mask, double radius) const;
+
+  Mask
+  Close(const Mask & mask, double radius) const;
 
   Mask
   Region(std::size_t element) const;

@@ -39,6 +39,17 @@ namespace itk
 
 namespace BSplineSurfaceDecompositionDetail
 {
+inline Point<double, 3>
+ToPoint(const Eigen::Vector3d & vector)
+{
+  Point<double, 3> point;
+  for (unsigned int axis = 0; axis < 3; ++axis)
+  {
+    point[axis] = vector[axis];
+  }
+  return point;
+}
+
 /** Seconds since `start`. */
 inline double
 SecondsSince(std::chrono::steady_clock::time_point start)
@@ -223,6 +234,7 @@ void
 BSplineSurfaceDecomposition<VDimension>::Decompose(std::size_t element, const FitterType & fitter)
 {
   using BSplineSurfaceDecompositionDetail::SecondsSince;
+  using BSplineSurfaceDecompositionDetail::ToPoint;
   auto       start = std::chrono::steady_clock::now();
   const auto classification = fitter.Classify(m_Surfaces[element], m_Tolerance);
   m_Elements[element].meanDistance = classification.meanDistance;
@@ -245,19 +257,19 @@ BSplineSurfaceDecomposition<VDimension>::Decompose(std::size_t element, const Fi
     // A bad patch is moved out by a tolerance along its normal, so that the element fitted to it reaches through
     // the parent's skin: a negative element then opens the mouth it spans instead of leaving a lid, and its
     // rounded ends fall outside the parent.
-    const VectorType moved = classification.badSamples[k] + m_Tolerance * classification.badNormals[k];
-    PointType        point;
-    for (unsigned int axis = 0; axis < 3; ++axis)
-    {
-      point[axis] = moved[axis];
-    }
-    pool.push_back(point);
+    pool.push_back(ToPoint(classification.badSamples[k] + m_Tolerance * classification.badNormals[k]));
     isData.push_back(false);
   }
-  const auto           groups = PointCloudClusters<3>::Find(pool, 2.0 * m_Tolerance + m_Unit);
-  const std::size_t    minimum = m_Settings.minimumClusterPoints > 0
-                                   ? m_Settings.minimumClusterPoints
-                                   : std::max<std::size_t>(12, fitter.GetPoints().size() / 100);
+  const auto                       groups = PointCloudClusters<3>::Find(pool, 2.0 * m_Tolerance + m_Unit);
+  const std::size_t                minimum = m_Settings.minimumClusterPoints > 0
+                                               ? m_Settings.minimumClusterPoints
+                                               : std::max<std::size_t>(12, fitter.GetPoints().size() / 100);
+  const PointCloudNeighbourhood<3> elementPoints(fitter.GetPoints(), m_Tolerance);
+  std::vector<bool>                residualPoint(fitter.GetPoints().size(), false);
+  for (const std::size_t i : classification.residual)
+  {
+    residualPoint[i] = true;
+  }
   std::vector<Pending> children;
   for (const auto & group : groups)
   {
@@ -271,9 +283,38 @@ BSplineSurfaceDecomposition<VDimension>::Decompose(std::size_t element, const Fi
     Pending child;
     child.parent = static_cast<long>(element);
     child.depth = m_Elements[element].depth + 1;
+    // Negative when most of the group's residual data lies inside the parent (3.1: "if P is inside B"): the parent
+    // covers data it should not, a cavity, a hole or a gap; positive when the data lies outside, a missing part.
+    // The residual data decides, not the element's own inside, which reaches out through the skin by design.
+    std::size_t inside = 0;
+    for (const std::size_t i : group)
+    {
+      inside += isData[i] && IsInside(m_Insides[element], pool[i]) ? 1 : 0;
+    }
+    child.sign = 2 * inside > residual ? -1 : 1;
+    // The rim and the junction: the well fitted data points next to the group's bad patches (the nearest data of a
+    // bad sample is just over a tolerance away) and next to its residual data join the group. With them the element
+    // passes through the rim of a mouth it spans instead of tapering inside it (which would leave a thin, broken
+    // lip of the parent across the mouth), and an element added inside a cavity (a bar across a tunnel) reaches the
+    // cavity's wall instead of floating a tolerance short of it. Measured on a sphere with a cross tunnel and a bar
+    // across the crossing (genus 4): 1.5 tolerances gives genus 4 with bars of radius 2 and 3; 1 tolerance gives 9
+    // and 3, without the junction 2 (the bar floats).
+    std::vector<bool> joins(fitter.GetPoints().size(), false);
+    auto              join = [&](const PointType & anchor) {
+      elementPoints.ForEachWithin(
+        anchor, JoiningFactor * m_Tolerance, [&](std::size_t j, double) { joins[j] = !residualPoint[j]; });
+    };
     for (const std::size_t i : group)
     {
       child.points.push_back(pool[i]);
+      join(isData[i] ? pool[i] : ToPoint(classification.badSamples[i - classification.residual.size()]));
+    }
+    for (std::size_t j = 0; j < joins.size(); ++j)
+    {
+      if (joins[j])
+      {
+        child.points.push_back(fitter.GetPoints()[j]);
+      }
     }
     children.push_back(std::move(child));
   }
@@ -289,18 +330,7 @@ BSplineSurfaceDecomposition<VDimension>::Decompose(std::size_t element, const Fi
     const auto       fitted = childFitter.Fit();
     AddSeconds("fit", SecondsSince(start));
     start = std::chrono::steady_clock::now();
-    const std::size_t index = AddElement(child, fitted.surface, 0.0, 1);
-    // Negative when most of the child's inside is inside its parent's (3.1).
-    const Mask & inside = m_Insides[index];
-    const Mask & parentInside = m_Insides[element];
-    std::size_t  own = 0;
-    std::size_t  shared = 0;
-    for (std::size_t v = 0; v < inside.size(); ++v)
-    {
-      own += inside[v];
-      shared += inside[v] & parentInside[v];
-    }
-    m_Elements[index].sign = 2 * shared > own ? -1 : 1;
+    const std::size_t index = AddElement(child, fitted.surface, 0.0, child.sign);
     AddSeconds("decompose", SecondsSince(start));
     Decompose(index, childFitter);
   }
@@ -443,6 +473,57 @@ BSplineSurfaceDecomposition<VDimension>::Dilate(const Mask & mask, double radius
 }
 
 template <unsigned int VDimension>
+bool
+BSplineSurfaceDecomposition<VDimension>::IsInside(const Mask & mask, const PointType & point) const
+{
+  std::array<std::size_t, 3> index{};
+  for (unsigned int axis = 0; axis < 3; ++axis)
+  {
+    const double voxel = std::round((point[axis] - m_Raster.origin[axis]) / m_Raster.spacing);
+    if (voxel < 0.0 || voxel >= static_cast<double>(m_Raster.size[axis]))
+    {
+      return false;
+    }
+    index[axis] = static_cast<std::size_t>(voxel);
+  }
+  return mask[m_Raster.Index(index[0], index[1], index[2])] != 0;
+}
+
+template <unsigned int VDimension>
+auto
+BSplineSurfaceDecomposition<VDimension>::Complement(const Mask & mask) -> Mask
+{
+  Mask complement(mask.size());
+  for (std::size_t v = 0; v < mask.size(); ++v)
+  {
+    complement[v] = mask[v] ? 0 : 1;
+  }
+  return complement;
+}
+
+template <unsigned int VDimension>
+auto
+BSplineSurfaceDecomposition<VDimension>::Open(const Mask & mask, double radius) const -> Mask
+{
+  if (radius <= 0.0)
+  {
+    return mask;
+  }
+  return Dilate(Complement(Dilate(Complement(mask), radius)), radius);
+}
+
+template <unsigned int VDimension>
+auto
+BSplineSurfaceDecomposition<VDimension>::Close(const Mask & mask, double radius) const -> Mask
+{
+  if (radius <= 0.0)
+  {
+    return mask;
+  }
+  return Complement(Open(Complement(mask), radius));
+}
+
+template <unsigned int VDimension>
 auto
 BSplineSurfaceDecomposition<VDimension>::Region(std::size_t element) const -> Mask
 {
@@ -450,17 +531,22 @@ BSplineSurfaceDecomposition<VDimension>::Region(std::size_t element) const -> Ma
   const long parent = m_Elements[element].parent;
   if (parent >= 0)
   {
-    // Grow the child by a unit, but only within a unit of its parent's surface: that closes the gap a smooth fit
-    // leaves across a mouth or a junction without moving the rest of the child.
+    // Grow the child, but only near its parent's surface: that closes the gap a smooth fit leaves across a mouth
+    // or a junction without moving the rest of the child. A negative child grows more: where the parent sags into a
+    // wide mouth the child ends short of the parent's skin and a lid is left (a sphere of radius 12 with a tunnel of
+    // radius 5 or 6 came out genus 23 or 13 with half a unit, genus 1 with 1.5 units; 2 units gave a cross tunnel
+    // with a bar genus 6 instead of 4). The band cut costs some accuracy at the rims (tunnel R 16, r 5: data->mesh
+    // p95 0.05 -> 0.12 units).
     const Mask & parentInside = m_Insides[static_cast<std::size_t>(parent)];
-    const Mask   grown = Dilate(region, m_Unit);
-    const Mask   outerBand = Dilate(parentInside, m_Unit);
+    const double band = (m_Elements[element].sign < 0 ? NegativeBandDilation : BandDilation) * m_Unit;
+    const Mask   grown = Dilate(region, band);
+    const Mask   outerBand = Dilate(parentInside, band);
     Mask         outside(parentInside.size());
     for (std::size_t v = 0; v < outside.size(); ++v)
     {
       outside[v] = parentInside[v] ? 0 : 1;
     }
-    const Mask innerBandComplement = Dilate(outside, m_Unit);
+    const Mask innerBandComplement = Dilate(outside, band);
     for (std::size_t v = 0; v < region.size(); ++v)
     {
       region[v] |= grown[v] & outerBand[v] & innerBandComplement[v];
@@ -854,6 +940,7 @@ BSplineSurfaceDecomposition<VDimension>::Run()
       inside[v] |= region[v];
     }
   }
+  inside = Open(Close(inside, m_Raster.spacing), m_Raster.spacing);
   RemoveSmallPieces(inside);
   if (std::find(inside.begin(), inside.end(), std::uint8_t{ 1 }) == inside.end())
   {
@@ -862,7 +949,15 @@ BSplineSurfaceDecomposition<VDimension>::Run()
   AddSeconds("compose", SecondsSince(start));
 
   start = std::chrono::steady_clock::now();
-  BuildMesh(inside);
+  try
+  {
+    BuildMesh(inside);
+  }
+  catch (const ExceptionObject & error)
+  {
+    throw std::runtime_error(std::string("the mesh of the fitted elements could not be built: ") +
+                             error.GetDescription());
+  }
   AddSeconds("mesh", SecondsSince(start));
   start = std::chrono::steady_clock::now();
   RefineMesh();

@@ -125,6 +125,68 @@ SphereWithTunnelPoints(double radius, double tunnel, double spacing)
   return cloud;
 }
 
+/** A sphere with two perpendicular tunnels of radius `tunnel` crossing at its centre, along x and y (Fig. 21 without
+ * the bar): genus 3. */
+Cloud
+CrossTunnelPoints(double radius, double tunnel, double spacing)
+{
+  auto  outsideX = [tunnel](const PointType & p) { return p[1] * p[1] + p[2] * p[2] > tunnel * tunnel; };
+  auto  outsideY = [tunnel](const PointType & p) { return p[0] * p[0] + p[2] * p[2] > tunnel * tunnel; };
+  Cloud cloud;
+  for (const auto & p : SpherePoints(Vector::Zero(), radius, spacing))
+  {
+    if (outsideX(p) && outsideY(p))
+    {
+      cloud.push_back(p);
+    }
+  }
+  const double half = std::sqrt(radius * radius - tunnel * tunnel);
+  const auto   steps = static_cast<unsigned int>(std::round(2.0 * Pi * tunnel / spacing));
+  for (double t = -half + 0.5 * spacing; t < half; t += spacing)
+  {
+    for (unsigned int a = 0; a < steps; ++a)
+    {
+      const double    theta = 2.0 * Pi * (a + 0.5 * (static_cast<int>(std::floor(t / spacing)) % 2)) / steps;
+      const PointType alongX = MakePoint(t, tunnel * std::cos(theta), tunnel * std::sin(theta));
+      const PointType alongY = MakePoint(tunnel * std::cos(theta), t, tunnel * std::sin(theta));
+      if (outsideY(alongX))
+      {
+        cloud.push_back(alongX);
+      }
+      if (outsideX(alongY))
+      {
+        cloud.push_back(alongY);
+      }
+    }
+  }
+  return cloud;
+}
+
+/** The cross tunnel with a bar of radius `bar` along z across the crossing, from the tunnels' floor to their ceiling
+ * (Fig. 21: "in this cross-like tunnel, there is another bar"): genus 4. */
+Cloud
+CrossTunnelWithBarPoints(double radius, double tunnel, double bar, double spacing)
+{
+  Cloud cloud;
+  for (const auto & p : CrossTunnelPoints(radius, tunnel, spacing))
+  {
+    if (p[0] * p[0] + p[1] * p[1] > bar * bar)
+    {
+      cloud.push_back(p);
+    }
+  }
+  const auto steps = static_cast<unsigned int>(std::round(2.0 * Pi * bar / spacing));
+  for (double z = -tunnel + 0.5 * spacing; z < tunnel; z += spacing)
+  {
+    for (unsigned int a = 0; a < steps; ++a)
+    {
+      const double theta = 2.0 * Pi * (a + 0.5 * (static_cast<int>(std::floor(z / spacing)) % 2)) / steps;
+      cloud.push_back(MakePoint(bar * std::cos(theta), bar * std::sin(theta), z));
+    }
+  }
+  return cloud;
+}
+
 /** Moves every point by up to `jitter` along each axis and keeps each with probability `keep`. */
 Cloud
 Perturb(const Cloud & cloud, double jitter, double keep, unsigned int seed)
@@ -343,7 +405,10 @@ Approximate(const std::string & name, const Cloud & points, const Truth & truth,
   Outcome outcome;
   outcome.measures = itk::TSurfacesMeshMeasures<3>::Compute(decomposition.GetMesh());
   outcome.dataToMesh = PointsToMesh(clean, decomposition.GetMesh());
-  outcome.meshToTruth = MeshToTruth(decomposition.GetMesh(), truth);
+  if (truth)
+  {
+    outcome.meshToTruth = MeshToTruth(decomposition.GetMesh(), truth);
+  }
   outcome.longestEdge = LongestEdge(decomposition.GetMesh());
   outcome.elements = decomposition.GetElements();
   outcome.unit = decomposition.GetUnit();
@@ -357,8 +422,13 @@ Approximate(const std::string & name, const Cloud & points, const Truth & truth,
             << outcome.measures.eulerCharacteristic << ", volume " << outcome.measures.measure << ", vertices "
             << decomposition.GetMesh()->GetNumberOfPoints() << ", longest edge " << outcome.longestEdge
             << "; data->mesh mean " << outcome.dataToMesh.mean << " p95 " << outcome.dataToMesh.p95 << " max "
-            << outcome.dataToMesh.maximum << "; mesh->truth mean " << outcome.meshToTruth.mean << " p95 "
-            << outcome.meshToTruth.p95 << " max " << outcome.meshToTruth.maximum << "; seconds";
+            << outcome.dataToMesh.maximum;
+  if (truth)
+  {
+    std::cout << "; mesh->truth mean " << outcome.meshToTruth.mean << " p95 " << outcome.meshToTruth.p95 << " max "
+              << outcome.meshToTruth.maximum;
+  }
+  std::cout << "; seconds";
   for (const auto & stage : decomposition.GetStageSeconds())
   {
     std::cout << " " << stage.first << " " << stage.second;
@@ -459,6 +529,32 @@ TEST(BSplineSurfaceApproximation, TheFitterShrinksOntoASphere)
   EXPECT_TRUE(end.badSamples.empty());
 }
 
+TEST(BSplineSurfaceApproximation, TheFitterLeavesATorusHoleToTheDecomposition)
+{
+  // A genus-0 element cannot follow a torus through its hole: it spans the hole (bad patches, no data within the
+  // tolerance, all over the hole) and leaves the inner wall at the waist as residual data.
+  const Vector                                  centre(1.0, 2.0, 3.0);
+  const Cloud                                   cloud = TorusPoints(centre, 10.0, 4.0, 1.0);
+  itk::BSplineSurfaceElementFitter<3>::Settings settings;
+  const itk::BSplineSurfaceElementFitter<3>     fitter(cloud, settings);
+  const auto                                    fitted = fitter.Classify(fitter.Fit().surface, settings.tolerance);
+  auto axial = [&centre](const Vector & p) { return std::hypot(p[0] - centre[0], p[1] - centre[1]); };
+  std::cout << "[ figure ] fitter on a torus (R 10, r 4, " << cloud.size() << " points): " << fitted.residual.size()
+            << " residual points, " << fitted.badSamples.size() << " bad samples, median distance "
+            << fitted.medianDistance << std::endl;
+  EXPECT_GE(fitted.residual.size(), 12u);
+  for (const std::size_t i : fitted.residual)
+  {
+    EXPECT_LT(axial(Vector(cloud[i][0], cloud[i][1], cloud[i][2])), 10.0) << "a residual point off the inner wall";
+  }
+  EXPECT_GE(fitted.badSamples.size(), 100u);
+  for (const auto & sample : fitted.badSamples)
+  {
+    EXPECT_LT(axial(sample), 6.0) << "a bad patch outside the hole";
+  }
+  EXPECT_LT(fitted.medianDistance, 0.1);
+}
+
 TEST(BSplineSurfaceApproximation, ASphereIsOneElementOfGenusZero)
 {
   // About 4400 points, the paper's Table 1 case (4413 points on a sphere), here 1 unit apart.
@@ -472,6 +568,38 @@ TEST(BSplineSurfaceApproximation, ASphereIsOneElementOfGenusZero)
   EXPECT_LT(outcome.dataToMesh.p95, outcome.unit);
   EXPECT_LT(outcome.meshToTruth.mean, 0.25 * outcome.unit);
   EXPECT_LT(outcome.meshToTruth.p95, outcome.unit);
+}
+
+TEST(BSplineSurfaceApproximation, TheTableOneSphereOfNoisyVoxels)
+{
+  // Section 6, Fig. 25: the voxels of a 50^3 cube that a sphere of radius 23 passes through (here: centre within
+  // 0.34 of it), each moved by a uniform random amount in [0, 1) along every axis; 4278 points (the paper: 4413).
+  std::mt19937                           random(25);
+  std::uniform_real_distribution<double> noise(0.0, 1.0);
+  const Vector                           centre(25.0, 25.0, 25.0);
+  Cloud                                  cloud;
+  for (int k = 0; k < 50; ++k)
+  {
+    for (int j = 0; j < 50; ++j)
+    {
+      for (int i = 0; i < 50; ++i)
+      {
+        if (std::abs((Vector(i, j, k) - centre).norm() - 23.0) < 0.34)
+        {
+          cloud.push_back(MakePoint(i + noise(random), j + noise(random), k + noise(random)));
+        }
+      }
+    }
+  }
+  // The noise moves the sphere's centre by half a voxel along each axis on average.
+  const Outcome outcome =
+    Approximate("Table 1 sphere of noisy voxels", cloud, SphereTruth(centre + Vector::Constant(0.5), 23.0), cloud);
+  EXPECT_EQ(outcome.elements.size(), 1u);
+  EXPECT_EQ(outcome.measures.components, 1u);
+  EXPECT_EQ(outcome.measures.holes, 0u);
+  EXPECT_LT(outcome.dataToMesh.mean, 0.3 * outcome.unit);
+  EXPECT_LT(outcome.dataToMesh.p95, 0.6 * outcome.unit);
+  EXPECT_LT(outcome.meshToTruth.p95, 0.5 * outcome.unit);
 }
 
 TEST(BSplineSurfaceApproximation, TwoToriAreTwoComponentsOfGenusTwo)
@@ -511,6 +639,59 @@ TEST(BSplineSurfaceApproximation, ASphereWithATunnelHasGenusOne)
   EXPECT_LT(outcome.dataToMesh.p95, outcome.unit);
   EXPECT_LT(outcome.meshToTruth.mean, 0.3 * outcome.unit);
   EXPECT_LT(outcome.meshToTruth.p95, outcome.unit);
+}
+
+TEST(BSplineSurfaceApproximation, AWideTunnelAtAnAngleHasGenusOne)
+{
+  // A tunnel half as wide as the sphere, turned off the axes: the outer element sags into the wide mouths, so the
+  // tunnel's element ends short of the skin there unless it grows through it (genus 13 before it did).
+  const Eigen::Matrix3d rotation = Eigen::AngleAxisd(0.7, Vector(1.0, 2.0, 3.0).normalized()).toRotationMatrix();
+  Cloud                 cloud;
+  for (const auto & p : SphereWithTunnelPoints(12.0, 6.0, 1.0))
+  {
+    const Vector q = rotation * Vector(p[0], p[1], p[2]);
+    cloud.push_back(MakePoint(q[0], q[1], q[2]));
+  }
+  const Truth truth = [&rotation](const Vector & p) {
+    return SphereWithTunnelTruth(12.0, 6.0)(rotation.transpose() * p);
+  };
+  const Outcome outcome = Approximate("wide tunnel at an angle", cloud, truth, cloud);
+  EXPECT_EQ(outcome.measures.components, 1u);
+  EXPECT_EQ(outcome.measures.holes, 1u);
+  EXPECT_LT(outcome.dataToMesh.mean, 0.3 * outcome.unit);
+  EXPECT_LT(outcome.dataToMesh.p95, outcome.unit);
+  EXPECT_LT(outcome.meshToTruth.p95, outcome.unit);
+}
+
+TEST(BSplineSurfaceApproximation, ASphereWithACrossTunnelHasGenusThree)
+{
+  // One negative element takes both tunnels: the 12 x 12 net bends into the cross.
+  const Cloud   cloud = CrossTunnelPoints(18.0, 4.0, 1.0);
+  const Outcome outcome = Approximate("sphere with a cross tunnel", cloud, nullptr, cloud);
+  EXPECT_EQ(outcome.measures.components, 1u);
+  EXPECT_EQ(outcome.measures.holes, 3u);
+  EXPECT_EQ(outcome.measures.eulerCharacteristic, -4);
+  EXPECT_LT(outcome.dataToMesh.mean, 0.3 * outcome.unit);
+  EXPECT_LT(outcome.dataToMesh.p95, outcome.unit);
+}
+
+TEST(BSplineSurfaceApproximation, ABarAcrossTheCrossTunnelIsANegativeElementOfTheNegativeOne)
+{
+  // Fig. 21: the sphere is positive, the cross tunnel negative in it, and the bar across the crossing negative in the
+  // tunnel, so positive in all (4.4.5); it adds a handle: genus 4.
+  const Cloud   cloud = CrossTunnelWithBarPoints(18.0, 4.5, 2.0, 1.0);
+  const Outcome outcome = Approximate("sphere with a cross tunnel and a bar", cloud, nullptr, cloud);
+  EXPECT_EQ(outcome.measures.components, 1u);
+  EXPECT_EQ(outcome.measures.holes, 4u);
+  EXPECT_EQ(outcome.measures.eulerCharacteristic, -6);
+  ASSERT_GE(outcome.elements.size(), 3u);
+  EXPECT_EQ(outcome.elements[1].sign, -1);
+  // Some element at depth 2 under the tunnel is negative there: the bar.
+  EXPECT_TRUE(std::any_of(outcome.elements.begin(), outcome.elements.end(), [](const itk::BSplineElement & e) {
+    return e.depth == 2 && e.parent == 1 && e.sign < 0;
+  }));
+  EXPECT_LT(outcome.dataToMesh.mean, 0.3 * outcome.unit);
+  EXPECT_LT(outcome.dataToMesh.p95, outcome.unit);
 }
 
 TEST(BSplineSurfaceApproximation, AJitteredHalvedTorusKeepsItsGenus)
