@@ -178,6 +178,10 @@ private:
   void
   CheckPoints() const;
   void
+  CheckNotOnALine() const;
+  void
+  RequireSamplesWithinLimit() const;
+  void
   EstimateUnitAndTolerance();
   long
   FitElement(const Group & group, long parent, unsigned int depth);

@@ -21,6 +21,7 @@
 #include "itkImage.h"
 #include "itkLineCell.h"
 #include "itkPointCloudClusters.h"
+#include "itkPointCloudSpan.h"
 #include "itkSimplicialGrid.h"
 #include "itkTSurfaceModelSeeding.h"
 #include "itkTSurfaceModelToMesh.h"
@@ -55,6 +56,8 @@ BSplineCurveDecomposition<VDimension>::Run()
   CheckPoints();
   auto start = Clock::now();
   EstimateUnitAndTolerance();
+  PointCloudSpan<VDimension>::RequireWithinUnits(m_Points, m_Unit);
+  CheckNotOnALine();
   m_StageSeconds.emplace_back("unit", seconds(start));
 
   start = Clock::now();
@@ -83,8 +86,64 @@ BSplineCurveDecomposition<VDimension>::Run()
   {
     throw std::runtime_error("the approximation found no closed contour in the points");
   }
+  RequireSamplesWithinLimit();
   m_StageSeconds.emplace_back("refit", seconds(start));
   Measure();
+}
+
+template <unsigned int VDimension>
+void
+BSplineCurveDecomposition<VDimension>::CheckNotOnALine() const
+{
+  // The spread across the principal axis: a cloud thinner than a quarter of its own spacing is a line, which no
+  // closed curve approximates.
+  double mx = 0.0, my = 0.0;
+  for (const auto & point : m_Points)
+  {
+    mx += point[0];
+    my += point[1];
+  }
+  mx /= static_cast<double>(m_Points.size());
+  my /= static_cast<double>(m_Points.size());
+  double cxx = 0.0, cyy = 0.0, cxy = 0.0;
+  for (const auto & point : m_Points)
+  {
+    cxx += (point[0] - mx) * (point[0] - mx);
+    cyy += (point[1] - my) * (point[1] - my);
+    cxy += (point[0] - mx) * (point[1] - my);
+  }
+  const double n = static_cast<double>(m_Points.size());
+  cxx /= n;
+  cyy /= n;
+  cxy /= n;
+  const double smallest = 0.5 * (cxx + cyy) - std::sqrt(0.25 * (cxx - cyy) * (cxx - cyy) + cxy * cxy);
+  if (!(std::sqrt(std::max(0.0, smallest)) >= 0.25 * m_Unit))
+  {
+    throw std::runtime_error("the points lie on a line; a closed curve cannot approximate them");
+  }
+}
+
+template <unsigned int VDimension>
+void
+BSplineCurveDecomposition<VDimension>::RequireSamplesWithinLimit() const
+{
+  // GetMesh() samples at most min(1, unit) / 2 apart, in the coordinates' own unit; the control polygons are at
+  // least as long as the curves.
+  double length = 0.0;
+  for (const auto & contour : m_Contours)
+  {
+    const auto & controlPoints = contour.GetControlPoints();
+    for (std::size_t i = 0; i < controlPoints.size(); ++i)
+    {
+      length += controlPoints[i].EuclideanDistanceTo(controlPoints[(i + 1) % controlPoints.size()]);
+    }
+  }
+  const double samples = length / (0.5 * std::min(1.0, m_Unit));
+  if (!(samples <= 5e7))
+  {
+    throw std::runtime_error("the curves are " + std::to_string(length) +
+                             " long: sampling them once per unit length would take more than 5e7 points");
+  }
 }
 
 template <unsigned int VDimension>

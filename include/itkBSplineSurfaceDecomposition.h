@@ -24,6 +24,7 @@
 #include "itkMesh.h"
 #include "itkPointCloudClusters.h"
 #include "itkPointCloudNeighbourhood.h"
+#include "itkPointCloudSpan.h"
 
 #include <array>
 #include <cstdint>

@@ -869,6 +869,7 @@ BSplineSurfaceDecomposition<VDimension>::Run()
   auto start = std::chrono::steady_clock::now();
   CheckInput();
   m_Unit = m_Settings.unit > 0.0 ? m_Settings.unit : MedianSpacing();
+  PointCloudSpan<3>::RequireWithinUnits(m_Points, m_Unit);
   ChooseRaster();
   const double firstTolerance = m_Settings.tolerance > 0.0 ? m_Settings.tolerance : 2.0 * m_Unit;
   // Physically separate parts get an outer element each (see the class comment).

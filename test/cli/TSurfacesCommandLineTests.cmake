@@ -279,3 +279,15 @@ tsurfaces_add_cli_test(NAME tsurfaces.FixedPointOfTheWrongDimensionIsAUsageError
 tsurfaces_add_cli_test(NAME tsurfaces.ApproximateReadsVtkPolydataPoints EXIT 0
   OUTPUT "^1 object[(]s[)], 1 hole[(]s[)] from 347 points"
   ARGS approximate ${_cli_in}/RingPoints2D.vtk -o ${_cli_dir}/approximate-vtk.vtp)
+
+# The same contract for the point files of `tsurfaces approximate` (test/cli/fuzz_point_inputs.py): mutated .xyz,
+# .csv, .vtk and .vtp clouds (byte flips, truncations, garbage lines, huge, NaN and infinite coordinates, duplicated
+# and collinear points, mixed dimensions, absurd counts), each run ending with exit 0, 1 or 2, one `tsurfaces: `
+# line on failure and no file left behind.
+if(TSurfaces_FUZZ_PYTHON)
+  add_test(NAME tsurfaces.FuzzedPointFilesKeepTheContract
+    COMMAND ${TSurfaces_FUZZ_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/fuzz_point_inputs.py
+      --tool $<TARGET_FILE:tsurfaces> --input ${_cli_in} --workdir ${_cli_dir}/fuzz-points --files 8 --seed 17
+      --timeout 60)
+  set_tests_properties(tsurfaces.FuzzedPointFilesKeepTheContract PROPERTIES LABELS "fuzz;cli" TIMEOUT 600)
+endif()

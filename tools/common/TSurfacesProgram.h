@@ -112,6 +112,23 @@ OneLine(std::string message)
   return message;
 }
 
+/** An ITK exception's description without itkExceptionMacro's "ITK ERROR: Class(0x...): " prefix: the user
+ * reads what went wrong, not an address. */
+inline std::string
+WithoutItkPrefix(const std::string & description)
+{
+  const std::string prefix = "ITK ERROR: ";
+  if (description.rfind(prefix, 0) == 0)
+  {
+    const auto end = description.find("): ", prefix.size());
+    if (end != std::string::npos)
+    {
+      return description.substr(end + 3);
+    }
+  }
+  return description;
+}
+
 /** Runs `body` (which returns the exit code) and turns an escaping error into "NAME: message" on stderr: a
  * usage error (followed by `usage`, when given) exits with 2, any other error with 1. */
 template <typename TBody>
@@ -129,7 +146,7 @@ RunReportingErrors(const std::string & name, const std::string & usage, TBody bo
   }
   catch (const itk::ExceptionObject & error)
   {
-    std::cerr << name << ": " << OneLine(error.GetDescription()) << std::endl;
+    std::cerr << name << ": " << OneLine(WithoutItkPrefix(error.GetDescription())) << std::endl;
     return 1;
   }
   catch (const std::exception & error)
