@@ -107,7 +107,8 @@ template <typename TInputPointSet, typename TOutputMesh>
 void
 BSplineApproximationPointSetToMeshFilter<TInputPointSet, TOutputMesh>::GenerateData()
 {
-  DecompositionType decomposition(InputPoints(), DecompositionSettings());
+  const auto        points = InputPoints();
+  DecompositionType decomposition(points, DecompositionSettings());
   try
   {
     decomposition.Run();
@@ -132,7 +133,7 @@ BSplineApproximationPointSetToMeshFilter<TInputPointSet, TOutputMesh>::GenerateD
   }
   else
   {
-    MeasureSurface(mesh.GetPointer(), InputPoints());
+    MeasureSurface(mesh.GetPointer(), points);
   }
 }
 
