@@ -118,6 +118,20 @@ find_package(Threads REQUIRED)
 # since those headers use it. Debian: libeigen3-dev. ITK's own copy of Eigen is internal and is not used.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
+# TSurfaces_USE_SANITIZERS: everything this project compiles (the library, the tool, the tests, the examples)
+# is built with AddressSanitizer (and its leak checker) and UndefinedBehaviorSanitizer, which report on stderr
+# and end the process at the first error (run with ASAN_OPTIONS / UBSAN_OPTIONS as `./setup.sh sanitize` sets
+# them). ITK's own libraries are not instrumented; its templates, compiled in our translation units, are.
+option(TSurfaces_USE_SANITIZERS "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(TSurfaces_USE_SANITIZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    message(FATAL_ERROR "TSurfaces_USE_SANITIZERS needs GCC or Clang")
+  endif()
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+  message(STATUS "TSurfaces: building with AddressSanitizer and UndefinedBehaviorSanitizer")
+endif()
+
 # The library: the headers of include/ and the compiled sources of src/ (src/CMakeLists.txt). Added before
 # the instruction-set options below, which are the programs' only.
 add_subdirectory(src)

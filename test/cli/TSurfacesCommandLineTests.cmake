@@ -225,6 +225,33 @@ if(TSurfaces_FUZZ_PYTHON)
   endif()
 endif()
 
+# The seed files of `segment --seeds` (test/cli/fuzz_seed_inputs.py): mutated Slicer markups (.mrk.json), fiducial
+# CSV (.fcsv) and x,y lines (.txt), 100 of each, under the same contract (test/cli/fuzz_contract.py). About 30 s.
+if(TSurfaces_FUZZ_PYTHON)
+  add_test(NAME tsurfaces.FuzzedSeedFilesKeepTheContract
+    COMMAND ${TSurfaces_FUZZ_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/fuzz_seed_inputs.py
+      --tool $<TARGET_FILE:tsurfaces> --image ${_cli_in}/Disk2D.mha --workdir ${_cli_dir}/fuzz-seeds --files 100
+      --seed 23)
+  set_tests_properties(tsurfaces.FuzzedSeedFilesKeepTheContract PROPERTIES LABELS "fuzz;cli" TIMEOUT 300)
+
+  # Resources (issue 20): --memory-limit refuses a run before it reads the image, or stops a model that outgrows
+  # it, with one line and no file; the report's estimate bounds the measured peak (test/cli/check_memory_budget.py).
+  # Not in a sanitizer build, whose allocator needs several times the memory.
+  if(NOT TSurfaces_USE_SANITIZERS)
+    add_test(NAME tsurfaces.MemoryLimitRefusesOrStopsTheRun
+      COMMAND ${TSurfaces_FUZZ_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_memory_budget.py
+        --tool $<TARGET_FILE:tsurfaces> --workdir ${_cli_dir}/memory)
+    set_tests_properties(tsurfaces.MemoryLimitRefusesOrStopsTheRun PROPERTIES LABELS "cli" TIMEOUT 300)
+  endif()
+
+  # An interrupted run (SIGINT, SIGTERM, SIGHUP) leaves none of its files, also when interrupted while writing
+  # (test/cli/check_interrupt_cleanup.py).
+  add_test(NAME tsurfaces.InterruptedRunLeavesNoFile
+    COMMAND ${TSurfaces_FUZZ_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_interrupt_cleanup.py
+      --tool $<TARGET_FILE:tsurfaces> --workdir ${_cli_dir}/interrupt)
+  set_tests_properties(tsurfaces.InterruptedRunLeavesNoFile PROPERTIES LABELS "cli" TIMEOUT 300)
+endif()
+
 # tsurfaces approximate (B-splines fitted to point clouds, docs/point-clouds.md): the ring's object and hole, the
 # noisy comb and frame's two objects and hole, and the errors.
 set(_approximate_outputs "${_cli_dir}/approximate.vtp|${_cli_dir}/approximate.json|${_cli_dir}/approximate.png")

@@ -17,12 +17,13 @@ import json
 import os
 import random
 import shutil
-import signal
 import struct
-import subprocess
 import sys
 import time
 import zlib
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from fuzz_contract import run_and_check  # noqa: E402
 
 import numpy as np
 
@@ -282,33 +283,11 @@ def mutate(name, data, header_length, float_offset, rng):
 
 def run_one(tool, path, seed, out_dir, threshold, timeout):
     """(outcome, detail): outcome is 'exit0', 'exit1', 'exit2' or a violation ('signal', 'timeout', ...)."""
-    shutil.rmtree(out_dir, ignore_errors=True)
-    os.makedirs(out_dir)
     outputs = [os.path.join(out_dir, n) for n in ("out.vtk", "out.nii.gz", "out.json")]
     command = [tool, "segment", path, "-o", outputs[0], "--label", outputs[1], "--report", outputs[2],
                "--seed", seed, "--threshold", str(threshold), "--quiet", "--threads", "1",
                "--max-deformations", "20"]
-    try:
-        result = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, timeout=timeout)
-    except subprocess.TimeoutExpired:
-        return "timeout", "no end after {} s".format(timeout)
-    stderr = result.stderr.decode("utf-8", "replace")
-    code = result.returncode
-    if code < 0:
-        return "signal", "killed by {}; stderr: {}".format(signal.Signals(-code).name, stderr.strip()[-300:])
-    if code not in (0, 1, 2):
-        return "exit-code", "exit {}; stderr: {}".format(code, stderr.strip()[-300:])
-    if code == 0:
-        return "exit0", ""
-    lines = [line for line in stderr.splitlines() if line.strip()]
-    ours = [line for line in lines if line.startswith("tsurfaces: ")]
-    # Exit 2 prints the usage after its line; library warnings may come before it.
-    if len(ours) != 1 or (code == 1 and lines[-1] != ours[0]):
-        return "error-lines", "exit {} with {} 'tsurfaces: ' lines; stderr: {}".format(code, len(ours), stderr[-300:])
-    left = os.listdir(out_dir)
-    if left:
-        return "left-output", "exit {} left {}".format(code, left)
-    return "exit{}".format(code), ours[0]
+    return run_and_check(command, out_dir, timeout)
 
 
 def main():

@@ -15,9 +15,11 @@ import argparse
 import os
 import random
 import shutil
-import subprocess
 import sys
 import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from fuzz_contract import run_and_check  # noqa: E402
 
 
 def vtp_text(points):
@@ -88,26 +90,11 @@ def mutate(kind, data, rng):
 
 
 def run_one(tool, path, out_dir, timeout):
+    """'' when the run keeps the contract (fuzz_contract.py), else what broke it."""
     outputs = [os.path.join(out_dir, name) for name in ("out.vtk", "out.json", "out.png")]
-    for output in outputs:
-        if os.path.exists(output):
-            os.remove(output)
-    try:
-        run = subprocess.run([tool, "approximate", path, "-o", outputs[0], "--report", outputs[1], "--overlay",
-                              outputs[2], "--quiet"], capture_output=True, text=True, errors="replace",
-                             timeout=timeout)
-    except subprocess.TimeoutExpired:
-        return "timeout"
-    if run.returncode not in (0, 1, 2):
-        return f"exit {run.returncode}"
-    if run.returncode != 0:
-        last = run.stderr.strip().splitlines()[-1:] if run.stderr.strip() else []
-        if not last or not last[0].startswith("tsurfaces: "):
-            return f"no tsurfaces line: {run.stderr.strip()[:200]!r}"
-        left = [o for o in outputs if os.path.exists(o)] + [f for f in os.listdir(out_dir) if f.startswith(".tsurfaces")]
-        if left:
-            return f"left behind: {left}"
-    return ""
+    outcome, detail = run_and_check([tool, "approximate", path, "-o", outputs[0], "--report", outputs[1],
+                                     "--overlay", outputs[2], "--quiet"], out_dir, timeout)
+    return "" if outcome.startswith("exit") else f"{outcome}: {detail}"
 
 
 def main():
@@ -131,7 +118,7 @@ def main():
             with open(path, "wb") as out:
                 out.write(mutate(kind, data, rng))
             began = time.time()
-            problem = run_one(arguments.tool, path, arguments.workdir, arguments.timeout)
+            problem = run_one(arguments.tool, path, os.path.join(arguments.workdir, "out"), arguments.timeout)
             if arguments.verbose:
                 print(f"{kind} {n} {time.time() - began:.2f} s {problem}")
             runs += 1

@@ -25,6 +25,7 @@
 #include "itkImageIOFactory.h"
 #include "itkMacro.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
@@ -32,6 +33,7 @@
 #include <iostream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace tsurfaces
 {
@@ -161,6 +163,27 @@ struct ImageShape
 {
   unsigned int dimension{ 0 };
   std::size_t  pixels{ 0 };
+  /** Pixels and spacing along each of the `dimension` axes. */
+  std::vector<std::size_t> size;
+  std::vector<double>      spacing;
+
+  /** The vertices of a simplicial grid of cell `cellSize` (the smallest spacing when 0) over the image. */
+  double
+  GridVertices(double cellSize) const
+  {
+    double smallest = 0.0;
+    for (const double s : spacing)
+    {
+      smallest = smallest > 0.0 ? std::min(smallest, s) : s;
+    }
+    const double cell = cellSize > 0.0 ? cellSize : smallest;
+    double       vertices = 1.0;
+    for (unsigned int axis = 0; axis < dimension && cell > 0.0; ++axis)
+    {
+      vertices *= std::ceil(static_cast<double>(size[axis]) * spacing[axis] / cell) + 1.0;
+    }
+    return vertices;
+  }
 };
 
 inline ImageShape
@@ -186,6 +209,11 @@ ImageShapeOf(const std::string & path)
   while (shape.dimension > 2 && io->GetDimensions(shape.dimension - 1) == 1)
   {
     --shape.dimension;
+  }
+  for (unsigned int axis = 0; axis < shape.dimension; ++axis)
+  {
+    shape.size.push_back(io->GetDimensions(axis));
+    shape.spacing.push_back(std::abs(io->GetSpacing(axis)));
   }
   return shape;
 }

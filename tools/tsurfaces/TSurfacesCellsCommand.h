@@ -68,6 +68,7 @@ struct CellsOptions
   unsigned int                     iterations{ 600 };
   unsigned int                     threads{ 0 };
   bool                             quiet{ false };
+  double                           memoryLimit{ 0.0 };
 };
 
 inline std::string
@@ -78,7 +79,7 @@ CellsUsageText()
          "         [--max-cells N (16)] [--seed-radius R (3 smallest spacings)] [--edge-weight P (3)] [--inflation Q "
          "(1)]\n"
          "         [--edge-sigma S] [--intensity-sigma S] [--blend-tightness RHO (4)] [--iterations N (600)]\n"
-         "         [--threads T] [--quiet]\n"
+         "         [--threads T] [--quiet] [--memory-limit SIZE (e.g. 2G; default: the memory available)]\n"
          "  A superquadric cell is fitted at each seed (physical LPS coordinates); cells whose skin protrudes\n"
          "  grow children, up to --max-cells cells. CELLS.json lists them in physical space with their parents\n"
          "  (docs/superquadric-cells.md). The overlay shows the blended cells on the image.\n";
@@ -152,6 +153,8 @@ ParseCellsCommand(int argc, char * argv[])
       options.threads = ParseCount(flag, value(flag), 1, 1024);
     else if (flag == "--quiet" || flag == "-q")
       options.quiet = true;
+    else if (flag == "--memory-limit")
+      options.memoryLimit = ParseMemoryLimit(value(flag));
     else if (flag.rfind("-", 0) == 0)
       throw UsageError("unknown option '" + flag + "' of 'cells'");
     else if (options.input.empty())
@@ -407,6 +410,10 @@ RunCellsCommand(int argc, char * argv[])
     ValidateImageFile(options.input);
     const ImageShape shape = ImageShapeOf(options.input);
     CheckImageFitsInMemory(shape.pixels, options.input);
+    // The image and its force images as in a segmentation, without a model.
+    MemoryBudget(options.memoryLimit)
+      .Require(SegmentationFixedBytes(static_cast<double>(shape.pixels), 0.0),
+               "fitting cells on the " + std::to_string(shape.pixels) + " pixels of " + options.input);
     if (shape.dimension == 2)
     {
       CellsCommand<2>(options).Run();

@@ -21,6 +21,7 @@
 // The arguments of `tsurfaces segment` (docs/command-line.md) and their parsing, and `tsurfaces parameters`,
 // which prints the parameter table. Defaults and ranges come from itk::TSurfaceParameters.
 
+#include "TSurfacesMemoryBudget.h"
 #include "TSurfacesProgram.h"
 #include "itkTSurfaceParameters.h"
 #include "itkVersion.h"
@@ -94,6 +95,8 @@ struct Options
                                                                                                        : "full" };
   unsigned int threads{ 0 };
   bool         quiet{ false };
+  /** --memory-limit, in bytes; 0: the memory the system has available (TSurfacesMemoryBudget.h). */
+  double memoryLimit{ 0.0 };
 
   /** --adaptive-statistics R: mu and sigma re-estimated in boxes of half-width R (0: the global model). */
   double adaptiveStatisticsRadius{ Parameters::Default(ParameterId::AdaptiveStatisticsRadius) };
@@ -169,7 +172,9 @@ UsageText()
          "              --topology free|preserve --opposing-edge-force normal|full (" +
          (Parameters::DefaultSwitch(ParameterId::OpposingEdgeForceAlongNormal) ? "normal" : "full") +
          ": where the edge force opposes the inflation, its normal part or all of it)\n" +
-         "              --threads T --quiet\n" +
+         "              --threads T --quiet --memory-limit SIZE (e.g. 2G; default: the memory available; a run "
+         "that\n"
+         "              would need more is refused before it starts or stopped when its model outgrows it)\n" +
          "  MESH by extension: .vtk .obj .off .stl .vtp .gii (2D contours: .vtk .vtp)\n" +
          "       tsurfaces cells INPUT -o CELLS.json [--overlay PICTURE.png] --seed X,Y[,Z] ... <intensity> "
          "[--max-cells N]\n"
@@ -202,6 +207,20 @@ ParseNumber(const std::string & flag, const std::string & text)
     throw UsageError(flag + " expects a number, got '" + text + "'");
   }
   return value;
+}
+
+/** --memory-limit SIZE in bytes (TSurfacesMemoryBudget.h says which sizes). */
+inline double
+ParseMemoryLimit(const std::string & text)
+{
+  try
+  {
+    return ParseMemorySize(text);
+  }
+  catch (const MemorySizeError & error)
+  {
+    throw UsageError(error.what());
+  }
 }
 
 inline unsigned int
@@ -496,6 +515,8 @@ ParseCommandLine(int argc, char * argv[])
       options.threads = ParseCount(flag, value(flag), 1, 1024);
     else if (flag == "--quiet" || flag == "-q")
       options.quiet = true;
+    else if (flag == "--memory-limit")
+      options.memoryLimit = ParseMemoryLimit(value(flag));
     else if (flag.rfind("-", 0) == 0)
       throw UsageError("unknown option '" + flag + "'");
     else if (options.input.empty())

@@ -27,6 +27,7 @@
 #include "itkRGBPixel.h"
 #include "itkTSurfacesWorkerTeam.h"
 
+#include "TSurfacesInterruptCleanup.h"
 #include "TSurfacesNumberText.h"
 
 #include <algorithm>
@@ -47,7 +48,8 @@ namespace tsurfaces
 {
 
 /** Output files are written under a temporary name and renamed into place only when every output
- * succeeded, so a failed run leaves no partial file. */
+ * succeeded, so a failed run leaves no partial file; an interrupted one leaves none of them
+ * (TSurfacesInterruptCleanup.h). */
 class PendingFiles
 {
 public:
@@ -59,7 +61,8 @@ public:
   {
     for (const auto & file : m_Files)
     {
-      std::remove(file.first.c_str());
+      InterruptCleanup::Forget(file.slot);
+      std::remove(file.temporary.c_str());
     }
   }
 
@@ -71,26 +74,37 @@ public:
     std::string folder = slash == std::string::npos ? std::string() : destination.substr(0, slash + 1);
     std::string name = slash == std::string::npos ? destination : destination.substr(slash + 1);
     std::string temporary = folder + ".tsurfaces-" + std::to_string(getpid()) + "-" + name;
-    m_Files.emplace_back(temporary, destination);
+    m_Files.push_back({ temporary, destination, InterruptCleanup::Add(temporary) });
     return temporary;
   }
 
-  /** Renames every temporary file into place. */
+  /** Renames every temporary file into place. Until the last is, a signal removes those already renamed too. */
   void
   Commit()
   {
     for (const auto & file : m_Files)
     {
-      if (std::rename(file.first.c_str(), file.second.c_str()) != 0)
+      if (std::rename(file.temporary.c_str(), file.destination.c_str()) != 0)
       {
-        throw std::runtime_error("cannot write " + file.second);
+        throw std::runtime_error("cannot write " + file.destination);
       }
+      InterruptCleanup::Move(file.slot, file.destination);
+    }
+    for (const auto & file : m_Files)
+    {
+      InterruptCleanup::Forget(file.slot);
     }
     m_Files.clear();
   }
 
 private:
-  std::vector<std::pair<std::string, std::string>> m_Files;
+  struct File
+  {
+    std::string temporary;
+    std::string destination;
+    std::size_t slot;
+  };
+  std::vector<File> m_Files;
 };
 
 inline std::string

@@ -29,6 +29,7 @@
 #include "TSurfacesInputValidation.h"
 #include "TSurfacesImageViews.h"
 #include "TSurfacesJson.h"
+#include "TSurfacesMemoryBudget.h"
 #include "TSurfacesOutputs.h"
 #include "TSurfacesProcessSetup.h"
 #include "TSurfacesSeedFiles.h"
@@ -124,7 +125,10 @@ public:
   using EvolutionFilterType = itk::TSurfaceImageToMeshFilter<ImageType>;
   using Measures = typename itk::TSurfacesMeshMeasures<D>::Measures;
 
-  explicit Segmentation(const Options & options) : m_Options(options) {}
+  /** `fixedBytes`: the image-sized part of the run's memory, already checked against `budget`. */
+  Segmentation(const Options & options, const MemoryBudget & budget, double fixedBytes)
+      : m_Options(options), m_Budget(budget), m_FixedBytes(fixedBytes)
+  {}
 
   void
   Run()
@@ -150,6 +154,7 @@ public:
     {
       m_Evolution->AddObserver(itk::IterationEvent(), progress);
     }
+    WatchModelMemory();
     m_Evolution->Update();
     progress->Finish();
     m_EvolutionSeconds = SecondsSince(evolutionStart);
@@ -159,6 +164,19 @@ public:
   }
 
 private:
+  /** Stops the run between deformation steps, in one sentence, when the model's nodes outgrow the memory budget
+   * (their number follows the structure, which no header tells). */
+  void
+  WatchModelMemory()
+  {
+    m_Evolution->AddObserver(itk::IterationEvent(), [this](const itk::EventObject &) {
+      const auto nodes = static_cast<double>(m_Evolution->GetModel()->GetNumberOfNodes());
+      m_MostNodes = std::max(m_MostNodes, nodes);
+      m_Budget.Require(m_FixedBytes + MemoryCosts::BytesPerNode * nodes,
+                       "the model has grown to " + std::to_string(static_cast<long long>(nodes)) + " nodes: the run");
+    });
+  }
+
   using CellFilterType = itk::TSurfaceSuperquadricCellFittingImageFilter<ImageType, LabelImageType>;
   using CellType = itk::SuperquadricCell<D>;
   using BlendType = itk::SuperquadricCellBlend<D>;
@@ -546,6 +564,14 @@ private:
          << ", \"outputs\": "
          << JsonNumber(totalSeconds - m_ReadSeconds - m_FiltersSeconds - m_CellsSeconds - m_EvolutionSeconds)
          << " },\n";
+    // The estimate with the most nodes the model had; the peak is the process's so far (the outputs are written).
+    const double mostNodes = std::max(m_MostNodes, static_cast<double>(model->GetNumberOfNodes()));
+    json << "  \"memory\": { \"image_sized_mib\": " << JsonNumber(std::ceil(m_FixedBytes / BytesPerMebibyte))
+         << ", \"estimate_mib\": "
+         << JsonNumber(std::ceil((m_FixedBytes + MemoryCosts::BytesPerNode * mostNodes) / BytesPerMebibyte))
+         << ", \"peak_mib\": " << JsonNumber(std::ceil(PeakResidentBytes() / BytesPerMebibyte))
+         << ", \"limit_mib\": " << JsonNumber(std::floor(m_Budget.LimitBytes() / BytesPerMebibyte))
+         << ", \"limit_given\": " << (m_Budget.Given() ? "true" : "false") << " },\n";
     json << "  \"nodes\": " << model->GetNumberOfNodes() << ",\n";
     json << "  \"elements\": " << model->GetNumberOfElements() << ",\n";
     json << "  \"components\": " << m_Measures.components << ",\n";
@@ -689,7 +715,11 @@ private:
     }
   }
 
-  const Options &                       m_Options;
+  const Options &      m_Options;
+  const MemoryBudget & m_Budget;
+  double               m_FixedBytes{ 0.0 };
+  /** The most nodes the model had at the end of a deformation step. */
+  double                                m_MostNodes{ 0.0 };
   typename ImageType::Pointer           m_Image;
   typename LabelImageType::Pointer      m_SeedMask;
   std::vector<PointType>                m_Seeds;
@@ -748,6 +778,7 @@ int
 main(int argc, char * argv[])
 {
   using namespace tsurfaces;
+  InterruptCleanup::Install();
   // The cells and approximate commands answer their own --help (TSurfacesCellsCommand.h,
   // TSurfacesApproximateCommand.h).
   if (argc >= 2 && std::string(argv[1]) == "cells")
@@ -800,16 +831,20 @@ main(int argc, char * argv[])
     }
     const ImageShape shape = ImageShapeOf(options.input);
     CheckImageFitsInMemory(shape.pixels, options.input);
+    const MemoryBudget budget(options.memoryLimit);
+    const double       fixedBytes =
+      SegmentationFixedBytes(static_cast<double>(shape.pixels), shape.GridVertices(options.cellSize));
+    budget.Require(fixedBytes, "a run on the " + std::to_string(shape.pixels) + " pixels of " + options.input);
     PrepareProcessMemory(shape.pixels);
     StartThreadPool();
     const unsigned int dimension = shape.dimension;
     if (dimension == 2)
     {
-      Segmentation<2>(options).Run();
+      Segmentation<2>(options, budget, fixedBytes).Run();
     }
     else if (dimension == 3)
     {
-      Segmentation<3>(options).Run();
+      Segmentation<3>(options, budget, fixedBytes).Run();
     }
     else
     {
