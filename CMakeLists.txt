@@ -118,6 +118,19 @@ find_package(Threads REQUIRED)
 # since those headers use it. Debian: libeigen3-dev. ITK's own copy of Eigen is internal and is not used.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
+# Debian 12's ITK 5.2 headers know only GCC: with clang, cmake/ItkCompilerDetectionForClang.h takes the place of
+# the header that refuses it.
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  include(CheckCXXSourceCompiles)
+  set(CMAKE_REQUIRED_INCLUDES ${ITK_INCLUDE_DIRS})
+  check_cxx_source_compiles("#include \"itkConfigure.h\"\nint main() { return 0; }" TSurfaces_ITK_KNOWS_THIS_COMPILER)
+  unset(CMAKE_REQUIRED_INCLUDES)
+  if(NOT TSurfaces_ITK_KNOWS_THIS_COMPILER)
+    add_compile_options("$<$<COMPILE_LANGUAGE:CXX>:-include${CMAKE_CURRENT_SOURCE_DIR}/cmake/ItkCompilerDetectionForClang.h>")
+    message(STATUS "TSurfaces: ITK's compiler detection is GCC's; cmake/ItkCompilerDetectionForClang.h stands in")
+  endif()
+endif()
+
 # TSurfaces_USE_SANITIZERS: everything this project compiles (the library, the tool, the tests, the examples)
 # is built with AddressSanitizer (and its leak checker) and UndefinedBehaviorSanitizer, which report on stderr
 # and end the process at the first error (run with ASAN_OPTIONS / UBSAN_OPTIONS as `./setup.sh sanitize` sets
@@ -246,6 +259,13 @@ endif()
 
 if(TSurfaces_BUILD_EXAMPLES)
   add_subdirectory(examples)
+endif()
+
+# The libFuzzer targets of test/fuzz (the tool's file readers and command-line parsers), with a short run of each
+# as a test. libFuzzer is clang's: configure with CMAKE_CXX_COMPILER=clang++ (`./setup.sh sanitize` does).
+option(TSurfaces_BUILD_FUZZERS "Build the libFuzzer targets of test/fuzz (needs clang)" OFF)
+if(TSurfaces_BUILD_FUZZERS)
+  add_subdirectory(test/fuzz)
 endif()
 
 if(TSurfaces_BUILD_BENCHMARKS)

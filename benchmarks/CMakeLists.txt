@@ -31,6 +31,15 @@ foreach(_ts_source IN LISTS TSurfaces_BENCHMARKS)
   endif()
 endforeach()
 
+# The engine's invariants over 10^5 random 2D and 3D deformation steps (issue 20): a program to run by hand, not a
+# test (about half an hour; docs/engine.md has its figures). It reuses the tests' invariant checks, which need
+# GoogleTest's assertion type.
+find_package(GTest QUIET)
+if(TARGET GTest::gtest)
+  add_executable(TSurfacesLongRunInvariants TSurfacesLongRunInvariants.cxx)
+  target_link_libraries(TSurfacesLongRunInvariants PRIVATE TSurfacesTestSupport ${ITK_LIBRARIES} GTest::gtest)
+endif()
+
 # The property the defaults are chosen by (issue 13): on the 40 cases of the randomised thin-structure family
 # (curved tubes, spirals, combs, trees, 3-8 voxels wide, 2D and 3D, seeded at an end), the default run's Dice
 # is within 0.01 of the conservative reference configuration's on every case. Needs Debian's Python with
