@@ -4,9 +4,11 @@
 #   ./setup.sh deps    install the Debian 12 packages that are missing
 #   ./setup.sh build   deps + configure (once) + build            (default)
 #   ./setup.sh demo    build + segment ITK's example MR images with tsurfaces into build/demo/
-#   ./setup.sh test    build + run every test with ctest
+#   ./setup.sh test    build + run every test with ctest, then the fuzz targets' short runs (clang's libFuzzer,
+#                      with ASan + UBSan, in $SANITIZE_DIR)
+#   ./setup.sh sanitize  deps + build everything with clang, ASan and UBSan in $SANITIZE_DIR and run every test
 #
-# Environment: BUILD_DIR (default: build), JOBS (default: nproc),
+# Environment: BUILD_DIR (default: build), SANITIZE_DIR (default: build-sanitize), JOBS (default: nproc),
 #              CMAKE_ARGS (extra arguments for the first configure).
 set -euo pipefail
 
@@ -14,6 +16,7 @@ ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 cd "$ROOT"
 
 BUILD_DIR="${BUILD_DIR:-build}"
+SANITIZE_DIR="${SANITIZE_DIR:-build-sanitize}"
 JOBS="${JOBS:-$(nproc 2>/dev/null || echo 2)}"
 
 PACKAGES=(
@@ -22,7 +25,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   insighttoolkit5-examples
   python3-numpy python3-scipy python3-nibabel python3-skimage python3-matplotlib
-  clang-format
+  clang-format clang libclang-rt-14-dev
 )
 
 log() { printf '[setup] %s\n' "$*"; }
@@ -102,6 +105,39 @@ do_test() {
   do_build
   log "running tests"
   ctest --test-dir "$BUILD_DIR" --output-on-failure -j"$JOBS"
+  do_fuzz
+}
+
+# The sanitizer build: clang (libFuzzer is clang's), ASan + UBSan, -O1 with line tables for the reports. The
+# sanitizers end a test at their first report; ITK's own leaks on damaged files are suppressed (test/fuzz/lsan.supp).
+configure_sanitized() {
+  if [ ! -f "$SANITIZE_DIR/CMakeCache.txt" ]; then
+    log "configuring $SANITIZE_DIR (clang, AddressSanitizer, UndefinedBehaviorSanitizer, libFuzzer)"
+    cmake -S . -B "$SANITIZE_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+      "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only" -DCMAKE_C_COMPILER=clang \
+      -DCMAKE_CXX_COMPILER=clang++ -DTSurfaces_USE_SANITIZERS=ON -DTSurfaces_BUILD_FUZZERS=ON \
+      -DTSurfaces_BUILD_BENCHMARKS=OFF -DTSurfaces_BUILD_EXAMPLES=OFF
+  fi
+  export ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+    LSAN_OPTIONS="suppressions=$ROOT/test/fuzz/lsan.supp"
+}
+
+# The fuzz targets alone (about a minute to build, 45 s to run).
+do_fuzz() {
+  configure_sanitized
+  log "building the fuzz targets"
+  cmake --build "$SANITIZE_DIR" -j"$JOBS" --target TSurfacesInputFilesFuzzer TSurfacesCommandLineFuzzer
+  log "running the fuzz targets"
+  ctest --test-dir "$SANITIZE_DIR" --output-on-failure -L '^fuzz$' -R '^fuzz[.]'
+}
+
+do_sanitize() {
+  do_deps
+  configure_sanitized
+  log "building everything with the sanitizers, $JOBS jobs"
+  cmake --build "$SANITIZE_DIR" -j"$JOBS"
+  log "running every test with the sanitizers"
+  ctest --test-dir "$SANITIZE_DIR" --output-on-failure -j"$JOBS"
 }
 
 case "${1:-build}" in
@@ -109,11 +145,12 @@ case "${1:-build}" in
   build) do_build ;;
   demo) do_demo ;;
   test) do_test ;;
+  sanitize) do_sanitize ;;
   -h | --help | help)
-    sed -n '2,10p' "$0"
+    sed -n '2,13p' "$0"
     ;;
   *)
-    echo "usage: $0 [deps|build|demo|test]" >&2
+    echo "usage: $0 [deps|build|demo|test|sanitize]" >&2
     exit 2
     ;;
 esac
