@@ -6,6 +6,7 @@
 #   ./setup.sh demo    build + segment ITK's example MR images with tsurfaces into build/demo/
 #   ./setup.sh test    build + run every test with ctest, then the fuzz targets' short runs (clang's libFuzzer,
 #                      with ASan + UBSan, in $SANITIZE_DIR)
+#   ./setup.sh fuzz    deps + only the fuzz targets' build and short runs
 #   ./setup.sh sanitize  deps + build everything with clang, ASan and UBSan in $SANITIZE_DIR and run every test
 #
 # Environment: BUILD_DIR (default: build), SANITIZE_DIR (default: build-sanitize), JOBS (default: nproc),
@@ -145,12 +146,16 @@ case "${1:-build}" in
   build) do_build ;;
   demo) do_demo ;;
   test) do_test ;;
+  fuzz)
+    do_deps
+    do_fuzz
+    ;;
   sanitize) do_sanitize ;;
   -h | --help | help)
-    sed -n '2,13p' "$0"
+    sed -n '2,14p' "$0"
     ;;
   *)
-    echo "usage: $0 [deps|build|demo|test|sanitize]" >&2
+    echo "usage: $0 [deps|build|demo|test|fuzz|sanitize]" >&2
     exit 2
     ;;
 esac

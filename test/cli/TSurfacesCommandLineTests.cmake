@@ -52,6 +52,12 @@ tsurfaces_add_cli_test(NAME tsurfaces.MissingFileFails EXIT 1 ERROR "cannot open
   ARGS segment ${_cli_in}/NoSuchFile.png ${_cli_write} --seed 24,24 --threshold 100)
 tsurfaces_add_cli_test(NAME tsurfaces.UnreadableFileFails EXIT 1 ERROR "NotAnImage.png" ABSENT ${_cli_outputs}
   ARGS segment ${_cli_in}/NotAnImage.png ${_cli_write} --seed 24,24 --threshold 100)
+# A MetaImage header field name of 255 to 499 characters overflows MetaIO's name buffer and ITK 5.2 aborts (found by
+# TSurfacesInputFilesFuzzer); the tool refuses the file before ITK reads it.
+tsurfaces_add_cli_test(NAME tsurfaces.MetaImageWithALongFieldNameIsRefused EXIT 1
+  ERROR "LongFieldName.mha is a damaged MetaImage file: its header has a field name of 300 characters"
+  ABSENT ${_cli_outputs}
+  ARGS segment ${_cli_in}/LongFieldName.mha ${_cli_write} --seed 2,2 --threshold 100)
 tsurfaces_add_cli_test(NAME tsurfaces.FourDimensionalImageFails EXIT 1 ERROR "is 4D" ABSENT ${_cli_outputs}
   ARGS segment ${_cli_in}/FourDimensional.mha ${_cli_write} --seed 1,1,1 --threshold 100)
 tsurfaces_add_cli_test(NAME tsurfaces.EmptyImageFails EXIT 1 ERROR "is empty" ABSENT ${_cli_outputs}

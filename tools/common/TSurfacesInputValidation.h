@@ -23,7 +23,8 @@
 // - PNG: libpng's errors (a bad chunk CRC, a bad IHDR, a truncated or corrupt compressed stream, a bad row
 //   filter) end in abort(), as ITK's PNG reader sets no recovery point;
 // - JPEG: any error libjpeg raises while ITK probes the file (CanReadFile) crashes the process (SIGSEGV);
-// - MetaImage: a negative NDims makes MetaIO's header parser loop forever.
+// - MetaImage: a negative NDims makes MetaIO's header parser loop forever, and a field name of 255 to 499
+//   characters overflows its buffer (abort).
 // Each check throws std::runtime_error with one line naming the file; a file that passes them is handed to ITK.
 
 #include <cstdio> // before jpeglib.h, which uses FILE and size_t
@@ -435,11 +436,61 @@ CheckJpegDecodes(const std::vector<unsigned char> & bytes, const std::string & p
   jpeg_destroy_decompress(&info);
 }
 
+/** MetaImage's field names, as MetaIO reads them (from the first character that is not white space to the first
+ * '=', ':' or line break, trailing blanks dropped), up to ElementDataFile: MetaIO copies a name it does not know
+ * into a buffer of 255 characters with strcpy, so a name of 255 to 499 characters (longer ones end its parsing)
+ * overflows it, and glibc's check aborts the process. Found by TSurfacesInputFilesFuzzer: a misspelt
+ * ElementDataFile made MetaIO take the pixels for header lines. */
+inline void
+CheckMetaImageFieldNames(const std::vector<unsigned char> & bytes, const std::string & path)
+{
+  constexpr std::size_t MetaIONameBuffer = 255, MetaIOLongestName = 500;
+  const std::size_t     headerEnd = std::min<std::size_t>(bytes.size(), 65536);
+  std::size_t           i = 0;
+  while (i < headerEnd)
+  {
+    while (i < headerEnd && bytes[i] != '=' && bytes[i] != ':' && std::isspace(bytes[i]) != 0)
+    {
+      ++i;
+    }
+    std::string name;
+    while (i < headerEnd && bytes[i] != '=' && bytes[i] != ':' && bytes[i] != '\r' && bytes[i] != '\n' &&
+           name.size() < MetaIOLongestName)
+    {
+      name += static_cast<char>(bytes[i++]);
+    }
+    if (name.size() >= MetaIOLongestName)
+    {
+      return; // where MetaIO stops reading the header
+    }
+    while (!name.empty() && (name.back() == ' ' || name.back() == '\t'))
+    {
+      name.pop_back();
+    }
+    if (name.size() >= MetaIONameBuffer)
+    {
+      RefuseDamagedImage(path,
+                         "MetaImage",
+                         "its header has a field name of " + std::to_string(name.size()) +
+                           " characters (MetaIO's limit is " + std::to_string(MetaIONameBuffer - 1) + ")");
+    }
+    if (name == "ElementDataFile")
+    {
+      return; // the pixels follow
+    }
+    while (i < headerEnd && bytes[i] != '\r' && bytes[i] != '\n')
+    {
+      ++i; // the value
+    }
+  }
+}
+
 /** MetaImage's text header: NDims a whole number 1 to 10, DimSize as many whole positive numbers (MetaIO loops
  * forever on a negative NDims). Only a header with both fields is checked; MetaIO reports what is missing. */
 inline void
 CheckMetaImageHeader(const std::vector<unsigned char> & bytes, const std::string & path)
 {
+  CheckMetaImageFieldNames(bytes, path);
   const std::size_t  headerEnd = std::min<std::size_t>(bytes.size(), 65536);
   std::istringstream lines(std::string(bytes.begin(), bytes.begin() + headerEnd));
   std::string        line;

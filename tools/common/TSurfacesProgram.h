@@ -22,6 +22,8 @@
 // of errors to one line on stderr and an exit code (docs/command-line.md: 2 for usage, 1 for failures), and the
 // shape of an input image read from its header.
 
+#include "TSurfacesLibraryMessages.h"
+
 #include "itkImageIOFactory.h"
 #include "itkMacro.h"
 
@@ -139,7 +141,13 @@ RunReportingErrors(const std::string & name, const std::string & usage, TBody bo
 {
   try
   {
-    return body();
+    const int code = body();
+    // What the readers said on a run that succeeded: one note instead of their own lines.
+    for (const auto & words : LibraryMessages())
+    {
+      std::cerr << name << ": note: " << OneLine(words.Text()) << std::endl;
+    }
+    return code;
   }
   catch (const UsageError & error)
   {
@@ -148,12 +156,12 @@ RunReportingErrors(const std::string & name, const std::string & usage, TBody bo
   }
   catch (const itk::ExceptionObject & error)
   {
-    std::cerr << name << ": " << OneLine(WithoutItkPrefix(error.GetDescription())) << std::endl;
+    std::cerr << name << ": " << OneLine(WithLibraryContext(WithoutItkPrefix(error.GetDescription()))) << std::endl;
     return 1;
   }
   catch (const std::exception & error)
   {
-    std::cerr << name << ": " << OneLine(error.what()) << std::endl;
+    std::cerr << name << ": " << OneLine(WithLibraryContext(error.what())) << std::endl;
     return 1;
   }
 }

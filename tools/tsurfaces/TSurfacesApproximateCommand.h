@@ -516,9 +516,7 @@ RunApproximateCommand(int argc, char * argv[])
       PointCloudFile cloud;
       if (IsImagePath(options.input))
       {
-        ValidateImageFile(options.input);
-        const ImageShape shape = ImageShapeOf(options.input);
-        CheckImageFitsInMemory(shape.pixels, options.input);
+        const ImageShape shape = CheckedImageShape(options.input);
         if (shape.dimension != 2 && shape.dimension != 3)
         {
           throw std::runtime_error("the image " + options.input + " is " + std::to_string(shape.dimension) +

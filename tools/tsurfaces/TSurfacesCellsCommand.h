@@ -407,9 +407,7 @@ RunCellsCommand(int argc, char * argv[])
     {
       itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(options.threads);
     }
-    ValidateImageFile(options.input);
-    const ImageShape shape = ImageShapeOf(options.input);
-    CheckImageFitsInMemory(shape.pixels, options.input);
+    const ImageShape shape = CheckedImageShape(options.input);
     // The image and its force images as in a segmentation, without a model.
     MemoryBudget(options.memoryLimit)
       .Require(SegmentationFixedBytes(static_cast<double>(shape.pixels), 0.0),

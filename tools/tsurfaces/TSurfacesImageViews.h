@@ -21,6 +21,7 @@
 // What the tool's commands (`segment`, `cells`) share about their input image: reading it with its checks, the
 // seed points inside it, and the overlay picture of a label image over it.
 
+#include "TSurfacesInputValidation.h"
 #include "TSurfacesJson.h"
 #include "TSurfacesOutputs.h"
 #include "TSurfacesProgram.h"
@@ -41,6 +42,32 @@
 namespace tsurfaces
 {
 
+/** The shape of the image at `path` from its header, once the file has passed the checks of
+ * TSurfacesInputValidation.h (damage some of ITK 5.2's readers answer with abort() or a crash; issue 20) and its
+ * pixels would fit in memory. */
+inline ImageShape
+CheckedImageShape(const std::string & path)
+{
+  return ReadWithLibraryMessagesCaptured(path, [&path] {
+    ValidateImageFile(path);
+    const ImageShape shape = ImageShapeOf(path);
+    CheckImageFitsInMemory(shape.pixels, path);
+    return shape;
+  });
+}
+
+/** A mask image (seed mask, forbidden zones) as it is, after the checks of CheckedImageShape(). */
+template <typename TImage>
+typename TImage::Pointer
+ReadMaskImage(const std::string & path)
+{
+  CheckedImageShape(path);
+  auto reader = itk::ImageFileReader<TImage>::New();
+  reader->SetFileName(path);
+  ReadWithLibraryMessagesCaptured(path, [&reader] { reader->Update(); });
+  return reader->GetOutput();
+}
+
 /** Reads an image (already validated as a file) and refuses one with an axis of fewer than 2 pixels, NaN or
  * infinite pixels, or one value everywhere. */
 template <typename TImage>
@@ -49,7 +76,7 @@ ReadCheckedImage(const std::string & path)
 {
   auto reader = itk::ImageFileReader<TImage>::New();
   reader->SetFileName(path);
-  reader->Update();
+  ReadWithLibraryMessagesCaptured(path, [&reader] { reader->Update(); });
   typename TImage::Pointer image = reader->GetOutput();
   const auto               size = image->GetLargestPossibleRegion().GetSize();
   for (unsigned int axis = 0; axis < TImage::ImageDimension; ++axis)

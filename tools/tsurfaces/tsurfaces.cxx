@@ -297,10 +297,7 @@ private:
     m_Seeds = SeedPointsInImage(m_Image.GetPointer(), AllSeedPoints(), m_Options.input);
     if (!m_Options.seedMask.empty())
     {
-      auto reader = itk::ImageFileReader<LabelImageType>::New();
-      reader->SetFileName(m_Options.seedMask);
-      reader->Update();
-      m_SeedMask = reader->GetOutput();
+      m_SeedMask = ReadMaskImage<LabelImageType>(m_Options.seedMask);
     }
     const auto spacing = m_Image->GetSpacing();
     m_SmallestSpacing = spacing[0];
@@ -344,10 +341,7 @@ private:
     }
     if (!m_Options.forbiddenMask.empty())
     {
-      auto reader = itk::ImageFileReader<LabelImageType>::New();
-      reader->SetFileName(m_Options.forbiddenMask);
-      reader->Update();
-      m_ForbiddenMask = reader->GetOutput();
+      m_ForbiddenMask = ReadMaskImage<LabelImageType>(m_Options.forbiddenMask);
       m_Evolution->SetForbiddenMask(m_ForbiddenMask);
     }
     for (const auto & numbers : m_Options.springs)
@@ -823,14 +817,7 @@ main(int argc, char * argv[])
     {
       itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(options.threads);
     }
-    // Damage some of ITK 5.2's readers answer with abort() or a crash is refused here (issue 20).
-    ValidateImageFile(options.input);
-    if (!options.seedMask.empty())
-    {
-      ValidateImageFile(options.seedMask);
-    }
-    const ImageShape shape = ImageShapeOf(options.input);
-    CheckImageFitsInMemory(shape.pixels, options.input);
+    const ImageShape   shape = CheckedImageShape(options.input);
     const MemoryBudget budget(options.memoryLimit);
     const double       fixedBytes =
       SegmentationFixedBytes(static_cast<double>(shape.pixels), shape.GridVertices(options.cellSize));
