@@ -32,7 +32,7 @@ namespace itk
 {
 
 /** \class TSurfaceConstraints
- * \brief The geometric constraints of a T-snake / T-surface run: forbidden zones and anchored springs.
+ * \brief The geometric constraints of a T-snake / T-surface run: forbidden zones, anchored springs and pins.
  *
  * McInerney's thesis, section 5.2.1 (hard constraints: "forbidden zones", implicit shapes a model may not
  * enter) and section 5.1.7 (soft constraints: "anchored springs" that pull the model towards a point).
@@ -48,10 +48,15 @@ namespace itk
  *
  * **Anchored springs** pull the nodes nearest an anchor point with the force k w (anchor - x), where w falls
  * linearly from 1 at the model node nearest the anchor (found among all nodes, frozen ones included, at the
- * start of each deformation step) to 0 at the spring's reach. **Volcanos** (thesis 5.1.7) push the nodes near a
- * point away from it: k w (x - p) / |x - p|, w falling linearly from 1 at p to 0 at the reach. Springs and
- * volcanos may be added, moved and removed between deformation steps; the evolution filter wakes the frozen
- * simplices near a changed one.
+ * start of each deformation step) to 0 at the spring's reach, so a spring slips along the model as the thesis's
+ * mouse spring does. **Pins** (thesis 5.1.7, "a sustained spring force") pull with the same force but hold on to
+ * one material point of the model: a pin first attaches to the node nearest its anchor and from then on to the
+ * node nearest the point it holds, which the evolution filter carries along with the model after each
+ * deformation step (CarryPin()); the nodes are recreated at every reparameterisation, so the point, not a node,
+ * is what a pin remembers. Moving a pin's anchor drags the part it holds. **Volcanos** (thesis 5.1.7) push the
+ * nodes near a point away from it: k w (x - p) / |x - p|, w falling linearly from 1 at p to 0 at the reach.
+ * Springs, pins and volcanos may be added, moved and removed between deformation steps; the evolution filter
+ * wakes the frozen simplices near a changed one.
  *
  * **A skin spring** (thesis 5.2.4, the cells' springs) ties every node to the level 1 of an inside-outside
  * function B (B < 1 inside, 1 on the skin; the superelliptic blend of superquadric cells) with the force
@@ -76,11 +81,13 @@ public:
     double    Radius{ 0.0 };
   };
 
-  /** An anchored spring pulls the model towards its anchor; a volcano pushes it away from it. */
+  /** An anchored spring pulls the model towards its anchor from the node nearest it; a volcano pushes the model
+   * away from it; a pin pulls the model towards it from the material point it holds. */
   enum class SpringKind : std::uint8_t
   {
     Anchored,
-    Volcano
+    Volcano,
+    Pin
   };
 
   struct Spring
@@ -89,8 +96,8 @@ public:
     PointType Anchor{};
     /** k: force per unit of distance (thesis 5.1.7). */
     double Stiffness{ 0.0 };
-    /** Physical distance, from the node nearest the anchor (a volcano: from the anchor), over which the force
-     * falls to zero. */
+    /** Physical distance, from the node nearest the anchor (a volcano: from the anchor; a pin: from the node it
+     * holds), over which the force falls to zero. */
     double     Reach{ 0.0 };
     SpringKind Kind{ SpringKind::Anchored };
   };
@@ -154,7 +161,7 @@ public:
   CoarsenForbiddenVertices(const std::vector<GridIndexType> & fineVertices, const GridType & coarseGrid);
   ///@}
 
-  /** \name Anchored springs (thesis 5.1.7) */
+  /** \name Anchored springs and pins (thesis 5.1.7) */
   ///@{
   /** Adds a spring; returns its index. Throws for a negative or non-finite stiffness or reach. */
   std::size_t
@@ -162,33 +169,89 @@ public:
   {
     VerifySpring(spring);
     m_Springs.push_back(spring);
+    m_Holds.emplace_back();
     return m_Springs.size() - 1;
   }
+  /** Replaces a spring. A pin that stays a pin keeps the point it holds, so moving its anchor drags that point;
+   * any other change lets go. */
   void
   SetSpring(std::size_t index, const Spring & spring)
   {
     VerifySpring(spring);
-    m_Springs.at(index) = spring;
+    Spring & current = m_Springs.at(index);
+    if (current.Kind != SpringKind::Pin || spring.Kind != SpringKind::Pin)
+    {
+      m_Holds[index] = Hold{};
+    }
+    current = spring;
   }
   void
   RemoveSpring(std::size_t index)
   {
     m_Springs.erase(m_Springs.begin() + static_cast<std::ptrdiff_t>(index));
+    m_Holds.erase(m_Holds.begin() + static_cast<std::ptrdiff_t>(index));
   }
   void
   ClearSprings()
   {
     m_Springs.clear();
+    m_Holds.clear();
   }
   const std::vector<Spring> &
   GetSprings() const
   {
     return m_Springs;
   }
-  /** For each spring, the position of the model node nearest its anchor (all nodes, frozen or not); the
-   * anchor itself when the model has no node. */
+  /** Where each spring attaches: the identifier of a model node (all nodes, frozen or not), or
+   * NoAttachmentNode when the model has none. An anchored spring and a volcano take the node nearest the
+   * anchor, a pin the node nearest the point it holds (the anchor until it first attaches). */
+  static constexpr typename ModelType::NodeIdentifier NoAttachmentNode =
+    std::numeric_limits<typename ModelType::NodeIdentifier>::max();
+  std::vector<typename ModelType::NodeIdentifier>
+  AttachmentNodes(const ModelType & model) const;
+  /** The positions of AttachmentNodes(); the anchor where there is no node. */
   std::vector<PointType>
   AttachmentPoints(const ModelType & model) const;
+  /** Each pin takes hold of its attachment (one position per spring, as AttachmentPoints() gives them). */
+  void
+  HoldPins(const std::vector<PointType> & attachments)
+  {
+    for (std::size_t s = 0; s < m_Springs.size(); ++s)
+    {
+      if (m_Springs[s].Kind == SpringKind::Pin)
+      {
+        m_Holds[s] = Hold{ true, attachments[s] };
+      }
+    }
+  }
+  /** Carries the point pin `index` holds to where the model took it. */
+  void
+  CarryPin(std::size_t index, const PointType & point)
+  {
+    if (m_Springs.at(index).Kind == SpringKind::Pin)
+    {
+      m_Holds[index] = Hold{ true, point };
+    }
+  }
+  /** Every pin lets go: each attaches afresh to the node nearest its anchor (a new run). */
+  void
+  ReleasePins()
+  {
+    std::fill(m_Holds.begin(), m_Holds.end(), Hold{});
+  }
+  bool
+  HasPins() const
+  {
+    return std::any_of(
+      m_Springs.begin(), m_Springs.end(), [](const Spring & spring) { return spring.Kind == SpringKind::Pin; });
+  }
+  /** Whether spring `index` is a pin that holds a point, and which (in `point`). */
+  bool
+  GetPinHold(std::size_t index, PointType & point) const
+  {
+    point = m_Holds.at(index).Point;
+    return m_Holds[index].Held;
+  }
   /** The springs' force on a node at `position`, given the attachment points of AttachmentPoints(). */
   VectorType
   SpringForce(const PointType & position, const std::vector<PointType> & attachments) const
@@ -287,14 +350,41 @@ public:
     os << indent << "SkinSpring: " << (HasSkinSpring() ? "stiffness " + std::to_string(m_SkinStiffness) : "none")
        << std::endl;
     os << indent << "Springs: " << m_Springs.size() << std::endl;
-    for (const auto & spring : m_Springs)
+    for (std::size_t s = 0; s < m_Springs.size(); ++s)
     {
-      os << indent.GetNextIndent() << (spring.Kind == SpringKind::Volcano ? "volcano " : "spring ") << spring.Anchor
-         << " stiffness " << spring.Stiffness << " reach " << spring.Reach << std::endl;
+      const Spring & spring = m_Springs[s];
+      os << indent.GetNextIndent() << KindName(spring.Kind) << ' ' << spring.Anchor << " stiffness " << spring.Stiffness
+         << " reach " << spring.Reach;
+      if (m_Holds[s].Held)
+      {
+        os << " holds " << m_Holds[s].Point;
+      }
+      os << std::endl;
     }
   }
 
 private:
+  /** What a pin holds: nothing until it first attaches, then the point of the model it holds (physical). */
+  struct Hold
+  {
+    bool      Held{ false };
+    PointType Point{};
+  };
+
+  static const char *
+  KindName(SpringKind kind)
+  {
+    switch (kind)
+    {
+      case SpringKind::Volcano:
+        return "volcano";
+      case SpringKind::Pin:
+        return "pin";
+      default:
+        return "spring";
+    }
+  }
+
   static void
   VerifySpring(const Spring & spring)
   {
@@ -329,9 +419,11 @@ private:
   std::vector<ForbiddenSphere>         m_ForbiddenSpheres{};
   typename MaskImageType::ConstPointer m_ForbiddenMask{};
   std::vector<Spring>                  m_Springs{};
-  SkinFunctionType                     m_Skin{};
-  double                               m_SkinStiffness{ 0.0 };
-  double                               m_SkinStep{ 1.0 };
+  /** Alongside m_Springs: what each pin holds (unused for the other kinds). */
+  std::vector<Hold> m_Holds{};
+  SkinFunctionType  m_Skin{};
+  double            m_SkinStiffness{ 0.0 };
+  double            m_SkinStep{ 1.0 };
 };
 
 } // end namespace itk

@@ -134,29 +134,44 @@ TSurfaceConstraints<VDimension>::CoarsenForbiddenVertices(const std::vector<Grid
 
 template <unsigned int VDimension>
 auto
-TSurfaceConstraints<VDimension>::AttachmentPoints(const ModelType & model) const -> std::vector<PointType>
+TSurfaceConstraints<VDimension>::AttachmentNodes(const ModelType & model) const
+  -> std::vector<typename ModelType::NodeIdentifier>
 {
-  std::vector<PointType> attachments;
-  const auto &           nodes = model.GetNodes();
-  for (const Spring & spring : m_Springs)
+  std::vector<typename ModelType::NodeIdentifier> attachments;
+  const auto &                                    nodes = model.GetNodes();
+  for (std::size_t s = 0; s < m_Springs.size(); ++s)
   {
-    PointType nearest = spring.Anchor;
-    double    nearestDistance = std::numeric_limits<double>::infinity();
+    // A pin that holds a point looks for the model there, wherever its anchor has gone.
+    const PointType & target = m_Holds[s].Held ? m_Holds[s].Point : m_Springs[s].Anchor;
+    auto              nearest = NoAttachmentNode;
+    double            nearestDistance = std::numeric_limits<double>::infinity();
     for (typename ModelType::NodeIdentifier id = 0; id < nodes.size(); ++id)
     {
       if (!nodes[id].alive)
       {
         continue;
       }
-      const PointType position = model.GetNodePosition(id);
-      const double    distance = position.EuclideanDistanceTo(spring.Anchor);
+      const double distance = model.GetNodePosition(id).EuclideanDistanceTo(target);
       if (distance < nearestDistance)
       {
         nearestDistance = distance;
-        nearest = position;
+        nearest = id;
       }
     }
     attachments.push_back(nearest);
+  }
+  return attachments;
+}
+
+template <unsigned int VDimension>
+auto
+TSurfaceConstraints<VDimension>::AttachmentPoints(const ModelType & model) const -> std::vector<PointType>
+{
+  const auto             nodes = AttachmentNodes(model);
+  std::vector<PointType> attachments;
+  for (std::size_t s = 0; s < nodes.size(); ++s)
+  {
+    attachments.push_back(nodes[s] != NoAttachmentNode ? model.GetNodePosition(nodes[s]) : m_Springs[s].Anchor);
   }
   return attachments;
 }

@@ -23,6 +23,7 @@
 #include "itkMesh.h"
 #include "itkTSurfaceConstraints.h"
 #include "itkTSurfaceFixedPoints.h"
+#include "itkTSurfaceFixedPolygon.h"
 #include "itkTSurfaceParameters.h"
 #include "itkTSurfacesLinearStencil.h"
 #include "itkTSurfacesCompatibility.h"
@@ -117,9 +118,10 @@ public:
   ///@}
 
   /** \name Constraints (thesis 5.2.1, 5.1.7; TSurfaceConstraints)
-   * Forbidden zones (balls and the nonzero voxels of a mask) that no model enters, and anchored springs that pull
-   * the model towards points. Springs may be added, changed and removed between deformation steps (from an
-   * IterationEvent observer) while a run continues: the filter then wakes the frozen part of the model near them. */
+   * Forbidden zones (balls and the nonzero voxels of a mask) that no model enters, and anchored springs and pins
+   * that pull the model towards points. Springs and pins may be added, changed and removed between deformation
+   * steps (from an IterationEvent observer) while a run continues: the filter then wakes the frozen part of the
+   * model near them. */
   ///@{
   using ConstraintsType = TSurfaceConstraints<ImageDimension>;
   using SpringType = typename ConstraintsType::Spring;
@@ -136,6 +138,15 @@ public:
    * (physical) from the node nearest the anchor; returns its index. */
   std::size_t
   AddSpring(const PointType & anchor, double stiffness, double reach);
+  /** Adds a pin (thesis 5.1.7: a sustained spring force that pins the model to a point): it pulls as an anchored
+   * spring of stiffness k and reach `reach` does, but from one material point of the model instead of the node
+   * nearest the anchor. It attaches to the node nearest the anchor in the first deformation step after it is
+   * added; after each step the filter carries the point it holds to where that node moved, and the pin attaches
+   * to the node nearest there. Moving the anchor with SetSpring (keeping the kind Pin) therefore drags the part
+   * the pin holds instead of letting the spring slip to the part nearest the anchor. A new run (Update) attaches
+   * every pin afresh. Returns its index among the springs. */
+  std::size_t
+  AddPin(const PointType & anchor, double stiffness, double reach);
   /** Adds a volcano (thesis 5.1.7) that pushes the nodes within `reach` of `centre` away from it with a force of
    * at most `stiffness`; returns its index among the springs. */
   std::size_t
@@ -159,6 +170,13 @@ public:
   GetConstraints() const
   {
     return m_Constraints;
+  }
+  /** Where each spring (pin, volcano) pulled from in the last deformation step: the position of its attachment
+   * node, one per spring in the order of GetSprings() followed by the fixed points' springs. */
+  const std::vector<PointType> &
+  GetSpringAttachments() const
+  {
+    return m_SpringAttachments;
   }
   ///@}
 
@@ -194,6 +212,16 @@ public:
   {
     return m_FixedPointDistances;
   }
+  /** 2D: the model starts as the closed polygon of the fixed points, in their order (thesis 5.2.1, Fig. 5.16: "these
+   * points are connected to form a closed polygon and the polygon is converted to an initial T-snake"), and grows
+   * from it in Expand mode; the points stay springs and become vertices of the result as above. The grid vertices
+   * inside the polygon start burned and the nodes lie where the polygon crosses the grid edges
+   * (TSurfaceFixedPolygon), on the finest grid, so the start is the polygon as exactly as the grid holds it. The
+   * polygon replaces the seeds: seed points, a seed mask, a seed grid or Shrink mode with it are errors, as are a
+   * 3D image, fewer than 3 points, a polygon that crosses itself and one that holds no grid vertex. Default off. */
+  itkSetMacro(InitialModelFromFixedPoints, bool);
+  itkGetConstMacro(InitialModelFromFixedPoints, bool);
+  itkBooleanMacro(InitialModelFromFixedPoints);
   ///@}
 
   /** Seed points in physical coordinates, all grown as model 1 with radius SeedRadius. */
@@ -462,14 +490,31 @@ private:
   /** The vertices each grid level freezes for the forbidden zones, finest first (TSurfaceConstraints). */
   void
   PrepareForbiddenVertices();
-  /** Before a deformation step: wakes the model near springs changed since the last step, and finds where each
-   * spring attaches. */
+  /** Before a deformation step: wakes the model near springs changed since the last step, finds where each
+   * spring attaches, and lets each pin hold its attachment. */
   void
   PrepareSprings(ModelType & model);
+  /** After each time step: where each pin's attachment node has moved to, as the engine moves it (at most a cell
+   * along each grid axis in a deformation step). */
+  void
+  FollowPins(const typename ModelType::ActiveFront & front,
+             const std::vector<VectorType> &         velocities,
+             double                                  timeStep,
+             const GridType &                        grid);
+  /** After a deformation step: each pin holds the point its attachment node moved to (the nodes themselves are
+   * recreated by the reparameterisation, the point is carried). */
+  void
+  CarryPins();
   /** Checks the fixed points against the image and each other and adds their springs; returns how many springs
    * there were before. */
   std::size_t
   AttachFixedPoints();
+  /** With InitialModelFromFixedPoints: throws unless the fixed points make a polygon the model can start from. */
+  void
+  VerifyFixedPolygon() const;
+  /** The number of vertices of the finest grid inside the fixed points' polygon, off the grid's border. */
+  std::size_t
+  GridVerticesInsideFixedPolygon() const;
   void
   Evolve(ModelType & model);
   void
@@ -481,10 +526,14 @@ private:
   ConstraintsType                         m_Constraints{};
   std::vector<PointType>                  m_FixedPoints{};
   double                                  m_FixedPointStiffness{ 2.0 };
+  bool                                    m_InitialModelFromFixedPoints{ false };
   std::vector<double>                     m_FixedPointDistances{};
   std::vector<std::vector<GridIndexType>> m_ForbiddenVertices{};
   std::vector<PointType>                  m_SpringAttachments{};
-  bool                                    m_SpringsChanged{ false };
+  /** The node each spring attached to in this deformation step, and where each pin's node has moved to. */
+  std::vector<typename ModelType::NodeIdentifier> m_SpringAttachmentNodes{};
+  std::vector<PointType>                          m_PinDestinations{};
+  bool                                            m_SpringsChanged{ false };
   /** Whether Evolve() runs: AddModel and RemoveModel act only then. */
   bool m_Evolving{ false };
   using Parameters = TSurfaceParameters;

@@ -171,6 +171,16 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::AddSpring(const PointType &
 
 template <typename TSpeedImage, typename TForceImage>
 std::size_t
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::AddPin(const PointType & anchor, double stiffness, double reach)
+{
+  const std::size_t index = m_Constraints.AddSpring({ anchor, stiffness, reach, ConstraintsType::SpringKind::Pin });
+  m_SpringsChanged = true;
+  this->Modified();
+  return index;
+}
+
+template <typename TSpeedImage, typename TForceImage>
+std::size_t
 TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::AddVolcano(const PointType & centre,
                                                                 double            stiffness,
                                                                 double            reach)
@@ -401,6 +411,14 @@ void
 TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SeedModel(ModelType &                 model,
                                                                const std::vector<double> & seedRadii) const
 {
+  if (m_InitialModelFromFixedPoints)
+  {
+    // The zero crossings of the signed distance lie on the polygon: the nodes start on it.
+    model.SeedFromImplicitFunction([this](const PointType & point) {
+      return TSurfaceFixedPolygon<ImageDimension>::SignedDistance(m_FixedPoints, point);
+    });
+    return;
+  }
   const LabelImageType * mask = this->GetSeedMask();
   if (mask != nullptr)
   {
@@ -611,6 +629,10 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SeedsFitGrid(const ModelTyp
                                                                   std::vector<double> &       seedRadii) const
 {
   seedRadii = fittedRadii;
+  if (m_InitialModelFromFixedPoints)
+  {
+    return false; // the polygon starts on the finest grid, which holds it most exactly
+  }
   if (this->GetSeedMask() != nullptr)
   {
     // A mask's small pieces are added back on the finer levels, which would change a preserved topology: a
@@ -950,15 +972,95 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::AttachFixedPoints()
 
 template <typename TSpeedImage, typename TForceImage>
 void
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::VerifyFixedPolygon() const
+{
+  if (!m_InitialModelFromFixedPoints)
+  {
+    return;
+  }
+  if (ImageDimension != 2)
+  {
+    itkExceptionMacro("a polygon of fixed points starts a 2D model; the image is " << ImageDimension << "D");
+  }
+  if (m_FixedPoints.size() < 3)
+  {
+    itkExceptionMacro("a polygon of fixed points needs at least 3 points, got " << m_FixedPoints.size());
+  }
+  if (!m_SeedPoints.empty() || this->GetSeedMask() != nullptr || m_SeedGridSpacing > 0.0 ||
+      m_PropagationMode == PropagationMode::Shrink)
+  {
+    itkExceptionMacro("the polygon of fixed points is the initial model and grows from there: give no seed points, "
+                      "seed mask, seed grid or Shrink mode with it");
+  }
+  const std::string crossing = TSurfaceFixedPolygon<ImageDimension>::SelfIntersection(m_FixedPoints);
+  if (!crossing.empty())
+  {
+    itkExceptionMacro(<< crossing);
+  }
+  if (GridVerticesInsideFixedPolygon() == 0)
+  {
+    itkExceptionMacro("the polygon of fixed points holds no vertex of the grid (cell " << FinestCellSize()
+                                                                                       << "); draw it larger or "
+                                                                                          "use a smaller cell");
+  }
+}
+
+template <typename TSpeedImage, typename TForceImage>
+std::size_t
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::GridVerticesInsideFixedPolygon() const
+{
+  // The polygon's box in grid space holds every vertex inside it: the grid is an affine image of space.
+  const GridType grid = GridOfLevel(0);
+  GridIndexType  lower{}, upper{};
+  for (unsigned int axis = 0; axis < ImageDimension; ++axis)
+  {
+    lower[axis] = std::numeric_limits<std::int64_t>::max();
+    upper[axis] = std::numeric_limits<std::int64_t>::min();
+  }
+  for (const PointType & point : m_FixedPoints)
+  {
+    const auto g = grid.PhysicalToGrid(point);
+    for (unsigned int axis = 0; axis < ImageDimension; ++axis)
+    {
+      lower[axis] = std::min(lower[axis], static_cast<std::int64_t>(std::floor(g[axis])));
+      upper[axis] = std::max(upper[axis], static_cast<std::int64_t>(std::ceil(g[axis])));
+    }
+  }
+  std::size_t inside = 0;
+  SimplicialGridDetail::ForEachIndexInBox<ImageDimension>(lower, upper, [&](const GridIndexType & vertex) {
+    if (grid.IsInside(vertex) && !grid.IsOnBorder(vertex) &&
+        TSurfaceFixedPolygon<ImageDimension>::SignedDistance(m_FixedPoints,
+                                                             grid.GridToPhysical(GridType::ToGridPoint(vertex))) < 0.0)
+    {
+      ++inside;
+    }
+  });
+  return inside;
+}
+
+template <typename TSpeedImage, typename TForceImage>
+void
 TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::PrepareSprings(ModelType & model)
 {
   const auto & springs = m_Constraints.GetSprings();
   if (springs.empty())
   {
     m_SpringAttachments.clear();
+    m_SpringAttachmentNodes.clear();
+    m_PinDestinations.clear();
     return;
   }
-  m_SpringAttachments = m_Constraints.AttachmentPoints(model);
+  m_SpringAttachmentNodes = m_Constraints.AttachmentNodes(model);
+  m_SpringAttachments.clear();
+  for (std::size_t s = 0; s < springs.size(); ++s)
+  {
+    m_SpringAttachments.push_back(m_SpringAttachmentNodes[s] != ConstraintsType::NoAttachmentNode
+                                    ? model.GetNodePosition(m_SpringAttachmentNodes[s])
+                                    : springs[s].Anchor);
+  }
+  m_Constraints.HoldPins(m_SpringAttachments);
+  // A pin whose node does not move this step holds on where it is.
+  m_PinDestinations = m_SpringAttachments;
   if (m_SpringsChanged)
   {
     for (std::size_t s = 0; s < springs.size(); ++s)
@@ -973,12 +1075,67 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::PrepareSprings(ModelType & 
 
 template <typename TSpeedImage, typename TForceImage>
 void
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::FollowPins(const typename ModelType::ActiveFront & front,
+                                                                const std::vector<VectorType> &         velocities,
+                                                                double                                  timeStep,
+                                                                const GridType &                        grid)
+{
+  const auto & springs = m_Constraints.GetSprings();
+  for (std::size_t s = 0; s < springs.size(); ++s)
+  {
+    if (springs[s].Kind != ConstraintsType::SpringKind::Pin ||
+        m_SpringAttachmentNodes[s] == ConstraintsType::NoAttachmentNode)
+    {
+      continue;
+    }
+    for (std::size_t i = 0; i < front.NumberOfMovingNodes; ++i)
+    {
+      if (front.NodeIdentifiers[i] != m_SpringAttachmentNodes[s])
+      {
+        continue;
+      }
+      // The engine's bound (TopologyAdaptiveModelDeformationStep::AdvanceFront): a node moves at most a cell along
+      // each grid axis from where the deformation step began.
+      const PointType moved = front.Positions[i] + velocities[i] * timeStep;
+      auto            displacement = grid.PhysicalToGridVector(moved - front.StartPositions[i]);
+      double          largest = 1.0;
+      for (unsigned int axis = 0; axis < ImageDimension; ++axis)
+      {
+        largest = std::max(largest, std::abs(displacement[axis]));
+      }
+      for (unsigned int axis = 0; axis < ImageDimension; ++axis)
+      {
+        displacement[axis] /= largest;
+      }
+      m_PinDestinations[s] = front.StartPositions[i] + grid.GridToPhysicalVector(displacement);
+      break;
+    }
+  }
+}
+
+template <typename TSpeedImage, typename TForceImage>
+void
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::CarryPins()
+{
+  for (std::size_t s = 0; s < m_PinDestinations.size(); ++s)
+  {
+    m_Constraints.CarryPin(s, m_PinDestinations[s]);
+  }
+}
+
+template <typename TSpeedImage, typename TForceImage>
+void
 TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::Evolve(ModelType & model)
 {
   const double       timeStep = ChooseTimeStep(model);
   const unsigned int timeSteps = TimeStepsPerDeformation(model);
-  auto velocity = [this](const typename ModelType::ActiveFront & front, std::vector<VectorType> & velocities) {
+  auto               velocity = [this, timeStep, &model](const typename ModelType::ActiveFront & front,
+                                           std::vector<VectorType> &               velocities) {
     ComputeVelocities(front, velocities);
+    if (m_Constraints.HasPins())
+    {
+      FollowPins(front, velocities, timeStep, model.GetGrid());
+    }
   };
   m_Converged = false;
   // AddModel and RemoveModel act only while this runs, also when a step throws.
@@ -1001,6 +1158,7 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::Evolve(ModelType & model)
       break;
     }
     const auto statistics = model.Deform(velocity, timeStep, timeSteps);
+    CarryPins();
     m_ClampedNodeSteps += statistics.clampedNodes;
     ++m_DeformationSteps;
     if (model.GetNumberOfElements() == 0)
@@ -1056,6 +1214,8 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::GenerateData()
   auto start = Clock::now();
   auto secondsSince = [](Clock::time_point from) { return std::chrono::duration<double>(Clock::now() - from).count(); };
   unsigned int level = 0;
+  // Each run's pins attach afresh, to the nodes nearest their anchors.
+  m_Constraints.ReleasePins();
   // The fixed points' springs act during this run only.
   const std::size_t userSprings = AttachFixedPoints();
   struct RemoveFixedPointSprings
@@ -1070,6 +1230,7 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::GenerateData()
       }
     }
   } removeFixedPointSprings{ m_Constraints, userSprings };
+  VerifyFixedPolygon();
   PrepareForbiddenVertices();
   m_Seeds = m_SeedGridSpacing > 0.0 ? PlaceSeedGrid() : m_SeedPoints;
   m_FittedSeedRadii = FitSeedRadii();
@@ -1120,6 +1281,7 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::PrintSelf(std::ostream & os
   os << indent << "SeedRadius: " << m_SeedRadius << std::endl;
   os << indent << "FixedPoints: " << m_FixedPoints.size() << std::endl;
   os << indent << "FixedPointStiffness: " << m_FixedPointStiffness << std::endl;
+  os << indent << "InitialModelFromFixedPoints: " << (m_InitialModelFromFixedPoints ? "On" : "Off") << std::endl;
   os << indent << "FixedPointDistances (of the last run): " << m_FixedPointDistances.size() << std::endl;
   os << indent << "EdgeWeight (p): " << m_EdgeWeight << std::endl;
   os << indent << "InflationWeight (q): " << m_InflationWeight << std::endl;

@@ -111,9 +111,17 @@ public:
   BuildPlanar(const ModelType & model, ModelIdentifier only = 0)
   {
     static_assert(VDimension == 2, "BuildPlanar embeds 2D contours in 3D");
+    return Planar(Build(model, only));
+  }
+
+  /** 2D only: a mesh of line cells (one Build() made, perhaps with fixed points added) in 3D with z = 0, as
+   * BuildPlanar. */
+  static typename Mesh<double, 3>::Pointer
+  Planar(const MeshType * contours)
+  {
+    static_assert(VDimension == 2, "Planar embeds 2D contours in 3D");
     using PlanarMesh = Mesh<double, 3>;
-    const MeshPointer contours = Build(model, only);
-    auto              planar = PlanarMesh::New();
+    auto planar = PlanarMesh::New();
     for (auto it = contours->GetPoints()->Begin(); it != contours->GetPoints()->End(); ++it)
     {
       typename PlanarMesh::PointType point;

@@ -750,3 +750,275 @@ TEST(TSurfaceConstraints, ImpossibleFixedPointsAreErrors)
   // The spring reaches three cells; the model stops at the disk's edge, 34 units away.
   expectError({ MakePoint<2>({ 75.0, 75.0 }) }, "from a fixed point");
 }
+
+namespace
+{
+/** Calls `act(filter)` from an IterationEvent observer after every deformation step. */
+template <unsigned int D>
+void
+ActAfterEveryStep(Filter<D> * filter, std::function<void(Filter<D> *)> act)
+{
+  struct Observer : itk::Command
+  {
+    ITK_DISALLOW_COPY_AND_MOVE(Observer);
+    Observer() = default;
+    Filter<D> *                      filter{ nullptr };
+    std::function<void(Filter<D> *)> action;
+    void
+    Execute(itk::Object * caller, const itk::EventObject & event) override
+    {
+      Execute(static_cast<const itk::Object *>(caller), event);
+    }
+    void
+    Execute(const itk::Object *, const itk::EventObject &) override
+    {
+      action(filter);
+    }
+  };
+  auto observer = itk::SmartPointer<Observer>(new Observer);
+  observer->UnRegister();
+  observer->filter = filter;
+  observer->action = std::move(act);
+  filter->AddObserver(itk::IterationEvent(), observer);
+}
+
+/** The position of the model's node nearest `point`. */
+template <unsigned int D>
+Point<D>
+NearestModelNode(const typename Filter<D>::ModelType & model, const Point<D> & point)
+{
+  Point<D> nearest = point;
+  double   best = std::numeric_limits<double>::infinity();
+  for (typename Filter<D>::ModelType::NodeIdentifier id = 0; id < model.GetNodes().size(); ++id)
+  {
+    if (model.GetNodes()[id].alive && model.GetNodePosition(id).EuclideanDistanceTo(point) < best)
+    {
+      best = model.GetNodePosition(id).EuclideanDistanceTo(point);
+      nearest = model.GetNodePosition(id);
+    }
+  }
+  return nearest;
+}
+
+/** What a spring or a pin did when its anchor moved along the boundary. */
+struct DraggedAnchor
+{
+  bool moved{ false };
+  /** In the step after the move: the attachment's distance from the node nearest the new anchor. */
+  double fromNearestAfterMove{ 0.0 };
+  /** The attachment's distance from the new anchor in the step after the move and at the end. */
+  double fromAnchorAfterMove{ 0.0 };
+  double fromAnchorAtTheEnd{ 0.0 };
+  /** The largest distance the attachment went between two deformation steps. */
+  double largestJump{ 0.0 };
+  /** The labelled fraction of a small disk under the new anchor, half way from the boundary to it. */
+  double labelledUnderTheAnchor{ 0.0 };
+};
+
+/** SpringCase's disk with a spring or a pin of stiffness 1 at its anchor, 10 above the top; after step `when` the
+ * anchor moves along the boundary, 45 degrees round it and still 10 outside. One grid, so that every step is on the
+ * same grid. */
+DraggedAnchor
+DragTheAnchor(bool pin, unsigned int when)
+{
+  const SpringCase spring;
+  const auto       picture = Draw<2>(spring.disk, 80);
+  auto             pipeline = MakePipeline<2>(picture.image, { spring.seed });
+  pipeline.evolution->SetNumberOfResolutionLevels(1);
+  const double   turn = std::acos(-1.0) / 4.0;
+  const Point<2> moved = MakePoint<2>({ 40.0 + 25.0 * std::sin(turn), 45.0 - 25.0 * std::cos(turn) });
+  if (pin)
+  {
+    pipeline.evolution->AddPin(spring.anchor, 1.0, 3.0);
+  }
+  else
+  {
+    pipeline.evolution->AddSpring(spring.anchor, 1.0, 3.0);
+  }
+  DraggedAnchor result;
+  Point<2>      previous, nearestAtTheMove;
+  ActAfterEveryStep<2>(pipeline.evolution, [&](Filter<2> * filter) {
+    const unsigned int step = filter->GetDeformationSteps();
+    const Point<2>     attachment = filter->GetSpringAttachments()[0];
+    if (step > 1)
+    {
+      result.largestJump = std::max(result.largestJump, attachment.EuclideanDistanceTo(previous));
+    }
+    previous = attachment;
+    if (step == when)
+    {
+      auto moving = filter->GetSprings()[0];
+      moving.Anchor = moved;
+      filter->SetSpring(0, moving);
+      result.moved = true;
+      // The next step attaches on this model.
+      nearestAtTheMove = NearestModelNode<2>(*filter->GetModel(), moved);
+    }
+    if (step == when + 1)
+    {
+      result.fromNearestAfterMove = attachment.EuclideanDistanceTo(nearestAtTheMove);
+      result.fromAnchorAfterMove = attachment.EuclideanDistanceTo(moved);
+    }
+    result.fromAnchorAtTheEnd = attachment.EuclideanDistanceTo(moved);
+  });
+  pipeline.evolution->Update();
+  const auto underTheAnchor = Ball<2>({ 40.0 + 19.0 * std::sin(turn), 45.0 - 19.0 * std::cos(turn) }, 1.5);
+  result.labelledUnderTheAnchor = FractionLabelled<2>(pipeline.evolution->GetLabelImage(), underTheAnchor);
+  const auto measures = itk::TSurfacesMeshMeasures<2>::Compute(pipeline.evolution->GetOutput());
+  EXPECT_EQ(measures.components, 1u);
+  EXPECT_TRUE(measures.closed && measures.manifold && measures.oriented) << measures.problem;
+  return result;
+}
+} // namespace
+
+TEST(TSurfaceConstraints, APinDragsThePartItHoldsWhereASpringSlips)
+{
+  // After step 25 the model's top has risen to 1.5 of the anchor; then the anchor moves along the boundary.
+  const DraggedAnchor spring = DragTheAnchor(false, 25);
+  const DraggedAnchor pin = DragTheAnchor(true, 25);
+  ASSERT_TRUE(spring.moved && pin.moved);
+  // The spring slips at once to the node nearest the new anchor, 17 units round the model from the top.
+  EXPECT_LT(spring.fromNearestAfterMove, 1e-9);
+  EXPECT_GT(spring.largestJump, 10.0);
+  EXPECT_GT(spring.labelledUnderTheAnchor, 0.5) << "the spring pulls the disk out under the new anchor";
+  // The pin holds on to the top: its attachment moves with the model, at most the engine's cell per step plus
+  // the distance to the nearest node, and drags the top towards the new anchor.
+  EXPECT_GT(pin.fromNearestAfterMove, 10.0);
+  EXPECT_LT(pin.largestJump, 2.0);
+  EXPECT_LT(pin.fromAnchorAtTheEnd, pin.fromAnchorAfterMove - 5.0);
+  EXPECT_LT(pin.labelledUnderTheAnchor, 0.1) << "the disk under the new anchor stays where it was";
+}
+
+namespace
+{
+/** An L of arms 20 wide (concave at (35, 35)) and the polygon of fixed points 1.5 inside its six corners. */
+struct PolygonCase
+{
+  itk::PhantomShape<2>::Pointer shape =
+    Shape<2>::Union(Shape<2>::Box(MakePoint<2>({ 15.0, 15.0 }), MakePoint<2>({ 65.0, 35.0 })),
+                    Shape<2>::Box(MakePoint<2>({ 15.0, 15.0 }), MakePoint<2>({ 35.0, 65.0 })));
+  std::vector<Point<2>> polygon{ MakePoint<2>({ 16.5, 16.5 }), MakePoint<2>({ 63.5, 16.5 }),
+                                 MakePoint<2>({ 63.5, 33.5 }), MakePoint<2>({ 33.5, 33.5 }),
+                                 MakePoint<2>({ 33.5, 63.5 }), MakePoint<2>({ 16.5, 63.5 }) };
+};
+
+template <unsigned int D>
+void
+AddFixedPoints(Filter<D> * filter, const std::vector<Point<D>> & points)
+{
+  for (const auto & point : points)
+  {
+    filter->AddFixedPoint(point);
+  }
+}
+} // namespace
+
+TEST(TSurfaceConstraints, APolygonOfFixedPointsStartsTheModelAndTheResultPassesThroughIt)
+{
+  const PolygonCase polygonCase;
+  const auto        picture = Draw<2>(polygonCase.shape, 80);
+  using Polygon = itk::TSurfaceFixedPolygon<2>;
+
+  // The start: one deformation step too short to move a node leaves the model as it was seeded.
+  auto start = MakePipeline<2>(picture.image, {});
+  AddFixedPoints<2>(start.evolution, polygonCase.polygon);
+  start.evolution->InitialModelFromFixedPointsOn();
+  start.evolution->SetMaximumDeformations(1);
+  start.evolution->SetTimeStep(1e-9);
+  start.evolution->Update();
+  std::size_t inside = 0, differ = 0;
+  for (itk::ImageRegionConstIteratorWithIndex<MaskImage<2>> it(start.evolution->GetLabelImage(),
+                                                               start.evolution->GetLabelImage()->GetBufferedRegion());
+       !it.IsAtEnd();
+       ++it)
+  {
+    Point<2> centre;
+    start.evolution->GetLabelImage()->TransformIndexToPhysicalPoint(it.GetIndex(), centre);
+    const bool inPolygon = Polygon::SignedDistance(polygonCase.polygon, centre) < 0.0;
+    inside += inPolygon ? 1 : 0;
+    differ += inPolygon != (it.Get() != 0) ? 1 : 0;
+  }
+  EXPECT_GT(inside, 1000u);
+  EXPECT_EQ(differ, 0u) << "the start is the polygon's interior on the grid";
+  double       offPolygon = 0.0;
+  const auto * startMesh = start.evolution->GetOutput();
+  for (auto it = startMesh->GetPoints()->Begin(); it != startMesh->GetPoints()->End(); ++it)
+  {
+    offPolygon = std::max(offPolygon, std::abs(Polygon::SignedDistance(polygonCase.polygon, it.Value())));
+  }
+  EXPECT_LT(offPolygon, 1e-3) << "the start's nodes lie on the polygon";
+
+  // The run: from the polygon the model grows to the L's edges and passes through every point.
+  auto run = MakePipeline<2>(picture.image, {});
+  AddFixedPoints<2>(run.evolution, polygonCase.polygon);
+  run.evolution->InitialModelFromFixedPointsOn();
+  run.evolution->Update();
+  EXPECT_TRUE(run.evolution->GetConverged());
+  const double dice = itk::LabelImageDice(run.evolution->GetLabelImage(), picture.truth);
+  double       farthest = 0.0;
+  for (const auto & point : polygonCase.polygon)
+  {
+    farthest = std::max(farthest, NearestNodeDistance<2>(run.evolution->GetOutput(), point));
+  }
+  EXPECT_GT(dice, 0.98);
+  EXPECT_LT(farthest, 1e-4) << "each point is a vertex of the result";
+  // Before they became vertices the result passed within two cells of each point (1.39 at the concave corner).
+  for (const double distance : run.evolution->GetFixedPointDistances())
+  {
+    EXPECT_LT(distance, 2.0);
+  }
+  const auto measures = itk::TSurfacesMeshMeasures<2>::Compute(run.evolution->GetOutput());
+  EXPECT_EQ(measures.components, 1u);
+  EXPECT_TRUE(measures.closed && measures.manifold && measures.oriented) << measures.problem;
+
+  // Without the polygon the fixed points alone start nothing.
+  auto unseeded = MakePipeline<2>(picture.image, {});
+  AddFixedPoints<2>(unseeded.evolution, polygonCase.polygon);
+  EXPECT_THROW(unseeded.evolution->Update(), itk::ExceptionObject);
+}
+
+TEST(TSurfaceConstraints, ImpossiblePolygonsOfFixedPointsAreErrors)
+{
+  const auto picture = Draw<2>(Ball<2>({ 40.0, 40.0 }, 15.0), 80);
+  auto       expectError =
+    [&picture](const std::vector<Point<2>> & points, const std::string & fragment, bool withSeed = false) {
+      auto pipeline = MakePipeline<2>(picture.image, {});
+      if (withSeed)
+      {
+        pipeline.evolution->SetSeedPoints({ MakePoint<2>({ 40.0, 40.0 }) });
+      }
+      AddFixedPoints<2>(pipeline.evolution, points);
+      pipeline.evolution->InitialModelFromFixedPointsOn();
+      try
+      {
+        pipeline.evolution->Update();
+        ADD_FAILURE() << "no error for " << fragment;
+      }
+      catch (const itk::ExceptionObject & error)
+      {
+        EXPECT_NE(std::string(error.GetDescription()).find(fragment), std::string::npos) << error.GetDescription();
+      }
+      EXPECT_TRUE(pipeline.evolution->GetSprings().empty());
+    };
+  const std::vector<Point<2>> square{ MakePoint<2>({ 32.0, 32.0 }),
+                                      MakePoint<2>({ 48.0, 32.0 }),
+                                      MakePoint<2>({ 48.0, 48.0 }),
+                                      MakePoint<2>({ 32.0, 48.0 }) };
+  expectError({ square[0], square[1] }, "at least 3 points");
+  expectError({ square[0], square[2], square[1], square[3] }, "crosses itself");
+  // Three points along one line fold the polygon back on itself.
+  expectError({ MakePoint<2>({ 32.0, 40.0 }), MakePoint<2>({ 48.0, 40.0 }), MakePoint<2>({ 40.0, 40.0 }) },
+              "crosses itself");
+  // A sliver between two rows of grid vertices.
+  expectError({ MakePoint<2>({ 36.2, 40.3 }), MakePoint<2>({ 44.2, 40.3 }), MakePoint<2>({ 40.2, 40.7 }) },
+              "holds no vertex of the grid");
+  expectError(square, "give no seed points", true);
+
+  const auto picture3D = Draw<3>(Ball<3>({ 20.0, 20.0, 20.0 }, 8.0), 40);
+  auto       pipeline3D = MakePipeline<3>(picture3D.image, {});
+  AddFixedPoints<3>(
+    pipeline3D.evolution,
+    { MakePoint<3>({ 16.0, 16.0, 20.0 }), MakePoint<3>({ 24.0, 16.0, 20.0 }), MakePoint<3>({ 20.0, 24.0, 20.0 }) });
+  pipeline3D.evolution->InitialModelFromFixedPointsOn();
+  EXPECT_THROW(pipeline3D.evolution->Update(), itk::ExceptionObject);
+}

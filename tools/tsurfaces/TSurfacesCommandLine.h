@@ -62,6 +62,9 @@ struct Options
   std::vector<std::vector<double>> springs;
   std::vector<std::vector<double>> fixedPoints;
   std::vector<std::vector<double>> volcanos;
+  std::vector<std::vector<double>> pins;
+  /** --fixed-polygon: the model starts as the closed polygon of the --fixed-point points, in their order. */
+  bool fixedPolygon{ false };
   /** --cells: the model starts from the blend of superquadric cells fitted at the seeds (thesis 5.2.4). */
   bool         cells{ false };
   unsigned int maxCells{ 16 };
@@ -144,6 +147,10 @@ UsageText()
          "              --spring X,Y[,Z],K (an anchored spring of stiffness K, 0 < K <= 10, pulls the nearest nodes)\n"
          "              --fixed-point X,Y[,Z] (the result passes through the point: a vertex of the mesh)\n"
          "              --volcano X,Y[,Z],R (pushes the model out of the ball of radius R)\n"
+         "              --pin X,Y[,Z],K (a spring of stiffness K, 0 < K <= 10, that holds on to the part of the\n"
+         "              model it first attaches to)\n"
+         "              --fixed-polygon (2D: the model starts as the closed polygon of the --fixed-point points, in\n"
+         "              their order, instead of seeds)\n"
          "  cells:      --cells [--max-cells N (16)] [--cell-springs K] [--cells-out CELLS.json] (start from "
          "superquadric\n"
          "              cells fitted at the seeds, tied to their blended skin by springs of stiffness K)\n"
@@ -360,7 +367,13 @@ CheckOptionsAgree(const Options & options)
                      "--estimate-statistics, not --threshold");
   }
   const bool seedPoints = !options.seeds.empty() || !options.seedFiles.empty();
-  if (!seedPoints && options.seedMask.empty() && !options.shrink && options.seedGrid == 0.0)
+  if (options.fixedPolygon &&
+      (seedPoints || !options.seedMask.empty() || options.seedGrid != 0.0 || options.shrink || options.cells))
+  {
+    throw UsageError("--fixed-polygon starts the model from the polygon of the --fixed-point points: give it without "
+                     "--seed, --seeds, --seed-mask, --seed-grid, --shrink or --cells");
+  }
+  if (!seedPoints && options.seedMask.empty() && !options.shrink && options.seedGrid == 0.0 && !options.fixedPolygon)
   {
     throw UsageError("no seed: give --seed X,Y[,Z], --seeds FILE, --seed-mask IMAGE, --seed-grid SPACING or --shrink");
   }
@@ -490,6 +503,10 @@ ParseCommandLine(int argc, char * argv[])
       options.cellsOut = value(flag);
     else if (flag == "--volcano")
       options.volcanos.push_back(ParsePointAndValue(flag, value(flag)));
+    else if (flag == "--pin")
+      options.pins.push_back(ParsePointAndValue(flag, value(flag)));
+    else if (flag == "--fixed-polygon")
+      options.fixedPolygon = true;
     else if (flag == "--opposing-edge-force")
       options.opposingEdgeForce = value(flag);
     else if (flag == "--threads")

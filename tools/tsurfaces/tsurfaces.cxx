@@ -343,6 +343,17 @@ private:
       // mouse spring (5.1.7).
       m_Evolution->AddSpring(anchor, stiffness, 3.0 * m_CellSize);
     }
+    for (const auto & numbers : m_Options.pins)
+    {
+      const auto [anchor, stiffness] = ConstraintPoint("--pin", numbers);
+      if (!(stiffness > 0.0 && stiffness <= 10.0))
+      {
+        throw UsageError("--pin needs a stiffness K in (0, 10], got " + JsonNumber(stiffness));
+      }
+      // The reach of --spring: a pin differs from it only in holding on to the part it first attaches to.
+      m_Evolution->AddPin(anchor, stiffness, 3.0 * m_CellSize);
+    }
+    m_Evolution->SetInitialModelFromFixedPoints(m_Options.fixedPolygon);
     for (const auto & point :
          SeedPointsInImage(m_Image.GetPointer(), m_Options.fixedPoints, m_Options.input, "fixed point"))
     {
@@ -459,11 +470,13 @@ private:
   WriteOutputs(Clock::time_point start)
   {
     PendingFiles pending;
-    const auto * model = m_Evolution->GetModel();
     if constexpr (D == 2)
     {
-      WriteMesh(
-        itk::TSurfaceModelToMesh<2>::BuildPlanar(*model), true, m_Options.mesh, pending.Reserve(m_Options.mesh));
+      // The filter's mesh, which holds the fixed points as vertices.
+      WriteMesh(itk::TSurfaceModelToMesh<2>::Planar(m_Evolution->GetOutput()),
+                true,
+                m_Options.mesh,
+                pending.Reserve(m_Options.mesh));
     }
     else
     {
@@ -602,7 +615,9 @@ private:
          << ", \"freeze_motion\": " << JsonNumber(m_Options.freezeMotion) << ", \"topology\": \"" << m_Options.topology
          << "\", \"forbidden_spheres\": " << m_Options.forbiddenSpheres.size()
          << ", \"forbidden_mask\": " << JsonString(m_Options.forbiddenMask)
-         << ", \"springs\": " << m_Options.springs.size() << ", \"volcanos\": " << m_Options.volcanos.size()
+         << ", \"springs\": " << m_Options.springs.size() << ", \"pins\": " << m_Options.pins.size()
+         << ", \"volcanos\": " << m_Options.volcanos.size()
+         << ", \"fixed_polygon\": " << (m_Options.fixedPolygon ? "true" : "false")
          << ", \"fixed_points\": " << m_Options.fixedPoints.size() << ", \"models\": \"" << m_Options.models
          << "\", \"opposing_edge_force\": \"" << m_Options.opposingEdgeForce
          << "\", \"shrink\": " << (m_Options.shrink ? "true" : "false") << ", \"seeds\": " << m_Seeds.size() << " },\n";
