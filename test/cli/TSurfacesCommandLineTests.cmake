@@ -291,3 +291,37 @@ if(TSurfaces_FUZZ_PYTHON)
       --timeout 60)
   set_tests_properties(tsurfaces.FuzzedPointFilesKeepTheContract PROPERTIES LABELS "fuzz;cli" TIMEOUT 600)
 endif()
+
+# Pins and a polygon of fixed points as the initial model (docs/constraints.md).
+tsurfaces_add_cli_test(NAME tsurfaces.PinRunWritesEveryOutput EXIT 0 PRESENT ${_cli_outputs}
+  ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seed 24,24 --mean 200 --stddev 10 --pin 24,44,1)
+tsurfaces_add_cli_test(NAME tsurfaces.PinStiffnessOutOfRangeIsAUsageError EXIT 2 ERROR "--pin needs a stiffness"
+  ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seed 24,24 --threshold 100 --pin 24,44,50)
+tsurfaces_add_cli_test(NAME tsurfaces.PinOfTheWrongDimensionIsAUsageError EXIT 2
+  ERROR "--pin takes 3 numbers for a 2D image, got 4"
+  ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seed 24,24 --threshold 100 --pin 24,44,1,1)
+# A square inside the disk: the model starts from it (no seed) and its mesh file has the four corners as vertices.
+set(_cli_square --fixed-point 18,18 --fixed-point 30,18 --fixed-point 30,30 --fixed-point 18,30)
+tsurfaces_add_cli_test(NAME tsurfaces.FixedPolygonStartsTheModelWithoutASeed EXIT 0 PRESENT ${_cli_outputs}
+  ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --mean 200 --stddev 10 ${_cli_square} --fixed-polygon)
+string(REPLACE ";" "|" _cli_square_command
+  "$<TARGET_FILE:tsurfaces>;segment;${_cli_in}/Disk2D.mha;-o;${_cli_dir}/polygon.vtk;--quiet;--mean;200;--stddev;10;${_cli_square};--fixed-polygon")
+add_test(NAME tsurfaces.FixedPolygonMeshHoldsItsCorners
+  COMMAND ${CMAKE_COMMAND} -DCOMMAND=${_cli_square_command} -DMESH=${_cli_dir}/polygon.vtk
+    "-DVERTICES=18 18 0|30 18 0|30 30 0|18 30 0" -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/CheckMeshVertices.cmake)
+set_tests_properties(tsurfaces.FixedPolygonMeshHoldsItsCorners PROPERTIES LABELS cli RUN_SERIAL TRUE)
+tsurfaces_add_cli_test(NAME tsurfaces.FixedPolygonThatCrossesItselfFails EXIT 1
+  ERROR "the polygon of fixed points crosses itself: its edges P1 .* and P3 .* meet" ABSENT ${_cli_outputs}
+  ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --mean 200 --stddev 10 --fixed-point 18,18 --fixed-point 30,18
+  --fixed-point 18,30 --fixed-point 30,30 --fixed-polygon)
+tsurfaces_add_cli_test(NAME tsurfaces.FixedPolygonOfTwoPointsFails EXIT 1
+  ERROR "a polygon of fixed points needs at least 3 points, got 2" ABSENT ${_cli_outputs}
+  ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --mean 200 --stddev 10 --fixed-point 18,18 --fixed-point 30,18
+  --fixed-polygon)
+tsurfaces_add_cli_test(NAME tsurfaces.FixedPolygonWithoutAGridVertexInsideFails EXIT 1
+  ERROR "holds no vertex of the grid" ABSENT ${_cli_outputs}
+  ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --mean 200 --stddev 10 --fixed-point 20.2,24.3
+  --fixed-point 28.2,24.3 --fixed-point 24.2,24.7 --fixed-polygon)
+tsurfaces_add_cli_test(NAME tsurfaces.FixedPolygonWithASeedIsAUsageError EXIT 2
+  ERROR "--fixed-polygon starts the model from the polygon" ABSENT ${_cli_outputs}
+  ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seed 24,24 --mean 200 --stddev 10 ${_cli_square} --fixed-polygon)
