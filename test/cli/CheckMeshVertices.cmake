@@ -2,6 +2,8 @@
 #   -DCOMMAND="prog|arg|arg..."   the command, arguments separated by |; it must exit 0
 #   -DMESH=<file.vtk>             the mesh it writes (ASCII VTK, one point "x y z" a line)
 #   -DVERTICES="x y z|x y z..."   points, as the mesh writes them, that must each be a line of the mesh
+cmake_minimum_required(VERSION 3.16)
+
 string(REPLACE "|" ";" command "${COMMAND}")
 string(REPLACE "|" ";" vertices "${VERTICES}")
 file(REMOVE "${MESH}")

@@ -311,7 +311,7 @@ add_test(NAME tsurfaces.FixedPolygonMeshHoldsItsCorners
     "-DVERTICES=18 18 0|30 18 0|30 30 0|18 30 0" -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/CheckMeshVertices.cmake)
 set_tests_properties(tsurfaces.FixedPolygonMeshHoldsItsCorners PROPERTIES LABELS cli RUN_SERIAL TRUE)
 tsurfaces_add_cli_test(NAME tsurfaces.FixedPolygonThatCrossesItselfFails EXIT 1
-  ERROR "the polygon of fixed points crosses itself: its edges P1 .* and P3 .* meet" ABSENT ${_cli_outputs}
+  ERROR "the polygon of fixed points crosses itself: its edges P2 .* and P4 .* meet" ABSENT ${_cli_outputs}
   ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --mean 200 --stddev 10 --fixed-point 18,18 --fixed-point 30,18
   --fixed-point 18,30 --fixed-point 30,30 --fixed-polygon)
 tsurfaces_add_cli_test(NAME tsurfaces.FixedPolygonOfTwoPointsFails EXIT 1
