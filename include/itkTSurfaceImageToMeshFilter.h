@@ -171,8 +171,9 @@ public:
   {
     return m_Constraints;
   }
-  /** Where each spring (pin, volcano) pulled from in the last deformation step: the position of its attachment
-   * node, one per spring in the order of GetSprings() followed by the fixed points' springs. */
+  /** Where each spring and pin pulled from in the last deformation step: the position of its attachment node, one
+   * per spring in the order of GetSprings() followed by the fixed points' springs (a volcano's entry is unused: it
+   * pushes from its centre). */
   const std::vector<PointType> &
   GetSpringAttachments() const
   {
