@@ -110,7 +110,8 @@ do_test() {
 }
 
 # The sanitizer build: clang (libFuzzer is clang's), ASan + UBSan, -O1 with line tables for the reports. The
-# sanitizers end a test at their first report; ITK's own leaks on damaged files are suppressed (test/fuzz/lsan.supp).
+# sanitizers end a test at their first report; reports inside ITK (its leaks on damaged files, a null-pointer offset
+# in ConnectedComponentImageFilter) are suppressed (test/sanitizers/).
 configure_sanitized() {
   if [ ! -f "$SANITIZE_DIR/CMakeCache.txt" ]; then
     log "configuring $SANITIZE_DIR (clang, AddressSanitizer, UndefinedBehaviorSanitizer, libFuzzer)"
@@ -119,8 +120,9 @@ configure_sanitized() {
       -DCMAKE_CXX_COMPILER=clang++ -DTSurfaces_USE_SANITIZERS=ON -DTSurfaces_BUILD_FUZZERS=ON \
       -DTSurfaces_BUILD_BENCHMARKS=OFF -DTSurfaces_BUILD_EXAMPLES=OFF
   fi
-  export ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
-    LSAN_OPTIONS="suppressions=$ROOT/test/fuzz/lsan.supp"
+  export ASAN_OPTIONS=detect_leaks=1
+  export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:suppressions=$ROOT/test/sanitizers/ubsan.supp"
+  export LSAN_OPTIONS="suppressions=$ROOT/test/sanitizers/lsan.supp"
 }
 
 # The fuzz targets alone (about a minute to build, 45 s to run).

@@ -328,10 +328,12 @@ TEST(TSurfaceSuperquadricCellFittingImageFilter, GrowsAndSplitsAlongAY)
     EXPECT_LT(parent, static_cast<int>(k));
     // The point-to-point constraint (App. C.2): the child's skin passes within the anchor's tolerance (one
     // spacing) of a node of its parent's skin, here within 1.5 spacings of the parent's sampled skin.
-    double closest = 1e30;
-    for (const auto & node : itk::SuperquadricCellSkin<2>(fitted[k], 256).GetNodes())
+    // Named: a range over a temporary's GetNodes() would outlive the temporary.
+    const itk::SuperquadricCellSkin<2> childSkin(fitted[k], 256), parentSkin(fitted[parent], 256);
+    double                             closest = 1e30;
+    for (const auto & node : childSkin.GetNodes())
     {
-      for (const auto & other : itk::SuperquadricCellSkin<2>(fitted[parent], 256).GetNodes())
+      for (const auto & other : parentSkin.GetNodes())
       {
         closest = std::min(closest, (node - other).norm());
       }

@@ -4,7 +4,7 @@
 #   TSurfacesCommandLineFuzzer  the parsers of segment, cells and approximate
 # Each is built with AddressSanitizer and UndefinedBehaviorSanitizer; a test runs each for a fixed number of
 # inputs from a fixed seed (reproducible), starting from the corpora make_corpus.py writes: about 30 s and 15 s.
-# lsan.supp leaves out the leaks of ITK's own readers on damaged files.
+# test/sanitizers/lsan.supp leaves out the leaks of ITK's own readers on damaged files.
 #==========================================================================
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "TSurfaces_BUILD_FUZZERS needs clang (libFuzzer is clang's): -DCMAKE_CXX_COMPILER=clang++")
@@ -43,8 +43,8 @@ foreach(_fuzzer "InputFiles;input-files;40000;16384" "CommandLine;command-line;2
   if(TSurfaces_CORPUS_PYTHON)
     # New inputs go to the first folder; the made corpus is only read.
     add_test(NAME fuzz.${_name}
-      COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
-        LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp
+      COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1:suppressions=${PROJECT_SOURCE_DIR}/test/sanitizers/ubsan.supp
+        LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/test/sanitizers/lsan.supp
         $<TARGET_FILE:${_target}> -seed=1 -runs=${_runs} -max_len=${_length} -timeout=20 -rss_limit_mb=2048
         -print_final_stats=1 ${CMAKE_CURRENT_BINARY_DIR}/found-${_folder} ${_corpus}/${_folder})
     set_tests_properties(fuzz.${_name} PROPERTIES FIXTURES_REQUIRED fuzz.corpus LABELS fuzz TIMEOUT 900)
