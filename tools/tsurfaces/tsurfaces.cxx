@@ -326,6 +326,18 @@ private:
     return { point, numbers[D] };
   }
 
+  /** A spring's or a pin's anchor and stiffness (X,Y[,Z],K), K in (0, 10]. */
+  std::pair<PointType, double>
+  AnchorAndStiffness(const std::string & flag, const std::vector<double> & numbers) const
+  {
+    const auto [anchor, stiffness] = ConstraintPoint(flag, numbers);
+    if (!(stiffness > 0.0 && stiffness <= 10.0))
+    {
+      throw UsageError(flag + " needs a stiffness K in (0, 10], got " + JsonNumber(stiffness));
+    }
+    return { anchor, stiffness };
+  }
+
   /** Forbidden zones and springs (thesis 5.2.1, 5.1.7), checked and handed to the evolution filter. */
   void
   PrepareConstraints()
@@ -346,22 +358,14 @@ private:
     }
     for (const auto & numbers : m_Options.springs)
     {
-      const auto [anchor, stiffness] = ConstraintPoint("--spring", numbers);
-      if (!(stiffness > 0.0 && stiffness <= 10.0))
-      {
-        throw UsageError("--spring needs a stiffness K in (0, 10], got " + JsonNumber(stiffness));
-      }
+      const auto [anchor, stiffness] = AnchorAndStiffness("--spring", numbers);
       // The pull falls to zero three cells from the node nearest the anchor: a small neighbourhood, as the thesis's
       // mouse spring (5.1.7).
       m_Evolution->AddSpring(anchor, stiffness, 3.0 * m_CellSize);
     }
     for (const auto & numbers : m_Options.pins)
     {
-      const auto [anchor, stiffness] = ConstraintPoint("--pin", numbers);
-      if (!(stiffness > 0.0 && stiffness <= 10.0))
-      {
-        throw UsageError("--pin needs a stiffness K in (0, 10], got " + JsonNumber(stiffness));
-      }
+      const auto [anchor, stiffness] = AnchorAndStiffness("--pin", numbers);
       // The reach of --spring: a pin differs from it only in holding on to the part it first attaches to.
       m_Evolution->AddPin(anchor, stiffness, 3.0 * m_CellSize);
     }
