@@ -166,6 +166,13 @@ private:
         cellValues.push_back(value);
       }
     }
+    // The mesh owns its cells one by one (TSurfaceModelToMesh gives them with TakeOwnership) and deletes them only
+    // in ReleaseCellsMemory(), which emptying the container skips: they are deleted here (LeakSanitizer found
+    // them leaked).
+    for (auto cell = mesh.GetCells()->Begin(); cell != mesh.GetCells()->End(); ++cell)
+    {
+      delete cell.Value();
+    }
     mesh.GetCells()->Initialize();
     if (mesh.GetCellData() != nullptr)
     {

@@ -4,7 +4,8 @@
 On a 3D ball made here, with four outputs (mesh, label image, overlay, report), the tool is interrupted
 (a) at spread times during the run, and (b) as soon as one of its temporary files appears in the output folder,
 i.e. while it writes. Each interrupted run must end by the signal (as a shell expects: 128 + the signal) and leave
-the output folder empty; a run the signal came too late for must have written all four outputs and no temporary.
+the output folder empty; a run the signal came too late for (after its last output was renamed into place, which
+a loaded machine can make happen) must hold all four outputs and no temporary.
 At least one run of (b) must have been caught while writing, or the test proves nothing and fails.
 
     /usr/bin/python3 check_interrupt_cleanup.py --tool build/tools/tsurfaces/tsurfaces --workdir /tmp/interrupt
@@ -54,7 +55,10 @@ def outcome(process, out_dir, sent):
         return "no end 120 s after the signal"
     left = sorted(os.listdir(out_dir))
     if process.returncode == -sent:
-        return "" if not left else "interrupted by {} but left {}".format(signal.Signals(sent).name, left)
+        # Empty, or every output in place: a signal after the last rename ends a run whose outputs are whole.
+        if not left or left == sorted(OUTPUTS):
+            return ""
+        return "interrupted by {} but left {}".format(signal.Signals(sent).name, left)
     if process.returncode == 0:
         return "" if left == sorted(OUTPUTS) else "finished but the folder holds {}".format(left)
     return "exit {} after {}: {}".format(process.returncode, signal.Signals(sent).name,
@@ -104,7 +108,7 @@ def main():
         if writing:
             process.send_signal(sent)
         problem = outcome(process, out_dir, sent)
-        caught += writing and process.returncode == -sent
+        caught += writing and process.returncode == -sent and not os.listdir(out_dir)
         print("{} while writing: {} exit {} {}".format(signal.Signals(sent).name, "caught" if writing else "missed",
                                                         process.returncode, problem or "ok"))
         if problem:
