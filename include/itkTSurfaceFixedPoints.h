@@ -24,7 +24,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <limits>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -88,9 +90,10 @@ public:
       const double                      distance = DistanceToMesh(mesh, point, nearest);
       if (!(distance <= reach))
       {
-        throw std::runtime_error("the result passes " + std::to_string(distance) +
-                                 " from a fixed point, farther than the " + std::to_string(reach) +
-                                 " it can be held across");
+        std::ostringstream message;
+        message << "the result passes " << std::setprecision(3) << distance << " from the fixed point " << point
+                << ", farther than the " << reach << " (two cells) it can be held across";
+        throw std::runtime_error(message.str());
       }
       SplitCell(mesh, nearest, point);
       distances.push_back(distance);
