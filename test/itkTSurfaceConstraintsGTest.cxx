@@ -748,7 +748,7 @@ TEST(TSurfaceConstraints, ImpossibleFixedPointsAreErrors)
   expectError({ MakePoint<2>({ 140.0, 40.0 }) }, "lies outside the image");
   expectError({ MakePoint<2>({ 55.0, 40.0 }), MakePoint<2>({ 55.3, 40.2 }) }, "closer than a cell");
   // The spring reaches three cells; the model stops at the disk's edge, 34 units away.
-  expectError({ MakePoint<2>({ 75.0, 75.0 }) }, "from a fixed point");
+  expectError({ MakePoint<2>({ 75.0, 75.0 }) }, "from the fixed point [75, 75]");
 }
 
 namespace
