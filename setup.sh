@@ -122,7 +122,7 @@ configure_sanitized() {
   fi
   export ASAN_OPTIONS=detect_leaks=1
   export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:suppressions=$ROOT/test/sanitizers/ubsan.supp"
-  export LSAN_OPTIONS="suppressions=$ROOT/test/sanitizers/lsan.supp"
+  export LSAN_OPTIONS="suppressions=$ROOT/test/sanitizers/lsan.supp:print_suppressions=0"
 }
 
 # The fuzz targets alone (about a minute to build, 45 s to run).

@@ -58,6 +58,18 @@ tsurfaces_add_cli_test(NAME tsurfaces.MetaImageWithALongFieldNameIsRefused EXIT 
   ERROR "LongFieldName.mha is a damaged MetaImage file: its header has a field name of 300 characters"
   ABSENT ${_cli_outputs}
   ARGS segment ${_cli_in}/LongFieldName.mha ${_cli_write} --seed 2,2 --threshold 100)
+# The same through a field name without a separator, which makes MetaIO swallow the next line (ElementDataFile)
+# and read the pixels as header lines.
+tsurfaces_add_cli_test(NAME tsurfaces.MetaImageWhosePixelsBecomeHeaderLinesIsRefused EXIT 1
+  ERROR "SwallowedFieldName.mha is a damaged MetaImage file: its header has a field name of 300 characters"
+  ABSENT ${_cli_outputs}
+  ARGS segment ${_cli_in}/SwallowedFieldName.mha ${_cli_write} --seed 2,2 --threshold 100)
+# A TIFF whose damaged image length (4 194 304 024 rows) had libtiff allocate 2.7 GB of strip tables for 6 s before
+# ITK could refuse its size (found by TSurfacesInputFilesFuzzer): refused from its directory at once.
+tsurfaces_add_cli_test(NAME tsurfaces.TiffWithAnAbsurdLengthIsRefusedAtOnce EXIT 1
+  ERROR "HugeLengthTiff.tif has 100663296576 pixels: as floats they exceed this machine's memory"
+  ABSENT ${_cli_outputs}
+  ARGS segment ${_cli_in}/HugeLengthTiff.tif ${_cli_write} --seed 2,2 --threshold 100)
 tsurfaces_add_cli_test(NAME tsurfaces.FourDimensionalImageFails EXIT 1 ERROR "is 4D" ABSENT ${_cli_outputs}
   ARGS segment ${_cli_in}/FourDimensional.mha ${_cli_write} --seed 1,1,1 --threshold 100)
 tsurfaces_add_cli_test(NAME tsurfaces.EmptyImageFails EXIT 1 ERROR "is empty" ABSENT ${_cli_outputs}

@@ -44,7 +44,7 @@ foreach(_fuzzer "InputFiles;input-files;40000;16384" "CommandLine;command-line;2
     # New inputs go to the first folder; the made corpus is only read.
     add_test(NAME fuzz.${_name}
       COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1:suppressions=${PROJECT_SOURCE_DIR}/test/sanitizers/ubsan.supp
-        LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/test/sanitizers/lsan.supp
+        LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/test/sanitizers/lsan.supp:print_suppressions=0
         $<TARGET_FILE:${_target}> -seed=1 -runs=${_runs} -max_len=${_length} -timeout=20 -rss_limit_mb=2048
         -print_final_stats=1 ${CMAKE_CURRENT_BINARY_DIR}/found-${_folder} ${_corpus}/${_folder})
     set_tests_properties(fuzz.${_name} PROPERTIES FIXTURES_REQUIRED fuzz.corpus LABELS fuzz TIMEOUT 900)

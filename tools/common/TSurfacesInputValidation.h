@@ -24,7 +24,8 @@
 //   filter) end in abort(), as ITK's PNG reader sets no recovery point;
 // - JPEG: any error libjpeg raises while ITK probes the file (CanReadFile) crashes the process (SIGSEGV);
 // - MetaImage: a negative NDims makes MetaIO's header parser loop forever, and a field name of 255 to 499
-//   characters overflows its buffer (abort).
+//   characters overflows its buffer (abort);
+// - TIFF: a damaged image length or value count has libtiff allocate gigabytes for a small file.
 // Each check throws std::runtime_error with one line naming the file; a file that passes them is handed to ITK.
 
 #include <cstdio> // before jpeglib.h, which uses FILE and size_t
@@ -436,33 +437,106 @@ CheckJpegDecodes(const std::vector<unsigned char> & bytes, const std::string & p
   jpeg_destroy_decompress(&info);
 }
 
-/** MetaImage's field names, as MetaIO reads them (from the first character that is not white space to the first
- * '=', ':' or line break, trailing blanks dropped), up to ElementDataFile: MetaIO copies a name it does not know
- * into a buffer of 255 characters with strcpy, so a name of 255 to 499 characters (longer ones end its parsing)
- * overflows it, and glibc's check aborts the process. Found by TSurfacesInputFilesFuzzer: a misspelt
- * ElementDataFile made MetaIO take the pixels for header lines. */
+/** TIFF's signature: "II" or "MM", then 42 (classic TIFF; BigTIFF, 43, is left to libtiff). */
+inline bool
+HasTiffSignature(const std::vector<unsigned char> & bytes)
+{
+  return bytes.size() >= 4 && ((bytes[0] == 'I' && bytes[1] == 'I' && bytes[2] == 42 && bytes[3] == 0) ||
+                               (bytes[0] == 'M' && bytes[1] == 'M' && bytes[2] == 0 && bytes[3] == 42));
+}
+
+/** A classic TIFF's image file directories: each within the file, every entry whose values do not fit in the entry
+ * (count x size of its type > 4 bytes) pointing at values that lie within the file, and each image's width x
+ * length within the machine's memory as floats. libtiff allocates from those numbers before it reads anything: a
+ * damaged length had it allocate 2.7 GB and spend 6 s on an 812-byte file (found by TSurfacesInputFilesFuzzer).
+ * At most 64 directories are followed. */
+inline void
+CheckTiffDirectories(const std::vector<unsigned char> & bytes, const std::string & path)
+{
+  const bool little = bytes[0] == 'I';
+  const auto number = [&bytes, little](std::size_t at, unsigned int width) {
+    std::uint64_t value = 0;
+    for (unsigned int k = 0; k < width; ++k)
+    {
+      value |= static_cast<std::uint64_t>(bytes[at + k]) << (8 * (little ? k : width - 1 - k));
+    }
+    return value;
+  };
+  // Bytes per value of the TIFF 6.0 field types 1 to 13; 0 for a type libtiff ignores.
+  constexpr std::array<unsigned int, 14> typeSize{ 0, 1, 1, 2, 4, 8, 1, 1, 2, 4, 8, 4, 8, 4 };
+  const std::uint64_t                    size = bytes.size();
+  std::uint64_t                          directory = number(4, 4);
+  for (unsigned int followed = 0; directory != 0 && followed < 64; ++followed)
+  {
+    if (directory + 2 > size)
+    {
+      RefuseDamagedImage(path, "TIFF", "a directory lies past the end of the file");
+    }
+    const std::uint64_t entries = number(static_cast<std::size_t>(directory), 2);
+    if (directory + 2 + 12 * entries + 4 > size)
+    {
+      RefuseDamagedImage(
+        path, "TIFF", "a directory of " + std::to_string(entries) + " entries runs past the end of the file");
+    }
+    std::uint64_t width = 0, length = 0;
+    for (std::uint64_t e = 0; e < entries; ++e)
+    {
+      const auto          entry = static_cast<std::size_t>(directory + 2 + 12 * e);
+      const auto          tag = static_cast<unsigned int>(number(entry, 2));
+      const auto          type = static_cast<unsigned int>(number(entry + 2, 2));
+      const std::uint64_t count = number(entry + 4, 4);
+      if ((tag == 256 || tag == 257) && count == 1 && (type == 3 || type == 4))
+      {
+        (tag == 256 ? width : length) = number(entry + 8, type == 3 ? 2 : 4);
+      }
+      const std::uint64_t bytesOfValues = type < typeSize.size() ? count * typeSize[type] : 0;
+      if (bytesOfValues > 4 && number(entry + 8, 4) + bytesOfValues > size)
+      {
+        RefuseDamagedImage(path,
+                           "TIFF",
+                           "tag " + std::to_string(number(entry, 2)) + " has " + std::to_string(count) +
+                             " values, which do not lie within the file");
+      }
+    }
+    // libtiff sizes its strip tables from the image's length before ITK can refuse its size.
+    CheckImageFitsInMemory(
+      static_cast<std::size_t>(std::min<double>(static_cast<double>(width) * static_cast<double>(length), 1e18)), path);
+    directory = number(static_cast<std::size_t>(directory + 2 + 12 * entries), 4);
+  }
+}
+
+/** MetaImage's field names, read as MetaIO's MET_Read reads them: a name runs from the first character that is not
+ * white space to the first '=', ':' or line break (at most 500 characters, where MetaIO stops), trailing blanks
+ * dropped; then MetaIO skips to the next '=' or ':' (across line breaks, so a name without one swallows the next
+ * line's name) and reads the value to the end of its line; ElementDataFile ends the header. MetaIO copies a name it
+ * does not know with strcpy into a buffer of 255 characters, so a name of 255 or more characters up to its first
+ * NUL overflows it and glibc's check aborts the process. Found by TSurfacesInputFilesFuzzer: a misspelt field made
+ * MetaIO take the pixels for header lines. */
 inline void
 CheckMetaImageFieldNames(const std::vector<unsigned char> & bytes, const std::string & path)
 {
-  constexpr std::size_t MetaIONameBuffer = 255, MetaIOLongestName = 500;
-  const std::size_t     headerEnd = std::min<std::size_t>(bytes.size(), 65536);
+  constexpr std::size_t MetaIONameBuffer = 255, MetaIOLongestLine = 500;
+  const std::size_t     end = bytes.size();
+  const auto            separator = [](unsigned char c) { return c == '=' || c == ':'; };
   std::size_t           i = 0;
-  while (i < headerEnd)
+  while (i < end)
   {
-    while (i < headerEnd && bytes[i] != '=' && bytes[i] != ':' && std::isspace(bytes[i]) != 0)
+    while (i < end && !separator(bytes[i]) && std::isspace(bytes[i]) != 0)
     {
       ++i;
     }
-    std::string name;
-    while (i < headerEnd && bytes[i] != '=' && bytes[i] != ':' && bytes[i] != '\r' && bytes[i] != '\n' &&
-           name.size() < MetaIOLongestName)
+    const std::size_t nameStart = i;
+    while (i < end && !separator(bytes[i]) && bytes[i] != '\r' && bytes[i] != '\n' && i - nameStart < MetaIOLongestLine)
     {
-      name += static_cast<char>(bytes[i++]);
+      ++i;
     }
-    if (name.size() >= MetaIOLongestName)
+    if (i >= end || i - nameStart >= MetaIOLongestLine)
     {
       return; // where MetaIO stops reading the header
     }
+    std::string name(bytes.begin() + static_cast<std::ptrdiff_t>(nameStart),
+                     bytes.begin() + static_cast<std::ptrdiff_t>(i));
+    name = name.substr(0, name.find('\0')); // what strcpy copies
     while (!name.empty() && (name.back() == ' ' || name.back() == '\t'))
     {
       name.pop_back();
@@ -478,10 +552,20 @@ CheckMetaImageFieldNames(const std::vector<unsigned char> & bytes, const std::st
     {
       return; // the pixels follow
     }
-    while (i < headerEnd && bytes[i] != '\r' && bytes[i] != '\n')
+    while (i < end && !separator(bytes[i]))
     {
-      ++i; // the value
+      ++i; // MetaIO's skip to the value
     }
+    const std::size_t valueStart = i;
+    while (i < end && bytes[i] != '\n')
+    {
+      ++i; // the value, to the end of its line
+    }
+    if (i - valueStart >= MetaIOLongestLine)
+    {
+      return; // a line longer than MetaIO's getline takes fails its stream
+    }
+    ++i;
   }
 }
 
@@ -578,7 +662,8 @@ ValidateImageFile(const std::string & path)
     }
     const bool png = HasPngSignature(std::vector<unsigned char>(start.begin(), start.end()));
     const bool jpeg = start[0] == 0xff && start[1] == 0xd8;
-    if (!png && !jpeg && !metaImage && !jpegName)
+    const bool tiff = HasTiffSignature(std::vector<unsigned char>(start.begin(), start.end()));
+    if (!png && !jpeg && !tiff && !metaImage && !jpegName)
     {
       return;
     }
@@ -593,6 +678,10 @@ ValidateImageFile(const std::string & path)
   {
     // A .jpg name is enough for ITK's JPEG reader to probe the file, so it is decoded whatever it starts with.
     CheckJpegDecodes(bytes, path);
+  }
+  else if (HasTiffSignature(bytes))
+  {
+    CheckTiffDirectories(bytes, path);
   }
   else if (metaImage)
   {
