@@ -329,12 +329,18 @@ tsurfaces_add_cli_test(NAME tsurfaces.ApproximateReadsVtkPolydataPoints EXIT 0
 # .csv, .vtk and .vtp clouds (byte flips, truncations, garbage lines, huge, NaN and infinite coordinates, duplicated
 # and collinear points, mixed dimensions, absurd counts), each run ending with exit 0, 1 or 2, one `tsurfaces: `
 # line on failure and no file left behind.
+# A run takes seconds; under the sanitizers, up to ten times as long.
+if(TSurfaces_USE_SANITIZERS)
+  set(_point_fuzz_timeout 600)
+else()
+  set(_point_fuzz_timeout 60)
+endif()
 if(TSurfaces_FUZZ_PYTHON)
   add_test(NAME tsurfaces.FuzzedPointFilesKeepTheContract
     COMMAND ${TSurfaces_FUZZ_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/fuzz_point_inputs.py
       --tool $<TARGET_FILE:tsurfaces> --input ${_cli_in} --workdir ${_cli_dir}/fuzz-points --files 8 --seed 17
-      --timeout 60)
-  set_tests_properties(tsurfaces.FuzzedPointFilesKeepTheContract PROPERTIES LABELS "fuzz;cli" TIMEOUT 600)
+      --timeout ${_point_fuzz_timeout})
+  set_tests_properties(tsurfaces.FuzzedPointFilesKeepTheContract PROPERTIES LABELS "fuzz;cli" TIMEOUT 1800)
 endif()
 
 # Pins and a polygon of fixed points as the initial model (docs/constraints.md).
