@@ -70,6 +70,12 @@ tsurfaces_add_cli_test(NAME tsurfaces.TiffWithAnAbsurdLengthIsRefusedAtOnce EXIT
   ERROR "HugeLengthTiff.tif has 100663296576 pixels: as floats they exceed this machine's memory"
   ABSENT ${_cli_outputs}
   ARGS segment ${_cli_in}/HugeLengthTiff.tif ${_cli_write} --seed 2,2 --threshold 100)
+# A NIfTI header with a NaN in its orientation: ITK 5.2's reader takes an SVD of it and VNL aborts (found by
+# TSurfacesInputFilesFuzzer).
+tsurfaces_add_cli_test(NAME tsurfaces.NiftiWithANaNOrientationIsRefused EXIT 1
+  ERROR "NaNOrientation.nii is a damaged NIfTI file: its header holds a NaN or infinite voxel size or orientation"
+  ABSENT ${_cli_outputs}
+  ARGS segment ${_cli_in}/NaNOrientation.nii ${_cli_write} --seed 2,2 --threshold 100)
 tsurfaces_add_cli_test(NAME tsurfaces.FourDimensionalImageFails EXIT 1 ERROR "is 4D" ABSENT ${_cli_outputs}
   ARGS segment ${_cli_in}/FourDimensional.mha ${_cli_write} --seed 1,1,1 --threshold 100)
 tsurfaces_add_cli_test(NAME tsurfaces.EmptyImageFails EXIT 1 ERROR "is empty" ABSENT ${_cli_outputs}

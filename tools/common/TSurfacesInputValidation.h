@@ -25,7 +25,8 @@
 // - JPEG: any error libjpeg raises while ITK probes the file (CanReadFile) crashes the process (SIGSEGV);
 // - MetaImage: a negative NDims makes MetaIO's header parser loop forever, and a field name of 255 to 499
 //   characters overflows its buffer (abort);
-// - TIFF: a damaged image length or value count has libtiff allocate gigabytes for a small file.
+// - TIFF: a damaged image length or value count has libtiff allocate gigabytes for a small file;
+// - NIfTI (.nii): a NaN in the orientation makes VNL abort() in the SVD ITK takes of it.
 // Each check throws std::runtime_error with one line naming the file; a file that passes them is handed to ITK.
 
 #include <cstdio> // before jpeglib.h, which uses FILE and size_t
@@ -39,6 +40,7 @@
 #include <csetjmp>
 #include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <limits>
@@ -505,6 +507,46 @@ CheckTiffDirectories(const std::vector<unsigned char> & bytes, const std::string
   }
 }
 
+/** An uncompressed NIfTI-1 header (sizeof_hdr 348, either byte order): its voxel sizes and orientation (pixdim,
+ * the quaternion and its offsets, the three sform rows) must be finite. ITK 5.2's reader takes an SVD of the
+ * orientation, and VNL calls abort() on a matrix with NaN elements (found by TSurfacesInputFilesFuzzer). */
+inline void
+CheckNiftiHeader(const std::vector<unsigned char> & bytes, const std::string & path)
+{
+  const auto word = [&bytes](std::size_t at, bool swap) {
+    std::uint32_t value = 0;
+    for (unsigned int k = 0; k < 4; ++k)
+    {
+      value |= static_cast<std::uint32_t>(bytes[at + k]) << (8 * (swap ? 3 - k : k));
+    }
+    return value;
+  };
+  if (bytes.size() < 348)
+  {
+    return; // ITK reports the short file
+  }
+  const bool swap = word(0, false) != 348;
+  if (word(0, swap) != 348)
+  {
+    return; // not NIfTI-1
+  }
+  // pixdim[0..7] at 76, quatern_b/c/d and qoffset_x/y/z at 256, srow_x/y/z at 280: 8 + 6 + 12 floats.
+  const std::array<std::pair<std::size_t, unsigned int>, 2> ranges{ { { 76, 8 }, { 256, 18 } } };
+  for (const auto & [start, count] : ranges)
+  {
+    for (unsigned int k = 0; k < count; ++k)
+    {
+      const std::uint32_t bits = word(start + 4 * k, swap);
+      float               value = 0.0f;
+      std::memcpy(&value, &bits, sizeof(value));
+      if (!std::isfinite(value))
+      {
+        RefuseDamagedImage(path, "NIfTI", "its header holds a NaN or infinite voxel size or orientation");
+      }
+    }
+  }
+}
+
 /** MetaImage's field names, read as MetaIO's MET_Read reads them: a name runs from the first character that is not
  * white space to the first '=', ':' or line break (at most 500 characters, where MetaIO stops), trailing blanks
  * dropped; then MetaIO skips to the next '=' or ':' (across line breaks, so a name without one swallows the next
@@ -648,6 +690,7 @@ ValidateImageFile(const std::string & path)
 {
   const bool                 metaImage = EndsWith(path, ".mha") || EndsWith(path, ".mhd");
   const bool                 jpegName = EndsWith(path, ".jpg") || EndsWith(path, ".jpeg");
+  const bool                 nifti = EndsWith(path, ".nii");
   std::vector<unsigned char> bytes;
   {
     std::ifstream                probe(path, std::ios::binary);
@@ -663,13 +706,13 @@ ValidateImageFile(const std::string & path)
     const bool png = HasPngSignature(std::vector<unsigned char>(start.begin(), start.end()));
     const bool jpeg = start[0] == 0xff && start[1] == 0xd8;
     const bool tiff = HasTiffSignature(std::vector<unsigned char>(start.begin(), start.end()));
-    if (!png && !jpeg && !tiff && !metaImage && !jpegName)
+    if (!png && !jpeg && !tiff && !metaImage && !jpegName && !nifti)
     {
       return;
     }
   }
   // A MetaImage's text header is all its check reads (a .mha holds its pixels after it).
-  bytes = metaImage && !jpegName ? ReadFileBytes(path, 1 << 20) : ReadFileBytes(path);
+  bytes = (metaImage || nifti) && !jpegName ? ReadFileBytes(path, 1 << 20) : ReadFileBytes(path);
   if (HasPngSignature(bytes))
   {
     CheckPngImageData(CheckPngChunks(bytes, path), path);
@@ -686,6 +729,10 @@ ValidateImageFile(const std::string & path)
   else if (metaImage)
   {
     CheckMetaImageHeader(bytes, path);
+  }
+  else if (nifti)
+  {
+    CheckNiftiHeader(bytes, path);
   }
 }
 
