@@ -37,6 +37,7 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <cmath>
 #include <csetjmp>
 #include <cstdint>
 #include <cstdlib>
