@@ -28,6 +28,7 @@ set(TSurfaces_GTESTS
   itkTSurfaceClassicalModelGTest.cxx
   TSurfacesNumberTextGTest.cxx
   TSurfacesSeedFilesGTest.cxx
+  TSurfacesIsolatedReadingGTest.cxx
   itkSuperquadricCellGTest.cxx
   itkSuperquadricCellFitterGTest.cxx
   itkTSurfaceSuperquadricCellFittingImageFilterGTest.cxx

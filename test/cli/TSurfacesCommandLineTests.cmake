@@ -76,6 +76,13 @@ tsurfaces_add_cli_test(NAME tsurfaces.NiftiWithANaNOrientationIsRefused EXIT 1
   ERROR "NaNOrientation.nii is a damaged NIfTI file: its header holds a NaN or infinite voxel size or orientation"
   ABSENT ${_cli_outputs}
   ARGS segment ${_cli_in}/NaNOrientation.nii ${_cli_write} --seed 2,2 --threshold 100)
+# A file cut short: ITK 5.2's MetaImage and NIfTI readers hand over the pixels there are and leave the rest as the
+# memory held (MetaIO says so on stderr, NIfTI says nothing); libjpeg fills the missing rows with grey.
+foreach(_cut mha nii jpg)
+  tsurfaces_add_cli_test(NAME tsurfaces.CutShort_${_cut}_IsRefused EXIT 1
+    ERROR "CutShort.${_cut} is a damaged .*the file is cut short" ABSENT ${_cli_outputs}
+    ARGS segment ${_cli_in}/CutShort.${_cut} ${_cli_write} --seed 5,5 --threshold 100)
+endforeach()
 tsurfaces_add_cli_test(NAME tsurfaces.FourDimensionalImageFails EXIT 1 ERROR "is 4D" ABSENT ${_cli_outputs}
   ARGS segment ${_cli_in}/FourDimensional.mha ${_cli_write} --seed 1,1,1 --threshold 100)
 tsurfaces_add_cli_test(NAME tsurfaces.EmptyImageFails EXIT 1 ERROR "is empty" ABSENT ${_cli_outputs}

@@ -34,6 +34,8 @@
 #include <jpeglib.h>
 #include <zlib.h>
 
+#include <jerror.h> // after jpeglib.h: its message codes
+
 #include <algorithm>
 #include <array>
 #include <cctype>
@@ -74,6 +76,28 @@ ReadFileBytes(const std::string & path, std::size_t limit = std::numeric_limits<
     bytes.insert(bytes.end(), buffer, buffer + count);
   }
   return bytes;
+}
+
+/** The size of the file at `path` in bytes; 0 when it cannot be opened. */
+inline std::size_t
+FileSize(const std::string & path)
+{
+  std::ifstream stream(path, std::ios::binary | std::ios::ate);
+  return stream ? static_cast<std::size_t>(std::max<std::streamoff>(0, stream.tellg())) : 0;
+}
+
+/** Refuses pixel data that end early: the readers of MetaImage and NIfTI-1 read what there is, say so on stderr
+ * at most, and hand over an image whose last pixels are whatever the memory held. */
+inline void
+CheckPixelDataComplete(double available, double needed, const std::string & path, const std::string & format)
+{
+  if (available < needed)
+  {
+    std::ostringstream reason;
+    reason << "its pixel data end after " << std::max(0.0, available) << " of the " << needed
+           << " bytes its header asks for (the file is cut short)";
+    throw std::runtime_error("the image " + path + " is a damaged " + format + " file: " + reason.str());
+  }
 }
 
 /** A refusal: "the image PATH is a damaged FORMAT file: REASON". */
@@ -393,6 +417,7 @@ struct JpegErrorTrap
   jpeg_error_mgr manager{};
   std::jmp_buf   jump{};
   char           message[JMSG_LENGTH_MAX]{};
+  bool           endedEarly{ false };
 };
 
 extern "C" inline void
@@ -403,12 +428,20 @@ TSurfacesJpegErrorExit(j_common_ptr info)
   std::longjmp(trap->jump, 1);
 }
 
+/** libjpeg's warnings are not printed; the one that says the data ended early (libjpeg then fills the missing rows
+ * with grey) is kept. */
 extern "C" inline void
-TSurfacesJpegQuietMessage(j_common_ptr, int)
-{}
+TSurfacesJpegQuietMessage(j_common_ptr info, int level)
+{
+  if (level < 0 && info->err->msg_code == JWRN_JPEG_EOF)
+  {
+    reinterpret_cast<JpegErrorTrap *>(info->err)->endedEarly = true;
+  }
+}
 
 /** Decodes a JPEG completely with libjpeg (the library ITK's reader uses) under an error handler that returns,
- * and refuses the file when libjpeg raises an error anywhere: such a file would crash ITK 5.2's reader. */
+ * and refuses the file when libjpeg raises an error anywhere (such a file would crash ITK 5.2's reader) or when its
+ * data end early. */
 inline void
 CheckJpegDecodes(const std::vector<unsigned char> & bytes, const std::string & path)
 {
@@ -438,6 +471,10 @@ CheckJpegDecodes(const std::vector<unsigned char> & bytes, const std::string & p
   }
   jpeg_finish_decompress(&info);
   jpeg_destroy_decompress(&info);
+  if (trap.endedEarly)
+  {
+    RefuseDamagedImage(path, "JPEG", "its data end before its last row (the file is cut short)");
+  }
 }
 
 /** TIFF's signature: "II" or "MM", then 42 (classic TIFF; BigTIFF, 43, is left to libtiff). */
@@ -508,11 +545,12 @@ CheckTiffDirectories(const std::vector<unsigned char> & bytes, const std::string
   }
 }
 
-/** An uncompressed NIfTI-1 header (sizeof_hdr 348, either byte order): its voxel sizes and orientation (pixdim,
- * the quaternion and its offsets, the three sform rows) must be finite. ITK 5.2's reader takes an SVD of the
- * orientation, and VNL calls abort() on a matrix with NaN elements (found by TSurfacesInputFilesFuzzer). */
+/** A NIfTI-1 header (sizeof_hdr 348, either byte order): its voxel sizes and orientation (pixdim, the quaternion
+ * and its offsets, the three sform rows) must be finite. ITK 5.2's reader takes an SVD of the orientation, and VNL
+ * calls abort() on a matrix with NaN elements (found by TSurfacesInputFilesFuzzer). With `fileSize` (an uncompressed
+ * single-file .nii), the pixels after vox_offset must be all there. */
 inline void
-CheckNiftiHeader(const std::vector<unsigned char> & bytes, const std::string & path)
+CheckNiftiHeader(const std::vector<unsigned char> & bytes, const std::string & path, std::size_t fileSize = 0)
 {
   const auto word = [&bytes](std::size_t at, bool swap) {
     std::uint32_t value = 0;
@@ -545,6 +583,44 @@ CheckNiftiHeader(const std::vector<unsigned char> & bytes, const std::string & p
         RefuseDamagedImage(path, "NIfTI", "its header holds a NaN or infinite voxel size or orientation");
       }
     }
+  }
+  const auto half = [&bytes, swap](std::size_t at) {
+    return static_cast<std::int16_t>(swap ? (bytes[at] << 8) | bytes[at + 1] : bytes[at] | (bytes[at + 1] << 8));
+  };
+  // dim[0..7] at 40, bitpix at 72, vox_offset (a float) at 108, magic "n+1" (pixels in this file) at 344.
+  const bool singleFile = bytes[344] == 'n' && bytes[345] == '+' && bytes[346] == '1';
+  const int  dimensions = half(40);
+  if (fileSize == 0 || !singleFile || dimensions < 1 || dimensions > 7 || half(72) <= 0)
+  {
+    return; // the reader refuses a header it cannot use
+  }
+  double pixels = 1.0;
+  for (int axis = 1; axis <= dimensions; ++axis)
+  {
+    pixels *= std::max<int>(1, half(40 + 2 * axis));
+  }
+  const std::uint32_t offsetBits = word(108, swap);
+  float               offset = 0.0f;
+  std::memcpy(&offset, &offsetBits, sizeof(offset));
+  const double start = std::isfinite(offset) ? std::max(352.0, static_cast<double>(offset)) : 352.0;
+  CheckPixelDataComplete(static_cast<double>(fileSize) - start, pixels * half(72) / 8.0, path, "NIfTI");
+}
+
+/** The header of a gzip-compressed NIfTI-1 file (.nii.gz), read through zlib, gets CheckNiftiHeader's checks. */
+inline void
+CheckCompressedNiftiHeader(const std::string & path)
+{
+  gzFile file = gzopen(path.c_str(), "rb");
+  if (file == nullptr)
+  {
+    return; // ITK says it cannot open the file
+  }
+  std::vector<unsigned char> header(348);
+  const int                  read = gzread(file, header.data(), static_cast<unsigned int>(header.size()));
+  gzclose(file);
+  if (read == static_cast<int>(header.size()))
+  {
+    CheckNiftiHeader(header, path);
   }
 }
 
@@ -612,8 +688,33 @@ CheckMetaImageFieldNames(const std::vector<unsigned char> & bytes, const std::st
   }
 }
 
+/** The bytes of one value of a MetaImage ElementType; 0 for a type this check leaves alone. */
+inline double
+MetaImageElementBytes(const std::string & type)
+{
+  static const std::array<std::pair<const char *, double>, 10> sizes{ { { "MET_CHAR", 1 },
+                                                                        { "MET_UCHAR", 1 },
+                                                                        { "MET_SHORT", 2 },
+                                                                        { "MET_USHORT", 2 },
+                                                                        { "MET_INT", 4 },
+                                                                        { "MET_UINT", 4 },
+                                                                        { "MET_LONG_LONG", 8 },
+                                                                        { "MET_ULONG_LONG", 8 },
+                                                                        { "MET_FLOAT", 4 },
+                                                                        { "MET_DOUBLE", 8 } } };
+  for (const auto & [name, bytes] : sizes)
+  {
+    if (type == name)
+    {
+      return bytes;
+    }
+  }
+  return 0.0;
+}
+
 /** MetaImage's text header: NDims a whole number 1 to 10, DimSize as many whole positive numbers (MetaIO loops
- * forever on a negative NDims). Only a header with both fields is checked; MetaIO reports what is missing. */
+ * forever on a negative NDims). Only a header with both fields is checked; MetaIO reports what is missing. The
+ * uncompressed binary pixels of a .mha (ElementDataFile = LOCAL) must all be there. */
 inline void
 CheckMetaImageHeader(const std::vector<unsigned char> & bytes, const std::string & path)
 {
@@ -622,6 +723,9 @@ CheckMetaImageHeader(const std::vector<unsigned char> & bytes, const std::string
   std::istringstream lines(std::string(bytes.begin(), bytes.begin() + headerEnd));
   std::string        line;
   long long          dimensions = -1;
+  double             pixels = 0.0, channels = 1.0, elementBytes = 0.0;
+  bool               plainBinary = true, localData = false;
+  std::streamoff     dataStart = 0;
   while (std::getline(lines, line))
   {
     const auto equals = line.find('=');
@@ -632,9 +736,10 @@ CheckMetaImageHeader(const std::vector<unsigned char> & bytes, const std::string
     std::string key = line.substr(0, equals);
     key.erase(std::remove_if(key.begin(), key.end(), [](unsigned char c) { return std::isspace(c) != 0; }), key.end());
     std::istringstream value(line.substr(equals + 1));
+    std::string        word;
     if (key == "NDims")
     {
-      std::string word, extra;
+      std::string extra;
       value >> word;
       char * end = nullptr;
       dimensions = std::strtoll(word.c_str(), &end, 10);
@@ -646,8 +751,8 @@ CheckMetaImageHeader(const std::vector<unsigned char> & bytes, const std::string
     }
     else if (key == "DimSize" && dimensions > 0)
     {
-      std::string word;
-      long long   count = 0;
+      long long count = 0;
+      pixels = 1.0;
       while (value >> word)
       {
         char *          end = nullptr;
@@ -656,6 +761,7 @@ CheckMetaImageHeader(const std::vector<unsigned char> & bytes, const std::string
         {
           RefuseDamagedImage(path, "MetaImage", "DimSize holds \"" + word + "\", not a whole number 1 to 2147483647");
         }
+        pixels *= static_cast<double>(size);
         ++count;
       }
       if (count != dimensions)
@@ -665,10 +771,36 @@ CheckMetaImageHeader(const std::vector<unsigned char> & bytes, const std::string
                            "DimSize gives " + std::to_string(count) + " sizes for NDims " + std::to_string(dimensions));
       }
     }
+    else if (key == "ElementType" && (value >> word))
+    {
+      elementBytes = MetaImageElementBytes(word);
+    }
+    else if (key == "ElementNumberOfChannels" && (value >> channels))
+    {
+      channels = std::max(1.0, channels);
+    }
+    else if ((key == "CompressedData" || key == "BinaryData") && (value >> word))
+    {
+      const bool yes = word == "True" || word == "true" || word == "1";
+      plainBinary = plainBinary && (key == "CompressedData" ? !yes : yes);
+    }
+    else if (key == "HeaderSize")
+    {
+      plainBinary = false; // the pixels start elsewhere than after the header
+    }
     else if (key == "ElementDataFile")
     {
+      localData = (value >> word) && word == "LOCAL";
+      dataStart = lines.tellg();
       break; // the data follow
     }
+  }
+  if (localData && plainBinary && pixels > 0.0 && elementBytes > 0.0 && dataStart > 0)
+  {
+    CheckPixelDataComplete(static_cast<double>(FileSize(path)) - static_cast<double>(dataStart),
+                           pixels * channels * elementBytes,
+                           path,
+                           "MetaImage");
   }
 }
 
@@ -689,9 +821,14 @@ EndsWith(const std::string & text, const std::string & ending)
 inline void
 ValidateImageFile(const std::string & path)
 {
-  const bool                 metaImage = EndsWith(path, ".mha") || EndsWith(path, ".mhd");
-  const bool                 jpegName = EndsWith(path, ".jpg") || EndsWith(path, ".jpeg");
-  const bool                 nifti = EndsWith(path, ".nii");
+  const bool metaImage = EndsWith(path, ".mha") || EndsWith(path, ".mhd");
+  const bool jpegName = EndsWith(path, ".jpg") || EndsWith(path, ".jpeg");
+  const bool nifti = EndsWith(path, ".nii");
+  if (EndsWith(path, ".nii.gz"))
+  {
+    CheckCompressedNiftiHeader(path);
+    return;
+  }
   std::vector<unsigned char> bytes;
   {
     std::ifstream                probe(path, std::ios::binary);
@@ -733,7 +870,7 @@ ValidateImageFile(const std::string & path)
   }
   else if (nifti)
   {
-    CheckNiftiHeader(bytes, path);
+    CheckNiftiHeader(bytes, path, FileSize(path));
   }
 }
 

@@ -30,7 +30,6 @@
 #include "TSurfacesOutputs.h"
 #include "TSurfacesProgram.h"
 
-#include "itkImageFileReader.h"
 #include "itkImageRegionConstIterator.h"
 #include "itkImageRegionIteratorWithIndex.h"
 #include "itkMultiThreaderBase.h"

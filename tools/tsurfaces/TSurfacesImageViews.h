@@ -22,12 +22,12 @@
 // seed points inside it, and the overlay picture of a label image over it.
 
 #include "TSurfacesInputValidation.h"
+#include "TSurfacesIsolatedReading.h"
 #include "TSurfacesJson.h"
 #include "TSurfacesOutputs.h"
 #include "TSurfacesProgram.h"
 
 #include "itkContinuousIndex.h"
-#include "itkImageFileReader.h"
 #include "itkImageRegionConstIterator.h"
 
 #include <algorithm>
@@ -44,13 +44,13 @@ namespace tsurfaces
 
 /** The shape of the image at `path` from its header, once the file has passed the checks of
  * TSurfacesInputValidation.h (damage some of ITK 5.2's readers answer with abort() or a crash; issue 20) and its
- * pixels would fit in memory. */
+ * pixels would fit in memory. ITK reads the header in a child process (TSurfacesIsolatedReading.h). */
 inline ImageShape
 CheckedImageShape(const std::string & path)
 {
   return ReadWithLibraryMessagesCaptured(path, [&path] {
     ValidateImageFile(path);
-    const ImageShape shape = ImageShapeOf(path);
+    const ImageShape shape = ImageShapeInChildProcess(path);
     CheckImageFitsInMemory(shape.pixels, path);
     return shape;
   });
@@ -62,23 +62,18 @@ typename TImage::Pointer
 ReadMaskImage(const std::string & path)
 {
   CheckedImageShape(path);
-  auto reader = itk::ImageFileReader<TImage>::New();
-  reader->SetFileName(path);
-  ReadWithLibraryMessagesCaptured(path, [&reader] { reader->Update(); });
-  return reader->GetOutput();
+  return ReadWithLibraryMessagesCaptured(path, [&path] { return ReadImageInChildProcess<TImage>(path); });
 }
 
-/** Reads an image (already validated as a file) and refuses one with an axis of fewer than 2 pixels, NaN or
- * infinite pixels, or one value everywhere. */
+/** Reads an image (already validated as a file; ITK reads it in a child process) and refuses one with an axis of
+ * fewer than 2 pixels, NaN or infinite pixels, or one value everywhere. */
 template <typename TImage>
 typename TImage::Pointer
 ReadCheckedImage(const std::string & path)
 {
-  auto reader = itk::ImageFileReader<TImage>::New();
-  reader->SetFileName(path);
-  ReadWithLibraryMessagesCaptured(path, [&reader] { reader->Update(); });
-  typename TImage::Pointer image = reader->GetOutput();
-  const auto               size = image->GetLargestPossibleRegion().GetSize();
+  const typename TImage::Pointer image =
+    ReadWithLibraryMessagesCaptured(path, [&path] { return ReadImageInChildProcess<TImage>(path); });
+  const auto size = image->GetLargestPossibleRegion().GetSize();
   for (unsigned int axis = 0; axis < TImage::ImageDimension; ++axis)
   {
     if (size[axis] < 2)

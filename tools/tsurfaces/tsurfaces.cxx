@@ -35,7 +35,6 @@
 #include "TSurfacesSeedFiles.h"
 
 #include "itkCommand.h"
-#include "itkImageFileReader.h"
 #include "itkImageIOFactory.h"
 #include "itkImageRegionConstIteratorWithIndex.h"
 #include "itkImageRegionIteratorWithIndex.h"

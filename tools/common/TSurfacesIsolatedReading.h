@@ -1,0 +1,503 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         https://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#ifndef TSurfacesIsolatedReading_h
+#define TSurfacesIsolatedReading_h
+
+// ITK's image readers run in a child process (issue 20). The container checks of TSurfacesInputValidation.h refuse
+// the damage known to take ITK 5.2's readers down, but a fuzzer keeps finding more inside MetaIO, NIfTI and libtiff
+// (an abort(), a heap overwritten without a word). A reader that aborts, crashes or overwrites its heap in the
+// child takes only the child down: the tool says one line and goes on with a heap no library has damaged. The child
+// sends what it read (the header's shape, or the pixels and geometry) through a pipe.
+
+#include "TSurfacesProgram.h"
+
+#include "itkMacro.h"
+#include "itkImage.h"
+#include "itkImageFileReader.h"
+
+#include <cerrno>
+#include <cstddef>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#if defined(__unix__) || defined(__APPLE__)
+#  include <csignal>
+#  include <sys/wait.h>
+#  include <unistd.h>
+#  define TSURFACES_READS_IN_CHILD_PROCESS 1
+#else
+#  define TSURFACES_READS_IN_CHILD_PROCESS 0
+#endif
+
+#if defined(__has_feature)
+#  if __has_feature(address_sanitizer) || __has_feature(undefined_behavior_sanitizer)
+#    define TSURFACES_HAS_SANITIZER 1
+#  endif
+#elif defined(__SANITIZE_ADDRESS__)
+#  define TSURFACES_HAS_SANITIZER 1
+#endif
+#if defined(TSURFACES_HAS_SANITIZER)
+extern "C" void
+__sanitizer_set_death_callback(void (*callback)());
+#endif
+
+namespace tsurfaces
+{
+
+/** The child's answer, written to the pipe: a first byte, then the result or the failure. */
+enum class ChildAnswer : char
+{
+  Result = 'R',
+  Failure = 'F',
+  UsageFailure = 'U'
+};
+
+/** What the child sends: values of trivially copyable types and runs of bytes, as they are in memory (both ends
+ * are the same program on the same machine). Without a descriptor (no fork), they go to a buffer. */
+class PipeWriter
+{
+public:
+  explicit PipeWriter(int descriptor) : m_Descriptor(descriptor) {}
+
+  explicit PipeWriter(std::string & buffer) : m_Buffer(&buffer) {}
+
+  void
+  WriteBytes(const void * bytes, std::size_t count)
+  {
+    if (m_Buffer != nullptr)
+    {
+      m_Buffer->append(static_cast<const char *>(bytes), count);
+      return;
+    }
+#if TSURFACES_READS_IN_CHILD_PROCESS
+    const char * next = static_cast<const char *>(bytes);
+    while (count > 0)
+    {
+      const ssize_t written = write(m_Descriptor, next, count);
+      if (written < 0 && errno == EINTR)
+      {
+        continue;
+      }
+      if (written <= 0)
+      {
+        throw std::runtime_error("the pipe to the reading process closed");
+      }
+      next += written;
+      count -= static_cast<std::size_t>(written);
+    }
+#else
+    (void)bytes;
+    (void)count;
+#endif
+  }
+
+  template <typename T>
+  void
+  Write(const T & value)
+  {
+    static_assert(std::is_trivially_copyable<T>::value, "only plain values go through the pipe");
+    WriteBytes(&value, sizeof(T));
+  }
+
+  void
+  WriteText(const std::string & text)
+  {
+    Write(text.size());
+    WriteBytes(text.data(), text.size());
+  }
+
+private:
+  int           m_Descriptor{ -1 };
+  std::string * m_Buffer{ nullptr };
+};
+
+/** The receiving side of PipeWriter; a pipe (or buffer) that ends before what is asked throws PipeEndedEarly. */
+class PipeReader
+{
+public:
+  struct PipeEndedEarly
+  {};
+
+  explicit PipeReader(int descriptor) : m_Descriptor(descriptor) {}
+
+  explicit PipeReader(const std::string & buffer) : m_Buffer(&buffer) {}
+
+  void
+  ReadBytes(void * bytes, std::size_t count)
+  {
+    if (m_Buffer != nullptr)
+    {
+      if (count > m_Buffer->size() - m_Offset)
+      {
+        throw PipeEndedEarly{};
+      }
+      std::memcpy(bytes, m_Buffer->data() + m_Offset, count);
+      m_Offset += count;
+      return;
+    }
+#if TSURFACES_READS_IN_CHILD_PROCESS
+    char * next = static_cast<char *>(bytes);
+    while (count > 0)
+    {
+      const ssize_t received = read(m_Descriptor, next, count);
+      if (received < 0 && errno == EINTR)
+      {
+        continue;
+      }
+      if (received <= 0)
+      {
+        throw PipeEndedEarly{};
+      }
+      next += received;
+      count -= static_cast<std::size_t>(received);
+    }
+#else
+    (void)bytes;
+    (void)count;
+    throw PipeEndedEarly{};
+#endif
+  }
+
+  template <typename T>
+  T
+  Read()
+  {
+    static_assert(std::is_trivially_copyable<T>::value, "only plain values go through the pipe");
+    T value;
+    ReadBytes(&value, sizeof(T));
+    return value;
+  }
+
+  /** A text of at most `limit` bytes (a longer length means the child wrote something else). */
+  std::string
+  ReadText(std::size_t limit = 1u << 20)
+  {
+    const auto size = Read<std::size_t>();
+    if (size > limit)
+    {
+      throw PipeEndedEarly{};
+    }
+    std::string text(size, '\0');
+    ReadBytes(&text[0], size);
+    return text;
+  }
+
+private:
+  int                 m_Descriptor{ -1 };
+  const std::string * m_Buffer{ nullptr };
+  std::size_t         m_Offset{ 0 };
+};
+
+/** How a child that did not answer ended, in words: "it was killed by SIGSEGV (segmentation fault)". */
+inline std::string
+DescribeChildEnd(int status)
+{
+#if TSURFACES_READS_IN_CHILD_PROCESS
+  if (WIFSIGNALED(status))
+  {
+    const int    signal = WTERMSIG(status);
+    const char * name = signal == SIGABRT   ? "SIGABRT"
+                        : signal == SIGSEGV ? "SIGSEGV"
+                        : signal == SIGBUS  ? "SIGBUS"
+                        : signal == SIGFPE  ? "SIGFPE"
+                        : signal == SIGILL  ? "SIGILL"
+                        : signal == SIGKILL ? "SIGKILL"
+                                            : nullptr;
+    const char * description = strsignal(signal);
+    return std::string("it was killed by ") + (name ? name : "signal " + std::to_string(signal)) + " (" +
+           (description ? description : "unknown signal") + ")";
+  }
+  if (WIFEXITED(status))
+  {
+    return "it exited with status " + std::to_string(WEXITSTATUS(status)) + " without an answer";
+  }
+#else
+  (void)status;
+#endif
+  return "it ended without an answer";
+}
+
+#if TSURFACES_READS_IN_CHILD_PROCESS
+/** In the child: the signals the tool handles (interrupt cleanup) and the crash handlers a fuzzer or a sanitizer
+ * installs go back to their defaults, so that a crash ends the child, and only the child, at once. */
+inline void
+ResetSignalsInChild()
+{
+  for (const int signal : { SIGINT, SIGTERM, SIGHUP, SIGPIPE, SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL })
+  {
+    std::signal(signal, SIG_DFL);
+  }
+#  if defined(TSURFACES_HAS_SANITIZER)
+  __sanitizer_set_death_callback(nullptr);
+#  endif
+}
+
+/** In the child: computes the result, sends ChildAnswer::Result and the result (or the failure), and ends the
+ * process without running the parent's exit handlers or flushing its buffers. */
+template <typename TCompute, typename TSend>
+[[noreturn]] void
+AnswerInChild(int descriptor, TCompute && compute, TSend && send)
+{
+  ResetSignalsInChild();
+  PipeWriter writer(descriptor);
+  int        status = 0;
+  try
+  {
+    const auto result = compute();
+    writer.Write(ChildAnswer::Result);
+    send(writer, result);
+  }
+  catch (const UsageError & error)
+  {
+    writer.Write(ChildAnswer::UsageFailure);
+    writer.WriteText(error.what());
+  }
+  catch (const itk::ExceptionObject & error)
+  {
+    writer.Write(ChildAnswer::Failure);
+    writer.WriteText(WithoutItkPrefix(error.GetDescription()));
+  }
+  catch (const std::exception & error)
+  {
+    writer.Write(ChildAnswer::Failure);
+    writer.WriteText(error.what());
+  }
+  catch (...)
+  {
+    status = 3;
+  }
+  std::fflush(stderr);
+  _exit(status);
+}
+
+/** Waits for the child, through interruptions; its wait status. */
+inline int
+WaitForChild(pid_t child)
+{
+  int status = 0;
+  while (waitpid(child, &status, 0) < 0 && errno == EINTR)
+  {}
+  return status;
+}
+#endif
+
+/** `compute()` (which reads `path`) run in a child process: the child sends its result with `send(writer, result)`
+ * and this process reads it back with `receive(reader)`. A child that throws makes this throw the same message (a
+ * UsageError stays one); a child that dies, or ends without its whole answer, makes it throw "the reader of `path`
+ * crashed on it (...)". Without fork (not a POSIX system), all three run in this process, through a buffer. */
+template <typename TCompute, typename TSend, typename TReceive>
+auto
+RunInChildProcess(const std::string & path, TCompute && compute, TSend && send, TReceive && receive)
+  -> decltype(receive(std::declval<PipeReader &>()))
+{
+#if TSURFACES_READS_IN_CHILD_PROCESS
+  int ends[2];
+  if (pipe(ends) != 0)
+  {
+    throw std::runtime_error("cannot read " + path + ": no pipe to a reading process (" + std::strerror(errno) + ")");
+  }
+  std::fflush(nullptr);
+  const pid_t child = fork();
+  if (child < 0)
+  {
+    close(ends[0]);
+    close(ends[1]);
+    throw std::runtime_error("cannot read " + path + ": no reading process (" + std::strerror(errno) + ")");
+  }
+  if (child == 0)
+  {
+    close(ends[0]);
+    AnswerInChild(ends[1], compute, send);
+  }
+  close(ends[1]);
+  PipeReader reader(ends[0]);
+  struct CloseAndWait
+  {
+    int   descriptor;
+    pid_t child;
+    int   status{ 0 };
+    bool  done{ false };
+    int
+    Finish()
+    {
+      if (!done)
+      {
+        // Closed first: a child still writing gets SIGPIPE instead of waiting for a reader that is gone.
+        close(descriptor);
+        status = WaitForChild(child);
+        done = true;
+      }
+      return status;
+    }
+    ~CloseAndWait() { Finish(); }
+  } ending{ ends[0], child };
+  const auto crashed = [&path, &ending] {
+    return std::runtime_error("the reader of " + path + " crashed on it (" + DescribeChildEnd(ending.Finish()) +
+                              "): the file is damaged or of a kind ITK cannot read");
+  };
+  try
+  {
+    const auto answer = reader.Read<ChildAnswer>();
+    if (answer == ChildAnswer::Failure || answer == ChildAnswer::UsageFailure)
+    {
+      const std::string message = reader.ReadText();
+      ending.Finish();
+      if (answer == ChildAnswer::UsageFailure)
+      {
+        throw UsageError(message);
+      }
+      throw std::runtime_error(message);
+    }
+    if (answer != ChildAnswer::Result)
+    {
+      throw crashed();
+    }
+    auto      result = receive(reader);
+    const int status = ending.Finish();
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    {
+      throw crashed();
+    }
+    return result;
+  }
+  catch (const PipeReader::PipeEndedEarly &)
+  {
+    throw crashed();
+  }
+#else
+  (void)path;
+  std::string buffer;
+  PipeWriter writer(buffer);
+  send(writer, compute());
+  PipeReader reader(buffer);
+  return receive(reader);
+#endif
+}
+
+/** Sends an image's geometry and pixels (a plain pixel type) through the pipe. */
+template <typename TImage>
+void
+WriteImage(PipeWriter & writer, const TImage & image)
+{
+  using PixelType = typename TImage::PixelType;
+  static_assert(std::is_trivially_copyable<PixelType>::value, "only plain pixels go through the pipe");
+  constexpr unsigned int D = TImage::ImageDimension;
+  const auto             region = image.GetLargestPossibleRegion();
+  for (unsigned int axis = 0; axis < D; ++axis)
+  {
+    writer.Write<long long>(region.GetIndex(axis));
+    writer.Write<unsigned long long>(region.GetSize(axis));
+    writer.Write<double>(image.GetOrigin()[axis]);
+    writer.Write<double>(image.GetSpacing()[axis]);
+    for (unsigned int column = 0; column < D; ++column)
+    {
+      writer.Write<double>(image.GetDirection()(axis, column));
+    }
+  }
+  writer.WriteBytes(image.GetBufferPointer(), region.GetNumberOfPixels() * sizeof(PixelType));
+}
+
+/** The image WriteImage sent, its pixels read straight into its buffer. */
+template <typename TImage>
+typename TImage::Pointer
+ReadImage(PipeReader & reader)
+{
+  using PixelType = typename TImage::PixelType;
+  constexpr unsigned int         D = TImage::ImageDimension;
+  typename TImage::RegionType    region;
+  typename TImage::PointType     origin;
+  typename TImage::SpacingType   spacing;
+  typename TImage::DirectionType direction;
+  for (unsigned int axis = 0; axis < D; ++axis)
+  {
+    region.SetIndex(axis, static_cast<typename TImage::IndexValueType>(reader.Read<long long>()));
+    region.SetSize(axis, static_cast<typename TImage::SizeValueType>(reader.Read<unsigned long long>()));
+    origin[axis] = reader.Read<double>();
+    spacing[axis] = reader.Read<double>();
+    for (unsigned int column = 0; column < D; ++column)
+    {
+      direction(axis, column) = reader.Read<double>();
+    }
+  }
+  auto image = TImage::New();
+  image->SetOrigin(origin);
+  image->SetSpacing(spacing);
+  image->SetDirection(direction);
+  image->SetRegions(region);
+  image->Allocate();
+  reader.ReadBytes(image->GetBufferPointer(), region.GetNumberOfPixels() * sizeof(PixelType));
+  return image;
+}
+
+/** An image read with ITK's reader for `TImage`, in a child process. */
+template <typename TImage>
+typename TImage::Pointer
+ReadImageInChildProcess(const std::string & path)
+{
+  return RunInChildProcess(
+    path,
+    [&path] {
+      auto reader = itk::ImageFileReader<TImage>::New();
+      reader->SetFileName(path);
+      reader->Update();
+      return typename TImage::Pointer(reader->GetOutput());
+    },
+    [](PipeWriter & writer, const typename TImage::Pointer & image) { WriteImage(writer, *image); },
+    [](PipeReader & reader) { return ReadImage<TImage>(reader); });
+}
+
+/** ImageShapeOf(path) (ITK's ImageIO reading the header), in a child process. */
+inline ImageShape
+ImageShapeInChildProcess(const std::string & path)
+{
+  return RunInChildProcess(
+    path,
+    [&path] { return ImageShapeOf(path); },
+    [](PipeWriter & writer, const ImageShape & shape) {
+      writer.Write(shape.dimension);
+      writer.Write(shape.pixels);
+      for (unsigned int axis = 0; axis < shape.dimension; ++axis)
+      {
+        writer.Write(shape.size[axis]);
+        writer.Write(shape.spacing[axis]);
+      }
+    },
+    [](PipeReader & reader) {
+      ImageShape shape;
+      shape.dimension = reader.Read<unsigned int>();
+      shape.pixels = reader.Read<std::size_t>();
+      if (shape.dimension > 16)
+      {
+        throw PipeReader::PipeEndedEarly{};
+      }
+      for (unsigned int axis = 0; axis < shape.dimension; ++axis)
+      {
+        shape.size.push_back(reader.Read<std::size_t>());
+        shape.spacing.push_back(reader.Read<double>());
+      }
+      return shape;
+    });
+}
+
+} // namespace tsurfaces
+
+#endif
