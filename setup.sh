@@ -4,9 +4,9 @@
 #   ./setup.sh deps    install the Debian 12 packages that are missing
 #   ./setup.sh build   deps + configure (once) + build            (default)
 #   ./setup.sh demo    build + segment ITK's example MR images with tsurfaces into build/demo/
-#   ./setup.sh test    build + run every test with ctest
-#   ./setup.sh fuzz    deps + the fuzz targets' build and short runs (clang's libFuzzer, ASan + UBSan, in
-#                      $SANITIZE_DIR; not in CI while fuzz.InputFiles finds a heap corruption inside MetaIO)
+#   ./setup.sh test    build + run every test with ctest, then the fuzz targets' short runs (clang's libFuzzer,
+#                      with ASan + UBSan, in $SANITIZE_DIR)
+#   ./setup.sh fuzz    deps + only the fuzz targets' build and short runs
 #   ./setup.sh sanitize  deps + build everything with clang, ASan and UBSan in $SANITIZE_DIR and run every test
 #
 # Environment: BUILD_DIR (default: build), SANITIZE_DIR (default: build-sanitize), JOBS (default: nproc),
@@ -106,6 +106,7 @@ do_test() {
   do_build
   log "running tests"
   ctest --test-dir "$BUILD_DIR" --output-on-failure -j"$JOBS"
+  do_fuzz
 }
 
 # The sanitizer build: clang (libFuzzer is clang's), ASan + UBSan, -O1 with line tables for the reports. The
@@ -124,7 +125,7 @@ configure_sanitized() {
   export LSAN_OPTIONS="suppressions=$ROOT/test/sanitizers/lsan.supp:print_suppressions=0"
 }
 
-# The fuzz targets alone (about a minute to build, 45 s to run).
+# The fuzz targets alone (about a minute to build, two and a half minutes to run).
 do_fuzz() {
   configure_sanitized
   log "building the fuzz targets"

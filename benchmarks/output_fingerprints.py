@@ -70,12 +70,14 @@ def digest(path):
 
 
 def timeless(value):
-    """The report without what changes from run to run: timings, the command line, versions."""
+    """The report without what changes from run to run: timings, the command line, versions, and the memory
+    measured or available (peak_mib, limit_mib)."""
     if isinstance(value, dict):
         return {
             k: timeless(v)
             for k, v in value.items()
-            if not k.endswith("seconds") and k not in ("seconds", "command_line", "version", "versions")
+            if not k.endswith("seconds")
+            and k not in ("seconds", "command_line", "version", "versions", "peak_mib", "limit_mib")
         }
     if isinstance(value, list):
         return [timeless(v) for v in value]

@@ -3,7 +3,9 @@
 #   TSurfacesInputFilesFuzzer   every file reader of the tool (images before and through ITK, seeds, points)
 #   TSurfacesCommandLineFuzzer  the parsers of segment, cells and approximate
 # Each is built with AddressSanitizer and UndefinedBehaviorSanitizer; a test runs each for a fixed number of
-# inputs from a fixed seed (reproducible), starting from the corpora make_corpus.py writes: about 20 s each.
+# inputs from a fixed seed (reproducible), starting from the corpora make_corpus.py writes. The input files' target
+# forks a reading process for each image, as the tool does (about 75 inputs a second under ASan: 10 000 in about
+# 140 s); the command lines' runs 20 000 in about 10 s.
 # test/sanitizers/lsan.supp leaves out the leaks of ITK's own readers on damaged files.
 #==========================================================================
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
@@ -28,7 +30,7 @@ if(TSurfaces_CORPUS_PYTHON)
 endif()
 
 # name, inputs of the test's run, longest input in bytes
-foreach(_fuzzer "InputFiles;input-files;20000;16384" "CommandLine;command-line;20000;1024")
+foreach(_fuzzer "InputFiles;input-files;10000;16384" "CommandLine;command-line;20000;1024")
   list(GET _fuzzer 0 _name)
   list(GET _fuzzer 1 _folder)
   list(GET _fuzzer 2 _runs)

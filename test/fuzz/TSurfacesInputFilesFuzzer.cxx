@@ -17,24 +17,27 @@
  *=========================================================================*/
 
 // libFuzzer target for every file reader of the tool (issue 20): the input's first byte picks a format, the rest
-// is the file. Images go through what `tsurfaces segment` does before it segments (the container checks of
-// TSurfacesInputValidation.h, the header, the memory budget, ITK's reader); seed files through ReadSeedFile; point
-// clouds through ReadPointCloudFile. Any error must be an exception: a crash, an abort, a sanitizer report, a hang
-// or an allocation beyond libFuzzer's limit is a finding.
+// is the file. Images go through what `tsurfaces segment` does before it segments: the container checks of
+// TSurfacesInputValidation.h in this process, then ITK's header and pixel readers in a child process
+// (TSurfacesIsolatedReading.h), with the memory budget between them; seed files through ReadSeedFile; point clouds
+// through ReadPointCloudFile. Any error must be an exception: a crash, an abort, a sanitizer report, a hang or an
+// allocation beyond libFuzzer's limit in this process is a finding. An ITK reader that crashes in its child is what
+// the tool survives; their number is printed at the end.
 
 #include "TSurfacesInputValidation.h"
+#include "TSurfacesIsolatedReading.h"
 #include "TSurfacesMemoryBudget.h"
 #include "TSurfacesPointFiles.h"
 #include "TSurfacesProgram.h"
 #include "TSurfacesSeedFiles.h"
 
 #include "itkImage.h"
-#include "itkImageFileReader.h"
 
 #include <array>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <string>
 
@@ -76,15 +79,37 @@ void
 ReadImageAsTheToolDoes(const std::string & path)
 {
   tsurfaces::ValidateImageFile(path);
-  const tsurfaces::ImageShape shape = tsurfaces::ImageShapeOf(path);
+  const tsurfaces::ImageShape shape = tsurfaces::ImageShapeInChildProcess(path);
   tsurfaces::CheckImageFitsInMemory(shape.pixels, path);
   // A budget far below the machine's, so that a header's large but possible size is refused as the tool would
   // refuse it with --memory-limit, rather than read for seconds.
   tsurfaces::MemoryBudget(64.0 * tsurfaces::BytesPerMebibyte)
     .Require(tsurfaces::SegmentationFixedBytes(static_cast<double>(shape.pixels), 0.0), "the image");
-  auto reader = itk::ImageFileReader<itk::Image<float, 3>>::New();
-  reader->SetFileName(path);
-  reader->Update();
+  tsurfaces::ReadImageInChildProcess<itk::Image<float, 3>>(path);
+}
+
+/** The inputs whose ITK reader crashed in its child process, and the first of their messages. */
+struct ChildCrashes
+{
+  std::size_t count{ 0 };
+  std::string first;
+};
+
+ChildCrashes &
+Crashes()
+{
+  static ChildCrashes crashes;
+  return crashes;
+}
+
+void
+PrintCrashes()
+{
+  std::fprintf(stderr,
+               "TSurfacesInputFilesFuzzer: %zu inputs crashed ITK's reader in its child process%s%s\n",
+               Crashes().count,
+               Crashes().count > 0 ? "; the first: " : "",
+               Crashes().first.c_str());
 }
 
 std::string
@@ -99,6 +124,7 @@ extern "C" int
 LLVMFuzzerInitialize(int *, char ***)
 {
   itk::Object::GlobalWarningDisplayOff();
+  std::atexit(PrintCrashes);
   return 0;
 }
 
@@ -132,8 +158,13 @@ LLVMFuzzerTestOneInput(const std::uint8_t * data, std::size_t size)
   }
   catch (const itk::ExceptionObject &)
   {}
-  catch (const std::exception &)
-  {}
+  catch (const std::exception & error)
+  {
+    if (std::string(error.what()).find("crashed on it") != std::string::npos && Crashes().count++ == 0)
+    {
+      Crashes().first = error.what();
+    }
+  }
   std::remove(path.c_str());
   return 0;
 }
