@@ -29,6 +29,7 @@ set(TSurfaces_GTESTS
   TSurfacesNumberTextGTest.cxx
   TSurfacesSeedFilesGTest.cxx
   TSurfacesIsolatedReadingGTest.cxx
+  TSurfacesDicomSeriesGTest.cxx
   itkSuperquadricCellGTest.cxx
   itkSuperquadricCellFitterGTest.cxx
   itkTSurfaceSuperquadricCellFittingImageFilterGTest.cxx
@@ -180,6 +181,9 @@ tsurfaces_add_regression_test(NAME itkTSurfacesSmokeTest
 # The command-line tool: contract tests and regression tests on ITK's example data.
 if(TARGET tsurfaces)
   include(${CMAKE_CURRENT_SOURCE_DIR}/cli/TSurfacesCommandLineTests.cmake)
+  # The DICOM series test runs the tool on a series it writes and on the volume it wrote it from.
+  target_compile_definitions(TSurfacesGTestDriver PRIVATE "TSurfaces_TOOL_PATH=\"$<TARGET_FILE:tsurfaces>\"")
+  add_dependencies(TSurfacesGTestDriver tsurfaces)
 endif()
 
 #--------------------------------------------------------------------------

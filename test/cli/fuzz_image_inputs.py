@@ -2,7 +2,7 @@
 """Deterministic mutation fuzzing of the image formats `tsurfaces segment` reads (issue 20).
 
 From a few small valid images made here (a 2D PNG, MetaImage, NRRD, NIfTI 2D and 3D, JPEG and TIFF when
-Pillow is present), writes mutated copies with a fixed seed (byte flips in the header and the body,
+Pillow is present, and a DICOM series directory), writes mutated copies with a fixed seed (byte flips in the header and the body,
 truncations, absurd sizes in headers, NaN and infinite pixels, wrong dimensions; for PNG also damage behind
 a valid chunk CRC) and runs the tool on each. Every run must end with exit code 0, 1 or 2 (never a signal,
 never a timeout); on 1 or 2 the last line of stderr, and only that one, starts with `tsurfaces: `; on
@@ -99,6 +99,73 @@ def pillow_bytes(pixels, kind):
     return stream.getvalue()
 
 
+def dicom_element(group, element, vr, value):
+    """One data element in explicit VR little endian, its value padded to an even length."""
+    if len(value) % 2:
+        value += b"\0" if vr in (b"UI", b"OB") else b" "
+    if vr in (b"OB", b"OW"):
+        return struct.pack("<HH2sHI", group, element, vr, 0, len(value)) + value
+    return struct.pack("<HH2sH", group, element, vr, len(value)) + value
+
+
+def dicom_slice(pixels, z, spacing=1.5):
+    """A DICOM MR slice of int16 `pixels` at height z * spacing: the Part 10 preamble and meta header, then the
+    tags ITK's series reader uses, in explicit VR little endian (the layout a writer of this kind produces)."""
+    series = b"1.2.826.0.1.3680043.8.498.77.1"
+    instance = series + b"." + str(z + 1).encode()
+    mr_storage = b"1.2.840.10008.5.1.4.1.1.4"
+    meta = (dicom_element(0x0002, 0x0001, b"OB", b"\0\1") + dicom_element(0x0002, 0x0002, b"UI", mr_storage)
+            + dicom_element(0x0002, 0x0003, b"UI", instance)
+            + dicom_element(0x0002, 0x0010, b"UI", b"1.2.840.10008.1.2.1"))
+    rows, columns = pixels.shape
+    data = (dicom_element(0x0008, 0x0016, b"UI", mr_storage) + dicom_element(0x0008, 0x0018, b"UI", instance)
+            + dicom_element(0x0008, 0x0060, b"CS", b"MR")
+            + dicom_element(0x0020, 0x000D, b"UI", b"1.2.826.0.1.3680043.8.498.77")
+            + dicom_element(0x0020, 0x000E, b"UI", series)
+            + dicom_element(0x0020, 0x0013, b"IS", str(z + 1).encode())
+            + dicom_element(0x0020, 0x0032, b"DS", "0\\0\\{}".format(z * spacing).encode())
+            + dicom_element(0x0020, 0x0037, b"DS", b"1\\0\\0\\0\\1\\0")
+            + dicom_element(0x0028, 0x0002, b"US", struct.pack("<H", 1))
+            + dicom_element(0x0028, 0x0004, b"CS", b"MONOCHROME2")
+            + dicom_element(0x0028, 0x0010, b"US", struct.pack("<H", rows))
+            + dicom_element(0x0028, 0x0011, b"US", struct.pack("<H", columns))
+            + dicom_element(0x0028, 0x0030, b"DS", b"1\\1")
+            + dicom_element(0x0028, 0x0100, b"US", struct.pack("<H", 16))
+            + dicom_element(0x0028, 0x0101, b"US", struct.pack("<H", 16))
+            + dicom_element(0x0028, 0x0102, b"US", struct.pack("<H", 15))
+            + dicom_element(0x0028, 0x0103, b"US", struct.pack("<H", 1))
+            + dicom_element(0x7FE0, 0x0010, b"OW", pixels.astype("<i2").tobytes()))
+    group_length = dicom_element(0x0002, 0x0000, b"UL", struct.pack("<I", len(meta)))
+    return b"\0" * 128 + b"DICM" + group_length + meta + data
+
+
+def dicom_series():
+    """The slices of a 12-voxel ball as a DICOM series: {file name: bytes}, named out of spatial order."""
+    ball = ball_3d()
+    return collections.OrderedDict(
+        ("slice-{:02d}.dcm".format((7 * z) % ball.shape[0]), dicom_slice(ball[z], z)) for z in range(ball.shape[0]))
+
+
+def mutated_dicom_series(slices, rng):
+    """A damaged copy of the series and the name of the damage: one to three slices mutated like a file (the
+    meta header and tags are the header), or a slice removed or duplicated."""
+    damaged = collections.OrderedDict(slices)
+    kind = rng.choice(["slices", "slices", "slices", "remove", "duplicate"])
+    names = list(damaged)
+    if kind == "remove":
+        del damaged[rng.choice(names)]
+        return kind, damaged
+    if kind == "duplicate":
+        damaged["copy.dcm"] = damaged[rng.choice(names)]
+        return kind, damaged
+    kinds = []
+    for name in rng.sample(names, rng.randrange(1, 4)):
+        data = damaged[name]
+        what, damaged[name] = mutate("dicom", data, len(data) - 12 * 12 * 2, None, rng)
+        kinds.append(what)
+    return "slices:" + "+".join(kinds), damaged
+
+
 # name: (extension, seed, header length in bytes, bytes, float pixels offset or None)
 def valid_images():
     disk = disk_2d()
@@ -117,6 +184,7 @@ def valid_images():
     if Image is not None:
         images["jpeg"] = (".jpg", "12,12", 200, pillow_bytes(disk, "JPEG"), None)
         images["tiff"] = (".tif", "12,12", 8, pillow_bytes(disk, "TIFF"), None)
+    images["dicom"] = ("", "6,6,9", None, dicom_series(), None)
     return images
 
 
@@ -217,6 +285,14 @@ def absurd_header(name, data, rng):
         else:
             data[70:72] = struct.pack("<h", rng.choice([0, 1, 3, 255, 1536, 2304, 9999]))
         return bytes(data)
+    if name == "dicom":  # rows, columns, bits allocated or samples per pixel
+        data = bytearray(data)
+        tag = rng.choice([b"\x28\x00\x10\x00US", b"\x28\x00\x11\x00US", b"\x28\x00\x00\x01US",
+                          b"\x28\x00\x02\x00US"])
+        at = data.find(tag)
+        if at > 0:
+            data[at + 8:at + 10] = struct.pack("<H", rng.choice([0, 1, 3, 7, 64, 0xFFFF]))
+        return bytes(data)
     if name == "png":
         return png_valid_crc_damage(data, rng)
     if name == "jpeg":  # the frame header's height and width
@@ -281,6 +357,32 @@ def mutate(name, data, header_length, float_offset, rng):
 # Running the tool.
 
 
+def write_input(path, data):
+    """An input file, or for a series ({file name: bytes}) a directory of files."""
+    if isinstance(data, dict):
+        os.makedirs(path)
+        for name, content in data.items():
+            with open(os.path.join(path, name), "wb") as stream:
+                stream.write(content)
+    else:
+        with open(path, "wb") as stream:
+            stream.write(data)
+
+
+def keep_input(path, folder):
+    if os.path.isdir(path):
+        shutil.copytree(path, os.path.join(folder, os.path.basename(path)))
+    else:
+        shutil.copy(path, folder)
+
+
+def remove_input(path):
+    if os.path.isdir(path):
+        shutil.rmtree(path)
+    else:
+        os.remove(path)
+
+
 def run_one(tool, path, seed, out_dir, threshold, timeout):
     """(outcome, detail): outcome is 'exit0', 'exit1', 'exit2' or a violation ('signal', 'timeout', ...)."""
     outputs = [os.path.join(out_dir, n) for n in ("out.vtk", "out.nii.gz", "out.json")]
@@ -317,24 +419,25 @@ def main():
         counts = collections.Counter()
         format_start = time.time()
         valid_path = os.path.join(args.workdir, "valid-" + name + extension)
-        with open(valid_path, "wb") as stream:
-            stream.write(data)
+        write_input(valid_path, data)
         outcome, detail = run_one(args.tool, valid_path, seed, os.path.join(args.workdir, "out"), 100, args.timeout)
         if outcome != "exit0":
             violations.append((name, "valid", outcome, "the valid image fails: " + detail))
         for index in range(args.files):
-            kind, mutated = mutate(name, data, header_length, float_offset, rng)
+            if name == "dicom":
+                kind, mutated = mutated_dicom_series(data, rng)
+            else:
+                kind, mutated = mutate(name, data, header_length, float_offset, rng)
             path = os.path.join(args.workdir, "{}-{:04d}{}".format(name, index, extension))
-            with open(path, "wb") as stream:
-                stream.write(mutated)
+            write_input(path, mutated)
             outcome, detail = run_one(args.tool, path, seed, os.path.join(args.workdir, "out"), 100, args.timeout)
             counts[outcome] += 1
             if not outcome.startswith("exit"):
                 violations.append((name, "{}-{:04d} ({})".format(name, index, kind), outcome, detail))
-                shutil.copy(path, failures_dir)
+                keep_input(path, failures_dir)
             elif args.keep and outcome != "exit0":
-                shutil.copy(path, failures_dir)
-            os.remove(path)
+                keep_input(path, failures_dir)
+            remove_input(path)
         summary[name] = {"files": args.files, "exit0": counts["exit0"], "exit1": counts["exit1"],
                          "exit2": counts["exit2"],
                          "violations": sum(v for k, v in counts.items() if not k.startswith("exit")),

@@ -24,6 +24,7 @@
 // child takes only the child down: the tool says one line and goes on with a heap no library has damaged. The child
 // sends what it read (the header's shape, or the pixels and geometry) through a pipe.
 
+#include "TSurfacesDicomSeries.h"
 #include "TSurfacesProgram.h"
 
 #include "itkMacro.h"
@@ -448,14 +449,26 @@ ReadImage(PipeReader & reader)
   return image;
 }
 
-/** An image read with ITK's reader for `TImage`, in a child process. */
+/** An image read with ITK's reader for `TImage`, in a child process: the file `path`, or the DICOM series `series`
+ * (the largest when empty) of the directory `path`. */
 template <typename TImage>
 typename TImage::Pointer
-ReadImageInChildProcess(const std::string & path)
+ReadImageInChildProcess(const std::string & path, const std::string & series = {})
 {
+  if (IsSeriesDirectory(path))
+  {
+    CheckDicomFilesInDirectory(path); // in this process: the checks are the tool's own code
+  }
   return RunInChildProcess(
     path,
-    [&path] {
+    [&path, &series] {
+      if (IsSeriesDirectory(path))
+      {
+        auto reader = DicomSeriesReader<TImage>(path, series);
+        reader->Update();
+        CheckDicomSeriesEvenlySpaced(*reader->GetOutput(), path);
+        return typename TImage::Pointer(reader->GetOutput());
+      }
       auto reader = itk::ImageFileReader<TImage>::New();
       reader->SetFileName(path);
       reader->Update();
@@ -465,13 +478,18 @@ ReadImageInChildProcess(const std::string & path)
     [](PipeReader & reader) { return ReadImage<TImage>(reader); });
 }
 
-/** ImageShapeOf(path) (ITK's ImageIO reading the header), in a child process. */
+/** ImageShapeOf(path) (ITK's ImageIO reading the header), or the shape of a directory's DICOM series, in a child
+ * process. */
 inline ImageShape
-ImageShapeInChildProcess(const std::string & path)
+ImageShapeInChildProcess(const std::string & path, const std::string & series = {})
 {
+  if (IsSeriesDirectory(path))
+  {
+    CheckDicomFilesInDirectory(path);
+  }
   return RunInChildProcess(
     path,
-    [&path] { return ImageShapeOf(path); },
+    [&path, &series] { return IsSeriesDirectory(path) ? DicomSeriesShape(path, series) : ImageShapeOf(path); },
     [](PipeWriter & writer, const ImageShape & shape) {
       writer.Write(shape.dimension);
       writer.Write(shape.pixels);

@@ -34,6 +34,7 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <iomanip>
 #include <string>
 
 #if defined(__unix__) || defined(__APPLE__)
@@ -151,10 +152,19 @@ PeakResidentBytes()
   return 0.0;
 }
 
+/** "N MiB", N rounded up; a damaged header's absurd size (beyond what a long long holds, where the cast would be
+ * undefined: found by the sanitizer build's fuzzing) in three significant digits. */
 inline std::string
 MebibytesText(double bytes)
 {
-  return std::to_string(static_cast<long long>(std::ceil(bytes / BytesPerMebibyte))) + " MiB";
+  const double mebibytes = std::ceil(bytes / BytesPerMebibyte);
+  if (mebibytes < 1e15)
+  {
+    return std::to_string(static_cast<long long>(mebibytes)) + " MiB";
+  }
+  std::ostringstream text;
+  text << std::setprecision(3) << mebibytes << " MiB";
+  return text.str();
 }
 
 /** How much memory a run may use, and whether the user said so. */

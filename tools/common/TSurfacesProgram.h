@@ -31,6 +31,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <stdexcept>
@@ -164,6 +165,14 @@ RunReportingErrors(const std::string & name, const std::string & usage, TBody bo
     std::cerr << name << ": " << OneLine(WithLibraryContext(error.what())) << std::endl;
     return 1;
   }
+}
+
+/** Whether `path` is a directory (an input that is one is read as a DICOM series). */
+inline bool
+IsSeriesDirectory(const std::string & path)
+{
+  std::error_code error;
+  return std::filesystem::is_directory(path, error);
 }
 
 /** What a program needs to know of an image before reading it. */

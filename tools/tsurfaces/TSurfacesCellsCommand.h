@@ -52,6 +52,7 @@ namespace tsurfaces
 struct CellsOptions
 {
   std::string                      input;
+  std::string                      series;
   std::string                      output;
   std::string                      overlay;
   std::vector<std::vector<double>> seeds;
@@ -74,6 +75,7 @@ inline std::string
 CellsUsageText()
 {
   return "usage: tsurfaces cells INPUT -o CELLS.json [--overlay PICTURE.png] --seed X,Y[,Z] (repeatable)\n"
+         "         INPUT: an image file, or a DICOM series directory [--series UID (default: the most slices)]\n"
          "         --mean M --stddev S [--k K] | --estimate-statistics [--k K] | --threshold T   intensity model\n"
          "         [--max-cells N (16)] [--seed-radius R (3 smallest spacings)] [--edge-weight P (3)] [--inflation Q "
          "(1)]\n"
@@ -118,6 +120,8 @@ ParseCellsCommand(int argc, char * argv[])
     const std::string flag = arguments[i];
     if (flag == "-o" || flag == "--output")
       options.output = value(flag);
+    else if (flag == "--series")
+      options.series = value(flag);
     else if (flag == "--overlay")
       options.overlay = value(flag);
     else if (flag == "--seed")
@@ -168,6 +172,10 @@ ParseCellsCommand(int argc, char * argv[])
   if (options.output.empty())
   {
     throw UsageError("no output: give -o CELLS.json");
+  }
+  if (!options.series.empty() && !IsSeriesDirectory(options.input))
+  {
+    throw UsageError("--series chooses a DICOM series in an INPUT directory; " + options.input + " is not a directory");
   }
   if (options.seeds.empty())
   {
@@ -280,7 +288,7 @@ private:
   void
   ReadAndCheckImage()
   {
-    m_Image = ReadCheckedImage<ImageType>(m_Options.input);
+    m_Image = ReadCheckedImage<ImageType>(m_Options.input, m_Options.series);
     const auto & spacing = m_Image->GetSpacing();
     m_SmallestSpacing = *std::min_element(spacing.Begin(), spacing.End());
   }
@@ -406,7 +414,7 @@ RunCellsCommand(int argc, char * argv[])
     {
       itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(options.threads);
     }
-    const ImageShape shape = CheckedImageShape(options.input);
+    const ImageShape shape = CheckedImageShape(options.input, options.series);
     // The image and its force images as in a segmentation, without a model.
     MemoryBudget(options.memoryLimit)
       .Require(SegmentationFixedBytes(static_cast<double>(shape.pixels), 0.0),

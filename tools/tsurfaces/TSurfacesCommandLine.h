@@ -45,7 +45,9 @@ using ParameterId = itk::TSurfaceParameters::Id;
 
 struct Options
 {
-  std::string                      input;
+  std::string input;
+  /** --series UID: the DICOM series of an INPUT directory (empty: the one with the most slices). */
+  std::string                      series;
   std::string                      mesh;
   std::string                      label;
   std::string                      report;
@@ -140,6 +142,8 @@ UsageText()
 {
   auto defaultOf = [](ParameterId id) { return Parameters::DefaultText(id); };
   return "usage: tsurfaces segment INPUT -o MESH [--label LABEL_IMAGE] [--report REPORT.json] [--overlay PICTURE.png]\n"
+         "  INPUT:      an image file, or a DICOM series directory [--series UID] (default: its series with the "
+         "most slices)\n"
          "  seeds:      --seed X,Y[,Z] (physical, repeatable) [--seed-radius R] | --seed-mask IMAGE | --shrink\n"
          "              --seeds FILE (repeatable: Slicer markups .mrk.json or .fcsv, RAS or LPS as they say; or "
          "x,y[,z]\n"
@@ -367,6 +371,10 @@ CheckOptionsAgree(const Options & options)
   {
     throw UsageError("no output mesh: give -o MESH");
   }
+  if (!options.series.empty() && !IsSeriesDirectory(options.input))
+  {
+    throw UsageError("--series chooses a DICOM series in an INPUT directory; " + options.input + " is not a directory");
+  }
   const int models =
     (options.threshold ? 1 : 0) + (options.estimateStatistics ? 1 : 0) + ((options.mean || options.stddev) ? 1 : 0);
   if (models != 1)
@@ -496,6 +504,8 @@ ParseCommandLine(int argc, char * argv[])
       options.seedFiles.push_back(value(flag));
     else if (flag == "--seed-mask")
       options.seedMask = value(flag);
+    else if (flag == "--series")
+      options.series = value(flag);
     else if (flag == "--shrink")
       options.shrink = true;
     else if (flag == "--estimate-statistics")

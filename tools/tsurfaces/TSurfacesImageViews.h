@@ -42,15 +42,19 @@
 namespace tsurfaces
 {
 
-/** The shape of the image at `path` from its header, once the file has passed the checks of
- * TSurfacesInputValidation.h (damage some of ITK 5.2's readers answer with abort() or a crash; issue 20) and its
- * pixels would fit in memory. ITK reads the header in a child process (TSurfacesIsolatedReading.h). */
+/** The shape of the image at `path` (a file, or a directory's DICOM series `series`) from its header, once the file has
+ * passed the checks of TSurfacesInputValidation.h (damage some of ITK 5.2's readers answer with abort() or a crash;
+ * issue 20) and its pixels would fit in memory. ITK reads the header in a child process (TSurfacesIsolatedReading.h).
+ */
 inline ImageShape
-CheckedImageShape(const std::string & path)
+CheckedImageShape(const std::string & path, const std::string & series = {})
 {
-  return ReadWithLibraryMessagesCaptured(path, [&path] {
-    ValidateImageFile(path);
-    const ImageShape shape = ImageShapeInChildProcess(path);
+  return ReadWithLibraryMessagesCaptured(path, [&path, &series] {
+    if (!IsSeriesDirectory(path))
+    {
+      ValidateImageFile(path); // a series' files are checked as ITK reads them
+    }
+    const ImageShape shape = ImageShapeInChildProcess(path, series);
     CheckImageFitsInMemory(shape.pixels, path);
     return shape;
   });
@@ -65,14 +69,15 @@ ReadMaskImage(const std::string & path)
   return ReadWithLibraryMessagesCaptured(path, [&path] { return ReadImageInChildProcess<TImage>(path); });
 }
 
-/** Reads an image (already validated as a file; ITK reads it in a child process) and refuses one with an axis of
+/** Reads an image (a file already validated, or a directory's DICOM series `series`; ITK reads it in a child
+ * process) and refuses one with an axis of
  * fewer than 2 pixels, NaN or infinite pixels, or one value everywhere. */
 template <typename TImage>
 typename TImage::Pointer
-ReadCheckedImage(const std::string & path)
+ReadCheckedImage(const std::string & path, const std::string & series = {})
 {
   const typename TImage::Pointer image =
-    ReadWithLibraryMessagesCaptured(path, [&path] { return ReadImageInChildProcess<TImage>(path); });
+    ReadWithLibraryMessagesCaptured(path, [&path, &series] { return ReadImageInChildProcess<TImage>(path, series); });
   const auto size = image->GetLargestPossibleRegion().GetSize();
   for (unsigned int axis = 0; axis < TImage::ImageDimension; ++axis)
   {

@@ -267,7 +267,7 @@ private:
   void
   ReadAndCheckImage()
   {
-    m_Image = ReadCheckedImage<ImageType>(m_Options.input);
+    m_Image = ReadCheckedImage<ImageType>(m_Options.input, m_Options.series);
   }
 
   /** The seed points of the flags and of the --seeds files; a file's points lose their third coordinate for a 2D
@@ -835,7 +835,7 @@ main(int argc, char * argv[])
     {
       itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(options.threads);
     }
-    const ImageShape   shape = CheckedImageShape(options.input);
+    const ImageShape   shape = CheckedImageShape(options.input, options.series);
     const MemoryBudget budget(options.memoryLimit);
     const double       fixedBytes =
       SegmentationFixedBytes(static_cast<double>(shape.pixels), shape.GridVertices(options.cellSize));
