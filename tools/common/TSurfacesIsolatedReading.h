@@ -439,6 +439,15 @@ ReadImage(PipeReader & reader)
       direction(axis, column) = reader.Read<double>();
     }
   }
+  double pixels = 1.0;
+  for (unsigned int axis = 0; axis < D; ++axis)
+  {
+    pixels *= static_cast<double>(region.GetSize(axis));
+  }
+  if (pixels > 1e13)
+  {
+    throw PipeReader::PipeEndedEarly{}; // no reader made this: a child whose memory was damaged
+  }
   auto image = TImage::New();
   image->SetOrigin(origin);
   image->SetSpacing(spacing);
