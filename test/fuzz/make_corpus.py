@@ -27,6 +27,7 @@ COMMAND_LINES = [
     ["segment", "in.mha", "-o", "out.obj", "--shrink", "--threshold", "100", "--models", "separate",
      "--cell-size=0.5", "--fixed-point", "3,4", "--volcano", "1,1,2", "--cells", "--max-cells", "4"],
     ["cells", "in.mha", "-o", "cells.json", "--seed", "1,2,3", "--mean", "5", "--stddev", "1", "--max-cells", "3"],
+    ["segment", "series", "--series", "1.2.840.1", "-o", "out.vtk", "--seed", "1,2,3", "--threshold", "7"],
     ["approximate", "points.xyz", "-o", "out.vtk", "--tolerance", "0.5", "--unit", "1", "--max-depth", "3"],
     ["approximate", "image.png", "-o", "out.vtp", "--threshold", "128", "--edges", "--control-spacing", "2"],
 ]
@@ -42,7 +43,9 @@ def main():
     for folder in (files_dir, lines_dir):
         os.makedirs(folder, exist_ok=True)
 
-    inputs = [(extension, data) for extension, _, _, data, _ in fuzz_image_inputs.valid_images().values()]
+    # The DICOM series is a directory, which the libFuzzer target's one file cannot be.
+    inputs = [(extension, data) for extension, _, _, data, _ in fuzz_image_inputs.valid_images().values()
+              if not isinstance(data, dict)]
     inputs += [("." + kind, text.encode()) for kind, text in fuzz_seed_inputs.valid_files().items()]
     for name in ("RingPoints2D.xyz", "CombAndFrameNoisyPoints2D.csv", "RingPoints2D.vtk", "Disk2D.mha"):
         with open(os.path.join(arguments.input, name), "rb") as stream:
