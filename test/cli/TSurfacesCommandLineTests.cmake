@@ -275,6 +275,13 @@ if(TSurfaces_FUZZ_PYTHON)
     set_tests_properties(tsurfaces.MemoryLimitRefusesOrStopsTheRun PROPERTIES LABELS "cli" TIMEOUT 300)
   endif()
 
+  # 3D Slicer (issue 18): --xml describes segment as a command-line module, and the tool called the way Slicer
+  # calls it (every default spelt out, the positional INPUT and MESH last) writes the plain run's label image.
+  add_test(NAME tsurfaces.SlicerDescriptionRunsAsSlicerCallsIt
+    COMMAND ${TSurfaces_FUZZ_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_slicer_xml.py
+      --tool $<TARGET_FILE:tsurfaces> --image ${_cli_in}/Disk2D.mha --seed 24,24 --workdir ${_cli_dir}/slicer)
+  set_tests_properties(tsurfaces.SlicerDescriptionRunsAsSlicerCallsIt PROPERTIES LABELS "cli" TIMEOUT 300)
+
   # An interrupted run (SIGINT, SIGTERM, SIGHUP) leaves none of its files, also when interrupted while writing
   # (test/cli/check_interrupt_cleanup.py).
   add_test(NAME tsurfaces.InterruptedRunLeavesNoFile

@@ -197,6 +197,9 @@ UsageText()
          "       tsurfaces parameters [--markdown | --markdown-flags | --list]   every parameter's default, range and "
          "meaning\n"
          "       tsurfaces --version                          the tool's and ITK's versions\n"
+         "       tsurfaces --xml                              segment as a 3D Slicer command-line module (its "
+         "SlicerExecutionModel XML;\n"
+         "                                                    Slicer then calls tsurfaces OPTIONS INPUT MESH)\n"
          "  Coordinates (seeds, meshes) are ITK's physical LPS space; --help or -h anywhere prints this.\n";
 }
 
@@ -465,13 +468,15 @@ ParseCommandLine(int argc, char * argv[])
   {
     throw UsageError("");
   }
-  if (arguments[0] != "segment")
+  // Slicer's calling style (tsurfaces --xml): options first, then INPUT and MESH, without the word `segment`.
+  const bool impliedSegment = arguments[0].rfind("--", 0) == 0;
+  if (arguments[0] != "segment" && !impliedSegment)
   {
     throw UsageError("unknown command '" + arguments[0] + "' (the commands are 'segment', 'cells' and 'parameters')");
   }
   Options options;
   options.commandLine.assign(argv, argv + argc);
-  std::size_t i = 1;
+  std::size_t i = impliedSegment ? 0 : 1;
   auto        value = [&arguments, &i](const std::string & flag) -> std::string {
     if (i + 1 >= arguments.size())
     {
@@ -548,6 +553,8 @@ ParseCommandLine(int argc, char * argv[])
       throw UsageError("unknown option '" + flag + "'");
     else if (options.input.empty())
       options.input = flag;
+    else if (options.mesh.empty() && impliedSegment)
+      options.mesh = flag; // Slicer's second positional argument
     else
       throw UsageError("unexpected argument '" + flag + "' (one INPUT only)");
   }

@@ -28,6 +28,7 @@
 #include "TSurfacesCommandLine.h"
 #include "TSurfacesInputValidation.h"
 #include "TSurfacesImageViews.h"
+#include "TSurfacesSlicerDescription.h"
 #include "TSurfacesJson.h"
 #include "TSurfacesMemoryBudget.h"
 #include "TSurfacesOutputs.h"
@@ -808,6 +809,11 @@ main(int argc, char * argv[])
     if (argument == "--help" || argument == "-h")
     {
       std::cout << UsageText();
+      return 0;
+    }
+    if (argument == "--xml")
+    {
+      std::cout << SlicerDescriptionXml(TSURFACES_VERSION);
       return 0;
     }
     if (argument == "--version")
