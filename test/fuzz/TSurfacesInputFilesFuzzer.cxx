@@ -95,11 +95,12 @@ struct ChildCrashes
   std::string first;
 };
 
+/** Never destroyed: PrintCrashes runs at exit, after the destructors of statics made later than its registration. */
 ChildCrashes &
 Crashes()
 {
-  static ChildCrashes crashes;
-  return crashes;
+  static ChildCrashes * const crashes = new ChildCrashes;
+  return *crashes;
 }
 
 void
@@ -160,7 +161,9 @@ LLVMFuzzerTestOneInput(const std::uint8_t * data, std::size_t size)
   {}
   catch (const std::exception & error)
   {
-    if (std::string(error.what()).find("crashed on it") != std::string::npos && Crashes().count++ == 0)
+    // Only the isolated reading's own words count (a fuzzed seed file may quote them in its error).
+    const std::string crashed = "the reader of " + path + " crashed on it";
+    if (format.reader == Reader::Image && std::string(error.what()).rfind(crashed, 0) == 0 && Crashes().count++ == 0)
     {
       Crashes().first = error.what();
     }
