@@ -157,17 +157,17 @@ LLVMFuzzerTestOneInput(const std::uint8_t * data, std::size_t size)
         break;
     }
   }
-  catch (const itk::ExceptionObject &)
-  {}
-  catch (const std::exception & error)
+  catch (const tsurfaces::ReaderCrashed & error)
   {
-    // Only the isolated reading's own words count (a fuzzed seed file may quote them in its error).
-    const std::string crashed = "the reader of " + path + " crashed on it";
-    if (format.reader == Reader::Image && std::string(error.what()).rfind(crashed, 0) == 0 && Crashes().count++ == 0)
+    if (Crashes().count++ == 0)
     {
       Crashes().first = error.what();
     }
   }
+  catch (const itk::ExceptionObject &)
+  {}
+  catch (const std::exception &)
+  {}
   std::remove(path.c_str());
   return 0;
 }

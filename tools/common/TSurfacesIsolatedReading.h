@@ -64,6 +64,13 @@ __sanitizer_set_death_callback(void (*callback)());
 namespace tsurfaces
 {
 
+/** A reader that died in its child process, or ended without its whole answer (a failure like any other for the
+ * tool; the fuzz target counts them by this type). */
+struct ReaderCrashed : std::runtime_error
+{
+  using std::runtime_error::runtime_error;
+};
+
 /** The child's answer, written to the pipe: a first byte, then the result or the failure. */
 enum class ChildAnswer : char
 {
@@ -352,8 +359,8 @@ RunInChildProcess(const std::string & path, TCompute && compute, TSend && send, 
     ~CloseAndWait() { Finish(); }
   } ending{ ends[0], child };
   const auto crashed = [&path, &ending] {
-    return std::runtime_error("the reader of " + path + " crashed on it (" + DescribeChildEnd(ending.Finish()) +
-                              "): the file is damaged or of a kind ITK cannot read");
+    return ReaderCrashed("the reader of " + path + " crashed on it (" + DescribeChildEnd(ending.Finish()) +
+                         "): the file is damaged or of a kind ITK cannot read");
   };
   try
   {
