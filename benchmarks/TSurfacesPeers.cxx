@@ -27,6 +27,9 @@
 //       (--alpha A --beta B | --edge-gradient K1) [--propagation 2] [--curvature 1] [--advection 1]
 //       [--diffusion-iterations 5] [--iterations N] [--max-rms E] [--threads T] [--stall-...]
 //       [--feature-output SPEED_IMAGE]
+//   TSurfacesPeers shape-prior-levelset INPUT LABEL --seed ... --seed-radius R --mean-shape IMAGE
+//       --modes N --mode-pattern PATTERN [--start X,Y] [--sigma 1] [--propagation 0.5]
+//       [--shape-prior-scaling 0.02] [--curvature 1] [--advection 1] [--iterations N] [--max-rms E] ...
 //   TSurfacesPeers info INPUT [--seed ...]
 //
 // threshold-levelset: itk::ThresholdSegmentationLevelSetImageFilter with thresholds [L, U] (or
@@ -38,7 +41,16 @@
 //   advection 1 by default, as in the Guide). With --edge-gradient K1 instead of --alpha/--beta, the
 //   sigmoid follows the Guide's rule alpha = -(K1 - K2) / 6, beta = (K1 + K2) / 2, with K2 the mean
 //   gradient magnitude inside the seed balls.
-// Both start from the signed distance to the seed balls, computed exactly in physical space
+// shape-prior-levelset (2D): the ITK Software Guide's shape-guided geodesic active contour
+//   (GeodesicActiveContourShapePriorLevelSetImageFilter): the same diffusion and gradient magnitude, the
+//   feature image 1 / (1 + |grad|) (BoundedReciprocalImageFilter), a PCA shape model (the mean signed
+//   distance image and N mode images, PATTERN a printf pattern of the mode index, standard deviations
+//   1) under a rigid 2D transform, the MAP cost with the Guide's weights (contour 1, image 20, shape 1,
+//   pose 1) optimised by the Guide's (1+1) evolutionary optimiser (its seed, scales and radii). --start
+//   is the shape's initial translation in the Guide's frame (the image centred on the origin); the
+//   transform turns about the image's centre, so the Guide's figures mean the same on the input's own
+//   geometry, and the label lies on the input's grid like the others.
+// All start from the signed distance to the seed balls, computed exactly in physical space
 // (phi(x) = min_s |x - s| - R, negative inside), and run until the RMS change of an iteration falls
 // below --max-rms or --iterations is reached. The label is 1 where the final level set is <= 0, on the
 // input image's grid (same size, origin, spacing and direction).
@@ -57,6 +69,13 @@
 #include "TSurfacesProgram.h"
 #include "TSurfacesProcessSetup.h"
 #include "itkBinaryThresholdImageFilter.h"
+#include "itkBoundedReciprocalImageFilter.h"
+#include "itkEuler2DTransform.h"
+#include "itkGeodesicActiveContourShapePriorLevelSetImageFilter.h"
+#include "itkNormalVariateGenerator.h"
+#include "itkOnePlusOneEvolutionaryOptimizer.h"
+#include "itkPCAShapeSignedDistanceFunction.h"
+#include "itkShapePriorMAPCostFunction.h"
 #include "itkCurvatureAnisotropicDiffusionImageFilter.h"
 #include "itkGeodesicActiveContourLevelSetImageFilter.h"
 #include "itkGradientMagnitudeRecursiveGaussianImageFilter.h"
@@ -72,6 +91,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <iomanip>
 #include <iostream>
@@ -98,6 +118,9 @@ constexpr const char * UsageText =
   "      (--alpha A --beta B | --edge-gradient K1) [--propagation 2] [--curvature 1] [--advection 1]\n"
   "      [--diffusion-iterations 5] [--conductance 9] [--iterations N] [--max-rms E] [--threads T]\n"
   "      [--stall-interval 25] [--stall-tolerance 2] [--stall-fraction 1e-4] [--feature-output IMAGE]\n"
+  "  TSurfacesPeers shape-prior-levelset INPUT LABEL --seed ... --seed-radius R --mean-shape IMAGE --modes N\n"
+  "      --mode-pattern PATTERN [--start X,Y] [--sigma 1] [--propagation 0.5] [--shape-prior-scaling 0.02]\n"
+  "      [--curvature 1] [--advection 1] [--diffusion-iterations 5] [--iterations N] [--max-rms E] [--threads T]\n"
   "  TSurfacesPeers info INPUT [--seed X,Y[,Z] ...]\n";
 
 /** The command line after the subcommand: positional arguments, repeatable seeds, and `--name value`. */
@@ -395,6 +418,10 @@ public:
     else if (command == "geodesic-levelset")
     {
       this->GeodesicLevelSet();
+    }
+    else if (command == "shape-prior-levelset")
+    {
+      this->ShapePriorLevelSet();
     }
     else
     {
@@ -695,6 +722,197 @@ private:
     typename RealImageType::Pointer speed = sigmoid->GetOutput();
     speed->DisconnectPipeline();
     return speed;
+  }
+
+  /** The Guide's shape-guided geodesic active contour (2D): diffusion, gradient magnitude, 1 / (1 + |grad|),
+   * a PCA shape model under a rigid transform fitted by the MAP cost, evolution. */
+  void
+  ShapePriorLevelSet()
+  {
+    if constexpr (VDimension != 2)
+    {
+      throw UsageError("shape-prior-levelset is 2D only (the Guide's rigid 2D transform)");
+    }
+    else
+    {
+      const double sigma = m_Arguments.Number("sigma", 1.0);
+      const auto   diffusionIterations = static_cast<unsigned int>(m_Arguments.Number("diffusion-iterations", 5));
+      const auto   shape = this->PrincipalComponentShape();
+
+      const Clock::time_point               start = Clock::now();
+      const typename RealImageType::Pointer levelSet = this->SeedLevelSet();
+      const typename RealImageType::Pointer smoothed = this->AnisotropicDiffusion(diffusionIterations);
+      auto reciprocal = itk::BoundedReciprocalImageFilter<RealImageType, RealImageType>::New();
+      reciprocal->SetInput(this->GradientMagnitude(smoothed, sigma));
+      reciprocal->Update();
+      const double preprocessingSeconds = SecondsSince(start);
+
+      using FilterType =
+        StallAwareLevelSet<itk::GeodesicActiveContourShapePriorLevelSetImageFilter<RealImageType, RealImageType>>;
+      auto filter = FilterType::New();
+      filter->SetInput(levelSet);
+      filter->SetFeatureImage(reciprocal->GetOutput());
+      filter->SetPropagationScaling(m_Arguments.Number("propagation", 0.5));
+      filter->SetShapePriorScaling(m_Arguments.Number("shape-prior-scaling", 0.02));
+      filter->SetCurvatureScaling(m_Arguments.Number("curvature", 1.0));
+      filter->SetAdvectionScaling(m_Arguments.Number("advection", 1.0));
+      filter->SetNumberOfLayers(4);
+      filter->SetShapeFunction(shape);
+      auto costFunction = this->ShapeCost(shape->GetNumberOfShapeParameters());
+      filter->SetCostFunction(costFunction);
+      auto generator = itk::Statistics::NormalVariateGenerator::New();
+      filter->SetOptimizer(this->ShapeOptimizer(shape->GetNumberOfParameters(), generator));
+      filter->SetInitialParameters(this->InitialShapeParameters(shape->GetNumberOfParameters()));
+      this->Evolve(filter.GetPointer(), start);
+
+      m_Record.Add("seconds_preprocessing", preprocessingSeconds);
+      m_Record.Add("sigma", sigma);
+      m_Record.Add("shape_prior_scaling", filter->GetShapePriorScaling());
+      m_Record.Add("diffusion_iterations", diffusionIterations);
+      const auto & fitted = filter->GetCurrentParameters();
+      m_Record.AddRaw(
+        "shape_parameters", "[" + [&]() {
+          std::string text;
+          for (unsigned int i = 0; i < fitted.size(); ++i)
+          {
+            text += (i == 0 ? "" : ", ") + JsonNumber(fitted[i]);
+          }
+          return text;
+        }() + "]");
+    }
+  }
+
+  using ShapeFunctionType = itk::PCAShapeSignedDistanceFunction<double, VDimension, RealImageType>;
+
+  static typename RealImageType::Pointer
+  ReadRealImage(const std::string & fileName)
+  {
+    auto reader = itk::ImageFileReader<RealImageType>::New();
+    reader->SetFileName(fileName);
+    reader->Update();
+    typename RealImageType::Pointer image = reader->GetOutput();
+    image->DisconnectPipeline();
+    return image;
+  }
+
+  /** The mean shape and the mode images (unit standard deviations, as in the Guide), under a rigid
+   * transform that turns about the input's centre. */
+  typename ShapeFunctionType::Pointer
+  PrincipalComponentShape() const
+  {
+    const double modes = m_Arguments.Number("modes");
+    if (!(modes >= 1.0 && modes <= 50.0) || modes != std::floor(modes))
+    {
+      throw UsageError("--modes must be a whole number in [1, 50]");
+    }
+    const auto modeCount = static_cast<unsigned int>(modes);
+    if (!m_Arguments.Has("mean-shape") || !m_Arguments.Has("mode-pattern"))
+    {
+      throw UsageError("shape-prior-levelset needs --mean-shape and --mode-pattern");
+    }
+    auto shape = ShapeFunctionType::New();
+    shape->SetNumberOfPrincipalComponents(modeCount);
+    shape->SetMeanImage(ReadRealImage(m_Arguments.options.at("mean-shape")));
+    std::vector<typename RealImageType::Pointer> modeImages;
+    const std::string &                          pattern = m_Arguments.options.at("mode-pattern");
+    for (unsigned int mode = 0; mode < modeCount; ++mode)
+    {
+      std::vector<char> name(pattern.size() + 32);
+      std::snprintf(name.data(), name.size(), pattern.c_str(), mode);
+      modeImages.push_back(ReadRealImage(name.data()));
+    }
+    shape->SetPrincipalComponentImages(modeImages);
+    typename ShapeFunctionType::ParametersType deviations(modeCount);
+    deviations.Fill(1.0);
+    shape->SetPrincipalComponentStandardDeviations(deviations);
+
+    auto transform = itk::Euler2DTransform<double>::New();
+    transform->SetCenter(this->InputCentre());
+    shape->SetTransform(transform);
+    return shape;
+  }
+
+  /** The physical centre of the input's pixel grid: the point that ITK's CenterImageOn moves to the origin. */
+  PointType
+  InputCentre() const
+  {
+    const auto                               size = m_Input->GetLargestPossibleRegion().GetSize();
+    itk::ContinuousIndex<double, VDimension> middle;
+    for (unsigned int axis = 0; axis < VDimension; ++axis)
+    {
+      middle[axis] = 0.5 * (static_cast<double>(size[axis]) - 1.0);
+    }
+    PointType centre;
+    m_Input->TransformContinuousIndexToPhysicalPoint(middle, centre);
+    return centre;
+  }
+
+  /** The Guide's MAP cost: weights contour 1, image 20, shape 1, pose 1; shape parameters N(0, 1). */
+  static typename itk::ShapePriorMAPCostFunction<RealImageType, float>::Pointer
+  ShapeCost(unsigned int shapeParameters)
+  {
+    using CostType = itk::ShapePriorMAPCostFunction<RealImageType, float>;
+    auto                           cost = CostType::New();
+    typename CostType::WeightsType weights;
+    weights[0] = 1.0;
+    weights[1] = 20.0;
+    weights[2] = 1.0;
+    weights[3] = 1.0;
+    cost->SetWeights(weights);
+    typename CostType::ArrayType means(shapeParameters);
+    typename CostType::ArrayType deviations(shapeParameters);
+    means.Fill(0.0);
+    deviations.Fill(1.0);
+    cost->SetShapeParameterMeans(means);
+    cost->SetShapeParameterStandardDeviations(deviations);
+    return cost;
+  }
+
+  /** The Guide's (1+1) evolutionary optimiser: its generator seed, scales (modes 20, rotation 350,
+   * translations 1), radii (1.05, grow 1.1, shrink 1.1^-1/4), epsilon 1e-6 and 15 iterations. */
+  static itk::OnePlusOneEvolutionaryOptimizer::Pointer
+  ShapeOptimizer(unsigned int parameters, itk::Statistics::NormalVariateGenerator * generator)
+  {
+    generator->Initialize(20020702);
+    auto optimizer = itk::OnePlusOneEvolutionaryOptimizer::New();
+    optimizer->SetNormalVariateGenerator(generator);
+    itk::OnePlusOneEvolutionaryOptimizer::ScalesType scales(parameters);
+    scales.Fill(1.0);
+    const unsigned int modes = parameters - 3;
+    for (unsigned int mode = 0; mode < modes; ++mode)
+    {
+      scales[mode] = 20.0;
+    }
+    scales[modes] = 350.0;
+    optimizer->SetScales(scales);
+    const double grow = 1.1;
+    optimizer->Initialize(1.05, grow, std::pow(grow, -0.25));
+    optimizer->SetEpsilon(1.0e-6);
+    optimizer->SetMaximumIteration(15);
+    return optimizer;
+  }
+
+  /** Modes 0, rotation 0 and the translation --start (default 0, 0) of the Guide's frame, the image centred on the
+   * origin. The transform turns about the centre c and adds c, so the translation that maps a point as the Guide
+   * maps it is start - c. */
+  itk::OptimizerParameters<double>
+  InitialShapeParameters(unsigned int parameters) const
+  {
+    itk::OptimizerParameters<double> initial(parameters);
+    initial.Fill(0.0);
+    std::vector<double> start{ 0.0, 0.0 };
+    if (m_Arguments.Has("start"))
+    {
+      start = ParseSeed(m_Arguments.options.at("start"));
+      if (start.size() != 2)
+      {
+        throw UsageError("--start needs 2 coordinates");
+      }
+    }
+    const PointType centre = this->InputCentre();
+    initial[parameters - 2] = start[0] - centre[0];
+    initial[parameters - 1] = start[1] - centre[1];
+    return initial;
   }
 
   /** The speed image, for inspecting the choice of alpha and beta (written outside the timing). */

@@ -28,6 +28,9 @@
 
 #include <Eigen/Dense>
 
+#include <bitset>
+#include <vector>
+
 namespace itk
 {
 
@@ -223,6 +226,12 @@ public:
   static JacobianType
   Jacobian(const CellType & cell, const typename CellType::MaterialPointType & material);
 
+  /** Which shape parameters a step moves: the Jacobian's other shape columns are left zero (a step's basis has
+   * no weight on them, so the finite differences there would be wasted). */
+  using ShapeColumns = std::bitset<CellType::ShapeParameters>;
+  static JacobianType
+  Jacobian(const CellType & cell, const typename CellType::MaterialPointType & material, const ShapeColumns & columns);
+
 protected:
   SuperquadricCellFitter() = default;
   ~SuperquadricCellFitter() override = default;
@@ -232,6 +241,26 @@ protected:
 
 private:
   using BasisType = Eigen::Matrix<double, Coordinates, Eigen::Dynamic>;
+
+  /** One skin element's share of the generalised force: its measure |A_e|, J at its material point and the
+   * applied force f there (zero for an element of no measure, which only bounds the step). */
+  struct ElementTerms
+  {
+    double       measure{ 0.0 };
+    JacobianType jacobian{ JacobianType::Zero() };
+    VectorType   applied{ VectorType::Zero() };
+  };
+  /** The terms of every element of `skin`, on the worker team: each element's are independent. */
+  std::vector<ElementTerms>
+  ElementForces(const CellType & cell, const SkinType & skin, const ShapeColumns & columns) const;
+  /** f_q and D summed in the elements' order, so the sums do not depend on the threads. */
+  void
+  SumElementForces(const std::vector<ElementTerms> &                 terms,
+                   CoordinateVectorType &                            force,
+                   Eigen::Matrix<double, Coordinates, Coordinates> & damping) const;
+  /** The shape parameters with weight in `basis`. */
+  static ShapeColumns
+  ColumnsOf(const Eigen::Matrix<double, Coordinates, Eigen::Dynamic> & basis);
 
   /** Throws unless the inputs and the initial cell can be fitted. */
   void

@@ -19,6 +19,7 @@
 #define itkSuperquadricCellFitter_hxx
 
 #include "itkTSurfacesLinearStencil.h"
+#include "itkTSurfacesWorkerTeam.h"
 
 #include <algorithm>
 #include <cmath>
@@ -67,6 +68,15 @@ auto
 SuperquadricCellFitter<VDimension>::Jacobian(const CellType &                             cell,
                                              const typename CellType::MaterialPointType & material) -> JacobianType
 {
+  return Jacobian(cell, material, ShapeColumns().set());
+}
+
+template <unsigned int VDimension>
+auto
+SuperquadricCellFitter<VDimension>::Jacobian(const CellType &                             cell,
+                                             const typename CellType::MaterialPointType & material,
+                                             const ShapeColumns &                         columns) -> JacobianType
+{
   constexpr unsigned int rotation = VDimension;
   constexpr unsigned int shape = VDimension + CellType::RotationDegrees;
   JacobianType           jacobian = JacobianType::Zero();
@@ -88,6 +98,10 @@ SuperquadricCellFitter<VDimension>::Jacobian(const CellType &                   
   const typename CellType::ShapeVectorType parameters = cell.GetShapeVector();
   for (unsigned int k = 0; k < CellType::ShapeParameters; ++k)
   {
+    if (!columns.test(k))
+    {
+      continue;
+    }
     const double step = k < VDimension ? 1e-6 * parameters[k] : 1e-6;
     CellType     plus = cell;
     CellType     minus = cell;
@@ -107,33 +121,80 @@ SuperquadricCellFitter<VDimension>::GeneralizedForce(const CellType &           
                                                      CoordinateVectorType &                            force,
                                                      Eigen::Matrix<double, Coordinates, Coordinates> & damping) const
 {
-  SuperquadricCellFitterDetail::ImageSampler<VDimension> sampler(m_SpeedImage.GetPointer(),
-                                                                 m_EdgeForceImage.GetPointer());
-  const SkinType                                         skin(cell, m_SkinResolution);
-  force.setZero();
-  damping.setZero();
-  for (const auto & element : skin.GetElements())
-  {
+  const SkinType skin(cell, m_SkinResolution);
+  SumElementForces(ElementForces(cell, skin, ShapeColumns().set()), force, damping);
+}
+
+template <unsigned int VDimension>
+auto
+SuperquadricCellFitter<VDimension>::ElementForces(const CellType &     cell,
+                                                  const SkinType &     skin,
+                                                  const ShapeColumns & columns) const -> std::vector<ElementTerms>
+{
+  const SuperquadricCellFitterDetail::ImageSampler<VDimension> sampler(m_SpeedImage.GetPointer(),
+                                                                       m_EdgeForceImage.GetPointer());
+  const auto &                                                 elements = skin.GetElements();
+  std::vector<ElementTerms>                                    terms(elements.size());
+  auto                                                         termsOf = [&](std::size_t index) {
+    const auto &   element = elements[index];
+    ElementTerms & term = terms[index];
+    term.jacobian = Jacobian(cell, element.material, columns);
     const double measure = element.areaVector.norm();
     if (!(measure > 0.0))
     {
-      continue;
+      return;
     }
-    const VectorType   normal = element.areaVector / measure;
-    const JacobianType jacobian = Jacobian(cell, element.material);
+    term.measure = measure;
+    // Each element samples with its own copy: a stencil keeps the cell it last located.
+    auto             local = sampler;
+    const VectorType normal = element.areaVector / measure;
     // The applied force of thesis 4.2.2 at the element: inflation along the normal, edge attraction.
-    VectorType applied = m_InflationWeight * RegionSpeed(sampler, element.point) * normal;
-    if (sampler.edgeBuffer != nullptr && sampler.edgeStencil.Locate(sampler.ToPoint(element.point)))
+    term.applied = m_InflationWeight * RegionSpeed(local, element.point) * normal;
+    if (local.edgeBuffer != nullptr && local.edgeStencil.Locate(local.ToPoint(element.point)))
     {
-      const auto edge = sampler.edgeStencil.template Vector<Vector<double, VDimension>>(sampler.edgeBuffer);
+      const auto edge = local.edgeStencil.template Vector<Vector<double, VDimension>>(local.edgeBuffer);
       for (unsigned int axis = 0; axis < VDimension; ++axis)
       {
-        applied[axis] += m_EdgeWeight * edge[axis];
+        term.applied[axis] += m_EdgeWeight * edge[axis];
       }
     }
-    force.noalias() += measure * jacobian.transpose() * applied;
-    damping.noalias() += m_Damping * measure * jacobian.transpose() * jacobian;
+  };
+  // A skin of a few hundred elements, each some twenty skin evaluations: worth the team from a few dozen.
+  TSurfacesDetail::ForEachIndex(elements.size(), elements.size() >= 32, termsOf);
+  return terms;
+}
+
+template <unsigned int VDimension>
+void
+SuperquadricCellFitter<VDimension>::SumElementForces(const std::vector<ElementTerms> &                 terms,
+                                                     CoordinateVectorType &                            force,
+                                                     Eigen::Matrix<double, Coordinates, Coordinates> & damping) const
+{
+  force.setZero();
+  damping.setZero();
+  for (const ElementTerms & term : terms)
+  {
+    if (!(term.measure > 0.0))
+    {
+      continue;
+    }
+    force.noalias() += term.measure * term.jacobian.transpose() * term.applied;
+    damping.noalias() += m_Damping * term.measure * term.jacobian.transpose() * term.jacobian;
   }
+}
+
+template <unsigned int VDimension>
+auto
+SuperquadricCellFitter<VDimension>::ColumnsOf(const Eigen::Matrix<double, Coordinates, Eigen::Dynamic> & basis)
+  -> ShapeColumns
+{
+  constexpr unsigned int shape = VDimension + CellType::RotationDegrees;
+  ShapeColumns           columns;
+  for (unsigned int k = 0; k < CellType::ShapeParameters; ++k)
+  {
+    columns.set(k, !basis.row(shape + k).isZero(0.0));
+  }
+  return columns;
 }
 
 template <unsigned int VDimension>
@@ -205,9 +266,11 @@ template <unsigned int VDimension>
 double
 SuperquadricCellFitter<VDimension>::Step(CellType & cell, const BasisType & basis, double timeStep) const
 {
+  const SkinType                                  skin(cell, m_SkinResolution);
+  const std::vector<ElementTerms>                 terms = ElementForces(cell, skin, ColumnsOf(basis));
   CoordinateVectorType                            force;
   Eigen::Matrix<double, Coordinates, Coordinates> damping;
-  GeneralizedForce(cell, force, damping);
+  SumElementForces(terms, force, damping);
   Eigen::MatrixXd       reducedDamping = basis.transpose() * damping * basis;
   const Eigen::VectorXd reducedForce = basis.transpose() * force;
   // A mode the skin does not feel (the rotation of a circle) gets a tiny damping floor instead of a singular solve.
@@ -216,11 +279,10 @@ SuperquadricCellFitter<VDimension>::Step(CellType & cell, const BasisType & basi
   CoordinateVectorType step = timeStep * basis * reducedDamping.ldlt().solve(reducedForce);
 
   // Cut the step so that no skin point moves farther than the bound (the cell's CFL-like rule).
-  double         largest = 0.0;
-  const SkinType skin(cell, m_SkinResolution);
-  for (const auto & element : skin.GetElements())
+  double largest = 0.0;
+  for (const ElementTerms & term : terms)
   {
-    largest = std::max(largest, (Jacobian(cell, element.material) * step).norm());
+    largest = std::max(largest, (term.jacobian * step).norm());
   }
   const double bound = m_MaximumDisplacement > 0.0 ? m_MaximumDisplacement : SmallestSpacing();
   if (largest > bound)

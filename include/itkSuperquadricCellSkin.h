@@ -19,6 +19,7 @@
 #define itkSuperquadricCellSkin_h
 
 #include "itkSuperquadricCell.h"
+#include "itkTSurfacesWorkerTeam.h"
 
 #include <algorithm>
 #include <cmath>
@@ -134,15 +135,16 @@ SuperquadricCellSkin<VDimension>::EvenBoundaries(const std::function<VectorType(
                                                  double                                    end,
                                                  unsigned int                              count)
 {
-  const unsigned int  fine = 16 * count;
-  const double        step = (end - start) / fine;
+  const unsigned int fine = 16 * count;
+  const double       step = (end - start) / fine;
+  // The fine samples are the skin's main cost and independent of each other: on the worker team.
+  std::vector<VectorType> samples(fine + 1);
+  auto                    sample = [&](std::size_t k) { samples[k] = curve(start + static_cast<double>(k) * step); };
+  TSurfacesDetail::ForEachIndex(samples.size(), samples.size() >= 256, sample);
   std::vector<double> length(fine + 1, 0.0);
-  VectorType          previous = curve(start);
   for (unsigned int k = 1; k <= fine; ++k)
   {
-    const VectorType next = curve(start + k * step);
-    length[k] = length[k - 1] + (next - previous).norm();
-    previous = next;
+    length[k] = length[k - 1] + (samples[k] - samples[k - 1]).norm();
   }
   std::vector<double> boundaries(count + 1);
   boundaries.front() = start;
@@ -235,31 +237,29 @@ SuperquadricCellSkin<VDimension>::SampleSurface(const CellType & cell, unsigned 
   std::transform(latitudes.begin(), latitudes.end(), latitudes.begin(), latitudeOf);
   std::transform(longitudes.begin(), longitudes.end(), longitudes.begin(), longitudeOf);
   m_Columns = resolution;
-  for (unsigned int i = 0; i <= rows; ++i)
-  {
-    for (unsigned int j = 0; j < resolution; ++j)
-    {
-      m_Nodes.push_back(at(latitudes[i], longitudes[j]));
-    }
-  }
-  for (unsigned int i = 0; i < rows; ++i)
-  {
-    for (unsigned int j = 0; j < resolution; ++j)
-    {
-      const unsigned int next = (j + 1) % resolution;
-      const VectorType & a = m_Nodes[i * resolution + j];
-      const VectorType & b = m_Nodes[(i + 1) * resolution + j];
-      const VectorType & c = m_Nodes[(i + 1) * resolution + next];
-      const VectorType & d = m_Nodes[i * resolution + next];
-      Element            element;
-      element.material[0] = latitudeMiddles[i];
-      element.material[MaterialDimension - 1] = longitudeMiddles[j];
-      element.point = cell.SkinPoint(element.material);
-      // Outward for increasing latitude and longitude (checked on the sphere by the tests' divergence theorem).
-      element.areaVector = 0.5 * (d - b).cross(c - a);
-      m_Elements.push_back(element);
-    }
-  }
+  // Each node and each element is one skin evaluation, independent of the others: on the worker team.
+  m_Nodes.resize(static_cast<std::size_t>(rows + 1) * resolution);
+  auto nodeAt = [&](std::size_t index) {
+    m_Nodes[index] = at(latitudes[index / resolution], longitudes[index % resolution]);
+  };
+  TSurfacesDetail::ForEachIndex(m_Nodes.size(), m_Nodes.size() >= 256, nodeAt);
+  m_Elements.resize(static_cast<std::size_t>(rows) * resolution);
+  auto elementAt = [&](std::size_t index) {
+    const std::size_t  i = index / resolution;
+    const std::size_t  j = index % resolution;
+    const std::size_t  next = (j + 1) % resolution;
+    const VectorType & a = m_Nodes[i * resolution + j];
+    const VectorType & b = m_Nodes[(i + 1) * resolution + j];
+    const VectorType & c = m_Nodes[(i + 1) * resolution + next];
+    const VectorType & d = m_Nodes[i * resolution + next];
+    Element &          element = m_Elements[index];
+    element.material[0] = latitudeMiddles[i];
+    element.material[MaterialDimension - 1] = longitudeMiddles[j];
+    element.point = cell.SkinPoint(element.material);
+    // Outward for increasing latitude and longitude (checked on the sphere by the tests' divergence theorem).
+    element.areaVector = 0.5 * (d - b).cross(c - a);
+  };
+  TSurfacesDetail::ForEachIndex(m_Elements.size(), m_Elements.size() >= 256, elementAt);
 }
 
 template <unsigned int VDimension>
