@@ -25,7 +25,7 @@ PACKAGES=(
   libinsighttoolkit5-dev libeigen3-dev libfftw3-dev libgdcm-tools zlib1g-dev libjpeg-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   insighttoolkit5-examples
-  python3-numpy python3-scipy python3-nibabel python3-skimage python3-matplotlib
+  python3-numpy python3-scipy python3-nibabel python3-skimage python3-matplotlib python3-pil
   clang-format clang libclang-rt-14-dev
 )
 

@@ -74,3 +74,23 @@ if(TSurfaces_BUILD_TESTING AND TARGET tsurfaces AND TSurfaces_SYSTEM_PYTHON)
     message(STATUS "TSurfaces: /usr/bin/python3 lacks numpy, scipy or scikit-image; the point-cloud family test is not added")
   endif()
 endif()
+
+# The corpus callosum of ITK's BrainMidSagittalSlice.png (issue 15): from the seeds of ITK's shape-guided geodesic
+# active contour example, the cell-seeded, spring-tied run is one region without holes, within Dice 0.9 of that
+# level set and no leak, where the plain run leaks into the fornix. Needs ITK's example data (setup.sh installs
+# insighttoolkit5-examples) and numpy, scipy and Pillow.
+set(_ts_example_data /usr/share/doc/insighttoolkit5-examples/examples/Data)
+if(TSurfaces_BUILD_TESTING AND TARGET tsurfaces AND TSurfaces_SYSTEM_PYTHON AND EXISTS
+   ${_ts_example_data}/CorpusCallosumMeanShape.mha)
+  execute_process(COMMAND ${TSurfaces_SYSTEM_PYTHON} -c "import numpy, scipy, PIL"
+    RESULT_VARIABLE _ts_callosum_modules OUTPUT_QUIET ERROR_QUIET)
+  if(_ts_callosum_modules EQUAL 0)
+    add_test(NAME TSurfacesCorpusCallosumCellsAgreeWithTheShapePriorLevelSet
+      COMMAND ${TSurfaces_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/corpus_callosum.py
+        --build ${PROJECT_BINARY_DIR} --data ${_ts_example_data} --work ${CMAKE_CURRENT_BINARY_DIR}/corpus_callosum_test
+        --check)
+    set_tests_properties(TSurfacesCorpusCallosumCellsAgreeWithTheShapePriorLevelSet PROPERTIES LABELS cells)
+  else()
+    message(STATUS "TSurfaces: /usr/bin/python3 lacks numpy, scipy or Pillow; the corpus callosum test is not added")
+  endif()
+endif()

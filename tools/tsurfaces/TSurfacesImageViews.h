@@ -204,14 +204,18 @@ IsLabelBoundary(const TLabelImage *                     labels,
 /** A picture of `labels` over `image`: 2D, the whole image; 3D, the three orthogonal planes through `centre`,
  * side by side. Pixels are resampled to square physical size, grey values mapped between the 1st and 99th
  * percentiles, label boundaries drawn in yellow and labelled voxels tinted with `tints[(label - 1) % size]`;
- * `unlabelled(point, grey, colour)` may colour the other voxels (it gets their physical point). */
+ * `unlabelled(point, grey, colour)` may colour the other voxels (it gets their physical point). The boundary of
+ * `outline`'s non-zero voxels (same grid; optional: the cells' blend) is drawn in magenta under the labels'.
+ * Orientation: a 2D image as it is stored (row 0 at the top, as image viewers show it); in 3D the first panel (axes
+ * 0 and 1, axial for LPS) likewise, the two with axis 2 (coronal and sagittal) with it upwards. */
 template <typename TImage, typename TLabelImage, typename TUnlabelled>
 RGBImage::Pointer
 DrawOverlay(const TImage *                                    image,
             const TLabelImage *                               labels,
             const typename TImage::IndexType &                centre,
             const std::vector<std::array<unsigned char, 3>> & tints,
-            TUnlabelled &&                                    unlabelled)
+            TUnlabelled &&                                    unlabelled,
+            const TLabelImage *                               outline = nullptr)
 {
   constexpr unsigned int D = TImage::ImageDimension;
   const auto             range = DisplayRange(image);
@@ -262,6 +266,10 @@ DrawOverlay(const TImage *                                    image,
         {
           colour.Set(255, 220, 0);
         }
+        else if (outline != nullptr && outline->GetPixel(index) != 0 && IsLabelBoundary(outline, index, axes))
+        {
+          colour.Set(255, 0, 255);
+        }
         else if (label != 0)
         {
           const auto & tint = tints[(label - 1) % tints.size()];
@@ -275,7 +283,8 @@ DrawOverlay(const TImage *                                    image,
           image->TransformIndexToPhysicalPoint(index, point);
           unlabelled(point, grey, colour);
         }
-        picture->SetPixel({ { static_cast<long>(left + x), static_cast<long>(panelHeight - 1 - y) } }, colour);
+        const unsigned int row = axes[1] == 2 ? panelHeight - 1 - y : y;
+        picture->SetPixel({ { static_cast<long>(left + x), static_cast<long>(row) } }, colour);
       }
     }
     left += panelWidth + 4;

@@ -686,23 +686,26 @@ private:
   }
 
   /** 2D: the contours over the image. 3D: three orthogonal slices through the model's centre, side by side, with
-   * the model's cross-sections outlined; a tint per model (separate models, the first blue), forbidden zones red. */
+   * the model's cross-sections outlined; a tint per model (separate models, the first blue), forbidden zones red,
+   * the blended cells' outline magenta (--cells). */
   RGBImage::Pointer
   Overlay() const
   {
     typename ImageType::IndexType centre;
     ModelCentre(centre);
     const auto & constraints = m_Evolution->GetConstraints();
-    return DrawOverlay(m_Image.GetPointer(),
-                       m_Evolution->GetLabelImage(),
-                       centre,
-                       { { 0, 50, 76 }, { 76, 40, 0 }, { 20, 76, 20 }, { 76, 0, 60 } },
-                       [&constraints](const PointType & point, double grey, RGBPixel & colour) {
-                         if (constraints.IsForbidden(point))
-                         {
-                           colour.Set(static_cast<unsigned char>(0.5 * grey + 110), 0, 0);
-                         }
-                       });
+    return DrawOverlay(
+      m_Image.GetPointer(),
+      m_Evolution->GetLabelImage(),
+      centre,
+      { { 0, 50, 76 }, { 76, 40, 0 }, { 20, 76, 20 }, { 76, 0, 60 } },
+      [&constraints](const PointType & point, double grey, RGBPixel & colour) {
+        if (constraints.IsForbidden(point))
+        {
+          colour.Set(static_cast<unsigned char>(0.5 * grey + 110), 0, 0);
+        }
+      },
+      m_CellFilter ? m_CellFilter->GetOutput() : nullptr);
   }
 
   /** The voxel nearest the centroid of the model's nodes. */
