@@ -94,3 +94,19 @@ if(TSurfaces_BUILD_TESTING AND TARGET tsurfaces AND TSurfaces_SYSTEM_PYTHON AND 
     message(STATUS "TSurfaces: /usr/bin/python3 lacks numpy, scipy or Pillow; the corpus callosum test is not added")
   endif()
 endif()
+
+# In the spirit of thesis 7.3.3 (issue 15): three cells grown from one seed at the apex of a left-ventricle phantom
+# keep the T-surface in the chamber and the aorta (Dice >= 0.9), out of the atrium behind a narrow opening, which
+# the plain T-surface fills; with --topology preserve one surface of genus 0. Needs numpy, scipy and nibabel.
+if(TSurfaces_BUILD_TESTING AND TARGET tsurfaces AND TSurfaces_SYSTEM_PYTHON)
+  execute_process(COMMAND ${TSurfaces_SYSTEM_PYTHON} -c "import numpy, scipy, nibabel"
+    RESULT_VARIABLE _ts_ventricle_modules OUTPUT_QUIET ERROR_QUIET)
+  if(_ts_ventricle_modules EQUAL 0)
+    add_test(NAME TSurfacesVentricleCellsKeepTheModelOutOfTheAtrium
+      COMMAND ${TSurfaces_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/ventricle_cells.py
+        --build ${PROJECT_BINARY_DIR} --work ${CMAKE_CURRENT_BINARY_DIR}/ventricle_cells_test --check)
+    set_tests_properties(TSurfacesVentricleCellsKeepTheModelOutOfTheAtrium PROPERTIES LABELS cells)
+  else()
+    message(STATUS "TSurfaces: /usr/bin/python3 lacks numpy, scipy or nibabel; the ventricle cells test is not added")
+  endif()
+endif()

@@ -43,9 +43,14 @@ namespace itk
  * 4. A child is born as a circle / sphere of BirthRadius touching the parent at the constraint point, grows by
  *    scale and translation only, is anchored to the constraint point (App. C.2, within AnchorTolerance), is
  *    then turned along the axis from the constraint point to the site and fitted fully, with every other cell
- *    excluded. It is kept when its largest semi-axis reaches MinimumChildGrowth times its birth radius and its
- *    centre lies in no other cell; kept children are examined for seed sites in turn (breadth first).
- * Children inherit the parent's image model (the same speed and edge images); the adaptive intensity statistics
+ *    excluded. It is kept when its largest semi-axis reaches MinimumChildGrowth times its birth radius, its
+ *    centre lies in no other cell, and its smallest semi-axis is at most MaximumNeckRatio times the neck it grew
+ *    through; kept children are examined for seed sites in turn (breadth first).
+ * The neck rule is ours, not the thesis's: the neck is the least, along the segment from the constraint point
+ * to the site, of half the shortest chord through F > 0 (NeckRadius()). A child much wider than the opening it grew
+ * through is another structure joined by a narrow bridge (an atrium behind a valve, a neighbouring organ), which is the
+ * leak the cells are there to prevent; a branch of a tree or a protrusion is about as wide as where it leaves its
+ * parent. Children inherit the parent's image model (the same speed and edge images); the adaptive intensity statistics
  * of thesis 7.2.2 are not done.
  *
  * \ingroup TSurfaces
@@ -96,6 +101,11 @@ public:
   itkSetMacro(MinimumChildGrowth, double);
   itkGetConstMacro(MinimumChildGrowth, double);
 
+  /** A child is kept only if its smallest semi-axis is at most this many times the neck it grew through (see
+   * the class description); 0 turns the rule off. Default 2.5. */
+  itkSetMacro(MaximumNeckRatio, double);
+  itkGetConstMacro(MaximumNeckRatio, double);
+
   /** Fits the seed cells and grows children from them; throws as the fitter does. */
   void
   Grow(const std::vector<CellType> & seeds);
@@ -121,6 +131,11 @@ public:
   /** The seed sites of cells[index] among `cells` (step 2 and 3 of the class description). Public for the tests. */
   std::vector<SeedSite>
   FindSeedSites(const std::vector<CellType> & cells, std::size_t index) const;
+  /** The radius of the opening a child born at `site` grows through, physical: the least, along the segment from
+   * the constraint point to the site, of half the shortest chord in F > 0 through the point (8 directions in
+   * 2D, 13 in 3D); chords are followed up to 2 `reach`, so the answer is at most `reach`. Public for the tests. */
+  double
+  NeckRadius(const SeedSite & site, double reach) const;
 
 protected:
   SuperquadricCellGrowth() = default;
@@ -155,6 +170,7 @@ private:
   double                       m_BirthRadius{ 0.0 };
   double                       m_AnchorTolerance{ 0.0 };
   double                       m_MinimumChildGrowth{ 1.5 };
+  double                       m_MaximumNeckRatio{ 2.5 };
   std::vector<CellType>        m_Cells{};
   std::vector<int>             m_Parents{};
 };

@@ -22,6 +22,7 @@
 
 #include <algorithm>
 #include <deque>
+#include <limits>
 
 namespace itk
 {
@@ -180,6 +181,65 @@ SuperquadricCellGrowth<VDimension>::FindSeedSites(const std::vector<CellType> & 
 }
 
 template <unsigned int VDimension>
+double
+SuperquadricCellGrowth<VDimension>::NeckRadius(const SeedSite & site, double reach) const
+{
+  // Half the shortest chord through a point, over 8 (2D) or 13 (3D) directions: unlike the distance to the
+  // nearest wall, it does not shrink much when the segment runs off the opening's centre (a chord at offset o
+  // from the axis of a tube of radius r is 2 (r^2 - o^2)^(1/2)).
+  std::vector<VectorType> directions;
+  if constexpr (VDimension == 2)
+  {
+    for (unsigned int k = 0; k < 8; ++k)
+    {
+      const double angle = M_PI * k / 8.0;
+      directions.emplace_back(std::cos(angle), std::sin(angle));
+    }
+  }
+  else
+  {
+    for (int i = -1; i <= 1; ++i)
+    {
+      for (int j = -1; j <= 1; ++j)
+      {
+        for (int k = -1; k <= 1; ++k)
+        {
+          const VectorType direction(i, j, k);
+          // One of each opposite pair: the first non-zero coordinate positive.
+          const bool first = i > 0 || (i == 0 && (j > 0 || (j == 0 && k > 0)));
+          if (first)
+          {
+            directions.push_back(direction.normalized());
+          }
+        }
+      }
+    }
+  }
+  TSurfacesLinearStencil<VDimension> stencil(m_Fitter->GetSpeedImage());
+  const double                       step = 0.5 * SmallestSpacing();
+  const VectorType                   along = site.site - site.constraint;
+  const double                       length = along.norm();
+  if (!(length > step))
+  {
+    return 0.0;
+  }
+  const VectorType unit = along / length;
+  double           neck = reach;
+  // From one step off the parent's skin node (the march out started there) to the site.
+  for (double distance = step; distance <= length; distance += step)
+  {
+    const VectorType point = site.constraint + distance * unit;
+    for (const VectorType & direction : directions)
+    {
+      const double chord =
+        MarchOut(stencil, {}, point, direction, 2.0 * reach) + MarchOut(stencil, {}, point, -direction, 2.0 * reach);
+      neck = std::min(neck, 0.5 * chord);
+    }
+  }
+  return neck;
+}
+
+template <unsigned int VDimension>
 void
 SuperquadricCellGrowth<VDimension>::FitSeeds(const std::vector<CellType> & seeds)
 {
@@ -224,6 +284,11 @@ SuperquadricCellGrowth<VDimension>::GrowChild(const SeedSite & site, CellType & 
   m_Fitter->RemoveAnchor();
   m_Fitter->RemoveGrowthAxis();
   if (child.GetSemiAxes().maxCoeff() < m_MinimumChildGrowth * radius)
+  {
+    return false;
+  }
+  const double smallest = child.GetSemiAxes().minCoeff();
+  if (m_MaximumNeckRatio > 0.0 && smallest > m_MaximumNeckRatio * NeckRadius(site, smallest))
   {
     return false;
   }
@@ -281,6 +346,7 @@ SuperquadricCellGrowth<VDimension>::PrintSelf(std::ostream & os, Indent indent) 
   os << indent << "BirthRadius: " << m_BirthRadius << std::endl;
   os << indent << "AnchorTolerance: " << m_AnchorTolerance << std::endl;
   os << indent << "MinimumChildGrowth: " << m_MinimumChildGrowth << std::endl;
+  os << indent << "MaximumNeckRatio: " << m_MaximumNeckRatio << std::endl;
   os << indent << "Cells: " << m_Cells.size() << std::endl;
 }
 

@@ -107,6 +107,11 @@ public:
   /** The most cells the filter fits (thesis 5.2.4: a preset maximum). Default 16. */
   itkSetMacro(MaximumNumberOfCells, unsigned int);
   itkGetConstMacro(MaximumNumberOfCells, unsigned int);
+  /** A child cell is kept only if its smallest semi-axis is at most this many times the opening it grew through
+   * (SuperquadricCellGrowth's neck rule, ours: a child much wider than its neck is a neighbour joined by a bridge);
+   * 0 turns the rule off. Default 2.5. */
+  itkSetMacro(MaximumNeckRatio, double);
+  itkGetConstMacro(MaximumNeckRatio, double);
   /** rho: tightness of the superelliptic blend (App. C.3); larger wraps the cells more tightly. Default 4. */
   itkSetMacro(BlendTightness, double);
   itkGetConstMacro(BlendTightness, double);
@@ -182,6 +187,7 @@ private:
   SeedListType     m_Seeds{};
   double           m_SeedRadius{ 0.0 };
   unsigned int     m_MaximumNumberOfCells{ 16 };
+  double           m_MaximumNeckRatio{ 2.5 };
   double           m_BlendTightness{ 4.0 };
   double           m_InflationWeight{ 1.0 };
   double           m_EdgeWeight{ 3.0 };

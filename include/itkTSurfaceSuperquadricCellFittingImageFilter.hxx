@@ -170,6 +170,7 @@ TSurfaceSuperquadricCellFittingImageFilter<TSpeedImage, TOutputImage>::FitCells(
   growth->SetFitter(MakeFitter());
   growth->SetBirthRadius(radius);
   growth->SetMaximumNumberOfCells(m_GrowAndSplit ? m_MaximumNumberOfCells : static_cast<unsigned int>(seeds.size()));
+  growth->SetMaximumNeckRatio(m_MaximumNeckRatio);
   growth->Grow(seeds);
   m_CellParents = growth->GetParents();
   return growth->GetCells();
@@ -262,6 +263,7 @@ TSurfaceSuperquadricCellFittingImageFilter<TSpeedImage, TOutputImage>::PrintSelf
   }
   os << indent << "SeedRadius: " << m_SeedRadius << std::endl;
   os << indent << "MaximumNumberOfCells: " << m_MaximumNumberOfCells << std::endl;
+  os << indent << "MaximumNeckRatio: " << m_MaximumNeckRatio << std::endl;
   os << indent << "BlendTightness: " << m_BlendTightness << std::endl;
   os << indent << "InflationWeight: " << m_InflationWeight << std::endl;
   os << indent << "EdgeWeight: " << m_EdgeWeight << std::endl;

@@ -452,3 +452,68 @@ TEST(TSurfaceSuperquadricCellFittingImageFilter, GrowsAndSplitsAlongAY3D)
   std::cout << fitted.size() << " cells; Dice of the blended seed mask " << dice << std::endl;
   EXPECT_GE(dice, 0.88); // measured 0.906
 }
+
+// The neck rule of SuperquadricCellGrowth: a disk of radius 11 joined to a disk of radius 13 of the same intensity
+// by a bridge 7 wide, seeded in the first. Without the rule a child grows through the bridge and fills the far
+// disk; with it (the default ratio 2.5: 13 > 2.5 x 3.5) the far disk is no child of the first.
+TEST(TSurfaceSuperquadricCellFittingImageFilter, AChildWiderThanItsNeckIsNotKept)
+{
+  using Shape = itk::PhantomShape<2>;
+  using Source = itk::PhantomImageSource<ImageType>;
+  Shape::PointType near, far, bridgeStart, bridgeEnd;
+  near[0] = -16.0;
+  near[1] = 0.0;
+  far[0] = 16.0;
+  far[1] = 0.0;
+  bridgeStart[0] = -7.0;
+  bridgeStart[1] = 0.0;
+  bridgeEnd[0] = 5.0;
+  bridgeEnd[1] = 0.0;
+  const auto dumbbell = Shape::Union(Shape::Union(Shape::Ball(near, 11.0), Shape::Ball(far, 13.0)),
+                                     Shape::Tube({ bridgeStart, bridgeEnd }, 3.5));
+  auto       source = Source::New();
+  source->SetShape(dumbbell);
+  itk::Size<2> size = { { 80, 44 } };
+  source->SetSize(size);
+  ImageType::PointType origin;
+  origin[0] = -40.0;
+  origin[1] = -22.0;
+  source->SetOrigin(origin);
+  source->SetInsideValue(200.0);
+  source->SetOutsideValue(50.0);
+  source->SetNoiseStandardDeviation(15.0);
+  source->Update();
+  auto speed = itk::TSurfaceInflationSpeedImageFilter<ImageType>::New();
+  speed->SetInput(source->GetOutput());
+  speed->SetMean(200.0);
+  speed->SetStandardDeviation(15.0);
+  speed->SetK(5.0);
+  speed->SetSmoothingSigma(1.0);
+  auto edge = itk::TSurfaceEdgePotentialImageFilter<ImageType>::New();
+  edge->SetInput(source->GetOutput());
+  edge->SetSigma(1.0);
+
+  auto cellsWithNeckRatio = [&](double ratio) {
+    auto cells = CellFilter::New();
+    cells->SetInput(speed->GetOutput());
+    cells->SetEdgeForceImage(edge->GetOutput());
+    cells->AddSeed(At(-17.0, 1.0));
+    cells->SetGrowAndSplit(true);
+    cells->SetMaximumNumberOfCells(4);
+    cells->SetMaximumNeckRatio(ratio);
+    cells->Update();
+    return cells->GetCells();
+  };
+  auto inFarDisk = [&](const std::vector<Cell2> & cells) {
+    return std::count_if(cells.begin(), cells.end(), [&](const Cell2 & cell) {
+      return (cell.GetCenter() - Eigen::Vector2d(16.0, 0.0)).norm() < 8.0;
+    });
+  };
+  const auto unruled = cellsWithNeckRatio(0.0);
+  const auto ruled = cellsWithNeckRatio(2.5);
+  std::cout << unruled.size() << " cells without the neck rule, " << ruled.size() << " with it" << std::endl;
+  EXPECT_GE(inFarDisk(unruled), 1) << "without the rule a child should fill the far disk";
+  EXPECT_EQ(inFarDisk(ruled), 0);
+  ASSERT_GE(ruled.size(), 1u);
+  EXPECT_LT((ruled.front().GetCenter() - Eigen::Vector2d(-16.0, 0.0)).norm(), 1.5);
+}
