@@ -41,7 +41,10 @@ set(TSurfaces_ITK_PROGRAM_COMPONENTS
   ITKImageIntensity               # TSurfacesPeers: itkSigmoidImageFilter
   ITKImageGradient                # TSurfacesPeers: itkGradientMagnitudeRecursiveGaussianImageFilter
   ITKAnisotropicSmoothing         # TSurfacesPeers: itkCurvatureAnisotropicDiffusionImageFilter
-  ITKLevelSets                    # TSurfacesPeers: the threshold and geodesic level-set filters
+  ITKLevelSets                    # TSurfacesPeers: the threshold, geodesic and shape-prior level-set filters
+  ITKLevelSetsv4                  # TSurfacesPeers: Shi's sparse level set (itkShiSparseLevelSetImage)
+  ITKLabelMap                     # TSurfacesPeers: itkLabelMapToLabelImageFilter (Shi's inside)
+  ITKRegionGrowing                # TSurfacesPeers: itkConnectedThresholdImageFilter (the flood fill)
   ITKIOImageBase                  # itkImageFileReader/Writer, itkImageIOFactory
   ITKIOMeshBase                   # itkMeshFileWriter (the tool's .obj/.off/.gii, the example's .vtk)
   # The file formats the programs read and write: the IO factories UseITK registers for them.

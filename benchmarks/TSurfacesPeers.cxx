@@ -27,6 +27,10 @@
 //       (--alpha A --beta B | --edge-gradient K1) [--propagation 2] [--curvature 1] [--advection 1]
 //       [--diffusion-iterations 5] [--iterations N] [--max-rms E] [--threads T] [--stall-...]
 //       [--feature-output SPEED_IMAGE]
+//   TSurfacesPeers shi-levelset INPUT LABEL --seed ... --seed-radius R (--lower L --upper U | --mean M --stddev S
+//       [--k K]) [--iterations N] [--stall-interval 25] [--stall-tolerance 2] [--stall-fraction 1e-4]
+//   TSurfacesPeers connected-threshold INPUT LABEL --seed ... --seed-radius R (--lower L --upper U | --mean M
+//       --stddev S [--k K])
 //   TSurfacesPeers shape-prior-levelset INPUT LABEL --seed ... --seed-radius R --mean-shape IMAGE
 //       --modes N --mode-pattern PATTERN [--start X,Y] [--sigma 1] [--propagation 0.5]
 //       [--shape-prior-scaling 0.02] [--curvature 1] [--advection 1] [--iterations N] [--max-rms E] ...
@@ -41,6 +45,15 @@
 //   advection 1 by default, as in the Guide). With --edge-gradient K1 instead of --alpha/--beta, the
 //   sigmoid follows the Guide's rule alpha = -(K1 - K2) / 6, beta = (K1 + K2) / 2, with K2 the mean
 //   gradient magnitude inside the seed balls.
+// shi-levelset: Shi and Karl's sparse level set of ITK's LevelSetsv4 (ShiSparseLevelSetImage, its
+//   LevelSetEvolution), driven by their own rule: a term whose value is the speed F = +1 inside the
+//   thresholds and -1 outside (Shi's update moves the outer layer in where the update is negative, so the
+//   term's value is -F). It starts from the seed balls' binary image, and stops every --stall-interval
+//   iterations when at most max(--stall-tolerance, --stall-fraction x inside voxels) points of its inner
+//   layer changed at two checks in a row (the inside set holds still), or at --iterations.
+// connected-threshold: ITK's ConnectedThresholdImageFilter over the same thresholds from the seeds' voxels, the
+//   floor of region-driven segmentation (a flood fill: it leaks and keeps noise holes); --seed-radius is
+//   required like the others' but unused.
 // shape-prior-levelset (2D): the ITK Software Guide's shape-guided geodesic active contour
 //   (GeodesicActiveContourShapePriorLevelSetImageFilter): the same diffusion and gradient magnitude, the
 //   feature image 1 / (1 + |grad|) (BoundedReciprocalImageFilter), a PCA shape model (the mean signed
@@ -85,6 +98,16 @@
 #include "itkImageIOFactory.h"
 #include "itkImageRegionConstIterator.h"
 #include "itkImageRegionIteratorWithIndex.h"
+#include "itkBinaryImageToLevelSetImageAdaptor.h"
+#include "itkConnectedThresholdImageFilter.h"
+#include "itkLabelMapToLabelImageFilter.h"
+#include "itkLevelSetContainer.h"
+#include "itkLevelSetEquationContainer.h"
+#include "itkLevelSetEquationTermBase.h"
+#include "itkLevelSetEquationTermContainer.h"
+#include "itkLevelSetEvolution.h"
+#include "itkLevelSetEvolutionStoppingCriterion.h"
+#include "itkShiSparseLevelSetImage.h"
 #include "itkMultiThreaderBase.h"
 #include "itkSigmoidImageFilter.h"
 #include "itkThresholdSegmentationLevelSetImageFilter.h"
@@ -100,6 +123,8 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <algorithm>
+#include <iterator>
 #include <vector>
 
 namespace
@@ -118,6 +143,10 @@ constexpr const char * UsageText =
   "      (--alpha A --beta B | --edge-gradient K1) [--propagation 2] [--curvature 1] [--advection 1]\n"
   "      [--diffusion-iterations 5] [--conductance 9] [--iterations N] [--max-rms E] [--threads T]\n"
   "      [--stall-interval 25] [--stall-tolerance 2] [--stall-fraction 1e-4] [--feature-output IMAGE]\n"
+  "  TSurfacesPeers shi-levelset INPUT LABEL --seed ... --seed-radius R (--lower L --upper U | --mean M --stddev S\n"
+  "      [--k K]) [--iterations N] [--stall-interval 25] [--stall-tolerance 2] [--stall-fraction 1e-4] [--threads T]\n"
+  "  TSurfacesPeers connected-threshold INPUT LABEL --seed ... --seed-radius R (--lower L --upper U | --mean M\n"
+  "      --stddev S [--k K])\n"
   "  TSurfacesPeers shape-prior-levelset INPUT LABEL --seed ... --seed-radius R --mean-shape IMAGE --modes N\n"
   "      --mode-pattern PATTERN [--start X,Y] [--sigma 1] [--propagation 0.5] [--shape-prior-scaling 0.02]\n"
   "      [--curvature 1] [--advection 1] [--diffusion-iterations 5] [--iterations N] [--max-rms E] [--threads T]\n"
@@ -310,6 +339,133 @@ private:
   unsigned int               m_QuietChecks{ 0 };
 };
 
+/** Shi and Karl's speed as a LevelSetsv4 term: the value is -F, with F = +1 where lower <= I <= upper and -1
+ * elsewhere (Shi's update moves an outer-layer point in where the update is negative, an inner one out where
+ * it is positive). */
+template <typename TInput, typename TLevelSetContainer>
+class ThresholdSpeedTerm : public itk::LevelSetEquationTermBase<TInput, TLevelSetContainer>
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(ThresholdSpeedTerm);
+  using Self = ThresholdSpeedTerm;
+  using Superclass = itk::LevelSetEquationTermBase<TInput, TLevelSetContainer>;
+  using Pointer = itk::SmartPointer<Self>;
+  using LevelSetInputIndexType = typename Superclass::LevelSetInputIndexType;
+  using LevelSetOutputRealType = typename Superclass::LevelSetOutputRealType;
+  using LevelSetDataType = typename Superclass::LevelSetDataType;
+  itkNewMacro(Self);
+
+  double Lower{ 0.0 };
+  double Upper{ 0.0 };
+
+  void
+  Update() override
+  {}
+  void
+  InitializeParameters() override
+  {
+    this->SetUp();
+  }
+  void
+  Initialize(const LevelSetInputIndexType &) override
+  {}
+  void
+  UpdatePixel(const LevelSetInputIndexType &, const LevelSetOutputRealType &, const LevelSetOutputRealType &) override
+  {}
+
+protected:
+  ThresholdSpeedTerm() { this->m_TermName = "Shi and Karl's threshold speed"; }
+  ~ThresholdSpeedTerm() override = default;
+
+  LevelSetOutputRealType
+  Value(const LevelSetInputIndexType & index) override
+  {
+    const double intensity = this->m_Input->GetPixel(index);
+    return intensity >= Lower && intensity <= Upper ? -1.0 : 1.0;
+  }
+  LevelSetOutputRealType
+  Value(const LevelSetInputIndexType & index, const LevelSetDataType &) override
+  {
+    return this->Value(index);
+  }
+};
+
+/** Stops Shi's evolution at the iteration cap, or when its inner layer (the voxels just inside the front) has held
+ * still: every StallInterval iterations the layer is compared with the previous check's, and the evolution stops
+ * when at most max(StallTolerance, StallFraction x inside voxels) of its points changed, twice in a row. */
+template <typename TLevelSetContainer, typename TLevelSet>
+class ShiStallCriterion : public itk::LevelSetEvolutionStoppingCriterion<TLevelSetContainer>
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(ShiStallCriterion);
+  using Self = ShiStallCriterion;
+  using Superclass = itk::LevelSetEvolutionStoppingCriterion<TLevelSetContainer>;
+  using Pointer = itk::SmartPointer<Self>;
+  itkNewMacro(Self);
+
+  const TLevelSet * LevelSet{ nullptr };
+  unsigned int      StallInterval{ 25 };
+  double            StallTolerance{ 2.0 };
+  double            StallFraction{ 1e-4 };
+  /** "iterations" or "stalled" once the evolution has stopped; the inner layer's changes at each check. */
+  mutable std::string         StopReason{};
+  mutable std::vector<size_t> ChangedVoxels{};
+  mutable size_t              InsideVoxels{ 0 };
+
+  bool
+  IsSatisfied() const override
+  {
+    const auto iteration = this->m_CurrentIteration;
+    if (iteration >= this->m_NumberOfIterations)
+    {
+      StopReason = "iterations";
+      return true;
+    }
+    if (StallInterval == 0 || iteration == 0 || iteration % StallInterval != 0)
+    {
+      return false;
+    }
+    std::vector<typename TLevelSet::InputType> layer;
+    for (const auto & point : LevelSet->GetLayer(TLevelSet::MinusOneLayer()))
+    {
+      layer.push_back(point.first);
+    }
+    std::vector<typename TLevelSet::InputType> changed;
+    std::set_symmetric_difference(layer.begin(),
+                                  layer.end(),
+                                  m_Layer.begin(),
+                                  m_Layer.end(),
+                                  std::back_inserter(changed),
+                                  itk::Functor::LexicographicCompare());
+    m_Layer.swap(layer);
+    const auto * labels = LevelSet->GetLabelMap();
+    InsideVoxels = labels->GetLabelObject(TLevelSet::MinusThreeLayer())->Size() + m_Layer.size();
+    ChangedVoxels.push_back(changed.size());
+    const double tolerance = std::max(StallTolerance, StallFraction * static_cast<double>(InsideVoxels));
+    m_QuietChecks = static_cast<double>(changed.size()) <= tolerance ? m_QuietChecks + 1 : 0;
+    if (m_QuietChecks >= 2)
+    {
+      StopReason = "stalled";
+      return true;
+    }
+    return false;
+  }
+
+  std::string
+  GetDescription() const override
+  {
+    return "the iteration cap, or an inner layer that holds still";
+  }
+
+protected:
+  ShiStallCriterion() = default;
+  ~ShiStallCriterion() override = default;
+
+private:
+  mutable std::vector<typename TLevelSet::InputType> m_Layer{};
+  mutable unsigned int                               m_QuietChecks{ 0 };
+};
+
 /** Everything one run produces, printed as the JSON line. */
 struct RunRecord
 {
@@ -418,6 +574,14 @@ public:
     else if (command == "geodesic-levelset")
     {
       this->GeodesicLevelSet();
+    }
+    else if (command == "connected-threshold")
+    {
+      this->ConnectedThreshold();
+    }
+    else if (command == "shi-levelset")
+    {
+      this->ShiLevelSet();
     }
     else if (command == "shape-prior-levelset")
     {
@@ -540,8 +704,9 @@ private:
     m_Record.Add("inside_voxels", static_cast<double>(insideCount));
   }
 
-  void
-  ThresholdLevelSet()
+  /** [L, U] from --lower/--upper, or M -/+ K S from --mean/--stddev/--k (K 2.5 by default). */
+  std::pair<double, double>
+  Thresholds() const
   {
     double lower = 0.0;
     double upper = 0.0;
@@ -559,12 +724,19 @@ private:
     }
     else
     {
-      throw UsageError("threshold-levelset needs --lower/--upper or --mean/--stddev");
+      throw UsageError(m_Arguments.command + " needs --lower/--upper or --mean/--stddev");
     }
     if (!(lower < upper))
     {
       throw UsageError("the lower threshold must be below the upper one");
     }
+    return { lower, upper };
+  }
+
+  void
+  ThresholdLevelSet()
+  {
+    const auto [lower, upper] = this->Thresholds();
 
     using FilterType = StallAwareLevelSet<itk::ThresholdSegmentationLevelSetImageFilter<RealImageType, RealImageType>>;
     const Clock::time_point start = Clock::now();
@@ -578,6 +750,155 @@ private:
     this->Evolve(filter.GetPointer(), start);
     m_Record.Add("lower_threshold", lower);
     m_Record.Add("upper_threshold", upper);
+  }
+
+  /** Shi and Karl's sparse level set (LevelSetsv4) with their threshold speed, from the seed balls. */
+  void
+  ShiLevelSet()
+  {
+    const auto [lower, upper] = this->Thresholds();
+    using LevelSetType = itk::ShiSparseLevelSetImage<VDimension>;
+    using ContainerType = itk::LevelSetContainer<itk::IdentifierType, LevelSetType>;
+    using TermContainerType = itk::LevelSetEquationTermContainer<RealImageType, ContainerType>;
+    using EquationContainerType = itk::LevelSetEquationContainer<TermContainerType>;
+    using TermType = ThresholdSpeedTerm<RealImageType, ContainerType>;
+    using CriterionType = ShiStallCriterion<ContainerType, LevelSetType>;
+
+    const Clock::time_point start = Clock::now();
+    auto                    adaptor = itk::BinaryImageToLevelSetImageAdaptor<LabelImageType, LevelSetType>::New();
+    adaptor->SetInputImage(this->SeedBalls());
+    adaptor->Initialize();
+    typename LevelSetType::Pointer levelSet = adaptor->GetModifiableLevelSet();
+    auto                           container = ContainerType::New();
+    container->SetHeaviside(nullptr);
+    container->AddLevelSet(0, levelSet);
+
+    auto term = TermType::New();
+    term->SetInput(m_Input);
+    term->SetCoefficient(1.0);
+    term->Lower = lower;
+    term->Upper = upper;
+    auto terms = TermContainerType::New();
+    terms->SetLevelSetContainer(container);
+    terms->SetInput(m_Input);
+    terms->AddTerm(0, term);
+    auto equations = EquationContainerType::New();
+    equations->SetLevelSetContainer(container);
+    equations->AddEquation(0, terms);
+
+    auto criterion = CriterionType::New();
+    criterion->SetNumberOfIterations(static_cast<itk::IdentifierType>(m_Arguments.Number("iterations", 20000)));
+    criterion->LevelSet = levelSet;
+    criterion->StallInterval = static_cast<unsigned int>(m_Arguments.Number("stall-interval", 25));
+    criterion->StallTolerance = m_Arguments.Number("stall-tolerance", 2.0);
+    criterion->StallFraction = m_Arguments.Number("stall-fraction", 1e-4);
+    auto evolution = itk::LevelSetEvolution<EquationContainerType, LevelSetType>::New();
+    evolution->SetEquationContainer(equations);
+    evolution->SetStoppingCriterion(criterion);
+    evolution->SetLevelSetContainer(container);
+    const Clock::time_point evolutionStart = Clock::now();
+    evolution->Update();
+    const double evolutionSeconds = SecondsSince(evolutionStart);
+    m_Label = this->InsideOf(levelSet.GetPointer());
+    const double seconds = SecondsSince(start);
+
+    m_Record.Add("seconds", seconds);
+    m_Record.Add("seconds_evolution", evolutionSeconds);
+    m_Record.Add("iterations", static_cast<double>(criterion->GetCurrentIteration()));
+    m_Record.Add("max_iterations", static_cast<double>(criterion->GetNumberOfIterations()));
+    m_Record.AddBool("converged", criterion->StopReason != "iterations");
+    m_Record.AddText("stopped_by", criterion->StopReason);
+    m_Record.Add("stall_interval", criterion->StallInterval);
+    m_Record.Add("stall_tolerance", criterion->StallTolerance);
+    m_Record.Add("stall_fraction", criterion->StallFraction);
+    std::string history = "[";
+    for (size_t i = 0; i < criterion->ChangedVoxels.size(); ++i)
+    {
+      history += (i == 0 ? "" : ", ") + std::to_string(criterion->ChangedVoxels[i]);
+    }
+    m_Record.AddRaw("changed_voxels_per_interval", history + "]");
+    m_Record.Add("inside_voxels", static_cast<double>(this->CountInside()));
+    m_Record.Add("lower_threshold", lower);
+    m_Record.Add("upper_threshold", upper);
+  }
+
+  /** The flood fill over [L, U] from the seeds' voxels. */
+  void
+  ConnectedThreshold()
+  {
+    const auto [lower, upper] = this->Thresholds();
+    const Clock::time_point start = Clock::now();
+    auto                    flood = itk::ConnectedThresholdImageFilter<RealImageType, LabelImageType>::New();
+    flood->SetInput(m_Input);
+    flood->SetLower(lower);
+    flood->SetUpper(upper);
+    flood->SetReplaceValue(1);
+    for (const PointType & seed : m_Seeds)
+    {
+      typename RealImageType::IndexType index;
+      m_Input->TransformPhysicalPointToIndex(seed, index);
+      flood->AddSeed(index);
+    }
+    flood->Update();
+    m_Label = flood->GetOutput();
+    m_Label->DisconnectPipeline();
+    m_Record.Add("seconds", SecondsSince(start));
+    m_Record.Add("seconds_evolution", SecondsSince(start));
+    m_Record.Add("iterations", 0);
+    m_Record.AddBool("converged", true);
+    m_Record.Add("inside_voxels", static_cast<double>(this->CountInside()));
+    m_Record.Add("lower_threshold", lower);
+    m_Record.Add("upper_threshold", upper);
+  }
+
+  /** 1 inside the seed balls (phi <= 0), 0 elsewhere, on the input's grid. */
+  typename LabelImageType::Pointer
+  SeedBalls() const
+  {
+    auto inside = itk::BinaryThresholdImageFilter<RealImageType, LabelImageType>::New();
+    inside->SetInput(this->SeedLevelSet());
+    inside->SetLowerThreshold(itk::NumericTraits<float>::NonpositiveMin());
+    inside->SetUpperThreshold(0.0f);
+    inside->SetInsideValue(1);
+    inside->SetOutsideValue(0);
+    inside->Update();
+    typename LabelImageType::Pointer balls = inside->GetOutput();
+    balls->DisconnectPipeline();
+    return balls;
+  }
+
+  /** 1 where Shi's level set is negative (its interior and inner layer), on the input's grid. */
+  template <typename TLevelSet>
+  typename LabelImageType::Pointer
+  InsideOf(const TLevelSet * levelSet) const
+  {
+    using LayerImageType = itk::Image<typename TLevelSet::LayerIdType, VDimension>;
+    auto toImage = itk::LabelMapToLabelImageFilter<typename TLevelSet::LabelMapType, LayerImageType>::New();
+    toImage->SetInput(levelSet->GetLabelMap());
+    toImage->Update();
+    auto label = LabelImageType::New();
+    label->CopyInformation(m_Input);
+    label->SetRegions(m_Input->GetLargestPossibleRegion());
+    label->Allocate();
+    itk::ImageRegionConstIterator<LayerImageType>     from(toImage->GetOutput(), label->GetLargestPossibleRegion());
+    itk::ImageRegionIteratorWithIndex<LabelImageType> to(label, label->GetLargestPossibleRegion());
+    for (; !to.IsAtEnd(); ++from, ++to)
+    {
+      to.Set(from.Get() < 0 ? 1 : 0);
+    }
+    return label;
+  }
+
+  size_t
+  CountInside() const
+  {
+    size_t                                        count = 0;
+    itk::ImageRegionConstIterator<LabelImageType> it(m_Label, m_Label->GetLargestPossibleRegion());
+    for (; !it.IsAtEnd(); ++it)
+    {
+      count += it.Get() != 0 ? 1 : 0;
+    }
+    return count;
   }
 
   /** The alpha and beta of the sigmoid that maps the gradient magnitude to the speed image. */

@@ -14,6 +14,12 @@ Methods, all seeded alike (the same physical seed points and seed radius R):
                  --mean M --stddev S --k K --quiet   (skipped when the binary is missing)
   itk-threshold  itk::ThresholdSegmentationLevelSetImageFilter, thresholds M -/+ K S
                  (TSurfacesPeers threshold-levelset)
+  itk-shi        Shi and Karl's sparse level set of ITK's LevelSetsv4 (itk::ShiSparseLevelSetImage) driven
+                 by their own rule, a term whose value is F = +1 inside M -/+ K S and -1 outside, from
+                 the seed balls (TSurfacesPeers shi-levelset)
+  itk-flood      itk::ConnectedThresholdImageFilter over M -/+ K S from the seed voxels: the floor of
+                 region-driven segmentation, listed but not counted among the peers to beat
+                 (TSurfacesPeers connected-threshold)
   itk-gac        the ITK Software Guide's geodesic active contour: curvature anisotropic diffusion,
                  GradientMagnitudeRecursiveGaussian, Sigmoid, GeodesicActiveContourLevelSet
                  (TSurfacesPeers geodesic-levelset)
@@ -110,7 +116,9 @@ from benchmark_programs import ProgramError, run_checked
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(HERE)
 ITK_DATA = "/usr/share/doc/insighttoolkit5-examples/examples/Data"
-METHODS = ["ours", "itk-threshold", "itk-gac", "skimage-mgac"]
+METHODS = ["ours", "itk-threshold", "itk-gac", "itk-shi", "skimage-mgac", "itk-flood"]
+# The deformable-model peers; the flood fill is the floor, not a peer to beat (it leaks and keeps noise holes).
+MODEL_PEERS = ["itk-threshold", "itk-gac", "itk-shi", "skimage-mgac"]
 QUICK_CASES = ["Blobs2D", "Annulus2D", "Torus3D", "BrainPDWhiteMatter2D"]
 
 
@@ -373,8 +381,9 @@ def run_ours(case, tool, rundir, threads):
 
 def run_itk(case, method, program, rundir, threads):
     label = os.path.join(rundir, method + "_label.nii.gz")
-    if method == "itk-threshold":
-        command = [program, "threshold-levelset", case["image"], label]
+    subcommands = {"itk-threshold": "threshold-levelset", "itk-shi": "shi-levelset", "itk-flood": "connected-threshold"}
+    if method in subcommands:
+        command = [program, subcommands[method], case["image"], label]
         command += seed_arguments(case)
         command += ["--lower", f"{case['lower']:g}", "--upper", f"{case['upper']:g}"]
     else:
@@ -386,7 +395,10 @@ def run_itk(case, method, program, rundir, threads):
             command += ["--edge-gradient", f"{gac['edge_gradient']:.6g}"]
         else:
             command += ["--alpha", f"{gac['alpha']:g}", "--beta", f"{gac['beta']:g}"]
-    command += ["--iterations", str(iteration_cap(case, method)), "--max-rms", "0.002"]
+    if method != "itk-flood":
+        command += ["--iterations", str(iteration_cap(case, method))]
+    if method in ("itk-threshold", "itk-gac"):
+        command += ["--max-rms", "0.002"]
     if threads:
         command += ["--threads", str(threads)]
     data = json.loads(run_checked(command, method).strip().splitlines()[-1])
@@ -687,6 +699,29 @@ def summary_lines(cases):
                 f"| {dimension}D | {method} | {len(records)} | {sum(r['seconds'] for r in records):.2f} | "
                 f"{fmt(geo, 1)} | {fmt(sum(dices) / len(dices)) if dices else '–'} |"
             )
+    lines += ["", "Against the fastest deformable-model peer of each case (the flood fill excluded); the targets of issues 13 "
+              "and 14 are 3x in 2D and 10x in 3D, at Dice within 0.01 of the best peer's:", ""]
+    lines += fastest_peer_lines(cases)
+    return lines
+
+
+def fastest_peer_lines(cases):
+    lines = ["| case | ours s | fastest peer | its s | ratio | ours Dice | best peer Dice | target |",
+             "|---|---:|---|---:|---:|---:|---:|---|"]
+    for case in cases:
+        results = case["results"]
+        ours = results.get("ours", {})
+        peers = [(m, results[m]) for m in MODEL_PEERS if results.get(m, {}).get("status") == "ok"]
+        if ours.get("status") != "ok" or not peers:
+            continue
+        name, fastest = min(peers, key=lambda item: item[1]["seconds"])
+        dices = [r["dice_truth"] for _, r in peers if "dice_truth" in r]
+        best = max(dices) if dices else None
+        ratio = fastest["seconds"] / ours["seconds"]
+        wanted = 3.0 if case["dimension"] == 2 else 10.0
+        met = ratio >= wanted and (best is None or ours.get("dice_truth", 0.0) >= best - 0.01)
+        lines.append(f"| {case['name']} | {fmt(ours['seconds'])} | {name} | {fmt(fastest['seconds'])} | {fmt(ratio, 1)} | "
+                     f"{fmt(ours.get('dice_truth'))} | {fmt(best)} | {'met' if met else 'not met'} |")
     return lines
 
 
