@@ -65,6 +65,7 @@ struct CellsOptions
   double                           inflation{ 1.0 };
   double                           blendTightness{ 4.0 };
   unsigned int                     maxCells{ 16 };
+  double                           neckRatio{ 2.5 };
   unsigned int                     iterations{ 600 };
   unsigned int                     threads{ 0 };
   bool                             quiet{ false };
@@ -77,8 +78,8 @@ CellsUsageText()
   return "usage: tsurfaces cells INPUT -o CELLS.json [--overlay PICTURE.png] --seed X,Y[,Z] (repeatable)\n"
          "         INPUT: an image file, or a DICOM series directory [--series UID (default: the most slices)]\n"
          "         --mean M --stddev S [--k K] | --estimate-statistics [--k K] | --threshold T   intensity model\n"
-         "         [--max-cells N (16)] [--seed-radius R (3 smallest spacings)] [--edge-weight P (3)] [--inflation Q "
-         "(1)]\n"
+         "         [--max-cells N (16)] [--cell-neck-ratio R (2.5; 0 = off)] [--seed-radius R (3 smallest spacings)]\n"
+         "         [--edge-weight P (3)] [--inflation Q (1)]\n"
          "         [--edge-sigma S] [--intensity-sigma S] [--blend-tightness RHO (4)] [--iterations N (600)]\n"
          "         [--threads T] [--quiet] [--memory-limit SIZE (e.g. 2G; default: the memory available)]\n"
          "  A superquadric cell is fitted at each seed (physical LPS coordinates); cells whose skin protrudes\n"
@@ -150,6 +151,8 @@ ParseCellsCommand(int argc, char * argv[])
       options.blendTightness = positive(flag, ParseNumber(flag, value(flag)));
     else if (flag == "--max-cells")
       options.maxCells = ParseCount(flag, value(flag), 1, 1000);
+    else if (flag == "--cell-neck-ratio")
+      options.neckRatio = ParseNumber(flag, value(flag));
     else if (flag == "--iterations")
       options.iterations = ParseCount(flag, value(flag), 1, 100000);
     else if (flag == "--threads")
@@ -180,6 +183,10 @@ ParseCellsCommand(int argc, char * argv[])
   if (options.seeds.empty())
   {
     throw UsageError("no seed: give --seed X,Y[,Z] (one cell grows at each)");
+  }
+  if (!(options.neckRatio == 0.0 || (options.neckRatio >= 1.0 && options.neckRatio <= 100.0)))
+  {
+    throw UsageError("--cell-neck-ratio needs 0 (off) or a ratio in [1, 100], got " + JsonNumber(options.neckRatio));
   }
   if (options.seeds.size() > options.maxCells)
   {
@@ -341,6 +348,7 @@ private:
     m_Cells->SetSeeds(m_Seeds);
     m_Cells->SetSeedRadius(m_SeedRadius);
     m_Cells->SetMaximumNumberOfCells(m_Options.maxCells);
+    m_Cells->SetMaximumNeckRatio(m_Options.neckRatio);
     // DESIGN.md section 4: the seed cells grow and split, up to --max-cells cells.
     m_Cells->SetGrowAndSplit(true);
     m_Cells->SetBlendTightness(m_Options.blendTightness);

@@ -72,7 +72,9 @@ struct Options
   bool         cells{ false };
   unsigned int maxCells{ 16 };
   double       cellSprings{ 0.0 };
-  std::string  cellsOut;
+  /** --cell-neck-ratio: a child cell wider than this many times the opening it grew through is dropped (0: off). */
+  double      cellNeckRatio{ 2.5 };
+  std::string cellsOut;
   /** The program's arguments as given, argv[0] first (the report repeats them). */
   std::vector<std::string> commandLine;
   std::optional<double>    mean, stddev, threshold;
@@ -161,6 +163,8 @@ UsageText()
          "  cells:      --cells [--max-cells N (16)] [--cell-springs K] [--cells-out CELLS.json] (start from "
          "superquadric\n"
          "              cells fitted at the seeds, tied to their blended skin by springs of stiffness K)\n"
+         "              --cell-neck-ratio R (2.5: a child cell wider than R times the opening it grew through is\n"
+         "              dropped, a neighbour behind a bridge; 0 = off)\n"
          "              --models one|separate (one: every seed is one model; separate: one model per seed (per label\n"
          "              of the seed mask), which collide without merging; the label image holds their identifiers)\n"
          "  intensity:  --mean M --stddev S [--k K] | --estimate-statistics [--k K] | --threshold T\n"
@@ -436,9 +440,15 @@ CheckOptionsAgree(const Options & options)
   {
     throw UsageError("--models separate takes at most 254 seeds, got " + std::to_string(options.seeds.size()));
   }
-  if (!options.cells && (options.cellSprings != 0.0 || !options.cellsOut.empty() || options.maxCells != 16))
+  if (!options.cells && (options.cellSprings != 0.0 || !options.cellsOut.empty() || options.maxCells != 16 ||
+                         options.cellNeckRatio != 2.5))
   {
-    throw UsageError("--max-cells, --cell-springs and --cells-out go with --cells");
+    throw UsageError("--max-cells, --cell-springs, --cell-neck-ratio and --cells-out go with --cells");
+  }
+  if (!(options.cellNeckRatio == 0.0 || (options.cellNeckRatio >= 1.0 && options.cellNeckRatio <= 100.0)))
+  {
+    throw UsageError("--cell-neck-ratio needs 0 (off) or a ratio in [1, 100], got " +
+                     std::to_string(options.cellNeckRatio));
   }
   if (options.cells && (!seedPoints || !options.seedMask.empty() || options.seedGrid != 0.0 || options.shrink))
   {
@@ -533,6 +543,8 @@ ParseCommandLine(int argc, char * argv[])
       options.maxCells = ParseCount(flag, value(flag), 1, 254);
     else if (flag == "--cell-springs")
       options.cellSprings = ParseNumber(flag, value(flag));
+    else if (flag == "--cell-neck-ratio")
+      options.cellNeckRatio = ParseNumber(flag, value(flag));
     else if (flag == "--cells-out")
       options.cellsOut = value(flag);
     else if (flag == "--volcano")

@@ -192,6 +192,7 @@ private:
     m_CellFilter->SetSeeds(m_Seeds);
     m_CellFilter->SetGrowAndSplit(true);
     m_CellFilter->SetMaximumNumberOfCells(m_Options.maxCells);
+    m_CellFilter->SetMaximumNeckRatio(m_Options.cellNeckRatio);
     m_CellFilter->Update();
     m_Blend = std::make_unique<BlendType>(m_CellFilter->GetCells(), m_CellFilter->GetBlendTightness());
     m_Evolution->SetSeedMask(m_CellFilter->GetOutput());
