@@ -119,9 +119,9 @@ tsurfaces_add_cli_test(NAME tsurfaces.CellSeededSpringTiedRunWritesItsCells EXIT
   --cell-springs 1 --cells-out ${_cli_dir}/cells.json)
 tsurfaces_add_cli_test(NAME tsurfaces.CellSpringsWithoutCellsIsAUsageError EXIT 2 ERROR "go with --cells"
   ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seed 24,24 --threshold 100 --cell-springs 1)
-tsurfaces_add_cli_test(NAME tsurfaces.CellNeckRatioBelowOneIsAUsageError EXIT 2 ERROR "--cell-neck-ratio needs 0 (off)"
+tsurfaces_add_cli_test(NAME tsurfaces.CellNeckRatioBelowOneIsAUsageError EXIT 2 ERROR "--cell-neck-ratio needs 0 .off. or a ratio in .1, 100."
   ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seed 24,24 --threshold 100 --cells --cell-neck-ratio 0.5)
-tsurfaces_add_cli_test(NAME tsurfaces.CellsNeckRatioBelowOneIsAUsageError EXIT 2 ERROR "--cell-neck-ratio needs 0 (off)"
+tsurfaces_add_cli_test(NAME tsurfaces.CellsNeckRatioBelowOneIsAUsageError EXIT 2 ERROR "--cell-neck-ratio needs 0 .off. or a ratio in .1, 100."
   ARGS cells ${_cli_in}/Disk2D.mha -o ${_cli_dir}/cells.json --seed 24,24 --threshold 100 --cell-neck-ratio -1)
 tsurfaces_add_cli_test(NAME tsurfaces.CellsWithASeedGridIsAUsageError EXIT 2 ERROR "--cells fits a cell at each seed point"
   ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seed-grid 6 --threshold 100 --cells)
