@@ -6,7 +6,9 @@ and parameter groups; unique parameter names; the input image at index 0 and the
 other parameter with a long flag), then calls the tool the way Slicer calls a command-line module: every
 parameter with a default given as `--flag default` (a true boolean as `--flag`), the seed points as repeated
 `--seed x,y`, the outputs chosen, and the two positional arguments last, without the word `segment`. That run must
-succeed and write the same label image as the plain `tsurfaces segment` run with `--estimate-statistics`.
+succeed, print Slicer's progress protocol on stdout (<filter-start>, rising <filter-progress> fractions ending at
+1, <filter-end>), and write the same label image as the plain `tsurfaces segment` run with
+`--estimate-statistics`.
 
     /usr/bin/python3 check_slicer_xml.py --tool build/tools/tsurfaces/tsurfaces --image test/Input/Disk2D.mha \
         --seed 24,24 --workdir /tmp/slicer
@@ -51,6 +53,22 @@ def slicer_arguments(root, seed, mesh, label, image):
     return flagged + [indexed[i] for i in sorted(indexed)]
 
 
+def check_progress(stdout):
+    """Slicer's progress protocol on stdout: <filter-start> with the name, <filter-progress> fractions in [0, 1]
+    that never go back and end at 1, then <filter-end> with the name and the time."""
+    start, end = stdout.find("<filter-start>"), stdout.find("<filter-end>")
+    if start < 0 or end < start:
+        fail("Slicer's call printed no <filter-start> ... <filter-end> on stdout")
+    if "<filter-name>tsurfaces</filter-name>" not in stdout[start:stdout.find("</filter-start>")]:
+        fail("<filter-start> does not name the module")
+    fractions = [float(line[len("<filter-progress>"):-len("</filter-progress>")])
+                 for line in stdout[start:end].splitlines() if line.startswith("<filter-progress>")]
+    if len(fractions) < 3 or fractions != sorted(fractions) or fractions[-1] != 1.0 or not 0.0 <= fractions[0]:
+        fail("the <filter-progress> fractions are {}, not a rising run in [0, 1] ending at 1".format(fractions))
+    if "<filter-time>" not in stdout[end:]:
+        fail("<filter-end> has no <filter-time>")
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--tool", required=True)
@@ -85,6 +103,7 @@ def main():
     run = subprocess.run(command, capture_output=True, text=True, timeout=300)
     if run.returncode != 0:
         fail("Slicer's call exits {}: {}\n{}".format(run.returncode, " ".join(command), run.stderr))
+    check_progress(run.stdout)
     plain = os.path.join(args.workdir, "plain")
     reference = subprocess.run([args.tool, "segment", args.image, "-o", plain + ".vtk", "--label", plain + "_label.mha",
                                 "--seed", args.seed, "--estimate-statistics", "--quiet"],

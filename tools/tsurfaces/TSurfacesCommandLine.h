@@ -75,6 +75,9 @@ struct Options
   /** --cell-neck-ratio: a child cell wider than this many times the opening it grew through is dropped (0: off). */
   double      cellNeckRatio{ 2.5 };
   std::string cellsOut;
+  /** Called as 3D Slicer calls a command-line module (options first, no `segment`): progress goes to stdout in
+   * Slicer's <filter-progress> form. */
+  bool slicerProgress{ false };
   /** The program's arguments as given, argv[0] first (the report repeats them). */
   std::vector<std::string> commandLine;
   std::optional<double>    mean, stddev, threshold;
@@ -486,6 +489,7 @@ ParseCommandLine(int argc, char * argv[])
   }
   Options options;
   options.commandLine.assign(argv, argv + argc);
+  options.slicerProgress = impliedSegment;
   std::size_t i = impliedSegment ? 0 : 1;
   auto        value = [&arguments, &i](const std::string & flag) -> std::string {
     if (i + 1 >= arguments.size())

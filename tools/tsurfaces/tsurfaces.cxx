@@ -105,6 +105,52 @@ private:
   unsigned int m_Calls{ 0 };
 };
 
+/** Progress in the form 3D Slicer reads from a command-line module's standard output: <filter-start> with the
+ * module's name and a comment, <filter-progress> lines with the fraction done (0 to 1), <filter-end> with the
+ * seconds taken. Printed only when the tool is called as Slicer calls it (tsurfaces --xml). */
+class SlicerProgress
+{
+public:
+  explicit SlicerProgress(bool enabled) : m_Enabled(enabled) {}
+
+  void
+  Start(const std::string & comment) const
+  {
+    if (m_Enabled)
+    {
+      std::cout << "<filter-start>\n<filter-name>tsurfaces</filter-name>\n<filter-comment>" << comment
+                << "</filter-comment>\n</filter-start>" << std::endl;
+    }
+  }
+
+  /** Prints the fraction when it has moved on by a hundredth or more since the last line (never backwards). */
+  void
+  Report(double fraction)
+  {
+    fraction = std::min(1.0, std::max(fraction, m_Last));
+    if (m_Enabled && (fraction >= m_Last + 0.01 || (fraction == 1.0 && m_Last < 1.0)))
+    {
+      std::cout << "<filter-progress>" << JsonNumber(fraction) << "</filter-progress>" << std::endl;
+      m_Last = fraction;
+    }
+  }
+
+  void
+  End(double seconds)
+  {
+    Report(1.0);
+    if (m_Enabled)
+    {
+      std::cout << "<filter-end>\n<filter-name>tsurfaces</filter-name>\n<filter-time>" << JsonNumber(seconds)
+                << "</filter-time>\n</filter-end>" << std::endl;
+    }
+  }
+
+private:
+  bool   m_Enabled{ false };
+  double m_Last{ 0.0 };
+};
+
 using Clock = std::chrono::steady_clock;
 
 inline double
@@ -127,27 +173,31 @@ public:
 
   /** `fixedBytes`: the image-sized part of the run's memory, already checked against `budget`. */
   Segmentation(const Options & options, const MemoryBudget & budget, double fixedBytes)
-      : m_Options(options), m_Budget(budget), m_FixedBytes(fixedBytes)
+      : m_Options(options), m_Budget(budget), m_FixedBytes(fixedBytes), m_SlicerProgress(options.slicerProgress)
   {}
 
   void
   Run()
   {
     const auto start = Clock::now();
+    m_SlicerProgress.Start(D == 2 ? "T-snake segmentation" : "T-surface segmentation");
     ReadAndCheckImage();
     PrepareSeeds();
     BuildPipeline();
     m_ReadSeconds = SecondsSince(start);
+    m_SlicerProgress.Report(0.1);
     const auto filtersStart = Clock::now();
     m_Speed->Update();
     m_Edge->Update();
     m_FiltersSeconds = SecondsSince(filtersStart);
+    m_SlicerProgress.Report(0.25);
     if (m_Options.cells)
     {
       const auto cellsStart = Clock::now();
       StartFromCells();
       m_CellsSeconds = SecondsSince(cellsStart);
     }
+    m_SlicerProgress.Report(0.4);
     const auto evolutionStart = Clock::now();
     auto       progress = ProgressBar::New();
     if (!m_Options.quiet && isatty(STDERR_FILENO))
@@ -155,15 +205,41 @@ public:
       m_Evolution->AddObserver(itk::IterationEvent(), progress);
     }
     WatchModelMemory();
+    ReportEvolutionProgress();
     m_Evolution->Update();
     progress->Finish();
     m_EvolutionSeconds = SecondsSince(evolutionStart);
+    m_SlicerProgress.Report(0.9);
     m_Measures = itk::TSurfacesMeshMeasures<D>::Compute(m_Evolution->GetOutput());
     MeasureEachModel();
     WriteOutputs(start);
+    m_SlicerProgress.End(SecondsSince(start));
   }
 
 private:
+  /** Slicer's progress over the evolution, from 0.4 to 0.9: the grid levels done, and within a level s / (s + 20)
+   * after s deformation steps (how many a level takes is known only when it has converged). */
+  void
+  ReportEvolutionProgress()
+  {
+    if (!m_Options.slicerProgress)
+    {
+      return;
+    }
+    m_Evolution->AddObserver(itk::IterationEvent(), [this](const itk::EventObject &) {
+      const auto & levels = m_Evolution->GetLevels();
+      unsigned int stepsBefore = 0;
+      for (const auto & level : levels)
+      {
+        stepsBefore += level.DeformationSteps;
+      }
+      const double steps = m_Evolution->GetDeformationSteps() - stepsBefore;
+      const double toRun = m_Evolution->GetStartLevel() + 1.0;
+      const double done = (static_cast<double>(levels.size()) + steps / (steps + 20.0)) / toRun;
+      m_SlicerProgress.Report(0.4 + 0.5 * std::min(done, 1.0));
+    });
+  }
+
   /** Stops the run between deformation steps, in one sentence, when the model's nodes outgrow the memory budget
    * (their number follows the structure, which no header tells). */
   void
@@ -753,6 +829,7 @@ private:
   typename EvolutionFilterType::Pointer m_Evolution;
   typename LabelImageType::Pointer      m_ForbiddenMask;
   typename CellFilterType::Pointer      m_CellFilter;
+  SlicerProgress                        m_SlicerProgress{ false };
   std::unique_ptr<BlendType>            m_Blend;
   double                                m_CellsSeconds{ 0.0 };
   Measures                              m_Measures;
