@@ -24,6 +24,7 @@
 #include "itkObjectFactory.h"
 #include "itkSuperquadricCell.h"
 #include "itkSuperquadricCellSkin.h"
+#include "itkTSurfacesLinearStencil.h"
 #include "itkTSurfacesCompatibility.h"
 
 #include <Eigen/Dense>
@@ -205,6 +206,52 @@ public:
     this->Modified();
   }
 
+  /** The statistics a cell fits with, in place of the speed image's F (thesis 7.2.2: a child cell adapts the
+   * intensity threshold to what its parent saw): F = +1 where |I - mean| <= k sigma in `intensity` (the image
+   * the speed filter tests, smoothed as it smooths, on the speed image's grid), -1 elsewhere. */
+  struct IntensityModel
+  {
+    double mean{ 0.0 };
+    double standardDeviation{ 0.0 };
+    double k{ 0.0 };
+  };
+  void
+  SetIntensityModel(const SpeedImageType * intensity, const IntensityModel & model)
+  {
+    m_IntensityImage = intensity;
+    m_IntensityModel = model;
+    this->Modified();
+  }
+  void
+  RemoveIntensityModel()
+  {
+    m_IntensityImage = nullptr;
+    this->Modified();
+  }
+  bool
+  HasIntensityModel() const
+  {
+    return m_IntensityImage.IsNotNull();
+  }
+  const SpeedImageType *
+  GetIntensityImage() const
+  {
+    return m_IntensityImage.GetPointer();
+  }
+  const IntensityModel &
+  GetIntensityModel() const
+  {
+    return m_IntensityModel;
+  }
+
+  /** F at a physical point without the excluded cells: the intensity model's, else the speed image's; -1 outside
+   * the image. `stencil` is a stencil of the speed image (it keeps the cell it last located). */
+  double
+  RegionSpeedAt(TSurfacesLinearStencil<VDimension> & stencil, const VectorType & point) const;
+  /** The tested intensity at a physical point (the intensity model's image); NaN without one or outside. */
+  double
+  IntensityAt(TSurfacesLinearStencil<VDimension> & stencil, const VectorType & point) const;
+
   /** Fits `initial` (usually CellType::Ball at a seed) and returns the fitted cell. Throws an ExceptionObject
    * with one clear sentence when the speed image is missing, the images disagree in geometry, the initial
    * cell is invalid or its centre lies outside the image. */
@@ -300,6 +347,8 @@ private:
 
   typename SpeedImageType::ConstPointer     m_SpeedImage{};
   typename EdgeForceImageType::ConstPointer m_EdgeForceImage{};
+  typename SpeedImageType::ConstPointer     m_IntensityImage{};
+  IntensityModel                            m_IntensityModel{};
   std::vector<CellType>                     m_ExcludedCells{};
   VectorType                                m_Anchor{ VectorType::Zero() };
   double                                    m_AnchorTolerance{ 0.0 };

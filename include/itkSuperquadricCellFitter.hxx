@@ -23,6 +23,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace itk
@@ -209,11 +210,43 @@ SuperquadricCellFitter<VDimension>::RegionSpeed(TSampler & sampler, const Vector
       return -1.0;
     }
   }
-  if (!sampler.speedStencil.Locate(sampler.ToPoint(point)))
+  return RegionSpeedAt(sampler.speedStencil, point);
+}
+
+template <unsigned int VDimension>
+double
+SuperquadricCellFitter<VDimension>::RegionSpeedAt(TSurfacesLinearStencil<VDimension> & stencil,
+                                                  const VectorType &                   point) const
+{
+  typename TSurfacesLinearStencil<VDimension>::PointType physical;
+  std::copy(point.data(), point.data() + VDimension, physical.Begin());
+  if (!stencil.Locate(physical))
   {
     return -1.0;
   }
-  return sampler.speedStencil.Scalar(sampler.speedBuffer);
+  if (m_IntensityImage.IsNotNull())
+  {
+    const double intensity = stencil.Scalar(m_IntensityImage->GetBufferPointer());
+    // NaN fails the test, as in the speed filter.
+    return m_IntensityModel.k * m_IntensityModel.standardDeviation - std::abs(intensity - m_IntensityModel.mean) >= 0.0
+             ? 1.0
+             : -1.0;
+  }
+  return stencil.Scalar(m_SpeedImage->GetBufferPointer());
+}
+
+template <unsigned int VDimension>
+double
+SuperquadricCellFitter<VDimension>::IntensityAt(TSurfacesLinearStencil<VDimension> & stencil,
+                                                const VectorType &                   point) const
+{
+  typename TSurfacesLinearStencil<VDimension>::PointType physical;
+  std::copy(point.data(), point.data() + VDimension, physical.Begin());
+  if (m_IntensityImage.IsNull() || !stencil.Locate(physical))
+  {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+  return stencil.Scalar(m_IntensityImage->GetBufferPointer());
 }
 
 template <unsigned int VDimension>
@@ -455,6 +488,16 @@ SuperquadricCellFitter<VDimension>::VerifyInputs(const CellType & initial) const
   {
     itkExceptionMacro("the edge force image is empty");
   }
+  if (m_IntensityImage.IsNotNull() &&
+      !TSurfacesLinearStencil<VDimension>(m_SpeedImage.GetPointer()).Fits(m_IntensityImage.GetPointer()))
+  {
+    itkExceptionMacro("the intensity model's image must lie on the speed image's grid");
+  }
+  if (m_IntensityImage.IsNotNull() &&
+      !(m_IntensityModel.standardDeviation > 0.0 && m_IntensityModel.k > 0.0 && std::isfinite(m_IntensityModel.mean)))
+  {
+    itkExceptionMacro("the intensity model needs a finite mean and a positive standard deviation and k");
+  }
   if (const std::string problem = initial.Problem(); !problem.empty())
   {
     itkExceptionMacro("the initial cell is invalid: " << problem);
@@ -529,6 +572,8 @@ SuperquadricCellFitter<VDimension>::PrintSelf(std::ostream & os, Indent indent) 
   Superclass::PrintSelf(os, indent);
   os << indent << "SpeedImage: " << m_SpeedImage.GetPointer() << std::endl;
   os << indent << "EdgeForceImage: " << m_EdgeForceImage.GetPointer() << std::endl;
+  os << indent << "IntensityImage: " << m_IntensityImage.GetPointer() << ", model mean " << m_IntensityModel.mean
+     << ", standard deviation " << m_IntensityModel.standardDeviation << ", k " << m_IntensityModel.k << std::endl;
   os << indent << "ExcludedCells: " << m_ExcludedCells.size() << std::endl;
   os << indent << "Anchor: " << (m_HasAnchor ? "" : "none ") << m_Anchor.transpose() << ", tolerance "
      << m_AnchorTolerance << std::endl;

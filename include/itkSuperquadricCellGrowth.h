@@ -20,6 +20,8 @@
 
 #include "itkSuperquadricCellFitter.h"
 
+#include <cmath>
+#include <limits>
 #include <vector>
 
 namespace itk
@@ -40,6 +42,8 @@ namespace itk
  * 3. Seed sites: the connected sections of the skin whose displacement exceeds SeedDisplacement; a section's
  *    seed site is the mean of its nodes moved half way out (the middle of the protrusion), and its constraint
  *    point the parent's skin node nearest the site.
+ * With AdaptChildStatistics (thesis 7.2.2) each node of step 2 marches with the mean intensity just inside it
+ * (the parent's spread kept), and a child fits with the mean of what the marches of its section saw.
  * 4. A child is born as a circle / sphere of BirthRadius touching the parent at the constraint point, grows by
  *    scale and translation only, is anchored to the constraint point (App. C.2, within AnchorTolerance), is
  *    then turned along the axis from the constraint point to the site and fitted fully, with every other cell
@@ -106,6 +110,22 @@ public:
   itkSetMacro(MaximumNeckRatio, double);
   itkGetConstMacro(MaximumNeckRatio, double);
 
+  /** Thesis 7.2.2: a child fits with the mean intensity its parent saw along the marches of the child's seed site
+   * (the parent's spread and k kept), so that a chain of cells follows an object whose brightness drifts. Needs
+   * a fitter with an intensity model (its statistics are the seeds'). Default off: children inherit the
+   * parent's image model. */
+  itkSetMacro(AdaptChildStatistics, bool);
+  itkGetConstMacro(AdaptChildStatistics, bool);
+  itkBooleanMacro(AdaptChildStatistics);
+
+  using IntensityModel = typename FitterType::IntensityModel;
+  /** After Grow(): the statistics each cell was fitted with (with AdaptChildStatistics; else the fitter's). */
+  const std::vector<IntensityModel> &
+  GetCellStatistics() const
+  {
+    return m_Statistics;
+  }
+
   /** Fits the seed cells and grows children from them; throws as the fitter does. */
   void
   Grow(const std::vector<CellType> & seeds);
@@ -127,6 +147,8 @@ public:
   {
     VectorType site;
     VectorType constraint;
+    /** The mean tested intensity along the section's marches (NaN without an intensity model). */
+    double localMean{ std::numeric_limits<double>::quiet_NaN() };
   };
   /** The seed sites of cells[index] among `cells` (step 2 and 3 of the class description). Public for the tests. */
   std::vector<SeedSite>
@@ -161,6 +183,48 @@ private:
            double                        reach) const;
   double
   SmallestSpacing() const;
+  /** With AdaptChildStatistics, the fitter's intensity model takes `statistics` (its image kept). */
+  void
+  UseStatistics(const IntensityModel & statistics) const;
+  /** The parent's statistics with the mean of the tested intensity just inside a skin node. */
+  template <typename TStencil>
+  IntensityModel
+  LocalStatistics(TStencil &             stencil,
+                  const IntensityModel & parent,
+                  const VectorType &     node,
+                  const VectorType &     normal) const;
+
+  /** The mean of the tested intensities along skin marches (the child's share of what its parent saw). */
+  struct IntensitySum
+  {
+    double      sum{ 0.0 };
+    std::size_t count{ 0 };
+
+    template <typename TStencil>
+    void
+    AddMarch(const FitterType & fitter,
+             TStencil &         stencil,
+             const VectorType & node,
+             const VectorType & normal,
+             double             displacement,
+             double             step)
+    {
+      for (double distance = step; distance <= displacement && fitter.HasIntensityModel(); distance += step)
+      {
+        const double intensity = fitter.IntensityAt(stencil, node + distance * normal);
+        if (std::isfinite(intensity))
+        {
+          sum += intensity;
+          ++count;
+        }
+      }
+    }
+    double
+    Mean() const
+    {
+      return count > 0 ? sum / static_cast<double>(count) : std::numeric_limits<double>::quiet_NaN();
+    }
+  };
 
   typename FitterType::Pointer m_Fitter{};
   unsigned int                 m_MaximumNumberOfCells{ 16 };
@@ -171,6 +235,8 @@ private:
   double                       m_AnchorTolerance{ 0.0 };
   double                       m_MinimumChildGrowth{ 1.5 };
   double                       m_MaximumNeckRatio{ 2.5 };
+  bool                         m_AdaptChildStatistics{ false };
+  std::vector<IntensityModel>  m_Statistics{};
   std::vector<CellType>        m_Cells{};
   std::vector<int>             m_Parents{};
 };

@@ -44,15 +44,12 @@ SuperquadricCellGrowth<VDimension>::MarchOut(TStencil &                    stenc
                                              const VectorType &            normal,
                                              double                        reach) const
 {
-  const double  step = 0.5 * SmallestSpacing();
-  const float * speed = m_Fitter->GetSpeedImage()->GetBufferPointer();
-  double        reached = 0.0;
+  const double step = 0.5 * SmallestSpacing();
+  double       reached = 0.0;
   for (double distance = step; distance <= reach; distance += step)
   {
-    const VectorType             at = point + distance * normal;
-    typename TStencil::PointType physical;
-    std::copy(at.data(), at.data() + VDimension, physical.Begin());
-    if (!stencil.Locate(physical) || !(stencil.Scalar(speed) > 0.0))
+    const VectorType at = point + distance * normal;
+    if (!(m_Fitter->RegionSpeedAt(stencil, at) > 0.0))
     {
       break;
     }
@@ -82,6 +79,7 @@ SuperquadricCellGrowth<VDimension>::FindSeedSites(const std::vector<CellType> & 
   TSurfacesLinearStencil<VDimension>  stencil(m_Fitter->GetSpeedImage());
   const double reach = m_MaximumSkinDisplacement > 0.0 ? m_MaximumSkinDisplacement : 2.0 * cell.GetScale();
   const double threshold = m_SeedDisplacement > 0.0 ? m_SeedDisplacement : 4.0 * SmallestSpacing();
+  const auto   parentStatistics = m_Fitter->GetIntensityModel();
 
   // Step 2: the outward normal (the gradient of F, by central differences) and the march along it.
   std::vector<VectorType> normals(nodes.size());
@@ -100,7 +98,17 @@ SuperquadricCellGrowth<VDimension>::FindSeedSites(const std::vector<CellType> & 
       continue;
     }
     normals[n] = gradient.normalized();
+    if (m_AdaptChildStatistics)
+    {
+      // Thesis 7.2.2: the skin marches with the local image intensity it sits on, so that a cell whose object
+      // darkens (or brightens) beyond the parent's threshold still finds where it goes on.
+      UseStatistics(LocalStatistics(stencil, parentStatistics, nodes[n], normals[n]));
+    }
     displacement[n] = MarchOut(stencil, others, nodes[n], normals[n], reach);
+  }
+  if (m_AdaptChildStatistics)
+  {
+    UseStatistics(parentStatistics);
   }
   // The node grid's neighbours: along the contour (2D) or the row, with the rows above and below (3D).
   auto forEachNeighbour = [&](std::size_t n, auto visit) {
@@ -143,6 +151,7 @@ SuperquadricCellGrowth<VDimension>::FindSeedSites(const std::vector<CellType> & 
     }
     VectorType              middle = VectorType::Zero();
     std::size_t             count = 0;
+    IntensitySum            seen;
     std::deque<std::size_t> pending{ start };
     visited[start] = true;
     while (!pending.empty())
@@ -151,6 +160,7 @@ SuperquadricCellGrowth<VDimension>::FindSeedSites(const std::vector<CellType> & 
       pending.pop_front();
       middle += nodes[n] + 0.5 * displacement[n] * normals[n];
       ++count;
+      seen.AddMarch(*m_Fitter, stencil, nodes[n], normals[n], displacement[n], 0.5 * SmallestSpacing());
       forEachNeighbour(n, [&](std::size_t m) {
         if (!visited[m] && displacement[m] > threshold)
         {
@@ -175,7 +185,7 @@ SuperquadricCellGrowth<VDimension>::FindSeedSites(const std::vector<CellType> & 
         nearest = node;
       }
     }
-    sites.push_back({ middle, nearest });
+    sites.push_back({ middle, nearest, seen.Mean() });
   }
   return sites;
 }
@@ -309,7 +319,13 @@ SuperquadricCellGrowth<VDimension>::Grow(const std::vector<CellType> & seeds)
     itkExceptionMacro("the cell growth needs between 1 and MaximumNumberOfCells ("
                       << m_MaximumNumberOfCells << ") seed cells, not " << seeds.size());
   }
+  if (m_AdaptChildStatistics && !m_Fitter->HasIntensityModel())
+  {
+    itkExceptionMacro("AdaptChildStatistics needs a fitter with an intensity model (SetIntensityModel)");
+  }
+  const auto given = m_Fitter->GetIntensityModel();
   FitSeeds(seeds);
+  m_Statistics.assign(m_Cells.size(), given);
   std::deque<std::size_t> examine;
   for (std::size_t k = 0; k < m_Cells.size(); ++k)
   {
@@ -319,18 +335,58 @@ SuperquadricCellGrowth<VDimension>::Grow(const std::vector<CellType> & seeds)
   {
     const std::size_t parent = examine.front();
     examine.pop_front();
+    UseStatistics(m_Statistics[parent]);
     for (const SeedSite & site : FindSeedSites(m_Cells, parent))
     {
+      // Thesis 7.2.2: the child fits with the mean its parent saw where it protrudes, the parent's spread kept.
+      auto statistics = m_Statistics[parent];
+      if (m_AdaptChildStatistics && std::isfinite(site.localMean))
+      {
+        statistics.mean = site.localMean;
+      }
+      UseStatistics(statistics);
       CellType child;
       if (m_Cells.size() < m_MaximumNumberOfCells && GrowChild(site, child))
       {
         m_Cells.push_back(child);
         m_Parents.push_back(static_cast<int>(parent));
+        m_Statistics.push_back(statistics);
         examine.push_back(m_Cells.size() - 1);
       }
+      UseStatistics(m_Statistics[parent]);
     }
   }
+  UseStatistics(given);
   m_Fitter->SetExcludedCells({});
+}
+
+template <unsigned int VDimension>
+template <typename TStencil>
+auto
+SuperquadricCellGrowth<VDimension>::LocalStatistics(TStencil &             stencil,
+                                                    const IntensityModel & parent,
+                                                    const VectorType &     node,
+                                                    const VectorType &     normal) const -> IntensityModel
+{
+  // The mean of six samples from half a spacing to three spacings inside the skin node; the spread is the parent's.
+  IntensitySum inside;
+  inside.AddMarch(*m_Fitter, stencil, node, -normal, 3.0 * SmallestSpacing(), 0.5 * SmallestSpacing());
+  IntensityModel local = parent;
+  if (std::isfinite(inside.Mean()))
+  {
+    local.mean = inside.Mean();
+  }
+  return local;
+}
+
+template <unsigned int VDimension>
+void
+SuperquadricCellGrowth<VDimension>::UseStatistics(const IntensityModel & statistics) const
+{
+  if (m_AdaptChildStatistics)
+  {
+    m_Fitter->SetIntensityModel(m_Fitter->GetIntensityImage(), statistics);
+  }
 }
 
 template <unsigned int VDimension>
@@ -347,6 +403,7 @@ SuperquadricCellGrowth<VDimension>::PrintSelf(std::ostream & os, Indent indent) 
   os << indent << "AnchorTolerance: " << m_AnchorTolerance << std::endl;
   os << indent << "MinimumChildGrowth: " << m_MinimumChildGrowth << std::endl;
   os << indent << "MaximumNeckRatio: " << m_MaximumNeckRatio << std::endl;
+  os << indent << "AdaptChildStatistics: " << m_AdaptChildStatistics << std::endl;
   os << indent << "Cells: " << m_Cells.size() << std::endl;
 }
 

@@ -142,6 +142,30 @@ public:
   itkGetConstMacro(FitBending, bool);
   itkBooleanMacro(FitBending);
 
+  /** Thesis 7.2.2: the cells fit with an intensity model (mean, standard deviation, k) in place of the speed
+   * image, and each child with the mean its parent saw where it protrudes (SuperquadricCellGrowth's
+   * AdaptChildStatistics), so that a chain of cells follows an object whose brightness drifts. `tested` is the
+   * image the speed filter tests (smoothed as it smooths), on the speed image's grid. Off by default. */
+  void
+  SetAdaptiveChildStatistics(const TSpeedImage * tested, double mean, double standardDeviation, double k)
+  {
+    m_TestedIntensity = tested;
+    m_GivenStatistics = { mean, standardDeviation, k };
+    this->Modified();
+  }
+  void
+  RemoveAdaptiveChildStatistics()
+  {
+    m_TestedIntensity = nullptr;
+    this->Modified();
+  }
+  /** After Update() with adaptive child statistics: the statistics each cell was fitted with. */
+  const std::vector<typename FitterType::IntensityModel> &
+  GetCellStatistics() const
+  {
+    return m_CellStatistics;
+  }
+
   /** Output 1: the fitted cells. */
   CellListObjectType *
   GetCellsOutput();
@@ -184,20 +208,23 @@ private:
   void
   RasterizeBlend(const SuperquadricCellBlend<ImageDimension> & blend, OutputImageType * output) const;
 
-  SeedListType     m_Seeds{};
-  double           m_SeedRadius{ 0.0 };
-  unsigned int     m_MaximumNumberOfCells{ 16 };
-  double           m_MaximumNeckRatio{ 2.5 };
-  double           m_BlendTightness{ 4.0 };
-  double           m_InflationWeight{ 1.0 };
-  double           m_EdgeWeight{ 3.0 };
-  unsigned int     m_MaximumIterations{ 600 };
-  unsigned int     m_GrowthIterations{ 150 };
-  bool             m_FitSquareness{ true };
-  bool             m_FitTapering{ true };
-  bool             m_FitBending{ true };
-  bool             m_GrowAndSplit{ false };
-  std::vector<int> m_CellParents{};
+  SeedListType                                     m_Seeds{};
+  double                                           m_SeedRadius{ 0.0 };
+  unsigned int                                     m_MaximumNumberOfCells{ 16 };
+  double                                           m_MaximumNeckRatio{ 2.5 };
+  double                                           m_BlendTightness{ 4.0 };
+  double                                           m_InflationWeight{ 1.0 };
+  double                                           m_EdgeWeight{ 3.0 };
+  unsigned int                                     m_MaximumIterations{ 600 };
+  unsigned int                                     m_GrowthIterations{ 150 };
+  bool                                             m_FitSquareness{ true };
+  bool                                             m_FitTapering{ true };
+  bool                                             m_FitBending{ true };
+  bool                                             m_GrowAndSplit{ false };
+  std::vector<int>                                 m_CellParents{};
+  typename TSpeedImage::ConstPointer               m_TestedIntensity{};
+  typename FitterType::IntensityModel              m_GivenStatistics{};
+  std::vector<typename FitterType::IntensityModel> m_CellStatistics{};
 };
 
 } // end namespace itk

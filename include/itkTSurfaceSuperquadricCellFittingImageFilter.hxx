@@ -171,8 +171,15 @@ TSurfaceSuperquadricCellFittingImageFilter<TSpeedImage, TOutputImage>::FitCells(
   growth->SetBirthRadius(radius);
   growth->SetMaximumNumberOfCells(m_GrowAndSplit ? m_MaximumNumberOfCells : static_cast<unsigned int>(seeds.size()));
   growth->SetMaximumNeckRatio(m_MaximumNeckRatio);
+  if (m_TestedIntensity.IsNotNull())
+  {
+    growth->GetModifiableFitter()->SetIntensityModel(m_TestedIntensity, m_GivenStatistics);
+    growth->AdaptChildStatisticsOn();
+  }
   growth->Grow(seeds);
   m_CellParents = growth->GetParents();
+  m_CellStatistics =
+    m_TestedIntensity.IsNotNull() ? growth->GetCellStatistics() : std::vector<typename FitterType::IntensityModel>{};
   return growth->GetCells();
 }
 
@@ -264,6 +271,9 @@ TSurfaceSuperquadricCellFittingImageFilter<TSpeedImage, TOutputImage>::PrintSelf
   os << indent << "SeedRadius: " << m_SeedRadius << std::endl;
   os << indent << "MaximumNumberOfCells: " << m_MaximumNumberOfCells << std::endl;
   os << indent << "MaximumNeckRatio: " << m_MaximumNeckRatio << std::endl;
+  os << indent << "TestedIntensity: " << m_TestedIntensity.GetPointer() << ", given mean " << m_GivenStatistics.mean
+     << ", standard deviation " << m_GivenStatistics.standardDeviation << ", k " << m_GivenStatistics.k << std::endl;
+  os << indent << "CellStatistics: " << m_CellStatistics.size() << std::endl;
   os << indent << "BlendTightness: " << m_BlendTightness << std::endl;
   os << indent << "InflationWeight: " << m_InflationWeight << std::endl;
   os << indent << "EdgeWeight: " << m_EdgeWeight << std::endl;

@@ -29,9 +29,11 @@
 #include "itkTSurfaceSuperquadricCellFittingImageFilter.h"
 
 #include "itkImageRegionConstIteratorWithIndex.h"
+#include "itkImageRegionIteratorWithIndex.h"
 #include "gtest/gtest.h"
 
 #include <cmath>
+#include <random>
 
 namespace
 {
@@ -516,4 +518,79 @@ TEST(TSurfaceSuperquadricCellFittingImageFilter, AChildWiderThanItsNeckIsNotKept
   EXPECT_EQ(inFarDisk(ruled), 0);
   ASSERT_GE(ruled.size(), 1u);
   EXPECT_LT((ruled.front().GetCenter() - Eigen::Vector2d(-16.0, 0.0)).norm(), 1.5);
+}
+
+// Thesis 7.2.2: a tube whose brightness falls from 200 to 90 along its 100 pixels (background 40, noise 5), seeded
+// at its bright end, with the statistics of the bright end (mean 200, standard deviation 10, k 2.5: 175 to 225).
+// Children that inherit the model stop where the tube gets darker than 175; children that fit with the mean their
+// parent saw where they protrude follow it towards the dark end.
+TEST(TSurfaceSuperquadricCellFittingImageFilter, ChildrenThatAdaptTheirStatisticsFollowADriftingBrightness)
+{
+  auto         image = ImageType::New();
+  itk::Size<2> size = { { 120, 30 } };
+  image->SetRegions(size);
+  ImageType::SpacingType spacing;
+  spacing[0] = 1.0;
+  spacing[1] = 0.9;
+  image->SetSpacing(spacing);
+  image->Allocate();
+  std::mt19937                     random(7);
+  std::normal_distribution<double> noise(0.0, 5.0);
+  auto                             tube = MaskType::New();
+  tube->CopyInformation(image);
+  tube->SetRegions(size);
+  tube->Allocate();
+  itk::ImageRegionIteratorWithIndex<ImageType> it(image, image->GetLargestPossibleRegion());
+  for (; !it.IsAtEnd(); ++it)
+  {
+    ImageType::PointType point;
+    image->TransformIndexToPhysicalPoint(it.GetIndex(), point);
+    const bool inside = point[0] >= 10.0 && point[0] <= 110.0 && std::abs(point[1] - 13.0) <= 4.5;
+    tube->SetPixel(it.GetIndex(), inside ? 1 : 0);
+    it.Set(static_cast<float>((inside ? 200.0 - 110.0 * (point[0] - 10.0) / 100.0 : 40.0) + noise(random)));
+  }
+  auto speed = itk::TSurfaceInflationSpeedImageFilter<ImageType>::New();
+  speed->SetInput(image);
+  speed->SetMean(200.0);
+  speed->SetStandardDeviation(10.0);
+  speed->SetK(2.5);
+  speed->SetSmoothingSigma(0.0);
+  speed->Update();
+
+  auto covered = [&](bool adapt) {
+    auto cells = CellFilter::New();
+    cells->SetInput(speed->GetOutput());
+    cells->AddSeed(At(16.0, 13.0));
+    cells->SetGrowAndSplit(true);
+    cells->SetMaximumNumberOfCells(8);
+    cells->SetFitTapering(false);
+    cells->SetFitBending(false);
+    if (adapt)
+    {
+      cells->SetAdaptiveChildStatistics(image, 200.0, 10.0, 2.5);
+    }
+    cells->Update();
+    for (std::size_t k = 0; k < cells->GetCells().size(); ++k)
+    {
+      std::cout << (adapt ? "adapted" : "inherited") << " cell " << k << ": " << cells->GetCells()[k]
+                << (adapt ? " mean " + std::to_string(cells->GetCellStatistics()[k].mean) : std::string()) << std::endl;
+    }
+    if (adapt)
+    {
+      EXPECT_EQ(cells->GetCellStatistics().size(), cells->GetCells().size());
+    }
+    // The share of the tube's length under the blend, along its axis.
+    unsigned int reached = 0;
+    for (unsigned int x = 10; x <= 110; ++x)
+    {
+      MaskType::IndexType index = { { static_cast<long>(x), static_cast<long>(std::lround(13.0 / 0.9)) } };
+      reached += cells->GetOutput()->GetPixel(index) != 0 ? 1 : 0;
+    }
+    return reached / 101.0;
+  };
+  const double inherited = covered(false);
+  const double adapted = covered(true);
+  std::cout << "tube axis under the blend: inherited " << inherited << ", adapted " << adapted << std::endl;
+  EXPECT_LT(inherited, 0.5);
+  EXPECT_GT(adapted, 0.8);
 }
