@@ -54,8 +54,8 @@ namespace itk
  * to the site, of half the shortest chord through F > 0 (NeckRadius()). A child much wider than the opening it grew
  * through is another structure joined by a narrow bridge (an atrium behind a valve, a neighbouring organ), which is the
  * leak the cells are there to prevent; a branch of a tree or a protrusion is about as wide as where it leaves its
- * parent. Children inherit the parent's image model (the same speed and edge images); the adaptive intensity statistics
- * of thesis 7.2.2 are not done.
+ * parent. Children inherit the parent's image model (the same speed and edge images), or with AdaptChildStatistics
+ * fit with the mean intensity their parent saw where they protrude (thesis 7.2.2).
  *
  * \ingroup TSurfaces
  */

@@ -123,6 +123,9 @@ tsurfaces_add_cli_test(NAME tsurfaces.CellNeckRatioBelowOneIsAUsageError EXIT 2 
   ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seed 24,24 --threshold 100 --cells --cell-neck-ratio 0.5)
 tsurfaces_add_cli_test(NAME tsurfaces.CellsNeckRatioBelowOneIsAUsageError EXIT 2 ERROR "--cell-neck-ratio needs 0 .off. or a ratio in .1, 100."
   ARGS cells ${_cli_in}/Disk2D.mha -o ${_cli_dir}/cells.json --seed 24,24 --threshold 100 --cell-neck-ratio -1)
+tsurfaces_add_cli_test(NAME tsurfaces.AdaptedCellStatisticsWithAThresholdIsAUsageError EXIT 2
+  ERROR "--cell-statistics adapt re-estimates the mean"
+  ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seed 24,24 --threshold 100 --cells --cell-statistics adapt)
 tsurfaces_add_cli_test(NAME tsurfaces.CellsWithASeedGridIsAUsageError EXIT 2 ERROR "--cells fits a cell at each seed point"
   ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seed-grid 6 --threshold 100 --cells)
 tsurfaces_add_cli_test(NAME tsurfaces.SeedGridWithSeedPointsIsAUsageError EXIT 2 ERROR "--seed-grid places the seeds itself"
@@ -285,6 +288,13 @@ if(TSurfaces_FUZZ_PYTHON)
     COMMAND ${TSurfaces_FUZZ_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_slicer_xml.py
       --tool $<TARGET_FILE:tsurfaces> --image ${_cli_in}/Disk2D.mha --seed 24,24 --workdir ${_cli_dir}/slicer)
   set_tests_properties(tsurfaces.SlicerDescriptionRunsAsSlicerCallsIt PROPERTIES LABELS "cli" TIMEOUT 300)
+
+  # Thesis 7.2.2 (issue 15): cells that adapt their statistics follow a vessel whose brightness drifts, where cells
+  # that inherit the model stop in its bright part (test/cli/check_cell_statistics.py).
+  add_test(NAME tsurfaces.AdaptedCellStatisticsFollowADriftingVessel
+    COMMAND ${TSurfaces_FUZZ_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_cell_statistics.py
+      --tool $<TARGET_FILE:tsurfaces> --workdir ${_cli_dir}/cell_statistics)
+  set_tests_properties(tsurfaces.AdaptedCellStatisticsFollowADriftingVessel PROPERTIES LABELS "cli" TIMEOUT 300)
 
   # An interrupted run (SIGINT, SIGTERM, SIGHUP) leaves none of its files, also when interrupted while writing
   # (test/cli/check_interrupt_cleanup.py).

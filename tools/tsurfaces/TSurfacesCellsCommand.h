@@ -36,6 +36,7 @@
 #include "itkTSurfaceEdgePotentialImageFilter.h"
 #include "itkTSurfaceInflationSpeedImageFilter.h"
 #include "itkTSurfaceSuperquadricCellFittingImageFilter.h"
+#include "itkTSurfacesSeparableGaussian.h"
 #include "itkVersion.h"
 
 #include <fstream>
@@ -66,6 +67,7 @@ struct CellsOptions
   double                           blendTightness{ 4.0 };
   unsigned int                     maxCells{ 16 };
   double                           neckRatio{ 2.5 };
+  std::string                      cellStatistics{ "inherit" };
   unsigned int                     iterations{ 600 };
   unsigned int                     threads{ 0 };
   bool                             quiet{ false };
@@ -78,7 +80,8 @@ CellsUsageText()
   return "usage: tsurfaces cells INPUT -o CELLS.json [--overlay PICTURE.png] --seed X,Y[,Z] (repeatable)\n"
          "         INPUT: an image file, or a DICOM series directory [--series UID (default: the most slices)]\n"
          "         --mean M --stddev S [--k K] | --estimate-statistics [--k K] | --threshold T   intensity model\n"
-         "         [--max-cells N (16)] [--cell-neck-ratio R (2.5; 0 = off)] [--seed-radius R (3 smallest spacings)]\n"
+         "         [--max-cells N (16)] [--cell-neck-ratio R (2.5; 0 = off)] [--cell-statistics inherit|adapt]\n"
+         "         [--seed-radius R (3 smallest spacings)]\n"
          "         [--edge-weight P (3)] [--inflation Q (1)]\n"
          "         [--edge-sigma S] [--intensity-sigma S] [--blend-tightness RHO (4)] [--iterations N (600)]\n"
          "         [--threads T] [--quiet] [--memory-limit SIZE (e.g. 2G; default: the memory available)]\n"
@@ -153,6 +156,8 @@ ParseCellsCommand(int argc, char * argv[])
       options.maxCells = ParseCount(flag, value(flag), 1, 1000);
     else if (flag == "--cell-neck-ratio")
       options.neckRatio = ParseNumber(flag, value(flag));
+    else if (flag == "--cell-statistics")
+      options.cellStatistics = value(flag);
     else if (flag == "--iterations")
       options.iterations = ParseCount(flag, value(flag), 1, 100000);
     else if (flag == "--threads")
@@ -187,6 +192,15 @@ ParseCellsCommand(int argc, char * argv[])
   if (!(options.neckRatio == 0.0 || (options.neckRatio >= 1.0 && options.neckRatio <= 100.0)))
   {
     throw UsageError("--cell-neck-ratio needs 0 (off) or a ratio in [1, 100], got " + JsonNumber(options.neckRatio));
+  }
+  if (options.cellStatistics != "inherit" && options.cellStatistics != "adapt")
+  {
+    throw UsageError("--cell-statistics expects 'inherit' or 'adapt', got '" + options.cellStatistics + "'");
+  }
+  if (options.cellStatistics == "adapt" && options.threshold)
+  {
+    throw UsageError("--cell-statistics adapt re-estimates the mean of --mean/--stddev or --estimate-statistics: it "
+                     "does not take --threshold");
   }
   if (options.seeds.size() > options.maxCells)
   {
@@ -229,10 +243,14 @@ JsonArray(const TVector & values)
 }
 
 /** The cells as the JSON list of CELLS.json (DESIGN.md section 4), physical space: `rotation` row by row, its
- * columns the cell's axes; `parent` -1 for a seed cell, else the index of the cell it grew from. */
+ * columns the cell's axes; `parent` -1 for a seed cell, else the index of the cell it grew from; with adapted
+ * statistics (--cell-statistics adapt) each cell's `intensity_mean`. */
 template <typename TCell, typename TParents>
 std::string
-CellListJson(const std::vector<TCell> & cells, const TParents & parents, const std::string & indent)
+CellListJson(const std::vector<TCell> &  cells,
+             const TParents &            parents,
+             const std::string &         indent,
+             const std::vector<double> & means = {})
 {
   constexpr unsigned int D = TCell::Dimension;
   std::ostringstream     out;
@@ -249,7 +267,12 @@ CellListJson(const std::vector<TCell> & cells, const TParents & parents, const s
     }
     out << "], \"squareness\": " << JsonArray(cell.GetSquareness())
         << ", \"bending\": " << JsonNumber(cell.GetBending()) << ", \"tapering\": " << JsonArray(cell.GetTapering())
-        << ", \"parent\": " << parents[c] << "}";
+        << ", \"parent\": " << parents[c];
+    if (c < means.size())
+    {
+      out << ", \"intensity_mean\": " << JsonNumber(means[c]);
+    }
+    out << "}";
   }
   out << "\n" << indent.substr(0, indent.size() >= 2 ? indent.size() - 2 : 0) << "]";
   return out.str();
@@ -258,12 +281,15 @@ CellListJson(const std::vector<TCell> & cells, const TParents & parents, const s
 /** The whole CELLS.json document: the cells and the conventions a reader needs. */
 template <typename TCell, typename TParents>
 std::string
-CellsJsonDocument(const std::vector<TCell> & cells, const TParents & parents, double blendTightness)
+CellsJsonDocument(const std::vector<TCell> &  cells,
+                  const TParents &            parents,
+                  double                      blendTightness,
+                  const std::vector<double> & means = {})
 {
   std::ostringstream out;
   out << "{\n  \"dimension\": " << TCell::Dimension
       << ",\n  \"squareness_convention\": \"barr\",\n  \"blend_tightness\": " << JsonNumber(blendTightness)
-      << ",\n  \"cells\": " << CellListJson(cells, parents, "    ") << "\n}\n";
+      << ",\n  \"cells\": " << CellListJson(cells, parents, "    ", means) << "\n}\n";
   return out.str();
 }
 
@@ -287,6 +313,13 @@ public:
     ReadAndCheckImage();
     PrepareSeeds();
     BuildPipeline();
+    if (m_Options.cellStatistics == "adapt")
+    {
+      // The statistics (given or estimated from the seeds) are known once the speed filter has run.
+      m_Speed->Update();
+      m_Cells->SetAdaptiveChildStatistics(
+        TestedIntensity(), m_Speed->GetMean(), m_Speed->GetStandardDeviation(), m_Options.k);
+    }
     m_Cells->Update();
     WriteOutputs();
   }
@@ -358,11 +391,26 @@ private:
     m_Cells->SetGrowthIterations(std::min(150u, m_Options.iterations / 4));
   }
 
+  /** The image the speed filter tests: the input smoothed by its intensity sigma. */
+  typename ImageType::ConstPointer
+  TestedIntensity() const
+  {
+    using Gaussian = itk::TSurfacesSeparableGaussian<D>;
+    const auto   intensity = Gaussian::AsFloat(m_Image.GetPointer());
+    const double sigma = m_Speed->GetSmoothingSigma();
+    return sigma > 0.0 ? Gaussian::Smooth(intensity, sigma).GetPointer() : intensity;
+  }
+
   /** CELLS.json (DESIGN.md section 4). */
   std::string
   CellsJson() const
   {
-    return CellsJsonDocument(m_Cells->GetCells(), m_Cells->GetCellParents(), m_Options.blendTightness);
+    std::vector<double> means;
+    for (const auto & statistics : m_Cells->GetCellStatistics())
+    {
+      means.push_back(statistics.mean);
+    }
+    return CellsJsonDocument(m_Cells->GetCells(), m_Cells->GetCellParents(), m_Options.blendTightness, means);
   }
 
   /** The image (2D; in 3D the three planes through the first cell's centre, side by side) with the blended cells

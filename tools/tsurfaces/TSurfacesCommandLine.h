@@ -73,7 +73,9 @@ struct Options
   unsigned int maxCells{ 16 };
   double       cellSprings{ 0.0 };
   /** --cell-neck-ratio: a child cell wider than this many times the opening it grew through is dropped (0: off). */
-  double      cellNeckRatio{ 2.5 };
+  double cellNeckRatio{ 2.5 };
+  /** --cell-statistics: child cells inherit the intensity model, or adapt its mean (thesis 7.2.2). */
+  std::string cellStatistics{ "inherit" };
   std::string cellsOut;
   /** Called as 3D Slicer calls a command-line module (options first, no `segment`): progress goes to stdout in
    * Slicer's <filter-progress> form. */
@@ -168,6 +170,9 @@ UsageText()
          "              cells fitted at the seeds, tied to their blended skin by springs of stiffness K)\n"
          "              --cell-neck-ratio R (2.5: a child cell wider than R times the opening it grew through is\n"
          "              dropped, a neighbour behind a bridge; 0 = off)\n"
+         "              --cell-statistics inherit|adapt (adapt: each child cell, and the model over it, takes the "
+         "mean\n"
+         "              intensity its parent saw where it protrudes, for an object whose brightness drifts)\n"
          "              --models one|separate (one: every seed is one model; separate: one model per seed (per label\n"
          "              of the seed mask), which collide without merging; the label image holds their identifiers)\n"
          "  intensity:  --mean M --stddev S [--k K] | --estimate-statistics [--k K] | --threshold T\n"
@@ -444,9 +449,19 @@ CheckOptionsAgree(const Options & options)
     throw UsageError("--models separate takes at most 254 seeds, got " + std::to_string(options.seeds.size()));
   }
   if (!options.cells && (options.cellSprings != 0.0 || !options.cellsOut.empty() || options.maxCells != 16 ||
-                         options.cellNeckRatio != 2.5))
+                         options.cellNeckRatio != 2.5 || options.cellStatistics != "inherit"))
   {
-    throw UsageError("--max-cells, --cell-springs, --cell-neck-ratio and --cells-out go with --cells");
+    throw UsageError("--max-cells, --cell-springs, --cell-neck-ratio, --cell-statistics and --cells-out go with "
+                     "--cells");
+  }
+  if (options.cellStatistics != "inherit" && options.cellStatistics != "adapt")
+  {
+    throw UsageError("--cell-statistics expects 'inherit' or 'adapt', got '" + options.cellStatistics + "'");
+  }
+  if (options.cellStatistics == "adapt" && (options.threshold || options.adaptiveStatisticsRadius > 0.0))
+  {
+    throw UsageError("--cell-statistics adapt re-estimates the mean of --mean/--stddev or --estimate-statistics: it "
+                     "takes neither --threshold nor --adaptive-statistics");
   }
   if (!(options.cellNeckRatio == 0.0 || (options.cellNeckRatio >= 1.0 && options.cellNeckRatio <= 100.0)))
   {
@@ -549,6 +564,8 @@ ParseCommandLine(int argc, char * argv[])
       options.cellSprings = ParseNumber(flag, value(flag));
     else if (flag == "--cell-neck-ratio")
       options.cellNeckRatio = ParseNumber(flag, value(flag));
+    else if (flag == "--cell-statistics")
+      options.cellStatistics = value(flag);
     else if (flag == "--cells-out")
       options.cellsOut = value(flag);
     else if (flag == "--volcano")

@@ -38,7 +38,9 @@
 #include "itkCommand.h"
 #include "itkImageIOFactory.h"
 #include "itkImageRegionConstIteratorWithIndex.h"
+#include "itkImageRegionIterator.h"
 #include "itkImageRegionIteratorWithIndex.h"
+#include "itkTSurfacesSeparableGaussian.h"
 #include "itkMultiThreaderBase.h"
 #include "itkSuperquadricCellBlend.h"
 #include "itkTSurfaceEdgePotentialImageFilter.h"
@@ -269,15 +271,87 @@ private:
     m_CellFilter->SetGrowAndSplit(true);
     m_CellFilter->SetMaximumNumberOfCells(m_Options.maxCells);
     m_CellFilter->SetMaximumNeckRatio(m_Options.cellNeckRatio);
+    typename ImageType::ConstPointer tested;
+    if (m_Options.cellStatistics == "adapt")
+    {
+      tested = TestedIntensity();
+      m_CellFilter->SetAdaptiveChildStatistics(
+        tested, m_Speed->GetMean(), m_Speed->GetStandardDeviation(), m_Options.k);
+    }
     m_CellFilter->Update();
     m_Blend = std::make_unique<BlendType>(m_CellFilter->GetCells(), m_CellFilter->GetBlendTightness());
     m_Evolution->SetSeedMask(m_CellFilter->GetOutput());
+    if (tested)
+    {
+      m_CellSpeed = CellAdaptedSpeed(tested);
+      m_Evolution->SetInput(m_CellSpeed);
+    }
     if (m_Options.cellSprings > 0.0)
     {
       const BlendType * blend = m_Blend.get();
       m_Evolution->SetSkinSpring([blend](const PointType & point) { return blend->Evaluate(ToVector(point)); },
                                  m_Options.cellSprings);
     }
+  }
+
+  /** The image the intensity model tests: the input smoothed by the intensity sigma (the edge filter's G * I when
+   * the two sigmas agree, as the speed filter is set up). */
+  typename ImageType::ConstPointer
+  TestedIntensity() const
+  {
+    if (m_IntensitySigma == m_EdgeSigma)
+    {
+      return m_Edge->GetSmoothed();
+    }
+    using Gaussian = itk::TSurfacesSeparableGaussian<D>;
+    const auto intensity = Gaussian::AsFloat(m_Image.GetPointer());
+    return m_IntensitySigma > 0.0 ? Gaussian::Smooth(intensity, m_IntensitySigma).GetPointer() : intensity;
+  }
+
+  /** --cell-statistics adapt: the evolution's F with each cell's mean, blended between the cells as their
+   * superelliptic blend weighs them (w_c = F_c^-rho, F_c the cell's inside-outside function), the global spread
+   * and k: F = +1 where |I - mean(x)| <= k sigma, else -1. */
+  typename ImageType::Pointer
+  CellAdaptedSpeed(const ImageType * tested) const
+  {
+    const auto & cells = m_CellFilter->GetCells();
+    const auto & statistics = m_CellFilter->GetCellStatistics();
+    const double rho = m_CellFilter->GetBlendTightness();
+    const double limit = m_Options.k * m_Speed->GetStandardDeviation();
+    auto         speed = ImageType::New();
+    speed->CopyInformation(tested);
+    speed->SetRegions(tested->GetLargestPossibleRegion());
+    speed->Allocate();
+    itk::ImageRegionConstIteratorWithIndex<ImageType> in(tested, tested->GetLargestPossibleRegion());
+    itk::ImageRegionIterator<ImageType>               out(speed, speed->GetLargestPossibleRegion());
+    PointType                                         point;
+    for (; !in.IsAtEnd(); ++in, ++out)
+    {
+      tested->TransformIndexToPhysicalPoint(in.GetIndex(), point);
+      double weights = 0.0, mean = 0.0;
+      for (std::size_t c = 0; c < cells.size(); ++c)
+      {
+        const double inside = std::max(cells[c].InsideOutside(ToVector(point)), 1e-12);
+        const double weight = std::isfinite(inside) ? std::pow(inside, -rho) : 0.0;
+        weights += weight;
+        mean += weight * statistics[c].mean;
+      }
+      mean = weights > 0.0 ? mean / weights : m_Speed->GetMean();
+      out.Set(limit - std::abs(in.Get() - mean) >= 0.0 ? 1.0f : -1.0f);
+    }
+    return speed;
+  }
+
+  /** Each cell's intensity mean with --cell-statistics adapt, else none. */
+  std::vector<double>
+  CellIntensityMeans() const
+  {
+    std::vector<double> means;
+    for (const auto & statistics : m_CellFilter->GetCellStatistics())
+    {
+      means.push_back(statistics.mean);
+    }
+    return means;
   }
 
   static typename CellType::VectorType
@@ -590,8 +664,10 @@ private:
     if (!m_Options.cellsOut.empty())
     {
       std::ofstream out(pending.Reserve(m_Options.cellsOut));
-      out << CellsJsonDocument(
-        m_CellFilter->GetCells(), m_CellFilter->GetCellParents(), m_CellFilter->GetBlendTightness());
+      out << CellsJsonDocument(m_CellFilter->GetCells(),
+                               m_CellFilter->GetCellParents(),
+                               m_CellFilter->GetBlendTightness(),
+                               CellIntensityMeans());
       if (!out)
       {
         throw std::runtime_error("cannot write " + m_Options.cellsOut);
@@ -741,7 +817,8 @@ private:
     if (m_CellFilter)
     {
       const auto abnormality = ShapeAbnormality();
-      json << "  \"cells\": " << CellListJson(m_CellFilter->GetCells(), m_CellFilter->GetCellParents(), "    ")
+      json << "  \"cells\": "
+           << CellListJson(m_CellFilter->GetCells(), m_CellFilter->GetCellParents(), "    ", CellIntensityMeans())
            << ",\n  \"shape_abnormality\": { \"mean\": " << JsonNumber(abnormality.first)
            << ", \"max\": " << JsonNumber(abnormality.second) << " },\n";
     }
@@ -830,6 +907,7 @@ private:
   typename LabelImageType::Pointer      m_ForbiddenMask;
   typename CellFilterType::Pointer      m_CellFilter;
   SlicerProgress                        m_SlicerProgress{ false };
+  typename ImageType::Pointer           m_CellSpeed;
   std::unique_ptr<BlendType>            m_Blend;
   double                                m_CellsSeconds{ 0.0 };
   Measures                              m_Measures;
