@@ -40,73 +40,56 @@ if(TARGET GTest::gtest)
   target_link_libraries(TSurfacesLongRunInvariants PRIVATE TSurfacesTestSupport ${ITK_LIBRARIES} GTest::gtest)
 endif()
 
+# tsurfaces_add_python_check(NAME name MODULES "numpy, scipy" LABEL label WHAT "what it is" ARGS script args...):
+# a ctest that runs a script of this folder with Debian's /usr/bin/python3 (setup.sh installs the modules), added
+# only when that Python imports the modules; otherwise a status line says which test is missing and why.
+find_program(TSurfaces_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+function(tsurfaces_add_python_check)
+  cmake_parse_arguments(_check "" "NAME;MODULES;LABEL;WHAT" "ARGS" ${ARGN})
+  if(NOT (TSurfaces_BUILD_TESTING AND TARGET tsurfaces AND TSurfaces_SYSTEM_PYTHON))
+    return()
+  endif()
+  execute_process(COMMAND ${TSurfaces_SYSTEM_PYTHON} -c "import ${_check_MODULES}"
+    RESULT_VARIABLE _modules OUTPUT_QUIET ERROR_QUIET)
+  if(NOT _modules EQUAL 0)
+    message(STATUS "TSurfaces: /usr/bin/python3 lacks one of ${_check_MODULES}; ${_check_WHAT} is not added")
+    return()
+  endif()
+  list(GET _check_ARGS 0 _script)
+  list(REMOVE_AT _check_ARGS 0)
+  add_test(NAME ${_check_NAME}
+    COMMAND ${TSurfaces_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/${_script} --build ${PROJECT_BINARY_DIR} ${_check_ARGS})
+  set_tests_properties(${_check_NAME} PROPERTIES LABELS ${_check_LABEL})
+endfunction()
+
 # The property the defaults are chosen by (issue 13): on the 40 cases of the randomised thin-structure family
 # (curved tubes, spirals, combs, trees, 3-8 voxels wide, 2D and 3D, seeded at an end), the default run's Dice
-# is within 0.01 of the conservative reference configuration's on every case. Needs Debian's Python with
-# numpy and nibabel (setup.sh installs them).
-find_program(TSurfaces_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
-if(TSurfaces_BUILD_TESTING AND TARGET tsurfaces AND TSurfaces_SYSTEM_PYTHON)
-  execute_process(COMMAND ${TSurfaces_SYSTEM_PYTHON} -c "import numpy, nibabel"
-    RESULT_VARIABLE _ts_python_modules OUTPUT_QUIET ERROR_QUIET)
-  if(_ts_python_modules EQUAL 0)
-    add_test(NAME TSurfacesThinStructureFamilyDefaultsKeepTheReference
-      COMMAND ${TSurfaces_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/thin_structures.py
-        --build ${PROJECT_BINARY_DIR} --workdir ${CMAKE_CURRENT_BINARY_DIR}/thin_structures_test --check 0.01)
-    set_tests_properties(TSurfacesThinStructureFamilyDefaultsKeepTheReference PROPERTIES LABELS family)
-  else()
-    message(STATUS "TSurfaces: /usr/bin/python3 lacks numpy or nibabel; the thin-structure family test is not added")
-  endif()
-endif()
+# is within 0.01 of the conservative reference configuration's on every case.
+tsurfaces_add_python_check(NAME TSurfacesThinStructureFamilyDefaultsKeepTheReference MODULES "numpy, nibabel"
+  LABEL family WHAT "the thin-structure family test"
+  ARGS thin_structures.py --workdir ${CMAKE_CURRENT_BINARY_DIR}/thin_structures_test --check 0.01)
 
 # The approximation of point clouds (issue 17) on clouds no one tuned it to: ten cases of the randomised 2D family
 # of benchmarks/point_clouds.py (1-3 smooth blobs with holes and slots, 8-30 units apart), every clean cloud with
-# the truth's objects and holes and both 95th-percentile distances within one unit. Needs numpy, scipy and
-# scikit-image (setup.sh installs them).
-if(TSurfaces_BUILD_TESTING AND TARGET tsurfaces AND TSurfaces_SYSTEM_PYTHON)
-  execute_process(COMMAND ${TSurfaces_SYSTEM_PYTHON} -c "import numpy, scipy, skimage"
-    RESULT_VARIABLE _ts_point_cloud_modules OUTPUT_QUIET ERROR_QUIET)
-  if(_ts_point_cloud_modules EQUAL 0)
-    add_test(NAME TSurfacesPointCloudFamilyKeepsTopologyAndBound
-      COMMAND ${TSurfaces_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/point_clouds.py
-        --build ${PROJECT_BINARY_DIR} --work ${CMAKE_CURRENT_BINARY_DIR}/point_clouds_test --count 10 --first 101 --check)
-    set_tests_properties(TSurfacesPointCloudFamilyKeepsTopologyAndBound PROPERTIES LABELS family)
-  else()
-    message(STATUS "TSurfaces: /usr/bin/python3 lacks numpy, scipy or scikit-image; the point-cloud family test is not added")
-  endif()
-endif()
+# the truth's objects and holes and both 95th-percentile distances within one unit.
+tsurfaces_add_python_check(NAME TSurfacesPointCloudFamilyKeepsTopologyAndBound MODULES "numpy, scipy, skimage"
+  LABEL family WHAT "the point-cloud family test"
+  ARGS point_clouds.py --work ${CMAKE_CURRENT_BINARY_DIR}/point_clouds_test --count 10 --first 101 --check)
 
 # The corpus callosum of ITK's BrainMidSagittalSlice.png (issue 15): from the seeds of ITK's shape-guided geodesic
 # active contour example, the cell-seeded, spring-tied run is one region without holes, within Dice 0.9 of that
 # level set and no leak, where the plain run leaks into the fornix. Needs ITK's example data (setup.sh installs
-# insighttoolkit5-examples) and numpy, scipy and Pillow.
+# insighttoolkit5-examples).
 set(_ts_example_data /usr/share/doc/insighttoolkit5-examples/examples/Data)
-if(TSurfaces_BUILD_TESTING AND TARGET tsurfaces AND TSurfaces_SYSTEM_PYTHON AND EXISTS
-   ${_ts_example_data}/CorpusCallosumMeanShape.mha)
-  execute_process(COMMAND ${TSurfaces_SYSTEM_PYTHON} -c "import numpy, scipy, PIL"
-    RESULT_VARIABLE _ts_callosum_modules OUTPUT_QUIET ERROR_QUIET)
-  if(_ts_callosum_modules EQUAL 0)
-    add_test(NAME TSurfacesCorpusCallosumCellsAgreeWithTheShapePriorLevelSet
-      COMMAND ${TSurfaces_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/corpus_callosum.py
-        --build ${PROJECT_BINARY_DIR} --data ${_ts_example_data} --work ${CMAKE_CURRENT_BINARY_DIR}/corpus_callosum_test
-        --check)
-    set_tests_properties(TSurfacesCorpusCallosumCellsAgreeWithTheShapePriorLevelSet PROPERTIES LABELS cells)
-  else()
-    message(STATUS "TSurfaces: /usr/bin/python3 lacks numpy, scipy or Pillow; the corpus callosum test is not added")
-  endif()
+if(EXISTS ${_ts_example_data}/CorpusCallosumMeanShape.mha)
+  tsurfaces_add_python_check(NAME TSurfacesCorpusCallosumCellsAgreeWithTheShapePriorLevelSet
+    MODULES "numpy, scipy, PIL" LABEL cells WHAT "the corpus callosum test"
+    ARGS corpus_callosum.py --data ${_ts_example_data} --work ${CMAKE_CURRENT_BINARY_DIR}/corpus_callosum_test --check)
 endif()
 
 # In the spirit of thesis 7.3.3 (issue 15): three cells grown from one seed at the apex of a left-ventricle phantom
 # keep the T-surface in the chamber and the aorta (Dice >= 0.9), out of the atrium behind a narrow opening, which
-# the plain T-surface fills; with --topology preserve one surface of genus 0. Needs numpy, scipy and nibabel.
-if(TSurfaces_BUILD_TESTING AND TARGET tsurfaces AND TSurfaces_SYSTEM_PYTHON)
-  execute_process(COMMAND ${TSurfaces_SYSTEM_PYTHON} -c "import numpy, scipy, nibabel"
-    RESULT_VARIABLE _ts_ventricle_modules OUTPUT_QUIET ERROR_QUIET)
-  if(_ts_ventricle_modules EQUAL 0)
-    add_test(NAME TSurfacesVentricleCellsKeepTheModelOutOfTheAtrium
-      COMMAND ${TSurfaces_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/ventricle_cells.py
-        --build ${PROJECT_BINARY_DIR} --work ${CMAKE_CURRENT_BINARY_DIR}/ventricle_cells_test --check)
-    set_tests_properties(TSurfacesVentricleCellsKeepTheModelOutOfTheAtrium PROPERTIES LABELS cells)
-  else()
-    message(STATUS "TSurfaces: /usr/bin/python3 lacks numpy, scipy or nibabel; the ventricle cells test is not added")
-  endif()
-endif()
+# the plain T-surface fills; with --topology preserve one surface of genus 0.
+tsurfaces_add_python_check(NAME TSurfacesVentricleCellsKeepTheModelOutOfTheAtrium MODULES "numpy, scipy, nibabel"
+  LABEL cells WHAT "the ventricle cells test"
+  ARGS ventricle_cells.py --work ${CMAKE_CURRENT_BINARY_DIR}/ventricle_cells_test --check)

@@ -645,6 +645,25 @@ private:
     return levelSet;
   }
 
+  /** How a run stopped (StopReason "iterations" is the cap, not convergence), its stall rule and the changes the
+   * rule saw at each check: the same fields for the ITK filters and for Shi's evolution. */
+  template <typename TStopping>
+  void
+  RecordStopping(const TStopping & stopping)
+  {
+    m_Record.AddBool("converged", stopping.StopReason != "iterations");
+    m_Record.AddText("stopped_by", stopping.StopReason);
+    m_Record.Add("stall_interval", stopping.StallInterval);
+    m_Record.Add("stall_tolerance", stopping.StallTolerance);
+    m_Record.Add("stall_fraction", stopping.StallFraction);
+    std::string history = "[";
+    for (size_t i = 0; i < stopping.ChangedVoxels.size(); ++i)
+    {
+      history += (i == 0 ? "" : ", ") + std::to_string(stopping.ChangedVoxels[i]);
+    }
+    m_Record.AddRaw("changed_voxels_per_interval", history + "]");
+  }
+
   /** Common settings of both level-set filters, then Update() and the record of the run. */
   template <typename TFilter>
   void
@@ -681,27 +700,11 @@ private:
     m_Record.Add("rms_change", filter->GetRMSChange());
     m_Record.Add("max_rms_error", maximumRMS);
     // Stopping on the RMS rule or on the stall rule is convergence; stopping on the cap is not.
-    m_Record.AddBool("converged", filter->StopReason != "iterations");
-    m_Record.AddText("stopped_by", filter->StopReason);
-    m_Record.Add("stall_interval", filter->StallInterval);
-    m_Record.Add("stall_tolerance", filter->StallTolerance);
-    m_Record.Add("stall_fraction", filter->StallFraction);
-    std::string history = "[";
-    for (size_t i = 0; i < filter->ChangedVoxels.size(); ++i)
-    {
-      history += (i == 0 ? "" : ", ") + std::to_string(filter->ChangedVoxels[i]);
-    }
-    m_Record.AddRaw("changed_voxels_per_interval", history + "]");
+    this->RecordStopping(*filter);
     m_Record.Add("propagation_scaling", filter->GetPropagationScaling());
     m_Record.Add("curvature_scaling", filter->GetCurvatureScaling());
     m_Record.Add("advection_scaling", filter->GetAdvectionScaling());
-    size_t                                        insideCount = 0;
-    itk::ImageRegionConstIterator<LabelImageType> it(m_Label, m_Label->GetLargestPossibleRegion());
-    for (; !it.IsAtEnd(); ++it)
-    {
-      insideCount += it.Get() != 0 ? 1 : 0;
-    }
-    m_Record.Add("inside_voxels", static_cast<double>(insideCount));
+    m_Record.Add("inside_voxels", static_cast<double>(this->CountInside()));
   }
 
   /** [L, U] from --lower/--upper, or M -/+ K S from --mean/--stddev/--k (K 2.5 by default). */
@@ -806,17 +809,7 @@ private:
     m_Record.Add("seconds_evolution", evolutionSeconds);
     m_Record.Add("iterations", static_cast<double>(criterion->GetCurrentIteration()));
     m_Record.Add("max_iterations", static_cast<double>(criterion->GetNumberOfIterations()));
-    m_Record.AddBool("converged", criterion->StopReason != "iterations");
-    m_Record.AddText("stopped_by", criterion->StopReason);
-    m_Record.Add("stall_interval", criterion->StallInterval);
-    m_Record.Add("stall_tolerance", criterion->StallTolerance);
-    m_Record.Add("stall_fraction", criterion->StallFraction);
-    std::string history = "[";
-    for (size_t i = 0; i < criterion->ChangedVoxels.size(); ++i)
-    {
-      history += (i == 0 ? "" : ", ") + std::to_string(criterion->ChangedVoxels[i]);
-    }
-    m_Record.AddRaw("changed_voxels_per_interval", history + "]");
+    this->RecordStopping(*criterion);
     m_Record.Add("inside_voxels", static_cast<double>(this->CountInside()));
     m_Record.Add("lower_threshold", lower);
     m_Record.Add("upper_threshold", upper);

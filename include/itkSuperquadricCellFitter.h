@@ -309,6 +309,9 @@ private:
   static ShapeColumns
   ColumnsOf(const Eigen::Matrix<double, Coordinates, Eigen::Dynamic> & basis);
 
+  /** Whether `point` lies in the stencil's image (the stencil then holds its cell). */
+  static bool
+  Locate(TSurfacesLinearStencil<VDimension> & stencil, const VectorType & point);
   /** Throws unless the inputs and the initial cell can be fitted. */
   void
   VerifyInputs(const CellType & initial) const;

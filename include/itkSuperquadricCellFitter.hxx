@@ -218,9 +218,7 @@ double
 SuperquadricCellFitter<VDimension>::RegionSpeedAt(TSurfacesLinearStencil<VDimension> & stencil,
                                                   const VectorType &                   point) const
 {
-  typename TSurfacesLinearStencil<VDimension>::PointType physical;
-  std::copy(point.data(), point.data() + VDimension, physical.Begin());
-  if (!stencil.Locate(physical))
+  if (!Locate(stencil, point))
   {
     return -1.0;
   }
@@ -236,13 +234,20 @@ SuperquadricCellFitter<VDimension>::RegionSpeedAt(TSurfacesLinearStencil<VDimens
 }
 
 template <unsigned int VDimension>
+bool
+SuperquadricCellFitter<VDimension>::Locate(TSurfacesLinearStencil<VDimension> & stencil, const VectorType & point)
+{
+  typename TSurfacesLinearStencil<VDimension>::PointType physical;
+  std::copy(point.data(), point.data() + VDimension, physical.Begin());
+  return stencil.Locate(physical);
+}
+
+template <unsigned int VDimension>
 double
 SuperquadricCellFitter<VDimension>::IntensityAt(TSurfacesLinearStencil<VDimension> & stencil,
                                                 const VectorType &                   point) const
 {
-  typename TSurfacesLinearStencil<VDimension>::PointType physical;
-  std::copy(point.data(), point.data() + VDimension, physical.Begin());
-  if (m_IntensityImage.IsNull() || !stencil.Locate(physical))
+  if (m_IntensityImage.IsNull() || !Locate(stencil, point))
   {
     return std::numeric_limits<double>::quiet_NaN();
   }
