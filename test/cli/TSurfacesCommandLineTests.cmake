@@ -126,6 +126,13 @@ tsurfaces_add_cli_test(NAME tsurfaces.CellsNeckRatioBelowOneIsAUsageError EXIT 2
 tsurfaces_add_cli_test(NAME tsurfaces.AdaptedCellStatisticsWithAThresholdIsAUsageError EXIT 2
   ERROR "--cell-statistics adapt re-estimates the mean"
   ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seed 24,24 --threshold 100 --cells --cell-statistics adapt)
+tsurfaces_add_cli_test(NAME tsurfaces.TwoOutputsNamingOneFileIsAUsageError EXIT 2
+  ERROR "--label and --overlay name the same file"
+  ARGS segment ${_cli_in}/Disk2D.mha -o ${_cli_dir}/same.vtk --label ${_cli_dir}/same.png --overlay ${_cli_dir}/./same.png
+  --seed 24,24 --threshold 100)
+tsurfaces_add_cli_test(NAME tsurfaces.AnOutputOverTheInputIsAUsageError EXIT 2 ERROR "would overwrite the INPUT"
+  ARGS cells ${_cli_in}/Disk2D.mha -o ${_cli_dir}/cells.json --overlay ${_cli_in}/../Input/Disk2D.mha --seed 24,24
+  --threshold 100)
 tsurfaces_add_cli_test(NAME tsurfaces.CellsWithASeedGridIsAUsageError EXIT 2 ERROR "--cells fits a cell at each seed point"
   ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seed-grid 6 --threshold 100 --cells)
 tsurfaces_add_cli_test(NAME tsurfaces.SeedGridWithSeedPointsIsAUsageError EXIT 2 ERROR "--seed-grid places the seeds itself"

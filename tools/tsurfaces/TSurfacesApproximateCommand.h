@@ -213,6 +213,8 @@ ParseApproximateCommand(int argc, char * argv[])
   {
     throw UsageError("no output: give -o MESH");
   }
+  CheckOutputsAreDistinct(
+    { { "-o", options.output }, { "--report", options.report }, { "--overlay", options.overlay } }, options.input);
   if (options.threshold && options.edges)
   {
     throw UsageError("--threshold and --edges exclude each other");

@@ -181,6 +181,7 @@ ParseCellsCommand(int argc, char * argv[])
   {
     throw UsageError("no output: give -o CELLS.json");
   }
+  CheckOutputsAreDistinct({ { "-o", options.output }, { "--overlay", options.overlay } }, options.input);
   if (!options.series.empty() && !IsSeriesDirectory(options.input))
   {
     throw UsageError("--series chooses a DICOM series in an INPUT directory; " + options.input + " is not a directory");

@@ -28,6 +28,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <optional>
 #include <ostream>
@@ -35,6 +36,7 @@
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace tsurfaces
@@ -374,6 +376,40 @@ ParseTableOption(Options & options, const std::string & flag, TValue value)
   return matched;
 }
 
+/** One usage error when two outputs, or an output and the input, name the same file (compared as the paths they
+ * resolve to): the second writer would replace the first one's file. `outputs` are (flag, path); empty paths are
+ * outputs not asked for. */
+inline void
+CheckOutputsAreDistinct(const std::vector<std::pair<std::string, std::string>> & outputs, const std::string & input)
+{
+  auto resolved = [](const std::string & path) {
+    std::error_code error;
+    const auto      absolute = std::filesystem::absolute(std::filesystem::path(path), error);
+    const auto      canonical = error ? absolute : std::filesystem::weakly_canonical(absolute, error);
+    return error ? path : canonical.string();
+  };
+  const std::string inputPath = resolved(input);
+  for (std::size_t i = 0; i < outputs.size(); ++i)
+  {
+    if (outputs[i].second.empty())
+    {
+      continue;
+    }
+    const std::string path = resolved(outputs[i].second);
+    if (path == inputPath)
+    {
+      throw UsageError(outputs[i].first + " " + outputs[i].second + " would overwrite the INPUT");
+    }
+    for (std::size_t j = 0; j < i; ++j)
+    {
+      if (!outputs[j].second.empty() && resolved(outputs[j].second) == path)
+      {
+        throw UsageError(outputs[j].first + " and " + outputs[i].first + " name the same file, " + outputs[i].second);
+      }
+    }
+  }
+}
+
 /** The checks across options, after every option is read. */
 inline void
 CheckOptionsAgree(const Options & options)
@@ -386,6 +422,12 @@ CheckOptionsAgree(const Options & options)
   {
     throw UsageError("no output mesh: give -o MESH");
   }
+  CheckOutputsAreDistinct({ { "-o", options.mesh },
+                            { "--label", options.label },
+                            { "--report", options.report },
+                            { "--overlay", options.overlay },
+                            { "--cells-out", options.cellsOut } },
+                          options.input);
   if (!options.series.empty() && !IsSeriesDirectory(options.input))
   {
     throw UsageError("--series chooses a DICOM series in an INPUT directory; " + options.input + " is not a directory");
