@@ -526,7 +526,7 @@ BSplineCurveDecomposition<VDimension>::ChooseRaster() const -> Raster
   }
   Raster       raster;
   const double area = (highest[0] - lowest[0]) * (highest[1] - lowest[1]);
-  raster.spacing = std::max(m_Unit / 3.0, std::sqrt(area / 16e6));
+  raster.spacing = std::max(m_Unit / 3.0, std::sqrt(area / 4e6));
   const double margin = m_Tolerance + 4.0 * raster.spacing;
   for (unsigned int axis = 0; axis < VDimension; ++axis)
   {
