@@ -59,6 +59,9 @@ struct MemoryCosts
   /** The input as floats, its smoothed copy, the edge potential and force, the inflation speed, the label
    * image and the overlay. */
   static constexpr double BytesPerPixel = 40.0;
+  /** With cells that adapt their statistics: the cell-adapted speed image and the tested intensity's own smoothed
+   * copy (when the intensity and edge sigmas differ), floats. */
+  static constexpr double AdaptedCellBytesPerPixel = 8.0;
   /** A vertex of the finest simplicial grid (its burn state and element lookups). */
   static constexpr double BytesPerGridVertex = 4.0;
   /** A node of the model with its share of the elements, the edge-crossing tables and the output mesh. */

@@ -1003,7 +1003,9 @@ main(int argc, char * argv[])
     const ImageShape   shape = CheckedImageShape(options.input, options.series);
     const MemoryBudget budget(options.memoryLimit);
     const double       fixedBytes =
-      SegmentationFixedBytes(static_cast<double>(shape.pixels), shape.GridVertices(options.cellSize));
+      SegmentationFixedBytes(static_cast<double>(shape.pixels), shape.GridVertices(options.cellSize)) +
+      (options.cellStatistics == "adapt" ? MemoryCosts::AdaptedCellBytesPerPixel * static_cast<double>(shape.pixels)
+                                         : 0.0);
     budget.Require(fixedBytes, "a run on the " + std::to_string(shape.pixels) + " pixels of " + options.input);
     PrepareProcessMemory(shape.pixels);
     StartThreadPool();
