@@ -123,6 +123,19 @@ public:
   }
   itkGetConstMacro(AdaptiveStatisticsRounds, unsigned int);
 
+  /** Whether the last update keeps the image the intensity test read (the input as floats, smoothed by
+   * SmoothingSigma), for stages that test other statistics on it (superquadric cells that adapt their mean). Off
+   * by default: the image is then released when the update ends. */
+  itkSetMacro(KeepTestedImage, bool);
+  itkGetConstMacro(KeepTestedImage, bool);
+  itkBooleanMacro(KeepTestedImage);
+  /** The tested image of the last update with KeepTestedImage, else null. */
+  const FloatImageType *
+  GetTestedImage() const
+  {
+    return m_TestedImage.GetPointer();
+  }
+
   /** Sets Mean and StandardDeviation from the input pixels where `mask` is nonzero (the mask must have the
    * input's geometry). Switches to the Statistics model. Throws when the mask selects no pixel. */
   void
@@ -170,9 +183,11 @@ private:
   double         m_SmoothWidth{ TSurfaceParameters::Default(TSurfaceParameters::Id::SmoothWidth) };
   double         m_SmoothingSigma{ TSurfaceParameters::Default(TSurfaceParameters::Id::SmoothingSigma) };
   double m_AdaptiveStatisticsRadius{ TSurfaceParameters::Default(TSurfaceParameters::Id::AdaptiveStatisticsRadius) };
-  typename FloatImageType::Pointer m_LocalMean{};
-  typename FloatImageType::Pointer m_LocalStandardDeviation{};
-  unsigned int                     m_AdaptiveStatisticsRounds{ 0 };
+  typename FloatImageType::Pointer      m_LocalMean{};
+  typename FloatImageType::Pointer      m_LocalStandardDeviation{};
+  unsigned int                          m_AdaptiveStatisticsRounds{ 0 };
+  bool                                  m_KeepTestedImage{ false };
+  typename FloatImageType::ConstPointer m_TestedImage{};
 };
 
 } // end namespace itk

@@ -90,6 +90,7 @@ TSurfaceInflationSpeedImageFilter<TInputImage, TOutputImage>::GenerateData()
   const auto tested = PrepareTestedImage();
   EstimateLocalStatistics(tested);
   ApplyIntensityTest(tested, this->GetOutput());
+  m_TestedImage = m_KeepTestedImage ? tested : nullptr;
   this->UpdateProgress(1.0f);
 }
 
@@ -239,6 +240,8 @@ TSurfaceInflationSpeedImageFilter<TInputImage, TOutputImage>::PrintSelf(std::ost
   os << indent << "SmoothingSigma: " << m_SmoothingSigma << std::endl;
   os << indent << "AdaptiveStatisticsRadius: " << m_AdaptiveStatisticsRadius << std::endl;
   os << indent << "LocalMean: " << m_LocalMean.GetPointer() << std::endl;
+  os << indent << "KeepTestedImage: " << m_KeepTestedImage << ", TestedImage: " << m_TestedImage.GetPointer()
+     << std::endl;
   os << indent << "LocalStandardDeviation: " << m_LocalStandardDeviation.GetPointer() << std::endl;
   os << indent << "AdaptiveStatisticsRounds: " << m_AdaptiveStatisticsRounds << std::endl;
 }

@@ -36,7 +36,6 @@
 #include "itkTSurfaceEdgePotentialImageFilter.h"
 #include "itkTSurfaceInflationSpeedImageFilter.h"
 #include "itkTSurfaceSuperquadricCellFittingImageFilter.h"
-#include "itkTSurfacesSeparableGaussian.h"
 #include "itkVersion.h"
 
 #include <fstream>
@@ -190,19 +189,7 @@ ParseCellsCommand(int argc, char * argv[])
   {
     throw UsageError("no seed: give --seed X,Y[,Z] (one cell grows at each)");
   }
-  if (!(options.neckRatio == 0.0 || (options.neckRatio >= 1.0 && options.neckRatio <= 100.0)))
-  {
-    throw UsageError("--cell-neck-ratio needs 0 (off) or a ratio in [1, 100], got " + JsonNumber(options.neckRatio));
-  }
-  if (options.cellStatistics != "inherit" && options.cellStatistics != "adapt")
-  {
-    throw UsageError("--cell-statistics expects 'inherit' or 'adapt', got '" + options.cellStatistics + "'");
-  }
-  if (options.cellStatistics == "adapt" && options.threshold)
-  {
-    throw UsageError("--cell-statistics adapt re-estimates the mean of --mean/--stddev or --estimate-statistics: it "
-                     "does not take --threshold");
-  }
+  CheckCellGrowthOptions(options.neckRatio, options.cellStatistics, options.threshold.has_value());
   if (options.seeds.size() > options.maxCells)
   {
     throw UsageError(std::to_string(options.seeds.size()) + " seeds but --max-cells " +
@@ -279,6 +266,20 @@ CellListJson(const std::vector<TCell> &  cells,
   return out.str();
 }
 
+/** Each cell's intensity mean after a fit with adaptive child statistics, else none (CELLS.json's
+ * `intensity_mean`). */
+template <typename TCellFilter>
+std::vector<double>
+CellIntensityMeans(const TCellFilter & filter)
+{
+  std::vector<double> means;
+  for (const auto & statistics : filter.GetCellStatistics())
+  {
+    means.push_back(statistics.mean);
+  }
+  return means;
+}
+
 /** The whole CELLS.json document: the cells and the conventions a reader needs. */
 template <typename TCell, typename TParents>
 std::string
@@ -316,10 +317,12 @@ public:
     BuildPipeline();
     if (m_Options.cellStatistics == "adapt")
     {
-      // The statistics (given or estimated from the seeds) are known once the speed filter has run.
+      // The statistics (given or estimated from the seeds) and the tested image are known once the speed filter
+      // has run.
+      m_Speed->KeepTestedImageOn();
       m_Speed->Update();
       m_Cells->SetAdaptiveChildStatistics(
-        TestedIntensity(), m_Speed->GetMean(), m_Speed->GetStandardDeviation(), m_Options.k);
+        m_Speed->GetTestedImage(), m_Speed->GetMean(), m_Speed->GetStandardDeviation(), m_Options.k);
     }
     m_Cells->Update();
     WriteOutputs();
@@ -392,26 +395,12 @@ private:
     m_Cells->SetGrowthIterations(std::min(150u, m_Options.iterations / 4));
   }
 
-  /** The image the speed filter tests: the input smoothed by its intensity sigma. */
-  typename ImageType::ConstPointer
-  TestedIntensity() const
-  {
-    using Gaussian = itk::TSurfacesSeparableGaussian<D>;
-    const auto   intensity = Gaussian::AsFloat(m_Image.GetPointer());
-    const double sigma = m_Speed->GetSmoothingSigma();
-    return sigma > 0.0 ? Gaussian::Smooth(intensity, sigma).GetPointer() : intensity;
-  }
-
   /** CELLS.json (DESIGN.md section 4). */
   std::string
   CellsJson() const
   {
-    std::vector<double> means;
-    for (const auto & statistics : m_Cells->GetCellStatistics())
-    {
-      means.push_back(statistics.mean);
-    }
-    return CellsJsonDocument(m_Cells->GetCells(), m_Cells->GetCellParents(), m_Options.blendTightness, means);
+    return CellsJsonDocument(
+      m_Cells->GetCells(), m_Cells->GetCellParents(), m_Options.blendTightness, CellIntensityMeans(*m_Cells));
   }
 
   /** The image (2D; in 3D the three planes through the first cell's centre, side by side) with the blended cells

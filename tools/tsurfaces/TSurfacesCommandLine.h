@@ -376,6 +376,27 @@ ParseTableOption(Options & options, const std::string & flag, TValue value)
   return matched;
 }
 
+/** The cell growth's options, as `segment --cells` and `cells` read them: the neck ratio 0 (off) or in [1, 100],
+ * the statistics `inherit` or `adapt`, and `adapt` only with a mean and spread to adapt (`otherModel`: a
+ * threshold or the image-level adaptive statistics was asked for). */
+inline void
+CheckCellGrowthOptions(double neckRatio, const std::string & statistics, bool otherModel)
+{
+  if (!(neckRatio == 0.0 || (neckRatio >= 1.0 && neckRatio <= 100.0)))
+  {
+    throw UsageError("--cell-neck-ratio needs 0 (off) or a ratio in [1, 100], got " + std::to_string(neckRatio));
+  }
+  if (statistics != "inherit" && statistics != "adapt")
+  {
+    throw UsageError("--cell-statistics expects 'inherit' or 'adapt', got '" + statistics + "'");
+  }
+  if (statistics == "adapt" && otherModel)
+  {
+    throw UsageError("--cell-statistics adapt re-estimates the mean of --mean/--stddev or --estimate-statistics: it "
+                     "takes neither --threshold nor --adaptive-statistics");
+  }
+}
+
 /** One usage error when two outputs, or an output and the input, name the same file (compared as the paths they
  * resolve to): the second writer would replace the first one's file. `outputs` are (flag, path); empty paths are
  * outputs not asked for. */
@@ -496,20 +517,9 @@ CheckOptionsAgree(const Options & options)
     throw UsageError("--max-cells, --cell-springs, --cell-neck-ratio, --cell-statistics and --cells-out go with "
                      "--cells");
   }
-  if (options.cellStatistics != "inherit" && options.cellStatistics != "adapt")
-  {
-    throw UsageError("--cell-statistics expects 'inherit' or 'adapt', got '" + options.cellStatistics + "'");
-  }
-  if (options.cellStatistics == "adapt" && (options.threshold || options.adaptiveStatisticsRadius > 0.0))
-  {
-    throw UsageError("--cell-statistics adapt re-estimates the mean of --mean/--stddev or --estimate-statistics: it "
-                     "takes neither --threshold nor --adaptive-statistics");
-  }
-  if (!(options.cellNeckRatio == 0.0 || (options.cellNeckRatio >= 1.0 && options.cellNeckRatio <= 100.0)))
-  {
-    throw UsageError("--cell-neck-ratio needs 0 (off) or a ratio in [1, 100], got " +
-                     std::to_string(options.cellNeckRatio));
-  }
+  CheckCellGrowthOptions(options.cellNeckRatio,
+                         options.cellStatistics,
+                         options.threshold.has_value() || options.adaptiveStatisticsRadius > 0.0);
   if (options.cells && (!seedPoints || !options.seedMask.empty() || options.seedGrid != 0.0 || options.shrink))
   {
     throw UsageError("--cells fits a cell at each seed point: give --seed or --seeds, without --seed-mask, --seed-grid "

@@ -28,6 +28,7 @@
 
 #include "itkTSurfaceParameters.h"
 
+#include <cmath>
 #include <sstream>
 #include <string>
 

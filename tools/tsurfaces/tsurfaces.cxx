@@ -40,7 +40,6 @@
 #include "itkImageRegionConstIteratorWithIndex.h"
 #include "itkImageRegionIterator.h"
 #include "itkImageRegionIteratorWithIndex.h"
-#include "itkTSurfacesSeparableGaussian.h"
 #include "itkMultiThreaderBase.h"
 #include "itkSuperquadricCellBlend.h"
 #include "itkTSurfaceEdgePotentialImageFilter.h"
@@ -271,10 +270,10 @@ private:
     m_CellFilter->SetGrowAndSplit(true);
     m_CellFilter->SetMaximumNumberOfCells(m_Options.maxCells);
     m_CellFilter->SetMaximumNeckRatio(m_Options.cellNeckRatio);
-    typename ImageType::ConstPointer tested;
+    const ImageType * tested = nullptr;
     if (m_Options.cellStatistics == "adapt")
     {
-      tested = TestedIntensity();
+      tested = m_Speed->GetTestedImage();
       m_CellFilter->SetAdaptiveChildStatistics(
         tested, m_Speed->GetMean(), m_Speed->GetStandardDeviation(), m_Options.k);
     }
@@ -292,20 +291,6 @@ private:
       m_Evolution->SetSkinSpring([blend](const PointType & point) { return blend->Evaluate(ToVector(point)); },
                                  m_Options.cellSprings);
     }
-  }
-
-  /** The image the intensity model tests: the input smoothed by the intensity sigma (the edge filter's G * I when
-   * the two sigmas agree, as the speed filter is set up). */
-  typename ImageType::ConstPointer
-  TestedIntensity() const
-  {
-    if (m_IntensitySigma == m_EdgeSigma)
-    {
-      return m_Edge->GetSmoothed();
-    }
-    using Gaussian = itk::TSurfacesSeparableGaussian<D>;
-    const auto intensity = Gaussian::AsFloat(m_Image.GetPointer());
-    return m_IntensitySigma > 0.0 ? Gaussian::Smooth(intensity, m_IntensitySigma).GetPointer() : intensity;
   }
 
   /** --cell-statistics adapt: the evolution's F with each cell's mean, blended between the cells as their
@@ -340,18 +325,6 @@ private:
       out.Set(limit - std::abs(in.Get() - mean) >= 0.0 ? 1.0f : -1.0f);
     }
     return speed;
-  }
-
-  /** Each cell's intensity mean with --cell-statistics adapt, else none. */
-  std::vector<double>
-  CellIntensityMeans() const
-  {
-    std::vector<double> means;
-    for (const auto & statistics : m_CellFilter->GetCellStatistics())
-    {
-      means.push_back(statistics.mean);
-    }
-    return means;
   }
 
   static typename CellType::VectorType
@@ -601,6 +574,8 @@ private:
     }
     SetIntensityModel(*m_Speed, m_Options, m_Image.GetPointer(), [this] { return SeedRegion(); });
     m_Speed->SetAdaptiveStatisticsRadius(m_Options.adaptiveStatisticsRadius);
+    // Cells that adapt their mean test it on the image the speed filter read: one smoothing, not two.
+    m_Speed->SetKeepTestedImage(m_Options.cellStatistics == "adapt");
     m_Evolution = EvolutionFilterType::New();
     m_Evolution->SetInput(m_Speed->GetOutput());
     m_Evolution->SetEdgeForceImage(m_Edge->GetOutput());
@@ -667,7 +642,7 @@ private:
       out << CellsJsonDocument(m_CellFilter->GetCells(),
                                m_CellFilter->GetCellParents(),
                                m_CellFilter->GetBlendTightness(),
-                               CellIntensityMeans());
+                               CellIntensityMeans(*m_CellFilter));
       if (!out)
       {
         throw std::runtime_error("cannot write " + m_Options.cellsOut);
@@ -818,7 +793,8 @@ private:
     {
       const auto abnormality = ShapeAbnormality();
       json << "  \"cells\": "
-           << CellListJson(m_CellFilter->GetCells(), m_CellFilter->GetCellParents(), "    ", CellIntensityMeans())
+           << CellListJson(
+                m_CellFilter->GetCells(), m_CellFilter->GetCellParents(), "    ", CellIntensityMeans(*m_CellFilter))
            << ",\n  \"shape_abnormality\": { \"mean\": " << JsonNumber(abnormality.first)
            << ", \"max\": " << JsonNumber(abnormality.second) << " },\n";
     }
