@@ -95,6 +95,7 @@ public:
       base[row] = static_cast<std::size_t>(cell - m_Lowest[row]);
       fraction[row] = m_Size[row] > 1 ? clamped - cell : 0.0;
     }
+    m_Base = base;
     for (unsigned int corner = 0; corner < Corners; ++corner)
     {
       double      weight = 1.0;
@@ -109,6 +110,24 @@ public:
       m_Weights[corner] = weight;
     }
     return true;
+  }
+
+  /** The index, from the buffered region's start, of corner `corner` (bit a set: the upper voxel along axis a) of
+   * the located point, and its weight: for values that are not stored in one buffer (TSurfaceOnDemandForces). */
+  std::array<std::size_t, VDimension>
+  CornerIndex(unsigned int corner) const
+  {
+    std::array<std::size_t, VDimension> index = m_Base;
+    for (unsigned int axis = 0; axis < VDimension; ++axis)
+    {
+      index[axis] += (((corner >> axis) & 1u) && m_Size[axis] > 1) ? 1 : 0;
+    }
+    return index;
+  }
+  double
+  Weight(unsigned int corner) const
+  {
+    return m_Weights[corner];
   }
 
   /** The interpolated value of a scalar buffer at the located point. */
@@ -166,6 +185,7 @@ private:
   std::array<double, VDimension>      m_Lowest{};
   std::array<std::size_t, VDimension> m_Size{};
   std::array<std::size_t, VDimension> m_Stride{};
+  std::array<std::size_t, VDimension> m_Base{};
   std::array<std::size_t, Corners>    m_Offsets{};
   std::array<double, Corners>         m_Weights{};
 };

@@ -26,6 +26,7 @@ set(TSurfaces_GTESTS
   itkTSurfaceParametersGTest.cxx
   itkTSurfaceAdaptiveStatisticsGTest.cxx
   itkTSurfaceClassicalModelGTest.cxx
+  itkTSurfaceOnDemandForcesGTest.cxx
   TSurfacesNumberTextGTest.cxx
   TSurfacesSeedFilesGTest.cxx
   TSurfacesIsolatedReadingGTest.cxx
