@@ -24,10 +24,13 @@
 #include "itkTSurfaceConstraints.h"
 #include "itkTSurfaceFixedPoints.h"
 #include "itkTSurfaceFixedPolygon.h"
+#include "itkTSurfaceForceSource.h"
 #include "itkTSurfaceParameters.h"
 #include "itkTSurfacesLinearStencil.h"
 #include "itkTSurfacesCompatibility.h"
 #include "itkTopologyAdaptiveModel.h"
+
+#include <optional>
 
 namespace itk
 {
@@ -98,6 +101,18 @@ public:
   SetEdgePotentialImage(const PotentialImageType * potential);
   const PotentialImageType *
   GetEdgePotentialImage() const;
+  /** The forces from a source instead of the speed, force and potential images (TSurfaceOnDemandForces computes
+   * them only where the model samples them; issue 14). With a source the three images are not read and input 0
+   * may be left unset: the source's geometry is the grid of the label image. The filter calls its Initialize()
+   * when a run starts. Default none. */
+  using ForceSourceType = TSurfaceForceSource<ImageDimension>;
+  void
+  SetForceSource(ForceSourceType * source);
+  ForceSourceType *
+  GetForceSource() const
+  {
+    return m_ForceSource.GetPointer();
+  }
   /** Nonzero voxels start the model (optional; replaces seed points when given). */
   void
   SetSeedMask(const LabelImageType * mask);
@@ -424,6 +439,9 @@ protected:
 private:
   const SpeedImageType *
   SpeedImage() const;
+  /** The grid the forces and the label image live on: the force source's, else the speed image's. */
+  const ImageBase<ImageDimension> *
+  Geometry() const;
   void
   VerifyParameters() const;
   /** The finest grid cell: CellSize, or the smallest spacing when CellSize is 0. */
@@ -486,6 +504,15 @@ private:
   /** The velocity of every moving node: the forces of thesis eq. 4.1 divided by the damping. */
   void
   ComputeVelocities(const typename ModelType::ActiveFront & front, std::vector<VectorType> & velocities) const;
+  /** The image forces at a node: q F n (F the speed, already faded by 1 + P where asked) and -p grad P when given. */
+  VectorType
+  ImageForce(const VectorType & normal, double inflation, const std::optional<VectorType> & edgeForce) const;
+  /** The image forces at moving node i, from the force source. */
+  VectorType
+  SampledForce(const typename ModelType::ActiveFront & front, SizeValueType i) const;
+  /** Adds the springs', pins', volcanoes' and skin's pull at x to `force`. */
+  void
+  AddConstraintForces(const PointType & x, VectorType & force) const;
   VectorType
   InternalForce(const typename ModelType::ActiveFront & front, std::size_t node) const;
   /** The vertices each grid level freezes for the forbidden zones, finest first (TSurfaceConstraints). */
@@ -561,14 +588,15 @@ private:
   bool            m_PreserveTopology{ Parameters::DefaultSwitch(ParameterId::PreserveTopology) };
   bool            m_SeparateModels{ Parameters::DefaultSwitch(ParameterId::SeparateModels) };
 
-  unsigned int                 m_DeformationSteps{ 0 };
-  bool                         m_Converged{ false };
-  std::size_t                  m_ClampedNodeSteps{ 0 };
-  unsigned int                 m_StartLevel{ 0 };
-  std::vector<double>          m_FittedSeedRadii{};
-  std::vector<LevelStatistics> m_Levels{};
-  double                       m_OutputSeconds{ 0.0 };
-  typename ModelType::Pointer  m_Model{};
+  unsigned int                      m_DeformationSteps{ 0 };
+  bool                              m_Converged{ false };
+  std::size_t                       m_ClampedNodeSteps{ 0 };
+  unsigned int                      m_StartLevel{ 0 };
+  std::vector<double>               m_FittedSeedRadii{};
+  std::vector<LevelStatistics>      m_Levels{};
+  double                            m_OutputSeconds{ 0.0 };
+  typename ModelType::Pointer       m_Model{};
+  typename ForceSourceType::Pointer m_ForceSource{};
 };
 
 } // end namespace itk

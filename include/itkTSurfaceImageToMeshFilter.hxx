@@ -26,6 +26,7 @@
 #include <chrono>
 #include <cmath>
 #include <numeric>
+#include <optional>
 #include <string>
 #include <utility>
 
@@ -197,7 +198,7 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SetSkinSpring(typename Cons
                                                                    double                                     stiffness)
 {
   // Central differences over a quarter of the finest cell: fine against the cells, coarse against rounding.
-  const double step = 0.25 * (SpeedImage() != nullptr ? FinestCellSize() : 1.0);
+  const double step = 0.25 * (Geometry() != nullptr ? FinestCellSize() : 1.0);
   m_Constraints.SetSkinSpring(std::move(skin), stiffness, step);
   this->Modified();
 }
@@ -241,6 +242,30 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SpeedImage() const -> const
 }
 
 template <typename TSpeedImage, typename TForceImage>
+auto
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::Geometry() const -> const ImageBase<ImageDimension> *
+{
+  if (m_ForceSource)
+  {
+    return m_ForceSource->GetGeometry();
+  }
+  return SpeedImage();
+}
+
+template <typename TSpeedImage, typename TForceImage>
+void
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SetForceSource(ForceSourceType * source)
+{
+  if (source != m_ForceSource.GetPointer())
+  {
+    m_ForceSource = source;
+    // The source replaces input 0, which then need not be set.
+    this->SetNumberOfRequiredInputs(source != nullptr ? 0 : 1);
+    this->Modified();
+  }
+}
+
+template <typename TSpeedImage, typename TForceImage>
 void
 TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SetSeedPoints(const std::vector<PointType> & points)
 {
@@ -260,8 +285,8 @@ void
 TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::GenerateOutputInformation()
 {
   // The label image has the speed image's grid; the mesh has no information to propagate.
-  const SpeedImageType * speed = SpeedImage();
-  LabelImageType *       labels = this->GetLabelImage();
+  const auto *     speed = Geometry();
+  LabelImageType * labels = this->GetLabelImage();
   if (speed != nullptr && labels != nullptr)
   {
     labels->CopyInformation(speed);
@@ -308,7 +333,7 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::FinestCellSize() const
   {
     return m_CellSize;
   }
-  const auto spacing = SpeedImage()->GetSpacing();
+  const auto spacing = Geometry()->GetSpacing();
   double     cell = spacing[0];
   for (unsigned int axis = 1; axis < ImageDimension; ++axis)
   {
@@ -322,8 +347,8 @@ auto
 TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::GridOfLevel(unsigned int level) const ->
   typename ModelType::GridType
 {
-  const SpeedImageType * speed = SpeedImage();
-  VectorType             cellSize;
+  const auto * speed = Geometry();
+  VectorType   cellSize;
   cellSize.Fill(FinestCellSize() * static_cast<double>(1u << level));
   std::array<std::uint64_t, ImageDimension> size{};
   for (unsigned int axis = 0; axis < ImageDimension; ++axis)
@@ -525,7 +550,7 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::PlaceSeedGrid() const -> st
     itkExceptionMacro("a seed grid starts models in Expand mode, without a seed mask");
   }
   // Points SeedGridSpacing apart along the image's axes, centred in the extent of its voxel centres.
-  const SpeedImageType *                   speed = SpeedImage();
+  const auto *                             speed = Geometry();
   const auto                               region = speed->GetLargestPossibleRegion();
   std::array<std::int64_t, ImageDimension> lower{}, upper{};
   std::array<double, ImageDimension>       first{}, step{};
@@ -594,7 +619,7 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::FitSeedRadii() const
   // outside the intensity model, which CheckSeedIsAccepted() reports.
   const GridType                         grid = GridOfLevel(0);
   const double                           cell = grid.GetCellSize()[0];
-  TSurfacesLinearStencil<ImageDimension> stencil(SpeedImage());
+  TSurfacesLinearStencil<ImageDimension> stencil(Geometry());
   for (std::size_t s = 0; s < m_Seeds.size(); ++s)
   {
     const PointType & seed = m_Seeds[s];
@@ -645,7 +670,7 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SeedsFitGrid(const ModelTyp
   }
   const GridType &                       grid = model.GetGrid();
   const double                           cell = grid.GetCellSize()[0];
-  TSurfacesLinearStencil<ImageDimension> stencil(SpeedImage());
+  TSurfacesLinearStencil<ImageDimension> stencil(Geometry());
   for (std::size_t s = 0; s < m_Seeds.size(); ++s)
   {
     const PointType &   seed = m_Seeds[s];
@@ -742,6 +767,11 @@ double
 TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SpeedAt(TSurfacesLinearStencil<ImageDimension> & stencil,
                                                              const PointType &                        point) const
 {
+  if (m_ForceSource)
+  {
+    const auto sample = m_ForceSource->SampleAt(point, false, false);
+    return sample.Inside ? sample.Speed : -1.0;
+  }
   return stencil.Locate(point) ? stencil.Scalar(SpeedImage()->GetBufferPointer()) : -1.0;
 }
 
@@ -754,7 +784,7 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::CheckSeedIsAccepted(const M
     itkExceptionMacro("the model vanished: the seed covers no part of the image");
   }
   const auto &                           nodes = model.GetNodes();
-  TSurfacesLinearStencil<ImageDimension> stencil(SpeedImage());
+  TSurfacesLinearStencil<ImageDimension> stencil(Geometry());
   // Each model must have a node that moves on (one model, or each of the separate ones).
   std::array<bool, ModelType::MaximumModelIdentifier + 1> present{}, accepted{};
   for (typename ModelType::NodeIdentifier id = 0; id < nodes.size(); ++id)
@@ -851,28 +881,96 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::InternalForce(const typenam
 }
 
 template <typename TSpeedImage, typename TForceImage>
+auto
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::ImageForce(const VectorType &                normal,
+                                                                double                            inflation,
+                                                                const std::optional<VectorType> & edgeForce) const
+  -> VectorType
+{
+  VectorType force = normal * (m_InflationWeight * inflation);
+  if (edgeForce)
+  {
+    VectorType edge = *edgeForce * m_EdgeWeight;
+    // Against the inflation, only the part along the normal: so measured, narrow fronts passed the mouths of
+    // thin protrusions on the thin-structure family and the phantoms kept their Dice (docs/engine.md).
+    const double alongNormal = edge * normal;
+    if (m_OpposingEdgeForceAlongNormal && alongNormal * inflation < 0.0)
+    {
+      edge = normal * alongNormal;
+    }
+    force += edge;
+  }
+  return force;
+}
+
+template <typename TSpeedImage, typename TForceImage>
+auto
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SampledForce(const typename ModelType::ActiveFront & front,
+                                                                  SizeValueType i) const -> VectorType
+{
+  const bool                edgeWanted = m_EdgeWeight > 0.0;
+  const auto                sample = m_ForceSource->SampleAt(front.Positions[i], m_EdgeStoppedRetreat, edgeWanted);
+  double                    inflation = sample.Inside ? sample.Speed : -1.0;
+  std::optional<VectorType> edge;
+  if (sample.Inside)
+  {
+    if (m_EdgeStoppedRetreat && inflation < 0.0)
+    {
+      inflation *= 1.0 + sample.Potential;
+    }
+    if (edgeWanted)
+    {
+      edge = sample.EdgeForce;
+    }
+  }
+  return ImageForce(front.Normals[i], inflation, edge);
+}
+
+template <typename TSpeedImage, typename TForceImage>
+void
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::AddConstraintForces(const PointType & x, VectorType & force) const
+{
+  if (!m_SpringAttachments.empty())
+  {
+    force += m_Constraints.SpringForce(x, m_SpringAttachments);
+  }
+  if (m_Constraints.HasSkinSpring())
+  {
+    force += m_Constraints.SkinForce(x);
+  }
+}
+
+template <typename TSpeedImage, typename TForceImage>
 void
 TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::ComputeVelocities(const typename ModelType::ActiveFront & front,
                                                                        std::vector<VectorType> & velocities) const
 {
   using Stencil = TSurfacesLinearStencil<ImageDimension>;
-  const SpeedImageType *     speed = SpeedImage();
-  const ForceImageType *     edgeForce = m_EdgeWeight > 0.0 ? this->GetEdgeForceImage() : nullptr;
-  const PotentialImageType * potential = m_EdgeStoppedRetreat ? this->GetEdgePotentialImage() : nullptr;
-  const double               inverseDamping = 1.0 / m_Damping;
+  // With a force source the images are not read.
+  const SpeedImageType *     speed = m_ForceSource ? nullptr : SpeedImage();
+  const ForceImageType *     edgeForce = m_ForceSource || m_EdgeWeight == 0.0 ? nullptr : this->GetEdgeForceImage();
+  const PotentialImageType * potential =
+    m_ForceSource || !m_EdgeStoppedRetreat ? nullptr : this->GetEdgePotentialImage();
+  const double inverseDamping = 1.0 / m_Damping;
   // One stencil per node serves the three images when they share a grid (the usual pipeline).
-  const Stencil grid(speed);
+  const Stencil grid(Geometry());
   const bool    potentialFits = potential == nullptr || grid.Fits(potential);
   const bool    forceFits = edgeForce == nullptr || grid.Fits(edgeForce);
   const bool    forbiddenZones = m_Constraints.HasForbiddenZones();
-  const bool    springs = !m_SpringAttachments.empty();
-  const bool    skinSpring = m_Constraints.HasSkinSpring();
   auto          velocityOf = [&](SizeValueType i) {
     const PointType & x = front.Positions[i];
     // A node that entered a forbidden zone stops there (thesis 5.2.1), and its elements cool and freeze.
     if (forbiddenZones && m_Constraints.IsForbidden(x))
     {
       velocities[i].Fill(0.0);
+      return;
+    }
+    if (m_ForceSource)
+    {
+      VectorType force = SampledForce(front, i);
+      force += InternalForce(front, i);
+      AddConstraintForces(x, force);
+      velocities[i] = force * inverseDamping;
       return;
     }
     Stencil    stencil = grid;
@@ -893,7 +991,8 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::ComputeVelocities(const typ
         read(own);
       }
     };
-    double inflation = inside ? stencil.Scalar(speed->GetBufferPointer()) : -1.0;
+    double                    inflation = inside ? stencil.Scalar(speed->GetBufferPointer()) : -1.0;
+    std::optional<VectorType> edge;
     // Near a strong edge the retreat fades with 1 + P, so the edge force can pull a node that crossed the
     // intensity threshold on to the gradient maximum rather than leave it where the threshold falls.
     if (potential != nullptr && inflation < 0.0)
@@ -902,30 +1001,15 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::ComputeVelocities(const typ
         inflation *= 1.0 + located.Scalar(potential->GetBufferPointer());
       });
     }
-    VectorType force = front.Normals[i] * (m_InflationWeight * inflation);
     if (edgeForce != nullptr)
     {
       sampleAt(edgeForce, forceFits, [&](const Stencil & located) {
-        VectorType edge = located.template Vector<VectorType>(edgeForce->GetBufferPointer()) * m_EdgeWeight;
-        // Against the inflation, only the part along the normal: so measured, narrow fronts passed the mouths of
-        // thin protrusions on the thin-structure family and the phantoms kept their Dice (docs/engine.md).
-        const double alongNormal = edge * front.Normals[i];
-        if (m_OpposingEdgeForceAlongNormal && alongNormal * inflation < 0.0)
-        {
-          edge = front.Normals[i] * alongNormal;
-        }
-        force += edge;
+        edge = located.template Vector<VectorType>(edgeForce->GetBufferPointer());
       });
     }
+    VectorType force = ImageForce(front.Normals[i], inflation, edge);
     force += InternalForce(front, i);
-    if (springs)
-    {
-      force += m_Constraints.SpringForce(x, m_SpringAttachments);
-    }
-    if (skinSpring)
-    {
-      force += m_Constraints.SkinForce(x);
-    }
+    AddConstraintForces(x, force);
     velocities[i] = force * inverseDamping;
   };
   // Every node's velocity is independent: the same result on any number of threads.
@@ -943,8 +1027,8 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::AttachFixedPoints()
   for (std::size_t i = 0; i < m_FixedPoints.size(); ++i)
   {
     typename SpeedImageType::IndexType index;
-    SpeedImage()->TransformPhysicalPointToIndex(m_FixedPoints[i], index);
-    if (!SpeedImage()->GetLargestPossibleRegion().IsInside(index))
+    Geometry()->TransformPhysicalPointToIndex(m_FixedPoints[i], index);
+    if (!Geometry()->GetLargestPossibleRegion().IsInside(index))
     {
       itkExceptionMacro("the fixed point " << m_FixedPoints[i] << " lies outside the image");
     }
@@ -1195,12 +1279,16 @@ template <typename TSpeedImage, typename TForceImage>
 void
 TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::GenerateData()
 {
-  if (SpeedImage() == nullptr)
+  if (Geometry() == nullptr)
   {
     itkExceptionMacro("no speed image");
   }
   VerifyParameters();
-  const ForceImageType * edgeForce = this->GetEdgeForceImage();
+  if (m_ForceSource)
+  {
+    m_ForceSource->Initialize();
+  }
+  const ForceImageType * edgeForce = m_ForceSource ? nullptr : this->GetEdgeForceImage();
   if (edgeForce != nullptr &&
       edgeForce->GetLargestPossibleRegion().GetSize() != SpeedImage()->GetLargestPossibleRegion().GetSize())
   {

@@ -222,10 +222,11 @@ private:
   /** The forces over one tile's box. */
   struct Tile
   {
-    Box                         Extent{};
-    std::vector<float>          Speed{};
-    std::vector<float>          Potential{};
-    std::vector<ForcePixelType> EdgeForce{};
+    Box Extent{};
+    // Written once, voxel by voxel: arrays without the zero fill of a vector.
+    std::unique_ptr<float[]>          Speed{};
+    std::unique_ptr<float[]>          Potential{};
+    std::unique_ptr<ForcePixelType[]> EdgeForce{};
   };
 
   void
@@ -240,25 +241,35 @@ private:
   /** `box` grown by `by` voxels along each axis and cropped to the image. */
   Box
   Grown(const Box & box, const std::array<std::int64_t, ImageDimension> & by) const;
-  /** The input over `box` as floats. */
-  Field
-  IntensityOver(const Box & box) const;
+  /** The input over `box` as floats, into `field`. */
+  void
+  IntensityOver(const Box & box, Field & field) const;
   /** `in` convolved along `axis` with `taps` (border voxels repeated), over `in`'s box narrowed along `axis` to
    * `target`'s extent: the arithmetic of TSurfacesSeparableGaussian::ConvolveAlongAxis. */
-  Field
-  Convolve(const Field & in, unsigned int axis, const std::vector<float> & taps, const Box & target) const;
-  /** |grad(G_sigma * I)|^2 over `target` (step 1 of the edge filter), and G_sigma * I over it in `smoothed`. */
-  Field
-  SquaredGradient(const Box & target, Field & smoothed) const;
-  /** The image the intensity test reads, over `box`. */
-  Field
+  void
+  Convolve(const Field & in, unsigned int axis, const std::vector<float> & taps, const Box & target, Field & out) const;
+  /** |grad(G_sigma * I)|^2 and G_sigma * I over a box. */
+  struct EdgeFields
+  {
+    Field Squared{};
+    Field Smoothed{};
+  };
+  /** |grad(G_sigma * I)|^2 over `target` (step 1 of the edge filter) and G_sigma * I over it, into `fields`. */
+  void
+  SquaredGradient(const Box & target, EdgeFields & fields) const;
+  /** The image the intensity test reads, over `box` (the edge filter's smoothing when it is the same). */
+  const Field &
   TestedIntensity(const Box & box, const Field & edgeSmoothed) const;
-  /** Computes tile `tile` (its force scaled when `scaled`); the largest |grad P|^2 of its voxels in `largest`. */
-  std::unique_ptr<Tile>
-  ComputeTile(std::size_t tile, bool scaled, double & largest) const;
-  /** The largest |grad(G_sigma * I)|^2 over tile `tile`'s voxels. */
+  /** The edge fields over tile `tile` and one voxel around it. */
+  void
+  RingFields(std::size_t tile, EdgeFields & fields) const;
+  /** The largest value of `field` over `box`. */
   double
-  LargestSquaredGradientOf(std::size_t tile) const;
+  LargestOver(const Field & field, const Box & box) const;
+  /** Computes tile `tile` from its ring's fields, which it uses up (its force scaled when `scaled`); the largest
+   * |grad P|^2 of its voxels in `largest`. */
+  std::unique_ptr<Tile>
+  ComputeTile(std::size_t tile, EdgeFields & fields, bool scaled, double & largest) const;
   /** Tile `tile`, computed now if it is not yet. */
   const Tile &
   TileAt(std::size_t tile) const;
@@ -299,6 +310,8 @@ private:
   mutable std::vector<std::unique_ptr<Tile>>            m_Tiles{};
   mutable std::unique_ptr<std::once_flag[]>             m_TileOnce{};
   mutable std::atomic<std::size_t>                      m_ComputedTiles{ 0 };
+  ModifiedTimeType                                      m_InitializedStamp{ 0 };
+  const InputImageType *                                m_InitializedInput{ nullptr };
   std::optional<TSurfacesLinearStencil<ImageDimension>> m_Stencil{};
 };
 

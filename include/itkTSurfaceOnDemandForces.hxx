@@ -155,6 +155,12 @@ TSurfaceOnDemandForces<TInputImage>::Initialize()
 {
   using Gaussian = TSurfacesSeparableGaussian<ImageDimension>;
   VerifyParameters();
+  // A second call with nothing changed (the tool, then the evolution filter) keeps the tiles.
+  const ModifiedTimeType stamp = std::max(this->GetMTime(), m_Input->GetMTime());
+  if (m_InitializedStamp == stamp && m_Input.GetPointer() == m_InitializedInput)
+  {
+    return;
+  }
   const auto & region = m_Input->GetLargestPossibleRegion();
   m_TileEdge = m_TileSize > 0 ? m_TileSize : (ImageDimension == 2 ? 64 : 32);
   std::size_t tiles = 1;
@@ -222,14 +228,32 @@ TSurfaceOnDemandForces<TInputImage>::Initialize()
   });
   const bool          onThreads = windowTiles.size() > 1;
   std::vector<double> largest(windowTiles.size(), 0.0);
-  TSurfacesDetail::ForEachIndex(
-    windowTiles.size(), onThreads, [&](std::size_t i) { largest[i] = LargestSquaredGradientOf(windowTiles[i]); });
+  // The first pass's fields serve the second unless the window is large (then they are computed again).
+  const std::size_t ringBytes =
+    2 * sizeof(float) * static_cast<std::size_t>(std::pow(m_TileEdge + 2.0, ImageDimension));
+  const bool              keep = windowTiles.size() * ringBytes <= (std::size_t{ 256 } << 20);
+  std::vector<EdgeFields> fields(keep ? windowTiles.size() : 0);
+  TSurfacesDetail::ForEachIndex(windowTiles.size(), onThreads, [&](std::size_t i) {
+    thread_local EdgeFields scratch;
+    EdgeFields &            computed = keep ? fields[i] : scratch;
+    RingFields(windowTiles[i], computed);
+    largest[i] = LargestOver(computed.Squared, TileBox(windowTiles[i]));
+  });
   const double largestSquared = largest.empty() ? 0.0 : *std::max_element(largest.begin(), largest.end());
   m_LargestGradientMagnitude = std::sqrt(largestSquared);
   m_PotentialScale = largestSquared > 0.0 ? 1.0 / largestSquared : 0.0;
   std::fill(largest.begin(), largest.end(), 0.0);
   TSurfacesDetail::ForEachIndex(windowTiles.size(), onThreads, [&](std::size_t i) {
-    m_Tiles[windowTiles[i]] = ComputeTile(windowTiles[i], false, largest[i]);
+    thread_local EdgeFields scratch;
+    if (!keep)
+    {
+      RingFields(windowTiles[i], scratch);
+    }
+    m_Tiles[windowTiles[i]] = ComputeTile(windowTiles[i], keep ? fields[i] : scratch, false, largest[i]);
+    if (keep)
+    {
+      fields[i] = EdgeFields{};
+    }
   });
   m_LargestPotentialGradient = std::sqrt(largest.empty() ? 0.0 : *std::max_element(largest.begin(), largest.end()));
   // ScaleForce of the edge filter: a zero field is left as it is.
@@ -241,6 +265,8 @@ TSurfaceOnDemandForces<TInputImage>::Initialize()
     std::call_once(m_TileOnce[tile], [] {});
   }
   m_ComputedTiles = windowTiles.size();
+  m_InitializedStamp = stamp;
+  m_InitializedInput = m_Input.GetPointer();
 }
 
 template <typename TInputImage>
@@ -251,9 +277,10 @@ TSurfaceOnDemandForces<TInputImage>::ScaleForce(Tile & tile) const
   {
     return;
   }
-  for (ForcePixelType & force : tile.EdgeForce)
+  const std::size_t count = tile.Extent.Count();
+  for (std::size_t i = 0; i < count; ++i)
   {
-    force *= m_ForceScale;
+    tile.EdgeForce[i] *= m_ForceScale;
   }
 }
 
@@ -301,16 +328,17 @@ TSurfaceOnDemandForces<TInputImage>::Grown(const Box & box, const std::array<std
 }
 
 template <typename TInputImage>
-auto
-TSurfaceOnDemandForces<TInputImage>::IntensityOver(const Box & box) const -> Field
+void
+TSurfaceOnDemandForces<TInputImage>::IntensityOver(const Box & box, Field & field) const
 {
-  Field        field{ box, std::vector<float>(box.Count()) };
+  field.Extent = box;
+  field.Values.resize(box.Count());
   const auto * pixels = m_Input->GetBufferPointer();
   std::size_t  at = 0;
   // Lines along axis 0, copied from the image's buffer (axis 0 fastest there too).
-  Index line = box.Lower;
-  while (true)
-  {
+  Index lineStarts = box.Upper;
+  lineStarts[0] = box.Lower[0];
+  SimplicialGridDetail::ForEachIndexInBox<ImageDimension>(box.Lower, lineStarts, [&](const Index & line) {
     std::size_t start = 0;
     for (unsigned int axis = ImageDimension; axis-- > 0;)
     {
@@ -320,34 +348,22 @@ TSurfaceOnDemandForces<TInputImage>::IntensityOver(const Box & box) const -> Fie
     {
       field.Values[at++] = static_cast<float>(pixels[start + x]);
     }
-    unsigned int axis = 1;
-    for (; axis < ImageDimension; ++axis)
-    {
-      if (++line[axis] <= box.Upper[axis])
-      {
-        break;
-      }
-      line[axis] = box.Lower[axis];
-    }
-    if (axis == ImageDimension)
-    {
-      break;
-    }
-  }
-  return field;
+  });
 }
 
 template <typename TInputImage>
-auto
+void
 TSurfaceOnDemandForces<TInputImage>::Convolve(const Field &              in,
                                               unsigned int               axis,
                                               const std::vector<float> & taps,
-                                              const Box &                target) const -> Field
+                                              const Box &                target,
+                                              Field &                    out) const
 {
   Box extent = in.Extent;
   extent.Lower[axis] = target.Lower[axis];
   extent.Upper[axis] = target.Upper[axis];
-  Field out{ extent, std::vector<float>(extent.Count()) };
+  out.Extent = extent;
+  out.Values.resize(extent.Count());
   // The buffer as [outer][axis][inner], as in ConvolveAlongAxis; every output voxel sums its taps in the same
   // order from 0, with the image's (not the box's) border voxel repeated.
   std::size_t inner = 1, outer = 1;
@@ -368,6 +384,33 @@ TSurfaceOnDemandForces<TInputImage>::Convolve(const Field &              in,
   const std::int64_t last = m_ImageSize[axis] - 1;
   const float *      source = in.Values.data();
   float *            target_ = out.Values.data();
+  if (axis == 0)
+  {
+    // Runs of one voxel: whole lines, each copied with the image's border voxel repeated where the line reaches
+    // the border, as ConvolveAlongAxis filters axis 0 (the same sums in the same order, and vectorisable).
+    std::vector<float> padded(outLength + 2 * static_cast<std::size_t>(radius));
+    for (std::size_t line = 0; line < outer; ++line)
+    {
+      const float * from = source + line * inLength;
+      for (std::size_t p = 0; p < padded.size(); ++p)
+      {
+        const std::int64_t i = extent.Lower[0] - radius + static_cast<std::int64_t>(p);
+        padded[p] = from[std::min(std::max(i, std::int64_t{ 0 }), last) - in.Extent.Lower[0]];
+      }
+      float * destination = target_ + line * outLength;
+      std::fill(destination, destination + outLength, 0.0f);
+      for (std::int64_t x = -radius; x <= radius; ++x)
+      {
+        const float * shifted = padded.data() + radius - x;
+        const float   weight = taps[static_cast<std::size_t>(x + radius)];
+        for (std::size_t i = 0; i < outLength; ++i)
+        {
+          destination[i] += weight * shifted[i];
+        }
+      }
+    }
+    return;
+  }
   for (std::size_t block = 0; block < outer; ++block)
   {
     for (std::size_t o = 0; o < outLength; ++o)
@@ -387,12 +430,11 @@ TSurfaceOnDemandForces<TInputImage>::Convolve(const Field &              in,
       }
     }
   }
-  return out;
 }
 
 template <typename TInputImage>
-auto
-TSurfaceOnDemandForces<TInputImage>::SquaredGradient(const Box & target, Field & smoothed) const -> Field
+void
+TSurfaceOnDemandForces<TInputImage>::SquaredGradient(const Box & target, EdgeFields & fields) const
 {
   // The passes of TSurfaceEdgePotentialImageFilter::SquaredGradientMagnitude: the derivative along axis a from the
   // smoothing along the axes below it, then G_sigma along the axes above; each pass narrows one axis of the box to
@@ -402,33 +444,39 @@ TSurfaceOnDemandForces<TInputImage>::SquaredGradient(const Box & target, Field &
   {
     radius[axis] = static_cast<std::int64_t>(m_SmoothingTaps[axis].size() / 2);
   }
-  Field below = IntensityOver(Grown(target, radius));
-  Field squared{ target, std::vector<float>(target.Count(), 0.0f) };
+  // Work buffers kept by each thread from tile to tile: a tile's passes then allocate nothing.
+  thread_local Field below, along, spare;
+  IntensityOver(Grown(target, radius), below);
+  Field & squared = fields.Squared;
+  squared.Extent = target;
+  squared.Values.resize(target.Count());
   for (unsigned int axis = 0; axis < ImageDimension; ++axis)
   {
-    Field along = Convolve(below, axis, m_DerivativeTaps[axis], target);
+    Convolve(below, axis, m_DerivativeTaps[axis], target, along);
     for (unsigned int above = axis + 1; above < ImageDimension; ++above)
     {
-      along = Convolve(along, above, m_SmoothingTaps[above], target);
+      Convolve(along, above, m_SmoothingTaps[above], target, spare);
+      std::swap(along, spare);
     }
     for (std::size_t i = 0; i < squared.Values.size(); ++i)
     {
       squared.Values[i] = (axis == 0 ? 0.0f : squared.Values[i]) + along.Values[i] * along.Values[i];
     }
-    below = Convolve(below, axis, m_SmoothingTaps[axis], target);
+    Convolve(below, axis, m_SmoothingTaps[axis], target, spare);
+    std::swap(below, spare);
   }
-  smoothed = std::move(below);
-  return squared;
+  std::swap(fields.Smoothed, below);
 }
 
 template <typename TInputImage>
 auto
-TSurfaceOnDemandForces<TInputImage>::TestedIntensity(const Box & box, const Field & edgeSmoothed) const -> Field
+TSurfaceOnDemandForces<TInputImage>::TestedIntensity(const Box & box, const Field & edgeSmoothed) const -> const Field &
 {
   if (m_TestEdgeSmoothing)
   {
     return edgeSmoothed;
   }
+  thread_local Field tested, spare;
   if (m_IntensitySigma > 0.0)
   {
     // TSurfacesSeparableGaussian::Smooth: one pass per axis, in axis order.
@@ -437,27 +485,36 @@ TSurfaceOnDemandForces<TInputImage>::TestedIntensity(const Box & box, const Fiel
     {
       radius[axis] = static_cast<std::int64_t>(m_IntensityTaps[axis].size() / 2);
     }
-    Field smoothed = IntensityOver(Grown(box, radius));
+    IntensityOver(Grown(box, radius), tested);
     for (unsigned int axis = 0; axis < ImageDimension; ++axis)
     {
-      smoothed = Convolve(smoothed, axis, m_IntensityTaps[axis], box);
+      Convolve(tested, axis, m_IntensityTaps[axis], box, spare);
+      std::swap(tested, spare);
     }
-    return smoothed;
+    return tested;
   }
-  return IntensityOver(box);
+  IntensityOver(box, tested);
+  return tested;
+}
+
+template <typename TInputImage>
+void
+TSurfaceOnDemandForces<TInputImage>::RingFields(std::size_t tile, EdgeFields & fields) const
+{
+  // P is needed over the tile and one voxel around it, for the central differences.
+  std::array<std::int64_t, ImageDimension> one;
+  one.fill(1);
+  SquaredGradient(Grown(TileBox(tile), one), fields);
 }
 
 template <typename TInputImage>
 double
-TSurfaceOnDemandForces<TInputImage>::LargestSquaredGradientOf(std::size_t tile) const
+TSurfaceOnDemandForces<TInputImage>::LargestOver(const Field & field, const Box & box) const
 {
-  Field       smoothed;
-  const Field squared = SquaredGradient(TileBox(tile), smoothed);
-  double      largest = 0.0;
-  for (const float value : squared.Values)
-  {
-    largest = std::max(largest, static_cast<double>(value));
-  }
+  double largest = 0.0;
+  SimplicialGridDetail::ForEachIndexInBox<ImageDimension>(box.Lower, box.Upper, [&](const Index & voxel) {
+    largest = std::max(largest, static_cast<double>(field.Values[field.Extent.Offset(voxel)]));
+  });
   return largest;
 }
 
@@ -479,19 +536,18 @@ TSurfaceOnDemandForces<TInputImage>::SpeedOf(float intensity) const
 
 template <typename TInputImage>
 auto
-TSurfaceOnDemandForces<TInputImage>::ComputeTile(std::size_t tile, bool scaled, double & largest) const
-  -> std::unique_ptr<Tile>
+TSurfaceOnDemandForces<TInputImage>::ComputeTile(std::size_t  tile,
+                                                 EdgeFields & fields,
+                                                 bool         scaled,
+                                                 double &     largest) const -> std::unique_ptr<Tile>
 {
   auto   result = std::make_unique<Tile>();
   Tile & forces = *result;
   forces.Extent = TileBox(tile);
-  const Box & box = forces.Extent;
-  // P over the tile and one voxel around it, for the central differences.
-  std::array<std::int64_t, ImageDimension> one;
-  one.fill(1);
-  const Box ring = Grown(box, one);
-  Field     smoothed;
-  Field     potential = SquaredGradient(ring, smoothed);
+  const Box &   box = forces.Extent;
+  const Box     ring = fields.Squared.Extent;
+  const Field & smoothed = fields.Smoothed;
+  Field &       potential = fields.Squared;
   for (float & value : potential.Values)
   {
     value = static_cast<float>(-m_PotentialScale * value);
@@ -504,51 +560,59 @@ TSurfaceOnDemandForces<TInputImage>::ComputeTile(std::size_t tile, bool scaled, 
   identity.SetIdentity();
   const bool        turned = direction != identity;
   const std::size_t count = box.Count();
-  forces.Speed.resize(count);
-  forces.Potential.resize(count);
-  forces.EdgeForce.resize(count);
+  forces.Speed.reset(new float[count]);
+  forces.Potential.reset(new float[count]);
+  forces.EdgeForce.reset(new ForcePixelType[count]);
   largest = 0.0;
-  Index voxel = box.Lower;
-  for (std::size_t i = 0; i < count; ++i)
+  // The ring's strides: a voxel's neighbours along each axis, or the voxel itself at the image's border.
+  std::array<std::size_t, ImageDimension> stride{};
+  stride[0] = 1;
+  for (unsigned int axis = 1; axis < ImageDimension; ++axis)
   {
-    const std::size_t at = potential.Extent.Offset(voxel);
-    forces.Potential[i] = potential.Values[at];
-    forces.Speed[i] = static_cast<float>(SpeedOf(tested.Values[tested.Extent.Offset(voxel)]));
-    // TSurfaceEdgePotentialImageFilter::PotentialGradient: central differences, the image's border voxel repeated.
-    std::array<double, ImageDimension> alongAxes{};
-    for (unsigned int axis = 0; axis < ImageDimension; ++axis)
-    {
-      Index below = voxel, above = voxel;
-      below[axis] = std::max<std::int64_t>(voxel[axis] - 1, 0);
-      above[axis] = std::min<std::int64_t>(voxel[axis] + 1, m_ImageSize[axis] - 1);
-      const float * P = potential.Values.data();
-      alongAxes[axis] = (P[potential.Extent.Offset(above)] - P[potential.Extent.Offset(below)]) / (2.0 * spacing[axis]);
-    }
-    double norm = 0.0;
-    for (unsigned int row = 0; row < ImageDimension; ++row)
-    {
-      double value = alongAxes[row];
-      if (turned)
-      {
-        value = 0.0;
-        for (unsigned int column = 0; column < ImageDimension; ++column)
-        {
-          value += direction[row][column] * alongAxes[column];
-        }
-      }
-      forces.EdgeForce[i][row] = static_cast<float>(value);
-      norm += value * value;
-    }
-    largest = std::max(largest, norm);
-    for (unsigned int axis = 0; axis < ImageDimension; ++axis)
-    {
-      if (++voxel[axis] <= box.Upper[axis])
-      {
-        break;
-      }
-      voxel[axis] = box.Lower[axis];
-    }
+    stride[axis] = stride[axis - 1] * ring.Length(axis - 1);
   }
+  const float * P = potential.Values.data();
+  std::size_t   i = 0;
+  // Line by line along axis 0; the voxels of a line are contiguous in the ring, the tested field and the tile.
+  Index lineStarts = box.Upper;
+  lineStarts[0] = box.Lower[0];
+  SimplicialGridDetail::ForEachIndexInBox<ImageDimension>(box.Lower, lineStarts, [&](const Index & voxel) {
+    const std::size_t lineInRing = ring.Offset(voxel);
+    const std::size_t lineInTested = tested.Extent.Offset(voxel);
+    for (std::int64_t x = box.Lower[0]; x <= box.Upper[0]; ++x, ++i)
+    {
+      const std::size_t at = lineInRing + static_cast<std::size_t>(x - box.Lower[0]);
+      forces.Potential[i] = P[at];
+      forces.Speed[i] =
+        static_cast<float>(SpeedOf(tested.Values[lineInTested + static_cast<std::size_t>(x - box.Lower[0])]));
+      // TSurfaceEdgePotentialImageFilter::PotentialGradient: central differences, the image's border voxel
+      // repeated.
+      std::array<double, ImageDimension> alongAxes{};
+      for (unsigned int axis = 0; axis < ImageDimension; ++axis)
+      {
+        const std::int64_t position = axis == 0 ? x : voxel[axis];
+        const std::size_t  below = position > 0 ? at - stride[axis] : at;
+        const std::size_t  above = position + 1 < m_ImageSize[axis] ? at + stride[axis] : at;
+        alongAxes[axis] = (P[above] - P[below]) / (2.0 * spacing[axis]);
+      }
+      double norm = 0.0;
+      for (unsigned int row = 0; row < ImageDimension; ++row)
+      {
+        double value = alongAxes[row];
+        if (turned)
+        {
+          value = 0.0;
+          for (unsigned int column = 0; column < ImageDimension; ++column)
+          {
+            value += direction[row][column] * alongAxes[column];
+          }
+        }
+        forces.EdgeForce[i][row] = static_cast<float>(value);
+        norm += value * value;
+      }
+      largest = std::max(largest, norm);
+    }
+  });
   if (scaled)
   {
     ScaleForce(forces);
@@ -561,8 +625,10 @@ auto
 TSurfaceOnDemandForces<TInputImage>::TileAt(std::size_t tile) const -> const Tile &
 {
   std::call_once(m_TileOnce[tile], [this, tile] {
+    thread_local EdgeFields fields;
+    RingFields(tile, fields);
     double unused = 0.0;
-    m_Tiles[tile] = ComputeTile(tile, true, unused);
+    m_Tiles[tile] = ComputeTile(tile, fields, true, unused);
     ++m_ComputedTiles;
   });
   return *m_Tiles[tile];
@@ -599,17 +665,39 @@ TSurfaceOnDemandForces<TInputImage>::SampleAt(const PointType & point, bool pote
     high[axis] = static_cast<std::int64_t>(highest[axis]);
   }
   const std::size_t tileOfLowest = TileOf(low);
-  const bool        oneTile = tileOfLowest == TileOf(high);
-  const Tile *      shared = oneTile ? &TileAt(tileOfLowest) : nullptr;
-  for (unsigned int corner = 0; corner < Stencil::Corners; ++corner)
+  if (tileOfLowest == TileOf(high))
   {
-    const auto at = stencil.CornerIndex(corner);
-    Index      voxel{};
+    const Tile &                            tile = TileAt(tileOfLowest);
+    const std::size_t                       base = tile.Extent.Offset(low);
+    std::size_t                             stride = 1;
+    std::array<std::size_t, ImageDimension> step{};
     for (unsigned int axis = 0; axis < ImageDimension; ++axis)
     {
-      voxel[axis] = static_cast<std::int64_t>(at[axis]);
+      step[axis] = high[axis] > low[axis] ? stride : 0;
+      stride *= tile.Extent.Length(axis);
     }
-    corners[corner] = oneTile ? std::make_pair(shared, shared->Extent.Offset(voxel)) : Voxel(voxel);
+    for (unsigned int corner = 0; corner < Stencil::Corners; ++corner)
+    {
+      std::size_t offset = base;
+      for (unsigned int axis = 0; axis < ImageDimension; ++axis)
+      {
+        offset += ((corner >> axis) & 1u) ? step[axis] : 0;
+      }
+      corners[corner] = { &tile, offset };
+    }
+  }
+  else
+  {
+    for (unsigned int corner = 0; corner < Stencil::Corners; ++corner)
+    {
+      const auto at = stencil.CornerIndex(corner);
+      Index      voxel{};
+      for (unsigned int axis = 0; axis < ImageDimension; ++axis)
+      {
+        voxel[axis] = static_cast<std::int64_t>(at[axis]);
+      }
+      corners[corner] = Voxel(voxel);
+    }
   }
   // The sums of TSurfacesLinearStencil::Scalar and Vector, corner by corner in the same order.
   double speed = 0.0, potentialSum = 0.0;
@@ -685,7 +773,7 @@ TSurfaceOnDemandForces<TInputImage>::GetComputedBytes() const
   {
     if (tile)
     {
-      bytes += tile->Speed.size() * (2 * sizeof(float) + sizeof(ForcePixelType));
+      bytes += tile->Extent.Count() * (2 * sizeof(float) + sizeof(ForcePixelType));
     }
   }
   return bytes;

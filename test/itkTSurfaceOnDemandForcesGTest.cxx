@@ -227,3 +227,75 @@ TEST(TSurfaceOnDemandForces, OnlyTheTilesSampledAreComputed)
   EXPECT_EQ(forces->GetNumberOfComputedTiles(), 2u);
   EXPECT_LE(forces->GetComputedBytes(), 2u * 16 * 16 * 16 * (2 * sizeof(float) + 3 * sizeof(float)));
 }
+
+namespace
+{
+
+/** The evolution's mesh points and label image from whole images and from the tiles, which must be the same. */
+template <unsigned int D>
+void
+ExpectTheSameSegmentation(const ByteImage<D> * input, double edgeSigma, double intensitySigma)
+{
+  using Evolution = itk::TSurfaceImageToMeshFilter<FloatImage<D>>;
+  const auto                       whole = RunWholeImageFilters<D>(input, edgeSigma, intensitySigma, 0.0);
+  typename ByteImage<D>::IndexType centre = input->GetLargestPossibleRegion().GetIndex();
+  for (unsigned int axis = 0; axis < D; ++axis)
+  {
+    centre[axis] += static_cast<itk::IndexValueType>(0.4 * input->GetLargestPossibleRegion().GetSize(axis));
+  }
+  typename Evolution::PointType seed;
+  input->TransformIndexToPhysicalPoint(centre, seed);
+  auto fromImages = Evolution::New();
+  fromImages->SetInput(whole.speed);
+  fromImages->SetEdgeForceImage(whole.edge->GetOutput());
+  fromImages->SetEdgePotentialImage(whole.edge->GetPotential());
+  fromImages->SetSeedPoints({ seed });
+  fromImages->Update();
+
+  auto fromTiles = Evolution::New();
+  auto forces = OnDemand<D>(input, edgeSigma, intensitySigma, 0.0, 0);
+  fromTiles->SetForceSource(forces);
+  fromTiles->SetSeedPoints({ seed });
+  fromTiles->Update();
+
+  const auto * expected = fromImages->GetOutput();
+  const auto * got = fromTiles->GetOutput();
+  ASSERT_GT(expected->GetNumberOfPoints(), 100u);
+  ASSERT_EQ(got->GetNumberOfPoints(), expected->GetNumberOfPoints());
+  ASSERT_EQ(got->GetNumberOfCells(), expected->GetNumberOfCells());
+  std::size_t differing = 0;
+  for (itk::IdentifierType p = 0; p < expected->GetNumberOfPoints(); ++p)
+  {
+    differing += expected->GetPoint(p) == got->GetPoint(p) ? 0 : 1;
+  }
+  EXPECT_EQ(differing, 0u);
+  const auto * expectedLabels = fromImages->GetLabelImage();
+  const auto * gotLabels = fromTiles->GetLabelImage();
+  ASSERT_EQ(gotLabels->GetLargestPossibleRegion(), expectedLabels->GetLargestPossibleRegion());
+  EXPECT_EQ(gotLabels->GetOrigin(), expectedLabels->GetOrigin());
+  EXPECT_EQ(gotLabels->GetDirection(), expectedLabels->GetDirection());
+  EXPECT_EQ(std::memcmp(gotLabels->GetBufferPointer(),
+                        expectedLabels->GetBufferPointer(),
+                        expectedLabels->GetLargestPossibleRegion().GetNumberOfPixels()),
+            0);
+  EXPECT_EQ(fromTiles->GetDeformationSteps(), fromImages->GetDeformationSteps());
+}
+
+} // namespace
+
+TEST(TSurfaceOnDemandForces, TheEvolutionFromTilesIsTheEvolutionFromWholeImages)
+{
+  ExpectTheSameSegmentation<3>(NoisyBalls<3>({ 45, 40, 36 }, { 1.0, 0.9, 1.3 }, 25.0, 4), 0.9, 0.9 * 0.66);
+  ExpectTheSameSegmentation<2>(NoisyBalls<2>({ 90, 80 }, { 1.0, 1.0 }, 0.0, 5), 1.0, 1.0);
+}
+
+TEST(TSurfaceOnDemandForces, AnInputWithoutAForceSourceIsStillRequired)
+{
+  using Evolution = itk::TSurfaceImageToMeshFilter<FloatImage<2>>;
+  auto evolution = Evolution::New();
+  evolution->SetSeedPoints({ Evolution::PointType{} });
+  EXPECT_THROW(evolution->Update(), itk::ExceptionObject);
+  auto forces = itk::TSurfaceOnDemandForces<ByteImage<2>>::New();
+  evolution->SetForceSource(forces); // no input image: Initialize() says so
+  EXPECT_THROW(evolution->Update(), itk::ExceptionObject);
+}

@@ -30,6 +30,7 @@
 #include "itkMacro.h"
 #include "itkImage.h"
 #include "itkImageFileReader.h"
+#include "itkImageIOFactory.h"
 
 #include <cerrno>
 #include <cstddef>
@@ -424,12 +425,11 @@ WriteImage(PipeWriter & writer, const TImage & image)
   writer.WriteBytes(image.GetBufferPointer(), region.GetNumberOfPixels() * sizeof(PixelType));
 }
 
-/** The image WriteImage sent, its pixels read straight into its buffer. */
+/** An image with the geometry WriteImage sent, allocated, its pixels not yet read. */
 template <typename TImage>
 typename TImage::Pointer
-ReadImage(PipeReader & reader)
+ReadGeometry(PipeReader & reader)
 {
-  using PixelType = typename TImage::PixelType;
   constexpr unsigned int         D = TImage::ImageDimension;
   typename TImage::RegionType    region;
   typename TImage::PointType     origin;
@@ -461,8 +461,83 @@ ReadImage(PipeReader & reader)
   image->SetDirection(direction);
   image->SetRegions(region);
   image->Allocate();
-  reader.ReadBytes(image->GetBufferPointer(), region.GetNumberOfPixels() * sizeof(PixelType));
   return image;
+}
+
+/** The image WriteImage sent, its pixels read straight into its buffer. */
+template <typename TImage>
+typename TImage::Pointer
+ReadImage(PipeReader & reader)
+{
+  auto image = ReadGeometry<TImage>(reader);
+  reader.ReadBytes(image->GetBufferPointer(),
+                   image->GetLargestPossibleRegion().GetNumberOfPixels() * sizeof(typename TImage::PixelType));
+  return image;
+}
+
+/** The image WriteImage sent with pixels of type TFilePixel, each converted to TImage's pixel type as ITK's reader
+ * converts it (a static_cast), a block at a time. */
+template <typename TImage, typename TFilePixel>
+typename TImage::Pointer
+ReadWidenedImage(PipeReader & reader)
+{
+  auto                    image = ReadGeometry<TImage>(reader);
+  auto *                  pixels = image->GetBufferPointer();
+  const std::size_t       count = image->GetLargestPossibleRegion().GetNumberOfPixels();
+  std::vector<TFilePixel> block(std::size_t{ 1 } << 18);
+  for (std::size_t first = 0; first < count; first += block.size())
+  {
+    const std::size_t length = std::min(block.size(), count - first);
+    reader.ReadBytes(block.data(), length * sizeof(TFilePixel));
+    for (std::size_t i = 0; i < length; ++i)
+    {
+      pixels[first + i] = static_cast<typename TImage::PixelType>(block[i]);
+    }
+  }
+  return image;
+}
+
+/** The integer pixel types of 8 and 16 bits, which a float holds exactly: read as they are in the child and sent
+ * so, a quarter or half of the float bytes through the pipe (a 512^3 byte volume: 128 MB instead of 512 MB). */
+enum class FilePixel : std::uint8_t
+{
+  AsRequested,
+  UnsignedChar,
+  SignedChar,
+  UnsignedShort,
+  Short
+};
+
+/** Which FilePixel `path` holds, for a scalar image of dimension `dimension` read into floats; AsRequested for any
+ * other type. (ITK's NIfTI reader reports a file whose scl_slope and scl_inter rescale it as floats.) */
+inline FilePixel
+NarrowFilePixel(const std::string & path, unsigned int dimension)
+{
+  using IOComponent = itk::IOComponentEnum;
+  auto io = itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::ImageIOFactory::IOFileModeEnum::ReadMode);
+  if (!io)
+  {
+    return FilePixel::AsRequested;
+  }
+  io->SetFileName(path);
+  io->ReadImageInformation();
+  if (io->GetNumberOfComponents() != 1 || io->GetNumberOfDimensions() != dimension)
+  {
+    return FilePixel::AsRequested;
+  }
+  switch (io->GetComponentType())
+  {
+    case IOComponent::UCHAR:
+      return FilePixel::UnsignedChar;
+    case IOComponent::CHAR:
+      return FilePixel::SignedChar;
+    case IOComponent::USHORT:
+      return FilePixel::UnsignedShort;
+    case IOComponent::SHORT:
+      return FilePixel::Short;
+    default:
+      return FilePixel::AsRequested;
+  }
 }
 
 /** An image read with ITK's reader for `TImage`, in a child process: the file `path`, or the DICOM series `series`
@@ -475,23 +550,95 @@ ReadImageInChildProcess(const std::string & path, const std::string & series = {
   {
     CheckDicomFilesInDirectory(path); // in this process: the checks are the tool's own code
   }
+  constexpr unsigned int D = TImage::ImageDimension;
+  // The child's answer: the image as requested, or as the file holds it (FilePixel) for floats.
+  struct Answer
+  {
+    FilePixel                           pixel{ FilePixel::AsRequested };
+    typename TImage::Pointer            requested{};
+    typename itk::ImageBase<D>::Pointer narrow{};
+  };
+  const auto readAs = [&path](auto pixelTag) {
+    using Pixel = decltype(pixelTag);
+    auto reader = itk::ImageFileReader<itk::Image<Pixel, D>>::New();
+    reader->SetFileName(path);
+    reader->Update();
+    return typename itk::Image<Pixel, D>::Pointer(reader->GetOutput());
+  };
   return RunInChildProcess(
     path,
-    [&path, &series] {
+    [&path, &series, &readAs] {
+      Answer answer;
       if (IsSeriesDirectory(path))
       {
         auto reader = DicomSeriesReader<TImage>(path, series);
         reader->Update();
         CheckDicomSeriesEvenlySpaced(*reader->GetOutput(), path);
-        return typename TImage::Pointer(reader->GetOutput());
+        answer.requested = reader->GetOutput();
+        return answer;
       }
-      auto reader = itk::ImageFileReader<TImage>::New();
-      reader->SetFileName(path);
-      reader->Update();
-      return typename TImage::Pointer(reader->GetOutput());
+      answer.pixel =
+        std::is_same<typename TImage::PixelType, float>::value ? NarrowFilePixel(path, D) : FilePixel::AsRequested;
+      switch (answer.pixel)
+      {
+        case FilePixel::UnsignedChar:
+          answer.narrow = readAs(static_cast<unsigned char>(0)).GetPointer();
+          break;
+        case FilePixel::SignedChar:
+          answer.narrow = readAs(static_cast<signed char>(0)).GetPointer();
+          break;
+        case FilePixel::UnsignedShort:
+          answer.narrow = readAs(static_cast<unsigned short>(0)).GetPointer();
+          break;
+        case FilePixel::Short:
+          answer.narrow = readAs(static_cast<short>(0)).GetPointer();
+          break;
+        case FilePixel::AsRequested:
+          answer.requested = readAs(typename TImage::PixelType{});
+          break;
+      }
+      return answer;
     },
-    [](PipeWriter & writer, const typename TImage::Pointer & image) { WriteImage(writer, *image); },
-    [](PipeReader & reader) { return ReadImage<TImage>(reader); });
+    [](PipeWriter & writer, const Answer & answer) {
+      writer.Write(answer.pixel);
+      const auto send = [&](auto pixelTag) {
+        WriteImage(writer, dynamic_cast<const itk::Image<decltype(pixelTag), D> &>(*answer.narrow));
+      };
+      switch (answer.pixel)
+      {
+        case FilePixel::UnsignedChar:
+          send(static_cast<unsigned char>(0));
+          break;
+        case FilePixel::SignedChar:
+          send(static_cast<signed char>(0));
+          break;
+        case FilePixel::UnsignedShort:
+          send(static_cast<unsigned short>(0));
+          break;
+        case FilePixel::Short:
+          send(static_cast<short>(0));
+          break;
+        case FilePixel::AsRequested:
+          WriteImage(writer, *answer.requested);
+          break;
+      }
+    },
+    [](PipeReader & reader) -> typename TImage::Pointer {
+      switch (reader.Read<FilePixel>())
+      {
+        case FilePixel::UnsignedChar:
+          return ReadWidenedImage<TImage, unsigned char>(reader);
+        case FilePixel::SignedChar:
+          return ReadWidenedImage<TImage, signed char>(reader);
+        case FilePixel::UnsignedShort:
+          return ReadWidenedImage<TImage, unsigned short>(reader);
+        case FilePixel::Short:
+          return ReadWidenedImage<TImage, short>(reader);
+        case FilePixel::AsRequested:
+          return ReadImage<TImage>(reader);
+      }
+      throw PipeReader::PipeEndedEarly{};
+    });
 }
 
 /** ImageShapeOf(path) (ITK's ImageIO reading the header), or the shape of a directory's DICOM series, in a child

@@ -58,6 +58,10 @@ PrepareProcessMemory(std::size_t pixels)
   constexpr std::size_t heapLimit = std::size_t{ 1 } << 30;
   mallopt(M_MMAP_THRESHOLD, static_cast<int>(heapLimit));
   mallopt(M_TRIM_THRESHOLD, static_cast<int>(heapLimit));
+  // One arena: the workers' allocations (force tiles computed where a worker samples them) then come from the
+  // prepared heap below instead of a fresh arena of their own, page fault by page fault (force tiles of a 128^3
+  // window: 46 -> 31 ms on 2 threads).
+  mallopt(M_ARENA_MAX, 1);
 #  if defined(MADV_HUGEPAGE)
   // At least 64 MiB: small images pay for page faults too (a 2D slice's first force images took 5 ms, of
   // which 0.6 ms arithmetic), and untouched reserved memory costs nothing.

@@ -79,6 +79,12 @@ struct Options
   /** --cell-statistics: child cells inherit the intensity model, or adapt its mean (thesis 7.2.2). */
   std::string cellStatistics{ "inherit" };
   std::string cellsOut;
+  /** --forces: the force values computed in tiles where the model samples them (TSurfaceOnDemandForces) or as
+   * whole images; absent: tiles wherever they serve (not with --cells or --adaptive-statistics). */
+  std::optional<std::string> forces;
+  /** --normalization-margin: the edge normalisation's window around the seeds, in voxels; absent: 64 in 3D and 256
+   * in 2D. */
+  std::optional<unsigned int> normalizationMargin;
   /** Called as 3D Slicer calls a command-line module (options first, no `segment`): progress goes to stdout in
    * Slicer's <filter-progress> form. */
   bool slicerProgress{ false };
@@ -189,6 +195,11 @@ UsageText()
          defaultOf(ParameterId::StepsPerDeformation) + ") --edge-sigma S (smallest spacing)\n" +
          "              --intensity-sigma S (smoothing before the intensity test; default: the smallest spacing, 0.66 "
          "of it in 3D)\n" +
+         "              --forces tiles|images (tiles: computed where the model samples them, the default where they "
+         "serve;\n"
+         "              images: over the whole image) --normalization-margin N (voxels around the seeds where the "
+         "edge\n"
+         "              normalisation's maxima are taken, with tiles; 64 in 3D, 256 in 2D)\n" +
          "  run:        --max-deformations M (" + defaultOf(ParameterId::MaximumDeformations) + ") --freeze F (" +
          defaultOf(ParameterId::FreezingTemperature) + ") --refined-freeze F (" +
          defaultOf(ParameterId::RefinedFreezingTemperature) + ", on the finer levels)\n" +
@@ -397,6 +408,36 @@ CheckCellGrowthOptions(double neckRatio, const std::string & statistics, bool ot
   }
 }
 
+/** Whether segment computes its forces in tiles where the model samples them: by default wherever they serve;
+ * cells and the image-level adaptive statistics read whole images. */
+inline bool
+UsesForceTiles(const Options & options)
+{
+  const bool served = !options.cells && options.adaptiveStatisticsRadius == 0.0;
+  return options.forces ? *options.forces == "tiles" : served;
+}
+
+/** --forces tiles|images, and tiles only where they serve. */
+inline void
+CheckForceOptions(const Options & options)
+{
+  if (options.forces && *options.forces != "tiles" && *options.forces != "images")
+  {
+    throw UsageError("--forces expects 'tiles' or 'images', got '" + *options.forces + "'");
+  }
+  if (options.forces == std::optional<std::string>("tiles") &&
+      (options.cells || options.adaptiveStatisticsRadius > 0.0))
+  {
+    throw UsageError("--forces tiles does not serve --cells or --adaptive-statistics, which read whole images: use "
+                     "--forces images");
+  }
+  if (options.normalizationMargin && !UsesForceTiles(options))
+  {
+    throw UsageError("--normalization-margin sets the window of the force tiles; with whole images the edge "
+                     "normalisation covers the image");
+  }
+}
+
 /** One usage error when two outputs, or an output and the input, name the same file (compared as the paths they
  * resolve to): the second writer would replace the first one's file. `outputs` are (flag, path); empty paths are
  * outputs not asked for. */
@@ -517,6 +558,7 @@ CheckOptionsAgree(const Options & options)
     throw UsageError("--max-cells, --cell-springs, --cell-neck-ratio, --cell-statistics and --cells-out go with "
                      "--cells");
   }
+  CheckForceOptions(options);
   CheckCellGrowthOptions(options.cellNeckRatio,
                          options.cellStatistics,
                          options.threshold.has_value() || options.adaptiveStatisticsRadius > 0.0);
@@ -618,6 +660,10 @@ ParseCommandLine(int argc, char * argv[])
       options.cellNeckRatio = ParseNumber(flag, value(flag));
     else if (flag == "--cell-statistics")
       options.cellStatistics = value(flag);
+    else if (flag == "--forces")
+      options.forces = value(flag);
+    else if (flag == "--normalization-margin")
+      options.normalizationMargin = ParseCount(flag, value(flag), 0, 1u << 20);
     else if (flag == "--cells-out")
       options.cellsOut = value(flag);
     else if (flag == "--volcano")

@@ -45,6 +45,7 @@
 #include "itkTSurfaceEdgePotentialImageFilter.h"
 #include "itkTSurfaceImageToMeshFilter.h"
 #include "itkTSurfaceInflationSpeedImageFilter.h"
+#include "itkTSurfaceOnDemandForces.h"
 #include "itkTSurfacesMeshMeasures.h"
 #include "itkTSurfaceModelToMesh.h"
 #include "itkTSurfaceSuperquadricCellFittingImageFilter.h"
@@ -170,6 +171,7 @@ public:
   using SpeedFilterType = itk::TSurfaceInflationSpeedImageFilter<ImageType>;
   using EdgeFilterType = itk::TSurfaceEdgePotentialImageFilter<ImageType>;
   using EvolutionFilterType = itk::TSurfaceImageToMeshFilter<ImageType>;
+  using ForcesType = itk::TSurfaceOnDemandForces<ImageType>;
   using Measures = typename itk::TSurfacesMeshMeasures<D>::Measures;
 
   /** `fixedBytes`: the image-sized part of the run's memory, already checked against `budget`. */
@@ -188,8 +190,7 @@ public:
     m_ReadSeconds = SecondsSince(start);
     m_SlicerProgress.Report(0.1);
     const auto filtersStart = Clock::now();
-    m_Speed->Update();
-    m_Edge->Update();
+    PrepareForces();
     m_FiltersSeconds = SecondsSince(filtersStart);
     m_SlicerProgress.Report(0.25);
     if (m_Options.cells)
@@ -218,6 +219,96 @@ public:
   }
 
 private:
+  /** The force images, or with tiles the normalisation window's tiles (the rest follow the model). */
+  void
+  PrepareForces()
+  {
+    if (m_Forces)
+    {
+      m_Forces->Initialize();
+      return;
+    }
+    m_Speed->Update();
+    m_Edge->Update();
+  }
+
+  /** --forces tiles: the speed filter's intensity model (as --estimate-statistics left it) and the edge and
+   * intensity sigmas, computed where the model samples them; the edge normalisation's window is the seeds' box
+   * with the margin, or the whole image when the model starts from a mask, a seed grid or the domain. */
+  void
+  BuildForceTiles()
+  {
+    m_Forces = ForcesType::New();
+    m_Forces->SetInput(m_Image);
+    m_Forces->SetEdgeSigma(m_EdgeSigma);
+    m_Forces->SetIntensitySigma(m_IntensitySigma);
+    m_Forces->SetIntensityModel(m_Speed->GetIntensityModel() == SpeedFilterType::IntensityModel::Threshold
+                                  ? ForcesType::IntensityModel::Threshold
+                                  : ForcesType::IntensityModel::Statistics);
+    m_Forces->SetMean(m_Speed->GetMean());
+    m_Forces->SetStandardDeviation(m_Speed->GetStandardDeviation());
+    m_Forces->SetK(m_Speed->GetK());
+    m_Forces->SetThreshold(m_Speed->GetThreshold());
+    m_Forces->SetSmoothWidth(m_Speed->GetSmoothWidth());
+    m_Forces->SetNormalizationRegion(NormalizationWindow());
+    m_Evolution->SetForceSource(m_Forces);
+  }
+
+  /** The seed points' and fixed points' box grown by the margin; the whole image when the model starts from a
+   * mask, a seed grid or the domain. */
+  typename ImageType::RegionType
+  NormalizationWindow() const
+  {
+    const bool fromPoints = !m_SeedMask && m_Options.seedGrid == 0.0 && !m_Options.shrink;
+    auto       points = m_Seeds;
+    for (const auto & point :
+         SeedPointsInImage(m_Image.GetPointer(), m_Options.fixedPoints, m_Options.input, "fixed point"))
+    {
+      points.push_back(point);
+    }
+    const unsigned int margin = m_Options.normalizationMargin.value_or(D == 2 ? 256 : 64);
+    return fromPoints && !points.empty() ? ForcesType::RegionAround(m_Image, points, margin)
+                                         : m_Image->GetLargestPossibleRegion();
+  }
+
+  /** Tiles where they serve and, unless asked for, only where the window leaves part of the image out: over the
+   * whole image the whole-image passes give the same values, faster. */
+  bool
+  ForcesInTiles() const
+  {
+    if (!UsesForceTiles(m_Options))
+    {
+      return false;
+    }
+    return m_Options.forces || NormalizationWindow() != m_Image->GetLargestPossibleRegion();
+  }
+
+  /** The report's "forces": whole images, or the tiles computed and the normalisation window. */
+  void
+  WriteForces(std::ostream & json) const
+  {
+    json << "  \"forces\": { \"computed_in\": \"" << (m_Forces ? "tiles" : "images") << "\"";
+    if (m_Forces)
+    {
+      const auto & window = m_Forces->GetNormalizationRegion();
+      json << ", \"tiles\": " << m_Forces->GetNumberOfTiles()
+           << ", \"computed_tiles\": " << m_Forces->GetNumberOfComputedTiles()
+           << ", \"computed_mib\": " << JsonNumber(m_Forces->GetComputedBytes() / BytesPerMebibyte)
+           << ", \"normalization_window\": { \"index\": [";
+      for (unsigned int axis = 0; axis < D; ++axis)
+      {
+        json << (axis ? ", " : "") << window.GetIndex(axis);
+      }
+      json << "], \"size\": [";
+      for (unsigned int axis = 0; axis < D; ++axis)
+      {
+        json << (axis ? ", " : "") << window.GetSize(axis);
+      }
+      json << "] }";
+    }
+    json << " },\n";
+  }
+
   /** Slicer's progress over the evolution, from 0.4 to 0.9: the grid levels done, and within a level s / (s + 20)
    * after s deformation steps (how many a level takes is known only when it has converged). */
   void
@@ -577,9 +668,16 @@ private:
     // Cells that adapt their mean test it on the image the speed filter read: one smoothing, not two.
     m_Speed->SetKeepTestedImage(m_Options.cellStatistics == "adapt");
     m_Evolution = EvolutionFilterType::New();
-    m_Evolution->SetInput(m_Speed->GetOutput());
-    m_Evolution->SetEdgeForceImage(m_Edge->GetOutput());
-    m_Evolution->SetEdgePotentialImage(m_Edge->GetPotential());
+    if (ForcesInTiles())
+    {
+      BuildForceTiles();
+    }
+    else
+    {
+      m_Evolution->SetInput(m_Speed->GetOutput());
+      m_Evolution->SetEdgeForceImage(m_Edge->GetOutput());
+      m_Evolution->SetEdgePotentialImage(m_Edge->GetPotential());
+    }
     m_Evolution->SetSeedPoints(m_Seeds);
     m_Evolution->SetSeedRadius(m_SeedRadius);
     m_Evolution->SetSeedGridSpacing(m_Options.seedGrid);
@@ -756,6 +854,7 @@ private:
            << ", \"adaptive_statistics_rounds\": " << m_Speed->GetAdaptiveStatisticsRounds();
     }
     json << " },\n";
+    WriteForces(json);
     json << "  \"parameters\": { \"edge_weight\": " << JsonNumber(m_Options.edgeWeight)
          << ", \"inflation\": " << JsonNumber(m_Options.inflation) << ", \"tension\": " << JsonNumber(m_Options.tension)
          << ", \"rigidity\": " << JsonNumber(m_Options.rigidity) << ", \"damping\": " << JsonNumber(m_Options.damping)
@@ -879,6 +978,7 @@ private:
   double                                m_FiltersSeconds{ 0.0 };
   typename SpeedFilterType::Pointer     m_Speed;
   typename EdgeFilterType::Pointer      m_Edge;
+  typename ForcesType::Pointer          m_Forces;
   typename EvolutionFilterType::Pointer m_Evolution;
   typename LabelImageType::Pointer      m_ForbiddenMask;
   typename CellFilterType::Pointer      m_CellFilter;
