@@ -162,14 +162,27 @@ public:
     const std::size_t rows = rowLength == 0 ? 0 : region.GetNumberOfPixels() / rowLength;
     PixelType *       buffer = labels->GetBufferPointer();
     const auto        lattice = VoxelCentresOnHalfLattice(model.GetGrid(), labels);
+    const auto        box = NodeBox(model, labels);
     auto              fillRow = [&](SizeValueType row) {
       typename TLabelImage::IndexType index = start;
       const auto                      within = TSurfacesDetail::LineStart<VDimension>(row, region.GetSize());
+      bool                            missesBox = box.first[0] > box.second[0];
       for (unsigned int axis = 1; axis < VDimension; ++axis)
       {
         index[axis] += static_cast<typename TLabelImage::IndexValueType>(within[axis]);
+        missesBox = missesBox || index[axis] < box.first[axis] || index[axis] > box.second[axis];
       }
       PixelType * out = buffer + row * rowLength;
+      if (missesBox)
+      {
+        std::fill(out, out + rowLength, PixelType{ 0 });
+        return;
+      }
+      // Within the row, the box's part along axis 0 is looked up and the rest is outside.
+      const auto first = static_cast<std::size_t>(box.first[0] - start[0]);
+      const auto end = static_cast<std::size_t>(box.second[0] - start[0]) + 1;
+      std::fill(out, out + first, PixelType{ 0 });
+      std::fill(out + end, out + rowLength, PixelType{ 0 });
       if (lattice.onHalfLattice)
       {
         // A voxel centre on a vertex takes the vertex's label, one on an edge midpoint the label the edge's node
@@ -182,11 +195,15 @@ public:
             halfIndex[g] += lattice.steps[axis][g] * (index[axis] - start[axis]);
           }
         }
-        model.GetHalfLatticeModels(halfIndex, lattice.steps[0], rowLength, out);
+        for (unsigned int g = 0; g < VDimension; ++g)
+        {
+          halfIndex[g] += lattice.steps[0][g] * static_cast<std::int64_t>(first);
+        }
+        model.GetHalfLatticeModels(halfIndex, lattice.steps[0], end - first, out + first);
         return;
       }
       typename ModelType::PointType point;
-      for (std::size_t x = 0; x < rowLength; ++x)
+      for (std::size_t x = first; x < end; ++x)
       {
         index[0] = start[0] + static_cast<typename TLabelImage::IndexValueType>(x);
         labels->TransformIndexToPhysicalPoint(index, point);
@@ -203,6 +220,50 @@ public:
   }
 
 private:
+  /** The index box of `labels` outside which no voxel centre can be inside a model: the box of the model's nodes,
+   * grown by a cell (a voxel centre between a node and the burned vertex behind it) and a voxel. In Expand mode every
+   * burned region is enclosed by its nodes; in Shrink mode, or without nodes, the box is the whole image. */
+  template <typename TLabelImage>
+  static std::pair<typename TLabelImage::IndexType, typename TLabelImage::IndexType>
+  NodeBox(const ModelType & model, const TLabelImage * labels)
+  {
+    using IndexValueType = typename TLabelImage::IndexValueType;
+    const auto &                    region = labels->GetBufferedRegion();
+    typename TLabelImage::IndexType lower = region.GetIndex(), upper = region.GetUpperIndex();
+    const auto &                    nodes = model.GetNodes();
+    const bool anyNode = std::any_of(nodes.begin(), nodes.end(), [](const auto & node) { return node.alive; });
+    if (model.GetPropagationMode() != ModelType::PropagationMode::Expand || !anyNode)
+    {
+      return { lower, upper };
+    }
+    const auto & spacing = labels->GetSpacing();
+    const double margin =
+      std::ceil(model.GetGrid().GetCellSize()[0] / *std::min_element(spacing.Begin(), spacing.End())) + 1.0;
+    std::array<double, VDimension> least, most;
+    least.fill(std::numeric_limits<double>::infinity());
+    most.fill(-std::numeric_limits<double>::infinity());
+    for (typename ModelType::NodeIdentifier id = 0; id < nodes.size(); ++id)
+    {
+      if (!nodes[id].alive)
+      {
+        continue;
+      }
+      ContinuousIndex<double, VDimension> index;
+      labels->TransformPhysicalPointToContinuousIndex(model.GetNodePosition(id), index);
+      for (unsigned int axis = 0; axis < VDimension; ++axis)
+      {
+        least[axis] = std::min(least[axis], index[axis]);
+        most[axis] = std::max(most[axis], index[axis]);
+      }
+    }
+    for (unsigned int axis = 0; axis < VDimension; ++axis)
+    {
+      lower[axis] = std::max(lower[axis], static_cast<IndexValueType>(std::floor(least[axis] - margin)));
+      upper[axis] = std::min(upper[axis], static_cast<IndexValueType>(std::ceil(most[axis] + margin)));
+    }
+    return { lower, upper };
+  }
+
   /** Whether every voxel centre of an image lies on the half-cell lattice of the grid (a vertex, or the midpoint
    * of a grid edge: the default cells of the smallest spacing on an image whose spacings are whole or half
    * multiples of it, as 2 x 2 x 3 mm), and then the doubled grid coordinates of the first voxel and their step

@@ -24,6 +24,7 @@
 #include "itkTSurfacesCompatibility.h"
 #include "itkTSurfacesKeyTable.h"
 #include "itkTSurfacesSystemInformation.h"
+#include "itkTSurfacesZeroedArray.h"
 
 #include <array>
 #include <cstdint>
@@ -72,6 +73,8 @@ public:
 
   /** Model identifiers are 1..254; 0 marks an unburned vertex. */
   using ModelIdentifier = std::uint8_t;
+  /** The burning label of every grid vertex, zero where the model never wrote. */
+  using VertexLabelArray = TSurfacesZeroedArray<ModelIdentifier>;
   using NodeIdentifier = std::uint32_t;
   using ElementIdentifier = std::uint32_t;
   /** Index of a SimplexRecord; records keep their index while they exist. */
@@ -248,14 +251,14 @@ public:
     return !m_VertexLabel.empty();
   }
   /** The burning label of each vertex by key: a model identifier, or 0 when unburned. */
-  const std::vector<ModelIdentifier> &
+  const VertexLabelArray &
   GetVertexLabels() const
   {
     return m_VertexLabel;
   }
   /** Written directly only by a whole-grid copy (which then sets the burned count) and by the tentative
    * burns of the simple-point test, which it undoes. */
-  std::vector<ModelIdentifier> &
+  VertexLabelArray &
   GetVertexLabels()
   {
     return m_VertexLabel;
@@ -501,17 +504,17 @@ private:
   std::vector<SimplexKey>
   SimplicesAroundBurnedVertices(const std::vector<Burning> & burns);
 
-  GridType                          m_Grid{};
-  PropagationMode                   m_PropagationMode{ PropagationMode::Expand };
-  double                            m_EdgeMargin{ 1e-3 };
-  std::vector<ModelIdentifier>      m_VertexLabel{};
-  std::vector<std::uint8_t>         m_VertexFrozen{};
-  std::size_t                       m_NumberOfBurnedVertices{ 0 };
-  std::vector<Node>                 m_Nodes{};
-  std::vector<NodeIdentifier>       m_FreeNodes{};
-  TSurfacesKeyTable<NodeIdentifier> m_NodeOfKey{};
-  std::vector<Element>              m_Elements{};
-  std::vector<ElementIdentifier>    m_FreeElements{};
+  GridType                           m_Grid{};
+  PropagationMode                    m_PropagationMode{ PropagationMode::Expand };
+  double                             m_EdgeMargin{ 1e-3 };
+  VertexLabelArray                   m_VertexLabel{};
+  TSurfacesZeroedArray<std::uint8_t> m_VertexFrozen{};
+  std::size_t                        m_NumberOfBurnedVertices{ 0 };
+  std::vector<Node>                  m_Nodes{};
+  std::vector<NodeIdentifier>        m_FreeNodes{};
+  TSurfacesKeyTable<NodeIdentifier>  m_NodeOfKey{};
+  std::vector<Element>               m_Elements{};
+  std::vector<ElementIdentifier>     m_FreeElements{};
   /** Boundary simplices: key to record; the records, and the free ones; the active ones. */
   TSurfacesKeyTable<RecordIdentifier> m_Simplices{};
   std::vector<SimplexRecord>          m_SimplexRecords{};

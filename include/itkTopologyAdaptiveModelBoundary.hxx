@@ -30,12 +30,13 @@ bool
 TopologyAdaptiveModelBoundary<VDimension>::Allocate(const GridType & grid)
 {
   // Allocated before anything changes, so that a failure leaves the state as it was.
-  std::vector<ModelIdentifier> labels;
-  std::vector<std::uint8_t>    frozen;
+  VertexLabelArray                   labels;
+  TSurfacesZeroedArray<std::uint8_t> frozen;
   try
   {
-    labels.assign(grid.GetTotalNumberOfVertices(), 0);
-    frozen.assign(grid.GetTotalNumberOfVertices(), 0);
+    // Zeros that cost memory only where the model writes them (the virtual grid, thesis 1.3.4).
+    labels = VertexLabelArray(grid.GetTotalNumberOfVertices());
+    frozen = TSurfacesZeroedArray<std::uint8_t>(grid.GetTotalNumberOfVertices());
   }
   catch (const std::bad_alloc &)
   {

@@ -199,16 +199,28 @@ TopologyAdaptiveModelRefinement<VDimension>::LabelRow(std::size_t row)
   }
   const auto        first = m_Fine.GetGrid().VertexKeyOf(vertex);
   ModelIdentifier * labels = m_Fine.GetVertexLabels().data() + first;
+  // The fine model is new, its labels zeros: a row that stays unburned is not written, so its memory is never
+  // touched (the virtual grid, thesis 1.3.4).
   if (outside)
   {
-    std::fill(labels, labels + rowLength, outsideLabel);
+    if (outsideLabel != 0)
+    {
+      std::fill(labels, labels + rowLength, outsideLabel);
+    }
     return outsideLabel != 0 ? static_cast<std::uint32_t>(rowLength) : 0;
   }
   const auto &            coarseLabels = m_Coarse.GetVertexLabels();
   const ModelIdentifier * lowerLabels = coarseLabels.data() + m_Coarse.GetGrid().VertexKeyOf(lower);
   const ModelIdentifier * upperLabels = coarseLabels.data() + m_Coarse.GetGrid().VertexKeyOf(upper);
   const auto              coarseRowLength = static_cast<std::int64_t>(coarseSize[0]);
-  std::uint32_t           burned = 0;
+  const auto              unburned = [coarseRowLength](const ModelIdentifier * coarseRow) {
+    return std::all_of(coarseRow, coarseRow + coarseRowLength, [](ModelIdentifier label) { return label == 0; });
+  };
+  if (expanding && unburned(lowerLabels) && unburned(upperLabels))
+  {
+    return 0; // every vertex of the row copies 0, or a frozen vertex's 0
+  }
+  std::uint32_t burned = 0;
   for (std::int64_t x = 0; x < rowLength; ++x)
   {
     ModelIdentifier label = outsideLabel;
@@ -262,9 +274,9 @@ TopologyAdaptiveModelRefinement<VDimension>::AddSimpleMidpoints()
     midpoints.insert(midpoints.end(), row.begin(), row.end());
   }
   m_MidpointsOfRow.clear();
-  const auto kept = TopologyAdaptiveModelSimplePoints<VDimension>::KeepSimplePoints(m_Fine, midpoints);
-  std::vector<ModelIdentifier> & labels = m_Fine.GetVertexLabels();
-  std::size_t                    burned = m_Fine.GetNumberOfBurnedVertices();
+  const auto  kept = TopologyAdaptiveModelSimplePoints<VDimension>::KeepSimplePoints(m_Fine, midpoints);
+  auto &      labels = m_Fine.GetVertexLabels();
+  std::size_t burned = m_Fine.GetNumberOfBurnedVertices();
   for (const auto & [key, label] : kept)
   {
     // Every midpoint changes between 0 and the model's label (the model's in Expand mode, 0 in Shrink mode).

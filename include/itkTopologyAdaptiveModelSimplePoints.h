@@ -52,10 +52,10 @@ public:
 
   /** Whether burning `vertex` for `model` leaves the model's topology unchanged, given the labels. */
   static bool
-  IsSimplePoint(const GridType &                     grid,
-                const std::vector<ModelIdentifier> & labels,
-                const GridIndexType &                vertex,
-                ModelIdentifier                      model)
+  IsSimplePoint(const GridType &                                grid,
+                const typename BoundaryType::VertexLabelArray & labels,
+                const GridIndexType &                           vertex,
+                ModelIdentifier                                 model)
   {
     const auto &                       link = SimplicialGridVertexLink<VDimension>::Get();
     constexpr unsigned int             LinkSize = 2 * GridType::EdgeDirectionsPerVertex;
@@ -114,10 +114,10 @@ public:
                    const std::vector<Burning> & burns,
                    std::vector<Burning> *       refused = nullptr)
   {
-    const GridType &               grid = boundary.GetGrid();
-    std::vector<ModelIdentifier> & labels = boundary.GetVertexLabels();
-    std::vector<Burning>           kept;
-    std::vector<bool>              taken(burns.size(), false);
+    const GridType &     grid = boundary.GetGrid();
+    auto &               labels = boundary.GetVertexLabels();
+    std::vector<Burning> kept;
+    std::vector<bool>    taken(burns.size(), false);
     // A burn can become simple once a neighbour is burned: sweep until nothing changes.
     for (bool changed = true; changed;)
     {
