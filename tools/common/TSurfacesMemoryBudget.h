@@ -62,8 +62,12 @@ struct MemoryCosts
   /** With cells that adapt their statistics: the cell-adapted speed image and the tested intensity's own smoothed
    * copy (when the intensity and edge sigmas differ), floats. */
   static constexpr double AdaptedCellBytesPerPixel = 8.0;
-  /** A vertex of the finest simplicial grid (its burn state and element lookups). */
+  /** A vertex of the finest simplicial grid (its burn state and element lookups), with whole force images. With
+   * force tiles the vertex state is mapped pages that cost memory only where the model writes them, which the
+   * nodes' share covers. */
   static constexpr double BytesPerGridVertex = 4.0;
+  /** With force tiles: the input as floats and the label image. */
+  static constexpr double TiledBytesPerPixel = 5.0;
   /** A node of the model with its share of the elements, the edge-crossing tables and the output mesh. */
   static constexpr double BytesPerNode = 1536.0;
 };
@@ -214,6 +218,15 @@ inline double
 SegmentationFixedBytes(double pixels, double gridVertices)
 {
   return MemoryCosts::BaseBytes + MemoryCosts::BytesPerPixel * pixels + MemoryCosts::BytesPerGridVertex * gridVertices;
+}
+
+/** The same with force tiles: the input and the labels for every pixel, whole-image costs for the `windowPixels` of
+ * the normalisation window (its tiles, or whole images when it covers the image). */
+inline double
+TiledSegmentationFixedBytes(double pixels, double windowPixels)
+{
+  return MemoryCosts::BaseBytes + MemoryCosts::TiledBytesPerPixel * pixels +
+         (MemoryCosts::BytesPerPixel - MemoryCosts::TiledBytesPerPixel) * std::min(pixels, windowPixels);
 }
 
 /** A segmentation's memory with a model of `nodes` nodes. */

@@ -417,6 +417,20 @@ UsesForceTiles(const Options & options)
   return options.forces ? *options.forces == "tiles" : served;
 }
 
+/** The margin of the edge normalisation's window around the seeds, in voxels. */
+inline unsigned int
+NormalizationMargin(const Options & options, unsigned int dimension)
+{
+  return options.normalizationMargin.value_or(dimension == 2 ? 256 : 64);
+}
+
+/** The most pixels the window of one seed holds (the memory estimate's figure before the seeds are read). */
+inline double
+NormalizationWindowPixels(const Options & options, unsigned int dimension)
+{
+  return std::pow(2.0 * NormalizationMargin(options, dimension) + 1.0, dimension);
+}
+
 /** --forces tiles|images, and tiles only where they serve. */
 inline void
 CheckForceOptions(const Options & options)

@@ -266,7 +266,7 @@ private:
     {
       points.push_back(point);
     }
-    const unsigned int margin = m_Options.normalizationMargin.value_or(D == 2 ? 256 : 64);
+    const unsigned int margin = NormalizationMargin(m_Options, D);
     return fromPoints && !points.empty() ? ForcesType::RegionAround(m_Image, points, margin)
                                          : m_Image->GetLargestPossibleRegion();
   }
@@ -1079,7 +1079,10 @@ main(int argc, char * argv[])
     const ImageShape   shape = CheckedImageShape(options.input, options.series);
     const MemoryBudget budget(options.memoryLimit);
     const double       fixedBytes =
-      SegmentationFixedBytes(static_cast<double>(shape.pixels), shape.GridVertices(options.cellSize)) +
+      (UsesForceTiles(options)
+         ? TiledSegmentationFixedBytes(static_cast<double>(shape.pixels),
+                                       NormalizationWindowPixels(options, shape.dimension))
+         : SegmentationFixedBytes(static_cast<double>(shape.pixels), shape.GridVertices(options.cellSize))) +
       (options.cellStatistics == "adapt" ? MemoryCosts::AdaptedCellBytesPerPixel * static_cast<double>(shape.pixels)
                                          : 0.0);
     budget.Require(fixedBytes, "a run on the " + std::to_string(shape.pixels) + " pixels of " + options.input);
