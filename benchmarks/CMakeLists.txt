@@ -93,3 +93,18 @@ endif()
 tsurfaces_add_python_check(NAME TSurfacesVentricleCellsKeepTheModelOutOfTheAtrium MODULES "numpy, scipy, nibabel"
   LABEL cells WHAT "the ventricle cells test"
   ARGS ventricle_cells.py --work ${CMAKE_CURRENT_BINARY_DIR}/ventricle_cells_test --check)
+
+# Forces in tiles (issue 14): on every phantom, --forces tiles agrees with --forces images (Dice >= 0.999 with the
+# default window, >= 0.995 and the truth's Dice kept with a 16-voxel window), and the default run whose window holds
+# most of the image is the whole-image run to the byte (test/cli/check_force_tiles.py).
+if(TSurfaces_BUILD_TESTING AND TARGET tsurfaces AND TSurfaces_SYSTEM_PYTHON)
+  execute_process(COMMAND ${TSurfaces_SYSTEM_PYTHON} -c "import numpy, nibabel"
+    RESULT_VARIABLE _ts_tiles_modules OUTPUT_QUIET ERROR_QUIET)
+  if(_ts_tiles_modules EQUAL 0)
+    add_test(NAME TSurfacesForceTilesAgreeWithWholeImages
+      COMMAND ${TSurfaces_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/test/cli/check_force_tiles.py
+        --tool $<TARGET_FILE:tsurfaces> --phantoms $<TARGET_FILE:TSurfacesPhantoms>
+        --workdir ${CMAKE_CURRENT_BINARY_DIR}/force_tiles_test)
+    set_tests_properties(TSurfacesForceTilesAgreeWithWholeImages PROPERTIES LABELS "cli" TIMEOUT 600)
+  endif()
+endif()

@@ -10,7 +10,7 @@ every size, blurred (sigma 1 voxel), intensity 200 on 50 with Gaussian noise of 
 normalisation window leaves part of the volume out) on 1 and 2 threads; the peers, ITK's sparse level set of Shi and
 Karl and the threshold level set (build/benchmarks/TSurfacesPeers), on 2 threads up to --peers-up-to. Each run is
 timed from the outside (wall seconds, process start to exit, reading and writing included) and its peak resident
-memory taken from the kernel (wait4). Printed and written to build/benchmarks/scale.md and scale.json: per size the
+memory taken by GNU time. Printed and written to build/benchmarks/scale.md and scale.json: per size the
 seconds, the peak memory, the ratios against the smallest volume, the 2-thread speed-up, and the Dice of each label
 image against the smallest volume's over the corner they share (the same structure must give the same answer).
 
@@ -23,7 +23,6 @@ import json
 import os
 import subprocess
 import sys
-import time
 
 import nibabel as nib
 import numpy as np
@@ -36,12 +35,13 @@ CENTRE = 40.0
 
 
 def structure_block():
-    """The blurred clean structure over the corner block, as floats (axis order x, y, z)."""
+    """The corner block, as floats (axis order x, y, z): the blurred structure with its own noise, the same in every
+    size, so that every volume holds the same picture there."""
     x, y, z = np.meshgrid(*(np.arange(CORNER, dtype=np.float64),) * 3, indexing="ij")
     ball = (x - CENTRE) ** 2 + (y - CENTRE) ** 2 + (z - CENTRE) ** 2 <= 14.0**2
     tube = ((y - CENTRE) ** 2 + (z - CENTRE) ** 2 <= 3.5**2) & (x >= CENTRE) & (x <= CENTRE + 50.0)
     clean = np.where(ball | tube, 200.0, 50.0)
-    return ndimage.gaussian_filter(clean, 1.0, mode="nearest")
+    return ndimage.gaussian_filter(clean, 1.0, mode="nearest") + np.random.default_rng(1).normal(0.0, 20.0, clean.shape)
 
 
 def write_volume(path, size, block):
@@ -65,28 +65,28 @@ def write_volume(path, size, block):
         slab = 16
         for z0 in range(0, size, slab):
             z1 = min(size, z0 + slab)
-            values = np.full((size, size, z1 - z0), 50.0)
+            values = 50.0 + random.normal(0.0, 20.0, (size, size, z1 - z0))
             if z0 < CORNER:
                 top = min(z1, CORNER)
                 extent = min(size, CORNER)
                 values[:extent, :extent, : top - z0] = block[:extent, :extent, z0:top]
-            values += random.normal(0.0, 20.0, values.shape)
             # NIfTI's voxel order: x fastest, then y, then z.
             out.write(np.clip(np.rint(values), 0, 255).astype(np.uint8).transpose(2, 1, 0).tobytes())
     os.replace(partial, path)
 
 
 def timed(command):
-    """(wall seconds, peak resident MiB) of one process."""
-    start = time.perf_counter()
-    process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-    _, status, usage = os.wait4(process.pid, 0)
-    seconds = time.perf_counter() - start
-    error = process.stderr.read().decode(errors="replace")
-    process.stderr.close()
-    if os.waitstatus_to_exitcode(status) != 0:
-        raise RuntimeError(f"{' '.join(command)} failed: {error.strip()}")
-    return seconds, usage.ru_maxrss / 1024.0
+    """(wall seconds, peak resident MiB) of one process, measured by GNU time (a child forked from this Python
+    process would count the interpreter's memory in its peak)."""
+    measure = os.path.join(os.environ.get("TMPDIR", "/tmp"), f"tsurfaces-scale-{os.getpid()}.time")
+    result = subprocess.run(["/usr/bin/time", "-f", "%e %M", "-o", measure] + command, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.PIPE, text=True)
+    if result.returncode != 0:
+        raise RuntimeError(f"{' '.join(command)} failed: {result.stderr.strip()}")
+    with open(measure) as handle:
+        seconds, kilobytes = handle.read().split()[-2:]
+    os.remove(measure)
+    return float(seconds), float(kilobytes) / 1024.0
 
 
 def seed_point(image_path):
@@ -118,7 +118,7 @@ def run_ours(tool, image, work, size, threads, repeat):
             best = (seconds, memory)
     with open(report) as handle:
         data = json.load(handle)
-    return {"seconds": best[0], "peak_mib": best[1], "label": label, "report_seconds": data["seconds"],
+    return {"seconds": best[0], "peak_mib": best[1], "label": label, "report_seconds": data["seconds"]["total"],
             "forces": data["forces"], "genus": data["genus"], "volume": data["volume"]}
 
 

@@ -18,6 +18,7 @@
 #ifndef itkTSurfaceImageToMeshFilter_hxx
 #define itkTSurfaceImageToMeshFilter_hxx
 
+#include "itkTSurfacesSystemInformation.h"
 #include "itkTSurfacesWorkerTeam.h"
 #include "itkTSurfaceModelToMesh.h"
 #include "itkTSurfaceModelSeeding.h"
@@ -1263,6 +1264,8 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::WriteOutputs(const ModelTyp
   labels->SetBufferedRegion(labels->GetLargestPossibleRegion());
   labels->SetRequestedRegion(labels->GetLargestPossibleRegion());
   labels->Allocate();
+  TSurfacesSystemInformation::PreferLargePages(labels->GetBufferPointer(),
+                                               labels->GetLargestPossibleRegion().GetNumberOfPixels());
   // Both outputs only read the model: the mesh is built on this thread while the workers fill the labels.
   TSurfaceModelToMesh<ImageDimension>::Rasterize(model, labels, [this, &model] {
     auto             built = TSurfaceModelToMesh<ImageDimension>::Build(model);

@@ -20,6 +20,7 @@
 
 #include "TSurfacesExport.h"
 
+#include <cstddef>
 #include <cstdint>
 
 namespace itk
@@ -37,6 +38,13 @@ class TSurfaces_EXPORT TSurfacesSystemInformation
 {
 public:
   TSurfacesSystemInformation() = delete;
+
+  /** Asks the system to back the 2 MiB-aligned part of a buffer not yet touched with large pages, where it can
+   * (Linux's transparent huge pages in madvise mode): a buffer written whole then takes one page fault per 2 MiB
+   * instead of per 4 KiB. A buffer of more than 1 GiB comes from its own mapping, which the process set-up's
+   * prepared heap does not cover; on this virtual machine its 4 KiB faults took 10 s for a 4 GiB float image. */
+  static void
+  PreferLargePages(void * buffer, std::size_t bytes);
 
   /** Bytes of physical memory of the machine, or 0 when the system does not say. */
   static double

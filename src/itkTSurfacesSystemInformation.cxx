@@ -27,8 +27,11 @@
 #  endif
 #  include <windows.h>
 #elif defined(__unix__) || defined(__APPLE__)
+#  include <sys/mman.h>
 #  include <unistd.h>
 #endif
+
+#include <cstdint>
 
 namespace itk
 {
@@ -46,6 +49,24 @@ TSurfacesSystemInformation::GetPhysicalMemoryBytes()
   return (pages > 0 && pageSize > 0) ? static_cast<double>(pages) * static_cast<double>(pageSize) : 0.0;
 #else
   return 0.0;
+#endif
+}
+
+void
+TSurfacesSystemInformation::PreferLargePages(void * buffer, std::size_t bytes)
+{
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  constexpr std::uintptr_t largePage = std::uintptr_t{ 2 } << 20;
+  const auto               start = reinterpret_cast<std::uintptr_t>(buffer);
+  const std::uintptr_t     first = (start + largePage - 1) & ~(largePage - 1);
+  const std::uintptr_t     last = (start + bytes) & ~(largePage - 1);
+  if (last > first)
+  {
+    madvise(reinterpret_cast<void *>(first), last - first, MADV_HUGEPAGE);
+  }
+#else
+  (void)buffer;
+  (void)bytes;
 #endif
 }
 

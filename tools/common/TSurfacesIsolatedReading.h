@@ -31,6 +31,7 @@
 #include "itkImage.h"
 #include "itkImageFileReader.h"
 #include "itkImageIOFactory.h"
+#include "itkTSurfacesSystemInformation.h"
 
 #include <cerrno>
 #include <cstddef>
@@ -425,6 +426,70 @@ WriteImage(PipeWriter & writer, const TImage & image)
   writer.WriteBytes(image.GetBufferPointer(), region.GetNumberOfPixels() * sizeof(PixelType));
 }
 
+/** What follows in the pipe while an image goes through it in slabs. */
+enum class SlabMarker : std::uint8_t
+{
+  Slab,
+  Failure,
+  End
+};
+
+/** The image of `path` read with pixels of type TPixel and sent as WriteImage sends its geometry, a slab along the last
+ * axis at a time (about 16 MB each): where ITK's IO streams (uncompressed NIfTI, MetaImage, NRRD...) the reading
+ * process never holds the whole image, which at 1024^3 cost it 6 s of page faults; where it does not, the slabs are cut
+ * from the whole image it read. */
+template <typename TPixel, unsigned int VDimension>
+void
+WriteImageInSlabs(PipeWriter & writer, const std::string & path)
+{
+  using ImageType = itk::Image<TPixel, VDimension>;
+  auto reader = itk::ImageFileReader<ImageType>::New();
+  reader->SetFileName(path);
+  reader->UpdateOutputInformation();
+  ImageType * image = reader->GetOutput();
+  const auto  largest = image->GetLargestPossibleRegion();
+  for (unsigned int axis = 0; axis < VDimension; ++axis)
+  {
+    writer.Write<long long>(largest.GetIndex(axis));
+    writer.Write<unsigned long long>(largest.GetSize(axis));
+    writer.Write<double>(image->GetOrigin()[axis]);
+    writer.Write<double>(image->GetSpacing()[axis]);
+    for (unsigned int column = 0; column < VDimension; ++column)
+    {
+      writer.Write<double>(image->GetDirection()(axis, column));
+    }
+  }
+  constexpr unsigned int last = VDimension - 1;
+  const std::size_t      sliceBytes = largest.GetNumberOfPixels() / largest.GetSize(last) * sizeof(TPixel);
+  const auto             slices = static_cast<itk::SizeValueType>(
+    std::max<std::size_t>(1, (std::size_t{ 16 } << 20) / std::max<std::size_t>(sliceBytes, 1)));
+  // Each slab follows a marker: Slab and its byte count, or Failure and the reader's message (a file damaged past
+  // its header fails here, after the answer began); End after the last.
+  for (itk::SizeValueType first = 0; first < largest.GetSize(last); first += slices)
+  {
+    auto slab = largest;
+    slab.SetIndex(last, largest.GetIndex(last) + static_cast<itk::IndexValueType>(first));
+    slab.SetSize(last, std::min(slices, largest.GetSize(last) - first));
+    try
+    {
+      image->SetRequestedRegion(slab);
+      image->Update();
+    }
+    catch (const itk::ExceptionObject & error)
+    {
+      writer.Write(SlabMarker::Failure);
+      writer.WriteText(WithoutItkPrefix(error.GetDescription()));
+      return;
+    }
+    // The slab spans every lower axis whole, so it is contiguous in whatever region the reader buffered.
+    const std::size_t bytes = slab.GetNumberOfPixels() * sizeof(TPixel);
+    writer.Write(SlabMarker::Slab);
+    writer.Write<unsigned long long>(bytes);
+    writer.WriteBytes(image->GetBufferPointer() + image->ComputeOffset(slab.GetIndex()), bytes);
+  }
+  writer.Write(SlabMarker::End);
+}
+
 /** An image with the geometry WriteImage sent, allocated, its pixels not yet read. */
 template <typename TImage>
 typename TImage::Pointer
@@ -461,6 +526,8 @@ ReadGeometry(PipeReader & reader)
   image->SetDirection(direction);
   image->SetRegions(region);
   image->Allocate();
+  itk::TSurfacesSystemInformation::PreferLargePages(image->GetBufferPointer(),
+                                                    region.GetNumberOfPixels() * sizeof(typename TImage::PixelType));
   return image;
 }
 
@@ -475,8 +542,8 @@ ReadImage(PipeReader & reader)
   return image;
 }
 
-/** The image WriteImage sent with pixels of type TFilePixel, each converted to TImage's pixel type as ITK's reader
- * converts it (a static_cast), a block at a time. */
+/** The image WriteImageInSlabs sent with pixels of type TFilePixel, each converted to TImage's pixel type as ITK's
+ * reader converts it (a static_cast), a block at a time; the reader's failure on a slab is thrown as its message. */
 template <typename TImage, typename TFilePixel>
 typename TImage::Pointer
 ReadWidenedImage(PipeReader & reader)
@@ -485,14 +552,33 @@ ReadWidenedImage(PipeReader & reader)
   auto *                  pixels = image->GetBufferPointer();
   const std::size_t       count = image->GetLargestPossibleRegion().GetNumberOfPixels();
   std::vector<TFilePixel> block(std::size_t{ 1 } << 18);
-  for (std::size_t first = 0; first < count; first += block.size())
+  std::size_t             done = 0;
+  for (auto marker = reader.Read<SlabMarker>(); marker != SlabMarker::End; marker = reader.Read<SlabMarker>())
   {
-    const std::size_t length = std::min(block.size(), count - first);
-    reader.ReadBytes(block.data(), length * sizeof(TFilePixel));
-    for (std::size_t i = 0; i < length; ++i)
+    if (marker == SlabMarker::Failure)
     {
-      pixels[first + i] = static_cast<typename TImage::PixelType>(block[i]);
+      throw std::runtime_error(reader.ReadText());
     }
+    const auto bytes = reader.Read<unsigned long long>();
+    if (marker != SlabMarker::Slab || bytes % sizeof(TFilePixel) != 0 || done + bytes / sizeof(TFilePixel) > count)
+    {
+      throw PipeReader::PipeEndedEarly{}; // no reader sent this: a child whose memory was damaged
+    }
+    for (std::size_t left = bytes / sizeof(TFilePixel); left > 0;)
+    {
+      const std::size_t length = std::min(block.size(), left);
+      reader.ReadBytes(block.data(), length * sizeof(TFilePixel));
+      for (std::size_t i = 0; i < length; ++i)
+      {
+        pixels[done + i] = static_cast<typename TImage::PixelType>(block[i]);
+      }
+      done += length;
+      left -= length;
+    }
+  }
+  if (done != count)
+  {
+    throw PipeReader::PipeEndedEarly{};
   }
   return image;
 }
@@ -551,23 +637,16 @@ ReadImageInChildProcess(const std::string & path, const std::string & series = {
     CheckDicomFilesInDirectory(path); // in this process: the checks are the tool's own code
   }
   constexpr unsigned int D = TImage::ImageDimension;
-  // The child's answer: the image as requested, or as the file holds it (FilePixel) for floats.
+  // The child's answer: the image as requested, or for floats the kind of pixel the file holds (FilePixel), which
+  // is then read and sent slab by slab.
   struct Answer
   {
-    FilePixel                           pixel{ FilePixel::AsRequested };
-    typename TImage::Pointer            requested{};
-    typename itk::ImageBase<D>::Pointer narrow{};
-  };
-  const auto readAs = [&path](auto pixelTag) {
-    using Pixel = decltype(pixelTag);
-    auto reader = itk::ImageFileReader<itk::Image<Pixel, D>>::New();
-    reader->SetFileName(path);
-    reader->Update();
-    return typename itk::Image<Pixel, D>::Pointer(reader->GetOutput());
+    FilePixel                pixel{ FilePixel::AsRequested };
+    typename TImage::Pointer requested{};
   };
   return RunInChildProcess(
     path,
-    [&path, &series, &readAs] {
+    [&path, &series] {
       Answer answer;
       if (IsSeriesDirectory(path))
       {
@@ -579,44 +658,30 @@ ReadImageInChildProcess(const std::string & path, const std::string & series = {
       }
       answer.pixel =
         std::is_same<typename TImage::PixelType, float>::value ? NarrowFilePixel(path, D) : FilePixel::AsRequested;
-      switch (answer.pixel)
+      if (answer.pixel == FilePixel::AsRequested)
       {
-        case FilePixel::UnsignedChar:
-          answer.narrow = readAs(static_cast<unsigned char>(0)).GetPointer();
-          break;
-        case FilePixel::SignedChar:
-          answer.narrow = readAs(static_cast<signed char>(0)).GetPointer();
-          break;
-        case FilePixel::UnsignedShort:
-          answer.narrow = readAs(static_cast<unsigned short>(0)).GetPointer();
-          break;
-        case FilePixel::Short:
-          answer.narrow = readAs(static_cast<short>(0)).GetPointer();
-          break;
-        case FilePixel::AsRequested:
-          answer.requested = readAs(typename TImage::PixelType{});
-          break;
+        auto reader = itk::ImageFileReader<TImage>::New();
+        reader->SetFileName(path);
+        reader->Update();
+        answer.requested = reader->GetOutput();
       }
       return answer;
     },
-    [](PipeWriter & writer, const Answer & answer) {
+    [&path](PipeWriter & writer, const Answer & answer) {
       writer.Write(answer.pixel);
-      const auto send = [&](auto pixelTag) {
-        WriteImage(writer, dynamic_cast<const itk::Image<decltype(pixelTag), D> &>(*answer.narrow));
-      };
       switch (answer.pixel)
       {
         case FilePixel::UnsignedChar:
-          send(static_cast<unsigned char>(0));
+          WriteImageInSlabs<unsigned char, D>(writer, path);
           break;
         case FilePixel::SignedChar:
-          send(static_cast<signed char>(0));
+          WriteImageInSlabs<signed char, D>(writer, path);
           break;
         case FilePixel::UnsignedShort:
-          send(static_cast<unsigned short>(0));
+          WriteImageInSlabs<unsigned short, D>(writer, path);
           break;
         case FilePixel::Short:
-          send(static_cast<short>(0));
+          WriteImageInSlabs<short, D>(writer, path);
           break;
         case FilePixel::AsRequested:
           WriteImage(writer, *answer.requested);
