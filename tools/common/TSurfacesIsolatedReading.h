@@ -463,6 +463,23 @@ WriteImageInSlabs(PipeWriter & writer, const std::string & path)
   const std::size_t      sliceBytes = largest.GetNumberOfPixels() / largest.GetSize(last) * sizeof(TPixel);
   const auto             slices = static_cast<itk::SizeValueType>(
     std::max<std::size_t>(1, (std::size_t{ 16 } << 20) / std::max<std::size_t>(sliceBytes, 1)));
+  // ITK's NIfTI reader streams a region row by row (a seek and a read each): for an image that fits the heap the
+  // whole read is faster (512^3 bytes: 0.22 s against 0.8 s), and the slabs are then cut from it.
+  const bool streamed = largest.GetNumberOfPixels() * sizeof(TPixel) >= (std::size_t{ 512 } << 20);
+  if (!streamed)
+  {
+    try
+    {
+      image->SetRequestedRegion(largest);
+      image->Update();
+    }
+    catch (const itk::ExceptionObject & error)
+    {
+      writer.Write(SlabMarker::Failure);
+      writer.WriteText(WithoutItkPrefix(error.GetDescription()));
+      return;
+    }
+  }
   // Each slab follows a marker: Slab and its byte count, or Failure and the reader's message (a file damaged past
   // its header fails here, after the answer began); End after the last.
   for (itk::SizeValueType first = 0; first < largest.GetSize(last); first += slices)
