@@ -20,6 +20,8 @@
 
 #include "itkCovariantVector.h"
 #include "itkImageToImageFilter.h"
+
+#include <array>
 #include "itkTSurfaceParameters.h"
 #include "itkTSurfacesCompatibility.h"
 
@@ -102,6 +104,34 @@ public:
       return PotentialImageType::New().GetPointer();
     }
     return Superclass::MakeOutput(index);
+  }
+
+  /** grad P at a voxel in physical space from its central differences along the index axes, turned by `direction`
+   * when `turned`; written to `pixel`, its squared norm returned. TSurfaceOnDemandForces computes its tiles with
+   * it, so that they hold the same bits. */
+  template <typename TPixel>
+  static double
+  PhysicalGradient(const std::array<double, ImageDimension> &  alongAxes,
+                   const typename TInputImage::DirectionType & direction,
+                   bool                                        turned,
+                   TPixel &                                    pixel)
+  {
+    double norm = 0.0;
+    for (unsigned int row = 0; row < ImageDimension; ++row)
+    {
+      double value = alongAxes[row];
+      if (turned)
+      {
+        value = 0.0;
+        for (unsigned int column = 0; column < ImageDimension; ++column)
+        {
+          value += direction[row][column] * alongAxes[column];
+        }
+      }
+      pixel[row] = static_cast<typename TPixel::ValueType>(value);
+      norm += value * value;
+    }
+    return norm;
   }
 
   /** The largest |grad(G_sigma * I)| found, in intensity per physical length (for reports). */

@@ -142,22 +142,7 @@ TSurfaceEdgePotentialImageFilter<TInputImage, TOutputImage>::PotentialGradient(c
         const std::size_t above = index[axis] + 1 < size[axis] ? i + strides[axis] : i;
         alongAxes[axis] = (P[above] - P[below]) / (2.0 * spacing[axis]);
       }
-      double norm = 0.0;
-      for (unsigned int row = 0; row < ImageDimension; ++row)
-      {
-        double value = alongAxes[row];
-        if (turned)
-        {
-          value = 0.0;
-          for (unsigned int column = 0; column < ImageDimension; ++column)
-          {
-            value += direction[row][column] * alongAxes[column];
-          }
-        }
-        gradient[i][row] = static_cast<typename TOutputImage::PixelType::ValueType>(value);
-        norm += value * value;
-      }
-      largest = std::max(largest, norm);
+      largest = std::max(largest, PhysicalGradient(alongAxes, direction, turned, gradient[i]));
     }
     largestOfLine[line] = largest;
   };

@@ -21,6 +21,7 @@
 #include "itkCovariantVector.h"
 #include "itkImage.h"
 #include "itkImageRegion.h"
+#include "itkTSurfaceEdgePotentialImageFilter.h"
 #include "itkTSurfaceForceSource.h"
 #include "itkTSurfaceParameters.h"
 #include "itkTSurfacesLinearStencil.h"
@@ -81,6 +82,7 @@ public:
   using GeometryType = typename Superclass::GeometryType;
   using RegionType = ImageRegion<ImageDimension>;
   using ForcePixelType = CovariantVector<float, ImageDimension>;
+  using EdgeFilterType = TSurfaceEdgePotentialImageFilter<InputImageType, Image<ForcePixelType, ImageDimension>>;
 
   enum class IntensityModel : std::uint8_t
   {
@@ -273,6 +275,9 @@ private:
   /** Tile `tile`, computed now if it is not yet. */
   const Tile &
   TileAt(std::size_t tile) const;
+  /** The tile and offset of the voxel of image index `index`. */
+  std::pair<const Tile *, std::size_t>
+  VoxelAtIndex(const typename InputImageType::IndexType & index) const;
   /** The tile and offset of a voxel. */
   std::pair<const Tile *, std::size_t>
   Voxel(const Index & voxel) const;

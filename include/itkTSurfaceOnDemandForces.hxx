@@ -595,22 +595,7 @@ TSurfaceOnDemandForces<TInputImage>::ComputeTile(std::size_t  tile,
         const std::size_t  above = position + 1 < m_ImageSize[axis] ? at + stride[axis] : at;
         alongAxes[axis] = (P[above] - P[below]) / (2.0 * spacing[axis]);
       }
-      double norm = 0.0;
-      for (unsigned int row = 0; row < ImageDimension; ++row)
-      {
-        double value = alongAxes[row];
-        if (turned)
-        {
-          value = 0.0;
-          for (unsigned int column = 0; column < ImageDimension; ++column)
-          {
-            value += direction[row][column] * alongAxes[column];
-          }
-        }
-        forces.EdgeForce[i][row] = static_cast<float>(value);
-        norm += value * value;
-      }
-      largest = std::max(largest, norm);
+      largest = std::max(largest, EdgeFilterType::PhysicalGradient(alongAxes, direction, turned, forces.EdgeForce[i]));
     }
   });
   if (scaled)
@@ -725,15 +710,23 @@ TSurfaceOnDemandForces<TInputImage>::SampleAt(const PointType & point, bool pote
 }
 
 template <typename TInputImage>
-float
-TSurfaceOnDemandForces<TInputImage>::SpeedAtIndex(const typename InputImageType::IndexType & index) const
+auto
+TSurfaceOnDemandForces<TInputImage>::VoxelAtIndex(const typename InputImageType::IndexType & index) const
+  -> std::pair<const Tile *, std::size_t>
 {
   Index voxel{};
   for (unsigned int axis = 0; axis < ImageDimension; ++axis)
   {
     voxel[axis] = index[axis] - m_Input->GetLargestPossibleRegion().GetIndex(axis);
   }
-  const auto [tile, offset] = Voxel(voxel);
+  return Voxel(voxel);
+}
+
+template <typename TInputImage>
+float
+TSurfaceOnDemandForces<TInputImage>::SpeedAtIndex(const typename InputImageType::IndexType & index) const
+{
+  const auto [tile, offset] = VoxelAtIndex(index);
   return tile->Speed[offset];
 }
 
@@ -741,12 +734,7 @@ template <typename TInputImage>
 float
 TSurfaceOnDemandForces<TInputImage>::PotentialAtIndex(const typename InputImageType::IndexType & index) const
 {
-  Index voxel{};
-  for (unsigned int axis = 0; axis < ImageDimension; ++axis)
-  {
-    voxel[axis] = index[axis] - m_Input->GetLargestPossibleRegion().GetIndex(axis);
-  }
-  const auto [tile, offset] = Voxel(voxel);
+  const auto [tile, offset] = VoxelAtIndex(index);
   return tile->Potential[offset];
 }
 
@@ -755,12 +743,7 @@ auto
 TSurfaceOnDemandForces<TInputImage>::EdgeForceAtIndex(const typename InputImageType::IndexType & index) const
   -> ForcePixelType
 {
-  Index voxel{};
-  for (unsigned int axis = 0; axis < ImageDimension; ++axis)
-  {
-    voxel[axis] = index[axis] - m_Input->GetLargestPossibleRegion().GetIndex(axis);
-  }
-  const auto [tile, offset] = Voxel(voxel);
+  const auto [tile, offset] = VoxelAtIndex(index);
   return tile->EdgeForce[offset];
 }
 
