@@ -29,6 +29,7 @@
 #include <cstring>
 #include <exception>
 #include <iostream>
+#include <type_traits>
 
 namespace tsurfaces_wrapping
 {
@@ -36,7 +37,7 @@ namespace tsurfaces_wrapping
 /** Creates a T with New() and checks that it reports `expectedClassName`; returns 1 on failure, else 0. */
 template <typename T>
 unsigned int
-CheckWrappedObject(const char * wrappedName, const char * expectedClassName)
+CheckNewObject(const char * wrappedName, const char * expectedClassName)
 {
   try
   {
@@ -60,6 +61,23 @@ CheckWrappedObject(const char * wrappedName, const char * expectedClassName)
   {
     std::cerr << "FAIL " << wrappedName << ": " << error.what() << std::endl;
     return 1;
+  }
+}
+
+/** Creates a T with New() and checks that it reports `expectedClassName`; returns 1 on failure, else 0. An abstract
+ * interface (TSurfaceForceSource) has no New(): that it compiles as a wrapped type is the check. */
+template <typename T>
+unsigned int
+CheckWrappedObject(const char * wrappedName, const char * expectedClassName)
+{
+  if constexpr (std::is_abstract<T>::value)
+  {
+    std::cout << "ok   " << wrappedName << " (an interface, " << expectedClassName << ')' << std::endl;
+    return 0;
+  }
+  else
+  {
+    return CheckNewObject<T>(wrappedName, expectedClassName);
   }
 }
 
