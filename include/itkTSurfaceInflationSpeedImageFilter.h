@@ -19,6 +19,8 @@
 #define itkTSurfaceInflationSpeedImageFilter_h
 
 #include "itkImageToImageFilter.h"
+
+#include <cmath>
 #include "itkTSurfaceParameters.h"
 #include "itkTSurfacesCompatibility.h"
 
@@ -134,6 +136,20 @@ public:
   GetTestedImage() const
   {
     return m_TestedImage.GetPointer();
+  }
+
+  /** F from the signed distance to the model's boundary, in intensity units (positive inside the object's range):
+   * tanh(margin / w) with a smooth width w > 0, else +1 or -1; NaN gives -1. TSurfaceOnDemandForces tests with it
+   * too. */
+  static double
+  SpeedOfMargin(double margin, double smoothWidth)
+  {
+    if (smoothWidth > 0.0)
+    {
+      return std::tanh(margin / smoothWidth);
+    }
+    // NaN intensities fail both tests and push the model back.
+    return margin >= 0.0 ? 1.0 : -1.0;
   }
 
   /** Sets Mean and StandardDeviation from the input pixels where `mask` is nonzero (the mask must have the

@@ -188,17 +188,7 @@ TSurfaceInflationSpeedImageFilter<TInputImage, TOutputImage>::ApplyIntensityTest
                                                           : SignedMargin(static_cast<double>(in[x]),
                                                                 static_cast<double>(localMean[testedOffset + x]),
                                                                 static_cast<double>(localDeviation[testedOffset + x]));
-      double       speed;
-      if (m_SmoothWidth > 0.0)
-      {
-        speed = std::tanh(margin / m_SmoothWidth);
-      }
-      else
-      {
-        // NaN intensities fail both tests and push the model back.
-        speed = margin >= 0.0 ? 1.0 : -1.0;
-      }
-      out[x] = static_cast<OutputPixelType>(speed);
+      out[x] = static_cast<OutputPixelType>(SpeedOfMargin(margin, m_SmoothWidth));
     }
   };
   TSurfacesDetail::ForEachIndex(

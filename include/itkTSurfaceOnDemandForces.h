@@ -23,6 +23,7 @@
 #include "itkImageRegion.h"
 #include "itkTSurfaceEdgePotentialImageFilter.h"
 #include "itkTSurfaceForceSource.h"
+#include "itkTSurfaceInflationSpeedImageFilter.h"
 #include "itkTSurfaceParameters.h"
 #include "itkTSurfacesLinearStencil.h"
 
@@ -83,6 +84,7 @@ public:
   using RegionType = ImageRegion<ImageDimension>;
   using ForcePixelType = CovariantVector<float, ImageDimension>;
   using EdgeFilterType = TSurfaceEdgePotentialImageFilter<InputImageType, Image<ForcePixelType, ImageDimension>>;
+  using SpeedFilterType = TSurfaceInflationSpeedImageFilter<InputImageType>;
 
   enum class IntensityModel : std::uint8_t
   {
@@ -238,6 +240,9 @@ private:
   /** The box of tile `tile` (linear tile number). */
   Box
   TileBox(std::size_t tile) const;
+  /** The linear number of the tile of tile coordinates `tile`, and of the tile holding `voxel`. */
+  std::size_t
+  TileNumber(const Index & tile) const;
   std::size_t
   TileOf(const Index & voxel) const;
   /** `box` grown by `by` voxels along each axis and cropped to the image. */
@@ -316,7 +321,6 @@ private:
   mutable std::unique_ptr<std::once_flag[]>             m_TileOnce{};
   mutable std::atomic<std::size_t>                      m_ComputedTiles{ 0 };
   ModifiedTimeType                                      m_InitializedStamp{ 0 };
-  const InputImageType *                                m_InitializedInput{ nullptr };
   std::optional<TSurfacesLinearStencil<ImageDimension>> m_Stencil{};
 };
 

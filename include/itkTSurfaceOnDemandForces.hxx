@@ -155,9 +155,10 @@ TSurfaceOnDemandForces<TInputImage>::Initialize()
 {
   using Gaussian = TSurfacesSeparableGaussian<ImageDimension>;
   VerifyParameters();
-  // A second call with nothing changed (the tool, then the evolution filter) keeps the tiles.
+  // A second call with nothing changed (the tool, then the evolution filter) keeps the tiles; SetInput() and every
+  // setter modify this object.
   const ModifiedTimeType stamp = std::max(this->GetMTime(), m_Input->GetMTime());
-  if (m_InitializedStamp == stamp && m_Input.GetPointer() == m_InitializedInput)
+  if (m_InitializedStamp == stamp)
   {
     return;
   }
@@ -173,23 +174,14 @@ TSurfaceOnDemandForces<TInputImage>::Initialize()
   }
   // The kernels of the whole-image passes, per axis (TSurfacesSeparableGaussian::ConvolveAxis).
   const double edgeSigma = EffectiveEdgeSigma();
+  const auto   asFloats = [](const std::vector<double> & taps) { return std::vector<float>(taps.begin(), taps.end()); };
   for (unsigned int axis = 0; axis < ImageDimension; ++axis)
   {
-    const double        spacing = m_Input->GetSpacing()[axis];
-    std::vector<double> smoothing = Gaussian::Kernel(edgeSigma / spacing, 0);
-    std::vector<double> derivative = Gaussian::Kernel(edgeSigma / spacing, 1);
-    for (double & tap : derivative)
-    {
-      tap /= spacing;
-    }
-    m_SmoothingTaps[axis].assign(smoothing.begin(), smoothing.end());
-    m_DerivativeTaps[axis].assign(derivative.begin(), derivative.end());
-    m_IntensityTaps[axis].clear();
-    if (m_IntensitySigma > 0.0)
-    {
-      const std::vector<double> intensity = Gaussian::Kernel(m_IntensitySigma / spacing, 0);
-      m_IntensityTaps[axis].assign(intensity.begin(), intensity.end());
-    }
+    const double spacing = m_Input->GetSpacing()[axis];
+    m_SmoothingTaps[axis] = asFloats(Gaussian::AxisKernel(edgeSigma, spacing, false));
+    m_DerivativeTaps[axis] = asFloats(Gaussian::AxisKernel(edgeSigma, spacing, true));
+    m_IntensityTaps[axis] =
+      m_IntensitySigma > 0.0 ? asFloats(Gaussian::AxisKernel(m_IntensitySigma, spacing, false)) : std::vector<float>{};
   }
   // The same sigma tests the edge filter's own G_sigma * I (the tool's 2D pipeline): the same values, one chain.
   m_TestEdgeSmoothing = m_IntensitySigma > 0.0 && m_IntensitySigma == edgeSigma;
@@ -218,14 +210,8 @@ TSurfaceOnDemandForces<TInputImage>::Initialize()
     last[axis] = (window.GetIndex(axis) - region.GetIndex(axis) + static_cast<std::int64_t>(window.GetSize(axis)) - 1) /
                  static_cast<std::int64_t>(m_TileEdge);
   }
-  SimplicialGridDetail::ForEachIndexInBox<ImageDimension>(first, last, [&](const Index & tile) {
-    std::size_t number = 0;
-    for (unsigned int axis = ImageDimension; axis-- > 0;)
-    {
-      number = number * static_cast<std::size_t>(m_TilesAlong[axis]) + static_cast<std::size_t>(tile[axis]);
-    }
-    windowTiles.push_back(number);
-  });
+  SimplicialGridDetail::ForEachIndexInBox<ImageDimension>(
+    first, last, [&](const Index & tile) { windowTiles.push_back(TileNumber(tile)); });
   const bool          onThreads = windowTiles.size() > 1;
   std::vector<double> largest(windowTiles.size(), 0.0);
   // The first pass's fields serve the second unless the window is large (then they are computed again).
@@ -266,7 +252,6 @@ TSurfaceOnDemandForces<TInputImage>::Initialize()
   }
   m_ComputedTiles = windowTiles.size();
   m_InitializedStamp = stamp;
-  m_InitializedInput = m_Input.GetPointer();
 }
 
 template <typename TInputImage>
@@ -302,15 +287,26 @@ TSurfaceOnDemandForces<TInputImage>::TileBox(std::size_t tile) const -> Box
 
 template <typename TInputImage>
 std::size_t
-TSurfaceOnDemandForces<TInputImage>::TileOf(const Index & voxel) const
+TSurfaceOnDemandForces<TInputImage>::TileNumber(const Index & tile) const
 {
   std::size_t number = 0;
   for (unsigned int axis = ImageDimension; axis-- > 0;)
   {
-    number = number * static_cast<std::size_t>(m_TilesAlong[axis]) +
-             static_cast<std::size_t>(voxel[axis] / static_cast<std::int64_t>(m_TileEdge));
+    number = number * static_cast<std::size_t>(m_TilesAlong[axis]) + static_cast<std::size_t>(tile[axis]);
   }
   return number;
+}
+
+template <typename TInputImage>
+std::size_t
+TSurfaceOnDemandForces<TInputImage>::TileOf(const Index & voxel) const
+{
+  Index tile{};
+  for (unsigned int axis = 0; axis < ImageDimension; ++axis)
+  {
+    tile[axis] = voxel[axis] / static_cast<std::int64_t>(m_TileEdge);
+  }
+  return TileNumber(tile);
 }
 
 template <typename TInputImage>
@@ -522,16 +518,12 @@ template <typename TInputImage>
 double
 TSurfaceOnDemandForces<TInputImage>::SpeedOf(float intensity) const
 {
-  // TSurfaceInflationSpeedImageFilter::SignedMargin and ApplyIntensityTest.
+  // TSurfaceInflationSpeedImageFilter::SignedMargin, and its step.
   const double value = static_cast<double>(intensity);
   const double margin = m_IntensityModel == IntensityModel::Threshold
                           ? value - m_Threshold
                           : m_K * m_StandardDeviation - std::abs(value - m_Mean);
-  if (m_SmoothWidth > 0.0)
-  {
-    return std::tanh(margin / m_SmoothWidth);
-  }
-  return margin >= 0.0 ? 1.0 : -1.0;
+  return SpeedFilterType::SpeedOfMargin(margin, m_SmoothWidth);
 }
 
 template <typename TInputImage>

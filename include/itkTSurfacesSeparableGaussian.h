@@ -147,7 +147,14 @@ public:
   static void
   ConvolveAxis(const FloatImageType * in, FloatImageType * out, double sigma, unsigned int axis, bool derivative)
   {
-    const double        spacing = in->GetSpacing()[axis];
+    ConvolveAlongAxis(in, out, axis, AxisKernel(sigma, in->GetSpacing()[axis], derivative));
+  }
+
+  /** The kernel of one pass along an axis of voxel `spacing`, sigma in physical units: G_sigma, or its first
+   * derivative per physical length (TSurfaceOnDemandForces builds its tiles' passes from the same taps). */
+  static std::vector<double>
+  AxisKernel(double sigma, double spacing, bool derivative)
+  {
     std::vector<double> kernel = Kernel(sigma / spacing, derivative ? 1 : 0);
     if (derivative)
     {
@@ -156,7 +163,7 @@ public:
         tap /= spacing;
       }
     }
-    ConvolveAlongAxis(in, out, axis, kernel);
+    return kernel;
   }
 
   /** A new float image with the geometry and buffered region of `like`. */

@@ -403,6 +403,25 @@ RunInChildProcess(const std::string & path, TCompute && compute, TSend && send, 
 #endif
 }
 
+/** Sends an image's largest region, origin, spacing and direction through the pipe (ReadGeometry reads them). */
+template <unsigned int VDimension>
+void
+WriteGeometry(PipeWriter & writer, const itk::ImageBase<VDimension> & image)
+{
+  const auto region = image.GetLargestPossibleRegion();
+  for (unsigned int axis = 0; axis < VDimension; ++axis)
+  {
+    writer.Write<long long>(region.GetIndex(axis));
+    writer.Write<unsigned long long>(region.GetSize(axis));
+    writer.Write<double>(image.GetOrigin()[axis]);
+    writer.Write<double>(image.GetSpacing()[axis]);
+    for (unsigned int column = 0; column < VDimension; ++column)
+    {
+      writer.Write<double>(image.GetDirection()(axis, column));
+    }
+  }
+}
+
 /** Sends an image's geometry and pixels (a plain pixel type) through the pipe. */
 template <typename TImage>
 void
@@ -410,20 +429,8 @@ WriteImage(PipeWriter & writer, const TImage & image)
 {
   using PixelType = typename TImage::PixelType;
   static_assert(std::is_trivially_copyable<PixelType>::value, "only plain pixels go through the pipe");
-  constexpr unsigned int D = TImage::ImageDimension;
-  const auto             region = image.GetLargestPossibleRegion();
-  for (unsigned int axis = 0; axis < D; ++axis)
-  {
-    writer.Write<long long>(region.GetIndex(axis));
-    writer.Write<unsigned long long>(region.GetSize(axis));
-    writer.Write<double>(image.GetOrigin()[axis]);
-    writer.Write<double>(image.GetSpacing()[axis]);
-    for (unsigned int column = 0; column < D; ++column)
-    {
-      writer.Write<double>(image.GetDirection()(axis, column));
-    }
-  }
-  writer.WriteBytes(image.GetBufferPointer(), region.GetNumberOfPixels() * sizeof(PixelType));
+  WriteGeometry<TImage::ImageDimension>(writer, image);
+  writer.WriteBytes(image.GetBufferPointer(), image.GetLargestPossibleRegion().GetNumberOfPixels() * sizeof(PixelType));
 }
 
 /** What follows in the pipe while an image goes through it in slabs. */
@@ -448,17 +455,7 @@ WriteImageInSlabs(PipeWriter & writer, const std::string & path)
   reader->UpdateOutputInformation();
   ImageType * image = reader->GetOutput();
   const auto  largest = image->GetLargestPossibleRegion();
-  for (unsigned int axis = 0; axis < VDimension; ++axis)
-  {
-    writer.Write<long long>(largest.GetIndex(axis));
-    writer.Write<unsigned long long>(largest.GetSize(axis));
-    writer.Write<double>(image->GetOrigin()[axis]);
-    writer.Write<double>(image->GetSpacing()[axis]);
-    for (unsigned int column = 0; column < VDimension; ++column)
-    {
-      writer.Write<double>(image->GetDirection()(axis, column));
-    }
-  }
+  WriteGeometry<VDimension>(writer, *image);
   constexpr unsigned int last = VDimension - 1;
   const std::size_t      sliceBytes = largest.GetNumberOfPixels() / largest.GetSize(last) * sizeof(TPixel);
   const auto             slices = static_cast<itk::SizeValueType>(

@@ -250,7 +250,7 @@ private:
     m_Forces->SetK(m_Speed->GetK());
     m_Forces->SetThreshold(m_Speed->GetThreshold());
     m_Forces->SetSmoothWidth(m_Speed->GetSmoothWidth());
-    m_Forces->SetNormalizationRegion(NormalizationWindow());
+    m_Forces->SetNormalizationRegion(m_NormalizationWindow);
     m_Evolution->SetForceSource(m_Forces);
   }
 
@@ -281,7 +281,7 @@ private:
     {
       return false;
     }
-    const auto window = NormalizationWindow().GetNumberOfPixels();
+    const auto window = m_NormalizationWindow.GetNumberOfPixels();
     return m_Options.forces || 2 * window < m_Image->GetLargestPossibleRegion().GetNumberOfPixels();
   }
 
@@ -670,6 +670,7 @@ private:
     // Cells that adapt their mean test it on the image the speed filter read: one smoothing, not two.
     m_Speed->SetKeepTestedImage(m_Options.cellStatistics == "adapt");
     m_Evolution = EvolutionFilterType::New();
+    m_NormalizationWindow = NormalizationWindow();
     if (ForcesInTiles())
     {
       BuildForceTiles();
@@ -981,6 +982,7 @@ private:
   typename SpeedFilterType::Pointer     m_Speed;
   typename EdgeFilterType::Pointer      m_Edge;
   typename ForcesType::Pointer          m_Forces;
+  typename ImageType::RegionType        m_NormalizationWindow;
   typename EvolutionFilterType::Pointer m_Evolution;
   typename LabelImageType::Pointer      m_ForbiddenMask;
   typename CellFilterType::Pointer      m_CellFilter;
