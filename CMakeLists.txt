@@ -104,7 +104,18 @@ option(TSurfaces_BUILD_TESTING "Build the TSurfaces tests" ON)
 option(TSurfaces_BUILD_EXAMPLES "Build the TSurfaces examples" ON)
 option(TSurfaces_BUILD_TOOLS "Build the tsurfaces command-line tool" ON)
 option(TSurfaces_BUILD_BENCHMARKS "Build the TSurfaces benchmarks (needs Google Benchmark)" ON)
-option(TSurfaces_USE_VTK "Use VTK in examples and tools (never in the library target)" OFF)
+# VTK in the tool, never in the library target: ON when VTK 9 with the tool's components is found
+# (Debian: libvtk9-dev, which ./setup.sh installs), unless set.
+set(TSurfaces_TOOL_VTK_COMPONENTS CommonCore CommonDataModel FiltersCore FiltersSources IOXML IOGeometry IOPLY IOImage
+  RenderingCore RenderingOpenGL2 InteractionStyle)
+if(NOT DEFINED TSurfaces_USE_VTK)
+  find_package(VTK 9 QUIET COMPONENTS ${TSurfaces_TOOL_VTK_COMPONENTS})
+  set(_ts_vtk_default OFF)
+  if(VTK_FOUND)
+    set(_ts_vtk_default ON)
+  endif()
+endif()
+option(TSurfaces_USE_VTK "Use VTK in the tool (never in the library target)" ${_ts_vtk_default})
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)

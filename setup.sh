@@ -26,6 +26,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   insighttoolkit5-examples
   python3-numpy python3-scipy python3-nibabel python3-skimage python3-matplotlib python3-pil
+  libvtk9-dev python3-vtk9 xvfb python3-distributed
   clang-format clang libclang-rt-14-dev
 )
 
@@ -97,6 +98,11 @@ do_demo() {
   "$tool" segment "$data/KmeansTest_T1UCharRaw.nii.gz" -o "$out/t1_white_matter.vtk" \
     --label "$out/t1_white_matter_label.nii.gz" --report "$out/t1_white_matter.json" \
     --overlay "$out/t1_white_matter_overlay.png" --seed 90,197,122 --mean 108 --stddev 6 --k 2
+  if command -v xvfb-run >/dev/null 2>&1 && "$tool" --version | grep -q "VTK"; then
+    log "the T1 white matter surface rendered over the volume's slices (VTK, off screen under xvfb-run)"
+    xvfb-run -a "$tool" segment "$data/KmeansTest_T1UCharRaw.nii.gz" -o "$out/t1_white_matter.vtp" \
+      --render "$out/t1_white_matter_render.png" --seed 90,197,122 --mean 108 --stddev 6 --k 2 --quiet
+  fi
   log "the engine alone: topology changes without an image"
   "$BUILD_DIR/examples/TSurfacesEvolveExample" "$out/"
   log "demo outputs (meshes, label images, reports, overlay pictures) are in $ROOT/$out/"

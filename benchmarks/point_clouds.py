@@ -116,12 +116,12 @@ def boundary_samples(mask, spacing):
     return np.concatenate(points)
 
 
-def read_vtp_points(path):
-    text = open(path).read()
-    start = text.index("<Points>")
-    array = text.index(">", text.index("<DataArray", start)) + 1
-    end = text.index("</DataArray>", array)
-    return np.array(text[array:end].split(), float).reshape(-1, 3)[:, :2]
+def read_vtk_points(path):
+    """The points of the tool's legacy ASCII .vtk file (its own writer: POINTS n double, then x y z a line)."""
+    lines = open(path).read().splitlines()
+    start = next(i for i, line in enumerate(lines) if line.startswith("POINTS "))
+    count = int(lines[start].split()[1])
+    return np.array(" ".join(lines[start + 1 : start + 1 + count]).split(), float).reshape(-1, 3)[:, :2]
 
 
 def nearest_distances(from_points, to_points):
@@ -154,7 +154,7 @@ def main():
         for name, cloud, bound in (("clean", clean, 1.0), ("noisy", noisy, 2.5)):
             points = os.path.join(work, f"case{seed}-{name}.xyz")
             np.savetxt(points, cloud, fmt="%.4f")
-            mesh = os.path.join(work, f"case{seed}-{name}.vtp")
+            mesh = os.path.join(work, f"case{seed}-{name}.vtk")
             report = os.path.join(work, f"case{seed}-{name}.json")
             run = subprocess.run([tool, "approximate", points, "-o", mesh, "--report", report, "--quiet"],
                                  capture_output=True, text=True)
@@ -165,7 +165,7 @@ def main():
                     clean_failures.append(seed)
                 continue
             result = json.load(open(report))
-            samples = read_vtp_points(mesh)
+            samples = read_vtk_points(mesh)
             forward = nearest_distances(samples, truth)
             backward = nearest_distances(truth, samples)
             right = result["components"] == objects and result["holes"] == holes

@@ -8,30 +8,10 @@ set(TSurfaces_EXAMPLES
   TSurfacesPipelineExample.cxx
   )
 
-# VTK is only ever used here (and in future tools), never by the library target.
-set(TSurfaces_VTK_COMPONENTS
-  CommonCore
-  CommonDataModel
-  IOLegacy
-  IOXML
-  FiltersCore
-  CACHE STRING "VTK components the examples use when TSurfaces_USE_VTK is ON")
-mark_as_advanced(TSurfaces_VTK_COMPONENTS)
-
-if(TSurfaces_USE_VTK)
-  find_package(VTK REQUIRED COMPONENTS ${TSurfaces_VTK_COMPONENTS})
-  message(STATUS "TSurfaces: examples use VTK ${VTK_VERSION}")
-endif()
-
 foreach(_ts_source IN LISTS TSurfaces_EXAMPLES)
   get_filename_component(_ts_name "${_ts_source}" NAME_WE)
   add_executable(${_ts_name} ${_ts_source})
   target_link_libraries(${_ts_name} PRIVATE TSurfaces::TSurfaces ${ITK_LIBRARIES})
-  if(TSurfaces_USE_VTK)
-    target_link_libraries(${_ts_name} PRIVATE ${VTK_LIBRARIES})
-    target_compile_definitions(${_ts_name} PRIVATE TSurfaces_HAS_VTK=1)
-    vtk_module_autoinit(TARGETS ${_ts_name} MODULES ${VTK_LIBRARIES})
-  endif()
 endforeach()
 
 # TSurfacesPipelineExample on ITK's example data: its label image must be the tool's, so it is compared with
@@ -47,4 +27,16 @@ if(TSurfaces_BUILD_TESTING AND TSurfaces_ITK_TEST_DRIVER AND EXISTS "${TSurfaces
       $<TARGET_FILE:TSurfacesPipelineExample> "${TSurfaces_DATA_ROOT}/BrainProtonDensitySlice.png"
       "${_ts_out}/WhiteMatter.vtk" "${_ts_out}/WhiteMatter.png" 60,116 165 5 3)
   set_tests_properties(TSurfacesPipelineExample.BrainProtonDensityWhiteMatter PROPERTIES LABELS "example;regression")
+endif()
+
+# The evolution movie: TSurfacesEvolveExample's 2D frames made into an animated GIF by examples/make_movie.py
+# (Pillow); the GIF must hold every frame, and the first and last frames must differ (the contours moved).
+find_program(TSurfaces_EXAMPLE_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(TSurfaces_BUILD_TESTING AND TSurfaces_EXAMPLE_PYTHON)
+  set(_ts_movie "${CMAKE_CURRENT_BINARY_DIR}/EvolveExampleOutput")
+  add_test(NAME TSurfacesEvolveExample.MovieOfTheEvolution
+    COMMAND ${CMAKE_COMMAND} -DEXAMPLE=$<TARGET_FILE:TSurfacesEvolveExample> -DPYTHON=${TSurfaces_EXAMPLE_PYTHON}
+      -DMAKE_MOVIE=${CMAKE_CURRENT_SOURCE_DIR}/make_movie.py -DOUTPUT=${_ts_movie}
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/CheckEvolutionMovie.cmake)
+  set_tests_properties(TSurfacesEvolveExample.MovieOfTheEvolution PROPERTIES LABELS "example" TIMEOUT 300)
 endif()

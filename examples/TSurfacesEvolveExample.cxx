@@ -18,7 +18,9 @@
 
 // Evolves T-snakes and T-surfaces through topology changes with the ACD engine alone (no image): in 2D,
 // three seeds inside an annulus-shaped region grow, merge and close around the hole; in 3D, a torus grows
-// until its hole closes. Writes the meshes (.vtk), the label images and a picture of the 2D result.
+// until its hole closes. Writes the meshes (.vtk), the label images, a picture of the 2D result and the 2D
+// evolution's frames (OUTPUT_DIRECTORY/tsnake_frames/frame_NNN.png, every 5 steps; examples/make_movie.py makes an
+// animated GIF of them).
 //
 // Usage: TSurfacesEvolveExample OUTPUT_DIRECTORY
 
@@ -30,7 +32,9 @@
 #include "itkTopologyAdaptiveModel.h"
 #include "itkTSurfaceModelToMesh.h"
 
+#include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 
@@ -165,7 +169,16 @@ RunTSnakes(const std::string & directory)
     return std::max(-0.2, std::min(1.0, std::min(r - 14.0, 26.0 - r)));
   });
   Report<2>("2D", 0, *model);
+  const std::string frames = directory + "/tsnake_frames";
+  std::filesystem::create_directories(frames);
+  auto writeFrame = [&](unsigned int number) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "/frame_%03u.png", number);
+    WritePicture(*model, 64.0, frames + name);
+  };
   unsigned int step = 0;
+  unsigned int frame = 0;
+  writeFrame(frame++);
   while (!model->IsAtEquilibrium() && step < 400)
   {
     model->Deform(velocity, 0.05, 4);
@@ -174,6 +187,14 @@ RunTSnakes(const std::string & directory)
     {
       Report<2>("2D", step, *model);
     }
+    if (step % 5 == 0)
+    {
+      writeFrame(frame++);
+    }
+  }
+  if (step % 5 != 0)
+  {
+    writeFrame(frame);
   }
   Report<2>("2D", step, *model);
   auto meshWriter = itk::MeshFileWriter<itk::Mesh<double, 3>>::New();
@@ -237,7 +258,7 @@ main(int argc, char * argv[])
     std::cerr << "TSurfacesEvolveExample: " << error.GetDescription() << std::endl;
     return 1;
   }
-  std::cout << "wrote " << argv[1] << "/{tsnake_contours.vtk, tsnake.png, tsurface_torus_start.vtk, "
+  std::cout << "wrote " << argv[1] << "/{tsnake_contours.vtk, tsnake.png, tsnake_frames/, tsurface_torus_start.vtk, "
             << "tsurface_torus_end.vtk}" << std::endl;
   return EXIT_SUCCESS;
 }

@@ -296,6 +296,16 @@ if(TSurfaces_FUZZ_PYTHON)
       --tool $<TARGET_FILE:tsurfaces> --image ${_cli_in}/Disk2D.mha --seed 24,24 --workdir ${_cli_dir}/slicer)
   set_tests_properties(tsurfaces.SlicerDescriptionRunsAsSlicerCallsIt PROPERTIES LABELS "cli" TIMEOUT 300)
 
+  # VTK in the tool (issue 18): .vtp, .stl, .ply and .vtk read back by VTK's readers with the report's counts, the
+  # rendered view under xvfb-run, overlays of at least 512 pixels, --render's errors before the run.
+  if(TSurfaces_USE_VTK)
+    add_test(NAME tsurfaces.VtkReadsTheMeshFilesAndTheRenderingShowsTheSurface
+      COMMAND ${TSurfaces_FUZZ_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_vtk_outputs.py
+        --tool $<TARGET_FILE:tsurfaces> --disk ${_cli_in}/Disk2D.mha --workdir ${_cli_dir}/vtk_outputs)
+    set_tests_properties(tsurfaces.VtkReadsTheMeshFilesAndTheRenderingShowsTheSurface PROPERTIES
+      LABELS "cli" TIMEOUT 300 SKIP_RETURN_CODE 77)
+  endif()
+
   # Thesis 7.2.2 (issue 15): cells that adapt their statistics follow a vessel whose brightness drifts, where cells
   # that inherit the model stop in its bright part (test/cli/check_cell_statistics.py).
   add_test(NAME tsurfaces.AdaptedCellStatisticsFollowADriftingVessel

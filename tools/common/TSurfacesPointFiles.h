@@ -124,6 +124,14 @@ ReadVtpPoints(const std::string & path, const std::string & content)
   const auto close = array == std::string::npos ? std::string::npos : content.find('>', array);
   const auto end = close == std::string::npos ? std::string::npos : content.find("</DataArray>", close);
   const auto piece = content.find("NumberOfPoints=\"");
+  const auto format = close == std::string::npos ? std::string::npos : content.find("format=\"", array);
+  if (format != std::string::npos && format < close && content.compare(format, 14, "format=\"ascii\"") != 0)
+  {
+    // VTK's own writers (and the tool's, built with VTK) write binary or appended arrays.
+    throw std::runtime_error("the points file " + path +
+                             " has binary or appended data arrays; approximate reads .vtp files with ASCII arrays "
+                             "(or write the points as .vtk, .xyz or .csv)");
+  }
   if (end == std::string::npos || piece == std::string::npos)
   {
     throw std::runtime_error("the points file " + path + " has no <Points> data array");

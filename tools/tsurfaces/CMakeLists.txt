@@ -10,10 +10,25 @@ target_compile_definitions(tsurfaces PRIVATE TSURFACES_VERSION="${PROJECT_VERSIO
 find_package(ZLIB REQUIRED)
 find_package(JPEG REQUIRED)
 target_link_libraries(tsurfaces PRIVATE ZLIB::ZLIB JPEG::JPEG)
+# VTK: the tool's VTK module (vtk/TSurfacesVtkModule.cxx), a shared module beside the tool that the tool loads only
+# when a run writes .vtp, .stl or .ply or renders (--render), so that other runs start without VTK's libraries.
+# Without VTK the tool writes its own .vtp (ASCII) and .stl and refuses .ply and --render.
 if(TSurfaces_USE_VTK)
-  find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOGeometry)
-  target_link_libraries(tsurfaces PRIVATE ${VTK_LIBRARIES})
-  target_compile_definitions(tsurfaces PRIVATE TSurfaces_HAS_VTK=1)
-  vtk_module_autoinit(TARGETS tsurfaces MODULES ${VTK_LIBRARIES})
+  find_package(VTK REQUIRED COMPONENTS ${TSurfaces_TOOL_VTK_COMPONENTS})
+  add_library(tsurfaces-vtk MODULE vtk/TSurfacesVtkModule.cxx)
+  target_include_directories(tsurfaces-vtk PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(tsurfaces-vtk PRIVATE ${VTK_LIBRARIES})
+  set_target_properties(tsurfaces-vtk PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET hidden
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  # The OpenGL render window and the interaction style register themselves through VTK's module initialisation.
+  vtk_module_autoinit(TARGETS tsurfaces-vtk MODULES ${VTK_LIBRARIES})
+  set(TSurfaces_VTK_MODULE_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/tsurfaces")
+  target_compile_definitions(tsurfaces PRIVATE TSurfaces_HAS_VTK=1
+    TSURFACES_VTK_MODULE_FILE="$<TARGET_FILE_NAME:tsurfaces-vtk>"
+    TSURFACES_VTK_MODULE_INSTALL_DIR="${TSurfaces_VTK_MODULE_INSTALL_DIR}")
+  target_link_libraries(tsurfaces PRIVATE ${CMAKE_DL_LIBS})
+  add_dependencies(tsurfaces tsurfaces-vtk)
+  install(TARGETS tsurfaces-vtk LIBRARY DESTINATION ${TSurfaces_VTK_MODULE_INSTALL_DIR})
+  message(STATUS "TSurfaces: the tool's VTK module uses VTK ${VTK_VERSION} (mesh writers, --render)")
 endif()
 install(TARGETS tsurfaces RUNTIME DESTINATION bin)

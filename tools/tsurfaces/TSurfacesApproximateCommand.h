@@ -31,7 +31,7 @@
 #include "TSurfacesImageViews.h"
 #include "TSurfacesInputValidation.h"
 #include "TSurfacesJson.h"
-#include "TSurfacesOutputs.h"
+#include "TSurfacesMeshFiles.h"
 #include "TSurfacesPointFiles.h"
 #include "TSurfacesProgram.h"
 

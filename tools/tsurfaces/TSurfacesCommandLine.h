@@ -54,6 +54,7 @@ struct Options
   std::string                      label;
   std::string                      report;
   std::string                      overlay;
+  std::string                      render; ///< --render PICTURE.png: a rendered view of the 3D surface (with VTK)
   std::vector<std::vector<double>> seeds;
   /** --seeds files (Slicer markups, fiducial CSV, plain text), read once the image's dimension is known. */
   std::vector<std::string> seedFiles;
@@ -157,6 +158,9 @@ UsageText()
 {
   auto defaultOf = [](ParameterId id) { return Parameters::DefaultText(id); };
   return "usage: tsurfaces segment INPUT -o MESH [--label LABEL_IMAGE] [--report REPORT.json] [--overlay PICTURE.png]\n"
+         "                          [--render PICTURE.png (3D: the surface rendered over the image's slices; needs "
+         "VTK\n"
+         "                          and an X display, e.g. xvfb-run)]\n"
          "  INPUT:      an image file, or a DICOM series directory [--series UID] (default: its series with the "
          "most slices)\n"
          "  seeds:      --seed X,Y[,Z] (physical, repeatable) [--seed-radius R] | --seed-mask IMAGE | --shrink\n"
@@ -211,7 +215,8 @@ UsageText()
          "              --threads T --quiet --memory-limit SIZE (e.g. 2G; default: the memory available; a run "
          "that\n"
          "              would need more is refused before it starts or stopped when its model outgrows it)\n" +
-         "  MESH by extension: .vtk .obj .off .stl .vtp .gii (2D contours: .vtk .vtp)\n" +
+         "  MESH by extension: .vtk .obj .off .stl .vtp .ply .gii (2D contours: .vtk .vtp); with VTK, .vtp (binary,\n"
+         "              compressed), .stl and .ply through VTK's writers, with normals\n" +
          "       tsurfaces cells INPUT -o CELLS.json [--overlay PICTURE.png] --seed X,Y[,Z] ... <intensity> "
          "[--max-cells N]\n"
          "                                                    superquadric cells at the seeds (tsurfaces cells "
@@ -502,8 +507,17 @@ CheckOptionsAgree(const Options & options)
                             { "--label", options.label },
                             { "--report", options.report },
                             { "--overlay", options.overlay },
+                            { "--render", options.render },
                             { "--cells-out", options.cellsOut } },
                           options.input);
+  std::string renderExtension = std::filesystem::path(options.render).extension().string();
+  std::transform(renderExtension.begin(), renderExtension.end(), renderExtension.begin(), [](unsigned char c) {
+    return static_cast<char>(std::tolower(c));
+  });
+  if (!options.render.empty() && renderExtension != ".png")
+  {
+    throw UsageError("--render writes a PNG picture; " + options.render + " does not end in .png");
+  }
   if (!options.series.empty() && !IsSeriesDirectory(options.input))
   {
     throw UsageError("--series chooses a DICOM series in an INPUT directory; " + options.input + " is not a directory");
@@ -640,6 +654,8 @@ ParseCommandLine(int argc, char * argv[])
       options.report = value(flag);
     else if (flag == "--overlay")
       options.overlay = value(flag);
+    else if (flag == "--render")
+      options.render = value(flag);
     else if (flag == "--seed")
       options.seeds.push_back(ParsePoint(value(flag)));
     else if (flag == "--seeds")

@@ -197,21 +197,90 @@ DisplayRange(const TImage * image)
   return { low, high > low ? high : low + 1.0 };
 }
 
-/** Whether a labelled voxel has, along one of the panel's axes, a neighbour of another label or none. */
-template <typename TLabelImage>
-bool
-IsLabelBoundary(const TLabelImage *                     labels,
-                const typename TLabelImage::IndexType & index,
-                const std::array<unsigned int, 2> &     axes)
+/** The smallest side, in pixels, of the overlay pictures: small images are enlarged by a whole factor to reach it, so
+ * that a person can judge the contours. */
+constexpr unsigned int OverlayMinimumSide = 512;
+
+/** Black pixels between the panels of a 3D overlay. */
+constexpr unsigned int PanelGap = 4;
+
+/** One panel of an overlay: two axes of the image, sampled at `pixel` physical units a picture pixel. */
+template <typename TImage>
+class OverlayPanel
 {
-  const auto region = labels->GetLargestPossibleRegion();
-  for (const unsigned int axis : axes)
+public:
+  using IndexType = typename TImage::IndexType;
+
+  OverlayPanel(const TImage * image, const std::array<unsigned int, 2> & axes, const IndexType & centre, double pixel)
+      : m_Axes(axes), m_Centre(centre), m_Size(image->GetLargestPossibleRegion().GetSize()),
+        m_Spacing(image->GetSpacing()), m_Pixel(pixel)
+  {}
+
+  unsigned int
+  Width() const
   {
-    for (const int step : { -1, 1 })
+    return Extent(0);
+  }
+  unsigned int
+  Height() const
+  {
+    return Extent(1);
+  }
+  const std::array<unsigned int, 2> &
+  Axes() const
+  {
+    return m_Axes;
+  }
+  /** Whether the picture pixel (x, y) of the panel lies on the image. */
+  bool
+  Inside(long x, long y) const
+  {
+    return x >= 0 && y >= 0 && x < static_cast<long>(Width()) && y < static_cast<long>(Height());
+  }
+  /** The voxel the picture pixel (x, y) shows. */
+  IndexType
+  Voxel(long x, long y) const
+  {
+    IndexType index = m_Centre;
+    index[m_Axes[0]] = VoxelAlong(0, x);
+    index[m_Axes[1]] = VoxelAlong(1, y);
+    return index;
+  }
+
+private:
+  unsigned int
+  Extent(unsigned int which) const
+  {
+    const unsigned int axis = m_Axes[which];
+    return static_cast<unsigned int>(std::ceil(m_Size[axis] * m_Spacing[axis] / m_Pixel - 1e-9));
+  }
+  long
+  VoxelAlong(unsigned int which, long position) const
+  {
+    const unsigned int axis = m_Axes[which];
+    return std::min<long>(m_Size[axis] - 1, static_cast<long>(position * m_Pixel / m_Spacing[axis]));
+  }
+
+  std::array<unsigned int, 2>  m_Axes;
+  IndexType                    m_Centre;
+  typename TImage::SizeType    m_Size;
+  typename TImage::SpacingType m_Spacing;
+  double                       m_Pixel;
+};
+
+/** Whether the labelled picture pixel (x, y) of a panel lies within `width` pixels of a pixel showing another label,
+ * or of the panel's edge: the boundary lines, drawn inside the labelled region. */
+template <typename TImage, typename TLabelImage>
+bool
+IsLabelBoundary(const TLabelImage * labels, const OverlayPanel<TImage> & panel, long x, long y, long width)
+{
+  const auto label = labels->GetPixel(panel.Voxel(x, y));
+  for (const auto & step : { std::array<long, 2>{ -1, 0 }, { 1, 0 }, { 0, -1 }, { 0, 1 } })
+  {
+    for (long distance = 1; distance <= width; ++distance)
     {
-      auto neighbour = index;
-      neighbour[axis] += step;
-      if (!region.IsInside(neighbour) || labels->GetPixel(neighbour) != labels->GetPixel(index))
+      const long u = x + step[0] * distance, v = y + step[1] * distance;
+      if (!panel.Inside(u, v) || labels->GetPixel(panel.Voxel(u, v)) != label)
       {
         return true;
       }
@@ -221,8 +290,9 @@ IsLabelBoundary(const TLabelImage *                     labels,
 }
 
 /** A picture of `labels` over `image`: 2D, the whole image; 3D, the three orthogonal planes through `centre`,
- * side by side. Pixels are resampled to square physical size, grey values mapped between the 1st and 99th
- * percentiles, label boundaries drawn in yellow and labelled voxels tinted with `tints[(label - 1) % size]`;
+ * side by side. Pixels are resampled to square physical size (the smallest spacing, divided by a whole factor until
+ * the picture's larger side reaches OverlayMinimumSide), grey values mapped between the 1st and 99th percentiles,
+ * label boundaries drawn in yellow and labelled voxels tinted with `tints[(label - 1) % size]`;
  * `unlabelled(point, grey, colour)` may colour the other voxels (it gets their physical point). The boundary of
  * `outline`'s non-zero voxels (same grid; optional: the cells' blend) is drawn in magenta under the labels'.
  * Orientation: a 2D image as it is stored (row 0 at the top, as image viewers show it); in 3D the first panel (axes
@@ -238,54 +308,64 @@ DrawOverlay(const TImage *                                    image,
 {
   constexpr unsigned int D = TImage::ImageDimension;
   const auto             range = DisplayRange(image);
-  const auto             size = image->GetLargestPossibleRegion().GetSize();
   // Each panel shows two axes (u, v) of the volume at the centre's index on the third.
-  std::vector<std::array<unsigned int, 2>> panels;
+  std::vector<std::array<unsigned int, 2>> panelAxes;
   if (D == 2)
   {
-    panels.push_back({ 0, 1 });
+    panelAxes.push_back({ 0, 1 });
   }
   else
   {
-    panels = { { 0, 1 }, { 0, 2 }, { 1, 2 } };
+    panelAxes = { { 0, 1 }, { 0, 2 }, { 1, 2 } };
   }
-  const auto   spacing = image->GetSpacing();
-  const double pixel = *std::min_element(spacing.Begin(), spacing.End());
-  unsigned int width = 0, height = 0;
-  for (const auto & axes : panels)
+  const auto spacing = image->GetSpacing();
+  // Square pixels of the smallest spacing, enlarged by a whole factor until the picture's larger side reaches
+  // OverlayMinimumSide.
+  const double nativePixel = *std::min_element(spacing.Begin(), spacing.End());
+  auto         pictureSize = [&](double pixel) {
+    std::array<unsigned int, 2> extent{ 0, 0 };
+    for (const auto & axes : panelAxes)
+    {
+      const OverlayPanel<TImage> panel(image, axes, centre, pixel);
+      extent[0] += panel.Width() + PanelGap;
+      extent[1] = std::max(extent[1], panel.Height());
+    }
+    return extent;
+  };
+  unsigned int enlargement = 1;
+  auto         extent = pictureSize(nativePixel);
+  while (std::max(extent[0], extent[1]) < OverlayMinimumSide)
   {
-    width += static_cast<unsigned int>(std::ceil(size[axes[0]] * spacing[axes[0]] / pixel)) + 4;
-    height = std::max(height, static_cast<unsigned int>(std::ceil(size[axes[1]] * spacing[axes[1]] / pixel)));
+    extent = pictureSize(nativePixel / ++enlargement);
   }
-  auto               picture = RGBImage::New();
-  RGBImage::SizeType pictureSize = { { width, height } };
-  picture->SetRegions(pictureSize);
+  const double pixel = nativePixel / enlargement;
+  const long   lineWidth = enlargement >= 3 ? 2 : 1;
+  auto         picture = RGBImage::New();
+  picture->SetRegions(RGBImage::SizeType{ { extent[0], extent[1] } });
   picture->Allocate();
   RGBPixel black;
   black.Fill(0);
   picture->FillBuffer(black);
   unsigned int left = 0;
-  for (const auto & axes : panels)
+  for (const auto & axes : panelAxes)
   {
-    const unsigned int panelWidth = static_cast<unsigned int>(std::ceil(size[axes[0]] * spacing[axes[0]] / pixel));
-    const unsigned int panelHeight = static_cast<unsigned int>(std::ceil(size[axes[1]] * spacing[axes[1]] / pixel));
-    for (unsigned int y = 0; y < panelHeight; ++y)
+    const OverlayPanel<TImage> panel(image, axes, centre, pixel);
+    for (long y = 0; y < static_cast<long>(panel.Height()); ++y)
     {
-      for (unsigned int x = 0; x < panelWidth; ++x)
+      for (long x = 0; x < static_cast<long>(panel.Width()); ++x)
       {
-        typename TImage::IndexType index = centre;
-        index[axes[0]] = std::min<long>(size[axes[0]] - 1, static_cast<long>(x * pixel / spacing[axes[0]]));
-        index[axes[1]] = std::min<long>(size[axes[1]] - 1, static_cast<long>(y * pixel / spacing[axes[1]]));
+        const auto   index = panel.Voxel(x, y);
         const double grey =
           std::min(255.0, std::max(0.0, 255.0 * (image->GetPixel(index) - range.first) / (range.second - range.first)));
         RGBPixel colour;
         colour.Fill(static_cast<unsigned char>(grey));
         const unsigned char label = labels->GetPixel(index);
-        if (label != 0 && IsLabelBoundary(labels, index, axes))
+        if (label != 0 && IsLabelBoundary(labels, panel, x, y, lineWidth))
         {
           colour.Set(255, 220, 0);
         }
-        else if (outline != nullptr && outline->GetPixel(index) != 0 && IsLabelBoundary(outline, index, axes))
+        else if (outline != nullptr && outline->GetPixel(index) != 0 &&
+                 IsLabelBoundary(outline, panel, x, y, lineWidth))
         {
           colour.Set(255, 0, 255);
         }
@@ -302,11 +382,11 @@ DrawOverlay(const TImage *                                    image,
           image->TransformIndexToPhysicalPoint(index, point);
           unlabelled(point, grey, colour);
         }
-        const unsigned int row = axes[1] == 2 ? panelHeight - 1 - y : y;
-        picture->SetPixel({ { static_cast<long>(left + x), static_cast<long>(row) } }, colour);
+        const long row = axes[1] == 2 ? static_cast<long>(panel.Height()) - 1 - y : y;
+        picture->SetPixel({ { static_cast<long>(left) + x, row } }, colour);
       }
     }
-    left += panelWidth + 4;
+    left += panel.Width() + PanelGap;
   }
   return picture;
 }

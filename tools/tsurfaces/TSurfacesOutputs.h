@@ -400,41 +400,6 @@ WriteVtkLegacy(const SurfaceMesh * mesh, const std::string & path)
   }
 }
 
-/** Writes a surface (3D) or planar-contour (2D, z = 0) mesh by the extension of `destination`. */
-inline void
-WriteMesh(const SurfaceMesh * mesh, bool contours, const std::string & destination, const std::string & path)
-{
-  const std::string extension = LowerCaseExtension(destination);
-  if (extension == ".stl")
-  {
-    if (contours)
-    {
-      throw std::runtime_error("2D contours cannot be written as .stl; use .vtk or .vtp");
-    }
-    WriteStl(mesh, path);
-    return;
-  }
-  if (extension == ".vtp")
-  {
-    WriteVtp(mesh, path);
-    return;
-  }
-  if (extension == ".vtk")
-  {
-    WriteVtkLegacy(mesh, path);
-    return;
-  }
-  if (contours || (extension != ".obj" && extension != ".off" && extension != ".gii"))
-  {
-    throw std::runtime_error("cannot write a " + std::string(contours ? "contour" : "surface") + " mesh as '" +
-                             extension + "'; use " + (contours ? ".vtk or .vtp" : ".vtk, .vtp, .stl, .obj, .off"));
-  }
-  auto writer = itk::MeshFileWriter<SurfaceMesh>::New();
-  writer->SetInput(mesh);
-  writer->SetFileName(path);
-  writer->Update();
-}
-
 using RGBPixel = itk::RGBPixel<unsigned char>;
 using RGBImage = itk::Image<RGBPixel, 2>;
 

@@ -31,9 +31,10 @@
 #include "TSurfacesSlicerDescription.h"
 #include "TSurfacesJson.h"
 #include "TSurfacesMemoryBudget.h"
-#include "TSurfacesOutputs.h"
+#include "TSurfacesMeshFiles.h"
 #include "TSurfacesProcessSetup.h"
 #include "TSurfacesSeedFiles.h"
+#include "TSurfacesVtkModule.h"
 
 #include "itkCommand.h"
 #include "itkImageIOFactory.h"
@@ -154,6 +155,35 @@ private:
 };
 
 using Clock = std::chrono::steady_clock;
+
+/** Refuses before the run what VTK cannot do here: --render with a tool built without VTK or of a 2D image (usage
+ * errors), without an X display for VTK's window, or a VTK output whose module does not load (failures). */
+inline void
+CheckVtkOutputs(const Options & options, unsigned int dimension)
+{
+  if (BuiltWithVtk() && IsVtkMeshExtension(LowerCaseExtension(options.mesh)))
+  {
+    LoadVtkModule();
+  }
+  if (options.render.empty())
+  {
+    return;
+  }
+  if (!BuiltWithVtk())
+  {
+    throw UsageError("--render needs the tool built with VTK (configure with VTK found, e.g. Debian's libvtk9-dev)");
+  }
+  if (dimension != 3)
+  {
+    throw UsageError("--render draws a 3D surface; for a " + std::to_string(dimension) + "D image use --overlay");
+  }
+  if (!RenderingDisplayAvailable())
+  {
+    throw std::runtime_error("--render needs an X display for VTK's window: set DISPLAY, or run the tool under "
+                             "xvfb-run on a machine without a screen");
+  }
+  LoadVtkModule();
+}
 
 inline double
 SecondsSince(Clock::time_point start)
@@ -737,6 +767,10 @@ private:
     {
       WritePicture(Overlay(), pending.Reserve(m_Options.overlay));
     }
+    if (!m_Options.render.empty())
+    {
+      Render(pending.Reserve(m_Options.render));
+    }
     if (!m_Options.cellsOut.empty())
     {
       std::ofstream out(pending.Reserve(m_Options.cellsOut));
@@ -940,6 +974,23 @@ private:
       m_CellFilter ? m_CellFilter->GetOutput() : nullptr);
   }
 
+  /** --render: the 3D surface over the image's three slices through the model's centre (CheckVtkOutputs() has
+   * refused it without VTK, in 2D and without a display). */
+  void
+  Render(const std::string & path) const
+  {
+    if constexpr (D == 3)
+    {
+      typename ImageType::IndexType centre;
+      ModelCentre(centre);
+      RenderSurfaceWithVtk(m_Evolution->GetOutput(), m_Image.GetPointer(), centre, path);
+    }
+    else
+    {
+      (void)path;
+    }
+  }
+
   /** The voxel nearest the centroid of the model's nodes. */
   void
   ModelCentre(typename ImageType::IndexType & centre) const
@@ -1057,7 +1108,8 @@ main(int argc, char * argv[])
     }
     if (argument == "--version")
     {
-      std::cout << "tsurfaces " << TSURFACES_VERSION << " (ITK " << itk::Version::GetITKVersion() << ")\n";
+      std::cout << "tsurfaces " << TSURFACES_VERSION << " (ITK " << itk::Version::GetITKVersion() << VtkVersionText()
+                << ")\n";
       return 0;
     }
   }
@@ -1080,7 +1132,8 @@ main(int argc, char * argv[])
     {
       itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(options.threads);
     }
-    const ImageShape   shape = CheckedImageShape(options.input, options.series);
+    const ImageShape shape = CheckedImageShape(options.input, options.series);
+    CheckVtkOutputs(options, shape.dimension);
     const MemoryBudget budget(options.memoryLimit);
     const double       fixedBytes =
       (UsesForceTiles(options)
