@@ -60,6 +60,7 @@ FIELD_ALIASES = {
     "overlay": "overlay",
 }
 OUTPUT_FIELDS = ("mesh", "label", "report", "overlay")
+INTENSITY_FIELDS = ("mean", "stddev", "k", "threshold", "estimate")
 
 # Options the program sets itself, or that are not `segment` options, with what to use instead.
 RESERVED_OPTIONS = {
@@ -291,8 +292,13 @@ def read_json_manifest(path, text):
     cases = []
     for index, entry in enumerate(document):
         where = "{} case {}".format(path, index + 1)
+        own = flatten_json_case(where, entry)
         values = dict(defaults)
-        for key, value in flatten_json_case(where, entry).items():
+        # A case's intensity model replaces the defaults' whole (their k too), not field by field.
+        if any(FIELD_ALIASES.get(key) in ("mean", "stddev", "threshold", "estimate") for key in own):
+            values = {key: value for key, value in values.items()
+                      if FIELD_ALIASES.get(key) not in INTENSITY_FIELDS}
+        for key, value in own.items():
             values[key] = value
         # null means "not given", also to take a default back.
         cases.append((where, {key: value for key, value in values.items() if value is not None}, "json"))
