@@ -309,6 +309,16 @@ if(TSurfaces_FUZZ_PYTHON)
     COMMAND ${TSurfaces_FUZZ_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_interrupt_cleanup.py
       --tool $<TARGET_FILE:tsurfaces> --workdir ${_cli_dir}/interrupt)
   set_tests_properties(tsurfaces.InterruptedRunLeavesNoFile PROPERTIES LABELS "cli" TIMEOUT 300)
+
+  # Cohorts (issue 18): tools/batch/tsurfaces_batch.py runs a manifest of four cases (a disk, a ring, a torus and a
+  # seed outside the image) as Dask tasks on a LocalCluster of 2 workers; the summary's topology against the reports
+  # and the phantoms, the failed case, resumption, --force and malformed manifests (test/cli/check_batch.py). About
+  # 15 s. Skipped (exit 77) when /usr/bin/python3 cannot import Dask's distributed (Debian: python3-distributed).
+  add_test(NAME tsurfaces.BatchRunsACohortOnDask
+    COMMAND ${TSurfaces_FUZZ_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_batch.py
+      --batch ${CMAKE_CURRENT_SOURCE_DIR}/../tools/batch/tsurfaces_batch.py --tool $<TARGET_FILE:tsurfaces>
+      --image ${_cli_in}/Disk2D.mha --workdir ${_cli_dir}/batch)
+  set_tests_properties(tsurfaces.BatchRunsACohortOnDask PROPERTIES LABELS "cli" TIMEOUT 300 SKIP_RETURN_CODE 77)
 endif()
 
 # tsurfaces approximate (B-splines fitted to point clouds, docs/point-clouds.md): the ring's object and hole, the
