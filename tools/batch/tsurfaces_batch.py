@@ -720,7 +720,7 @@ def start_dask(arguments, cases_to_run):
                          "python3-distributed".format(error))
     if arguments.scheduler:
         try:
-            return Client(arguments.scheduler, timeout=30), None
+            return Client(arguments.scheduler, timeout=15), None
         except (OSError, TimeoutError) as error:
             raise UsageError("cannot connect to the Dask scheduler at {}: {}".format(arguments.scheduler, error))
     workers = arguments.workers
@@ -771,7 +771,8 @@ def main(argv):
         client, cluster = start_dask(arguments, len(to_run))
         try:
             from distributed import as_completed
-            where = arguments.scheduler or "a LocalCluster of {} worker(s)".format(len(cluster.workers))
+            where = arguments.scheduler or "a LocalCluster of {} worker(s), started in {:.1f} s".format(
+                len(cluster.workers), time.monotonic() - started)
             progress("{} case(s) to run on {}".format(len(to_run), where))
             by_key = {}
             for case in to_run:
