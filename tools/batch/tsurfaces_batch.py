@@ -30,6 +30,7 @@ import math
 import os
 import re
 import shutil
+import signal
 import subprocess
 import sys
 import time
@@ -128,6 +129,9 @@ def run_case(spec):
         result["message"] = "cannot run {}: {}".format(spec["tool"], error.strerror)
         result["seconds"] = time.monotonic() - started
         return result
+    # The worker keeps its running tools where stop_cases finds them when the batch is interrupted.
+    running = running_processes()
+    running[spec["id"]] = process
     timed_out = False
     try:
         stdout, stderr = process.communicate(timeout=spec["timeout"])
@@ -140,6 +144,8 @@ def run_case(spec):
         except subprocess.TimeoutExpired:
             process.kill()
             stdout, stderr = process.communicate()
+    finally:
+        running.pop(spec["id"], None)
     result["seconds"] = time.monotonic() - started
     result["exit_code"] = process.returncode
     stderr_text = stderr.decode("utf-8", "replace")
@@ -181,6 +187,30 @@ def run_case(spec):
         with open(spec["stderr_file"], "wb") as stream:
             stream.write(stderr + (b"" if not stdout else b"\n--- stdout ---\n" + stdout))
     return result
+
+
+def running_processes():
+    """The tool processes this Dask worker runs now, by case id (an attribute of the worker; a plain dict outside
+    a worker)."""
+    try:
+        from distributed import get_worker
+        worker = get_worker()
+    except (ImportError, ValueError):
+        return {}
+    if not hasattr(worker, "tsurfaces_batch_processes"):
+        worker.tsurfaces_batch_processes = {}
+    return worker.tsurfaces_batch_processes
+
+
+def stop_cases(dask_worker):
+    """Run on every worker by Client.run when the batch is interrupted: terminates this batch's running tools
+    (SIGTERM: each removes the files it was writing); their cases count as unfinished."""
+    stopped = []
+    for case_id, process in list(getattr(dask_worker, "tsurfaces_batch_processes", {}).items()):
+        if process.poll() is None:
+            process.terminate()
+            stopped.append(case_id)
+    return stopped
 
 
 # ----------------------------------------------------------------------------------------------------------------
@@ -727,8 +757,15 @@ def start_dask(arguments, cases_to_run):
     if workers is None:
         workers = max(1, (os.cpu_count() or 1) // arguments.threads_per_case)
         workers = min(workers, cases_to_run)
-    cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                           dashboard_address=arguments.dashboard, silence_logs=logging.ERROR)
+    # The worker processes start with SIGINT ignored (a disposition a new process inherits), so that Ctrl-C on a
+    # terminal, which reaches the whole process group, interrupts this program alone; it then stops the running
+    # cases and closes the cluster in order.
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                               dashboard_address=arguments.dashboard, silence_logs=logging.ERROR)
+    finally:
+        signal.signal(signal.SIGINT, previous)
     return Client(cluster), cluster
 
 
@@ -769,6 +806,7 @@ def main(argv):
     started = time.monotonic()
     if to_run:
         client, cluster = start_dask(arguments, len(to_run))
+        futures = []
         try:
             from distributed import as_completed
             where = arguments.scheduler or "a LocalCluster of {} worker(s), started in {:.1f} s".format(
@@ -798,7 +836,14 @@ def main(argv):
                     progress("[{}/{}] {} FAILED (exit {}): {}".format(count, total, case["id"], row["exit_code"],
                                                                       row["message"]))
         except KeyboardInterrupt:
-            progress("interrupted; the finished cases are kept, the others run again next time")
+            client.cancel(futures)
+            try:
+                stopped = sorted(case for cases_stopped in client.run(stop_cases, wait=True).values()
+                                 for case in cases_stopped)
+            except Exception:  # a worker gone already: nothing of it to stop
+                stopped = []
+            progress("interrupted{}; the finished cases are kept, the others run again next time".format(
+                " (stopped " + ", ".join(stopped) + ")" if stopped else ""))
             raise
         finally:
             client.close()
@@ -814,7 +859,14 @@ def main(argv):
     return 1 if failed else 0
 
 
+def interrupted(signal_number, frame):
+    raise KeyboardInterrupt
+
+
 if __name__ == "__main__":
+    # SIGTERM and SIGHUP end the batch as Ctrl-C does: the cluster is closed, the finished cases stay finished.
+    signal.signal(signal.SIGTERM, interrupted)
+    signal.signal(signal.SIGHUP, interrupted)
     try:
         sys.exit(main(sys.argv[1:]))
     except (ManifestError, UsageError) as error:
