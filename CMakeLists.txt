@@ -265,6 +265,7 @@ endif()
 # The command-line tool comes first: tests run it.
 if(TSurfaces_BUILD_TOOLS)
   add_subdirectory(tools/tsurfaces)
+  add_subdirectory(tools/batch) # tsurfaces-batch: cohorts on Dask (a Python program beside the tool)
 endif()
 
 if(TSurfaces_BUILD_TESTING)
