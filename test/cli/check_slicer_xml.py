@@ -3,7 +3,8 @@
 
 Parses the SlicerExecutionModel description (well-formed XML; an executable with a title, a category, a version
 and parameter groups; unique parameter names; the input image at index 0 and the output model at index 1; every
-other parameter with a long flag), then calls the tool the way Slicer calls a command-line module: every
+other parameter with a long flag, every name and long flag of letters, digits and underscores as Slicer's
+ModuleDescriptionParser demands), then calls the tool the way Slicer calls a command-line module: every
 parameter with a default given as `--flag default` (a true boolean as `--flag`), the seed points as repeated
 `--seed x,y`, the outputs chosen, and the two positional arguments last, without the word `segment`. That run must
 succeed, print Slicer's progress protocol on stdout (<filter-start>, rising <filter-progress> fractions ending at
@@ -16,6 +17,7 @@ succeed, print Slicer's progress protocol on stdout (<filter-start>, rising <fil
 
 import argparse
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -37,6 +39,12 @@ def slicer_arguments(root, seed, mesh, label, image):
             name = parameter.findtext("name")
             index = parameter.findtext("index")
             flag = parameter.findtext("longflag")
+            # Slicer's ModuleDescriptionParser refuses a name or long flag that is not letters, digits and
+            # underscores starting with a letter or an underscore (a hyphen made it reject the whole module).
+            for what, text in (("name", name), ("longflag", flag)):
+                if text is not None and not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", text):
+                    fail("{} '{}' of {}: Slicer's parser takes only letters, digits and underscores".format(
+                        what, text, parameter.tag))
             if index is not None:
                 indexed[int(index)] = {"image": image, "geometry": mesh}[parameter.tag]
             elif parameter.tag == "point":

@@ -644,6 +644,11 @@ ParseCommandLine(int argc, char * argv[])
       arguments.insert(arguments.begin() + static_cast<long>(i) + 1, flag.substr(equals + 1));
       flag = flag.substr(0, equals);
     }
+    if (flag.rfind("--", 0) == 0)
+    {
+      // Slicer's long flags cannot hold hyphens (TSurfacesSlicerDescription.h): --cell_size is --cell-size.
+      std::replace(flag.begin(), flag.end(), '_', '-');
+    }
     if (ParseTableOption(options, flag, value))
       continue;
     if (flag == "-o" || flag == "--output")

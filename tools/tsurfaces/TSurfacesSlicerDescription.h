@@ -28,6 +28,7 @@
 
 #include "itkTSurfaceParameters.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <string>
@@ -93,13 +94,22 @@ IsSlicerParameter(const itk::TSurfaceParameters::Entry & entry)
          flag.find(' ') == std::string::npos && SlicerDefaultIsTheTools(entry);
 }
 
+/** A tool flag as a Slicer long flag: Slicer's parser takes only letters, digits and underscores, so the hyphens
+ * become underscores (the tool reads `--cell_size` as `--cell-size`). */
+inline std::string
+SlicerFlag(std::string flag)
+{
+  std::replace(flag.begin(), flag.end(), '-', '_');
+  return flag;
+}
+
 /** One numeric parameter as Slicer describes it: its flag, label, meaning, default and range. */
 inline std::string
 SlicerParameter(const itk::TSurfaceParameters::Entry & entry)
 {
   const bool         whole = entry.ValueKind == itk::TSurfaceParameters::Kind::WholeNumber;
   const std::string  kind = whole ? "integer" : "double";
-  const std::string  flag = std::string(entry.Flag).substr(2);
+  const std::string  flag = SlicerFlag(std::string(entry.Flag).substr(2));
   std::string        description = entry.Meaning;
   std::ostringstream xml;
   if (entry.ZeroMeans[0] != '\0')
@@ -160,7 +170,7 @@ SlicerDescriptionXml(const std::string & version)
       << "    </point>\n"
       << "    <boolean>\n"
       << "      <name>estimateStatistics</name>\n"
-      << "      <longflag>estimate-statistics</longflag>\n"
+      << "      <longflag>estimate_statistics</longflag>\n"
       << "      <label>Estimate statistics at the seeds</label>\n"
       << "      <description>The intensity model's mean and standard deviation from the seed balls (always on "
          "here).</description>\n"
