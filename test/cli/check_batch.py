@@ -36,14 +36,7 @@ except ImportError as error:
     print("SKIP: Dask's distributed does not import ({}); apt-get install python3-distributed".format(error))
     sys.exit(77)
 
-FAILURES = []
-
-
-def check(condition, message):
-    if not condition:
-        FAILURES.append(message)
-        print("FAIL: " + message)
-    return condition
+from check_support import FAILURES, check  # noqa: E402  (beside this script)
 
 
 def write_metaimage(path, size, value):

@@ -26,13 +26,7 @@ except ImportError:
     print("SKIP: python3-vtk9 is not installed")
     sys.exit(77)
 
-FAILURES = []
-
-
-def check(condition, message):
-    if not condition:
-        FAILURES.append(message)
-        print("FAIL: " + message)
+from check_support import FAILURES, check  # noqa: E402  (beside this script)
 
 
 def write_ellipsoid(path):
