@@ -296,6 +296,12 @@ if(TSurfaces_FUZZ_PYTHON)
       --tool $<TARGET_FILE:tsurfaces> --image ${_cli_in}/Disk2D.mha --seed 24,24 --workdir ${_cli_dir}/slicer)
   set_tests_properties(tsurfaces.SlicerDescriptionRunsAsSlicerCallsIt PROPERTIES LABELS "cli" TIMEOUT 300)
 
+  # --movie (issue 18): the evolution's frames, the last one the overlay; none left by a failed run.
+  add_test(NAME tsurfaces.MovieFramesEndWithTheOverlay
+    COMMAND ${TSurfaces_FUZZ_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_movie.py
+      --tool $<TARGET_FILE:tsurfaces> --disk ${_cli_in}/Disk2D.mha --workdir ${_cli_dir}/movie)
+  set_tests_properties(tsurfaces.MovieFramesEndWithTheOverlay PROPERTIES LABELS "cli" TIMEOUT 300)
+
   # VTK in the tool (issue 18): .vtp, .stl, .ply and .vtk read back by VTK's readers with the report's counts, the
   # rendered view under xvfb-run, overlays of at least 512 pixels, --render's errors before the run.
   if(TSurfaces_USE_VTK)

@@ -55,6 +55,8 @@ struct Options
   std::string                      report;
   std::string                      overlay;
   std::string                      render; ///< --render PICTURE.png: a rendered view of the 3D surface (with VTK)
+  std::string                      movie;  ///< --movie DIR: the evolution's frames, overlays every movieEvery steps
+  unsigned int                     movieEvery{ 2 };
   std::vector<std::vector<double>> seeds;
   /** --seeds files (Slicer markups, fiducial CSV, plain text), read once the image's dimension is known. */
   std::vector<std::string> seedFiles;
@@ -161,6 +163,9 @@ UsageText()
          "                          [--render PICTURE.png (3D: the surface rendered over the image's slices; needs "
          "VTK\n"
          "                          and an X display, e.g. xvfb-run)]\n"
+         "                          [--movie DIR [--movie-every N] (the evolution's frames, an overlay every N "
+         "deformation\n"
+         "                          steps (2), into a new or empty DIR; examples/make_movie.py makes a GIF)]\n"
          "  INPUT:      an image file, or a DICOM series directory [--series UID] (default: its series with the "
          "most slices)\n"
          "  seeds:      --seed X,Y[,Z] (physical, repeatable) [--seed-radius R] | --seed-mask IMAGE | --shrink\n"
@@ -518,6 +523,15 @@ CheckOptionsAgree(const Options & options)
   {
     throw UsageError("--render writes a PNG picture; " + options.render + " does not end in .png");
   }
+  if (!options.movie.empty())
+  {
+    std::error_code error;
+    if (std::filesystem::exists(options.movie, error) &&
+        !(std::filesystem::is_directory(options.movie, error) && std::filesystem::is_empty(options.movie, error)))
+    {
+      throw UsageError("--movie writes its frames into a new or empty directory; " + options.movie + " is not one");
+    }
+  }
   if (!options.series.empty() && !IsSeriesDirectory(options.input))
   {
     throw UsageError("--series chooses a DICOM series in an INPUT directory; " + options.input + " is not a directory");
@@ -697,6 +711,10 @@ ParseCommandLine(int argc, char * argv[])
       options.cellStatistics = value(flag);
     else if (flag == "--forces")
       options.forces = value(flag);
+    else if (flag == "--movie")
+      options.movie = value(flag);
+    else if (flag == "--movie-every")
+      options.movieEvery = ParseCount(flag, value(flag), 1, 1000000);
     else if (flag == "--normalization-margin")
       options.normalizationMargin = ParseCount(flag, value(flag), 0, 1u << 20);
     else if (flag == "--cells-out")

@@ -34,6 +34,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <string>
@@ -105,6 +106,67 @@ private:
     std::size_t slot;
   };
   std::vector<File> m_Files;
+};
+
+/** The numbered frames of --movie in their folder (created when missing): frame_00000.png, … . A run that fails
+ * removes the frames it wrote (and the folder, when it made it) unless Keep() was called. */
+class MovieFrames
+{
+public:
+  explicit MovieFrames(std::string folder) : m_Folder(std::move(folder))
+  {
+    std::error_code error;
+    m_CreatedFolder = std::filesystem::create_directories(m_Folder, error);
+    if (error)
+    {
+      throw std::runtime_error("cannot create the --movie folder " + m_Folder + ": " + error.message());
+    }
+  }
+  MovieFrames(const MovieFrames &) = delete;
+  MovieFrames &
+  operator=(const MovieFrames &) = delete;
+  ~MovieFrames()
+  {
+    if (m_Kept)
+    {
+      return;
+    }
+    for (const auto & frame : m_Frames)
+    {
+      std::remove(frame.c_str());
+    }
+    if (m_CreatedFolder)
+    {
+      std::error_code error;
+      std::filesystem::remove(m_Folder, error);
+    }
+  }
+
+  /** The path of the next frame, counted as written. */
+  std::string
+  Next()
+  {
+    char name[32];
+    std::snprintf(name, sizeof(name), "/frame_%05zu.png", m_Frames.size());
+    m_Frames.push_back(m_Folder + name);
+    return m_Frames.back();
+  }
+  std::size_t
+  Count() const
+  {
+    return m_Frames.size();
+  }
+  void
+  Keep()
+  {
+    m_Kept = true;
+  }
+
+private:
+  std::string              m_Folder;
+  std::vector<std::string> m_Frames;
+  bool                     m_CreatedFolder{ false };
+  bool                     m_Kept{ false };
 };
 
 inline std::string

@@ -238,7 +238,9 @@ public:
     }
     WatchModelMemory();
     ReportEvolutionProgress();
+    RecordMovie();
     m_Evolution->Update();
+    FinishMovie();
     progress->Finish();
     m_EvolutionSeconds = SecondsSince(evolutionStart);
     m_SlicerProgress.Report(0.9);
@@ -362,6 +364,60 @@ private:
       const double done = (static_cast<double>(levels.size()) + steps / (steps + 20.0)) / toRun;
       m_SlicerProgress.Report(0.4 + 0.5 * std::min(done, 1.0));
     });
+  }
+
+  /** --movie: an overlay of the model every `movieEvery` deformation steps (its voxels as the label image would hold
+   * them, drawn like --overlay about the first seed, or the image's centre, so that every frame shows the same
+   * slices). */
+  void
+  RecordMovie()
+  {
+    if (m_Options.movie.empty())
+    {
+      return;
+    }
+    m_Movie = std::make_unique<MovieFrames>(m_Options.movie);
+    m_MovieLabels = LabelImageType::New();
+    m_MovieLabels->CopyInformation(m_Image);
+    m_MovieLabels->SetRegions(m_Image->GetLargestPossibleRegion());
+    m_MovieLabels->Allocate();
+    const auto region = m_Image->GetLargestPossibleRegion();
+    for (unsigned int axis = 0; axis < D; ++axis)
+    {
+      m_MovieCentre[axis] = region.GetIndex(axis) + static_cast<long>(region.GetSize(axis) / 2);
+    }
+    if (!m_Seeds.empty())
+    {
+      m_Image->TransformPhysicalPointToIndex(m_Seeds.front(), m_MovieCentre);
+    }
+    m_Evolution->AddObserver(itk::IterationEvent(), [this](const itk::EventObject &) {
+      if (++m_MovieSteps % m_Options.movieEvery == 0)
+      {
+        WriteMovieFrame();
+      }
+    });
+  }
+
+  /** The last frame, of the final model, unless the last step already gave it. */
+  void
+  FinishMovie()
+  {
+    if (m_Movie && (m_MovieSteps % m_Options.movieEvery != 0 || m_Movie->Count() == 0))
+    {
+      WriteMovieFrame();
+    }
+  }
+
+  void
+  WriteMovieFrame()
+  {
+    itk::TSurfaceModelToMesh<D>::Rasterize(*m_Evolution->GetModel(), m_MovieLabels.GetPointer());
+    WritePicture(DrawOverlay(m_Image.GetPointer(),
+                             m_MovieLabels.GetPointer(),
+                             m_MovieCentre,
+                             ModelTints(),
+                             [](const PointType &, double, RGBPixel &) {}),
+                 m_Movie->Next());
   }
 
   /** Stops the run between deformation steps, in one sentence, when the model's nodes outgrow the memory budget
@@ -794,6 +850,10 @@ private:
       }
     }
     pending.Commit();
+    if (m_Movie)
+    {
+      m_Movie->Keep();
+    }
     if (!m_Options.quiet)
     {
       std::cerr << "tsurfaces: " << m_Evolution->GetDeformationSteps() << " deformation steps"
@@ -964,7 +1024,7 @@ private:
       m_Image.GetPointer(),
       m_Evolution->GetLabelImage(),
       centre,
-      { { 0, 50, 76 }, { 76, 40, 0 }, { 20, 76, 20 }, { 76, 0, 60 } },
+      ModelTints(),
       [&constraints](const PointType & point, double grey, RGBPixel & colour) {
         if (constraints.IsForbidden(point))
         {
@@ -989,6 +1049,13 @@ private:
     {
       (void)path;
     }
+  }
+
+  /** The tint of each model's voxels in the pictures (separate models: the first blue). */
+  static std::vector<std::array<unsigned char, 3>>
+  ModelTints()
+  {
+    return { { 0, 50, 76 }, { 76, 40, 0 }, { 20, 76, 20 }, { 76, 0, 60 } };
   }
 
   /** The voxel nearest the centroid of the model's nodes. */
@@ -1022,6 +1089,10 @@ private:
   typename ImageType::Pointer           m_Image;
   typename LabelImageType::Pointer      m_SeedMask;
   std::vector<PointType>                m_Seeds;
+  std::unique_ptr<MovieFrames>          m_Movie;
+  typename LabelImageType::Pointer      m_MovieLabels;
+  typename ImageType::IndexType         m_MovieCentre{};
+  unsigned int                          m_MovieSteps{ 0 };
   double                                m_SmallestSpacing{ 1.0 };
   double                                m_CellSize{ 1.0 };
   double                                m_SeedRadius{ 2.0 };
