@@ -5,7 +5,8 @@
 
 Writes an ellipsoid in an oblique, anisotropic 3D image, segments it into .vtp, .stl, .ply and .vtk, and reads every
 file back with VTK's own readers (Debian's python3-vtk9): the points and triangles must be the report's `nodes` and
-`elements`, the points those of the .vtk file, the .vtp's normals outward, the model id present. Then `--render` under
+`elements`, the points those of the .vtk file, the .vtp's normals outward, the model id present; `approximate`
+reads the binary .vtp back (and refuses a cut one in one line). Then `--render` under
 xvfb-run must give a picture of at least 1024 x 512 with the surface's colour in both views; the 2D and 3D overlays
 must be at least 512 pixels on their larger side; and the rendering's errors must come before the run (2D input, a
 picture that is not a PNG, no display). Exits 77 (skipped) without python3-vtk9.
@@ -174,6 +175,22 @@ def check_contours(tool, disk, work):
     )
     size = png_size(overlay)
     check(size is not None and max(size) >= 512, f"the 2D overlay is {size}, under 512 pixels")
+    # approximate reads the binary .vtp back (VTK's reader, in a child process): the disk's one contour.
+    approximated = os.path.join(work, "disk-approximated.json")
+    result = run(tool, ["approximate", mesh, "-o", os.path.join(work, "disk-approximated.vtk"), "--report",
+                        approximated, "-q"])
+    check(result.returncode == 0, f"approximate of the binary .vtp exited {result.returncode}: {result.stderr.strip()}")
+    if result.returncode == 0:
+        with open(approximated) as text:
+            values = json.load(text)
+        check(values["dimension"] == 2 and values["components"] == 1 and values["holes"] == 0,
+              f"approximate of the disk's .vtp: {values['components']} objects, {values['holes']} holes")
+    cut = os.path.join(work, "disk-cut.vtp")
+    with open(mesh, "rb") as whole, open(cut, "wb") as part:
+        part.write(whole.read(os.path.getsize(mesh) // 2))
+    result = run(tool, ["approximate", cut, "-o", os.path.join(work, "disk-cut.vtk")])
+    check(result.returncode == 1 and len(result.stderr.strip().splitlines()) == 1,
+          f"a cut .vtp: exit {result.returncode}, stderr {result.stderr.strip()!r}")
     result = run(tool, ["segment", disk, "-o", os.path.join(work, "disk.ply"), "--threshold", "100", "--seed", "24,24"])
     check(result.returncode == 1 and "cannot be written as .ply" in result.stderr, "2D contours as .ply were not refused")
 

@@ -31,6 +31,7 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,29 @@ struct PointCloudFile
   unsigned int                       dimension{ 0 };
   std::vector<std::array<double, 3>> points{};
 };
+
+/** A .vtp whose arrays are binary or appended (VTK's own writers'), which this file's reader does not decode; the
+ * tool built with VTK reads it with VTK's reader instead (TSurfacesVtkModule.h). */
+class BinaryVtpArrays : public std::runtime_error
+{
+public:
+  using std::runtime_error::runtime_error;
+};
+
+/** The cloud of VTK polydata points: 2D when every point has the first one's z (as the tool writes contours). */
+inline PointCloudFile
+PointCloudOfPolyDataPoints(std::vector<std::array<double, 3>> points)
+{
+  PointCloudFile cloud;
+  cloud.points = std::move(points);
+  bool planar = true;
+  for (const auto & point : cloud.points)
+  {
+    planar = planar && point[2] == cloud.points.front()[2];
+  }
+  cloud.dimension = planar ? 2 : 3;
+  return cloud;
+}
 
 namespace PointFileDetail
 {
@@ -128,9 +152,9 @@ ReadVtpPoints(const std::string & path, const std::string & content)
   if (format != std::string::npos && format < close && content.compare(format, 14, "format=\"ascii\"") != 0)
   {
     // VTK's own writers (and the tool's, built with VTK) write binary or appended arrays.
-    throw std::runtime_error("the points file " + path +
-                             " has binary or appended data arrays; approximate reads .vtp files with ASCII arrays "
-                             "(or write the points as .vtk, .xyz or .csv)");
+    throw BinaryVtpArrays("the points file " + path +
+                          " has binary or appended data arrays; without VTK, approximate reads .vtp files with "
+                          "ASCII arrays (or write the points as .vtk, .xyz or .csv)");
   }
   if (end == std::string::npos || piece == std::string::npos)
   {
@@ -174,13 +198,7 @@ ReadPointCloudFile(const std::string & path)
   const bool        vtp = SeedFileDetail::HasSuffix(lower, ".vtp");
   if (vtk || vtp)
   {
-    cloud.points = vtk ? ReadVtkLegacyPoints(path, content) : ReadVtpPoints(path, content);
-    bool planar = true;
-    for (const auto & point : cloud.points)
-    {
-      planar = planar && point[2] == cloud.points.front()[2];
-    }
-    cloud.dimension = planar ? 2 : 3;
+    cloud = PointCloudOfPolyDataPoints(vtk ? ReadVtkLegacyPoints(path, content) : ReadVtpPoints(path, content));
   }
   else
   {

@@ -509,6 +509,30 @@ private:
   double                       m_Seconds{ 0.0 };
 };
 
+/** The cloud of a points file; a .vtp with binary or appended arrays (VTK's writers', and the tool's with VTK) read
+ * by VTK's reader when the tool has it. */
+inline PointCloudFile
+ReadPointCloudOrVtp(const std::string & path)
+{
+  try
+  {
+    return ReadPointCloudFile(path);
+  }
+  catch (const BinaryVtpArrays &)
+  {
+    if (!BuiltWithVtk())
+    {
+      throw;
+    }
+  }
+  PointCloudFile cloud = PointCloudOfPolyDataPoints(ReadVtpPointsWithVtk(path));
+  if (cloud.points.empty())
+  {
+    throw std::runtime_error("the points file " + path + " holds no point");
+  }
+  return cloud;
+}
+
 /** `tsurfaces approximate ...`: exit 0 on success, 2 for usage errors (one line, then the usage), 1 for failures. */
 inline int
 RunApproximateCommand(int argc, char * argv[])
@@ -528,7 +552,7 @@ RunApproximateCommand(int argc, char * argv[])
       }
       else
       {
-        cloud = ReadPointCloudFile(options.input);
+        cloud = ReadPointCloudOrVtp(options.input);
       }
       if (cloud.dimension == 2)
       {

@@ -22,11 +22,13 @@
 // handing it meshes and images as flat arrays. Built with the module when CMake found VTK (TSurfaces_HAS_VTK).
 
 #include "TSurfacesImageViews.h"
+#include "TSurfacesIsolatedReading.h"
 #include "TSurfacesOutputs.h"
 #include "TSurfacesVtkModuleInterface.h"
 
 #include <array>
 #include <cstdlib>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -68,9 +70,10 @@ IsVtkMeshExtension(const std::string & extension)
 /** The module's functions, loaded once. */
 struct VtkModule
 {
-  TSurfacesVtkWriteMesh writeMesh{ nullptr };
-  TSurfacesVtkRender    render{ nullptr };
-  TSurfacesVtkVersion   version{ nullptr };
+  TSurfacesVtkWriteMesh  writeMesh{ nullptr };
+  TSurfacesVtkRender     render{ nullptr };
+  TSurfacesVtkVersion    version{ nullptr };
+  TSurfacesVtkReadPoints readPoints{ nullptr };
 };
 
 #if defined(TSurfaces_HAS_VTK)
@@ -112,7 +115,9 @@ LoadVtkModule()
       loaded.writeMesh = reinterpret_cast<TSurfacesVtkWriteMesh>(dlsym(handle, TSURFACES_VTK_WRITE_MESH));
       loaded.render = reinterpret_cast<TSurfacesVtkRender>(dlsym(handle, TSURFACES_VTK_RENDER));
       loaded.version = reinterpret_cast<TSurfacesVtkVersion>(dlsym(handle, TSURFACES_VTK_VERSION));
-      if (loaded.writeMesh != nullptr && loaded.render != nullptr && loaded.version != nullptr)
+      loaded.readPoints = reinterpret_cast<TSurfacesVtkReadPoints>(dlsym(handle, TSURFACES_VTK_READ_POINTS));
+      if (loaded.writeMesh != nullptr && loaded.render != nullptr && loaded.version != nullptr &&
+          loaded.readPoints != nullptr)
       {
         return loaded; // kept loaded for the rest of the run
       }
@@ -251,6 +256,39 @@ RenderSurfaceWithVtk(const SurfaceMesh *                mesh,
   view.greyHigh = range.second;
   std::array<char, 1024> error{};
   CheckVtkResult(module.render(flat.View(), &view, path.c_str(), 1024, error.data(), error.size()), error);
+}
+
+/** The points of a .vtp file of any encoding, read by VTK's reader in a child process (TSurfacesIsolatedReading.h),
+ * so that a file that crashes VTK ends only the child. */
+inline std::vector<std::array<double, 3>>
+ReadVtpPointsWithVtk(const std::string & path)
+{
+  using Points = std::vector<std::array<double, 3>>;
+  return RunInChildProcess(
+    path,
+    [&path] {
+      const VtkModule &      module = LoadVtkModule();
+      double *               coordinates = nullptr;
+      std::size_t            count = 0;
+      std::array<char, 1024> error{};
+      CheckVtkResult(module.readPoints(path.c_str(), &coordinates, &count, error.data(), error.size()), error);
+      Points points(count);
+      if (count > 0)
+      {
+        std::memcpy(points.data(), coordinates, sizeof(double) * 3 * count);
+      }
+      std::free(coordinates);
+      return points;
+    },
+    [](PipeWriter & writer, const Points & points) {
+      writer.Write(points.size());
+      writer.WriteBytes(points.data(), sizeof(double) * 3 * points.size());
+    },
+    [](PipeReader & reader) {
+      Points points(reader.Read<std::size_t>());
+      reader.ReadBytes(points.data(), sizeof(double) * 3 * points.size());
+      return points;
+    });
 }
 
 } // namespace tsurfaces

@@ -69,6 +69,10 @@ extern "C"
                                      int                        width,
                                      char *                     error,
                                      std::size_t                errorSize);
+  /** Reads the points of the VTK XML polydata file `path` (any encoding) into `*coordinates` (x, y, z a point,
+   * allocated with malloc; the caller frees it) and `*count`; 0 on success. */
+  using TSurfacesVtkReadPoints =
+    int (*)(const char * path, double ** coordinates, std::size_t * count, char * error, std::size_t errorSize);
   /** VTK's version, e.g. "9.1.0". */
   using TSurfacesVtkVersion = const char * (*)();
 }
@@ -77,5 +81,6 @@ extern "C"
 #define TSURFACES_VTK_WRITE_MESH "tsurfaces_vtk_write_mesh"
 #define TSURFACES_VTK_RENDER "tsurfaces_vtk_render"
 #define TSURFACES_VTK_VERSION "tsurfaces_vtk_version"
+#define TSURFACES_VTK_READ_POINTS "tsurfaces_vtk_read_points"
 
 #endif

@@ -44,11 +44,13 @@
 #include <vtkTexture.h>
 #include <vtkVersion.h>
 #include <vtkWindowToImageFilter.h>
+#include <vtkXMLPolyDataReader.h>
 #include <vtkXMLPolyDataWriter.h>
 
 #include <algorithm>
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
 
@@ -319,11 +321,38 @@ Render(const TSurfacesFlatMesh & mesh, const TSurfacesFlatImage & image, const c
   }
 }
 
-/** Runs `work`, turning an exception into 1 and its message in `error`. */
+/** The points of a VTK XML polydata file, in a malloc'd array. */
+void
+ReadPoints(const char * path, double ** coordinates, std::size_t * count)
+{
+  vtkNew<vtkXMLPolyDataReader> reader;
+  reader->SetFileName(path);
+  reader->Update();
+  vtkPolyData * polyData = reader->GetOutput();
+  if (reader->GetErrorCode() != 0 || polyData == nullptr || polyData->GetPoints() == nullptr)
+  {
+    throw std::runtime_error(std::string("VTK's reader cannot read the points of ") + path);
+  }
+  const vtkIdType points = polyData->GetNumberOfPoints();
+  *count = static_cast<std::size_t>(points);
+  *coordinates = static_cast<double *>(std::malloc(sizeof(double) * 3 * static_cast<std::size_t>(points) + 1));
+  if (*coordinates == nullptr)
+  {
+    throw std::runtime_error("no memory for the points");
+  }
+  for (vtkIdType i = 0; i < points; ++i)
+  {
+    polyData->GetPoint(i, *coordinates + 3 * i);
+  }
+}
+
+/** Runs `work`, turning an exception into 1 and its message in `error`. VTK's own messages are silenced: the tool
+ * reports a failure in one line of its own. */
 template <typename TWork>
 int
 Reporting(char * error, std::size_t errorSize, TWork && work)
 {
+  vtkObject::GlobalWarningDisplayOff();
   try
   {
     work();
@@ -363,6 +392,16 @@ extern "C"
                        std::size_t                errorSize)
   {
     return Reporting(error, errorSize, [&] { Render(*mesh, *image, path, width); });
+  }
+
+  __attribute__((visibility("default"))) int
+  tsurfaces_vtk_read_points(const char *  path,
+                            double **     coordinates,
+                            std::size_t * count,
+                            char *        error,
+                            std::size_t   errorSize)
+  {
+    return Reporting(error, errorSize, [&] { ReadPoints(path, coordinates, count); });
   }
 
   __attribute__((visibility("default"))) const char *
