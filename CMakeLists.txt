@@ -63,6 +63,25 @@ set(TSurfaces_ITK_PROGRAM_COMPONENTS
   )
 
 #--------------------------------------------------------------------------
+# The superquadric cells' headers include Eigen 3.4 (not ITK's internal copy through ITK_EIGEN()). Inside ITK's
+# module system Eigen's include directory becomes a system include directory of the module, so that ITK passes
+# it to everything that includes the module's headers, the wrapping's CastXML among them. Where no Eigen 3.4 is
+# installed (the manylinux containers that build ITK's wheels), ITK's own copy serves, through the
+# Eigen3Config.cmake ITK writes for external modules (ITKInternalEigen3_DIR, set when ITK uses its internal Eigen).
+#--------------------------------------------------------------------------
+macro(tsurfaces_find_eigen_for_itk_module)
+  find_package(Eigen3 3.4 QUIET NO_MODULE)
+  if(NOT Eigen3_FOUND AND DEFINED ITKInternalEigen3_DIR)
+    set(Eigen3_DIR "${ITKInternalEigen3_DIR}")
+    find_package(Eigen3 3.4 NO_MODULE)
+  endif()
+  if(NOT Eigen3_FOUND)
+    message(FATAL_ERROR "TSurfaces needs Eigen 3.4 (Debian: libeigen3-dev), or an ITK whose internal Eigen is 3.4")
+  endif()
+  get_target_property(TSurfaces_SYSTEM_INCLUDE_DIRS Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+endmacro()
+
+#--------------------------------------------------------------------------
 # Mode 1: remote module inside an ITK build (Modules/Remote/TSurfaces).
 #
 # ITK's module system reads itk-module.cmake, adds test/ itself as the
@@ -72,25 +91,76 @@ set(TSurfaces_ITK_PROGRAM_COMPONENTS
 # itk_module_impl().
 #--------------------------------------------------------------------------
 if(ITK_SOURCE_DIR OR COMMAND itk_module_impl)
+  tsurfaces_find_eigen_for_itk_module()
   itk_module_impl()
   return()
 endif()
 
 #--------------------------------------------------------------------------
-# Mode 1b (opt-in, not the default): external module against an ITK *build*
-# tree that ships ITKModuleExternal.cmake. Debian's installed ITK does not
-# ship it (and ITK refuses install trees there), hence OFF.
+# Mode 1b: external module through ITK's ITKModuleExternal.cmake, which needs an ITK *build* tree (ITK refuses
+# install trees there) and builds the module the way ITK builds its own: test/ as the TSurfaces-Test module,
+# wrapping/ (and wrapping/test/) when that ITK wraps Python. Taken
+#   - when scikit-build configures the project for a wheel (SKBUILD; pyproject.toml), against the ITK build
+#     tree of ITK's Python builds;
+#   - when ITK_DIR (variable or environment) names an ITK build tree whose ITK_CMAKE_DIR holds
+#     ITKModuleExternal.cmake (AUTO, the default);
+#   - when TSurfaces_BUILD_AS_ITK_EXTERNAL_MODULE is ON.
+# Debian's installed ITK is no build tree (its ITKConfig.cmake names no such directory), so the plain build of
+# Mode 2 stays what CI and the tests use; OFF forces Mode 2 against a build tree as well.
 #--------------------------------------------------------------------------
-option(TSurfaces_BUILD_AS_ITK_EXTERNAL_MODULE
-  "Build through ITK's ITKModuleExternal.cmake (needs an ITK build tree)" OFF)
+set(TSurfaces_BUILD_AS_ITK_EXTERNAL_MODULE AUTO CACHE STRING
+  "Build through ITK's ITKModuleExternal.cmake: AUTO (for a wheel, or when ITK_DIR is an ITK build tree), ON, OFF")
+set_property(CACHE TSurfaces_BUILD_AS_ITK_EXTERNAL_MODULE PROPERTY STRINGS AUTO ON OFF)
 mark_as_advanced(TSurfaces_BUILD_AS_ITK_EXTERNAL_MODULE)
-if(TSurfaces_BUILD_AS_ITK_EXTERNAL_MODULE)
+
+# Sets `out` to TRUE when `itk_dir` holds the ITKConfig.cmake of an ITK build tree with ITKModuleExternal.cmake.
+function(tsurfaces_is_itk_build_tree itk_dir out)
+  set(${out} FALSE PARENT_SCOPE)
+  if(NOT itk_dir OR NOT EXISTS "${itk_dir}/ITKConfig.cmake")
+    return()
+  endif()
+  # A build tree's ITKConfig.cmake names ITK's source CMake directory literally; an install tree's is relative to
+  # its prefix (a variable).
+  file(STRINGS "${itk_dir}/ITKConfig.cmake" cmake_dir_lines REGEX "^set\\(ITK_CMAKE_DIR \"[^$]*\"\\)")
+  foreach(line IN LISTS cmake_dir_lines)
+    string(REGEX REPLACE "^set\\(ITK_CMAKE_DIR \"([^\"]*)\"\\)$" "\\1" cmake_dir "${line}")
+    if(EXISTS "${cmake_dir}/ITKModuleExternal.cmake" AND EXISTS "${cmake_dir}/ITKModuleMacros.cmake")
+      set(${out} TRUE PARENT_SCOPE)
+      return()
+    endif()
+  endforeach()
+endfunction()
+
+set(_ts_external FALSE)
+set(_ts_external_reason "")
+if(TSurfaces_BUILD_AS_ITK_EXTERNAL_MODULE STREQUAL "AUTO")
+  if(SKBUILD)
+    set(_ts_external TRUE)
+    set(_ts_external_reason "configured by scikit-build for a wheel")
+  else()
+    set(_ts_itk_dir "${ITK_DIR}")
+    if(NOT _ts_itk_dir AND DEFINED ENV{ITK_DIR})
+      set(_ts_itk_dir "$ENV{ITK_DIR}")
+    endif()
+    tsurfaces_is_itk_build_tree("${_ts_itk_dir}" _ts_external)
+    set(_ts_external_reason "ITK_DIR is the ITK build tree ${_ts_itk_dir}")
+    unset(_ts_itk_dir)
+  endif()
+elseif(TSurfaces_BUILD_AS_ITK_EXTERNAL_MODULE)
+  set(_ts_external TRUE)
+  set(_ts_external_reason "TSurfaces_BUILD_AS_ITK_EXTERNAL_MODULE is ON")
+endif()
+if(_ts_external)
+  message(STATUS "TSurfaces: external ITK module (ITKModuleExternal.cmake): ${_ts_external_reason}")
   find_package(ITK REQUIRED)
   list(APPEND CMAKE_MODULE_PATH ${ITK_CMAKE_DIR})
+  tsurfaces_find_eigen_for_itk_module()
   # Calls itk_module_impl() and adds test/ (and wrapping/ when wrapping is on).
   include(ITKModuleExternal)
   return()
 endif()
+unset(_ts_external)
+unset(_ts_external_reason)
 
 #--------------------------------------------------------------------------
 # Mode 2: plain CMake project against an installed ITK (Debian's 5.2 or newer).

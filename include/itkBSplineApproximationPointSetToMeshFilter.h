@@ -48,7 +48,7 @@ namespace itk
  * \ingroup TSurfaces
  */
 template <typename TInputPointSet, typename TOutputMesh>
-class BSplineApproximationPointSetToMeshFilter : public MeshSource<TOutputMesh>
+class ITK_TEMPLATE_EXPORT BSplineApproximationPointSetToMeshFilter : public MeshSource<TOutputMesh>
 {
 public:
   ITK_DISALLOW_COPY_AND_MOVE(BSplineApproximationPointSetToMeshFilter);

@@ -41,7 +41,7 @@ namespace itk
  * \ingroup TSurfaces
  */
 template <unsigned int VDimension = 2>
-class BSplineClosedCurve
+class ITK_TEMPLATE_EXPORT BSplineClosedCurve
 {
 public:
   using PointType = Point<double, VDimension>;

@@ -58,7 +58,7 @@ namespace itk
  * \ingroup TSurfaces
  */
 template <unsigned int VDimension = 2>
-class BSplineCurveDecomposition
+class ITK_TEMPLATE_EXPORT BSplineCurveDecomposition
 {
 public:
   static_assert(VDimension == 2, "BSplineCurveDecomposition approximates planar point clouds");

@@ -55,7 +55,7 @@ namespace itk
  * \ingroup TSurfaces
  */
 template <unsigned int VDimension = 2>
-class BSplineSnakeFitter
+class ITK_TEMPLATE_EXPORT BSplineSnakeFitter
 {
 public:
   using CurveType = BSplineClosedCurve<VDimension>;

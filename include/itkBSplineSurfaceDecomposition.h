@@ -95,7 +95,7 @@ namespace itk
  * \ingroup TSurfaces
  */
 template <unsigned int VDimension = 3>
-class BSplineSurfaceDecomposition
+class ITK_TEMPLATE_EXPORT BSplineSurfaceDecomposition
 {
 public:
   static_assert(VDimension == 3, "BSplineSurfaceDecomposition approximates 3D point clouds");

@@ -80,7 +80,7 @@ namespace itk
  * \ingroup TSurfaces
  */
 template <unsigned int VDimension = 3>
-class BSplineSurfaceElementFitter
+class ITK_TEMPLATE_EXPORT BSplineSurfaceElementFitter
 {
 public:
   static_assert(VDimension == 3, "BSplineSurfaceElementFitter fits closed surfaces in 3D");

@@ -38,7 +38,7 @@ namespace itk
  * \ingroup TSurfaces
  */
 template <unsigned int VDimension>
-class PointCloudClusters
+class ITK_TEMPLATE_EXPORT PointCloudClusters
 {
 public:
   using PointType = Point<double, VDimension>;

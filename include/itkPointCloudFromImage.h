@@ -39,7 +39,7 @@ namespace itk
  * \ingroup TSurfaces
  */
 template <typename TImage>
-class PointCloudFromImage
+class ITK_TEMPLATE_EXPORT PointCloudFromImage
 {
 public:
   static constexpr unsigned int Dimension = TImage::ImageDimension;

@@ -43,7 +43,7 @@ namespace itk
  * \ingroup TSurfaces
  */
 template <unsigned int VDimension>
-class PointCloudNeighbourhood
+class ITK_TEMPLATE_EXPORT PointCloudNeighbourhood
 {
 public:
   using PointType = Point<double, VDimension>;

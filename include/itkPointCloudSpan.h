@@ -39,7 +39,7 @@ namespace itk
  * \ingroup TSurfaces
  */
 template <unsigned int VDimension>
-class PointCloudSpan
+class ITK_TEMPLATE_EXPORT PointCloudSpan
 {
 public:
   static constexpr double MaximumUnits = 1e5;

@@ -46,7 +46,7 @@ namespace itk
  * \ingroup TSurfaces
  */
 template <unsigned int VDimension>
-class SimplicialGrid
+class ITK_TEMPLATE_EXPORT SimplicialGrid
 {
 public:
   static constexpr unsigned int Dimension = VDimension;

@@ -41,7 +41,7 @@ namespace itk
  * \ingroup TSurfaces
  */
 template <unsigned int VDimension>
-class SimplicialGridIsoContour
+class ITK_TEMPLATE_EXPORT SimplicialGridIsoContour
 {
 public:
   using GridType = SimplicialGrid<VDimension>;

@@ -18,6 +18,8 @@
 #ifndef itkSimplicialGridPredicates_h
 #define itkSimplicialGridPredicates_h
 
+#include "itkMacro.h"
+
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -40,7 +42,7 @@ namespace itk
  * \ingroup TSurfaces
  */
 template <unsigned int VDimension>
-class SimplicialGridPredicates
+class ITK_TEMPLATE_EXPORT SimplicialGridPredicates
 {
 public:
   using FixedPointType = std::array<std::int64_t, VDimension>;

@@ -52,7 +52,7 @@ namespace itk
  * \ingroup TSurfaces
  */
 template <unsigned int VDimension>
-class SimplicialGridSweptRegion
+class ITK_TEMPLATE_EXPORT SimplicialGridSweptRegion
 {
 public:
   using Predicates = SimplicialGridPredicates<VDimension>;

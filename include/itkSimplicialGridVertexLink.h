@@ -35,7 +35,7 @@ namespace itk
  * \ingroup TSurfaces
  */
 template <unsigned int VDimension>
-struct SimplicialGridVertexLink
+struct ITK_TEMPLATE_EXPORT SimplicialGridVertexLink
 {
   using GridType = SimplicialGrid<VDimension>;
   std::array<typename GridType::GridIndexType, 2 * GridType::EdgeDirectionsPerVertex> offsets{};

@@ -18,6 +18,8 @@
 #ifndef itkSuperquadricCell_h
 #define itkSuperquadricCell_h
 
+#include "itkMacro.h"
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -71,7 +73,7 @@ namespace itk
  * \ingroup TSurfaces
  */
 template <unsigned int VDimension>
-class SuperquadricCell
+class ITK_TEMPLATE_EXPORT SuperquadricCell
 {
 public:
   static_assert(VDimension == 2 || VDimension == 3, "superquadric cells are 2D or 3D");

@@ -44,7 +44,7 @@ namespace itk
  * \ingroup TSurfaces
  */
 template <unsigned int VDimension>
-class SuperquadricCellBlend
+class ITK_TEMPLATE_EXPORT SuperquadricCellBlend
 {
 public:
   using CellType = SuperquadricCell<VDimension>;

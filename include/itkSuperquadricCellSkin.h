@@ -49,7 +49,7 @@ namespace itk
  * \ingroup TSurfaces
  */
 template <unsigned int VDimension>
-class SuperquadricCellSkin
+class ITK_TEMPLATE_EXPORT SuperquadricCellSkin
 {
 public:
   using CellType = SuperquadricCell<VDimension>;

@@ -84,7 +84,7 @@ namespace itk
 template <typename TMesh,
           typename TSpeedImage = Image<float, TMesh::PointDimension>,
           typename TForceImage = Image<CovariantVector<float, TMesh::PointDimension>, TMesh::PointDimension>>
-class TSurfaceClassicalModelMeshFilter : public MeshToMeshFilter<TMesh, TMesh>
+class ITK_TEMPLATE_EXPORT TSurfaceClassicalModelMeshFilter : public MeshToMeshFilter<TMesh, TMesh>
 {
 public:
   ITK_DISALLOW_COPY_AND_MOVE(TSurfaceClassicalModelMeshFilter);

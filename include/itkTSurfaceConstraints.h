@@ -65,7 +65,7 @@ namespace itk
  * \ingroup TSurfaces
  */
 template <unsigned int VDimension>
-class TSurfaceConstraints
+class ITK_TEMPLATE_EXPORT TSurfaceConstraints
 {
 public:
   using ModelType = TopologyAdaptiveModel<VDimension>;

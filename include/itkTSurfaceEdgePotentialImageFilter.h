@@ -51,7 +51,7 @@ namespace itk
 template <typename TInputImage,
           typename TOutputImage =
             Image<CovariantVector<float, TInputImage::ImageDimension>, TInputImage::ImageDimension>>
-class TSurfaceEdgePotentialImageFilter : public ImageToImageFilter<TInputImage, TOutputImage>
+class ITK_TEMPLATE_EXPORT TSurfaceEdgePotentialImageFilter : public ImageToImageFilter<TInputImage, TOutputImage>
 {
 public:
   ITK_DISALLOW_COPY_AND_MOVE(TSurfaceEdgePotentialImageFilter);

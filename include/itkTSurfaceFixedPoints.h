@@ -47,7 +47,7 @@ namespace itk
  * \ingroup TSurfaces
  */
 template <unsigned int VDimension>
-class TSurfaceFixedPoints
+class ITK_TEMPLATE_EXPORT TSurfaceFixedPoints
 {
 public:
   using MeshType = Mesh<double, VDimension>;

@@ -43,7 +43,7 @@ namespace itk
  * \ingroup TSurfaces
  */
 template <unsigned int VDimension>
-class TSurfaceFixedPolygon
+class ITK_TEMPLATE_EXPORT TSurfaceFixedPolygon
 {
 public:
   using PointType = Point<double, VDimension>;

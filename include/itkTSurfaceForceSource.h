@@ -40,7 +40,7 @@ namespace itk
  * \ingroup TSurfaces
  */
 template <unsigned int VDimension>
-class TSurfaceForceSource : public Object
+class ITK_TEMPLATE_EXPORT TSurfaceForceSource : public Object
 {
 public:
   ITK_DISALLOW_COPY_AND_MOVE(TSurfaceForceSource);

@@ -66,7 +66,8 @@ namespace itk
 template <typename TSpeedImage,
           typename TForceImage =
             Image<CovariantVector<float, TSpeedImage::ImageDimension>, TSpeedImage::ImageDimension>>
-class TSurfaceImageToMeshFilter : public ImageToMeshFilter<TSpeedImage, Mesh<double, TSpeedImage::ImageDimension>>
+class ITK_TEMPLATE_EXPORT TSurfaceImageToMeshFilter
+    : public ImageToMeshFilter<TSpeedImage, Mesh<double, TSpeedImage::ImageDimension>>
 {
 public:
   ITK_DISALLOW_COPY_AND_MOVE(TSurfaceImageToMeshFilter);

@@ -1390,8 +1390,7 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::PrintSelf(std::ostream & os
   os << indent << "FreezingMotion: " << m_FreezingMotion << std::endl;
   os << indent << "FreezingTemperature (F): " << m_FreezingTemperature << std::endl;
   os << indent << "MaximumDeformations (M): " << m_MaximumDeformations << std::endl;
-  os << indent << "PropagationMode: " << (m_PropagationMode == PropagationMode::Expand ? "Expand" : "Shrink")
-     << std::endl;
+  os << indent << "PropagationMode: " << m_PropagationMode << std::endl;
   os << indent << "PreserveTopology: " << (m_PreserveTopology ? "On" : "Off") << std::endl;
   os << indent << "SeparateModels: " << (m_SeparateModels ? "On" : "Off") << std::endl;
   os << indent << "Constraints:" << std::endl;

@@ -23,6 +23,7 @@
 #include <cmath>
 #include "itkTSurfaceParameters.h"
 #include "itkTSurfacesCompatibility.h"
+#include "itkTSurfacesEnums.h"
 
 namespace itk
 {
@@ -52,7 +53,7 @@ namespace itk
  * \ingroup TSurfaces
  */
 template <typename TInputImage, typename TOutputImage = Image<float, TInputImage::ImageDimension>>
-class TSurfaceInflationSpeedImageFilter : public ImageToImageFilter<TInputImage, TOutputImage>
+class ITK_TEMPLATE_EXPORT TSurfaceInflationSpeedImageFilter : public ImageToImageFilter<TInputImage, TOutputImage>
 {
 public:
   ITK_DISALLOW_COPY_AND_MOVE(TSurfaceInflationSpeedImageFilter);
@@ -71,11 +72,8 @@ public:
   using OutputImageRegionType = typename TOutputImage::RegionType;
   using MaskImageType = Image<unsigned char, ImageDimension>;
 
-  enum class IntensityModel : std::uint8_t
-  {
-    Statistics,
-    Threshold
-  };
+  /** Statistics (default) or Threshold (TSurfacesEnums). */
+  using IntensityModel = TSurfacesEnums::IntensityModel;
 
   itkSetEnumMacro(IntensityModel, IntensityModel);
   itkGetEnumMacro(IntensityModel, IntensityModel);

@@ -220,8 +220,7 @@ void
 TSurfaceInflationSpeedImageFilter<TInputImage, TOutputImage>::PrintSelf(std::ostream & os, Indent indent) const
 {
   Superclass::PrintSelf(os, indent);
-  os << indent << "IntensityModel: " << (m_IntensityModel == IntensityModel::Statistics ? "Statistics" : "Threshold")
-     << std::endl;
+  os << indent << "IntensityModel: " << m_IntensityModel << std::endl;
   os << indent << "Mean: " << m_Mean << std::endl;
   os << indent << "StandardDeviation: " << m_StandardDeviation << std::endl;
   os << indent << "K: " << m_K << std::endl;

@@ -47,7 +47,7 @@ namespace itk
  * \ingroup TSurfaces
  */
 template <unsigned int VDimension>
-class TSurfaceModelSeeding
+class ITK_TEMPLATE_EXPORT TSurfaceModelSeeding
 {
 public:
   using ModelType = TopologyAdaptiveModel<VDimension>;

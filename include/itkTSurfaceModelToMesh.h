@@ -50,7 +50,7 @@ namespace itk
  * \ingroup TSurfaces
  */
 template <unsigned int VDimension>
-class TSurfaceModelToMesh
+class ITK_TEMPLATE_EXPORT TSurfaceModelToMesh
 {
 public:
   using ModelType = TopologyAdaptiveModel<VDimension>;

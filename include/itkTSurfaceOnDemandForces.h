@@ -25,6 +25,7 @@
 #include "itkTSurfaceForceSource.h"
 #include "itkTSurfaceInflationSpeedImageFilter.h"
 #include "itkTSurfaceParameters.h"
+#include "itkTSurfacesEnums.h"
 #include "itkTSurfacesLinearStencil.h"
 
 #include <array>
@@ -63,7 +64,7 @@ namespace itk
  * \ingroup TSurfaces
  */
 template <typename TInputImage>
-class TSurfaceOnDemandForces : public TSurfaceForceSource<TInputImage::ImageDimension>
+class ITK_TEMPLATE_EXPORT TSurfaceOnDemandForces : public TSurfaceForceSource<TInputImage::ImageDimension>
 {
 public:
   ITK_DISALLOW_COPY_AND_MOVE(TSurfaceOnDemandForces);
@@ -86,11 +87,8 @@ public:
   using EdgeFilterType = TSurfaceEdgePotentialImageFilter<InputImageType, Image<ForcePixelType, ImageDimension>>;
   using SpeedFilterType = TSurfaceInflationSpeedImageFilter<InputImageType>;
 
-  enum class IntensityModel : std::uint8_t
-  {
-    Statistics,
-    Threshold
-  };
+  /** Statistics (default) or Threshold (TSurfacesEnums), as TSurfaceInflationSpeedImageFilter's. */
+  using IntensityModel = TSurfacesEnums::IntensityModel;
 
   /** The image (any scalar pixel type, read as float as the filters read it); its buffer must hold its largest
    * region. */

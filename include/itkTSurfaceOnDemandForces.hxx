@@ -763,8 +763,7 @@ TSurfaceOnDemandForces<TInputImage>::PrintSelf(std::ostream & os, Indent indent)
   os << indent << "EdgeSigma: " << m_EdgeSigma << std::endl;
   os << indent << "NormalizeForce: " << (m_NormalizeForce ? "On" : "Off") << std::endl;
   os << indent << "IntensitySigma: " << m_IntensitySigma << std::endl;
-  os << indent << "IntensityModel: " << (m_IntensityModel == IntensityModel::Statistics ? "Statistics" : "Threshold")
-     << std::endl;
+  os << indent << "IntensityModel: " << m_IntensityModel << std::endl;
   os << indent << "Mean: " << m_Mean << std::endl;
   os << indent << "StandardDeviation: " << m_StandardDeviation << std::endl;
   os << indent << "K: " << m_K << std::endl;

@@ -52,7 +52,8 @@ namespace itk
  * \ingroup TSurfaces
  */
 template <typename TSpeedImage, typename TOutputImage = Image<unsigned char, TSpeedImage::ImageDimension>>
-class TSurfaceSuperquadricCellFittingImageFilter : public ImageToImageFilter<TSpeedImage, TOutputImage>
+class ITK_TEMPLATE_EXPORT TSurfaceSuperquadricCellFittingImageFilter
+    : public ImageToImageFilter<TSpeedImage, TOutputImage>
 {
 public:
   ITK_DISALLOW_COPY_AND_MOVE(TSurfaceSuperquadricCellFittingImageFilter);

@@ -18,6 +18,8 @@
 #ifndef itkTSurfacesKeyTable_h
 #define itkTSurfacesKeyTable_h
 
+#include "itkMacro.h"
+
 #include <algorithm>
 #include <cstdint>
 #include <vector>
@@ -37,7 +39,7 @@ namespace itk
  * \ingroup TSurfaces
  */
 template <typename TValue>
-class TSurfacesKeyTable
+class ITK_TEMPLATE_EXPORT TSurfacesKeyTable
 {
 public:
   /** The value of `key`, inserted as TValue{} when absent. */

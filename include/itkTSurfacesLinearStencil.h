@@ -36,7 +36,7 @@ namespace itk
  * \ingroup TSurfaces
  */
 template <unsigned int VDimension>
-class TSurfacesLinearStencil
+class ITK_TEMPLATE_EXPORT TSurfacesLinearStencil
 {
 public:
   static constexpr unsigned int Corners = 1u << VDimension;

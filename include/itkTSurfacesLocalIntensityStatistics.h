@@ -77,7 +77,7 @@ namespace itk
  * \ingroup TSurfaces
  */
 template <unsigned int VDimension>
-class TSurfacesLocalIntensityStatistics
+class ITK_TEMPLATE_EXPORT TSurfacesLocalIntensityStatistics
 {
 public:
   using FloatImageType = Image<float, VDimension>;

@@ -46,7 +46,7 @@ namespace itk
  * \ingroup TSurfaces
  */
 template <unsigned int VDimension>
-class TSurfacesMeshMeasures
+class ITK_TEMPLATE_EXPORT TSurfacesMeshMeasures
 {
 public:
   using MeshType = Mesh<double, VDimension>;

@@ -44,7 +44,7 @@ namespace itk
  * \ingroup TSurfaces
  */
 template <unsigned int VDimension>
-class TSurfacesSeparableGaussian
+class ITK_TEMPLATE_EXPORT TSurfacesSeparableGaussian
 {
 public:
   using FloatImageType = Image<float, VDimension>;

@@ -18,6 +18,8 @@
 #ifndef itkTSurfacesZeroedArray_h
 #define itkTSurfacesZeroedArray_h
 
+#include "itkMacro.h"
+
 #include <cstddef>
 #include <cstring>
 #include <new>
@@ -47,7 +49,7 @@ namespace itk
  * \ingroup TSurfaces
  */
 template <typename T>
-class TSurfacesZeroedArray
+class ITK_TEMPLATE_EXPORT TSurfacesZeroedArray
 {
   static_assert(std::is_trivially_copyable<T>::value, "a zeroed array holds plain values");
 

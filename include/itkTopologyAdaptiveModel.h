@@ -71,7 +71,7 @@ namespace itk
  * \ingroup TSurfaces
  */
 template <unsigned int VDimension>
-class TopologyAdaptiveModel : public Object
+class ITK_TEMPLATE_EXPORT TopologyAdaptiveModel : public Object
 {
 public:
   ITK_DISALLOW_COPY_AND_MOVE(TopologyAdaptiveModel);

@@ -582,9 +582,7 @@ TopologyAdaptiveModel<VDimension>::PrintSelf(std::ostream & os, Indent indent) c
   Superclass::PrintSelf(os, indent);
   os << indent << "Grid:" << std::endl;
   m_Boundary.GetGrid().Print(os, indent.GetNextIndent());
-  os << indent
-     << "PropagationMode: " << (m_Boundary.GetPropagationMode() == PropagationMode::Expand ? "Expand" : "Shrink")
-     << std::endl;
+  os << indent << "PropagationMode: " << m_Boundary.GetPropagationMode() << std::endl;
   os << indent << "FreezingTemperature: " << m_FreezingTemperature << std::endl;
   os << indent << "FreezingMotion: " << m_FreezingMotion << std::endl;
   os << indent << "EdgeMargin: " << m_Boundary.GetEdgeMargin() << std::endl;

@@ -22,6 +22,7 @@
 #include "itkSimplicialGridEdgeCrossing.h"
 #include "itkSimplicialGridIsoContour.h"
 #include "itkTSurfacesCompatibility.h"
+#include "itkTSurfacesEnums.h"
 #include "itkTSurfacesKeyTable.h"
 #include "itkTSurfacesSystemInformation.h"
 #include "itkTSurfacesZeroedArray.h"
@@ -52,7 +53,7 @@ namespace itk
  * \ingroup TSurfaces
  */
 template <unsigned int VDimension>
-class TopologyAdaptiveModelBoundary
+class ITK_TEMPLATE_EXPORT TopologyAdaptiveModelBoundary
 {
 public:
   ITK_DISALLOW_COPY_AND_MOVE(TopologyAdaptiveModelBoundary);
@@ -87,13 +88,9 @@ public:
   /** Marks "none": no front index, no active slot, no record. */
   static constexpr std::uint32_t NotInFront = 0xffffffffu;
 
-  enum class PropagationMode : std::uint8_t
-  {
-    /** Burned vertices are inside; models grow from seeds. */
-    Expand,
-    /** Burned vertices are outside; one model shrinks from an enclosing start. */
-    Shrink
-  };
+  /** Expand: burned vertices are inside, models grow from seeds; Shrink: burned vertices are outside, one model
+   * shrinks from an enclosing start (TSurfacesEnums). */
+  using PropagationMode = TSurfacesEnums::PropagationMode;
 
   /** The elements that share a node, kept in the node: a heap list per node made creating and destroying
    * nodes the engine's main cost in memory allocation. A grid edge lies in at most 2 (2D) or 6 (3D)

@@ -53,7 +53,7 @@ namespace itk
  * \ingroup TSurfaces
  */
 template <unsigned int VDimension>
-class TopologyAdaptiveModelDeformationStep
+class ITK_TEMPLATE_EXPORT TopologyAdaptiveModelDeformationStep
 {
 public:
   ITK_DISALLOW_COPY_AND_MOVE(TopologyAdaptiveModelDeformationStep);

@@ -38,7 +38,7 @@ namespace itk
  * \ingroup TSurfaces
  */
 template <unsigned int VDimension>
-class TopologyAdaptiveModelQueries
+class ITK_TEMPLATE_EXPORT TopologyAdaptiveModelQueries
 {
 public:
   ITK_DISALLOW_COPY_AND_MOVE(TopologyAdaptiveModelQueries);

@@ -47,7 +47,7 @@ namespace itk
  * \ingroup TSurfaces
  */
 template <unsigned int VDimension>
-class TopologyAdaptiveModelRefinement
+class ITK_TEMPLATE_EXPORT TopologyAdaptiveModelRefinement
 {
 public:
   ITK_DISALLOW_COPY_AND_MOVE(TopologyAdaptiveModelRefinement);

@@ -41,7 +41,7 @@ namespace itk
  * \ingroup TSurfaces
  */
 template <unsigned int VDimension>
-class TopologyAdaptiveModelSimplePoints
+class ITK_TEMPLATE_EXPORT TopologyAdaptiveModelSimplePoints
 {
 public:
   using BoundaryType = TopologyAdaptiveModelBoundary<VDimension>;

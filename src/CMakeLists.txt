@@ -1,6 +1,7 @@
 #==========================================================================
 # The compiled part of the TSurfaces library: what must exist once in a
-# process (the worker team) or is no template (the system probe).
+# process (the worker team) or is no template (the system probe, the
+# enumerations' operator<<).
 #
 # Both modes build the same sources with the same export header,
 # TSurfacesExport.h, whose macro TSurfaces_EXPORT marks the classes the
@@ -14,6 +15,7 @@
 #     generated here by CMake's GenerateExportHeader.
 #==========================================================================
 set(TSurfaces_SRCS
+  itkTSurfacesEnums.cxx
   itkTSurfacesSystemInformation.cxx
   itkTSurfacesWorkerTeam.cxx
   )

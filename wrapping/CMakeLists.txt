@@ -13,10 +13,13 @@ mark_as_advanced(TSurfaces_WRAP_TopologyAdaptiveModel)
 
 itk_wrap_module(TSurfaces)
 
-# Classes used by others first: the engine (TSurfaceImageToMeshFilter::GetModel); the
-# remaining .wrap files follow in alphabetical order. The phantom shapes and their image
-# source are test support (test/support/), neither installed nor wrapped.
+# Classes used by others first: the enumerations (the filters' and the engine's
+# SetPropagationMode / SetIntensityModel take them), then the engine
+# (TSurfaceImageToMeshFilter::GetModel); the remaining .wrap files follow in alphabetical
+# order. The phantom shapes and their image source are test support (test/support/),
+# neither installed nor wrapped.
 set(WRAPPER_SUBMODULE_ORDER
+  itkTSurfacesEnums
   itkTopologyAdaptiveModel
   )
 itk_auto_load_submodules()

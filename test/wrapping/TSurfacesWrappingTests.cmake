@@ -15,6 +15,8 @@
 # Cache variables (advanced) for trying other wrapping configurations:
 #   TSurfaces_WRAPPING_TEST_IMAGE_DIMS  stands for ITK_WRAP_IMAGE_DIMS (2;3)
 #   TSurfaces_WRAPPING_TEST_REAL_TYPES  stands for WRAP_ITK_REAL (F)
+#   TSurfaces_WRAPPING_TEST_INTEGER_TYPES  stands for WRAP_ITK_INT (UC;US;SS, the
+#       integer types of ITK's Python wheels)
 #==========================================================================
 
 set(_tsurfaces_wrapping_test_dir "${CMAKE_CURRENT_LIST_DIR}")
@@ -29,7 +31,10 @@ function(tsurfaces_add_wrapping_tests)
     "Image dimensions the wrapping instantiation test emulates (ITK_WRAP_IMAGE_DIMS)")
   set(TSurfaces_WRAPPING_TEST_REAL_TYPES "F" CACHE STRING
     "Real pixel types the wrapping instantiation test emulates (WRAP_ITK_REAL: F, D)")
-  mark_as_advanced(TSurfaces_WRAPPING_TEST_IMAGE_DIMS TSurfaces_WRAPPING_TEST_REAL_TYPES)
+  set(TSurfaces_WRAPPING_TEST_INTEGER_TYPES "UC;US;SS" CACHE STRING
+    "Integer pixel types the wrapping instantiation test emulates (WRAP_ITK_INT: UC, US, SS, ...)")
+  mark_as_advanced(TSurfaces_WRAPPING_TEST_IMAGE_DIMS TSurfaces_WRAPPING_TEST_REAL_TYPES
+    TSurfaces_WRAPPING_TEST_INTEGER_TYPES)
 
   set(source_dir "${TSurfaces_SOURCE_DIR}")
   set(wrap_dir "${source_dir}/wrapping")
@@ -53,6 +58,7 @@ function(tsurfaces_add_wrapping_tests)
   #------------------------------------------------------------------------
   string(REPLACE ";" "," dims "${TSurfaces_WRAPPING_TEST_IMAGE_DIMS}")
   string(REPLACE ";" "," reals "${TSurfaces_WRAPPING_TEST_REAL_TYPES}")
+  string(REPLACE ";" "," ints "${TSurfaces_WRAPPING_TEST_INTEGER_TYPES}")
   set(guards "")
   if(DEFINED TSurfaces_WRAP_TopologyAdaptiveModel)
     list(APPEND guards "-DTSurfaces_WRAP_TopologyAdaptiveModel=${TSurfaces_WRAP_TopologyAdaptiveModel}")
@@ -63,6 +69,7 @@ function(tsurfaces_add_wrapping_tests)
       "-DTSW_OUTPUT=${generated}"
       "-DTSW_IMAGE_DIMS=${dims}"
       "-DTSW_REAL_TYPES=${reals}"
+      "-DTSW_INT_TYPES=${ints}"
       ${guards}
       -P "${generator}"
     RESULT_VARIABLE result
