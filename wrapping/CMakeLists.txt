@@ -1,7 +1,9 @@
-# Python wrapping of TSurfaces. Only used inside an ITK build with wrapping on
-# (ITK_WRAP_PYTHON): ITK's wrapping infrastructure adds this directory itself.
-# The *.wrap files placed next to this file are picked up automatically, one
-# submodule per file (named like the header of the class it wraps).
+# Python wrapping of TSurfaces. Only used with ITK's wrapping on (ITK_WRAP_PYTHON): ITK's
+# wrapping infrastructure adds this directory itself, inside an ITK build (the module in
+# Modules/Remote), for an external module against a wrapped ITK build tree, and for a wheel
+# (pyproject.toml); with BUILD_TESTING on it adds test/ as well (itk_end_wrap_module). The
+# *.wrap files placed next to this file are picked up automatically, one submodule per file
+# (named like the header of the class it wraps). docs/python.md lists what is wrapped.
 #
 # The standalone build cannot run SWIG; instead test/wrapping/ compiles, in C++,
 # the template instantiations these .wrap files declare

@@ -215,6 +215,20 @@ def check_input_types(truth, dimension):
               f"{dimension}D: speed and edge force from {name} input equal those from float")
 
 
+def report_seed_points(evolution):
+    """Whether SetSeedPoints takes a Python list of points here (std::vector< itk::Point >); reported, not checked:
+    where the wrapping has no conversion, a seed mask (SetSeedMask) is the way to seed from Python."""
+    point = itk.Point[itk.D, 2]()
+    point[0], point[1] = 31.5, 13.5
+    try:
+        evolution.SetSeedPoints([point])
+    except Exception as error:  # no typemap for the std::vector in this ITK
+        print(f"info  SetSeedPoints does not take a Python list here ({type(error).__name__}: {error}); "
+              "use SetSeedMask")
+        return
+    print("info  SetSeedPoints takes a Python list of itk.Point[itk.D, 2]")
+
+
 def main():
     print(f"ITK {itk.Version.GetITKVersion()}")
     for value in ("PropagationMode_Expand", "PropagationMode_Shrink", "IntensityModel_Statistics",
@@ -225,6 +239,7 @@ def main():
     check_input_types(truth, 2)
     evolution = segment("2D annulus", truth, seed, 2)
     check_mesh(evolution.GetOutput(), 2, 2, "2D annulus")
+    report_seed_points(evolution)
 
     disk, _ = annulus(64, -1.0, 20.0)
     evolution = segment("2D disk, shrinking", disk, None, 2, shrink=True)
