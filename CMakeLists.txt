@@ -153,6 +153,11 @@ endif()
 if(_ts_external)
   message(STATUS "TSurfaces: external ITK module (ITKModuleExternal.cmake): ${_ts_external_reason}")
   find_package(ITK REQUIRED)
+  if(TARGET TSurfaces)
+    # ITK exports the module's library when it was built inside that ITK (Module_TSurfaces).
+    message(FATAL_ERROR "The ITK at ${ITK_DIR} already contains TSurfaces (Module_TSurfaces): use that ITK's "
+                        "module, or build against an ITK without it")
+  endif()
   list(APPEND CMAKE_MODULE_PATH ${ITK_CMAKE_DIR})
   tsurfaces_find_eigen_for_itk_module()
   # Calls itk_module_impl() and adds test/ (and wrapping/ when wrapping is on).
