@@ -68,8 +68,10 @@ set(TSurfaces_ITK_PROGRAM_COMPONENTS
 # it to everything that includes the module's headers, the wrapping's CastXML among them. Where no Eigen 3.4 is
 # installed (the manylinux containers that build ITK's wheels), ITK's own copy serves, through the
 # Eigen3Config.cmake ITK writes for external modules (ITKInternalEigen3_DIR, set when ITK uses its internal Eigen).
+# And the module's library is named, as ITK modules name theirs before itk_module_impl(): the module's test
+# module and the wrapping's Python module link ${TSurfaces_LIBRARIES}.
 #--------------------------------------------------------------------------
-macro(tsurfaces_find_eigen_for_itk_module)
+macro(tsurfaces_prepare_itk_module)
   find_package(Eigen3 3.4 QUIET NO_MODULE)
   if(NOT Eigen3_FOUND AND DEFINED ITKInternalEigen3_DIR)
     set(Eigen3_DIR "${ITKInternalEigen3_DIR}")
@@ -79,6 +81,7 @@ macro(tsurfaces_find_eigen_for_itk_module)
     message(FATAL_ERROR "TSurfaces needs Eigen 3.4 (Debian: libeigen3-dev), or an ITK whose internal Eigen is 3.4")
   endif()
   get_target_property(TSurfaces_SYSTEM_INCLUDE_DIRS Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+  set(TSurfaces_LIBRARIES TSurfaces)
 endmacro()
 
 #--------------------------------------------------------------------------
@@ -91,7 +94,7 @@ endmacro()
 # itk_module_impl().
 #--------------------------------------------------------------------------
 if(ITK_SOURCE_DIR OR COMMAND itk_module_impl)
-  tsurfaces_find_eigen_for_itk_module()
+  tsurfaces_prepare_itk_module()
   itk_module_impl()
   return()
 endif()
@@ -159,7 +162,7 @@ if(_ts_external)
                         "module, or build against an ITK without it")
   endif()
   list(APPEND CMAKE_MODULE_PATH ${ITK_CMAKE_DIR})
-  tsurfaces_find_eigen_for_itk_module()
+  tsurfaces_prepare_itk_module()
   # Calls itk_module_impl() and adds test/ (and wrapping/ when wrapping is on).
   include(ITKModuleExternal)
   return()

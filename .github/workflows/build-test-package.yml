@@ -19,7 +19,7 @@ jobs:
     with:
       # itk-module.cmake: DEPENDS ITKCommon, ITKMesh; TEST_DEPENDS ITKTestKernel, ITKGoogleTest, ITKIOImageBase,
       # ITKSmoothing, ITKConnectedComponents, ITKMathematicalMorphology, ITKBinaryMathematicalMorphology. Eigen 3.4:
-      # ITK's internal copy (CMakeLists.txt, tsurfaces_find_eigen_for_itk_module).
+      # ITK's internal copy (CMakeLists.txt, tsurfaces_prepare_itk_module).
       itk-cmake-options: >-
         -DITK_BUILD_DEFAULT_MODULES:BOOL=OFF
         -DITKGroup_Core:BOOL=ON

@@ -17,7 +17,8 @@ Python wrapping, and checks
     characteristic 2 of the ball's one sphere);
   - the label image: Dice against the phantom's exact mask of at least 0.95 (the C++ tests of the same
     pipeline reach 0.98 in 2D and 0.975 in 3D on blurred phantoms; these are not blurred, only noisy);
-  - the enumerations (itk.TSurfacesEnums) as the filters' settings;
+  - the enumerations (itk.TSurfacesEnums) as the filters' settings, and seeding from a seed mask and from a
+    Python list of points (SetSeedPoints);
   - the input types: the speed and the edge force from every scalar type this ITK wraps for the filters
     (of UC, US, SS, F) agree with those from float.
 
@@ -215,18 +216,24 @@ def check_input_types(truth, dimension):
               f"{dimension}D: speed and edge force from {name} input equal those from float")
 
 
-def report_seed_points(evolution):
-    """Whether SetSeedPoints takes a Python list of points here (std::vector< itk::Point >); reported, not checked:
-    where the wrapping has no conversion, a seed mask (SetSeedMask) is the way to seed from Python."""
+def check_seed_points(truth):
+    """SetSeedPoints from a Python list of itk.Point (a std::vector< itk::Point< double, 2 > > in C++), the README's
+    way of seeding: the annulus grown from one point inside the ring."""
+    image = image_of(np.clip(noisy(truth, 200.0, 60.0, 10.0, 17), 0, 255), np.uint8)
+    speed, edge = forces(image, 2, 200.0, 10.0)
+    evolution = itk.TSurfaceImageToMeshFilter[itk.Image[itk.F, 2], itk.Image[itk.CovariantVector[itk.F, 2], 2]].New()
+    evolution.SetInput(speed.GetOutput())
+    evolution.SetEdgeForceImage(edge.GetOutput())
+    evolution.SetEdgePotentialImage(edge.GetPotential())
     point = itk.Point[itk.D, 2]()
-    point[0], point[1] = 31.5, 13.5
-    try:
-        evolution.SetSeedPoints([point])
-    except Exception as error:  # no typemap for the std::vector in this ITK
-        print(f"info  SetSeedPoints does not take a Python list here ({type(error).__name__}: {error}); "
-              "use SetSeedMask")
-        return
-    print("info  SetSeedPoints takes a Python list of itk.Point[itk.D, 2]")
+    point[0], point[1] = 31.5, 13.5  # (x, y): 18 from the centre, inside the ring 12..24
+    evolution.SetSeedPoints([point])
+    evolution.SetSeedRadius(2.0)
+    evolution.Update()
+    value = dice(evolution.GetLabelImage(), truth)
+    check(value >= MINIMUM_DICE, f"2D annulus from SetSeedPoints([itk.Point]): Dice {value:.4f} (at least "
+          f"{MINIMUM_DICE})")
+    check_mesh(evolution.GetOutput(), 2, 2, "2D annulus from a seed point")
 
 
 def main():
@@ -239,7 +246,7 @@ def main():
     check_input_types(truth, 2)
     evolution = segment("2D annulus", truth, seed, 2)
     check_mesh(evolution.GetOutput(), 2, 2, "2D annulus")
-    report_seed_points(evolution)
+    check_seed_points(truth)
 
     disk, _ = annulus(64, -1.0, 20.0)
     evolution = segment("2D disk, shrinking", disk, None, 2, shrink=True)
