@@ -376,6 +376,9 @@ private:
     {
       return;
     }
+    // The frames' label image: a byte a pixel beside the run's image-sized part.
+    m_FixedBytes += static_cast<double>(m_Image->GetLargestPossibleRegion().GetNumberOfPixels());
+    m_Budget.Require(m_FixedBytes, "--movie's label image beside the run");
     m_Movie = std::make_unique<MovieFrames>(m_Options.movie);
     m_MovieLabels = LabelImageType::New();
     m_MovieLabels->CopyInformation(m_Image);
