@@ -293,7 +293,8 @@ if(TSurfaces_FUZZ_PYTHON)
   # calls it (every default spelt out, the positional INPUT and MESH last) writes the plain run's label image.
   add_test(NAME tsurfaces.SlicerDescriptionRunsAsSlicerCallsIt
     COMMAND ${TSurfaces_FUZZ_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_slicer_xml.py
-      --tool $<TARGET_FILE:tsurfaces> --image ${_cli_in}/Disk2D.mha --seed 24,24 --workdir ${_cli_dir}/slicer)
+      --tool $<TARGET_FILE:tsurfaces> --image ${_cli_in}/Disk2D.mha --seed 24,24
+      --markups ${_cli_in}/DiskSeedRAS.mrk.json --workdir ${_cli_dir}/slicer)
   set_tests_properties(tsurfaces.SlicerDescriptionRunsAsSlicerCallsIt PROPERTIES LABELS "cli" TIMEOUT 300)
 
   # --movie (issue 18): the evolution's frames, the last one the overlay; none left by a failed run.

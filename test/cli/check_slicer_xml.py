@@ -9,7 +9,7 @@ parameter with a default given as `--flag default` (a true boolean as `--flag`),
 `--seed x,y`, the outputs chosen, and the two positional arguments last, without the word `segment`. That run must
 succeed, print Slicer's progress protocol on stdout (<filter-start>, rising <filter-progress> fractions ending at
 1, <filter-end>), and write the same label image as the plain `tsurfaces segment` run with
-`--estimate-statistics`.
+`--estimate-statistics`; with --markups, the same seed as a Slicer markups file in RAS must write it too.
 
     /usr/bin/python3 check_slicer_xml.py --tool build/tools/tsurfaces/tsurfaces --image test/Input/Disk2D.mha \
         --seed 24,24 --workdir /tmp/slicer
@@ -82,6 +82,7 @@ def main():
     parser.add_argument("--tool", required=True)
     parser.add_argument("--image", required=True)
     parser.add_argument("--seed", required=True)
+    parser.add_argument("--markups", help="a Slicer markups file (RAS) of the same seed: must give the same labels")
     parser.add_argument("--workdir", required=True)
     args = parser.parse_args()
     shutil.rmtree(args.workdir, ignore_errors=True)
@@ -121,6 +122,17 @@ def main():
     with open(slicer + "_label.mha", "rb") as a, open(plain + "_label.mha", "rb") as b:
         if a.read() != b.read():
             fail("Slicer's call and the plain run wrote different label images")
+    if args.markups:
+        # The seed as Slicer saves it, in RAS: the same label image as the LPS flag.
+        markups = os.path.join(args.workdir, "markups")
+        run = subprocess.run([args.tool, "segment", args.image, "-o", markups + ".vtk", "--label", markups + "_label.mha",
+                              "--seeds", args.markups, "--estimate-statistics", "--quiet"],
+                             capture_output=True, text=True, timeout=300)
+        if run.returncode != 0:
+            fail("the run from {} exits {}: {}".format(args.markups, run.returncode, run.stderr))
+        with open(markups + "_label.mha", "rb") as a, open(plain + "_label.mha", "rb") as b:
+            if a.read() != b.read():
+                fail("the RAS markups file and the LPS --seed wrote different label images")
     print("ok: {} parameters; Slicer's call ({} arguments) wrote the plain run's label image".format(
         len(names), len(command) - 1))
     return 0
