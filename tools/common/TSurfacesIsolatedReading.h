@@ -463,19 +463,24 @@ WriteImageInSlabs(PipeWriter & writer, const std::string & path)
   // ITK's NIfTI reader streams a region row by row (a seek and a read each): for an image that fits the heap the
   // whole read is faster (512^3 bytes: 0.22 s against 0.8 s), and the slabs are then cut from it.
   const bool streamed = largest.GetNumberOfPixels() * sizeof(TPixel) >= (std::size_t{ 512 } << 20);
-  if (!streamed)
-  {
+  // Reads `region`; on the reader's failure sends Failure and its message and answers false.
+  const auto readRegion = [&writer, image](const typename ImageType::RegionType & region) {
     try
     {
-      image->SetRequestedRegion(largest);
+      image->SetRequestedRegion(region);
       image->Update();
+      return true;
     }
     catch (const itk::ExceptionObject & error)
     {
       writer.Write(SlabMarker::Failure);
       writer.WriteText(WithoutItkPrefix(error.GetDescription()));
-      return;
+      return false;
     }
+  };
+  if (!streamed && !readRegion(largest))
+  {
+    return;
   }
   // Each slab follows a marker: Slab and its byte count, or Failure and the reader's message (a file damaged past
   // its header fails here, after the answer began); End after the last.
@@ -484,15 +489,8 @@ WriteImageInSlabs(PipeWriter & writer, const std::string & path)
     auto slab = largest;
     slab.SetIndex(last, largest.GetIndex(last) + static_cast<itk::IndexValueType>(first));
     slab.SetSize(last, std::min(slices, largest.GetSize(last) - first));
-    try
+    if (!readRegion(slab))
     {
-      image->SetRequestedRegion(slab);
-      image->Update();
-    }
-    catch (const itk::ExceptionObject & error)
-    {
-      writer.Write(SlabMarker::Failure);
-      writer.WriteText(WithoutItkPrefix(error.GetDescription()));
       return;
     }
     // The slab spans every lower axis whole, so it is contiguous in whatever region the reader buffered.

@@ -100,7 +100,7 @@ VtkModuleCandidates()
 inline const VtkModule &
 LoadVtkModule()
 {
-  static const VtkModule module = [] {
+  static const VtkModule module = []() -> VtkModule {
 #if defined(TSurfaces_HAS_VTK)
     std::string reasons;
     for (const auto & candidate : VtkModuleCandidates())
@@ -128,7 +128,6 @@ LoadVtkModule()
 #else
     throw std::runtime_error(
       "this needs the tool built with VTK (configure with VTK found, e.g. Debian's libvtk9-dev)");
-    return VtkModule{};
 #endif
   }();
   return module;

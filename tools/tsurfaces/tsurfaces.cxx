@@ -1040,17 +1040,13 @@ private:
   /** --render: the 3D surface over the image's three slices through the model's centre (CheckVtkOutputs() has
    * refused it without VTK, in 2D and without a display). */
   void
-  Render(const std::string & path) const
+  Render([[maybe_unused]] const std::string & path) const
   {
     if constexpr (D == 3)
     {
       typename ImageType::IndexType centre;
       ModelCentre(centre);
       RenderSurfaceWithVtk(m_Evolution->GetOutput(), m_Image.GetPointer(), centre, path);
-    }
-    else
-    {
-      (void)path;
     }
   }
 
