@@ -9,7 +9,8 @@ Each case (seeded) is a scene of one or two objects, at least 12 units apart: a 
 along a random axis by up to 0.7), a torus (radii 10-13 and 4-5.5, random axis) or a ball (radius 13-17) with a
 straight tunnel (radius 3.5-4.5) through it. The truth is the scene's raster at half a unit; its iso-surface (marching cubes) is thinned to points
 about one unit apart, the clean cloud; the noisy cloud keeps half of those and shifts each coordinate by up to one
-unit. The truth's objects and genus are the construction's (a ball 0, a torus or a tunnel 1), checked against
+unit; the dense cloud is the iso-surface's vertices themselves, unthinned (about 0.2-0.4 apart and unevenly spaced,
+as the vertices of a T-surface or any other mesh are). The truth's objects and genus are the construction's (a ball 0, a torus or a tunnel 1), checked against
 the iso-surface's connected pieces and Euler characteristic.
 
 Per case and cloud: whether the tool reports the truth's objects and genus, the 95th percentile and maximum of
@@ -131,13 +132,15 @@ def main():
     parser.add_argument("--count", type=int, default=12)
     parser.add_argument("--first", type=int, default=1)
     parser.add_argument("--work", default=None)
+    parser.add_argument("--clouds", default="clean,noisy", help="a comma list of clean, noisy, dense")
     arguments = parser.parse_args()
     tool = os.path.join(arguments.build, "tools", "tsurfaces", "tsurfaces")
     work = arguments.work or tempfile.mkdtemp(prefix="tsurfaces-point-clouds-3d-")
     os.makedirs(work, exist_ok=True)
     print(f"{'case':>5} {'cloud':>6} {'points':>7} {'truth':>7} {'found':>7} {'res>tru p95/max':>16} "
           f"{'tru>res p95/max':>16} {'s':>6}")
-    totals = {"clean": [0, 0], "noisy": [0, 0]}
+    kinds = arguments.clouds.split(",")
+    totals = {name: [0, 0] for name in kinds}
     for seed in range(arguments.first, arguments.first + arguments.count):
         mask, objects, genus = scene(seed)
         vertices, faces = surface_of(mask)
@@ -148,7 +151,8 @@ def main():
         keep = clean[rng.uniform(size=len(clean)) < 0.5]
         noisy = keep + rng.uniform(-1, 1, keep.shape)
         truth = cKDTree(vertices)
-        for name, cloud in (("clean", clean), ("noisy", noisy)):
+        clouds = {"clean": clean, "noisy": noisy, "dense": vertices}
+        for name, cloud in ((name, clouds[name]) for name in kinds):
             points = os.path.join(work, f"case{seed}-{name}.xyz")
             np.savetxt(points, cloud, fmt="%.4f")
             mesh = os.path.join(work, f"case{seed}-{name}.vtk")

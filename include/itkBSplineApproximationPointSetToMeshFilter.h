@@ -42,8 +42,9 @@ namespace itk
  * 3D: closed B-spline surface elements (BSplineSurfaceDecomposition); the mesh is a closed, manifold surface of
  * outward triangles (right-hand rule).
  * The filter's parameters are those of the decompositions: Unit (0: the data's median nearest-neighbour
- * spacing), Tolerance tau (0: from the unit and the noise), the tree's depth and the smallest cluster; in 2D the
- * control-point spacings and W_int, in 3D the control mesh (meridians x rows).
+ * spacing; in 3D at least the largest part's extent / 64, see BSplineSurfaceDecomposition), Tolerance tau (0: from the
+ * unit and the noise), the tree's depth and the smallest cluster; in 2D the control-point spacings and W_int, in 3D the
+ * control mesh (meridians x rows).
  *
  * \ingroup TSurfaces
  */
@@ -121,6 +122,8 @@ public:
 
   /** After Update(): the unit and tolerance used, what was found, and the distances from the data to it. */
   itkGetConstMacro(UnitUsed, double);
+  /** 3D: the data's median nearest-neighbour spacing, which the unit may exceed (2D: the unit used). */
+  itkGetConstMacro(DataSpacing, double);
   itkGetConstMacro(ToleranceUsed, double);
   itkGetConstMacro(NumberOfObjects, unsigned int);
   /** 2D: the contours that bound holes; 3D: the genus summed over the objects. */
@@ -172,6 +175,7 @@ private:
   unsigned int                                m_Meridians{ 12 };
   unsigned int                                m_Rows{ 12 };
   double                                      m_UnitUsed{ 0.0 };
+  double                                      m_DataSpacing{ 0.0 };
   double                                      m_ToleranceUsed{ 0.0 };
   unsigned int                                m_NumberOfObjects{ 0 };
   unsigned int                                m_NumberOfHoles{ 0 };

@@ -130,9 +130,11 @@ BSplineApproximationPointSetToMeshFilter<TInputPointSet, TOutputMesh>::GenerateD
     m_NumberOfHoles = decomposition.GetNumberOfHoles();
     m_MeanDistance = decomposition.GetMeanDistance();
     m_MaximumDistance = decomposition.GetMaximumDistance();
+    m_DataSpacing = m_UnitUsed;
   }
   else
   {
+    m_DataSpacing = decomposition.GetSpacing();
     MeasureSurface(mesh.GetPointer(), points);
   }
 }
@@ -216,6 +218,7 @@ BSplineApproximationPointSetToMeshFilter<TInputPointSet, TOutputMesh>::PrintSelf
   os << indent << "Meridians: " << m_Meridians << std::endl;
   os << indent << "Rows: " << m_Rows << std::endl;
   os << indent << "UnitUsed: " << m_UnitUsed << std::endl;
+  os << indent << "DataSpacing: " << m_DataSpacing << std::endl;
   os << indent << "ToleranceUsed: " << m_ToleranceUsed << std::endl;
   os << indent << "NumberOfObjects: " << m_NumberOfObjects << std::endl;
   os << indent << "NumberOfHoles: " << m_NumberOfHoles << std::endl;

@@ -41,8 +41,15 @@ namespace itk
  * 4.2 and 4.4.5).
  *
  * Run():
- * 1. checks the input (at least 20 finite points, not all on a plane or a line) and finds the unit (the median
- *    nearest-neighbour spacing, unless given);
+ * 1. checks the input (at least 20 finite points, not all on a plane or a line) and finds the unit, unless given:
+ *    the data's spacing (the median nearest-neighbour distance), but at least the largest part's extent over
+ *    PartExtentInUnits. An element's net is 12 x 12 whatever the part's size, so what it can follow within a
+ *    tolerance of two units is a fixed fraction of the part; a denser cloud than that does not make the net finer,
+ *    it only makes the tolerance smaller than the net's error, and every shortfall became a child. Measured: the
+ *    vertices of a T-surface of an oblique torus (extent 42, spacing 0.24, 16 002 points) gave 3 objects and a
+ *    chain of 7 elements in 221 s with the spacing as unit; 1 object of genus 1, 2 elements, in 4 s with 0.7;
+ *    at 0.48 the right topology but 8 elements and 2.5 units off the data. The randomised family of
+ *    benchmarks/point_clouds_3d.py (parts 28-37 across, spacing 0.585) keeps its unit;
  * 2. splits the cloud into its physically separate parts (single linkage at three first tolerances, 6 units) and
  *    fits one outer element to each (BSplineSurfaceElementFitter). The paper fits one outer element to all the
  *    points and separates objects later by a difference (Figs. 2d-e, 20); separating what single linkage already
@@ -107,7 +114,7 @@ public:
 
   struct Settings
   {
-    /** 0: the median nearest-neighbour spacing of the data. */
+    /** 0: the data's spacing, at least the largest part's extent / PartExtentInUnits (see Run()). */
     double unit{ 0.0 };
     /** 0: derived from the unit and the fit's spread. */
     double       tolerance{ 0.0 };
@@ -159,6 +166,12 @@ public:
   {
     return m_Unit;
   }
+  /** The data's spacing: the median nearest-neighbour distance (measured even when the unit is given). */
+  double
+  GetSpacing() const
+  {
+    return m_Spacing;
+  }
   double
   GetTolerance() const
   {
@@ -201,12 +214,24 @@ private:
   /** A positive child grows by this many units where it meets its parent's surface, a negative one by the second. */
   static constexpr double BandDilation = 0.5;
   static constexpr double NegativeBandDilation = 1.5;
+  /** The unit is at least the largest part's extent (its bounding box's longest side) over this. */
+  static constexpr double PartExtentInUnits = 64.0;
+  /** A cloud whose spacing is below this many units is thinned to about a unit for the fits (see Run()). */
+  static constexpr double ThinnedBelow = 0.8;
 
   void
   CheckInput() const;
 
   double
   MedianSpacing() const;
+
+  /** The points, each kept unless a point kept before it lies within `radius`. */
+  std::vector<PointType>
+  ThinnedPoints(double radius) const;
+
+  /** The largest bounding-box side among the parts that single linkage at `linkDistance` separates. */
+  double
+  LargestPartExtent(double linkDistance) const;
 
   void
   ChooseRaster();
@@ -256,6 +281,7 @@ private:
   std::vector<PointType>                      m_Points{};
   Settings                                    m_Settings{};
   double                                      m_Unit{ 0.0 };
+  double                                      m_Spacing{ 0.0 };
   double                                      m_Tolerance{ 0.0 };
   Raster                                      m_Raster{};
   std::vector<BSplineElement>                 m_Elements{};

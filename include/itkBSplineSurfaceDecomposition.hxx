@@ -28,6 +28,7 @@
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
+#include <unordered_map>
 #include <chrono>
 #include <cmath>
 #include <deque>
@@ -158,6 +159,79 @@ BSplineSurfaceDecomposition<VDimension>::MedianSpacing() const
   }
   std::nth_element(spacings.begin(), spacings.begin() + spacings.size() / 2, spacings.end());
   return spacings[spacings.size() / 2];
+}
+
+template <unsigned int VDimension>
+double
+BSplineSurfaceDecomposition<VDimension>::LargestPartExtent(double linkDistance) const
+{
+  double largest = 0.0;
+  for (const auto & part : PointCloudClusters<3>::Find(m_Points, linkDistance))
+  {
+    VectorType lowest = VectorType::Constant(std::numeric_limits<double>::max());
+    VectorType highest = -lowest;
+    for (const std::size_t i : part)
+    {
+      const VectorType v(m_Points[i][0], m_Points[i][1], m_Points[i][2]);
+      lowest = lowest.cwiseMin(v);
+      highest = highest.cwiseMax(v);
+    }
+    largest = std::max(largest, (highest - lowest).maxCoeff());
+  }
+  return largest;
+}
+
+template <unsigned int VDimension>
+auto
+BSplineSurfaceDecomposition<VDimension>::ThinnedPoints(double radius) const -> std::vector<PointType>
+{
+  // Greedy, in the input's order: a point is kept when no kept point lies within the radius. Kept points are
+  // hashed in cells of the radius, so only the 27 cells about a point are looked at.
+  using Cell = std::array<long long, 3>;
+  struct CellHash
+  {
+    std::size_t
+    operator()(const Cell & cell) const
+    {
+      return static_cast<std::size_t>(cell[0] * 73856093LL ^ cell[1] * 19349663LL ^ cell[2] * 83492791LL);
+    }
+  };
+  std::unordered_map<Cell, std::vector<std::size_t>, CellHash> cells;
+  std::vector<PointType>                                       kept;
+  const double                                                 squared = radius * radius;
+  for (const auto & p : m_Points)
+  {
+    Cell cell;
+    for (unsigned int axis = 0; axis < 3; ++axis)
+    {
+      cell[axis] = static_cast<long long>(std::floor(p[axis] / radius));
+    }
+    bool near = false;
+    for (long long dz = -1; dz <= 1 && !near; ++dz)
+    {
+      for (long long dy = -1; dy <= 1 && !near; ++dy)
+      {
+        for (long long dx = -1; dx <= 1 && !near; ++dx)
+        {
+          const auto found = cells.find(Cell{ { cell[0] + dx, cell[1] + dy, cell[2] + dz } });
+          if (found == cells.end())
+          {
+            continue;
+          }
+          for (const std::size_t k : found->second)
+          {
+            near = near || p.SquaredEuclideanDistanceTo(kept[k]) < squared;
+          }
+        }
+      }
+    }
+    if (!near)
+    {
+      cells[cell].push_back(kept.size());
+      kept.push_back(p);
+    }
+  }
+  return kept;
 }
 
 template <unsigned int VDimension>
@@ -868,13 +942,17 @@ BSplineSurfaceDecomposition<VDimension>::Run()
   m_Mesh = nullptr;
   auto start = std::chrono::steady_clock::now();
   CheckInput();
-  m_Unit = m_Settings.unit > 0.0 ? m_Settings.unit : MedianSpacing();
+  m_Spacing = MedianSpacing();
+  // Parts linked as in step 2, at the spacing's first tolerance; see the class comment for the extent's floor.
+  m_Unit = m_Settings.unit > 0.0 ? m_Settings.unit
+                                 : std::max(m_Spacing, LargestPartExtent(6.0 * m_Spacing) / PartExtentInUnits);
   PointCloudSpan<3>::RequireWithinUnits(m_Points, m_Unit);
   ChooseRaster();
   const double firstTolerance = m_Settings.tolerance > 0.0 ? m_Settings.tolerance : 2.0 * m_Unit;
+  const auto   fitted = m_Spacing < ThinnedBelow * m_Unit ? ThinnedPoints(m_Unit) : m_Points;
   // Physically separate parts get an outer element each (see the class comment).
   std::vector<Pending> roots;
-  for (const auto & component : PointCloudClusters<3>::Find(m_Points, 3.0 * firstTolerance))
+  for (const auto & component : PointCloudClusters<3>::Find(fitted, 3.0 * firstTolerance))
   {
     if (component.size() < 20)
     {
@@ -883,7 +961,7 @@ BSplineSurfaceDecomposition<VDimension>::Run()
     Pending root;
     for (const std::size_t i : component)
     {
-      root.points.push_back(m_Points[i]);
+      root.points.push_back(fitted[i]);
     }
     roots.push_back(std::move(root));
   }

@@ -394,6 +394,7 @@ struct Outcome
   double                                  longestEdge{ 0.0 };
   std::vector<itk::BSplineElement>        elements{};
   double                                  unit{ 0.0 };
+  double                                  spacing{ 0.0 };
 };
 
 /** Runs the decomposition, prints its figures and checks what every result must be. */
@@ -412,6 +413,7 @@ Approximate(const std::string & name, const Cloud & points, const Truth & truth,
   outcome.longestEdge = LongestEdge(decomposition.GetMesh());
   outcome.elements = decomposition.GetElements();
   outcome.unit = decomposition.GetUnit();
+  outcome.spacing = decomposition.GetSpacing();
   std::cout << "[ figure ] " << name << ": " << points.size() << " points, unit " << decomposition.GetUnit()
             << ", tolerance " << decomposition.GetTolerance() << ", elements " << outcome.elements.size() << " (signs";
   for (const auto & element : outcome.elements)
@@ -705,6 +707,36 @@ TEST(BSplineSurfaceApproximation, AJitteredHalvedTorusKeepsItsGenus)
   EXPECT_EQ(outcome.measures.holes, 1u);
   EXPECT_LT(outcome.meshToTruth.mean, 0.5 * outcome.unit);
   EXPECT_LT(outcome.meshToTruth.p95, 1.5 * outcome.unit);
+}
+
+TEST(BSplineSurfaceApproximation, ADenseUnevenTorusIsApproximatedOnTheScaleOfItsNet)
+{
+  // The vertices of a mesh, as a T-surface writes them: about half a unit apart, but in pairs a tenth of a unit
+  // apart, so the nearest-neighbour spacing is 0.1 while the torus is 56 across. With that spacing as the unit,
+  // the fixed 12 x 12 nets could not follow the torus within two tenths and every shortfall became a child: the
+  // T-surface of an oblique torus gave 3 objects in 221 s. The unit is now at least the part's extent / 64.
+  const Vector                           centre(2.0, -1.0, 3.0);
+  Cloud                                  cloud;
+  std::mt19937                           random(31);
+  std::uniform_real_distribution<double> angle(0.0, 2.0 * Pi);
+  for (const auto & p : TorusPoints(centre, 20.0, 8.0, 0.5))
+  {
+    cloud.push_back(p);
+    // The partner: a tenth of a unit away on the torus, along its ring.
+    const Vector q = Vector(p[0], p[1], p[2]) - centre;
+    const double turn = 0.1 / std::hypot(q[0], q[1]) * (angle(random) < Pi ? 1.0 : -1.0);
+    cloud.push_back(MakePoint(centre[0] + q[0] * std::cos(turn) - q[1] * std::sin(turn),
+                              centre[1] + q[0] * std::sin(turn) + q[1] * std::cos(turn),
+                              p[2]));
+  }
+  const Outcome outcome = Approximate("dense uneven torus", cloud, TorusTruth(centre, 20.0, 8.0), cloud);
+  EXPECT_LT(outcome.spacing, 0.15);
+  EXPECT_NEAR(outcome.unit, 56.0 / 64.0, 0.02);
+  EXPECT_EQ(outcome.measures.components, 1u);
+  EXPECT_EQ(outcome.measures.holes, 1u);
+  EXPECT_LE(outcome.elements.size(), 3u);
+  EXPECT_LT(outcome.dataToMesh.p95, 0.5 * outcome.unit);
+  EXPECT_LT(outcome.meshToTruth.p95, 0.5 * outcome.unit);
 }
 
 TEST(BSplineSurfaceApproximation, BadInputIsRefusedWithOneSentence)

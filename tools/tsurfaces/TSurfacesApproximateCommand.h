@@ -348,6 +348,7 @@ private:
     json << "\n  ],\n  \"mean_distance\": " << JsonNumber(m_Filter->GetMeanDistance())
          << ",\n  \"max_distance\": " << JsonNumber(m_Filter->GetMaximumDistance())
          << ",\n  \"unit\": " << JsonNumber(m_Filter->GetUnitUsed())
+         << (VDimension == 3 ? ",\n  \"spacing\": " + JsonNumber(m_Filter->GetDataSpacing()) : std::string())
          << ",\n  \"tolerance\": " << JsonNumber(m_Filter->GetToleranceUsed())
          << (VDimension == 2 ? ",\n  \"control_spacing\": " + JsonNumber(m_Options.controlPointSpacing) : std::string())
          << ",\n  \"max_depth\": " << m_Options.maxDepth << ",\n  \"seconds\": {\"total\": " << JsonNumber(m_Seconds);
