@@ -76,6 +76,14 @@ tsurfaces_add_python_check(NAME TSurfacesPointCloudFamilyKeepsTopologyAndBound M
   LABEL family WHAT "the point-cloud family test"
   ARGS point_clouds.py --work ${CMAKE_CURRENT_BINARY_DIR}/point_clouds_test --count 10 --first 101 --check)
 
+# The same in 3D on four held-out cases of benchmarks/point_clouds_3d.py (one or two balls, tori and balls with a
+# tunnel), each as a clean cloud one unit apart and as the marching cubes' own dense, uneven vertices: the truth's
+# objects and genus and both 95th-percentile distances within one unit.
+tsurfaces_add_python_check(NAME TSurfacesPointCloudFamily3DKeepsTopologyAndBound MODULES "numpy, scipy, skimage"
+  LABEL family WHAT "the 3D point-cloud family test"
+  ARGS point_clouds_3d.py --work ${CMAKE_CURRENT_BINARY_DIR}/point_clouds_3d_test --count 4 --first 101
+       --clouds clean,dense --check)
+
 # The corpus callosum of ITK's BrainMidSagittalSlice.png (issue 15): from the seeds of ITK's shape-guided geodesic
 # active contour example, the cell-seeded, spring-tied run is one region without holes, within Dice 0.9 of that
 # level set and no leak, where the plain run leaks into the fornix. Needs ITK's example data (setup.sh installs

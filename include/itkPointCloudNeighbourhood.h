@@ -94,6 +94,14 @@ public:
       {
         break;
       }
+      if (BucketsOfRing(ring) > m_Buckets.size())
+      {
+        // A query far from the cloud: the rings ahead hold more empty buckets than the cloud has occupied ones
+        // (a point 50 units from a curve on buckets of a quarter unit: about 10^5 look-ups a ring in 2D), so the
+        // occupied buckets of this ring and beyond are scanned instead. Exact ties go to the smaller index.
+        ScanOccupiedBuckets(query, centre, ring, best, bestSquared);
+        break;
+      }
       ForEachBucketOfRing(centre, ring, [&](const std::vector<std::size_t> & bucket) {
         for (const std::size_t index : bucket)
         {
@@ -184,6 +192,49 @@ private:
       ring = std::max({ ring, std::abs(centre[axis] - m_Lowest[axis]), std::abs(m_Highest[axis] - centre[axis]) });
     }
     return ring;
+  }
+
+  /** How many buckets have Chebyshev distance `ring` from a bucket: (2 ring + 1)^D - (2 ring - 1)^D. */
+  static double
+  BucketsOfRing(long ring)
+  {
+    const double outer = 2.0 * static_cast<double>(ring) + 1.0;
+    const double inner = std::max(0.0, 2.0 * static_cast<double>(ring) - 1.0);
+    return std::pow(outer, VDimension) - std::pow(inner, VDimension);
+  }
+
+  /** Nearest() over the occupied buckets at Chebyshev distance `firstRing` or more from `centre`. */
+  void
+  ScanOccupiedBuckets(const PointType &   query,
+                      const BucketIndex & centre,
+                      long                firstRing,
+                      std::size_t &       best,
+                      double &            bestSquared) const
+  {
+    for (const auto & entry : m_Buckets)
+    {
+      const auto & members = entry.second;
+      const auto   bucket = BucketOf(m_Points[members.front()]);
+      long         chebyshev = 0;
+      for (unsigned int axis = 0; axis < VDimension; ++axis)
+      {
+        chebyshev = std::max(chebyshev, std::abs(bucket[axis] - centre[axis]));
+      }
+      const double ringDistance = (static_cast<double>(chebyshev) - 1.0) * m_BucketSize;
+      if (chebyshev < firstRing || (ringDistance > 0.0 && ringDistance * ringDistance > bestSquared))
+      {
+        continue;
+      }
+      for (const std::size_t index : members)
+      {
+        const double squared = query.SquaredEuclideanDistanceTo(m_Points[index]);
+        if (squared < bestSquared || (squared == bestSquared && index < best))
+        {
+          bestSquared = squared;
+          best = index;
+        }
+      }
+    }
   }
 
   /** Visits the occupied buckets whose Chebyshev distance from `centre` is exactly `ring`. */
