@@ -94,10 +94,10 @@ public:
       {
         break;
       }
-      if (BucketsOfRing(ring) > m_Buckets.size())
+      if (BucketsWithinRing(ring) > static_cast<double>(m_Buckets.size()))
       {
-        // A query far from the cloud: the rings ahead hold more empty buckets than the cloud has occupied ones
-        // (a point 50 units from a curve on buckets of a quarter unit: about 10^5 look-ups a ring in 2D), so the
+        // A query far from the cloud: the rings up to this one hold more buckets than the cloud occupies (a point
+        // 50 units from a curve on buckets of a quarter unit: 10^5 look-ups of mostly empty buckets in 2D), so the
         // occupied buckets of this ring and beyond are scanned instead. Exact ties go to the smaller index.
         ScanOccupiedBuckets(query, centre, ring, best, bestSquared);
         break;
@@ -194,13 +194,11 @@ private:
     return ring;
   }
 
-  /** How many buckets have Chebyshev distance `ring` from a bucket: (2 ring + 1)^D - (2 ring - 1)^D. */
+  /** How many buckets lie within Chebyshev distance `ring` of a bucket: (2 ring + 1)^D. */
   static double
-  BucketsOfRing(long ring)
+  BucketsWithinRing(long ring)
   {
-    const double outer = 2.0 * static_cast<double>(ring) + 1.0;
-    const double inner = std::max(0.0, 2.0 * static_cast<double>(ring) - 1.0);
-    return std::pow(outer, VDimension) - std::pow(inner, VDimension);
+    return std::pow(2.0 * static_cast<double>(ring) + 1.0, VDimension);
   }
 
   /** Nearest() over the occupied buckets at Chebyshev distance `firstRing` or more from `centre`. */

@@ -158,6 +158,35 @@ TEST(PointCloudNeighbourhood, AnswersAsABruteForceSearch)
   }
 }
 
+TEST(PointCloudNeighbourhood, FarQueriesOnSmallBucketsAnswerAsABruteForceSearch)
+{
+  // A dense curve on buckets of a quarter unit and queries up to 200 units away: past a few rings the occupied
+  // buckets are scanned instead of the rings' (mostly empty) ones; the answer must not change.
+  std::vector<PointType> points;
+  for (int i = 0; i < 2000; ++i)
+  {
+    const double angle = 6.283185307179586 * i / 2000.0;
+    points.push_back(Phantoms::P(10.0 * std::cos(angle), 10.0 * std::sin(angle) * (1.0 + 0.3 * std::cos(angle))));
+  }
+  const itk::PointCloudNeighbourhood<2>  neighbourhood(points, 0.25);
+  std::mt19937                           random(11);
+  std::uniform_real_distribution<double> coordinate(-200.0, 200.0);
+  for (int q = 0; q < 300; ++q)
+  {
+    const PointType query = Phantoms::P(coordinate(random), coordinate(random));
+    double          best = 1e300;
+    for (const auto & point : points)
+    {
+      best = std::min(best, point.EuclideanDistanceTo(query));
+    }
+    double            distance = 0.0;
+    const std::size_t index = neighbourhood.Nearest(query, distance);
+    EXPECT_DOUBLE_EQ(distance, best);
+    ASSERT_LT(index, points.size());
+    EXPECT_DOUBLE_EQ(points[index].EuclideanDistanceTo(query), best);
+  }
+}
+
 TEST(PointCloudClusters, ChainsOfNearPointsFormOneCluster)
 {
   std::vector<PointType> points;
