@@ -114,5 +114,12 @@ if(TSurfaces_BUILD_TESTING AND TARGET tsurfaces AND TSurfaces_SYSTEM_PYTHON)
         --tool $<TARGET_FILE:tsurfaces> --phantoms $<TARGET_FILE:TSurfacesPhantoms>
         --workdir ${CMAKE_CURRENT_BINARY_DIR}/force_tiles_test)
     set_tests_properties(TSurfacesForceTilesAgreeWithWholeImages PROPERTIES LABELS "cli" TIMEOUT 600)
+    # A file of bytes stays bytes in memory with tiles and is cast for whole images: the same mesh and label image
+    # as the same values stored as floats, to the byte (test/cli/check_byte_input.py).
+    add_test(NAME TSurfacesByteImagesSegmentAsTheirFloats
+      COMMAND ${TSurfaces_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/test/cli/check_byte_input.py
+        --tool $<TARGET_FILE:tsurfaces> --phantoms $<TARGET_FILE:TSurfacesPhantoms>
+        --workdir ${CMAKE_CURRENT_BINARY_DIR}/byte_input_test)
+    set_tests_properties(TSurfacesByteImagesSegmentAsTheirFloats PROPERTIES LABELS "cli" TIMEOUT 300)
   endif()
 endif()

@@ -155,6 +155,12 @@ public:
   void
   EstimateStatistics(const InputImageType * image, const MaskImageType * mask);
 
+  /** The same from an image of any scalar pixel type with the input's geometry (e.g. the bytes a file holds, before
+   * any cast to the input's type). */
+  template <typename TImage>
+  void
+  EstimateStatisticsFrom(const TImage * image, const MaskImageType * mask);
+
 protected:
   TSurfaceInflationSpeedImageFilter() = default;
   ~TSurfaceInflationSpeedImageFilter() override = default;

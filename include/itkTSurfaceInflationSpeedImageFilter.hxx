@@ -35,6 +35,15 @@ void
 TSurfaceInflationSpeedImageFilter<TInputImage, TOutputImage>::EstimateStatistics(const InputImageType * image,
                                                                                  const MaskImageType *  mask)
 {
+  EstimateStatisticsFrom(image, mask);
+}
+
+template <typename TInputImage, typename TOutputImage>
+template <typename TImage>
+void
+TSurfaceInflationSpeedImageFilter<TInputImage, TOutputImage>::EstimateStatisticsFrom(const TImage *        image,
+                                                                                     const MaskImageType * mask)
+{
   if (image == nullptr || mask == nullptr)
   {
     itkExceptionMacro("EstimateStatistics needs an image and a mask");
@@ -43,10 +52,10 @@ TSurfaceInflationSpeedImageFilter<TInputImage, TOutputImage>::EstimateStatistics
   {
     itkExceptionMacro("the statistics mask must have the image's size");
   }
-  double                                   sum = 0.0, sumOfSquares = 0.0;
-  std::size_t                              count = 0;
-  ImageRegionConstIterator<InputImageType> pixel(image, image->GetLargestPossibleRegion());
-  ImageRegionConstIterator<MaskImageType>  inside(mask, mask->GetLargestPossibleRegion());
+  double                                  sum = 0.0, sumOfSquares = 0.0;
+  std::size_t                             count = 0;
+  ImageRegionConstIterator<TImage>        pixel(image, image->GetLargestPossibleRegion());
+  ImageRegionConstIterator<MaskImageType> inside(mask, mask->GetLargestPossibleRegion());
   for (; !pixel.IsAtEnd(); ++pixel, ++inside)
   {
     if (inside.Get() != 0)

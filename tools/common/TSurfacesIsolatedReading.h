@@ -738,6 +738,7 @@ ImageShapeInChildProcess(const std::string & path, const std::string & series = 
         writer.Write(shape.size[axis]);
         writer.Write(shape.spacing[axis]);
       }
+      writer.Write(shape.bytePixels);
     },
     [](PipeReader & reader) {
       ImageShape shape;
@@ -752,6 +753,7 @@ ImageShapeInChildProcess(const std::string & path, const std::string & series = 
         shape.size.push_back(reader.Read<std::size_t>());
         shape.spacing.push_back(reader.Read<double>());
       }
+      shape.bytePixels = reader.Read<bool>();
       return shape;
     });
 }

@@ -66,7 +66,7 @@ struct MemoryCosts
    * force tiles the vertex state is mapped pages that cost memory only where the model writes them, which the
    * nodes' share covers. */
   static constexpr double BytesPerGridVertex = 4.0;
-  /** With force tiles: the input as floats and the label image. */
+  /** With force tiles: the input as floats and the label image (an input of bytes kept as bytes: 3 less). */
   static constexpr double TiledBytesPerPixel = 5.0;
   /** A node of the model with its share of the elements, the edge-crossing tables and the output mesh. */
   static constexpr double BytesPerNode = 1536.0;
@@ -223,10 +223,13 @@ SegmentationFixedBytes(double pixels, double gridVertices)
 /** The same with force tiles: the input and the labels for every pixel, whole-image costs for the `windowPixels` of
  * the normalisation window (its tiles, or whole images when it covers the image). */
 inline double
-TiledSegmentationFixedBytes(double pixels, double windowPixels)
+TiledSegmentationFixedBytes(double pixels, double windowPixels, double inputBytesPerPixel = 4.0)
 {
-  return MemoryCosts::BaseBytes + MemoryCosts::TiledBytesPerPixel * pixels +
-         (MemoryCosts::BytesPerPixel - MemoryCosts::TiledBytesPerPixel) * std::min(pixels, windowPixels);
+  // An input kept in a narrower type than float is cast to floats for the whole-image filters.
+  const double narrowInput = 4.0 - inputBytesPerPixel;
+  const double castBytes = narrowInput > 0.0 ? 4.0 : 0.0;
+  return MemoryCosts::BaseBytes + (MemoryCosts::TiledBytesPerPixel - narrowInput) * pixels +
+         (MemoryCosts::BytesPerPixel - MemoryCosts::TiledBytesPerPixel + castBytes) * std::min(pixels, windowPixels);
 }
 
 /** A segmentation's memory with a model of `nodes` nodes. */

@@ -183,6 +183,8 @@ struct ImageShape
   /** Pixels and spacing along each of the `dimension` axes. */
   std::vector<std::size_t> size;
   std::vector<double>      spacing;
+  /** One unsigned byte a pixel, unscaled (a file; a DICOM series is read as floats). */
+  bool bytePixels{ false };
 
   /** The vertices of a simplicial grid of cell `cellSize` (the smallest spacing when 0) over the image. */
   double
@@ -232,6 +234,8 @@ ImageShapeOf(const std::string & path)
     shape.size.push_back(io->GetDimensions(axis));
     shape.spacing.push_back(std::abs(io->GetSpacing(axis)));
   }
+  // ITK's NIfTI reader reports a file whose scl_slope and scl_inter rescale it as floats.
+  shape.bytePixels = io->GetNumberOfComponents() == 1 && io->GetComponentType() == itk::IOComponentEnum::UCHAR;
   return shape;
 }
 

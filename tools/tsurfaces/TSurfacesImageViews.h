@@ -174,7 +174,7 @@ SetIntensityModel(TSpeedFilter & speed, const TOptions & options, const TImage *
   }
   else if (options.estimateStatistics)
   {
-    speed.EstimateStatistics(image, seedRegion());
+    speed.EstimateStatisticsFrom(image, seedRegion());
   }
   else
   {

@@ -31,6 +31,7 @@
 #include <cstring>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #if defined(TSurfaces_HAS_VTK)
@@ -250,7 +251,18 @@ RenderSurfaceWithVtk(const SurfaceMesh *                mesh,
   {
     view.origin[axis] = first[axis];
   }
-  view.pixels = image->GetBufferPointer();
+  // The module takes floats: an image of another pixel type is copied as floats for the picture.
+  std::vector<float> floats;
+  if constexpr (std::is_same<typename TImage::PixelType, float>::value)
+  {
+    view.pixels = image->GetBufferPointer();
+  }
+  else
+  {
+    const auto * pixels = image->GetBufferPointer();
+    floats.assign(pixels, pixels + region.GetNumberOfPixels());
+    view.pixels = floats.data();
+  }
   view.greyLow = range.first;
   view.greyHigh = range.second;
   std::array<char, 1024> error{};

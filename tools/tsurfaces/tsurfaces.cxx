@@ -36,6 +36,7 @@
 #include "TSurfacesSeedFiles.h"
 #include "TSurfacesVtkModule.h"
 
+#include "itkCastImageFilter.h"
 #include "itkCommand.h"
 #include "itkImageIOFactory.h"
 #include "itkImageRegionConstIteratorWithIndex.h"
@@ -191,16 +192,21 @@ SecondsSince(Clock::time_point start)
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-template <unsigned int D>
+/** A segmentation of an image kept in memory with pixels of `TPixel`: floats, or for a file of bytes served by
+ * force tiles the bytes as they are (a quarter of the memory, and of the pages first touched; the tiles read any
+ * scalar pixel as a float, so the forces are the same to the bit). */
+template <unsigned int D, typename TPixel = float>
 class Segmentation
 {
 public:
-  using ImageType = itk::Image<float, D>;
+  using ImageType = itk::Image<TPixel, D>;
+  /** The whole-image filters' and the evolution's images. */
+  using FloatImageType = itk::Image<float, D>;
   using LabelImageType = itk::Image<unsigned char, D>;
   using PointType = itk::Point<double, D>;
-  using SpeedFilterType = itk::TSurfaceInflationSpeedImageFilter<ImageType>;
-  using EdgeFilterType = itk::TSurfaceEdgePotentialImageFilter<ImageType>;
-  using EvolutionFilterType = itk::TSurfaceImageToMeshFilter<ImageType>;
+  using SpeedFilterType = itk::TSurfaceInflationSpeedImageFilter<FloatImageType>;
+  using EdgeFilterType = itk::TSurfaceEdgePotentialImageFilter<FloatImageType>;
+  using EvolutionFilterType = itk::TSurfaceImageToMeshFilter<FloatImageType>;
   using ForcesType = itk::TSurfaceOnDemandForces<ImageType>;
   using Measures = typename itk::TSurfacesMeshMeasures<D>::Measures;
 
@@ -436,7 +442,7 @@ private:
     });
   }
 
-  using CellFilterType = itk::TSurfaceSuperquadricCellFittingImageFilter<ImageType, LabelImageType>;
+  using CellFilterType = itk::TSurfaceSuperquadricCellFittingImageFilter<FloatImageType, LabelImageType>;
   using CellType = itk::SuperquadricCell<D>;
   using BlendType = itk::SuperquadricCellBlend<D>;
 
@@ -452,7 +458,7 @@ private:
     m_CellFilter->SetGrowAndSplit(true);
     m_CellFilter->SetMaximumNumberOfCells(m_Options.maxCells);
     m_CellFilter->SetMaximumNeckRatio(m_Options.cellNeckRatio);
-    const ImageType * tested = nullptr;
+    const FloatImageType * tested = nullptr;
     if (m_Options.cellStatistics == "adapt")
     {
       tested = m_Speed->GetTestedImage();
@@ -478,20 +484,20 @@ private:
   /** --cell-statistics adapt: the evolution's F with each cell's mean, blended between the cells as their
    * superelliptic blend weighs them (w_c = F_c^-rho, F_c the cell's inside-outside function), the global spread
    * and k: F = +1 where |I - mean(x)| <= k sigma, else -1. */
-  typename ImageType::Pointer
-  CellAdaptedSpeed(const ImageType * tested) const
+  typename FloatImageType::Pointer
+  CellAdaptedSpeed(const FloatImageType * tested) const
   {
     const auto & cells = m_CellFilter->GetCells();
     const auto & statistics = m_CellFilter->GetCellStatistics();
     const double rho = m_CellFilter->GetBlendTightness();
     const double limit = m_Options.k * m_Speed->GetStandardDeviation();
-    auto         speed = ImageType::New();
+    auto         speed = FloatImageType::New();
     speed->CopyInformation(tested);
     speed->SetRegions(tested->GetLargestPossibleRegion());
     speed->Allocate();
-    itk::ImageRegionConstIteratorWithIndex<ImageType> in(tested, tested->GetLargestPossibleRegion());
-    itk::ImageRegionIterator<ImageType>               out(speed, speed->GetLargestPossibleRegion());
-    PointType                                         point;
+    itk::ImageRegionConstIteratorWithIndex<FloatImageType> in(tested, tested->GetLargestPossibleRegion());
+    itk::ImageRegionIterator<FloatImageType>               out(speed, speed->GetLargestPossibleRegion());
+    PointType                                              point;
     for (; !in.IsAtEnd(); ++in, ++out)
     {
       tested->TransformIndexToPhysicalPoint(in.GetIndex(), point);
@@ -731,11 +737,30 @@ private:
     return D == 2 ? m_SmallestSpacing : m_SmallestSpacing / std::cbrt(2.0 * std::sqrt(M_PI));
   }
 
+  /** The input as floats for the whole-image filters: the image itself, or a cast of its pixels that runs only if
+   * those filters run (with force tiles they do not). */
+  void
+  ConnectFloatInput()
+  {
+    if constexpr (std::is_same<TPixel, float>::value)
+    {
+      m_FloatInput = m_Image;
+    }
+    else
+    {
+      auto cast = itk::CastImageFilter<ImageType, FloatImageType>::New();
+      cast->SetInput(m_Image);
+      m_FloatInput = cast->GetOutput();
+      m_FloatCast = cast;
+    }
+  }
+
   void
   BuildPipeline()
   {
+    ConnectFloatInput();
     m_Edge = EdgeFilterType::New();
-    m_Edge->SetInput(m_Image);
+    m_Edge->SetInput(m_FloatInput);
     // The tool's default edge sigma, and the meaning of 0, is the smallest spacing (itk::TSurfaceParameters).
     m_EdgeSigma = m_Options.edgeSigma.value_or(0.0) > 0.0 ? *m_Options.edgeSigma : m_SmallestSpacing;
     m_Edge->SetSigma(m_EdgeSigma);
@@ -751,7 +776,7 @@ private:
     }
     else
     {
-      m_Speed->SetInput(m_Image);
+      m_Speed->SetInput(m_FloatInput);
       m_Speed->SetSmoothingSigma(m_IntensitySigma);
     }
     SetIntensityModel(*m_Speed, m_Options, m_Image.GetPointer(), [this] { return SeedRegion(); });
@@ -1086,6 +1111,8 @@ private:
   /** The most nodes the model had at the end of a deformation step. */
   double                                m_MostNodes{ 0.0 };
   typename ImageType::Pointer           m_Image;
+  typename FloatImageType::Pointer      m_FloatInput;
+  itk::ProcessObject::Pointer           m_FloatCast;
   typename LabelImageType::Pointer      m_SeedMask;
   std::vector<PointType>                m_Seeds;
   std::unique_ptr<MovieFrames>          m_Movie;
@@ -1108,7 +1135,7 @@ private:
   typename LabelImageType::Pointer      m_ForbiddenMask;
   typename CellFilterType::Pointer      m_CellFilter;
   SlicerProgress                        m_SlicerProgress{ false };
-  typename ImageType::Pointer           m_CellSpeed;
+  typename FloatImageType::Pointer      m_CellSpeed;
   std::unique_ptr<BlendType>            m_Blend;
   double                                m_CellsSeconds{ 0.0 };
   Measures                              m_Measures;
@@ -1145,6 +1172,23 @@ PrintParameters(int argc, char * argv[])
   }
 }
 
+} // namespace tsurfaces
+
+namespace tsurfaces
+{
+template <unsigned int D>
+void
+RunSegmentation(const Options & options, const MemoryBudget & budget, double fixedBytes, bool keepBytes)
+{
+  if (keepBytes)
+  {
+    Segmentation<D, unsigned char>(options, budget, fixedBytes).Run();
+  }
+  else
+  {
+    Segmentation<D>(options, budget, fixedBytes).Run();
+  }
+}
 } // namespace tsurfaces
 
 int
@@ -1205,10 +1249,13 @@ main(int argc, char * argv[])
     const ImageShape shape = CheckedImageShape(options.input, options.series);
     CheckVtkOutputs(options, shape.dimension);
     const MemoryBudget budget(options.memoryLimit);
-    const double       fixedBytes =
+    // A file of bytes stays bytes where force tiles serve the run (see Segmentation).
+    const bool   keepBytes = shape.bytePixels && UsesForceTiles(options);
+    const double fixedBytes =
       (UsesForceTiles(options)
          ? TiledSegmentationFixedBytes(static_cast<double>(shape.pixels),
-                                       NormalizationWindowPixels(options, shape.dimension))
+                                       NormalizationWindowPixels(options, shape.dimension),
+                                       keepBytes ? 1.0 : 4.0)
          : SegmentationFixedBytes(static_cast<double>(shape.pixels), shape.GridVertices(options.cellSize))) +
       (options.cellStatistics == "adapt" ? MemoryCosts::AdaptedCellBytesPerPixel * static_cast<double>(shape.pixels)
                                          : 0.0);
@@ -1218,11 +1265,11 @@ main(int argc, char * argv[])
     const unsigned int dimension = shape.dimension;
     if (dimension == 2)
     {
-      Segmentation<2>(options, budget, fixedBytes).Run();
+      RunSegmentation<2>(options, budget, fixedBytes, keepBytes);
     }
     else if (dimension == 3)
     {
-      Segmentation<3>(options, budget, fixedBytes).Run();
+      RunSegmentation<3>(options, budget, fixedBytes, keepBytes);
     }
     else
     {
