@@ -668,8 +668,15 @@ ReadImageInChildProcess(const std::string & path, const std::string & series = {
         answer.requested = reader->GetOutput();
         return answer;
       }
-      answer.pixel =
-        std::is_same<typename TImage::PixelType, float>::value ? NarrowFilePixel(path, D) : FilePixel::AsRequested;
+      // Floats from any narrow integer file, and bytes from a file of bytes, go slab by slab.
+      using Pixel = typename TImage::PixelType;
+      answer.pixel = std::is_same<Pixel, float>::value || std::is_same<Pixel, unsigned char>::value
+                       ? NarrowFilePixel(path, D)
+                       : FilePixel::AsRequested;
+      if (std::is_same<Pixel, unsigned char>::value && answer.pixel != FilePixel::UnsignedChar)
+      {
+        answer.pixel = FilePixel::AsRequested;
+      }
       if (answer.pixel == FilePixel::AsRequested)
       {
         auto reader = itk::ImageFileReader<TImage>::New();
