@@ -10,7 +10,6 @@ numpy and nibabel.
         --phantoms build/benchmarks/TSurfacesPhantoms --workdir /tmp/bytes
 """
 
-import argparse
 import json
 import os
 import subprocess
@@ -18,6 +17,9 @@ import sys
 
 import nibabel as nib
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from check_support import phantom_arguments, phantom_check_arguments, phantom_sidecars  # noqa: E402  (beside this script)
 
 CASES = ("Torus3DOblique", "Annulus2D")
 
@@ -47,29 +49,15 @@ def write_as(source, values, dtype, path):
 
 
 def main():
-    parser = argparse.ArgumentParser()
-    parser.add_argument("--tool", required=True)
-    parser.add_argument("--phantoms", required=True)
-    parser.add_argument("--workdir", required=True)
-    args = parser.parse_args()
-    cases = os.path.join(args.workdir, "cases")
-    os.makedirs(cases, exist_ok=True)
-    subprocess.run([args.phantoms, cases], check=True, capture_output=True, text=True)
-    for name in CASES:
-        with open(os.path.join(cases, name + ".json")) as handle:
-            sidecar = json.load(handle)
+    args = phantom_check_arguments()
+    for cases, name, sidecar in phantom_sidecars(args.phantoms, args.workdir, CASES):
         source = nib.load(os.path.join(cases, sidecar["image"]))
         values = np.clip(np.rint(np.asarray(source.dataobj, dtype=np.float64)), 0, 255)
         images = {}
         for kind, dtype in (("bytes", np.uint8), ("floats", np.float32)):
             images[kind] = os.path.join(args.workdir, f"{name}_{kind}.nii")
             write_as(source, values, dtype, images[kind])
-        arguments = []
-        for seed in sidecar["seeds"]:
-            arguments += ["--seed", ",".join(f"{c:.6f}" for c in seed)]
-        intensity = sidecar["intensity"]
-        arguments += ["--seed-radius", f"{sidecar['seed_radius']:.6f}", "--mean", f"{intensity['mean']:g}",
-                      "--stddev", f"{intensity['stddev']:g}", "--k", f"{intensity['k']:g}"]
+        arguments = phantom_arguments(sidecar)
         for forces in (["--forces", "tiles", "--normalization-margin", "16"], ["--forces", "images"], []):
             runs = {kind: segment(args.tool, image, arguments + forces, args.workdir, f"{name}_{kind}_result")
                     for kind, image in images.items()}

@@ -15,7 +15,6 @@ whose window holds more than half of every phantom, must be the whole-image run 
         --phantoms build/benchmarks/TSurfacesPhantoms --workdir /tmp/tiles
 """
 
-import argparse
 import json
 import os
 import subprocess
@@ -23,6 +22,9 @@ import sys
 
 import nibabel as nib
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from check_support import phantom_arguments, phantom_check_arguments, phantom_sidecars  # noqa: E402  (beside this script)
 
 
 def fail(message):
@@ -52,26 +54,11 @@ def segment(tool, image, arguments, workdir, name, extra):
 
 
 def main():
-    parser = argparse.ArgumentParser()
-    parser.add_argument("--tool", required=True)
-    parser.add_argument("--phantoms", required=True)
-    parser.add_argument("--workdir", required=True)
-    args = parser.parse_args()
-    cases = os.path.join(args.workdir, "cases")
-    os.makedirs(cases, exist_ok=True)
-    listing = subprocess.run([args.phantoms, cases], check=True, capture_output=True, text=True).stdout
-    names = json.loads(listing.strip().splitlines()[-1])
-    for name in names:
-        with open(os.path.join(cases, name + ".json")) as handle:
-            sidecar = json.load(handle)
+    args = phantom_check_arguments()
+    for cases, name, sidecar in phantom_sidecars(args.phantoms, args.workdir):
         image = os.path.join(cases, sidecar["image"])
         truth = labels(os.path.join(cases, sidecar["truth"])) if "truth" in sidecar else None
-        arguments = []
-        for seed in sidecar["seeds"]:
-            arguments += ["--seed", ",".join(f"{c:.6f}" for c in seed)]
-        intensity = sidecar["intensity"]
-        arguments += ["--seed-radius", f"{sidecar['seed_radius']:.6f}", "--mean", f"{intensity['mean']:g}",
-                      "--stddev", f"{intensity['stddev']:g}", "--k", f"{intensity['k']:g}"]
+        arguments = phantom_arguments(sidecar)
         whole_label, whole = segment(args.tool, image, arguments, args.workdir, name + "_images", ["--forces", "images"])
         default_label, default = segment(args.tool, image, arguments, args.workdir, name + "_default", [])
         if default["forces"]["computed_in"] != "images":
