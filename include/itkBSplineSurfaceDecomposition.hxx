@@ -28,12 +28,12 @@
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
-#include <unordered_map>
 #include <chrono>
 #include <cmath>
 #include <deque>
 #include <memory>
 #include <stdexcept>
+#include <unordered_map>
 
 namespace itk
 {

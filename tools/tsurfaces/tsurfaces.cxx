@@ -1172,10 +1172,7 @@ PrintParameters(int argc, char * argv[])
   }
 }
 
-} // namespace tsurfaces
-
-namespace tsurfaces
-{
+/** A segmentation of the image's dimension, its pixels kept as bytes when `keepBytes`. */
 template <unsigned int D>
 void
 RunSegmentation(const Options & options, const MemoryBudget & budget, double fixedBytes, bool keepBytes)
@@ -1189,6 +1186,7 @@ RunSegmentation(const Options & options, const MemoryBudget & budget, double fix
     Segmentation<D>(options, budget, fixedBytes).Run();
   }
 }
+
 } // namespace tsurfaces
 
 int
