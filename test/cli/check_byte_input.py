@@ -1,8 +1,9 @@
 #!/usr/bin/python3
-"""An image of bytes kept as bytes (issue 14): `tsurfaces segment` on a phantom written once as unsigned char and
-once as float32 with the same values must write the same mesh and label image, byte for byte, with force tiles
-(the byte file stays bytes in memory) and with whole images (it is cast to floats for the filters); the byte run's
-memory estimate must be the smaller by about three bytes a voxel when tiles serve it. Two phantoms of
+"""An image of 8- or 16-bit integers kept in its type (issue 14): `tsurfaces segment` on a phantom written once as
+unsigned char, short or unsigned short and once as float32 with the same values must write the same mesh and label
+image, byte for byte, with force tiles (the file's type stays in memory) and with whole images (it is cast to
+floats for the filters); the narrow run's memory estimate must be the smaller by about 3 (bytes) or 2 (16 bits)
+bytes a voxel when tiles serve it. The 16-bit images hold a·I + b, the intensity model moved with them. Two phantoms of
 TSurfacesPhantoms: the oblique, anisotropic torus (3D, rotated direction, origin) and the annulus (2D). Needs
 numpy and nibabel.
 
@@ -52,26 +53,32 @@ def main():
     args = phantom_check_arguments()
     for cases, name, sidecar in phantom_sidecars(args.phantoms, args.workdir, CASES):
         source = nib.load(os.path.join(cases, sidecar["image"]))
-        values = np.clip(np.rint(np.asarray(source.dataobj, dtype=np.float64)), 0, 255)
-        images = {}
-        for kind, dtype in (("bytes", np.uint8), ("floats", np.float32)):
-            images[kind] = os.path.join(args.workdir, f"{name}_{kind}.nii")
-            write_as(source, values, dtype, images[kind])
-        arguments = phantom_arguments(sidecar)
-        for forces in (["--forces", "tiles", "--normalization-margin", "16"], ["--forces", "images"], []):
-            runs = {kind: segment(args.tool, image, arguments + forces, args.workdir, f"{name}_{kind}_result")
-                    for kind, image in images.items()}
-            what = f"{name} {' '.join(forces) or '(default forces)'}"
-            if runs["bytes"][0] != runs["floats"][0]:
-                fail(f"{what}: the byte image's mesh differs from the float image's")
-            if runs["bytes"][1] != runs["floats"][1]:
-                fail(f"{what}: the byte image's label image differs from the float image's")
-            estimates = {kind: run[2]["memory"]["image_sized_mib"] for kind, run in runs.items()}
-            computed_in = runs["bytes"][2]["forces"]["computed_in"]
-            pixels = np.prod(values.shape)
-            if computed_in == "tiles" and estimates["floats"] - estimates["bytes"] < 3 * pixels / 2**20 - 1:
-                fail(f"{what}: the byte run's memory estimate {estimates} is not about 3 bytes a voxel smaller")
-            print(f"{what}: the same mesh and labels; forces in {computed_in}, image-sized MiB {estimates}")
+        original = np.asarray(source.dataobj, dtype=np.float64)
+        intensity = sidecar["intensity"]
+        for narrow, scale, offset, saved in ((np.uint8, 1, 0, 3), (np.int16, 5, -400, 2), (np.uint16, 5, 1000, 2)):
+            limits = np.iinfo(narrow)
+            values = np.clip(np.rint(scale * original + offset), limits.min, limits.max)
+            images = {}
+            for kind, dtype in (("narrow", narrow), ("floats", np.float32)):
+                images[kind] = os.path.join(args.workdir, f"{name}_{kind}.nii")
+                write_as(source, values, dtype, images[kind])
+            moved = dict(sidecar, intensity=dict(intensity, mean=scale * intensity["mean"] + offset,
+                                                 stddev=scale * intensity["stddev"]))
+            arguments = phantom_arguments(moved)
+            for forces in (["--forces", "tiles", "--normalization-margin", "16"], ["--forces", "images"], []):
+                runs = {kind: segment(args.tool, image, arguments + forces, args.workdir, f"{name}_{kind}_result")
+                        for kind, image in images.items()}
+                what = f"{name} as {np.dtype(narrow).name} {' '.join(forces) or '(default forces)'}"
+                if runs["narrow"][0] != runs["floats"][0]:
+                    fail(f"{what}: the mesh differs from the float image's")
+                if runs["narrow"][1] != runs["floats"][1]:
+                    fail(f"{what}: the label image differs from the float image's")
+                estimates = {kind: run[2]["memory"]["image_sized_mib"] for kind, run in runs.items()}
+                computed_in = runs["narrow"][2]["forces"]["computed_in"]
+                pixels = np.prod(values.shape)
+                if computed_in == "tiles" and estimates["floats"] - estimates["narrow"] < saved * pixels / 2**20 - 1:
+                    fail(f"{what}: the memory estimate {estimates} is not about {saved} bytes a voxel smaller")
+                print(f"{what}: the same mesh and labels; forces in {computed_in}, image-sized MiB {estimates}")
     print("PASS")
 
 

@@ -668,12 +668,13 @@ ReadImageInChildProcess(const std::string & path, const std::string & series = {
         answer.requested = reader->GetOutput();
         return answer;
       }
-      // Floats from any narrow integer file, and bytes from a file of bytes, go slab by slab.
+      // Floats from any narrow integer file, and a narrow integer type from a file of that type, go slab by slab.
       using Pixel = typename TImage::PixelType;
-      answer.pixel = std::is_same<Pixel, float>::value || std::is_same<Pixel, unsigned char>::value
-                       ? NarrowFilePixel(path, D)
-                       : FilePixel::AsRequested;
-      if (std::is_same<Pixel, unsigned char>::value && answer.pixel != FilePixel::UnsignedChar)
+      answer.pixel = NarrowFilePixel(path, D);
+      const bool sameType = (std::is_same<Pixel, unsigned char>::value && answer.pixel == FilePixel::UnsignedChar) ||
+                            (std::is_same<Pixel, short>::value && answer.pixel == FilePixel::Short) ||
+                            (std::is_same<Pixel, unsigned short>::value && answer.pixel == FilePixel::UnsignedShort);
+      if (!std::is_same<Pixel, float>::value && !sameType)
       {
         answer.pixel = FilePixel::AsRequested;
       }
@@ -745,7 +746,7 @@ ImageShapeInChildProcess(const std::string & path, const std::string & series = 
         writer.Write(shape.size[axis]);
         writer.Write(shape.spacing[axis]);
       }
-      writer.Write(shape.bytePixels);
+      writer.Write(shape.pixelType);
     },
     [](PipeReader & reader) {
       ImageShape shape;
@@ -760,7 +761,7 @@ ImageShapeInChildProcess(const std::string & path, const std::string & series = 
         shape.size.push_back(reader.Read<std::size_t>());
         shape.spacing.push_back(reader.Read<double>());
       }
-      shape.bytePixels = reader.Read<bool>();
+      shape.pixelType = reader.Read<itk::IOComponentEnum>();
       return shape;
     });
 }

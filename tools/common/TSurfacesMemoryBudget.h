@@ -66,7 +66,8 @@ struct MemoryCosts
    * force tiles the vertex state is mapped pages that cost memory only where the model writes them, which the
    * nodes' share covers. */
   static constexpr double BytesPerGridVertex = 4.0;
-  /** With force tiles: the input as floats and the label image (an input of bytes kept as bytes: 3 less). */
+  /** With force tiles: the input as floats and the label image (an input kept as 8- or 16-bit integers: 3 or 2 less).
+   */
   static constexpr double TiledBytesPerPixel = 5.0;
   /** A node of the model with its share of the elements, the edge-crossing tables and the output mesh. */
   static constexpr double BytesPerNode = 1536.0;

@@ -183,8 +183,9 @@ struct ImageShape
   /** Pixels and spacing along each of the `dimension` axes. */
   std::vector<std::size_t> size;
   std::vector<double>      spacing;
-  /** One unsigned byte a pixel, unscaled (a file; a DICOM series is read as floats). */
-  bool bytePixels{ false };
+  /** The scalar pixel type a file holds, unscaled; UNKNOWNCOMPONENTTYPE for several components or a DICOM series
+   * (read as floats). */
+  itk::IOComponentEnum pixelType{ itk::IOComponentEnum::UNKNOWNCOMPONENTTYPE };
 
   /** The vertices of a simplicial grid of cell `cellSize` (the smallest spacing when 0) over the image. */
   double
@@ -235,7 +236,10 @@ ImageShapeOf(const std::string & path)
     shape.spacing.push_back(std::abs(io->GetSpacing(axis)));
   }
   // ITK's NIfTI reader reports a file whose scl_slope and scl_inter rescale it as floats.
-  shape.bytePixels = io->GetNumberOfComponents() == 1 && io->GetComponentType() == itk::IOComponentEnum::UCHAR;
+  if (io->GetNumberOfComponents() == 1)
+  {
+    shape.pixelType = io->GetComponentType();
+  }
   return shape;
 }
 

@@ -192,9 +192,9 @@ SecondsSince(Clock::time_point start)
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-/** A segmentation of an image kept in memory with pixels of `TPixel`: floats, or for a file of bytes served by
- * force tiles the bytes as they are (a quarter of the memory, and of the pages first touched; the tiles read any
- * scalar pixel as a float, so the forces are the same to the bit). */
+/** A segmentation of an image kept in memory with pixels of `TPixel`: floats, or for a file of 8- or 16-bit integers
+ * served by force tiles its pixels as they are (a quarter or half of the memory, and of the pages first touched;
+ * the tiles read any scalar pixel as a float, so the forces are the same to the bit). */
 template <unsigned int D, typename TPixel = float>
 class Segmentation
 {
@@ -1172,18 +1172,51 @@ PrintParameters(int argc, char * argv[])
   }
 }
 
-/** A segmentation of the image's dimension, its pixels kept as bytes when `keepBytes`. */
+/** The file's pixel type when the run keeps it in memory as it is (8- and 16-bit integers, where force tiles will
+ * serve the run), else UNKNOWNCOMPONENTTYPE: floats. Tiles serve a run from seed points whose window (one seed's, a
+ * lower bound before the seeds are read) holds less than half the image, or --forces tiles; elsewhere the
+ * whole-image filters need floats, and a narrow copy beside them would only add memory. */
+inline itk::IOComponentEnum
+KeptPixelType(const ImageShape & shape, const Options & options)
+{
+  using IOComponent = itk::IOComponentEnum;
+  const bool narrow = shape.pixelType == IOComponent::UCHAR || shape.pixelType == IOComponent::SHORT ||
+                      shape.pixelType == IOComponent::USHORT;
+  const bool fromPoints = options.seedMask.empty() && options.seedGrid == 0.0 && !options.shrink;
+  const bool tiles = UsesForceTiles(options) &&
+                     (options.forces || (fromPoints && 2.0 * NormalizationWindowPixels(options, shape.dimension) <
+                                                         static_cast<double>(shape.pixels)));
+  return narrow && tiles ? shape.pixelType : IOComponent::UNKNOWNCOMPONENTTYPE;
+}
+
+/** The bytes a pixel of the kept type takes (floats: 4). */
+inline double
+KeptPixelBytes(itk::IOComponentEnum kept)
+{
+  using IOComponent = itk::IOComponentEnum;
+  return kept == IOComponent::UCHAR ? 1.0 : (kept == IOComponent::SHORT || kept == IOComponent::USHORT ? 2.0 : 4.0);
+}
+
+/** A segmentation of the image's dimension with its pixels kept as `kept` (KeptPixelType()). */
 template <unsigned int D>
 void
-RunSegmentation(const Options & options, const MemoryBudget & budget, double fixedBytes, bool keepBytes)
+RunSegmentation(const Options & options, const MemoryBudget & budget, double fixedBytes, itk::IOComponentEnum kept)
 {
-  if (keepBytes)
+  using IOComponent = itk::IOComponentEnum;
+  switch (kept)
   {
-    Segmentation<D, unsigned char>(options, budget, fixedBytes).Run();
-  }
-  else
-  {
-    Segmentation<D>(options, budget, fixedBytes).Run();
+    case IOComponent::UCHAR:
+      Segmentation<D, unsigned char>(options, budget, fixedBytes).Run();
+      break;
+    case IOComponent::SHORT:
+      Segmentation<D, short>(options, budget, fixedBytes).Run();
+      break;
+    case IOComponent::USHORT:
+      Segmentation<D, unsigned short>(options, budget, fixedBytes).Run();
+      break;
+    default:
+      Segmentation<D>(options, budget, fixedBytes).Run();
+      break;
   }
 }
 
@@ -1247,13 +1280,13 @@ main(int argc, char * argv[])
     const ImageShape shape = CheckedImageShape(options.input, options.series);
     CheckVtkOutputs(options, shape.dimension);
     const MemoryBudget budget(options.memoryLimit);
-    // A file of bytes stays bytes where force tiles serve the run (see Segmentation).
-    const bool   keepBytes = shape.bytePixels && UsesForceTiles(options);
+    // A file of 8- or 16-bit integers keeps its type where force tiles serve the run (see Segmentation).
+    const auto   kept = KeptPixelType(shape, options);
     const double fixedBytes =
       (UsesForceTiles(options)
          ? TiledSegmentationFixedBytes(static_cast<double>(shape.pixels),
                                        NormalizationWindowPixels(options, shape.dimension),
-                                       keepBytes ? 1.0 : 4.0)
+                                       KeptPixelBytes(kept))
          : SegmentationFixedBytes(static_cast<double>(shape.pixels), shape.GridVertices(options.cellSize))) +
       (options.cellStatistics == "adapt" ? MemoryCosts::AdaptedCellBytesPerPixel * static_cast<double>(shape.pixels)
                                          : 0.0);
@@ -1263,11 +1296,11 @@ main(int argc, char * argv[])
     const unsigned int dimension = shape.dimension;
     if (dimension == 2)
     {
-      RunSegmentation<2>(options, budget, fixedBytes, keepBytes);
+      RunSegmentation<2>(options, budget, fixedBytes, kept);
     }
     else if (dimension == 3)
     {
-      RunSegmentation<3>(options, budget, fixedBytes, keepBytes);
+      RunSegmentation<3>(options, budget, fixedBytes, kept);
     }
     else
     {
