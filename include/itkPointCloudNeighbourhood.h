@@ -56,6 +56,12 @@ public:
     {
       m_Buckets[KeyOf(BucketOf(m_Points[i]))].push_back(i);
     }
+    // Nearest() scans the occupied buckets from the first ring whose (2 ring + 1)^D buckets outnumber them.
+    while (std::pow(2.0 * static_cast<double>(m_ScanFromRing) + 1.0, VDimension) <=
+           static_cast<double>(m_Buckets.size()))
+    {
+      ++m_ScanFromRing;
+    }
     if (!m_Points.empty())
     {
       m_Lowest = BucketOf(m_Points[0]);
@@ -94,7 +100,7 @@ public:
       {
         break;
       }
-      if (BucketsWithinRing(ring) > static_cast<double>(m_Buckets.size()))
+      if (ring >= m_ScanFromRing)
       {
         // A query far from the cloud: the rings up to this one hold more buckets than the cloud occupies (a point
         // 50 units from a curve on buckets of a quarter unit: 10^5 look-ups of mostly empty buckets in 2D), so the
@@ -194,13 +200,6 @@ private:
     return ring;
   }
 
-  /** How many buckets lie within Chebyshev distance `ring` of a bucket: (2 ring + 1)^D. */
-  static double
-  BucketsWithinRing(long ring)
-  {
-    return std::pow(2.0 * static_cast<double>(ring) + 1.0, VDimension);
-  }
-
   /** Nearest() over the occupied buckets at Chebyshev distance `firstRing` or more from `centre`. */
   void
   ScanOccupiedBuckets(const PointType &   query,
@@ -295,6 +294,7 @@ private:
   std::unordered_map<std::uint64_t, std::vector<std::size_t>> m_Buckets{};
   BucketIndex                                                 m_Lowest{};
   BucketIndex                                                 m_Highest{};
+  long                                                        m_ScanFromRing{ 0 };
 };
 
 } // namespace itk

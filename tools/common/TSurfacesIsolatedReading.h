@@ -606,6 +606,18 @@ enum class FilePixel : std::uint8_t
   Short
 };
 
+/** The FilePixel of the pixel type `TPixel`; AsRequested for a type that is none of them. */
+template <typename TPixel>
+constexpr FilePixel
+FilePixelOf()
+{
+  return std::is_same<TPixel, unsigned char>::value    ? FilePixel::UnsignedChar
+         : std::is_same<TPixel, signed char>::value    ? FilePixel::SignedChar
+         : std::is_same<TPixel, unsigned short>::value ? FilePixel::UnsignedShort
+         : std::is_same<TPixel, short>::value          ? FilePixel::Short
+                                                       : FilePixel::AsRequested;
+}
+
 /** Which FilePixel `path` holds, for a scalar image of dimension `dimension` read into floats; AsRequested for any
  * other type. (ITK's NIfTI reader reports a file whose scl_slope and scl_inter rescale it as floats.) */
 inline FilePixel
@@ -671,10 +683,7 @@ ReadImageInChildProcess(const std::string & path, const std::string & series = {
       // Floats from any narrow integer file, and a narrow integer type from a file of that type, go slab by slab.
       using Pixel = typename TImage::PixelType;
       answer.pixel = NarrowFilePixel(path, D);
-      const bool sameType = (std::is_same<Pixel, unsigned char>::value && answer.pixel == FilePixel::UnsignedChar) ||
-                            (std::is_same<Pixel, short>::value && answer.pixel == FilePixel::Short) ||
-                            (std::is_same<Pixel, unsigned short>::value && answer.pixel == FilePixel::UnsignedShort);
-      if (!std::is_same<Pixel, float>::value && !sameType)
+      if (!std::is_same<Pixel, float>::value && answer.pixel != FilePixelOf<Pixel>())
       {
         answer.pixel = FilePixel::AsRequested;
       }

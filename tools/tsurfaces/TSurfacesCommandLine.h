@@ -427,6 +427,14 @@ UsesForceTiles(const Options & options)
   return options.forces ? *options.forces == "tiles" : served;
 }
 
+/** Whether the model starts from seed points (not a seed mask, a seed grid or the shrinking domain): only then is
+ * the edge normalisation's window the seeds' box. */
+inline bool
+StartsFromSeedPoints(const Options & options)
+{
+  return options.seedMask.empty() && options.seedGrid == 0.0 && !options.shrink;
+}
+
 /** The margin of the edge normalisation's window around the seeds, in voxels. */
 inline unsigned int
 NormalizationMargin(const Options & options, unsigned int dimension)

@@ -297,7 +297,7 @@ private:
   typename ImageType::RegionType
   NormalizationWindow() const
   {
-    const bool fromPoints = !m_SeedMask && m_Options.seedGrid == 0.0 && !m_Options.shrink;
+    const bool fromPoints = StartsFromSeedPoints(m_Options);
     auto       points = m_Seeds;
     for (const auto & point :
          SeedPointsInImage(m_Image.GetPointer(), m_Options.fixedPoints, m_Options.input, "fixed point"))
@@ -1182,10 +1182,10 @@ KeptPixelType(const ImageShape & shape, const Options & options)
   using IOComponent = itk::IOComponentEnum;
   const bool narrow = shape.pixelType == IOComponent::UCHAR || shape.pixelType == IOComponent::SHORT ||
                       shape.pixelType == IOComponent::USHORT;
-  const bool fromPoints = options.seedMask.empty() && options.seedGrid == 0.0 && !options.shrink;
-  const bool tiles = UsesForceTiles(options) &&
-                     (options.forces || (fromPoints && 2.0 * NormalizationWindowPixels(options, shape.dimension) <
-                                                         static_cast<double>(shape.pixels)));
+  const bool tiles =
+    UsesForceTiles(options) &&
+    (options.forces || (StartsFromSeedPoints(options) &&
+                        2.0 * NormalizationWindowPixels(options, shape.dimension) < static_cast<double>(shape.pixels)));
   return narrow && tiles ? shape.pixelType : IOComponent::UNKNOWNCOMPONENTTYPE;
 }
 
