@@ -18,6 +18,9 @@ scene by S, the clouds' spacing staying one unit (larger parts for the same samp
 --check (the test TSurfacesPointCloudFamily3DKeepsTopologyAndBound): exit 1 unless every clean and dense cloud
 gives the truth's objects and genus with both 95th-percentile distances within one unit.
 
+--junctions raster runs the tool without connecting surfaces, for comparison; the last column says which
+junctions each result has.
+
 Per case and cloud: whether the tool reports the truth's objects and genus, the 95th percentile and maximum of
 the distances from the result's vertices to the true surface and from the true surface to the result, and the
 seconds.
@@ -124,6 +127,10 @@ def thin(points, spacing, rng):
     return np.array(kept)
 
 
+# The report's "junctions", short: Bezier connecting surfaces or the raster composition.
+JOINS = {"connecting surfaces": "bezier", "raster": "raster"}
+
+
 def read_vtk_points(path):
     words = open(path).read().split()
     start = words.index("POINTS")
@@ -140,12 +147,14 @@ def main():
     parser.add_argument("--clouds", default="clean,noisy", help="a comma list of clean, noisy, dense")
     parser.add_argument("--scale", type=float, default=1.0)
     parser.add_argument("--check", action="store_true")
+    parser.add_argument("--junctions", default="bezier", choices=["bezier", "raster"],
+                        help="the tool's --junctions (default bezier)")
     arguments = parser.parse_args()
     tool = os.path.join(arguments.build, "tools", "tsurfaces", "tsurfaces")
     work = arguments.work or tempfile.mkdtemp(prefix="tsurfaces-point-clouds-3d-")
     os.makedirs(work, exist_ok=True)
     print(f"{'case':>5} {'cloud':>6} {'points':>7} {'truth':>7} {'found':>7} {'res>tru p95/max':>16} "
-          f"{'tru>res p95/max':>16} {'s':>6}")
+          f"{'tru>res p95/max':>16} {'s':>6} join")
     kinds = arguments.clouds.split(",")
     totals = {name: [0, 0] for name in kinds}
     failures = []
@@ -165,8 +174,8 @@ def main():
             np.savetxt(points, cloud, fmt="%.4f")
             mesh = os.path.join(work, f"case{seed}-{name}.vtk")
             report = os.path.join(work, f"case{seed}-{name}.json")
-            run = subprocess.run([tool, "approximate", points, "-o", mesh, "--report", report, "--quiet"],
-                                 capture_output=True, text=True)
+            run = subprocess.run([tool, "approximate", points, "-o", mesh, "--report", report, "--quiet",
+                                  "--junctions", arguments.junctions], capture_output=True, text=True)
             totals[name][1] += 1
             if run.returncode != 0:
                 print(f"{seed:>5} {name:>6} {len(cloud):>7} {objects:>3},{genus:<3} failed: {run.stderr.strip()}")
@@ -184,7 +193,7 @@ def main():
             print(f"{seed:>5} {name:>6} {len(cloud):>7} {objects:>3},{genus:<3} {result['components']:>3},"
                   f"{result['genus']:<3} {np.percentile(forward, 95):7.2f}/{forward.max():<7.2f} "
                   f"{np.percentile(backward, 95):7.2f}/{backward.max():<7.2f} {result['seconds']['total']:6.2f}"
-                  f"{'' if right else '  TOPOLOGY'}")
+                  f" {JOINS.get(result.get('junctions'), '?')}{'' if right else '  TOPOLOGY'}")
     for name, (right, count) in totals.items():
         print(f"{name}: {right} of {count} with the truth's objects and genus")
     if arguments.check and failures:

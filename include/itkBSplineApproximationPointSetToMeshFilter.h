@@ -119,6 +119,11 @@ public:
   itkGetConstMacro(Meridians, unsigned int);
   itkSetMacro(Rows, unsigned int);
   itkGetConstMacro(Rows, unsigned int);
+  /** 3D: join the elements with Bezier connecting surfaces, G1 at the junctions (default on; the raster
+   * composition's mesh where they cannot be built with its topology, see BSplineSurfaceDecomposition). */
+  itkSetMacro(ConnectingSurfaces, bool);
+  itkGetConstMacro(ConnectingSurfaces, bool);
+  itkBooleanMacro(ConnectingSurfaces);
 
   /** After Update(): the unit and tolerance used, what was found, and the distances from the data to it. */
   itkGetConstMacro(UnitUsed, double);
@@ -134,6 +139,24 @@ public:
   GetStageSeconds() const
   {
     return m_StageSeconds;
+  }
+  /** 3D, after Update(): "connecting surfaces" or "raster", why not connecting surfaces (or empty), how many
+   * were built, and the median and largest angle at their junctions in degrees. */
+  const std::string &
+  GetJunctions() const
+  {
+    return m_Junctions;
+  }
+  const std::string &
+  GetJunctionsFallback() const
+  {
+    return m_JunctionsFallback;
+  }
+  itkGetConstMacro(NumberOfConnectingSurfaces, SizeValueType);
+  std::array<double, 2>
+  GetJunctionAngles() const
+  {
+    return m_JunctionAngles;
   }
 
 protected:
@@ -182,6 +205,11 @@ private:
   double                                      m_MeanDistance{ 0.0 };
   double                                      m_MaximumDistance{ 0.0 };
   std::vector<std::pair<std::string, double>> m_StageSeconds{};
+  bool                                        m_ConnectingSurfaces{ true };
+  std::string                                 m_Junctions{};
+  std::string                                 m_JunctionsFallback{};
+  SizeValueType                               m_NumberOfConnectingSurfaces{ 0 };
+  std::array<double, 2>                       m_JunctionAngles{ { 0.0, 0.0 } };
 };
 
 } // namespace itk

@@ -75,6 +75,7 @@ BSplineApproximationPointSetToMeshFilter<TInputPointSet, TOutputMesh>::Decomposi
     }
     settings.meridians = m_Meridians;
     settings.rows = m_Rows;
+    settings.connectingSurfaces = m_ConnectingSurfaces;
   }
   return settings;
 }
@@ -135,6 +136,10 @@ BSplineApproximationPointSetToMeshFilter<TInputPointSet, TOutputMesh>::GenerateD
   else
   {
     m_DataSpacing = decomposition.GetSpacing();
+    m_Junctions = decomposition.GetJunctions();
+    m_JunctionsFallback = decomposition.GetJunctionsFallback();
+    m_NumberOfConnectingSurfaces = decomposition.GetNumberOfConnectingSurfaces();
+    m_JunctionAngles = decomposition.GetJunctionAngles();
     MeasureSurface(mesh.GetPointer(), points);
   }
 }
@@ -225,6 +230,11 @@ BSplineApproximationPointSetToMeshFilter<TInputPointSet, TOutputMesh>::PrintSelf
   os << indent << "MeanDistance: " << m_MeanDistance << std::endl;
   os << indent << "MaximumDistance: " << m_MaximumDistance << std::endl;
   os << indent << "StageSeconds: " << m_StageSeconds.size() << " stages" << std::endl;
+  os << indent << "ConnectingSurfaces: " << m_ConnectingSurfaces << std::endl;
+  os << indent << "Junctions: " << m_Junctions << std::endl;
+  os << indent << "JunctionsFallback: " << m_JunctionsFallback << std::endl;
+  os << indent << "NumberOfConnectingSurfaces: " << m_NumberOfConnectingSurfaces << std::endl;
+  os << indent << "JunctionAngles: " << m_JunctionAngles[0] << ", " << m_JunctionAngles[1] << std::endl;
 }
 
 } // namespace itk

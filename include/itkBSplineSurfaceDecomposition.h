@@ -19,6 +19,7 @@
 #define itkBSplineSurfaceDecomposition_h
 
 #include "itkBSplineClosedSurface.h"
+#include "itkBSplineElementJunctions.h"
 #include "itkBSplineElementTree.h"
 #include "itkBSplineSurfaceElementFitter.h"
 #include "itkMesh.h"
@@ -123,6 +124,9 @@ public:
     std::size_t  minimumClusterPoints{ 0 };
     unsigned int meridians{ 12 };
     unsigned int rows{ 12 };
+    /** Join the elements with Bezier connecting surfaces (BSplineElementJunctions) where they can be built with
+     * the raster composition's topology; false: always the raster composition's mesh. */
+    bool connectingSurfaces{ true };
   };
 
   BSplineSurfaceDecomposition(std::vector<PointType> points, Settings settings);
@@ -178,6 +182,31 @@ public:
     return m_Tolerance;
   }
 
+  /** How the mesh was joined: "connecting surfaces" or "raster". */
+  const std::string &
+  GetJunctions() const
+  {
+    return m_Junctions;
+  }
+  /** Why the connecting surfaces were not used, when they were not (empty otherwise, or when not asked for). */
+  const std::string &
+  GetJunctionsFallback() const
+  {
+    return m_JunctionsFallback;
+  }
+  std::size_t
+  GetNumberOfConnectingSurfaces() const
+  {
+    return m_ConnectingSurfaces;
+  }
+  /** The median and largest angle (degrees) at the connecting surfaces' boundary edges (see
+   * BSplineElementJunctions::GetJunctionAngles()); 0 without connecting surfaces. */
+  std::array<double, 2>
+  GetJunctionAngles() const
+  {
+    return m_JunctionAngles;
+  }
+
 private:
   using Mask = std::vector<std::uint8_t>;
   using FitterType = BSplineSurfaceElementFitter<3>;
@@ -218,6 +247,8 @@ private:
   static constexpr double PartExtentInUnits = 64.0;
   /** A cloud whose spacing is below this many units is thinned to about a unit for the fits (see Run()). */
   static constexpr double ThinnedBelow = 0.8;
+  /** The junctions' inside test steps this many raster voxels to either side of a patch. */
+  static constexpr double SideStepInVoxels = 1.5;
 
   void
   CheckInput() const;
@@ -272,6 +303,15 @@ private:
   void
   BuildMesh(const Mask & inside);
 
+  /** Replaces the raster mesh by the elements joined with connecting surfaces when they can be built and have the
+   * raster mesh's number of pieces and Euler characteristic. */
+  void
+  JoinElements(const Mask & inside);
+
+  /** The number of pieces and the Euler characteristic of a closed triangle mesh. */
+  static std::pair<std::size_t, long>
+  SurfaceShape(std::size_t points, const std::vector<std::array<std::size_t, 3>> & triangles);
+
   void
   RefineMesh();
 
@@ -289,6 +329,10 @@ private:
   std::vector<Mask>                           m_Insides{};
   std::vector<std::vector<std::size_t>>       m_Children{};
   typename MeshType::Pointer                  m_Mesh{};
+  std::string                                 m_Junctions{ "raster" };
+  std::string                                 m_JunctionsFallback{};
+  std::size_t                                 m_ConnectingSurfaces{ 0 };
+  std::array<double, 2>                       m_JunctionAngles{ { 0.0, 0.0 } };
   std::vector<std::pair<std::string, double>> m_StageSeconds{};
 };
 

@@ -29,6 +29,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <numeric>
 #include <cmath>
 #include <deque>
 #include <memory>
@@ -773,6 +774,92 @@ BSplineSurfaceDecomposition<VDimension>::BuildMesh(const Mask & inside)
 
 template <unsigned int VDimension>
 void
+BSplineSurfaceDecomposition<VDimension>::JoinElements(const Mask & inside)
+{
+  using BSplineSurfaceDecompositionDetail::ToPoint;
+  typename BSplineElementJunctions<3>::Settings settings;
+  settings.spacing = m_Raster.spacing;
+  settings.junctionWidth = m_Tolerance;
+  settings.sideStep = SideStepInVoxels * m_Raster.spacing;
+  BSplineElementJunctions<3> junctions(
+    m_Surfaces, m_Points, [&](const VectorType & x) { return IsInside(inside, ToPoint(x)); }, settings);
+  if (!junctions.Run())
+  {
+    m_JunctionsFallback = junctions.GetReason();
+    return;
+  }
+  std::vector<std::array<std::size_t, 3>> rasterTriangles;
+  for (auto cell = m_Mesh->GetCells()->Begin(); cell != m_Mesh->GetCells()->End(); ++cell)
+  {
+    const auto * ids = cell.Value()->PointIdsBegin();
+    rasterTriangles.push_back(
+      { static_cast<std::size_t>(ids[0]), static_cast<std::size_t>(ids[1]), static_cast<std::size_t>(ids[2]) });
+  }
+  const auto rasterShape = SurfaceShape(m_Mesh->GetNumberOfPoints(), rasterTriangles);
+  const auto joinedShape = SurfaceShape(junctions.GetPoints().size(), junctions.GetTriangles());
+  if (rasterShape != joinedShape)
+  {
+    m_JunctionsFallback = "the joined elements have " + std::to_string(joinedShape.first) +
+                          " pieces and Euler characteristic " + std::to_string(joinedShape.second) +
+                          ", the raster composition " + std::to_string(rasterShape.first) + " and " +
+                          std::to_string(rasterShape.second);
+    return;
+  }
+  BSplineClosedSurface::Sampling joined;
+  joined.points = junctions.GetPoints();
+  joined.triangles = junctions.GetTriangles();
+  if (BSplineClosedSurface::SignedVolume(joined) <= 0.0)
+  {
+    m_JunctionsFallback = "the joined elements enclose no volume";
+    return;
+  }
+  m_Mesh = BSplineClosedSurface::ToMesh(joined);
+  m_Junctions = "connecting surfaces";
+  m_ConnectingSurfaces = junctions.GetNumberOfConnectingSurfaces();
+  std::vector<double> angles = junctions.GetJunctionAngles();
+  if (!angles.empty())
+  {
+    std::nth_element(angles.begin(), angles.begin() + angles.size() / 2, angles.end());
+    m_JunctionAngles = { angles[angles.size() / 2], *std::max_element(angles.begin(), angles.end()) };
+  }
+}
+
+template <unsigned int VDimension>
+std::pair<std::size_t, long>
+BSplineSurfaceDecomposition<VDimension>::SurfaceShape(std::size_t                                     points,
+                                                      const std::vector<std::array<std::size_t, 3>> & triangles)
+{
+  // Pieces (union-find over the triangles' vertices) and V - E + F, each edge shared by two triangles.
+  std::vector<std::size_t> root(points);
+  std::iota(root.begin(), root.end(), 0);
+  auto find = [&root](std::size_t v) {
+    while (root[v] != v)
+    {
+      root[v] = root[root[v]];
+      v = root[v];
+    }
+    return v;
+  };
+  std::vector<bool> used(points, false);
+  for (const auto & t : triangles)
+  {
+    root[find(t[1])] = find(t[0]);
+    root[find(t[2])] = find(t[0]);
+    used[t[0]] = used[t[1]] = used[t[2]] = true;
+  }
+  std::size_t pieces = 0;
+  long        vertices = 0;
+  for (std::size_t v = 0; v < points; ++v)
+  {
+    vertices += used[v];
+    pieces += used[v] && find(v) == v;
+  }
+  const long faces = static_cast<long>(triangles.size());
+  return { pieces, vertices - 3 * faces / 2 + faces };
+}
+
+template <unsigned int VDimension>
+void
 BSplineSurfaceDecomposition<VDimension>::RefineMesh()
 {
   const std::size_t       count = m_Mesh->GetNumberOfPoints();
@@ -893,9 +980,16 @@ BSplineSurfaceDecomposition<VDimension>::RefineMesh()
       for (unsigned int attempt = 0; attempt < 3; ++attempt, step *= 0.5)
       {
         std::vector<VectorType> before;
+        std::vector<double>     longestBefore;
         for (std::size_t a = firstTriangle[v]; a < firstTriangle[v + 1]; ++a)
         {
           before.push_back(normalOf(around[a]));
+          double edge = longest;
+          for (const std::size_t w : triangles[around[a]])
+          {
+            edge = std::max(edge, (position[w] - old).norm());
+          }
+          longestBefore.push_back(edge);
         }
         position[v] = old + step;
         bool acceptable = true;
@@ -907,7 +1001,8 @@ BSplineSurfaceDecomposition<VDimension>::RefineMesh()
                        after.norm() > 1e-3 * m_Unit * m_Unit;
           for (const std::size_t w : triangles[around[a]])
           {
-            acceptable = acceptable && (w == v || (position[w] - position[v]).norm() <= longest);
+            acceptable =
+              acceptable && (w == v || (position[w] - position[v]).norm() <= longestBefore[a - firstTriangle[v]]);
           }
         }
         if (acceptable)
@@ -940,6 +1035,10 @@ BSplineSurfaceDecomposition<VDimension>::Run()
   m_Children.clear();
   m_StageSeconds.clear();
   m_Mesh = nullptr;
+  m_Junctions = "raster";
+  m_JunctionsFallback.clear();
+  m_ConnectingSurfaces = 0;
+  m_JunctionAngles = { 0.0, 0.0 };
   auto start = std::chrono::steady_clock::now();
   CheckInput();
   m_Spacing = MedianSpacing();
@@ -1038,6 +1137,12 @@ BSplineSurfaceDecomposition<VDimension>::Run()
                              error.GetDescription());
   }
   AddSeconds("mesh", SecondsSince(start));
+  start = std::chrono::steady_clock::now();
+  if (m_Settings.connectingSurfaces)
+  {
+    JoinElements(inside);
+  }
+  AddSeconds("join", SecondsSince(start));
   start = std::chrono::steady_clock::now();
   RefineMesh();
   AddSeconds("refine", SecondsSince(start));

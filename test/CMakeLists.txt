@@ -36,6 +36,7 @@ set(TSurfaces_GTESTS
   itkTSurfaceSuperquadricCellFittingImageFilterGTest.cxx
   itkBSplineCurveDecompositionGTest.cxx
   itkBSplineSurfaceApproximationGTest.cxx
+  itkBezierConnectingSurfaceGTest.cxx
   )
 
 # ITK-style test files (one executable; each file's base name is its function name).

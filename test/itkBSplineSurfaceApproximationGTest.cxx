@@ -33,11 +33,13 @@
 #include "gtest/gtest.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <iostream>
 #include <limits>
 #include <random>
+#include <string>
 #include <vector>
 
 namespace
@@ -395,6 +397,9 @@ struct Outcome
   std::vector<itk::BSplineElement>        elements{};
   double                                  unit{ 0.0 };
   double                                  spacing{ 0.0 };
+  std::string                             junctions{};
+  std::size_t                             connectingSurfaces{ 0 };
+  std::array<double, 2>                   junctionAngles{ { 0.0, 0.0 } };
 };
 
 /** Runs the decomposition, prints its figures and checks what every result must be. */
@@ -414,6 +419,9 @@ Approximate(const std::string & name, const Cloud & points, const Truth & truth,
   outcome.elements = decomposition.GetElements();
   outcome.unit = decomposition.GetUnit();
   outcome.spacing = decomposition.GetSpacing();
+  outcome.junctions = decomposition.GetJunctions();
+  outcome.connectingSurfaces = decomposition.GetNumberOfConnectingSurfaces();
+  outcome.junctionAngles = decomposition.GetJunctionAngles();
   std::cout << "[ figure ] " << name << ": " << points.size() << " points, unit " << decomposition.GetUnit()
             << ", tolerance " << decomposition.GetTolerance() << ", elements " << outcome.elements.size() << " (signs";
   for (const auto & element : outcome.elements)
@@ -430,6 +438,9 @@ Approximate(const std::string & name, const Cloud & points, const Truth & truth,
     std::cout << "; mesh->truth mean " << outcome.meshToTruth.mean << " p95 " << outcome.meshToTruth.p95 << " max "
               << outcome.meshToTruth.maximum;
   }
+  std::cout << "; junctions " << outcome.junctions << " (" << outcome.connectingSurfaces << ", angles median "
+            << outcome.junctionAngles[0] << " max " << outcome.junctionAngles[1] << ")"
+            << (decomposition.GetJunctionsFallback().empty() ? "" : ": " + decomposition.GetJunctionsFallback());
   std::cout << "; seconds";
   for (const auto & stage : decomposition.GetStageSeconds())
   {
@@ -637,10 +648,42 @@ TEST(BSplineSurfaceApproximation, ASphereWithATunnelHasGenusOne)
   EXPECT_EQ(outcome.elements[0].parent, -1);
   EXPECT_EQ(outcome.elements[1].sign, -1);
   EXPECT_EQ(outcome.elements[1].parent, 0);
+  // The tunnel's element pierces the sphere's twice: a connecting surface at each mouth (4.4, Fig. 21).
+  EXPECT_EQ(outcome.junctions, "connecting surfaces");
+  EXPECT_EQ(outcome.connectingSurfaces, 2u);
   EXPECT_LT(outcome.dataToMesh.mean, 0.3 * outcome.unit);
   EXPECT_LT(outcome.dataToMesh.p95, outcome.unit);
   EXPECT_LT(outcome.meshToTruth.mean, 0.3 * outcome.unit);
   EXPECT_LT(outcome.meshToTruth.p95, outcome.unit);
+}
+
+TEST(BSplineSurfaceApproximation, TheRasterJunctionsAreTheReferenceOfTheConnectingSurfaces)
+{
+  // The same decomposition joined both ways: the same topology, the same bound; the connecting surfaces' mesh is
+  // the trimmed elements and the strips, not the raster's.
+  const Cloud             cloud = SphereWithTunnelPoints(16.0, 5.0, 1.0);
+  Decomposition::Settings rasterSettings;
+  rasterSettings.connectingSurfaces = false;
+  Decomposition raster(cloud, rasterSettings);
+  raster.Run();
+  Decomposition joined(cloud, Decomposition::Settings{});
+  joined.Run();
+  EXPECT_EQ(raster.GetJunctions(), "raster");
+  EXPECT_EQ(raster.GetNumberOfConnectingSurfaces(), 0u);
+  EXPECT_EQ(joined.GetJunctions(), "connecting surfaces");
+  const auto rasterMeasures = itk::TSurfacesMeshMeasures<3>::Compute(raster.GetMesh());
+  const auto joinedMeasures = itk::TSurfacesMeshMeasures<3>::Compute(joined.GetMesh());
+  EXPECT_EQ(joinedMeasures.components, rasterMeasures.components);
+  EXPECT_EQ(joinedMeasures.eulerCharacteristic, rasterMeasures.eulerCharacteristic);
+  EXPECT_TRUE(joinedMeasures.closed && joinedMeasures.manifold && joinedMeasures.oriented) << joinedMeasures.problem;
+  EXPECT_NEAR(joinedMeasures.measure, rasterMeasures.measure, 0.03 * rasterMeasures.measure);
+  EXPECT_NE(joined.GetMesh()->GetNumberOfPoints(), raster.GetMesh()->GetNumberOfPoints());
+  const Figures rasterToTruth = MeshToTruth(raster.GetMesh(), SphereWithTunnelTruth(16.0, 5.0));
+  const Figures joinedToTruth = MeshToTruth(joined.GetMesh(), SphereWithTunnelTruth(16.0, 5.0));
+  std::cout << "[ figure ] mesh->truth p95: raster " << rasterToTruth.p95 << ", connecting surfaces "
+            << joinedToTruth.p95 << "; junction angles median " << joined.GetJunctionAngles()[0] << " max "
+            << joined.GetJunctionAngles()[1] << std::endl;
+  EXPECT_LT(joinedToTruth.p95, joined.GetUnit());
 }
 
 TEST(BSplineSurfaceApproximation, AWideTunnelAtAnAngleHasGenusOne)

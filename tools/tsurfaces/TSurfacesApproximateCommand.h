@@ -69,6 +69,8 @@ struct ApproximateOptions
    * `edges` the centres of its nonzero pixels. */
   std::optional<double> threshold;
   bool                  edges{ false };
+  /** 3D: join the elements with Bezier connecting surfaces (default) or take the raster composition's mesh. */
+  bool connectingSurfaces{ true };
 };
 
 inline std::string
@@ -76,7 +78,7 @@ ApproximateUsageText()
 {
   return "usage: tsurfaces approximate POINTS -o MESH [--report REPORT.json] [--overlay PICTURE.png]\n"
          "         [--unit U (median spacing)] [--tolerance T (max(2.5 U, 2.5 x noise))] [--control-spacing S (4)]\n"
-         "         [--max-depth N (6)] [--threshold T | --edges] [--quiet]\n"
+         "         [--max-depth N (6)] [--threshold T | --edges] [--junctions bezier|raster (bezier)] [--quiet]\n"
          "  POINTS: one point a line (x y or x y z; spaces or commas; .xyz, .txt, .csv) or VTK polydata points\n"
          "  (.vtk ASCII, .vtp ASCII), or an image (.nii, .nii.gz, .mha, .mhd, .nrrd, .png, .tif, ...): the boundary "
          "of\n"
@@ -84,7 +86,8 @@ ApproximateUsageText()
          "  pixels (an edge map, e.g. Canny's). 2D clouds give closed B-snakes: MESH (.vtk or .vtp) holds the\n"
          "  closed curves, counter-clockwise around each object (holes clockwise), sampled at most half a unit\n"
          "  apart. 3D clouds give closed B-spline surfaces: MESH (.vtk .vtp .stl .obj .off) a closed, outward\n"
-         "  triangle surface. The report lists the objects, holes (2D) or genus (3D), the Boolean tree of\n"
+         "  triangle surface, its elements joined by Bezier connecting surfaces (--junctions raster: the Boolean\n"
+         "  tree's raster). The report lists the objects, holes (2D) or genus (3D), the Boolean tree of\n"
          "  elements and the distances from the data to the result (docs/point-clouds.md).\n";
 }
 
@@ -198,6 +201,15 @@ ParseApproximateCommand(int argc, char * argv[])
       options.edges = true;
     else if (flag == "--quiet" || flag == "-q")
       options.quiet = true;
+    else if (flag == "--junctions")
+    {
+      const std::string junctions = value(flag);
+      if (junctions != "bezier" && junctions != "raster")
+      {
+        throw UsageError("--junctions must be bezier or raster, got '" + junctions + "'");
+      }
+      options.connectingSurfaces = junctions == "bezier";
+    }
     else if (flag.rfind("-", 0) == 0)
       throw UsageError("unknown option '" + flag + "' of 'approximate'");
     else if (options.input.empty())
@@ -259,6 +271,7 @@ public:
     m_Filter->SetTolerance(m_Options.tolerance);
     m_Filter->SetControlPointSpacing(m_Options.controlPointSpacing);
     m_Filter->SetMaximumDepth(m_Options.maxDepth);
+    m_Filter->SetConnectingSurfaces(m_Options.connectingSurfaces);
     m_Filter->Update();
     m_Seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     WriteOutputs();
@@ -351,13 +364,27 @@ private:
          << (VDimension == 3 ? ",\n  \"spacing\": " + JsonNumber(m_Filter->GetDataSpacing()) : std::string())
          << ",\n  \"tolerance\": " << JsonNumber(m_Filter->GetToleranceUsed())
          << (VDimension == 2 ? ",\n  \"control_spacing\": " + JsonNumber(m_Options.controlPointSpacing) : std::string())
-         << ",\n  \"max_depth\": " << m_Options.maxDepth << ",\n  \"seconds\": {\"total\": " << JsonNumber(m_Seconds);
+         << ",\n  \"max_depth\": " << m_Options.maxDepth << (VDimension == 3 ? JunctionsJson() : std::string())
+         << ",\n  \"seconds\": {\"total\": " << JsonNumber(m_Seconds);
     for (const auto & stage : m_Filter->GetStageSeconds())
     {
       json << ", " << JsonString(stage.first) << ": " << JsonNumber(stage.second);
     }
     json << "}\n}\n";
     return json.str();
+  }
+
+  /** 3D: how the elements were joined, the connecting surfaces and their junction angles (degrees), and why the
+   * raster was used when connecting surfaces were asked for. */
+  std::string
+  JunctionsJson() const
+  {
+    const auto angles = m_Filter->GetJunctionAngles();
+    return ",\n  \"junctions\": " + JsonString(m_Filter->GetJunctions()) +
+           ",\n  \"connecting_surfaces\": " + std::to_string(m_Filter->GetNumberOfConnectingSurfaces()) +
+           ",\n  \"junction_angle_median\": " + JsonNumber(angles[0]) +
+           ",\n  \"junction_angle_max\": " + JsonNumber(angles[1]) +
+           ",\n  \"junctions_fallback\": " + JsonString(m_Filter->GetJunctionsFallback());
   }
 
   /** The data points (grey) and the curves (objects blue, holes red; 3D: the surface's edges, blue, seen along z)

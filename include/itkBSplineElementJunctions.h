@@ -1,0 +1,201 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         https://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#ifndef itkBSplineElementJunctions_h
+#define itkBSplineElementJunctions_h
+
+#include "itkBSplineClosedSurface.h"
+#include "itkBezierConnectingSurface.h"
+#include "itkPointCloudNeighbourhood.h"
+
+#include <array>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace itk
+{
+
+/** \class BSplineElementJunctions
+ * \brief Joins the closed B-spline elements of a decomposition into one closed, oriented triangle mesh: each
+ * element trimmed where another comes near, Bezier connecting surfaces G1 across every gap (Liao and Medioni,
+ * section 4.4).
+ *
+ * Run():
+ * 1. samples every element (outward triangles, at most `spacing` apart) and measures, at each sample, its clearance:
+ *    the distance to the nearest sample of any other element, less the junction width delta;
+ * 2. trims each element at clearance 0 (the zero of the clearance interpolated along the sample edges), so the
+ *    part of an element within delta of another, where the two overlap or meet, is cut away on both;
+ * 3. decides which of the remaining patches bound the object, and with which orientation, from the composed
+ *    inside the caller gives (the Boolean tree evaluated on a raster; 4.4.5's polarity): a patch is kept when most
+ *    of its samples have the inside on one side and the outside on the other, a side step along the normal away,
+ *    and it is turned inward when the inside is on its outer side (the surface of a negative element);
+ * 4. traces the boundaries of the kept patches (closed polygons in half-edge order) and pairs each with the
+ *    boundary of the element that trimmed it (each boundary's nearest one on that element, both ways);
+ * 5. joins each pair with a BezierConnectingSurface whose tangent lengths are fitted to the data points in the gap
+ *    (4.4.7), and checks that the whole is closed, manifold at every edge and vertex, and consistently oriented.
+ *
+ * A junction the steps cannot build (a boundary with no partner, three elements meeting within delta, a patch that
+ * is neither clearly kept nor clearly dropped) makes Run() report false with the reason; the caller keeps its
+ * raster composition then. The paper initialises the boundary curves from the residual data on a Gaussian sphere
+ * (4.4.6) and tunes their control points in (u, v); here they are the trimming curves at a fixed clearance and only
+ * the tangent lengths are tuned, which keeps every junction closed by construction.
+ *
+ * \ingroup TSurfaces
+ */
+template <unsigned int VDimension = 3>
+class ITK_TEMPLATE_EXPORT BSplineElementJunctions
+{
+public:
+  static_assert(VDimension == 3, "BSplineElementJunctions joins 3D surface elements");
+
+  using VectorType = Eigen::Vector3d;
+  using PointType = Point<double, 3>;
+  using SurfaceType = BSplineClosedSurface;
+  using Triangle = std::array<std::size_t, 3>;
+  using InsideFunction = std::function<bool(const VectorType &)>;
+
+  struct Settings
+  {
+    /** Samples and strip rows at most this far apart. */
+    double spacing{ 0.5 };
+    /** delta: an element is trimmed where another is nearer than this. */
+    double junctionWidth{ 2.0 };
+    /** The side step of the inside test along a patch's normal. */
+    double sideStep{ 0.5 };
+  };
+
+  BSplineElementJunctions(const std::vector<SurfaceType> & surfaces,
+                          const std::vector<PointType> &   data,
+                          InsideFunction                   insideComposition,
+                          Settings                         settings);
+
+  /** True when every junction was built and the mesh is closed, manifold and oriented; otherwise GetReason(). */
+  bool
+  Run();
+
+  const std::string &
+  GetReason() const
+  {
+    return m_Reason;
+  }
+  const std::vector<VectorType> &
+  GetPoints() const
+  {
+    return m_Points;
+  }
+  const std::vector<Triangle> &
+  GetTriangles() const
+  {
+    return m_Triangles;
+  }
+  std::size_t
+  GetNumberOfConnectingSurfaces() const
+  {
+    return m_ConnectingSurfaces;
+  }
+  /** For every strip triangle on a boundary edge, the angle (degrees) between its normal and the element's normal
+   * there. G1 makes it the surface's turn over one strip row, so it falls with the spacing; without the strips the
+   * elements would meet at a crease. */
+  const std::vector<double> &
+  GetJunctionAngles() const
+  {
+    return m_JunctionAngles;
+  }
+
+private:
+  struct Element
+  {
+    std::vector<VectorType>  points{};
+    std::vector<VectorType>  normals{};
+    std::vector<Triangle>    triangles{};
+    std::vector<double>      clearance{};
+    std::vector<std::size_t> nearestElement{};
+  };
+
+  /** An element's trimmed, oriented triangles over its own vertices (samples first, then the cut points). */
+  struct Trimmed
+  {
+    std::vector<VectorType>  points{};
+    std::vector<VectorType>  normals{};
+    std::vector<std::size_t> partner{};
+    std::vector<bool>        isSample{};
+    std::vector<Triangle>    triangles{};
+  };
+
+  struct Loop
+  {
+    std::size_t              element{ 0 };
+    std::size_t              partner{ 0 };
+    std::vector<std::size_t> vertices{};
+    VectorType               centre{ VectorType::Zero() };
+  };
+
+  void
+  SampleElements();
+
+  void
+  MeasureClearance();
+
+  Trimmed
+  Trim(const Element & element) const;
+
+  bool
+  KeepBoundingPatches(Trimmed & trimmed);
+
+  bool
+  TraceLoops(std::size_t element, const Trimmed & trimmed, std::vector<Loop> & loops);
+
+  bool
+  PairLoops(const std::vector<Loop> & loops, std::vector<std::pair<std::size_t, std::size_t>> & pairs);
+
+  void
+  BuildConnectingSurface(const Loop & first, const Loop & second);
+
+  void
+  MeasureJunctionAngles(const std::vector<Triangle> & stripTriangles,
+                        const Loop &                  first,
+                        const Loop &                  second,
+                        std::size_t                   interiorBase);
+
+  bool
+  CheckClosedManifoldOriented();
+
+  std::vector<VectorType>
+  GapData(const BezierConnectingSurface & strip) const;
+
+  const std::vector<SurfaceType> & m_Surfaces;
+  PointCloudNeighbourhood<3>       m_Data;
+  InsideFunction                   m_InsideComposition{};
+  Settings                         m_Settings{};
+  std::vector<Element>             m_Elements{};
+  std::vector<std::size_t>         m_FirstVertexOf{};
+  std::vector<VectorType>          m_Points{};
+  std::vector<VectorType>          m_Normals{};
+  std::vector<Triangle>            m_Triangles{};
+  std::string                      m_Reason{};
+  std::size_t                      m_ConnectingSurfaces{ 0 };
+  std::vector<double>              m_JunctionAngles{};
+};
+
+} // namespace itk
+
+#ifndef ITK_MANUAL_INSTANTIATION
+#  include "itkBSplineElementJunctions.hxx"
+#endif
+
+#endif
