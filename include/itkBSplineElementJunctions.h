@@ -37,7 +37,7 @@ namespace itk
  *
  * Run():
  * 1. samples every element (outward triangles, at most `spacing` apart) and measures, at each sample, its clearance:
- *    the distance to the nearest sample of any other element, less the junction width delta;
+ *    the distance to the nearest sample of any other element of its tree, less the junction width delta;
  * 2. trims each element at clearance 0 (the zero of the clearance interpolated along the sample edges), so the
  *    part of an element within delta of another, where the two overlap or meet, is cut away on both;
  * 3. decides which of the remaining patches bound the object, and with which orientation, from the composed
@@ -79,7 +79,10 @@ public:
     double sideStep{ 0.5 };
   };
 
+  /** `trees[e]` names element e's tree (its root): elements trim only elements of their own tree, so two objects
+   * that come close stay apart as the composition keeps them. */
   BSplineElementJunctions(const std::vector<SurfaceType> & surfaces,
+                          std::vector<std::size_t>         trees,
                           const std::vector<PointType> &   data,
                           InsideFunction                   insideComposition,
                           Settings                         settings);
@@ -179,6 +182,7 @@ private:
   GapData(const BezierConnectingSurface & strip) const;
 
   const std::vector<SurfaceType> & m_Surfaces;
+  std::vector<std::size_t>         m_Trees{};
   PointCloudNeighbourhood<3>       m_Data;
   InsideFunction                   m_InsideComposition{};
   Settings                         m_Settings{};

@@ -58,10 +58,11 @@ constexpr std::size_t MaximumGapData = 400;
 
 template <unsigned int VDimension>
 BSplineElementJunctions<VDimension>::BSplineElementJunctions(const std::vector<SurfaceType> & surfaces,
+                                                             std::vector<std::size_t>         trees,
                                                              const std::vector<PointType> &   data,
                                                              InsideFunction                   insideComposition,
                                                              Settings                         settings)
-    : m_Surfaces(surfaces), m_Data(data, std::max(settings.spacing, settings.junctionWidth)),
+    : m_Surfaces(surfaces), m_Trees(std::move(trees)), m_Data(data, std::max(settings.spacing, settings.junctionWidth)),
       m_InsideComposition(std::move(insideComposition)), m_Settings(settings)
 {}
 
@@ -157,7 +158,7 @@ BSplineElementJunctions<VDimension>::MeasureClearance()
     const PointCloudNeighbourhood<3> near(samples, width);
     for (std::size_t e = 0; e < m_Elements.size(); ++e)
     {
-      if (e == other)
+      if (e == other || m_Trees[e] != m_Trees[other])
       {
         continue;
       }
@@ -449,7 +450,9 @@ BSplineElementJunctions<VDimension>::PairLoops(const std::vector<Loop> &        
   {
     if (nearest[i] == none || nearest[nearest[i]] != i)
     {
-      m_Reason = "a trimmed element's boundary has no counterpart on the element next to it";
+      m_Reason = "a boundary of element " + std::to_string(loops[i].element) + " (" +
+                 std::to_string(loops[i].vertices.size()) + " vertices) has no counterpart on element " +
+                 std::to_string(loops[i].partner);
       return false;
     }
     if (i < nearest[i])

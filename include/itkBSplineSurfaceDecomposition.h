@@ -81,6 +81,11 @@ namespace itk
  *    cavities smaller than a ball of 1.5 units are removed;
  * 7. the composed raster becomes a mesh through the engine (SimplicialGrid on the raster, TopologyAdaptiveModel
  *    seeded from the labels, TSurfaceModelToMesh), which is closed, manifold and outward by construction;
+ * 7b. unless Settings::connectingSurfaces is false, the elements are joined by Bezier connecting surfaces
+ *    (BSplineElementJunctions, section 4.4: cut where another element of the tree is within the tolerance, the
+ *    patches on the raster's boundary kept with its polarity, each gap spanned by a strip G1 with both). That
+ *    mesh replaces the raster's when it is closed, manifold, oriented, encloses a volume and has the raster's
+ *    number of pieces and Euler characteristic; otherwise GetJunctionsFallback() says why the raster's stays;
  * 8. every vertex is moved, in five passes, onto the plane of the data near it (Gaussian-weighted centroid and
  *    principal normal within two units) with a tangential Laplacian term for even triangles; a move that would
  *    flip a triangle or stretch an edge beyond one unit is halved, then dropped. The topology of step 7 is kept.
@@ -96,9 +101,8 @@ namespace itk
  * - objects smaller than a ball of about 1.5 units are removed with the specks;
  * - each element keeps a byte raster (up to 2^24 voxels), so memory grows with elements x raster.
  *
- * Not built: the paper's Bezier connecting surfaces with G1 junctions between elements (4.4.1-4.4.4, 4.4.6-4.4.7).
- * The junctions here come from the raster composition and the final vertex move onto the data, so they are as
- * smooth as the data near them, not G1 by construction.
+ * - connecting surfaces join two elements at a time: where one element's cut boundary has no single counterpart on
+ *   the other (two tori 2 units apart, a cross tunnel met by two elements at each mouth) the raster's mesh is kept.
  *
  * \ingroup TSurfaces
  */
@@ -158,7 +162,8 @@ public:
 
   /** Seconds per stage, in order: "initialise" (checks, unit, components, initial surfaces are inside "fit"),
    * "fit" (element fitting, all elements), "decompose" (residuals, bad patches, clusters, signs), "compose"
-   * (rasters and the Boolean tree), "mesh" (the engine's mesh), "refine" (vertices onto the data). */
+   * (rasters and the Boolean tree), "mesh" (the engine's mesh), "join" (connecting surfaces), "refine" (vertices onto
+   * the data). */
   std::vector<std::pair<std::string, double>>
   GetStageSeconds() const
   {

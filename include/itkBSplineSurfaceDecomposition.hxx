@@ -41,16 +41,7 @@ namespace itk
 
 namespace BSplineSurfaceDecompositionDetail
 {
-inline Point<double, 3>
-ToPoint(const Eigen::Vector3d & vector)
-{
-  Point<double, 3> point;
-  for (unsigned int axis = 0; axis < 3; ++axis)
-  {
-    point[axis] = vector[axis];
-  }
-  return point;
-}
+using BSplineElementJunctionsDetail::ToPoint;
 
 /** Seconds since `start`. */
 inline double
@@ -781,8 +772,18 @@ BSplineSurfaceDecomposition<VDimension>::JoinElements(const Mask & inside)
   settings.spacing = m_Raster.spacing;
   settings.junctionWidth = m_Tolerance;
   settings.sideStep = SideStepInVoxels * m_Raster.spacing;
+  std::vector<std::size_t> trees;
+  for (std::size_t e = 0; e < m_Elements.size(); ++e)
+  {
+    std::size_t root = e;
+    while (m_Elements[root].parent >= 0)
+    {
+      root = static_cast<std::size_t>(m_Elements[root].parent);
+    }
+    trees.push_back(root);
+  }
   BSplineElementJunctions<3> junctions(
-    m_Surfaces, m_Points, [&](const VectorType & x) { return IsInside(inside, ToPoint(x)); }, settings);
+    m_Surfaces, trees, m_Points, [&](const VectorType & x) { return IsInside(inside, ToPoint(x)); }, settings);
   if (!junctions.Run())
   {
     m_JunctionsFallback = junctions.GetReason();

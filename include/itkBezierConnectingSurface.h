@@ -127,26 +127,18 @@ public:
   VectorType
   Evaluate(double t, double w) const
   {
-    const VectorType c1 = Curve(0, w);
-    const VectorType c2 = Curve(1, w);
-    const double     chord = (c2 - c1).norm();
-    const VectorType inner1 = c1 + m_TangentLength[0] * chord * CrossBorderTangent(0, w);
-    const VectorType inner2 = c2 + m_TangentLength[1] * chord * CrossBorderTangent(1, w);
-    const double     s = 1.0 - t;
-    return s * s * s * c1 + 3.0 * s * s * t * inner1 + 3.0 * s * t * t * inner2 + t * t * t * c2;
+    const auto   b = BezierPoints(w);
+    const double s = 1.0 - t;
+    return s * s * s * b[0] + 3.0 * s * s * t * b[1] + 3.0 * s * t * t * b[2] + t * t * t * b[3];
   }
 
   /** dG/dt: 3 a1 CT1 at t = 0 and -3 a2 CT2 at t = 1. */
   VectorType
   DerivativeAcross(double t, double w) const
   {
-    const VectorType c1 = Curve(0, w);
-    const VectorType c2 = Curve(1, w);
-    const double     chord = (c2 - c1).norm();
-    const VectorType inner1 = c1 + m_TangentLength[0] * chord * CrossBorderTangent(0, w);
-    const VectorType inner2 = c2 + m_TangentLength[1] * chord * CrossBorderTangent(1, w);
-    const double     s = 1.0 - t;
-    return 3.0 * s * s * (inner1 - c1) + 6.0 * s * t * (inner2 - inner1) + 3.0 * t * t * (c2 - inner2);
+    const auto   b = BezierPoints(w);
+    const double s = 1.0 - t;
+    return 3.0 * s * s * (b[1] - b[0]) + 6.0 * s * t * (b[2] - b[1]) + 3.0 * t * t * (b[3] - b[2]);
   }
 
   /** Chooses m1, m2 in [0.05, 1] that minimise the mean squared distance from `data` (the points of the gap) to
@@ -269,6 +261,19 @@ private:
     std::vector<double>     parameter{};
     double                  length{ 0.0 };
   };
+
+  /** The cubic's four control points across the gap at w: C1, C1 + a1 CT1, C2 + a2 CT2, C2. */
+  std::array<VectorType, 4>
+  BezierPoints(double w) const
+  {
+    const VectorType c1 = Curve(0, w);
+    const VectorType c2 = Curve(1, w);
+    const double     chord = (c2 - c1).norm();
+    return { { c1,
+               c1 + m_TangentLength[0] * chord * CrossBorderTangent(0, w),
+               c2 + m_TangentLength[1] * chord * CrossBorderTangent(1, w),
+               c2 } };
+  }
 
   static unsigned int
   Samples()

@@ -5,7 +5,7 @@
 #
 # Layers by file name (include/ and src/): 1 support itkTSurfaces* and TSurfacesExport.h, 2 geometry
 # itkSimplicialGrid*, 3 engine itkTopologyAdaptiveModel*, 4 adapters itkTSurfaceModel*, 5 cells
-# itkSuperquadric* (the superquadric cells and their fitting), 6 approximation itkPointCloud* and itkBSpline* (the
+# itkSuperquadric* (the superquadric cells and their fitting), 6 approximation itkPointCloud*, itkBSpline* and itkBezier* (the
 # B-snakes and B-spline surfaces of point clouds, Liao and Medioni), 7 filters (the other itkTSurface* files: the
 # filters and their parameters); test/support/ is layer 8 and may include any of them.
 cmake_minimum_required(VERSION 3.16)
@@ -26,7 +26,7 @@ function(tsurfaces_layer_of name out)
     set(${out} 4 PARENT_SCOPE)
   elseif(name MATCHES "^itkSuperquadric")
     set(${out} 5 PARENT_SCOPE)
-  elseif(name MATCHES "^itkPointCloud" OR name MATCHES "^itkBSpline")
+  elseif(name MATCHES "^itkPointCloud" OR name MATCHES "^itkBSpline" OR name MATCHES "^itkBezier")
     set(${out} 6 PARENT_SCOPE)
   elseif(name MATCHES "^itkTSurface")
     set(${out} 7 PARENT_SCOPE)

@@ -379,6 +379,12 @@ tsurfaces_add_cli_test(NAME tsurfaces.ApproximateFindsTheGenusOfATorusCloud EXIT
   OUTPUT "^1 object[(]s[)], genus 1 from 2325 points"
   ARGS approximate ${_cli_in}/TorusPoints3D.xyz -o ${_cli_dir}/approximate-torus.stl
   --overlay ${_cli_dir}/approximate-torus.png)
+tsurfaces_add_cli_test(NAME tsurfaces.ApproximateTorusWithRasterJunctionsKeepsItsGenus EXIT 0
+  OUTPUT "^1 object[(]s[)], genus 1 from 2325 points"
+  ARGS approximate ${_cli_in}/TorusPoints3D.xyz -o ${_cli_dir}/approximate-torus-raster.vtk --junctions raster)
+tsurfaces_add_cli_test(NAME tsurfaces.ApproximateUnknownJunctionsIsAUsageError EXIT 2
+  ERROR "--junctions must be bezier or raster"
+  ARGS approximate ${_cli_in}/TorusPoints3D.xyz -o ${_cli_dir}/approximate-torus-raster.vtk --junctions smooth)
 
 # Hard fixed points (docs/constraints.md): the result passes through the point; impossible points are errors.
 tsurfaces_add_cli_test(NAME tsurfaces.FixedPointRunWritesEveryOutput EXIT 0 PRESENT ${_cli_outputs}
