@@ -153,6 +153,9 @@ public:
     return m_JunctionsFallback;
   }
   itkGetConstMacro(NumberOfConnectingSurfaces, SizeValueType);
+  /** Their boundaries that are B-snakes on the elements' Gaussian spheres, and those left as polygons. */
+  itkGetConstMacro(NumberOfBoundarySnakes, SizeValueType);
+  itkGetConstMacro(NumberOfBoundaryPolygons, SizeValueType);
   std::array<double, 2>
   GetJunctionAngles() const
   {
@@ -209,6 +212,8 @@ private:
   std::string                                 m_Junctions{};
   std::string                                 m_JunctionsFallback{};
   SizeValueType                               m_NumberOfConnectingSurfaces{ 0 };
+  SizeValueType                               m_NumberOfBoundarySnakes{ 0 };
+  SizeValueType                               m_NumberOfBoundaryPolygons{ 0 };
   std::array<double, 2>                       m_JunctionAngles{ { 0.0, 0.0 } };
 };
 

@@ -139,6 +139,8 @@ BSplineApproximationPointSetToMeshFilter<TInputPointSet, TOutputMesh>::GenerateD
     m_Junctions = decomposition.GetJunctions();
     m_JunctionsFallback = decomposition.GetJunctionsFallback();
     m_NumberOfConnectingSurfaces = decomposition.GetNumberOfConnectingSurfaces();
+    m_NumberOfBoundarySnakes = decomposition.GetBoundaryCurves()[0];
+    m_NumberOfBoundaryPolygons = decomposition.GetBoundaryCurves()[1];
     m_JunctionAngles = decomposition.GetJunctionAngles();
     MeasureSurface(mesh.GetPointer(), points);
   }
@@ -234,6 +236,8 @@ BSplineApproximationPointSetToMeshFilter<TInputPointSet, TOutputMesh>::PrintSelf
   os << indent << "Junctions: " << m_Junctions << std::endl;
   os << indent << "JunctionsFallback: " << m_JunctionsFallback << std::endl;
   os << indent << "NumberOfConnectingSurfaces: " << m_NumberOfConnectingSurfaces << std::endl;
+  os << indent << "NumberOfBoundarySnakes: " << m_NumberOfBoundarySnakes << std::endl;
+  os << indent << "NumberOfBoundaryPolygons: " << m_NumberOfBoundaryPolygons << std::endl;
   os << indent << "JunctionAngles: " << m_JunctionAngles[0] << ", " << m_JunctionAngles[1] << std::endl;
 }
 

@@ -29,6 +29,16 @@
 
 namespace itk
 {
+namespace BSplineElementJunctionsDetail
+{
+/** A boundary B-snake's control points around its centre on the Gaussian sphere (the paper's eight, section 5). */
+constexpr unsigned int
+SnakePoints()
+{
+  return 8;
+}
+} // namespace BSplineElementJunctionsDetail
+
 
 /** \class BSplineElementJunctions
  * \brief Joins the closed B-spline elements of a decomposition into one closed, oriented triangle mesh: each
@@ -44,16 +54,23 @@ namespace itk
  *    inside the caller gives (the Boolean tree evaluated on a raster; 4.4.5's polarity): a patch is kept when most
  *    of its samples have the inside on one side and the outside on the other, a side step along the normal away,
  *    and it is turned inward when the inside is on its outer side (the surface of a negative element);
- * 4. traces the boundaries of the kept patches (closed polygons in half-edge order) and pairs each with the
- *    boundary of the element that trimmed it (each boundary's nearest one on that element, both ways);
- * 5. joins each pair with a BezierConnectingSurface whose tangent lengths are fitted to the data points in the gap
+ * 4. makes each boundary of the kept patches a closed B-snake on the element's (u, v) parameter space, mapped onto
+ *    its Gaussian sphere (u the longitude, v the colatitude) as the paper does to initialise its boundary curves
+ *    (4.4.6): about the boundary's centre there, the angular distance is a periodic cubic B-spline of the angle
+ *    around it with 8 control points (the paper's count, section 5), fitted by least squares to the cut polygon's
+ *    vertices; the element is cut again along the snakes. A boundary that is not star-shaped about its centre, a
+ *    snake more than 0.15 rad off the polygon, or a new cut with other boundaries leaves the element's polygons;
+ * 5. traces the boundaries (closed polygons in half-edge order) and pairs each with the boundary of the element
+ *    that trimmed it (each boundary's nearest one on that element, both ways);
+ * 6. joins each pair with a BezierConnectingSurface whose tangent lengths are fitted to the data points in the gap
  *    (4.4.7), and checks that the whole is closed, manifold at every edge and vertex, and consistently oriented.
  *
  * A junction the steps cannot build (a boundary with no partner, three elements meeting within delta, a patch that
  * is neither clearly kept nor clearly dropped) makes Run() report false with the reason; the caller keeps its
- * raster composition then. The paper initialises the boundary curves from the residual data on a Gaussian sphere
- * (4.4.6) and tunes their control points in (u, v); here they are the trimming curves at a fixed clearance and only
- * the tangent lengths are tuned, which keeps every junction closed by construction.
+ * raster composition then. The paper initialises the boundary curves from the residual data on the Gaussian sphere
+ * (4.4.6) and then tunes their control points in (u, v) to the data (4.4.7); here they start from the cut at a fixed
+ * clearance, and only the strips' tangent lengths are tuned to the data, which keeps every junction closed by
+ * construction.
  *
  * \ingroup TSurfaces
  */
@@ -111,6 +128,17 @@ public:
   {
     return m_ConnectingSurfaces;
   }
+  /** The boundaries cut along B-snakes on the Gaussian sphere, and those left as the clearance's polygons. */
+  std::size_t
+  GetNumberOfBoundarySnakes() const
+  {
+    return m_BoundarySnakes;
+  }
+  std::size_t
+  GetNumberOfBoundaryPolygons() const
+  {
+    return m_BoundaryPolygons;
+  }
   /** For every strip triangle on a boundary edge, the angle (degrees) between its normal and the element's normal
    * there. G1 makes it the surface's turn over one strip row, so it falls with the spacing; without the strips the
    * elements would meet at a crease. */
@@ -124,6 +152,7 @@ private:
   struct Element
   {
     std::vector<VectorType>  points{};
+    std::vector<VectorType>  directions{};
     std::vector<VectorType>  normals{};
     std::vector<Triangle>    triangles{};
     std::vector<double>      clearance{};
@@ -135,9 +164,59 @@ private:
   {
     std::vector<VectorType>  points{};
     std::vector<VectorType>  normals{};
+    std::vector<VectorType>  directions{};
     std::vector<std::size_t> partner{};
     std::vector<bool>        isSample{};
     std::vector<Triangle>    triangles{};
+  };
+
+  /** A boundary as a closed B-snake on the element's Gaussian sphere: the angular distance from `centre` a periodic
+   * cubic B-spline of the angle around it (section 4.4.6). */
+  struct BoundarySnake
+  {
+    VectorType                                                       centre{ VectorType::UnitZ() };
+    VectorType                                                       east{ VectorType::UnitX() };
+    VectorType                                                       north{ VectorType::UnitY() };
+    std::array<double, BSplineElementJunctionsDetail::SnakePoints()> radii{};
+    bool                                                             keptInside{ false };
+
+    /** (angle around the centre, angular distance from it) of a direction. */
+    std::array<double, 2>
+    Polar(const VectorType & direction) const
+    {
+      return { { std::atan2(direction.dot(north), direction.dot(east)),
+                 std::acos(std::clamp(direction.dot(centre), -1.0, 1.0)) } };
+    }
+    /** The four control points and weights of the uniform periodic cubic at an angle. */
+    static std::pair<std::array<unsigned int, 4>, std::array<double, 4>>
+    Basis(double angle)
+    {
+      constexpr unsigned int K = BSplineElementJunctionsDetail::SnakePoints();
+      const double           x = (angle / (2.0 * 3.14159265358979323846) + 1.0) * K;
+      const double           base = std::floor(x);
+      const double           f = x - base;
+      std::pair<std::array<unsigned int, 4>, std::array<double, 4>> weights;
+      weights.second = { { (1.0 - f) * (1.0 - f) * (1.0 - f) / 6.0,
+                           (3.0 * f * f * f - 6.0 * f * f + 4.0) / 6.0,
+                           (-3.0 * f * f * f + 3.0 * f * f + 3.0 * f + 1.0) / 6.0,
+                           f * f * f / 6.0 } };
+      for (unsigned int a = 0; a < 4; ++a)
+      {
+        weights.first[a] = static_cast<unsigned int>((static_cast<long>(base) + a + 2 * K - 1) % K);
+      }
+      return weights;
+    }
+    double
+    Radius(double angle) const
+    {
+      const auto weights = Basis(angle);
+      double     radius = 0.0;
+      for (unsigned int a = 0; a < 4; ++a)
+      {
+        radius += weights.second[a] * radii[weights.first[a]];
+      }
+      return radius;
+    }
   };
 
   struct Loop
@@ -154,11 +233,25 @@ private:
   void
   MeasureClearance();
 
+  /** The element's triangles cut at the zero of `clearance` (one value a sample; kept where positive). */
   Trimmed
-  Trim(const Element & element) const;
+  Trim(const Element & element, const std::vector<double> & clearance) const;
 
   bool
   KeepBoundingPatches(Trimmed & trimmed);
+
+  /** Replaces the cut of a trimmed element by one along closed B-snakes fitted to its boundaries on the Gaussian
+   * sphere, when each boundary is star-shaped about its centre there and the snakes give as many boundaries;
+   * otherwise the polygons of the clearance's zero stay. */
+  void
+  SmoothBoundaries(const Element & element, Trimmed & trimmed);
+
+  bool
+  FitBoundarySnake(const Trimmed & trimmed, const std::vector<std::size_t> & cycle, BoundarySnake & snake);
+
+  /** The closed boundaries of a set of oriented triangles, each in half-edge order. */
+  bool
+  BoundaryCycles(const std::vector<Triangle> & triangles, std::vector<std::vector<std::size_t>> & cycles);
 
   bool
   TraceLoops(std::size_t element, const Trimmed & trimmed, std::vector<Loop> & loops);
@@ -193,6 +286,8 @@ private:
   std::vector<Triangle>            m_Triangles{};
   std::string                      m_Reason{};
   std::size_t                      m_ConnectingSurfaces{ 0 };
+  std::size_t                      m_BoundarySnakes{ 0 };
+  std::size_t                      m_BoundaryPolygons{ 0 };
   std::vector<double>              m_JunctionAngles{};
 };
 

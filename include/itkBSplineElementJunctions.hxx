@@ -54,6 +54,11 @@ constexpr double DecisiveShare = 0.6;
 constexpr std::size_t SmallestPatch = 8;
 /** The data points a connecting surface is fitted to, at most. */
 constexpr std::size_t MaximumGapData = 400;
+constexpr double      Pi = 3.14159265358979323846;
+/** A boundary whose B-snake misses one of its vertices by more than this (radians on the sphere) stays a polygon. */
+constexpr double LargestSnakeResidual = 0.15;
+/** The samples within this angle (radians) of a boundary B-snake tell which side of it the kept patch lies on. */
+constexpr double NearSnake = 0.3;
 } // namespace BSplineElementJunctionsDetail
 
 template <unsigned int VDimension>
@@ -75,14 +80,21 @@ BSplineElementJunctions<VDimension>::Run()
   m_Triangles.clear();
   m_Reason.clear();
   m_ConnectingSurfaces = 0;
+  m_BoundarySnakes = 0;
+  m_BoundaryPolygons = 0;
   m_JunctionAngles.clear();
   SampleElements();
   MeasureClearance();
   std::vector<Loop> loops;
   for (std::size_t e = 0; e < m_Elements.size(); ++e)
   {
-    Trimmed trimmed = Trim(m_Elements[e]);
-    if (!KeepBoundingPatches(trimmed) || !TraceLoops(e, trimmed, loops))
+    Trimmed trimmed = Trim(m_Elements[e], m_Elements[e].clearance);
+    if (!KeepBoundingPatches(trimmed))
+    {
+      return false;
+    }
+    SmoothBoundaries(m_Elements[e], trimmed);
+    if (!TraceLoops(e, trimmed, loops))
     {
       return false;
     }
@@ -117,6 +129,14 @@ BSplineElementJunctions<VDimension>::SampleElements()
       }
     }
     Element element;
+    // The paper's Gaussian sphere of the element (4.4.6): u the longitude, v the colatitude from the south pole.
+    for (const auto & parameter : sampling.parameters)
+    {
+      const double longitude = 2.0 * BSplineElementJunctionsDetail::Pi * parameter[0] / surface.GetMeridians();
+      const double colatitude = BSplineElementJunctionsDetail::Pi * parameter[1] / surface.GetVRange();
+      element.directions.emplace_back(
+        std::sin(colatitude) * std::cos(longitude), std::sin(colatitude) * std::sin(longitude), -std::cos(colatitude));
+    }
     element.points = std::move(sampling.points);
     element.triangles = std::move(sampling.triangles);
     element.normals.assign(element.points.size(), VectorType::Zero());
@@ -182,15 +202,16 @@ BSplineElementJunctions<VDimension>::MeasureClearance()
 
 template <unsigned int VDimension>
 auto
-BSplineElementJunctions<VDimension>::Trim(const Element & element) const -> Trimmed
+BSplineElementJunctions<VDimension>::Trim(const Element & element, const std::vector<double> & clearance) const
+  -> Trimmed
 {
   Trimmed trimmed;
   trimmed.points = element.points;
   trimmed.normals = element.normals;
+  trimmed.directions = element.directions;
   trimmed.partner = element.nearestElement;
   trimmed.isSample.assign(element.points.size(), true);
   std::unordered_map<std::uint64_t, std::size_t> cuts;
-  const auto &                                   clearance = element.clearance;
   // The cut point on the edge from a kept sample to a trimmed one, shared by the edge's two triangles.
   auto cut = [&](std::size_t kept, std::size_t gone) -> std::size_t {
     const std::uint64_t key = BSplineElementJunctionsDetail::EdgeKey(std::min(kept, gone), std::max(kept, gone));
@@ -203,6 +224,9 @@ BSplineElementJunctions<VDimension>::Trim(const Element & element) const -> Trim
     const VectorType normal = element.normals[kept] + f * (element.normals[gone] - element.normals[kept]);
     trimmed.points.push_back(element.points[kept] + f * (element.points[gone] - element.points[kept]));
     trimmed.normals.push_back(normal.norm() > 0.0 ? VectorType(normal.normalized()) : element.normals[kept]);
+    const VectorType direction = element.directions[kept] + f * (element.directions[gone] - element.directions[kept]);
+    trimmed.directions.push_back(direction.norm() > 0.0 ? VectorType(direction.normalized())
+                                                        : element.directions[kept]);
     trimmed.partner.push_back(element.nearestElement[gone]);
     trimmed.isSample.push_back(false);
     cuts.emplace(key, trimmed.points.size() - 1);
@@ -340,38 +364,201 @@ BSplineElementJunctions<VDimension>::KeepBoundingPatches(Trimmed & trimmed)
 
 template <unsigned int VDimension>
 bool
-BSplineElementJunctions<VDimension>::TraceLoops(std::size_t element, const Trimmed & trimmed, std::vector<Loop> & loops)
+BSplineElementJunctions<VDimension>::FitBoundarySnake(const Trimmed &                  trimmed,
+                                                      const std::vector<std::size_t> & cycle,
+                                                      BoundarySnake &                  snake)
 {
-  using BSplineElementJunctionsDetail::EdgeKey;
-  // The kept vertices join the mesh.
-  const std::size_t        unused = std::numeric_limits<std::size_t>::max();
-  std::vector<std::size_t> global(trimmed.points.size(), unused);
+  using namespace BSplineElementJunctionsDetail;
+  VectorType centre = VectorType::Zero();
+  for (const std::size_t v : cycle)
+  {
+    centre += trimmed.directions[v];
+  }
+  if (centre.norm() < 1e-6 * static_cast<double>(cycle.size()))
+  {
+    return false;
+  }
+  snake.centre = centre.normalized();
+  snake.east = snake.centre.unitOrthogonal();
+  snake.north = snake.centre.cross(snake.east);
+  // Star-shaped about the centre (the paper samples the farthest point along each meridian of the rotated sphere):
+  // the angle around it turns one way, once.
+  std::vector<std::array<double, 2>> polar;
+  for (const std::size_t v : cycle)
+  {
+    polar.push_back(snake.Polar(trimmed.directions[v]));
+  }
+  double turned = 0.0;
+  int    sense = 0;
+  for (std::size_t k = 0; k < polar.size(); ++k)
+  {
+    double step = polar[(k + 1) % polar.size()][0] - polar[k][0];
+    step -= 2.0 * Pi * std::round(step / (2.0 * Pi));
+    const int stepSense = step > 0.0 ? 1 : (step < 0.0 ? -1 : 0);
+    if (stepSense != 0 && sense != 0 && stepSense != sense)
+    {
+      return false;
+    }
+    sense = sense == 0 ? stepSense : sense;
+    turned += step;
+  }
+  if (std::abs(std::abs(turned) - 2.0 * Pi) > 0.1)
+  {
+    return false;
+  }
+  // Least squares for the periodic cubic's control radii, with a light bending term.
+  constexpr unsigned int      K = SnakePoints();
+  Eigen::Matrix<double, K, K> normal = Eigen::Matrix<double, K, K>::Zero();
+  Eigen::Matrix<double, K, 1> right = Eigen::Matrix<double, K, 1>::Zero();
+  for (const auto & p : polar)
+  {
+    const auto weights = BoundarySnake::Basis(p[0]);
+    for (unsigned int a = 0; a < 4; ++a)
+    {
+      right[weights.first[a]] += weights.second[a] * p[1];
+      for (unsigned int b = 0; b < 4; ++b)
+      {
+        normal(weights.first[a], weights.first[b]) += weights.second[a] * weights.second[b];
+      }
+    }
+  }
+  const double bending = 1e-3 * static_cast<double>(polar.size()) / K;
+  for (unsigned int i = 0; i < K; ++i)
+  {
+    const std::array<unsigned int, 3> index{ { (i + K - 1) % K, i, (i + 1) % K } };
+    const std::array<double, 3>       second{ { 1.0, -2.0, 1.0 } };
+    for (unsigned int a = 0; a < 3; ++a)
+    {
+      for (unsigned int b = 0; b < 3; ++b)
+      {
+        normal(index[a], index[b]) += bending * second[a] * second[b];
+      }
+    }
+  }
+  const Eigen::Matrix<double, K, 1> radii = normal.ldlt().solve(right);
+  for (unsigned int i = 0; i < K; ++i)
+  {
+    snake.radii[i] = radii[i];
+  }
+  for (const auto & p : polar)
+  {
+    if (!std::isfinite(snake.Radius(p[0])) || std::abs(snake.Radius(p[0]) - p[1]) > LargestSnakeResidual)
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
+template <unsigned int VDimension>
+void
+BSplineElementJunctions<VDimension>::SmoothBoundaries(const Element & element, Trimmed & trimmed)
+{
+  const std::string                     reason = m_Reason;
+  std::vector<std::vector<std::size_t>> cycles;
+  if (!BoundaryCycles(trimmed.triangles, cycles) || cycles.empty())
+  {
+    m_Reason = reason;
+    return;
+  }
+  // The patch each boundary bounds (union-find over the kept triangles' vertices).
+  std::vector<std::size_t> root(trimmed.points.size());
+  std::iota(root.begin(), root.end(), 0);
+  auto find = [&root](std::size_t v) {
+    while (root[v] != v)
+    {
+      root[v] = root[root[v]];
+      v = root[v];
+    }
+    return v;
+  };
+  std::vector<bool> used(trimmed.points.size(), false);
   for (const Triangle & t : trimmed.triangles)
   {
-    Triangle mapped{};
-    for (unsigned int k = 0; k < 3; ++k)
-    {
-      if (global[t[k]] == unused)
-      {
-        global[t[k]] = m_Points.size();
-        m_Points.push_back(trimmed.points[t[k]]);
-        m_Normals.push_back(trimmed.normals[t[k]]);
-      }
-      mapped[k] = global[t[k]];
-    }
-    m_Triangles.push_back(mapped);
+    root[find(t[1])] = find(t[0]);
+    root[find(t[2])] = find(t[0]);
+    used[t[0]] = used[t[1]] = used[t[2]] = true;
   }
+  std::vector<BoundarySnake> snakes(cycles.size());
+  std::vector<std::size_t>   patchOf(cycles.size());
+  for (std::size_t c = 0; c < cycles.size(); ++c)
+  {
+    if (!FitBoundarySnake(trimmed, cycles[c], snakes[c]))
+    {
+      m_BoundaryPolygons += cycles.size();
+      return;
+    }
+    patchOf[c] = find(cycles[c].front());
+  }
+  // Which side of each snake its patch lies on: the majority of the patch's kept samples near the boundary.
+  for (std::size_t c = 0; c < cycles.size(); ++c)
+  {
+    long inside = 0;
+    for (std::size_t v = 0; v < element.points.size(); ++v)
+    {
+      if (used[v] && find(v) == patchOf[c])
+      {
+        const auto   polar = snakes[c].Polar(trimmed.directions[v]);
+        const double offset = polar[1] - snakes[c].Radius(polar[0]);
+        if (std::abs(offset) < BSplineElementJunctionsDetail::NearSnake)
+        {
+          inside += offset < 0.0 ? 1 : -1;
+        }
+      }
+    }
+    snakes[c].keptInside = inside > 0;
+  }
+  // The new cut: kept where, for some patch, the sample is on the kept side of every one of its snakes.
+  std::map<std::size_t, std::vector<std::size_t>> snakesOfPatch;
+  for (std::size_t c = 0; c < cycles.size(); ++c)
+  {
+    snakesOfPatch[patchOf[c]].push_back(c);
+  }
+  std::vector<double> field(element.points.size(), -std::numeric_limits<double>::max());
+  for (std::size_t v = 0; v < element.points.size(); ++v)
+  {
+    for (const auto & patch : snakesOfPatch)
+    {
+      double value = std::numeric_limits<double>::max();
+      for (const std::size_t c : patch.second)
+      {
+        const auto   polar = snakes[c].Polar(element.directions[v]);
+        const double offset = snakes[c].Radius(polar[0]) - polar[1];
+        value = std::min(value, snakes[c].keptInside ? offset : -offset);
+      }
+      field[v] = std::max(field[v], value);
+    }
+  }
+  Trimmed                               smoothed = Trim(element, field);
+  std::vector<std::vector<std::size_t>> smoothedCycles;
+  if (!KeepBoundingPatches(smoothed) || !BoundaryCycles(smoothed.triangles, smoothedCycles) ||
+      smoothedCycles.size() != cycles.size())
+  {
+    m_Reason = reason;
+    m_BoundaryPolygons += cycles.size();
+    return;
+  }
+  trimmed = std::move(smoothed);
+  m_BoundarySnakes += cycles.size();
+}
+
+template <unsigned int VDimension>
+bool
+BSplineElementJunctions<VDimension>::BoundaryCycles(const std::vector<Triangle> &           triangles,
+                                                    std::vector<std::vector<std::size_t>> & cycles)
+{
+  using BSplineElementJunctionsDetail::EdgeKey;
   // Boundary half-edges: those whose reverse is in no triangle.
   std::unordered_set<std::uint64_t> halfEdges;
-  for (const Triangle & t : trimmed.triangles)
+  for (const Triangle & t : triangles)
   {
     for (unsigned int k = 0; k < 3; ++k)
     {
       halfEdges.insert(EdgeKey(t[k], t[(k + 1) % 3]));
     }
   }
-  std::unordered_map<std::size_t, std::size_t> next;
-  for (const Triangle & t : trimmed.triangles)
+  std::map<std::size_t, std::size_t> next;
+  for (const Triangle & t : triangles)
   {
     for (unsigned int k = 0; k < 3; ++k)
     {
@@ -391,15 +578,11 @@ BSplineElementJunctions<VDimension>::TraceLoops(std::size_t element, const Trimm
     {
       continue;
     }
-    Loop                          loop;
-    std::map<std::size_t, size_t> partners;
-    loop.element = element;
-    std::size_t v = start.first;
+    std::vector<std::size_t> cycle;
+    std::size_t              v = start.first;
     while (traced.insert(v).second)
     {
-      loop.vertices.push_back(global[v]);
-      loop.centre += trimmed.points[v];
-      ++partners[trimmed.partner[v]];
+      cycle.push_back(v);
       const auto found = next.find(v);
       if (found == next.end())
       {
@@ -408,10 +591,53 @@ BSplineElementJunctions<VDimension>::TraceLoops(std::size_t element, const Trimm
       }
       v = found->second;
     }
-    if (v != start.first || loop.vertices.size() < 3)
+    if (v != start.first || cycle.size() < 3)
     {
       m_Reason = "a trimmed element's boundary is not a simple closed polygon";
       return false;
+    }
+    cycles.push_back(std::move(cycle));
+  }
+  return true;
+}
+
+template <unsigned int VDimension>
+bool
+BSplineElementJunctions<VDimension>::TraceLoops(std::size_t element, const Trimmed & trimmed, std::vector<Loop> & loops)
+{
+  std::vector<std::vector<std::size_t>> cycles;
+  if (!BoundaryCycles(trimmed.triangles, cycles))
+  {
+    return false;
+  }
+  // The kept vertices join the mesh.
+  const std::size_t        unused = std::numeric_limits<std::size_t>::max();
+  std::vector<std::size_t> global(trimmed.points.size(), unused);
+  for (const Triangle & t : trimmed.triangles)
+  {
+    Triangle mapped{};
+    for (unsigned int k = 0; k < 3; ++k)
+    {
+      if (global[t[k]] == unused)
+      {
+        global[t[k]] = m_Points.size();
+        m_Points.push_back(trimmed.points[t[k]]);
+        m_Normals.push_back(trimmed.normals[t[k]]);
+      }
+      mapped[k] = global[t[k]];
+    }
+    m_Triangles.push_back(mapped);
+  }
+  for (const auto & cycle : cycles)
+  {
+    Loop                               loop;
+    std::map<std::size_t, std::size_t> partners;
+    loop.element = element;
+    for (const std::size_t v : cycle)
+    {
+      loop.vertices.push_back(global[v]);
+      loop.centre += trimmed.points[v];
+      ++partners[trimmed.partner[v]];
     }
     loop.centre /= static_cast<double>(loop.vertices.size());
     loop.partner = std::max_element(partners.begin(), partners.end(), [](const auto & a, const auto & b) {

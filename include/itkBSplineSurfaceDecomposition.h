@@ -204,6 +204,13 @@ public:
   {
     return m_ConnectingSurfaces;
   }
+  /** The connecting surfaces' boundaries cut along B-snakes on the elements' Gaussian spheres, and those left as
+   * the clearance's polygons (BSplineElementJunctions::SmoothBoundaries()). */
+  std::array<std::size_t, 2>
+  GetBoundaryCurves() const
+  {
+    return m_BoundaryCurves;
+  }
   /** The median and largest angle (degrees) at the connecting surfaces' boundary edges (see
    * BSplineElementJunctions::GetJunctionAngles()); 0 without connecting surfaces. */
   std::array<double, 2>
@@ -313,6 +320,10 @@ private:
   void
   JoinElements(const Mask & inside);
 
+  /** One attempt at junction width `width`: empty when it replaced the mesh, else why not. */
+  std::string
+  JoinElementsAtWidth(const Mask & inside, const std::vector<std::size_t> & trees, double width);
+
   /** The number of pieces and the Euler characteristic of a closed triangle mesh. */
   static std::pair<std::size_t, long>
   SurfaceShape(std::size_t points, const std::vector<std::array<std::size_t, 3>> & triangles);
@@ -337,6 +348,7 @@ private:
   std::string                                 m_Junctions{ "raster" };
   std::string                                 m_JunctionsFallback{};
   std::size_t                                 m_ConnectingSurfaces{ 0 };
+  std::array<std::size_t, 2>                  m_BoundaryCurves{ { 0, 0 } };
   std::array<double, 2>                       m_JunctionAngles{ { 0.0, 0.0 } };
   std::vector<std::pair<std::string, double>> m_StageSeconds{};
 };

@@ -767,11 +767,6 @@ template <unsigned int VDimension>
 void
 BSplineSurfaceDecomposition<VDimension>::JoinElements(const Mask & inside)
 {
-  using BSplineSurfaceDecompositionDetail::ToPoint;
-  typename BSplineElementJunctions<3>::Settings settings;
-  settings.spacing = m_Raster.spacing;
-  settings.junctionWidth = m_Tolerance;
-  settings.sideStep = SideStepInVoxels * m_Raster.spacing;
   std::vector<std::size_t> trees;
   for (std::size_t e = 0; e < m_Elements.size(); ++e)
   {
@@ -782,12 +777,38 @@ BSplineSurfaceDecomposition<VDimension>::JoinElements(const Mask & inside)
     }
     trees.push_back(root);
   }
+  // A narrower junction first fails where a parent lies along its child over a band (a torus's outer element sagging
+  // against the hole's wall): the cut then splits the child's wall into pieces that no strip can join.
+  std::string reasons;
+  for (const double width : { m_Tolerance, 0.5 * m_Tolerance })
+  {
+    const std::string reason = JoinElementsAtWidth(inside, trees, width);
+    if (reason.empty())
+    {
+      m_JunctionsFallback.clear();
+      return;
+    }
+    reasons += (reasons.empty() ? "" : "; ") + ("junction width " + std::to_string(width) + ": " + reason);
+  }
+  m_JunctionsFallback = reasons;
+}
+
+template <unsigned int VDimension>
+std::string
+BSplineSurfaceDecomposition<VDimension>::JoinElementsAtWidth(const Mask &                     inside,
+                                                             const std::vector<std::size_t> & trees,
+                                                             double                           width)
+{
+  using BSplineSurfaceDecompositionDetail::ToPoint;
+  typename BSplineElementJunctions<3>::Settings settings;
+  settings.spacing = m_Raster.spacing;
+  settings.junctionWidth = width;
+  settings.sideStep = SideStepInVoxels * m_Raster.spacing;
   BSplineElementJunctions<3> junctions(
     m_Surfaces, trees, m_Points, [&](const VectorType & x) { return IsInside(inside, ToPoint(x)); }, settings);
   if (!junctions.Run())
   {
-    m_JunctionsFallback = junctions.GetReason();
-    return;
+    return junctions.GetReason();
   }
   std::vector<std::array<std::size_t, 3>> rasterTriangles;
   for (auto cell = m_Mesh->GetCells()->Begin(); cell != m_Mesh->GetCells()->End(); ++cell)
@@ -800,29 +821,28 @@ BSplineSurfaceDecomposition<VDimension>::JoinElements(const Mask & inside)
   const auto joinedShape = SurfaceShape(junctions.GetPoints().size(), junctions.GetTriangles());
   if (rasterShape != joinedShape)
   {
-    m_JunctionsFallback = "the joined elements have " + std::to_string(joinedShape.first) +
-                          " pieces and Euler characteristic " + std::to_string(joinedShape.second) +
-                          ", the raster composition " + std::to_string(rasterShape.first) + " and " +
-                          std::to_string(rasterShape.second);
-    return;
+    return "the joined elements have " + std::to_string(joinedShape.first) + " pieces and Euler characteristic " +
+           std::to_string(joinedShape.second) + ", the raster composition " + std::to_string(rasterShape.first) +
+           " and " + std::to_string(rasterShape.second);
   }
   BSplineClosedSurface::Sampling joined;
   joined.points = junctions.GetPoints();
   joined.triangles = junctions.GetTriangles();
   if (BSplineClosedSurface::SignedVolume(joined) <= 0.0)
   {
-    m_JunctionsFallback = "the joined elements enclose no volume";
-    return;
+    return "the joined elements enclose no volume";
   }
   m_Mesh = BSplineClosedSurface::ToMesh(joined);
   m_Junctions = "connecting surfaces";
   m_ConnectingSurfaces = junctions.GetNumberOfConnectingSurfaces();
+  m_BoundaryCurves = { junctions.GetNumberOfBoundarySnakes(), junctions.GetNumberOfBoundaryPolygons() };
   std::vector<double> angles = junctions.GetJunctionAngles();
   if (!angles.empty())
   {
     std::nth_element(angles.begin(), angles.begin() + angles.size() / 2, angles.end());
     m_JunctionAngles = { angles[angles.size() / 2], *std::max_element(angles.begin(), angles.end()) };
   }
+  return {};
 }
 
 template <unsigned int VDimension>
@@ -1039,6 +1059,7 @@ BSplineSurfaceDecomposition<VDimension>::Run()
   m_Junctions = "raster";
   m_JunctionsFallback.clear();
   m_ConnectingSurfaces = 0;
+  m_BoundaryCurves = { 0, 0 };
   m_JunctionAngles = { 0.0, 0.0 };
   auto start = std::chrono::steady_clock::now();
   CheckInput();

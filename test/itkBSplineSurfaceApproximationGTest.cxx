@@ -399,6 +399,7 @@ struct Outcome
   double                                  spacing{ 0.0 };
   std::string                             junctions{};
   std::size_t                             connectingSurfaces{ 0 };
+  std::array<std::size_t, 2>              boundaryCurves{ { 0, 0 } };
   std::array<double, 2>                   junctionAngles{ { 0.0, 0.0 } };
 };
 
@@ -421,6 +422,7 @@ Approximate(const std::string & name, const Cloud & points, const Truth & truth,
   outcome.spacing = decomposition.GetSpacing();
   outcome.junctions = decomposition.GetJunctions();
   outcome.connectingSurfaces = decomposition.GetNumberOfConnectingSurfaces();
+  outcome.boundaryCurves = decomposition.GetBoundaryCurves();
   outcome.junctionAngles = decomposition.GetJunctionAngles();
   std::cout << "[ figure ] " << name << ": " << points.size() << " points, unit " << decomposition.GetUnit()
             << ", tolerance " << decomposition.GetTolerance() << ", elements " << outcome.elements.size() << " (signs";
@@ -438,8 +440,9 @@ Approximate(const std::string & name, const Cloud & points, const Truth & truth,
     std::cout << "; mesh->truth mean " << outcome.meshToTruth.mean << " p95 " << outcome.meshToTruth.p95 << " max "
               << outcome.meshToTruth.maximum;
   }
-  std::cout << "; junctions " << outcome.junctions << " (" << outcome.connectingSurfaces << ", angles median "
-            << outcome.junctionAngles[0] << " max " << outcome.junctionAngles[1] << ")"
+  std::cout << "; junctions " << outcome.junctions << " (" << outcome.connectingSurfaces << ", boundary snakes "
+            << decomposition.GetBoundaryCurves()[0] << " polygons " << decomposition.GetBoundaryCurves()[1]
+            << ", angles median " << outcome.junctionAngles[0] << " max " << outcome.junctionAngles[1] << ")"
             << (decomposition.GetJunctionsFallback().empty() ? "" : ": " + decomposition.GetJunctionsFallback());
   std::cout << "; seconds";
   for (const auto & stage : decomposition.GetStageSeconds())
@@ -631,6 +634,10 @@ TEST(BSplineSurfaceApproximation, TwoToriAreTwoComponentsOfGenusTwo)
                           outcome.elements.end(),
                           [](const itk::BSplineElement & e) { return e.sign < 0; }),
             2);
+  // Each hole's element meets its torus's outer element at both mouths; the parent sags along the hole's wall, so
+  // the junctions are built at half the tolerance (at the full one the cut splits the wall in two).
+  EXPECT_EQ(outcome.junctions, "connecting surfaces");
+  EXPECT_EQ(outcome.connectingSurfaces, 4u);
   EXPECT_LT(outcome.dataToMesh.mean, 0.3 * outcome.unit);
   EXPECT_LT(outcome.dataToMesh.p95, outcome.unit);
   EXPECT_LT(outcome.meshToTruth.mean, 0.3 * outcome.unit);
@@ -651,6 +658,9 @@ TEST(BSplineSurfaceApproximation, ASphereWithATunnelHasGenusOne)
   // The tunnel's element pierces the sphere's twice: a connecting surface at each mouth (4.4, Fig. 21).
   EXPECT_EQ(outcome.junctions, "connecting surfaces");
   EXPECT_EQ(outcome.connectingSurfaces, 2u);
+  // Each of the four boundaries (two a mouth, one on each element) is cut along a B-snake on its Gaussian sphere.
+  EXPECT_EQ(outcome.boundaryCurves[0], 4u);
+  EXPECT_EQ(outcome.boundaryCurves[1], 0u);
   EXPECT_LT(outcome.dataToMesh.mean, 0.3 * outcome.unit);
   EXPECT_LT(outcome.dataToMesh.p95, outcome.unit);
   EXPECT_LT(outcome.meshToTruth.mean, 0.3 * outcome.unit);

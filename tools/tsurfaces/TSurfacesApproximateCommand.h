@@ -382,6 +382,8 @@ private:
     const auto angles = m_Filter->GetJunctionAngles();
     return ",\n  \"junctions\": " + JsonString(m_Filter->GetJunctions()) +
            ",\n  \"connecting_surfaces\": " + std::to_string(m_Filter->GetNumberOfConnectingSurfaces()) +
+           ",\n  \"boundary_snakes\": " + std::to_string(m_Filter->GetNumberOfBoundarySnakes()) +
+           ",\n  \"boundary_polygons\": " + std::to_string(m_Filter->GetNumberOfBoundaryPolygons()) +
            ",\n  \"junction_angle_median\": " + JsonNumber(angles[0]) +
            ",\n  \"junction_angle_max\": " + JsonNumber(angles[1]) +
            ",\n  \"junctions_fallback\": " + JsonString(m_Filter->GetJunctionsFallback());
