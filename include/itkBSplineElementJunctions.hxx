@@ -48,6 +48,32 @@ EdgeKey(std::size_t from, std::size_t to)
   return (static_cast<std::uint64_t>(from) << 32) | static_cast<std::uint64_t>(to);
 }
 
+/** The connected piece of every vertex of a set of triangles, named by one of its vertices (union-find). */
+inline std::vector<std::size_t>
+VertexComponents(std::size_t vertices, const std::vector<std::array<std::size_t, 3>> & triangles)
+{
+  std::vector<std::size_t> root(vertices);
+  std::iota(root.begin(), root.end(), 0);
+  auto find = [&root](std::size_t v) {
+    while (root[v] != v)
+    {
+      root[v] = root[root[v]];
+      v = root[v];
+    }
+    return v;
+  };
+  for (const auto & t : triangles)
+  {
+    root[find(t[1])] = find(t[0]);
+    root[find(t[2])] = find(t[0]);
+  }
+  for (std::size_t v = 0; v < vertices; ++v)
+  {
+    root[v] = find(v);
+  }
+  return root;
+}
+
 /** A patch is kept or dropped by at least this share of its samples' votes, or judged ambiguous. */
 constexpr double DecisiveShare = 0.6;
 /** Patches of fewer samples are specks of the trimming and dropped. */
@@ -265,22 +291,8 @@ bool
 BSplineElementJunctions<VDimension>::KeepBoundingPatches(Trimmed & trimmed)
 {
   using namespace BSplineElementJunctionsDetail;
-  // Patches: triangles linked through shared vertices (union-find over vertices).
-  std::vector<std::size_t> root(trimmed.points.size());
-  std::iota(root.begin(), root.end(), 0);
-  auto find = [&root](std::size_t v) {
-    while (root[v] != v)
-    {
-      root[v] = root[root[v]];
-      v = root[v];
-    }
-    return v;
-  };
-  for (const Triangle & t : trimmed.triangles)
-  {
-    root[find(t[1])] = find(t[0]);
-    root[find(t[2])] = find(t[0]);
-  }
+  // Patches: triangles linked through shared vertices.
+  const std::vector<std::size_t> patch = VertexComponents(trimmed.points.size(), trimmed.triangles);
   struct Votes
   {
     std::size_t samples{ 0 };
@@ -302,13 +314,13 @@ BSplineElementJunctions<VDimension>::KeepBoundingPatches(Trimmed & trimmed)
     {
       continue;
     }
-    Votes &          patch = votes[find(v)];
+    Votes &          votesOfPatch = votes[patch[v]];
     const VectorType step = m_Settings.sideStep * trimmed.normals[v];
     const bool       below = m_InsideComposition(trimmed.points[v] - step);
     const bool       above = m_InsideComposition(trimmed.points[v] + step);
-    ++patch.samples;
-    patch.outward += below && !above;
-    patch.inward += above && !below;
+    ++votesOfPatch.samples;
+    votesOfPatch.outward += below && !above;
+    votesOfPatch.inward += above && !below;
   }
   // Each patch: +1 kept as sampled, -1 kept turned inward, 0 dropped.
   std::unordered_map<std::size_t, int> decision;
@@ -339,7 +351,7 @@ BSplineElementJunctions<VDimension>::KeepBoundingPatches(Trimmed & trimmed)
   std::vector<Triangle> kept;
   for (const Triangle & t : trimmed.triangles)
   {
-    const auto found = decision.find(find(t[0]));
+    const auto found = decision.find(patch[t[0]]);
     const int  sign = found == decision.end() ? 0 : found->second;
     if (sign > 0)
     {
@@ -352,7 +364,7 @@ BSplineElementJunctions<VDimension>::KeepBoundingPatches(Trimmed & trimmed)
   }
   for (std::size_t v = 0; v < trimmed.points.size(); ++v)
   {
-    const auto found = decision.find(find(v));
+    const auto found = decision.find(patch[v]);
     if (found != decision.end() && found->second < 0)
     {
       trimmed.normals[v] = -trimmed.normals[v];
@@ -461,22 +473,12 @@ BSplineElementJunctions<VDimension>::SmoothBoundaries(const Element & element, T
     m_Reason = reason;
     return;
   }
-  // The patch each boundary bounds (union-find over the kept triangles' vertices).
-  std::vector<std::size_t> root(trimmed.points.size());
-  std::iota(root.begin(), root.end(), 0);
-  auto find = [&root](std::size_t v) {
-    while (root[v] != v)
-    {
-      root[v] = root[root[v]];
-      v = root[v];
-    }
-    return v;
-  };
+  // The patch each boundary bounds.
+  const std::vector<std::size_t> patch =
+    BSplineElementJunctionsDetail::VertexComponents(trimmed.points.size(), trimmed.triangles);
   std::vector<bool> used(trimmed.points.size(), false);
   for (const Triangle & t : trimmed.triangles)
   {
-    root[find(t[1])] = find(t[0]);
-    root[find(t[2])] = find(t[0]);
     used[t[0]] = used[t[1]] = used[t[2]] = true;
   }
   std::vector<BoundarySnake> snakes(cycles.size());
@@ -488,7 +490,7 @@ BSplineElementJunctions<VDimension>::SmoothBoundaries(const Element & element, T
       m_BoundaryPolygons += cycles.size();
       return;
     }
-    patchOf[c] = find(cycles[c].front());
+    patchOf[c] = patch[cycles[c].front()];
   }
   // Which side of each snake its patch lies on: the majority of the patch's kept samples near the boundary.
   for (std::size_t c = 0; c < cycles.size(); ++c)
@@ -496,7 +498,7 @@ BSplineElementJunctions<VDimension>::SmoothBoundaries(const Element & element, T
     long inside = 0;
     for (std::size_t v = 0; v < element.points.size(); ++v)
     {
-      if (used[v] && find(v) == patchOf[c])
+      if (used[v] && patch[v] == patchOf[c])
       {
         const auto   polar = snakes[c].Polar(trimmed.directions[v]);
         const double offset = polar[1] - snakes[c].Radius(polar[0]);

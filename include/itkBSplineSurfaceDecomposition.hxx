@@ -850,22 +850,11 @@ std::pair<std::size_t, long>
 BSplineSurfaceDecomposition<VDimension>::SurfaceShape(std::size_t                                     points,
                                                       const std::vector<std::array<std::size_t, 3>> & triangles)
 {
-  // Pieces (union-find over the triangles' vertices) and V - E + F, each edge shared by two triangles.
-  std::vector<std::size_t> root(points);
-  std::iota(root.begin(), root.end(), 0);
-  auto find = [&root](std::size_t v) {
-    while (root[v] != v)
-    {
-      root[v] = root[root[v]];
-      v = root[v];
-    }
-    return v;
-  };
-  std::vector<bool> used(points, false);
+  // Pieces (vertices linked by the triangles) and V - E + F, each edge shared by two triangles.
+  const std::vector<std::size_t> component = BSplineElementJunctionsDetail::VertexComponents(points, triangles);
+  std::vector<bool>              used(points, false);
   for (const auto & t : triangles)
   {
-    root[find(t[1])] = find(t[0]);
-    root[find(t[2])] = find(t[0]);
     used[t[0]] = used[t[1]] = used[t[2]] = true;
   }
   std::size_t pieces = 0;
@@ -873,7 +862,7 @@ BSplineSurfaceDecomposition<VDimension>::SurfaceShape(std::size_t               
   for (std::size_t v = 0; v < points; ++v)
   {
     vertices += used[v];
-    pieces += used[v] && find(v) == v;
+    pieces += used[v] && component[v] == v;
   }
   const long faces = static_cast<long>(triangles.size());
   return { pieces, vertices - 3 * faces / 2 + faces };
