@@ -29,10 +29,10 @@
 
 #include <algorithm>
 #include <chrono>
-#include <numeric>
 #include <cmath>
 #include <deque>
 #include <memory>
+#include <numeric>
 #include <stdexcept>
 #include <unordered_map>
 
@@ -777,8 +777,8 @@ BSplineSurfaceDecomposition<VDimension>::JoinElements(const Mask & inside)
     }
     trees.push_back(root);
   }
-  // A narrower junction first fails where a parent lies along its child over a band (a torus's outer element sagging
-  // against the hole's wall): the cut then splits the child's wall into pieces that no strip can join.
+  // The full width fails where a parent lies along its child over a band (a torus's outer element sagging against
+  // the hole's wall): the cut then splits the child's wall into pieces that no strip can join. Half of it is next.
   std::string reasons;
   for (const double width : { m_Tolerance, 0.5 * m_Tolerance })
   {
