@@ -189,10 +189,24 @@ BSplineElementJunctions<VDimension>::MeasureClearance()
 {
   using BSplineElementJunctionsDetail::ToPoint;
   const double width = m_Settings.junctionWidth;
+  // Only the sign of the clearance matters away from its zero, and a cut edge is at most about a spacing long: values
+  // are exact up to two spacings above zero and capped there, so the search radius is the width plus two spacings
+  // (twice the width took three quarters of a run's time on two tori with six elements).
+  const double                           cap = 2.0 * m_Settings.spacing;
+  const double                           radius = width + cap;
+  std::vector<std::array<VectorType, 2>> boxes;
   for (auto & element : m_Elements)
   {
-    element.clearance.assign(element.points.size(), width);
+    element.clearance.assign(element.points.size(), cap);
     element.nearestElement.assign(element.points.size(), 0);
+    std::array<VectorType, 2> box{ { VectorType::Constant(std::numeric_limits<double>::max()),
+                                     VectorType::Constant(std::numeric_limits<double>::lowest()) } };
+    for (const auto & p : element.points)
+    {
+      box[0] = box[0].cwiseMin(p);
+      box[1] = box[1].cwiseMax(p);
+    }
+    boxes.push_back(box);
   }
   for (std::size_t other = 0; other < m_Elements.size(); ++other)
   {
@@ -201,7 +215,9 @@ BSplineElementJunctions<VDimension>::MeasureClearance()
     {
       samples.push_back(ToPoint(p));
     }
-    const PointCloudNeighbourhood<3> near(samples, width);
+    const PointCloudNeighbourhood<3> near(samples, radius);
+    const VectorType                 lowest = boxes[other][0] - VectorType::Constant(radius);
+    const VectorType                 highest = boxes[other][1] + VectorType::Constant(radius);
     for (std::size_t e = 0; e < m_Elements.size(); ++e)
     {
       if (e == other || m_Trees[e] != m_Trees[other])
@@ -211,11 +227,14 @@ BSplineElementJunctions<VDimension>::MeasureClearance()
       auto & element = m_Elements[e];
       for (std::size_t v = 0; v < element.points.size(); ++v)
       {
-        // Distances beyond twice the width are all "clear"; the clearance is capped there.
-        double nearest = 2.0 * width;
-        near.ForEachWithin(ToPoint(element.points[v]), 2.0 * width, [&nearest](std::size_t, double distance) {
-          nearest = std::min(nearest, distance);
-        });
+        const VectorType & p = element.points[v];
+        if ((p.array() < lowest.array()).any() || (p.array() > highest.array()).any())
+        {
+          continue;
+        }
+        double nearest = radius;
+        near.ForEachWithin(
+          ToPoint(p), radius, [&nearest](std::size_t, double distance) { nearest = std::min(nearest, distance); });
         if (nearest - width < element.clearance[v])
         {
           element.clearance[v] = nearest - width;
