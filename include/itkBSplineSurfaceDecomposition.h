@@ -51,7 +51,8 @@ namespace itk
  *    chain of 7 elements in 221 s with the spacing as unit; 1 object of genus 1, 2 elements, in 4 s with 0.7;
  *    at 0.48 the right topology but 8 elements and 2.5 units off the data. The randomised family of
  *    benchmarks/point_clouds_3d.py (parts 28-37 across, spacing 0.585) keeps its unit;
- * 2. splits the cloud into its physically separate parts (single linkage at three first tolerances, 6 units) and
+ * 2. splits the cloud into its physically separate parts (single linkage at 1.5 or 2.5 units when that leaves no
+ *    part under 2% of the points, else at three first tolerances, 6 units) and
  *    fits one outer element to each (BSplineSurfaceElementFitter). The paper fits one outer element to all the
  *    points and separates objects later by a difference (Figs. 2d-e, 20); separating what single linkage already
  *    separates gives each object an element of its own and leaves the difference for what is really connected.
@@ -91,9 +92,10 @@ namespace itk
  *    flip a triangle or stretch an edge beyond one unit is halved, then dropped. The topology of step 7 is kept.
  *
  * Known limits (measured):
- * - two objects closer than the linkage distance (Fig. 20's tori, 2 units apart) get one outer element, which
- *   squeezes through their holes; the residual data of each hole then lies outside it and the holes come out
- *   positive (filled): genus 0 instead of 2. The paper's single negative element separating the two is not found;
+ * - two objects closer than the narrowest separating link (1.5 units) get one outer element, which squeezes
+ *   through their holes; the residual data of each hole then lies outside it and the holes come out positive
+ *   (filled). The paper's single negative element separating the two is not found. (Fig. 20's tori, 2 units
+ *   apart, are separated since the parts are first sought at 1.5 and 2.5 units: see SeparateParts());
  * - a hole the outer element wraps through with both sheets on the data leaves no residual, and a group of bad
  *   patches alone is dropped (as 3.1 says), so the hole is missed: a sphere (R 12) with a handle of tube radius 2.5
  *   came out genus 0 (with tube radius 3, genus 1), and so did a torus whose hole is narrower than about two
@@ -259,6 +261,8 @@ private:
   static constexpr double PartExtentInUnits = 64.0;
   /** A cloud whose spacing is below this many units is thinned to about a unit for the fits (see Run()). */
   static constexpr double ThinnedBelow = 0.8;
+  /** The narrow links, in units, tried before the widest to separate objects that come close. */
+  static constexpr std::array<double, 2> SeparatingLinks{ { 1.5, 2.5 } };
   /** The junctions' inside test steps this many raster voxels to either side of a patch. */
   static constexpr double SideStepInVoxels = 1.5;
 
@@ -267,6 +271,11 @@ private:
 
   double
   MedianSpacing() const;
+
+  /** Single-linkage parts of the points: at the first of SeparatingLinks (units) that splits them into parts of at
+   * least 2% of the points (and 20) each, else at `widestLink`. */
+  std::vector<std::vector<std::size_t>>
+  SeparateParts(const std::vector<PointType> & points, double widestLink) const;
 
   /** The points, each kept unless a point kept before it lies within `radius`. */
   std::vector<PointType>

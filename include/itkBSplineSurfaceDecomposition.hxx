@@ -174,6 +174,30 @@ BSplineSurfaceDecomposition<VDimension>::LargestPartExtent(double linkDistance) 
 }
 
 template <unsigned int VDimension>
+std::vector<std::vector<std::size_t>>
+BSplineSurfaceDecomposition<VDimension>::SeparateParts(const std::vector<PointType> & points, double widestLink) const
+{
+  // The narrowest link (in units) at which no part is a fragment: two objects 2 units apart (Fig. 20's tori) are
+  // two parts at 1.5 units, where the widest link of six units gave them one outer element and filled their holes.
+  // A cloud with gaps (noise, points removed) breaks into fragments at the narrow links and keeps the widest.
+  const std::size_t smallest = std::max<std::size_t>(20, points.size() / 50);
+  for (const double units : SeparatingLinks)
+  {
+    if (units * m_Unit >= widestLink)
+    {
+      break;
+    }
+    auto parts = PointCloudClusters<3>::Find(points, units * m_Unit);
+    if (parts.size() > 1 &&
+        std::all_of(parts.begin(), parts.end(), [smallest](const auto & part) { return part.size() >= smallest; }))
+    {
+      return parts;
+    }
+  }
+  return PointCloudClusters<3>::Find(points, widestLink);
+}
+
+template <unsigned int VDimension>
 auto
 BSplineSurfaceDecomposition<VDimension>::ThinnedPoints(double radius) const -> std::vector<PointType>
 {
@@ -1062,7 +1086,7 @@ BSplineSurfaceDecomposition<VDimension>::Run()
   const auto   fitted = m_Spacing < ThinnedBelow * m_Unit ? ThinnedPoints(m_Unit) : m_Points;
   // Physically separate parts get an outer element each (see the class comment).
   std::vector<Pending> roots;
-  for (const auto & component : PointCloudClusters<3>::Find(fitted, 3.0 * firstTolerance))
+  for (const auto & component : SeparateParts(fitted, 3.0 * firstTolerance))
   {
     if (component.size() < 20)
     {

@@ -644,6 +644,23 @@ TEST(BSplineSurfaceApproximation, TwoToriAreTwoComponentsOfGenusTwo)
   EXPECT_LT(outcome.meshToTruth.p95, outcome.unit);
 }
 
+TEST(BSplineSurfaceApproximation, TwoToriTwoUnitsApartAreTwoObjects)
+{
+  // Fig. 20: the tori's surfaces 2 units apart, closer than the widest link (6 units). They must still be two
+  // objects of genus 1 (one outer element for both filled the holes: 1 object of genus 0 before).
+  const Cloud   first = TorusPoints(Vector(-15.0, 0.0, 0.0), 10.0, 4.0, 1.0);
+  const Cloud   second = TorusPoints(Vector(15.0, 0.0, 0.0), 10.0, 4.0, 1.0);
+  const Truth   firstTruth = TorusTruth(Vector(-15.0, 0.0, 0.0), 10.0, 4.0);
+  const Truth   secondTruth = TorusTruth(Vector(15.0, 0.0, 0.0), 10.0, 4.0);
+  const Truth   truth = [&](const Vector & p) { return std::min(firstTruth(p), secondTruth(p)); };
+  const Outcome outcome = Approximate("two tori 2 units apart", Join(first, second), truth, Join(first, second));
+  EXPECT_EQ(outcome.measures.components, 2u);
+  EXPECT_EQ(outcome.measures.holes, 2u);
+  EXPECT_EQ(outcome.measures.eulerCharacteristic, 0);
+  EXPECT_LT(outcome.dataToMesh.p95, outcome.unit);
+  EXPECT_LT(outcome.meshToTruth.p95, outcome.unit);
+}
+
 TEST(BSplineSurfaceApproximation, ASphereWithATunnelHasGenusOne)
 {
   const Cloud   cloud = SphereWithTunnelPoints(16.0, 5.0, 1.0);
