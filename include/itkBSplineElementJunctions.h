@@ -166,8 +166,9 @@ private:
     std::vector<VectorType>  normals{};
     std::vector<VectorType>  directions{};
     std::vector<std::size_t> partner{};
-    std::vector<bool>        isSample{};
-    std::vector<Triangle>    triangles{};
+    /** Vertices below this are the element's samples, the rest cut points. */
+    std::size_t           samples{ 0 };
+    std::vector<Triangle> triangles{};
   };
 
   /** A boundary as a closed B-snake on the element's Gaussian sphere: the angular distance from `centre` a periodic

@@ -255,7 +255,7 @@ BSplineElementJunctions<VDimension>::Trim(const Element & element, const std::ve
   trimmed.normals = element.normals;
   trimmed.directions = element.directions;
   trimmed.partner = element.nearestElement;
-  trimmed.isSample.assign(element.points.size(), true);
+  trimmed.samples = element.points.size();
   std::unordered_map<std::uint64_t, std::size_t> cuts;
   // The cut point on the edge from a kept sample to a trimmed one, shared by the edge's two triangles.
   auto cut = [&](std::size_t kept, std::size_t gone) -> std::size_t {
@@ -273,7 +273,6 @@ BSplineElementJunctions<VDimension>::Trim(const Element & element, const std::ve
     trimmed.directions.push_back(direction.norm() > 0.0 ? VectorType(direction.normalized())
                                                         : element.directions[kept]);
     trimmed.partner.push_back(element.nearestElement[gone]);
-    trimmed.isSample.push_back(false);
     cuts.emplace(key, trimmed.points.size() - 1);
     return trimmed.points.size() - 1;
   };
@@ -329,7 +328,7 @@ BSplineElementJunctions<VDimension>::KeepBoundingPatches(Trimmed & trimmed)
   }
   for (std::size_t v = 0; v < trimmed.points.size(); ++v)
   {
-    if (!used[v] || !trimmed.isSample[v])
+    if (!used[v] || v >= trimmed.samples)
     {
       continue;
     }

@@ -329,9 +329,13 @@ private:
   void
   JoinElements(const Mask & inside);
 
-  /** One attempt at junction width `width`: empty when it replaced the mesh, else why not. */
+  /** One attempt at junction width `width`: empty when it replaced the mesh (whose pieces and Euler characteristic
+   * are `rasterShape`), else why not. */
   std::string
-  JoinElementsAtWidth(const Mask & inside, const std::vector<std::size_t> & trees, double width);
+  JoinElementsAtWidth(const Mask &                         inside,
+                      const std::vector<std::size_t> &     trees,
+                      const std::pair<std::size_t, long> & rasterShape,
+                      double                               width);
 
   /** The number of pieces and the Euler characteristic of a closed triangle mesh. */
   static std::pair<std::size_t, long>

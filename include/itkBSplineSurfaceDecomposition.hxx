@@ -803,10 +803,18 @@ BSplineSurfaceDecomposition<VDimension>::JoinElements(const Mask & inside)
   }
   // The full width fails where a parent lies along its child over a band (a torus's outer element sagging against
   // the hole's wall): the cut then splits the child's wall into pieces that no strip can join. Half of it is next.
+  std::vector<std::array<std::size_t, 3>> rasterTriangles;
+  for (auto cell = m_Mesh->GetCells()->Begin(); cell != m_Mesh->GetCells()->End(); ++cell)
+  {
+    const auto * ids = cell.Value()->PointIdsBegin();
+    rasterTriangles.push_back(
+      { static_cast<std::size_t>(ids[0]), static_cast<std::size_t>(ids[1]), static_cast<std::size_t>(ids[2]) });
+  }
+  const auto  rasterShape = SurfaceShape(m_Mesh->GetNumberOfPoints(), rasterTriangles);
   std::string reasons;
   for (const double width : { m_Tolerance, 0.5 * m_Tolerance })
   {
-    const std::string reason = JoinElementsAtWidth(inside, trees, width);
+    const std::string reason = JoinElementsAtWidth(inside, trees, rasterShape, width);
     if (reason.empty())
     {
       m_JunctionsFallback.clear();
@@ -819,9 +827,10 @@ BSplineSurfaceDecomposition<VDimension>::JoinElements(const Mask & inside)
 
 template <unsigned int VDimension>
 std::string
-BSplineSurfaceDecomposition<VDimension>::JoinElementsAtWidth(const Mask &                     inside,
-                                                             const std::vector<std::size_t> & trees,
-                                                             double                           width)
+BSplineSurfaceDecomposition<VDimension>::JoinElementsAtWidth(const Mask &                         inside,
+                                                             const std::vector<std::size_t> &     trees,
+                                                             const std::pair<std::size_t, long> & rasterShape,
+                                                             double                               width)
 {
   using BSplineSurfaceDecompositionDetail::ToPoint;
   typename BSplineElementJunctions<3>::Settings settings;
@@ -834,14 +843,6 @@ BSplineSurfaceDecomposition<VDimension>::JoinElementsAtWidth(const Mask &       
   {
     return junctions.GetReason();
   }
-  std::vector<std::array<std::size_t, 3>> rasterTriangles;
-  for (auto cell = m_Mesh->GetCells()->Begin(); cell != m_Mesh->GetCells()->End(); ++cell)
-  {
-    const auto * ids = cell.Value()->PointIdsBegin();
-    rasterTriangles.push_back(
-      { static_cast<std::size_t>(ids[0]), static_cast<std::size_t>(ids[1]), static_cast<std::size_t>(ids[2]) });
-  }
-  const auto rasterShape = SurfaceShape(m_Mesh->GetNumberOfPoints(), rasterTriangles);
   const auto joinedShape = SurfaceShape(junctions.GetPoints().size(), junctions.GetTriangles());
   if (rasterShape != joinedShape)
   {
