@@ -365,6 +365,12 @@ public:
   itkSetMacro(PreserveTopology, bool);
   itkGetConstMacro(PreserveTopology, bool);
   itkBooleanMacro(PreserveTopology);
+  /** Whether the update fills output 1, the label image (default on). Off: the label image keeps its geometry and no
+   * buffer, for a caller that needs only the mesh or rasterises the model itself (TSurfaceModelToMesh::Rasterize into
+   * a buffer it already holds): a 1024^3 volume's run then never holds a second whole image. */
+  itkSetMacro(GenerateLabelImage, bool);
+  itkGetConstMacro(GenerateLabelImage, bool);
+  itkBooleanMacro(GenerateLabelImage);
   /** Expand (grow from seeds, default) or Shrink (shrink-wrap from the seed mask or the domain). */
   void
   SetPropagationMode(PropagationMode mode)
@@ -588,6 +594,7 @@ private:
   PropagationMode m_PropagationMode{ PropagationMode::Expand };
   bool            m_PreserveTopology{ Parameters::DefaultSwitch(ParameterId::PreserveTopology) };
   bool            m_SeparateModels{ Parameters::DefaultSwitch(ParameterId::SeparateModels) };
+  bool            m_GenerateLabelImage{ true };
 
   unsigned int                      m_DeformationSteps{ 0 };
   bool                              m_Converged{ false };

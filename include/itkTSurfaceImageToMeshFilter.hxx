@@ -1260,14 +1260,7 @@ template <typename TSpeedImage, typename TForceImage>
 void
 TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::WriteOutputs(const ModelType & model)
 {
-  LabelImageType * labels = this->GetLabelImage();
-  labels->SetBufferedRegion(labels->GetLargestPossibleRegion());
-  labels->SetRequestedRegion(labels->GetLargestPossibleRegion());
-  labels->Allocate();
-  TSurfacesSystemInformation::PreferLargePages(labels->GetBufferPointer(),
-                                               labels->GetLargestPossibleRegion().GetNumberOfPixels());
-  // Both outputs only read the model: the mesh is built on this thread while the workers fill the labels.
-  TSurfaceModelToMesh<ImageDimension>::Rasterize(model, labels, [this, &model] {
+  auto buildMesh = [this, &model] {
     auto             built = TSurfaceModelToMesh<ImageDimension>::Build(model);
     OutputMeshType * output = this->GetOutput();
     // A freshly built mesh knows nothing of the region the pipeline asked for; without it the pipeline would
@@ -1275,7 +1268,22 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::WriteOutputs(const ModelTyp
     built->SetRequestedRegion(output);
     built->SetBufferedRegion(built->GetRequestedRegion());
     output->Graft(built);
-  });
+  };
+  LabelImageType * labels = this->GetLabelImage();
+  if (!m_GenerateLabelImage)
+  {
+    labels->Initialize();
+    this->GenerateOutputInformation();
+    buildMesh();
+    return;
+  }
+  labels->SetBufferedRegion(labels->GetLargestPossibleRegion());
+  labels->SetRequestedRegion(labels->GetLargestPossibleRegion());
+  labels->Allocate();
+  TSurfacesSystemInformation::PreferLargePages(labels->GetBufferPointer(),
+                                               labels->GetLargestPossibleRegion().GetNumberOfPixels());
+  // Both outputs only read the model: the mesh is built on this thread while the workers fill the labels.
+  TSurfaceModelToMesh<ImageDimension>::Rasterize(model, labels, buildMesh);
 }
 
 template <typename TSpeedImage, typename TForceImage>
@@ -1393,6 +1401,7 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::PrintSelf(std::ostream & os
   os << indent << "PropagationMode: " << m_PropagationMode << std::endl;
   os << indent << "PreserveTopology: " << (m_PreserveTopology ? "On" : "Off") << std::endl;
   os << indent << "SeparateModels: " << (m_SeparateModels ? "On" : "Off") << std::endl;
+  os << indent << "GenerateLabelImage: " << (m_GenerateLabelImage ? "On" : "Off") << std::endl;
   os << indent << "Constraints:" << std::endl;
   m_Constraints.Print(os, indent.GetNextIndent());
   os << indent << "ForbiddenVertices (per level):";

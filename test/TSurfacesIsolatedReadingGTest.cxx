@@ -24,11 +24,14 @@
 #include "itkImageFileWriter.h"
 #include "itkImageRegionConstIterator.h"
 #include "itkMetaImageIOFactory.h"
+#include "itkNiftiImageIOFactory.h"
 
 #include "gtest/gtest.h"
 
+#include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <unistd.h>
 
 namespace
 {
@@ -163,4 +166,95 @@ TEST(TSurfacesIsolatedReading, ItksAbortOnALongMetaImageFieldNameEndsOnlyTheChil
     EXPECT_NE(std::string(error.what()).find("crashed on it (it was killed by SIGABRT"), std::string::npos)
       << error.what();
   }
+}
+
+namespace
+{
+/** `image`'s pixels as `TPixel`, written by ITK as the uncompressed or compressed NIfTI file `name`. */
+template <typename TPixel>
+std::string
+WrittenAsNifti(const FloatImage * image, const std::string & name)
+{
+  using Image = itk::Image<TPixel, 3>;
+  auto narrow = Image::New();
+  narrow->CopyInformation(image);
+  narrow->SetRegions(image->GetLargestPossibleRegion());
+  narrow->Allocate();
+  itk::ImageRegionConstIterator<FloatImage> from(image, image->GetBufferedRegion());
+  for (itk::ImageRegionIterator<Image> to(narrow, narrow->GetBufferedRegion()); !to.IsAtEnd(); ++to, ++from)
+  {
+    to.Set(static_cast<TPixel>(from.Get() + 20.0f));
+  }
+  const std::string path = testing::TempDir() + "/" + name;
+  itk::WriteImage(narrow, path);
+  return path;
+}
+
+/** Whether the child's reading of `path` as TImage gives what ITK's reader gives in this process, geometry and
+ * pixels. */
+template <typename TImage>
+void
+ExpectItksImage(const std::string & path)
+{
+  const auto expected = itk::ReadImage<TImage>(path);
+  const auto actual = tsurfaces::ReadImageInChildProcess<TImage>(path);
+  ASSERT_EQ(actual->GetLargestPossibleRegion(), expected->GetLargestPossibleRegion()) << path;
+  EXPECT_EQ(actual->GetOrigin(), expected->GetOrigin()) << path;
+  EXPECT_EQ(actual->GetSpacing(), expected->GetSpacing()) << path;
+  EXPECT_EQ(actual->GetDirection(), expected->GetDirection()) << path;
+  const std::size_t count = expected->GetLargestPossibleRegion().GetNumberOfPixels();
+  for (std::size_t i = 0; i < count; ++i)
+  {
+    ASSERT_EQ(actual->GetBufferPointer()[i], expected->GetBufferPointer()[i]) << path << " at pixel " << i;
+  }
+}
+
+void
+OverwriteFloat(const std::string & path, long offset, float value)
+{
+  std::FILE * file = std::fopen(path.c_str(), "r+b");
+  ASSERT_NE(file, nullptr);
+  std::fseek(file, offset, SEEK_SET);
+  std::fwrite(&value, sizeof(value), 1, file);
+  std::fclose(file);
+}
+} // namespace
+
+TEST(TSurfacesIsolatedReading, NiftiPixelsReadStraightFromTheFileAreItksPixels)
+{
+  itk::NiftiImageIOFactory::RegisterOneFactory();
+  const auto                     volume = SlantedVolume();
+  const std::vector<std::size_t> size{ 5, 4, 3 };
+  const auto                     bytes = WrittenAsNifti<unsigned char>(volume, "raw_bytes.nii");
+  const auto                     shorts = WrittenAsNifti<short>(volume, "raw_shorts.nii");
+  const auto                     unsignedShorts = WrittenAsNifti<unsigned short>(volume, "raw_unsigned_shorts.nii");
+  const auto                     floats = WrittenAsNifti<float>(volume, "raw_floats.nii");
+  const auto                     compressed = WrittenAsNifti<unsigned char>(volume, "raw_bytes.nii.gz");
+  // Where the file's bytes are the pixels, they are read from the file, in a narrow type or widened to floats.
+  EXPECT_EQ(tsurfaces::RawNiftiPixelOffset<unsigned char>(bytes, size), std::uint64_t{ 352 });
+  EXPECT_TRUE(tsurfaces::RawNiftiPixelOffset<short>(shorts, size));
+  EXPECT_TRUE(tsurfaces::RawNiftiPixelOffset<float>(floats, size));
+  EXPECT_FALSE(tsurfaces::RawNiftiPixelOffset<float>(bytes, size)) << "another datatype";
+  EXPECT_FALSE(tsurfaces::RawNiftiPixelOffset<unsigned char>(bytes, { 5, 4, 2 })) << "another size";
+  EXPECT_FALSE(tsurfaces::RawNiftiPixelOffset<unsigned char>(compressed, size)) << "compressed";
+  ExpectItksImage<itk::Image<unsigned char, 3>>(bytes);
+  ExpectItksImage<FloatImage>(bytes);
+  ExpectItksImage<itk::Image<short, 3>>(shorts);
+  ExpectItksImage<FloatImage>(shorts);
+  ExpectItksImage<itk::Image<unsigned short, 3>>(unsignedShorts);
+  ExpectItksImage<FloatImage>(floats);
+  ExpectItksImage<FloatImage>(compressed);
+
+  // A file that scl_slope rescales is ITK's to read (as floats, rescaled).
+  const auto scaled = WrittenAsNifti<unsigned char>(volume, "raw_scaled.nii");
+  OverwriteFloat(scaled, 112, 2.0f);
+  EXPECT_FALSE(tsurfaces::RawNiftiPixelOffset<unsigned char>(scaled, size));
+  ExpectItksImage<FloatImage>(scaled);
+  EXPECT_EQ(tsurfaces::ReadImageInChildProcess<FloatImage>(scaled)->GetBufferPointer()[1],
+            2.0f * static_cast<float>(static_cast<unsigned char>(volume->GetBufferPointer()[1] + 20.0f)));
+
+  // A file that ends before its last pixel is left to ITK's reader (the tool's container checks refuse it first).
+  const auto truncated = WrittenAsNifti<short>(volume, "raw_truncated.nii");
+  ASSERT_EQ(::truncate(truncated.c_str(), 352 + 2 * 50), 0);
+  EXPECT_FALSE(tsurfaces::RawNiftiPixelOffset<short>(truncated, size));
 }

@@ -26,6 +26,7 @@
 
 #include "TSurfacesDicomSeries.h"
 #include "TSurfacesProgram.h"
+#include "TSurfacesRawNifti.h"
 
 #include "itkMacro.h"
 #include "itkImage.h"
@@ -650,6 +651,72 @@ NarrowFilePixel(const std::string & path, unsigned int dimension)
   }
 }
 
+/** How the pixels reach the parent: through the pipe, or read by the parent straight from the file (an uncompressed
+ * NIfTI file whose bytes are the pixels, RawNiftiPixelOffset), after the child sent the offset and the geometry. */
+enum class PixelTransfer : std::uint8_t
+{
+  Pipe,
+  File
+};
+
+/** The offset RawNiftiPixelOffset finds for the pixels of `path` as `pixel` says they are stored (TPixel for
+ * AsRequested), for the header's size as ITK reads it; none for a file of another dimension than VDimension. */
+template <typename TPixel, unsigned int VDimension>
+std::optional<std::uint64_t>
+RawPixelOffset(const std::string & path, FilePixel pixel)
+{
+  const auto shape = ImageShapeOf(path);
+  if (shape.dimension != VDimension)
+  {
+    return std::nullopt;
+  }
+  const auto & size = shape.size;
+  switch (pixel)
+  {
+    case FilePixel::UnsignedChar:
+      return RawNiftiPixelOffset<unsigned char>(path, size);
+    case FilePixel::SignedChar:
+      return RawNiftiPixelOffset<signed char>(path, size);
+    case FilePixel::UnsignedShort:
+      return RawNiftiPixelOffset<unsigned short>(path, size);
+    case FilePixel::Short:
+      return RawNiftiPixelOffset<short>(path, size);
+    case FilePixel::AsRequested:
+      return RawNiftiPixelOffset<TPixel>(path, size);
+  }
+  return std::nullopt;
+}
+
+/** The image whose geometry the child sent, its pixels read from `offset` of `path` as `pixel` says they are
+ * stored. */
+template <typename TImage>
+typename TImage::Pointer
+ReadImageFromFile(PipeReader & reader, const std::string & path, FilePixel pixel, std::uint64_t offset)
+{
+  auto              image = ReadGeometry<TImage>(reader);
+  auto *            pixels = image->GetBufferPointer();
+  const std::size_t count = image->GetLargestPossibleRegion().GetNumberOfPixels();
+  switch (pixel)
+  {
+    case FilePixel::UnsignedChar:
+      ReadRawPixels<unsigned char>(path, offset, pixels, count);
+      break;
+    case FilePixel::SignedChar:
+      ReadRawPixels<signed char>(path, offset, pixels, count);
+      break;
+    case FilePixel::UnsignedShort:
+      ReadRawPixels<unsigned short>(path, offset, pixels, count);
+      break;
+    case FilePixel::Short:
+      ReadRawPixels<short>(path, offset, pixels, count);
+      break;
+    case FilePixel::AsRequested:
+      ReadRawPixels<typename TImage::PixelType>(path, offset, pixels, count);
+      break;
+  }
+  return image;
+}
+
 /** An image read with ITK's reader for `TImage`, in a child process: the file `path`, or the DICOM series `series`
  * (the largest when empty) of the directory `path`. */
 template <typename TImage>
@@ -661,12 +728,14 @@ ReadImageInChildProcess(const std::string & path, const std::string & series = {
     CheckDicomFilesInDirectory(path); // in this process: the checks are the tool's own code
   }
   constexpr unsigned int D = TImage::ImageDimension;
+  using Pixel = typename TImage::PixelType;
   // The child's answer: the image as requested, or for floats the kind of pixel the file holds (FilePixel), which
-  // is then read and sent slab by slab.
+  // is then read and sent slab by slab; or where the file's bytes are the pixels, their offset.
   struct Answer
   {
-    FilePixel                pixel{ FilePixel::AsRequested };
-    typename TImage::Pointer requested{};
+    FilePixel                    pixel{ FilePixel::AsRequested };
+    std::optional<std::uint64_t> rawOffset{};
+    typename TImage::Pointer     requested{};
   };
   return RunInChildProcess(
     path,
@@ -681,13 +750,13 @@ ReadImageInChildProcess(const std::string & path, const std::string & series = {
         return answer;
       }
       // Floats from any narrow integer file, and a narrow integer type from a file of that type, go slab by slab.
-      using Pixel = typename TImage::PixelType;
       answer.pixel = NarrowFilePixel(path, D);
       if (!std::is_same<Pixel, float>::value && answer.pixel != FilePixelOf<Pixel>())
       {
         answer.pixel = FilePixel::AsRequested;
       }
-      if (answer.pixel == FilePixel::AsRequested)
+      answer.rawOffset = RawPixelOffset<Pixel, D>(path, answer.pixel);
+      if (answer.pixel == FilePixel::AsRequested && !answer.rawOffset)
       {
         auto reader = itk::ImageFileReader<TImage>::New();
         reader->SetFileName(path);
@@ -698,6 +767,16 @@ ReadImageInChildProcess(const std::string & path, const std::string & series = {
     },
     [&path](PipeWriter & writer, const Answer & answer) {
       writer.Write(answer.pixel);
+      writer.Write(answer.rawOffset ? PixelTransfer::File : PixelTransfer::Pipe);
+      if (answer.rawOffset)
+      {
+        auto reader = itk::ImageFileReader<TImage>::New();
+        reader->SetFileName(path);
+        reader->UpdateOutputInformation();
+        writer.Write<unsigned long long>(*answer.rawOffset);
+        WriteGeometry<D>(writer, *reader->GetOutput());
+        return;
+      }
       switch (answer.pixel)
       {
         case FilePixel::UnsignedChar:
@@ -717,8 +796,14 @@ ReadImageInChildProcess(const std::string & path, const std::string & series = {
           break;
       }
     },
-    [](PipeReader & reader) -> typename TImage::Pointer {
-      switch (reader.Read<FilePixel>())
+    [&path](PipeReader & reader) -> typename TImage::Pointer {
+      const auto pixel = reader.Read<FilePixel>();
+      if (reader.Read<PixelTransfer>() == PixelTransfer::File)
+      {
+        const auto offset = reader.Read<unsigned long long>();
+        return ReadImageFromFile<TImage>(reader, path, pixel, offset);
+      }
+      switch (pixel)
       {
         case FilePixel::UnsignedChar:
           return ReadWidenedImage<TImage, unsigned char>(reader);

@@ -427,6 +427,17 @@ UsesForceTiles(const Options & options)
   return options.forces ? *options.forces == "tiles" : served;
 }
 
+/** Whether segment's filter fills a label image of its own: for an overlay, which draws it over the input, and for
+ * --label unless the input is kept as bytes that nothing reads once the evolution is over (no overlay, rendering,
+ * movie or cells): that buffer then takes the labels, and the run never holds a second whole image (issue 14). */
+inline bool
+NeedsOwnLabelImage(const Options & options, bool inputKeptAsBytes)
+{
+  const bool inputReadAfterEvolution =
+    !options.overlay.empty() || !options.render.empty() || !options.movie.empty() || options.cells;
+  return !options.overlay.empty() || (!options.label.empty() && (!inputKeptAsBytes || inputReadAfterEvolution));
+}
+
 /** Whether the model starts from seed points (not a seed mask, a seed grid or the shrinking domain): only then is
  * the edge normalisation's window the seeds' box. */
 inline bool

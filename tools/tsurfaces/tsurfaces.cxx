@@ -248,6 +248,7 @@ public:
     m_Evolution->Update();
     FinishMovie();
     progress->Finish();
+    RasterizeLabelsIntoInput();
     m_EvolutionSeconds = SecondsSince(evolutionStart);
     m_SlicerProgress.Report(0.9);
     m_Measures = itk::TSurfacesMeshMeasures<D>::Compute(m_Evolution->GetOutput());
@@ -257,6 +258,42 @@ public:
   }
 
 private:
+  /** Whether --label takes the input's own buffer (NeedsOwnLabelImage): an input of bytes, which is the label image's
+   * pixel type and grid. */
+  bool
+  LabelsInInputBuffer() const
+  {
+    return std::is_same<ImageType, LabelImageType>::value && !m_Options.label.empty() &&
+           !NeedsOwnLabelImage(m_Options, true);
+  }
+
+  /** With LabelsInInputBuffer(): the model's labels written over the input, which nothing reads any more (the
+   * tiles have taken their samples). The pages are the input's, already touched: no second whole image, no page
+   * faults. */
+  void
+  RasterizeLabelsIntoInput()
+  {
+    if constexpr (std::is_same<ImageType, LabelImageType>::value)
+    {
+      if (LabelsInInputBuffer())
+      {
+        const auto start = Clock::now();
+        // The label image carries no metadata of the input's file, as the filter's own does not.
+        m_Image->SetMetaDataDictionary({});
+        itk::TSurfaceModelToMesh<D>::Rasterize(*m_Evolution->GetModel(), m_Image.GetPointer());
+        m_Labels = m_Image;
+        m_LabelSeconds = SecondsSince(start);
+      }
+    }
+  }
+
+  /** The label image to write: the filter's, or the input's buffer holding the labels. */
+  const LabelImageType *
+  Labels()
+  {
+    return m_Labels ? m_Labels.GetPointer() : m_Evolution->GetLabelImage();
+  }
+
   /** The force images, or with tiles the normalisation window's tiles (the rest follow the model). */
   void
   PrepareForces()
@@ -821,6 +858,7 @@ private:
     m_Evolution->SetSeparateModels(m_Options.models == "separate");
     PrepareConstraints();
     m_Evolution->SetOpposingEdgeForceAlongNormal(m_Options.opposingEdgeForce == "normal");
+    m_Evolution->SetGenerateLabelImage(NeedsOwnLabelImage(m_Options, std::is_same<ImageType, LabelImageType>::value));
   }
 
   void
@@ -842,7 +880,7 @@ private:
     if (!m_Options.label.empty())
     {
       auto writer = itk::ImageFileWriter<LabelImageType>::New();
-      writer->SetInput(m_Evolution->GetLabelImage());
+      writer->SetInput(Labels());
       writer->SetFileName(pending.Reserve(m_Options.label));
       writer->UseCompressionOn();
       writer->Update();
@@ -917,7 +955,8 @@ private:
            << ", \"elements\": " << level.Elements << ", \"start_seconds\": " << JsonNumber(level.StartSeconds)
            << ", \"evolution_seconds\": " << JsonNumber(level.EvolutionSeconds) << " }";
     }
-    json << "], \"mesh_and_label_seconds\": " << JsonNumber(m_Evolution->GetOutputSeconds()) << " },\n";
+    json << "], \"mesh_and_label_seconds\": " << JsonNumber(m_Evolution->GetOutputSeconds() + m_LabelSeconds)
+         << " },\n";
     json << "  \"deformation_steps\": " << m_Evolution->GetDeformationSteps() << ",\n";
     json << "  \"converged\": " << (m_Evolution->GetConverged() ? "true" : "false") << ",\n";
     json << "  \"seconds\": { \"total\": " << JsonNumber(totalSeconds)
@@ -1141,6 +1180,9 @@ private:
   Measures                              m_Measures;
   /** Each model's identifier and measures, with --models separate. */
   std::vector<std::pair<unsigned int, Measures>> m_ModelMeasures;
+  /** With LabelsInInputBuffer(): the input holding the labels, and the seconds their rasterisation took. */
+  typename LabelImageType::Pointer m_Labels{};
+  double                           m_LabelSeconds{ 0.0 };
 };
 
 /** A command line the parser refused: an empty message asks for the usage (`--help`, exit 0), any other is one
@@ -1289,7 +1331,8 @@ main(int argc, char * argv[])
                                        KeptPixelBytes(kept))
          : SegmentationFixedBytes(static_cast<double>(shape.pixels), shape.GridVertices(options.cellSize))) +
       (options.cellStatistics == "adapt" ? MemoryCosts::AdaptedCellBytesPerPixel * static_cast<double>(shape.pixels)
-                                         : 0.0);
+                                         : 0.0) -
+      (NeedsOwnLabelImage(options, kept == itk::IOComponentEnum::UCHAR) ? 0.0 : static_cast<double>(shape.pixels));
     budget.Require(fixedBytes, "a run on the " + std::to_string(shape.pixels) + " pixels of " + options.input);
     PrepareProcessMemory(shape.pixels);
     StartThreadPool();
