@@ -103,6 +103,10 @@ private:
   template <typename TAlongside>
   void
   LabelVertices(TAlongside && alongside);
+  /** The box of coarse vertices outside which none is burned: the coarse nodes' box grown by a vertex when the model
+   * expands (its burned regions are enclosed by its nodes), the whole grid otherwise. */
+  std::pair<GridIndexType, GridIndexType>
+  CoarseBurnedBox() const;
   /** The labels of one row of fine vertices along axis 0; returns how many are burned. */
   std::uint32_t
   LabelRow(std::size_t row);
@@ -148,6 +152,9 @@ private:
   const BoundaryType & m_Coarse;
   const QueriesType    m_CoarseQueries;
   const bool           m_KeepCoarseTopology;
+  /** CoarseBurnedBox(), found by LabelVertices(): rows of fine vertices beyond it copy zeros without reading the
+   * coarse labels (at 1024^3 their scan was 0.28 s of a 0.6 s run). */
+  std::pair<GridIndexType, GridIndexType> m_CoarseBurnedBox{};
   /** Per row of fine vertices: the midpoints left to AddSimpleMidpoints(), with the exact copy's label. */
   std::vector<std::vector<Burning>> m_MidpointsOfRow{};
 };

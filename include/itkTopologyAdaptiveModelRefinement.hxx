@@ -163,6 +163,7 @@ TopologyAdaptiveModelRefinement<VDimension>::LabelVertices(TAlongside && alongsi
   const auto &               size = m_Fine.GetGrid().GetNumberOfVertices();
   const std::size_t          rows = m_Fine.GetGrid().GetTotalNumberOfVertices() / size[0];
   std::vector<std::uint32_t> burnedInRow(rows, 0);
+  m_CoarseBurnedBox = CoarseBurnedBox();
   if (m_KeepCoarseTopology)
   {
     m_MidpointsOfRow.assign(rows, {});
@@ -173,6 +174,43 @@ TopologyAdaptiveModelRefinement<VDimension>::LabelVertices(TAlongside && alongsi
     [this, &burnedInRow](std::size_t row) { burnedInRow[row] = LabelRow(row); },
     std::forward<TAlongside>(alongside));
   m_Fine.SetNumberOfBurnedVertices(std::accumulate(burnedInRow.begin(), burnedInRow.end(), std::size_t{ 0 }));
+}
+
+template <unsigned int VDimension>
+auto
+TopologyAdaptiveModelRefinement<VDimension>::CoarseBurnedBox() const -> std::pair<GridIndexType, GridIndexType>
+{
+  const auto &  coarseSize = m_Coarse.GetGrid().GetNumberOfVertices();
+  GridIndexType lowest{}, highest{};
+  for (unsigned int axis = 0; axis < VDimension; ++axis)
+  {
+    highest[axis] = static_cast<std::int64_t>(coarseSize[axis]) - 1;
+  }
+  if (m_Fine.GetPropagationMode() != BoundaryType::PropagationMode::Expand)
+  {
+    return { lowest, highest };
+  }
+  GridIndexType least, most;
+  least.fill(std::numeric_limits<std::int64_t>::max());
+  most.fill(std::numeric_limits<std::int64_t>::min());
+  for (const auto & node : m_Coarse.GetNodes())
+  {
+    if (!node.alive)
+    {
+      continue;
+    }
+    for (unsigned int axis = 0; axis < VDimension; ++axis)
+    {
+      least[axis] = std::min(least[axis], static_cast<std::int64_t>(std::floor(node.position[axis])) - 1);
+      most[axis] = std::max(most[axis], static_cast<std::int64_t>(std::ceil(node.position[axis])) + 1);
+    }
+  }
+  for (unsigned int axis = 0; axis < VDimension; ++axis)
+  {
+    lowest[axis] = std::max(lowest[axis], least[axis]);
+    highest[axis] = std::min(highest[axis], most[axis]);
+  }
+  return { lowest, highest };
 }
 
 template <unsigned int VDimension>
@@ -196,6 +234,11 @@ TopologyAdaptiveModelRefinement<VDimension>::LabelRow(std::size_t row)
     upper[axis] = lower[axis] + vertex[axis] % 2;
     outside = outside || vertex[axis] == 0 || vertex[axis] + 1 == static_cast<std::int64_t>(size[axis]) ||
               upper[axis] >= static_cast<std::int64_t>(coarseSize[axis]);
+    // Both coarse rows lie beyond every burned coarse vertex: the row copies zeros, which it already holds.
+    if (expanding && (upper[axis] < m_CoarseBurnedBox.first[axis] || lower[axis] > m_CoarseBurnedBox.second[axis]))
+    {
+      return 0;
+    }
   }
   const auto        first = m_Fine.GetGrid().VertexKeyOf(vertex);
   ModelIdentifier * labels = m_Fine.GetVertexLabels().data() + first;

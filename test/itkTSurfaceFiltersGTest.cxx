@@ -39,6 +39,7 @@
 
 #include "gtest/gtest.h"
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 
@@ -714,6 +715,47 @@ TEST(TSurfaceImageToMeshFilter, UpdateReExecutesOnlyWhatChangedAndReportsIterati
   evolution->SetRigidity(0.5);
   evolution->Update();
   EXPECT_GT(iterations, first) << "a parameter changed: the evolution runs again";
+}
+
+// GenerateLabelImage off (issue 14): the update leaves the label image without a buffer and builds the same mesh; a
+// caller's own rasterisation of the model into any buffer of the label grid gives the filter's label image.
+TEST(TSurfaceImageToMeshFilter, WithoutTheLabelImageTheMeshIsTheSameAndTheModelRasterisesIntoAnyBuffer)
+{
+  const double noise = 20.0;
+  const auto   phantom = MakePhantom<2>("Blobs", 96, noise);
+  auto         speed = itk::TSurfaceInflationSpeedImageFilter<FloatImage<2>>::New();
+  speed->SetInput(phantom.image);
+  speed->SetMean(200.0);
+  speed->SetStandardDeviation(noise);
+  auto evolution = itk::TSurfaceImageToMeshFilter<FloatImage<2>>::New();
+  evolution->SetInput(speed->GetOutput());
+  evolution->SetSeedMask(ErodedSeed<2>(phantom.truth, 3));
+  EXPECT_TRUE(evolution->GetGenerateLabelImage());
+  evolution->Update();
+  const auto labels = MaskImage<2>::New();
+  labels->Graft(evolution->GetLabelImage());
+  labels->DisconnectPipeline();
+  const auto points = evolution->GetOutput()->GetNumberOfPoints();
+  const auto cells = evolution->GetOutput()->GetNumberOfCells();
+  ASSERT_GT(points, 0u);
+
+  evolution->GenerateLabelImageOff();
+  evolution->Update();
+  EXPECT_EQ(evolution->GetLabelImage()->GetBufferedRegion().GetNumberOfPixels(), 0u);
+  EXPECT_EQ(evolution->GetLabelImage()->GetLargestPossibleRegion(), labels->GetLargestPossibleRegion());
+  EXPECT_EQ(evolution->GetOutput()->GetNumberOfPoints(), points);
+  EXPECT_EQ(evolution->GetOutput()->GetNumberOfCells(), cells);
+
+  // The caller's buffer holds something else first: every pixel is written.
+  auto own = MaskImage<2>::New();
+  own->CopyInformation(labels);
+  own->SetRegions(labels->GetLargestPossibleRegion());
+  own->Allocate();
+  own->FillBuffer(77);
+  itk::TSurfaceModelToMesh<2>::Rasterize(*evolution->GetModel(), own.GetPointer());
+  const std::size_t count = labels->GetLargestPossibleRegion().GetNumberOfPixels();
+  EXPECT_TRUE(std::equal(own->GetBufferPointer(), own->GetBufferPointer() + count, labels->GetBufferPointer()));
+  EXPECT_GT(std::count(own->GetBufferPointer(), own->GetBufferPointer() + count, 1), 0);
 }
 
 namespace

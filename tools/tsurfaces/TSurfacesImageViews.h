@@ -88,10 +88,23 @@ ReadCheckedImage(const std::string & path, const std::string & series = {})
                                " pixels along axis " + std::to_string(axis) + ")");
     }
   }
+  const auto *      pixels = image->GetBufferPointer();
+  const std::size_t count = image->GetBufferedRegion().GetNumberOfPixels();
+  using PixelType = typename TImage::PixelType;
+  if constexpr (std::numeric_limits<PixelType>::is_integer)
+  {
+    // Integers are finite, and the first pixel unlike the first disproves an empty image: the scan ends there (a
+    // 1024^3 byte volume's full scan took 0.9 s on one thread).
+    const PixelType first = pixels[0];
+    if (std::all_of(pixels, pixels + count, [first](PixelType value) { return value == first; }))
+    {
+      throw std::runtime_error("the image " + path + " is empty: every pixel is " +
+                               JsonNumber(static_cast<double>(first)));
+    }
+    return image;
+  }
   // Ranges of the buffer on the worker team, each with its own extremes (a 512^3 volume's scan took 0.15 s with an
   // image iterator on one thread).
-  const auto *        pixels = image->GetBufferPointer();
-  const std::size_t   count = image->GetBufferedRegion().GetNumberOfPixels();
   std::vector<double> lowestOf(itk::TSurfacesDetail::RangesPerPass, std::numeric_limits<double>::infinity());
   std::vector<double> highestOf(itk::TSurfacesDetail::RangesPerPass, -std::numeric_limits<double>::infinity());
   std::vector<char>   finite(itk::TSurfacesDetail::RangesPerPass, 1);
