@@ -688,7 +688,17 @@ TEST(TSurfaceImageToMeshFilter, PreservedTopologyRunsOnTheCoarseToFineGrids)
   EXPECT_NEAR(diceOf[1], diceOf[0], 0.01) << "the preserving model leaves only a thin wall where it meets itself";
 }
 
-TEST(TSurfaceImageToMeshFilter, UpdateReExecutesOnlyWhatChangedAndReportsIterations)
+namespace
+{
+/** The speed filter of the noisy 2D blobs and the evolution it drives, seeded by the eroded truth. */
+struct BlobsPipeline2D
+{
+  itk::TSurfaceInflationSpeedImageFilter<FloatImage<2>>::Pointer speed;
+  itk::TSurfaceImageToMeshFilter<FloatImage<2>>::Pointer         evolution;
+};
+
+BlobsPipeline2D
+MakeBlobsPipeline2D()
 {
   const double noise = 20.0;
   const auto   phantom = MakePhantom<2>("Blobs", 96, noise);
@@ -699,6 +709,14 @@ TEST(TSurfaceImageToMeshFilter, UpdateReExecutesOnlyWhatChangedAndReportsIterati
   auto evolution = itk::TSurfaceImageToMeshFilter<FloatImage<2>>::New();
   evolution->SetInput(speed->GetOutput());
   evolution->SetSeedMask(ErodedSeed<2>(phantom.truth, 3));
+  return { speed, evolution };
+}
+} // namespace
+
+TEST(TSurfaceImageToMeshFilter, UpdateReExecutesOnlyWhatChangedAndReportsIterations)
+{
+  const auto   pipeline = MakeBlobsPipeline2D();
+  const auto   evolution = pipeline.evolution;
   unsigned int iterations = 0;
   auto         counter = itk::CStyleCommand::New();
   counter->SetClientData(&iterations);
@@ -721,15 +739,8 @@ TEST(TSurfaceImageToMeshFilter, UpdateReExecutesOnlyWhatChangedAndReportsIterati
 // caller's own rasterisation of the model into any buffer of the label grid gives the filter's label image.
 TEST(TSurfaceImageToMeshFilter, WithoutTheLabelImageTheMeshIsTheSameAndTheModelRasterisesIntoAnyBuffer)
 {
-  const double noise = 20.0;
-  const auto   phantom = MakePhantom<2>("Blobs", 96, noise);
-  auto         speed = itk::TSurfaceInflationSpeedImageFilter<FloatImage<2>>::New();
-  speed->SetInput(phantom.image);
-  speed->SetMean(200.0);
-  speed->SetStandardDeviation(noise);
-  auto evolution = itk::TSurfaceImageToMeshFilter<FloatImage<2>>::New();
-  evolution->SetInput(speed->GetOutput());
-  evolution->SetSeedMask(ErodedSeed<2>(phantom.truth, 3));
+  const auto pipeline = MakeBlobsPipeline2D();
+  const auto evolution = pipeline.evolution;
   EXPECT_TRUE(evolution->GetGenerateLabelImage());
   evolution->Update();
   const auto labels = MaskImage<2>::New();
