@@ -113,12 +113,20 @@ def run_ours(tool, image, work, size, threads, repeat):
                "--threads", str(threads), "--quiet"]
     best = None
     for _ in range(repeat):
+        # The previous run's label file goes first, untimed: replacing a 1 GB file frees its page cache inside the
+        # tool's rename (0.29 s at 1024^3), a cost of the repetition rather than of the run.
+        if os.path.exists(label):
+            os.remove(label)
         seconds, memory = timed(command)
+        with open(report) as handle:
+            data = json.load(handle)
         if best is None or seconds < best[0]:
-            best = (seconds, memory)
-    with open(report) as handle:
-        data = json.load(handle)
-    return {"seconds": best[0], "peak_mib": best[1], "label": label, "report_seconds": data["seconds"]["total"],
+            best = (seconds, memory, data)
+    seconds, memory, data = best
+    # The fastest run's report: its parts show what the wall time outside them (start, exit) and the label file's
+    # write (in "outputs", the least steady part on a VM) cost.
+    return {"seconds": seconds, "peak_mib": memory, "label": label, "report_seconds": data["seconds"]["total"],
+            "parts": {part: data["seconds"][part] for part in ("reading", "force_images", "evolution", "outputs")},
             "forces": data["forces"], "genus": data["genus"], "volume": data["volume"]}
 
 
@@ -180,6 +188,15 @@ def main():
         lines.append(f"| {row['size']}³ | {row['input_mib']:.0f} | {ours['seconds']:.3f} | {ours['seconds'] / smallest['seconds']:.2f} "
                      f"| {ours['peak_mib']:.0f} | {ours['peak_mib'] / smallest['peak_mib']:.2f} | {one['seconds']:.3f} "
                      f"| {one['seconds'] / ours['seconds']:.2f} | {row['dice_vs_smallest']:.4f} | {peer_cells[0]} | {peer_cells[1]} |")
+    lines += ["", "The fastest runs' reports, seconds (2 threads / 1 thread); the rest of the wall time is process start and exit:",
+              "", "| volume | reading | forces | evolution with the labels | outputs (measures and files) | report total |",
+              "|---|---:|---:|---:|---:|---:|"]
+    for row in rows:
+        two, one = row["ours_2"], row["ours_1"]
+        cells = [f"{two['parts'][part]:.3f} / {one['parts'][part]:.3f}"
+                 for part in ("reading", "force_images", "evolution", "outputs")]
+        lines.append(f"| {row['size']}³ | " + " | ".join(cells) +
+                     f" | {two['report_seconds']:.3f} / {one['report_seconds']:.3f} |")
     table = "\n".join(lines)
     print(table)
     out = os.path.join(args.build, "benchmarks")
