@@ -20,6 +20,7 @@
 
 #include "itkBSplineClosedSurface.h"
 #include "itkBezierConnectingSurface.h"
+#include "itkMath.h"
 #include "itkPointCloudNeighbourhood.h"
 
 #include <array>
@@ -192,10 +193,10 @@ private:
     static std::pair<std::array<unsigned int, 4>, std::array<double, 4>>
     Basis(double angle)
     {
-      constexpr unsigned int K = BSplineElementJunctionsDetail::SnakePoints();
-      const double           x = (angle / (2.0 * 3.14159265358979323846) + 1.0) * K;
-      const double           base = std::floor(x);
-      const double           f = x - base;
+      constexpr unsigned int                                        K = BSplineElementJunctionsDetail::SnakePoints();
+      const double                                                  x = (angle / (2.0 * Math::pi) + 1.0) * K;
+      const double                                                  base = std::floor(x);
+      const double                                                  f = x - base;
       std::pair<std::array<unsigned int, 4>, std::array<double, 4>> weights;
       weights.second = { { (1.0 - f) * (1.0 - f) * (1.0 - f) / 6.0,
                            (3.0 * f * f * f - 6.0 * f * f + 4.0) / 6.0,
@@ -241,21 +242,25 @@ private:
   bool
   KeepBoundingPatches(Trimmed & trimmed);
 
-  /** Replaces the cut of a trimmed element by one along closed B-snakes fitted to its boundaries on the Gaussian
-   * sphere, when each boundary is star-shaped about its centre there and the snakes give as many boundaries;
-   * otherwise the polygons of the clearance's zero stay. */
+  /** Replaces the cut of a trimmed element and its boundary `cycles` by one along closed B-snakes fitted to those
+   * boundaries on the Gaussian sphere, when each is star-shaped about its centre there and the snakes give as many
+   * boundaries; otherwise the polygons of the clearance's zero stay. */
   void
-  SmoothBoundaries(const Element & element, Trimmed & trimmed);
+  SmoothBoundaries(const Element & element, Trimmed & trimmed, std::vector<std::vector<std::size_t>> & cycles);
 
-  bool
+  static bool
   FitBoundarySnake(const Trimmed & trimmed, const std::vector<std::size_t> & cycle, BoundarySnake & snake);
 
   /** The closed boundaries of a set of oriented triangles, each in half-edge order. */
   bool
   BoundaryCycles(const std::vector<Triangle> & triangles, std::vector<std::vector<std::size_t>> & cycles);
 
-  bool
-  TraceLoops(std::size_t element, const Trimmed & trimmed, std::vector<Loop> & loops);
+  /** Adds the trimmed element's triangles to the mesh and its boundary `cycles` to `loops`. */
+  void
+  TraceLoops(std::size_t                                   element,
+             const Trimmed &                               trimmed,
+             const std::vector<std::vector<std::size_t>> & cycles,
+             std::vector<Loop> &                           loops);
 
   bool
   PairLoops(const std::vector<Loop> & loops, std::vector<std::pair<std::size_t, std::size_t>> & pairs);

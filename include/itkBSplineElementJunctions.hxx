@@ -80,7 +80,6 @@ constexpr double DecisiveShare = 0.6;
 constexpr std::size_t SmallestPatch = 8;
 /** The data points a connecting surface is fitted to, at most. */
 constexpr std::size_t MaximumGapData = 400;
-constexpr double      Pi = 3.14159265358979323846;
 /** A boundary whose B-snake misses one of its vertices by more than this (radians on the sphere) stays a polygon. */
 constexpr double LargestSnakeResidual = 0.15;
 /** The samples within this angle (radians) of a boundary B-snake tell which side of it the kept patch lies on. */
@@ -114,16 +113,14 @@ BSplineElementJunctions<VDimension>::Run()
   std::vector<Loop> loops;
   for (std::size_t e = 0; e < m_Elements.size(); ++e)
   {
-    Trimmed trimmed = Trim(m_Elements[e], m_Elements[e].clearance);
-    if (!KeepBoundingPatches(trimmed))
+    Trimmed                               trimmed = Trim(m_Elements[e], m_Elements[e].clearance);
+    std::vector<std::vector<std::size_t>> cycles;
+    if (!KeepBoundingPatches(trimmed) || !BoundaryCycles(trimmed.triangles, cycles))
     {
       return false;
     }
-    SmoothBoundaries(m_Elements[e], trimmed);
-    if (!TraceLoops(e, trimmed, loops))
-    {
-      return false;
-    }
+    SmoothBoundaries(m_Elements[e], trimmed, cycles);
+    TraceLoops(e, trimmed, cycles, loops);
   }
   std::vector<std::pair<std::size_t, std::size_t>> pairs;
   if (!PairLoops(loops, pairs))
@@ -158,8 +155,8 @@ BSplineElementJunctions<VDimension>::SampleElements()
     // The paper's Gaussian sphere of the element (4.4.6): u the longitude, v the colatitude from the south pole.
     for (const auto & parameter : sampling.parameters)
     {
-      const double longitude = 2.0 * BSplineElementJunctionsDetail::Pi * parameter[0] / surface.GetMeridians();
-      const double colatitude = BSplineElementJunctionsDetail::Pi * parameter[1] / surface.GetVRange();
+      const double longitude = 2.0 * Math::pi * parameter[0] / surface.GetMeridians();
+      const double colatitude = Math::pi * parameter[1] / surface.GetVRange();
       element.directions.emplace_back(
         std::sin(colatitude) * std::cos(longitude), std::sin(colatitude) * std::sin(longitude), -std::cos(colatitude));
     }
@@ -423,7 +420,7 @@ BSplineElementJunctions<VDimension>::FitBoundarySnake(const Trimmed &           
   for (std::size_t k = 0; k < polar.size(); ++k)
   {
     double step = polar[(k + 1) % polar.size()][0] - polar[k][0];
-    step -= 2.0 * Pi * std::round(step / (2.0 * Pi));
+    step -= 2.0 * Math::pi * std::round(step / (2.0 * Math::pi));
     const int stepSense = step > 0.0 ? 1 : (step < 0.0 ? -1 : 0);
     if (stepSense != 0 && sense != 0 && stepSense != sense)
     {
@@ -432,7 +429,7 @@ BSplineElementJunctions<VDimension>::FitBoundarySnake(const Trimmed &           
     sense = sense == 0 ? stepSense : sense;
     turned += step;
   }
-  if (std::abs(std::abs(turned) - 2.0 * Pi) > 0.1)
+  if (std::abs(std::abs(turned) - 2.0 * Math::pi) > 0.1)
   {
     return false;
   }
@@ -482,15 +479,15 @@ BSplineElementJunctions<VDimension>::FitBoundarySnake(const Trimmed &           
 
 template <unsigned int VDimension>
 void
-BSplineElementJunctions<VDimension>::SmoothBoundaries(const Element & element, Trimmed & trimmed)
+BSplineElementJunctions<VDimension>::SmoothBoundaries(const Element &                         element,
+                                                      Trimmed &                               trimmed,
+                                                      std::vector<std::vector<std::size_t>> & cycles)
 {
-  const std::string                     reason = m_Reason;
-  std::vector<std::vector<std::size_t>> cycles;
-  if (!BoundaryCycles(trimmed.triangles, cycles) || cycles.empty())
+  if (cycles.empty())
   {
-    m_Reason = reason;
     return;
   }
+  const std::string reason = m_Reason;
   // The patch each boundary bounds.
   const std::vector<std::size_t> patch =
     BSplineElementJunctionsDetail::VertexComponents(trimmed.points.size(), trimmed.triangles);
@@ -559,6 +556,7 @@ BSplineElementJunctions<VDimension>::SmoothBoundaries(const Element & element, T
     return;
   }
   trimmed = std::move(smoothed);
+  cycles = std::move(smoothedCycles);
   m_BoundarySnakes += cycles.size();
 }
 
@@ -622,14 +620,12 @@ BSplineElementJunctions<VDimension>::BoundaryCycles(const std::vector<Triangle> 
 }
 
 template <unsigned int VDimension>
-bool
-BSplineElementJunctions<VDimension>::TraceLoops(std::size_t element, const Trimmed & trimmed, std::vector<Loop> & loops)
+void
+BSplineElementJunctions<VDimension>::TraceLoops(std::size_t                                   element,
+                                                const Trimmed &                               trimmed,
+                                                const std::vector<std::vector<std::size_t>> & cycles,
+                                                std::vector<Loop> &                           loops)
 {
-  std::vector<std::vector<std::size_t>> cycles;
-  if (!BoundaryCycles(trimmed.triangles, cycles))
-  {
-    return false;
-  }
   // The kept vertices join the mesh.
   const std::size_t        unused = std::numeric_limits<std::size_t>::max();
   std::vector<std::size_t> global(trimmed.points.size(), unused);
@@ -665,7 +661,6 @@ BSplineElementJunctions<VDimension>::TraceLoops(std::size_t element, const Trimm
                    })->first;
     loops.push_back(std::move(loop));
   }
-  return true;
 }
 
 template <unsigned int VDimension>
@@ -816,7 +811,7 @@ BSplineElementJunctions<VDimension>::MeasureJunctionAngles(const std::vector<Tri
       continue;
     }
     const double cosine = std::clamp(normal.normalized().dot(element.normalized()), -1.0, 1.0);
-    m_JunctionAngles.push_back(std::acos(cosine) * 180.0 / 3.14159265358979);
+    m_JunctionAngles.push_back(std::acos(cosine) * 180.0 / Math::pi);
   }
 }
 

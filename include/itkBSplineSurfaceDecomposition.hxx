@@ -801,8 +801,6 @@ BSplineSurfaceDecomposition<VDimension>::JoinElements(const Mask & inside)
     }
     trees.push_back(root);
   }
-  // The full width fails where a parent lies along its child over a band (a torus's outer element sagging against
-  // the hole's wall): the cut then splits the child's wall into pieces that no strip can join. Half of it is next.
   std::vector<std::array<std::size_t, 3>> rasterTriangles;
   for (auto cell = m_Mesh->GetCells()->Begin(); cell != m_Mesh->GetCells()->End(); ++cell)
   {
@@ -812,6 +810,8 @@ BSplineSurfaceDecomposition<VDimension>::JoinElements(const Mask & inside)
   }
   const auto  rasterShape = SurfaceShape(m_Mesh->GetNumberOfPoints(), rasterTriangles);
   std::string reasons;
+  // The full width fails where a parent lies along its child over a band (a torus's outer element sagging against
+  // the hole's wall): the cut then splits the child's wall into pieces that no strip can join. Half of it is next.
   for (const double width : { m_Tolerance, 0.5 * m_Tolerance })
   {
     const std::string reason = JoinElementsAtWidth(inside, trees, rasterShape, width);

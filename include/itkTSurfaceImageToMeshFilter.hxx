@@ -1272,8 +1272,7 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::WriteOutputs(const ModelTyp
   LabelImageType * labels = this->GetLabelImage();
   if (!m_GenerateLabelImage)
   {
-    labels->Initialize();
-    this->GenerateOutputInformation();
+    labels->Initialize(); // a buffer of an earlier update goes; the geometry stays
     buildMesh();
     return;
   }

@@ -441,8 +441,8 @@ Approximate(const std::string & name, const Cloud & points, const Truth & truth,
               << outcome.meshToTruth.maximum;
   }
   std::cout << "; junctions " << outcome.junctions << " (" << outcome.connectingSurfaces << ", boundary snakes "
-            << decomposition.GetBoundaryCurves()[0] << " polygons " << decomposition.GetBoundaryCurves()[1]
-            << ", angles median " << outcome.junctionAngles[0] << " max " << outcome.junctionAngles[1] << ")"
+            << outcome.boundaryCurves[0] << " polygons " << outcome.boundaryCurves[1] << ", angles median "
+            << outcome.junctionAngles[0] << " max " << outcome.junctionAngles[1] << ")"
             << (decomposition.GetJunctionsFallback().empty() ? "" : ": " + decomposition.GetJunctionsFallback());
   std::cout << "; seconds";
   for (const auto & stage : decomposition.GetStageSeconds())

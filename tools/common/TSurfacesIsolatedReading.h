@@ -651,6 +651,28 @@ NarrowFilePixel(const std::string & path, unsigned int dimension)
   }
 }
 
+/** Calls `action` with a value of the type `pixel` names (TRequested for AsRequested), and returns what it returns:
+ * the one place that turns a FilePixel into a type. */
+template <typename TRequested, typename TAction>
+decltype(auto)
+WithFilePixelType(FilePixel pixel, TAction && action)
+{
+  switch (pixel)
+  {
+    case FilePixel::UnsignedChar:
+      return action(static_cast<unsigned char>(0));
+    case FilePixel::SignedChar:
+      return action(static_cast<signed char>(0));
+    case FilePixel::UnsignedShort:
+      return action(static_cast<unsigned short>(0));
+    case FilePixel::Short:
+      return action(static_cast<short>(0));
+    case FilePixel::AsRequested:
+      return action(TRequested{});
+  }
+  throw PipeReader::PipeEndedEarly{}; // no child sends another value: one whose memory was damaged
+}
+
 /** How the pixels reach the parent: through the pipe, or read by the parent straight from the file (an uncompressed
  * NIfTI file whose bytes are the pixels, RawNiftiPixelOffset), after the child sent the offset and the geometry. */
 enum class PixelTransfer : std::uint8_t
@@ -658,64 +680,6 @@ enum class PixelTransfer : std::uint8_t
   Pipe,
   File
 };
-
-/** The offset RawNiftiPixelOffset finds for the pixels of `path` as `pixel` says they are stored (TPixel for
- * AsRequested), for the header's size as ITK reads it; none for a file of another dimension than VDimension. */
-template <typename TPixel, unsigned int VDimension>
-std::optional<std::uint64_t>
-RawPixelOffset(const std::string & path, FilePixel pixel)
-{
-  const auto shape = ImageShapeOf(path);
-  if (shape.dimension != VDimension)
-  {
-    return std::nullopt;
-  }
-  const auto & size = shape.size;
-  switch (pixel)
-  {
-    case FilePixel::UnsignedChar:
-      return RawNiftiPixelOffset<unsigned char>(path, size);
-    case FilePixel::SignedChar:
-      return RawNiftiPixelOffset<signed char>(path, size);
-    case FilePixel::UnsignedShort:
-      return RawNiftiPixelOffset<unsigned short>(path, size);
-    case FilePixel::Short:
-      return RawNiftiPixelOffset<short>(path, size);
-    case FilePixel::AsRequested:
-      return RawNiftiPixelOffset<TPixel>(path, size);
-  }
-  return std::nullopt;
-}
-
-/** The image whose geometry the child sent, its pixels read from `offset` of `path` as `pixel` says they are
- * stored. */
-template <typename TImage>
-typename TImage::Pointer
-ReadImageFromFile(PipeReader & reader, const std::string & path, FilePixel pixel, std::uint64_t offset)
-{
-  auto              image = ReadGeometry<TImage>(reader);
-  auto *            pixels = image->GetBufferPointer();
-  const std::size_t count = image->GetLargestPossibleRegion().GetNumberOfPixels();
-  switch (pixel)
-  {
-    case FilePixel::UnsignedChar:
-      ReadRawPixels<unsigned char>(path, offset, pixels, count);
-      break;
-    case FilePixel::SignedChar:
-      ReadRawPixels<signed char>(path, offset, pixels, count);
-      break;
-    case FilePixel::UnsignedShort:
-      ReadRawPixels<unsigned short>(path, offset, pixels, count);
-      break;
-    case FilePixel::Short:
-      ReadRawPixels<short>(path, offset, pixels, count);
-      break;
-    case FilePixel::AsRequested:
-      ReadRawPixels<typename TImage::PixelType>(path, offset, pixels, count);
-      break;
-  }
-  return image;
-}
 
 /** An image read with ITK's reader for `TImage`, in a child process: the file `path`, or the DICOM series `series`
  * (the largest when empty) of the directory `path`. */
@@ -730,7 +694,8 @@ ReadImageInChildProcess(const std::string & path, const std::string & series = {
   constexpr unsigned int D = TImage::ImageDimension;
   using Pixel = typename TImage::PixelType;
   // The child's answer: the image as requested, or for floats the kind of pixel the file holds (FilePixel), which
-  // is then read and sent slab by slab; or where the file's bytes are the pixels, their offset.
+  // is then read and sent slab by slab; or where the file's bytes are the pixels, their offset, with the requested
+  // image holding only the geometry.
   struct Answer
   {
     FilePixel                    pixel{ FilePixel::AsRequested };
@@ -755,12 +720,19 @@ ReadImageInChildProcess(const std::string & path, const std::string & series = {
       {
         answer.pixel = FilePixel::AsRequested;
       }
-      answer.rawOffset = RawPixelOffset<Pixel, D>(path, answer.pixel);
-      if (answer.pixel == FilePixel::AsRequested && !answer.rawOffset)
+      auto reader = itk::ImageFileReader<TImage>::New();
+      reader->SetFileName(path);
+      reader->UpdateOutputInformation();
+      const auto               extent = reader->GetOutput()->GetLargestPossibleRegion().GetSize();
+      std::vector<std::size_t> size(extent.begin(), extent.end());
+      answer.rawOffset = WithFilePixelType<Pixel>(
+        answer.pixel, [&](auto stored) { return RawNiftiPixelOffset<decltype(stored)>(path, size); });
+      if (answer.rawOffset || answer.pixel == FilePixel::AsRequested)
       {
-        auto reader = itk::ImageFileReader<TImage>::New();
-        reader->SetFileName(path);
-        reader->Update();
+        if (!answer.rawOffset)
+        {
+          reader->Update();
+        }
         answer.requested = reader->GetOutput();
       }
       return answer;
@@ -770,30 +742,17 @@ ReadImageInChildProcess(const std::string & path, const std::string & series = {
       writer.Write(answer.rawOffset ? PixelTransfer::File : PixelTransfer::Pipe);
       if (answer.rawOffset)
       {
-        auto reader = itk::ImageFileReader<TImage>::New();
-        reader->SetFileName(path);
-        reader->UpdateOutputInformation();
         writer.Write<unsigned long long>(*answer.rawOffset);
-        WriteGeometry<D>(writer, *reader->GetOutput());
-        return;
+        WriteGeometry<D>(writer, *answer.requested);
       }
-      switch (answer.pixel)
+      else if (answer.pixel == FilePixel::AsRequested)
       {
-        case FilePixel::UnsignedChar:
-          WriteImageInSlabs<unsigned char, D>(writer, path);
-          break;
-        case FilePixel::SignedChar:
-          WriteImageInSlabs<signed char, D>(writer, path);
-          break;
-        case FilePixel::UnsignedShort:
-          WriteImageInSlabs<unsigned short, D>(writer, path);
-          break;
-        case FilePixel::Short:
-          WriteImageInSlabs<short, D>(writer, path);
-          break;
-        case FilePixel::AsRequested:
-          WriteImage(writer, *answer.requested);
-          break;
+        WriteImage(writer, *answer.requested);
+      }
+      else
+      {
+        WithFilePixelType<Pixel>(answer.pixel,
+                                 [&](auto stored) { WriteImageInSlabs<decltype(stored), D>(writer, path); });
       }
     },
     [&path](PipeReader & reader) -> typename TImage::Pointer {
@@ -801,22 +760,19 @@ ReadImageInChildProcess(const std::string & path, const std::string & series = {
       if (reader.Read<PixelTransfer>() == PixelTransfer::File)
       {
         const auto offset = reader.Read<unsigned long long>();
-        return ReadImageFromFile<TImage>(reader, path, pixel, offset);
+        auto       image = ReadGeometry<TImage>(reader);
+        WithFilePixelType<Pixel>(pixel, [&](auto stored) {
+          ReadRawPixels<decltype(stored)>(
+            path, offset, image->GetBufferPointer(), image->GetLargestPossibleRegion().GetNumberOfPixels());
+        });
+        return image;
       }
-      switch (pixel)
+      if (pixel == FilePixel::AsRequested)
       {
-        case FilePixel::UnsignedChar:
-          return ReadWidenedImage<TImage, unsigned char>(reader);
-        case FilePixel::SignedChar:
-          return ReadWidenedImage<TImage, signed char>(reader);
-        case FilePixel::UnsignedShort:
-          return ReadWidenedImage<TImage, unsigned short>(reader);
-        case FilePixel::Short:
-          return ReadWidenedImage<TImage, short>(reader);
-        case FilePixel::AsRequested:
-          return ReadImage<TImage>(reader);
+        return ReadImage<TImage>(reader);
       }
-      throw PipeReader::PipeEndedEarly{};
+      return WithFilePixelType<Pixel>(pixel,
+                                      [&](auto stored) { return ReadWidenedImage<TImage, decltype(stored)>(reader); });
     });
 }
 
