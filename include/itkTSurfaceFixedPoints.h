@@ -169,10 +169,14 @@ private:
         cellValues.push_back(value);
       }
     }
-    // A new container releases the old cells as they were allocated (one by one, or TSurfaceModelToMesh's
-    // triangles with their container); the new cells are the mesh's one by one.
-    mesh.SetCells(MeshType::CellsContainer::New());
-    mesh.SetCellsAllocationMethod(MeshEnums::MeshClassCellsAllocationMethod::CellsAllocatedDynamicallyCellByCell);
+    // The mesh owns its cells one by one (TSurfaceModelToMesh gives them with TakeOwnership) and deletes them only
+    // in ReleaseCellsMemory(), which emptying the container skips: they are deleted here (LeakSanitizer found
+    // them leaked).
+    for (auto cell = mesh.GetCells()->Begin(); cell != mesh.GetCells()->End(); ++cell)
+    {
+      delete cell.Value();
+    }
+    mesh.GetCells()->Initialize();
     if (mesh.GetCellData() != nullptr)
     {
       mesh.GetCellData()->Initialize();

@@ -1281,9 +1281,8 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::WriteOutputs(const ModelTyp
   labels->Allocate();
   TSurfacesSystemInformation::PreferLargePages(labels->GetBufferPointer(),
                                                labels->GetLargestPossibleRegion().GetNumberOfPixels());
-  // One output after the other, each on the threads (the mesh's triangles are built on them).
-  TSurfaceModelToMesh<ImageDimension>::Rasterize(model, labels);
-  buildMesh();
+  // Both outputs only read the model: the mesh is built on this thread while the workers fill the labels.
+  TSurfaceModelToMesh<ImageDimension>::Rasterize(model, labels, buildMesh);
 }
 
 template <typename TSpeedImage, typename TForceImage>

@@ -28,10 +28,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <memory>
-#include <new>
-#include <numeric>
-#include <type_traits>
 #include <unordered_map>
 #include <utility>
 
@@ -46,8 +42,7 @@ namespace itk
  * its cells are triangles with outward normals by the right-hand rule in physical space (the orientation
  * accounts for reflecting image directions and for Shrink mode); in 2D they are line cells that follow each
  * closed contour counter-clockwise around the model's inside, one contour after another. Cell data is the
- * model identifier. The 3D mesh's triangles live in its cells container (CellsAllocatedAsStaticArray): a caller
- * who replaces them sets a new container and the allocation method of the new cells, as TSurfaceFixedPoints does.
+ * model identifier.
  *
  * The label image takes the grid of any image: a voxel is labelled with the model containing its centre,
  * decided exactly against the model's elements (TopologyAdaptiveModel::ModelAtPoint).
@@ -320,108 +315,35 @@ private:
   using PointMap = std::vector<typename MeshType::PointIdentifier>;
   static constexpr typename MeshType::PointIdentifier NoPoint = ~typename MeshType::PointIdentifier{ 0 };
 
-  /** The cells container of a mesh whose triangles lie in one block of memory that the container owns. An ITK
-   * triangle allocates its point list, so 10^5-10^6 of them cost as many allocations: in one block they are
-   * constructed on the threads (each thread's allocations from its own heap). The mesh is told its cells are a
-   * static array, so it never deletes them one by one; they go with the container, also when a graft shares it. */
-  class TriangleArrayCellsContainer : public MeshType::CellsContainer
-  {
-  public:
-    ITK_DISALLOW_COPY_AND_MOVE(TriangleArrayCellsContainer);
-    using Self = TriangleArrayCellsContainer;
-    using Superclass = typename MeshType::CellsContainer;
-    using Pointer = SmartPointer<Self>;
-    using TriangleType = TriangleCell<typename MeshType::CellType>;
-    itkNewMacro(Self);
-    itkTypeMacro(TriangleArrayCellsContainer, VectorContainer);
-
-    /** Constructs `count` triangles, each the cell of its index, with visit(index, triangle) to set its points. */
-    template <typename TVisit>
-    void
-    MakeTriangles(std::size_t count, TVisit && visit)
-    {
-      DestroyTriangles();
-      m_Block.reset(new Storage[count]);
-      this->Reserve(count);
-      auto & cells = this->CastToSTLContainer();
-      TSurfacesDetail::ForEachRange(count,
-                                    count >= TSurfacesDetail::MinimumItemsForThreads,
-                                    [this, &cells, &visit](std::size_t, std::size_t first, std::size_t end) {
-                                      for (std::size_t i = first; i < end; ++i)
-                                      {
-                                        auto * triangle = new (&m_Block[i]) TriangleType;
-                                        cells[i] = triangle;
-                                        visit(i, *triangle);
-                                      }
-                                    });
-      m_Count = count;
-    }
-
-  protected:
-    TriangleArrayCellsContainer() = default;
-    ~TriangleArrayCellsContainer() override { DestroyTriangles(); }
-
-  private:
-    using Storage = std::aligned_storage_t<sizeof(TriangleType), alignof(TriangleType)>;
-    void
-    DestroyTriangles()
-    {
-      for (std::size_t i = 0; i < m_Count; ++i)
-      {
-        std::launder(reinterpret_cast<TriangleType *>(&m_Block[i]))->~TriangleType();
-      }
-      m_Count = 0;
-    }
-    std::unique_ptr<Storage[]> m_Block{};
-    std::size_t                m_Count{ 0 };
-  };
-
   static void
   AddTriangles(const ModelType & model, ModelIdentifier only, bool flip, const PointMap & pointOfNode, MeshType & mesh)
   {
+    using TriangleType = TriangleCell<typename MeshType::CellType>;
     const auto & elements = model.GetElements();
-    auto         kept = [only, &elements](std::size_t e) {
-      return elements[e].alive && (only == 0 || elements[e].model == only);
-    };
-    // Each range of elements counts the cells it gives, on the threads.
-    const bool onThreads = elements.size() >= TSurfacesDetail::MinimumItemsForThreads;
-    std::array<std::size_t, TSurfacesDetail::RangesPerPass + 1> offsets{};
-    TSurfacesDetail::ForEachRange(
-      elements.size(), onThreads, [&](std::size_t range, std::size_t first, std::size_t end) {
-        std::size_t count = 0;
-        for (std::size_t e = first; e < end; ++e)
-        {
-          count += kept(e) ? 1 : 0;
-        }
-        offsets[range + 1] = count;
-      });
-    std::partial_sum(offsets.begin(), offsets.end(), offsets.begin());
-    const std::size_t count = offsets.back();
-    // The cells keep the elements' order: the kept elements are listed range by range from their offsets.
-    std::vector<std::size_t> elementOfCell(count);
-    TSurfacesDetail::ForEachRange(
-      elements.size(), onThreads, [&](std::size_t range, std::size_t first, std::size_t end) {
-        std::size_t cell = offsets[range];
-        for (std::size_t e = first; e < end; ++e)
-        {
-          if (kept(e))
-          {
-            elementOfCell[cell++] = e;
-          }
-        }
-      });
+    const auto   count =
+      static_cast<std::size_t>(std::count_if(elements.begin(), elements.end(), [only](const auto & element) {
+        return element.alive && (only == 0 || element.model == only);
+      }));
+    auto cells = MeshType::CellsContainer::New();
     auto cellData = MeshType::CellDataContainer::New();
+    cells->Reserve(count);
     cellData->Reserve(count);
-    auto & modelOfCell = cellData->CastToSTLContainer();
-    auto   cells = TriangleArrayCellsContainer::New();
-    cells->MakeTriangles(count, [&](std::size_t cell, auto & triangle) {
-      const auto & element = elements[elementOfCell[cell]];
-      triangle.SetPointId(0, pointOfNode[element.nodes[0]]);
-      triangle.SetPointId(1, pointOfNode[element.nodes[flip ? 2 : 1]]);
-      triangle.SetPointId(2, pointOfNode[element.nodes[flip ? 1 : 2]]);
-      modelOfCell[cell] = static_cast<double>(element.model);
-    });
-    mesh.SetCellsAllocationMethod(MeshEnums::MeshClassCellsAllocationMethod::CellsAllocatedAsStaticArray);
+    typename MeshType::CellIdentifier cellId = 0;
+    for (const auto & element : elements)
+    {
+      if (!element.alive || (only != 0 && element.model != only))
+      {
+        continue;
+      }
+      auto * triangle = new TriangleType;
+      triangle->SetPointId(0, pointOfNode[element.nodes[0]]);
+      triangle->SetPointId(1, pointOfNode[element.nodes[flip ? 2 : 1]]);
+      triangle->SetPointId(2, pointOfNode[element.nodes[flip ? 1 : 2]]);
+      // The mesh owns its cells: ITK's Mesh deletes them when released.
+      cells->SetElement(cellId, triangle);
+      cellData->SetElement(cellId, static_cast<double>(element.model));
+      ++cellId;
+    }
     mesh.SetCells(cells);
     mesh.SetCellData(cellData);
   }
