@@ -1350,7 +1350,7 @@ main(int argc, char * argv[])
     }
     const tsurfaces::ImageShape shape = tsurfaces::ImageShapeOf(arguments.positional[0]);
     // The same allocator set-up as the tool's, so that the comparison measures the methods, not the allocator.
-    tsurfaces::PrepareProcessMemory(shape.pixels);
+    tsurfaces::PrepareProcessMemory();
     const unsigned int dimension = shape.dimension;
     if (dimension == 2)
     {

@@ -54,7 +54,7 @@ constexpr std::size_t MinimumVoxelsForThreads = 65536;
 
 /** Below this many nodes or elements a pass of a deformation step costs less than handing it to the worker team
  * (docs/engine.md, the worker team). */
-constexpr std::size_t MinimumItemsForThreads = 128;
+constexpr std::size_t MinimumItemsForThreads = 1024;
 
 /** \class WorkerTeam
  * \brief Threads that stay awake between the short passes of a deformation step.

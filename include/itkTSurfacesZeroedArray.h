@@ -21,6 +21,7 @@
 #include "itkMacro.h"
 
 #include <cstddef>
+#include <cstdlib>
 #include <cstring>
 #include <new>
 #include <type_traits>
@@ -30,7 +31,6 @@
 #  include <sys/mman.h>
 #  define TSURFACES_ZEROED_ARRAY_MAPS_PAGES 1
 #else
-#  include <cstdlib>
 #  define TSURFACES_ZEROED_ARRAY_MAPS_PAGES 0
 #endif
 
@@ -44,7 +44,11 @@ namespace itk
  *
  * The array is mapped from the system as anonymous pages, which read as zeros and take no memory until first
  * written; a std::vector would write every zero, so a small model on a 512^3 grid paid for 268 MB of vertex state
- * zeroed at every grid level (issue 14). Where pages cannot be mapped, it is an ordinary zeroed allocation.
+ * zeroed at every grid level (issue 14). An array smaller than SmallestMappedBytes is an ordinary zeroed allocation
+ * instead: a fresh mapping faults in every page the model touches, about 10 us a page on the virtual machines
+ * measured here, where the allocator's heap is mostly in the process already and zeroing it costs less (a 2D
+ * slice's three grid levels: 35 page faults, a fifth of its 1.8 ms evolution). So is every array where pages
+ * cannot be mapped.
  *
  * \ingroup TSurfaces
  */
@@ -54,6 +58,9 @@ class ITK_TEMPLATE_EXPORT TSurfacesZeroedArray
   static_assert(std::is_trivially_copyable<T>::value, "a zeroed array holds plain values");
 
 public:
+  /** Arrays of at least this many bytes are mapped pages; smaller ones are a zeroed allocation. */
+  static constexpr std::size_t SmallestMappedBytes = std::size_t{ 1 } << 20;
+
   TSurfacesZeroedArray() = default;
   /** `count` zeros; throws std::bad_alloc when the system has no room for them. */
   explicit TSurfacesZeroedArray(std::size_t count) : m_Data(Map(count)), m_Size(count) {}
@@ -139,21 +146,23 @@ private:
     {
       throw std::bad_alloc();
     }
-#if TSURFACES_ZEROED_ARRAY_MAPS_PAGES
-    void * pages = mmap(nullptr, count * sizeof(T), PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-    if (pages == MAP_FAILED)
+    if (Mapped(count))
     {
-      throw std::bad_alloc();
+#if TSURFACES_ZEROED_ARRAY_MAPS_PAGES
+      void * pages = mmap(nullptr, count * sizeof(T), PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+      if (pages == MAP_FAILED)
+      {
+        throw std::bad_alloc();
+      }
+      return static_cast<T *>(pages);
+#endif
     }
-    return static_cast<T *>(pages);
-#else
     void * memory = std::calloc(count, sizeof(T));
     if (memory == nullptr)
     {
       throw std::bad_alloc();
     }
     return static_cast<T *>(memory);
-#endif
   }
   static void
   Unmap(T * data, std::size_t count)
@@ -163,11 +172,20 @@ private:
       return;
     }
 #if TSURFACES_ZEROED_ARRAY_MAPS_PAGES
-    munmap(data, count * sizeof(T));
-#else
-    (void)count;
-    std::free(data);
+    if (Mapped(count))
+    {
+      munmap(data, count * sizeof(T));
+      return;
+    }
 #endif
+    std::free(data);
+  }
+
+  /** Whether an array of `count` values is mapped pages (else a zeroed allocation). */
+  static constexpr bool
+  Mapped(std::size_t count)
+  {
+    return TSURFACES_ZEROED_ARRAY_MAPS_PAGES && count * sizeof(T) >= SmallestMappedBytes;
   }
 
   T *         m_Data{ nullptr };

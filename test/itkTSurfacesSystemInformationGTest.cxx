@@ -19,10 +19,13 @@
 // The portable system probe and bit count of itkTSurfacesSystemInformation.h.
 
 #include "itkTSurfacesSystemInformation.h"
+#include "itkTSurfacesZeroedArray.h"
 
 #include "gtest/gtest.h"
 
+#include <algorithm>
 #include <cstdint>
+#include <memory>
 
 namespace
 {
@@ -64,3 +67,36 @@ TEST(TSurfacesSystemInformation, PhysicalMemoryIsKnownAndPlausible)
 #endif
 }
 } // namespace
+
+// Small arrays come from the allocator, large ones are mapped pages; both start as zeros, even in memory the
+// allocator hands out again after another owner wrote it, and both copy and move their values.
+TEST(TSurfacesZeroedArray, StartsAsZerosAndKeepsItsValuesSmallOrLarge)
+{
+  using Array = itk::TSurfacesZeroedArray<std::uint32_t>;
+  const std::size_t smallCount = Array::SmallestMappedBytes / sizeof(std::uint32_t) / 4;
+  const std::size_t largeCount = 2 * Array::SmallestMappedBytes / sizeof(std::uint32_t);
+  for (const std::size_t count : { smallCount, largeCount })
+  {
+    {
+      // Written memory of the same size, freed just before: the allocator is likely to hand it out again.
+      std::unique_ptr<std::uint32_t[]> used(new std::uint32_t[count]);
+      std::fill(used.get(), used.get() + count, 0xdeadbeefu);
+    }
+    Array array(count);
+    ASSERT_EQ(array.size(), count);
+    EXPECT_TRUE(std::all_of(array.begin(), array.end(), [](std::uint32_t value) { return value == 0; })) << count;
+    for (std::size_t i = 0; i < count; i += 97)
+    {
+      array[i] = static_cast<std::uint32_t>(i + 1);
+    }
+    const Array copy(array);
+    Array       moved(std::move(array));
+    EXPECT_TRUE(array.empty());
+    for (std::size_t i = 0; i < count; ++i)
+    {
+      const std::uint32_t expected = i % 97 == 0 ? static_cast<std::uint32_t>(i + 1) : 0u;
+      ASSERT_EQ(copy[i], expected) << count << " values, at " << i;
+      ASSERT_EQ(moved[i], expected) << count << " values, at " << i;
+    }
+  }
+}

@@ -511,7 +511,8 @@ TEST(TopologyAdaptiveModel3D, TopologyPreservingCopyKeepsTheCoarseTopology)
 TEST(TopologyAdaptiveModel3D, OneTwoAndThreeThreadsGiveTheSameModel)
 {
   const auto serial = GrowAndRefineOnThreads(1);
-  ASSERT_GT(serial.second.size(), 2000u) << "too few elements for the passes to run on the threads";
+  ASSERT_GT(serial.first.size(), 2 * itk::TSurfacesDetail::MinimumItemsForThreads)
+    << "too few nodes for the passes to run on the threads";
   for (const unsigned int threads : { 2u, 3u })
   {
     const auto threaded = GrowAndRefineOnThreads(threads);

@@ -25,6 +25,7 @@
 // sends what it read (the header's shape, or the pixels and geometry) through a pipe.
 
 #include "TSurfacesDicomSeries.h"
+#include "TSurfacesProcessSetup.h"
 #include "TSurfacesProgram.h"
 #include "TSurfacesRawNifti.h"
 
@@ -384,6 +385,7 @@ RunInChildProcess(const std::string & path, TCompute && compute, TSend && send, 
     }
     auto      result = receive(reader);
     const int status = ending.Finish();
+    RejoinHugePagesAfterChild();
     if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
     {
       throw crashed();

@@ -24,8 +24,8 @@
 // Memory: touching a fresh 4 KiB page costs about 11 us on the virtual machines measured here (0.3 us per
 // 4 KiB inside a 2 MiB huge page), so a 96^3 float image costs 10 ms of page faults before any arithmetic.
 // Freed buffers stay in the process and are reused instead of being returned and faulted in again, and the
-// heap the run is expected to need is reserved once and marked for transparent huge pages (glibc-specific,
-// harmless elsewhere).
+// heap the allocator serves requests from is reserved once and marked for transparent huge pages (glibc-specific,
+// harmless elsewhere); after a child process that shared them, split huge pages are joined again.
 //
 // Threads: ITK starts the threads of its pool inside the first filter that runs on them, which cost a 2D
 // slice's force images 3 ms of their 4; starting them first leaves the timed work to the work. The same holds
@@ -42,17 +42,33 @@
 #if defined(__GLIBC__)
 #  include <malloc.h>
 #  include <sys/mman.h>
+#  include <unistd.h>
 #endif
 
 namespace tsurfaces
 {
 
-/** Keeps freed memory for reuse and reserves the heap a run on an image of `pixels` pixels is expected to need
- * in huge pages: about 128 bytes per pixel (the input, the force images, the grid levels, the models and the
- * outputs; the Sphere 3D run needed more than 64), at least 64 MiB, at most 1 GiB, below which the allocator
- * serves requests from the heap rather than from separate mappings. Call once, early. */
+/** The part of the heap PrepareProcessMemory marked for transparent huge pages, [first, last); empty when none. */
+struct HugePageHeap
+{
+  std::uintptr_t first{ 0 };
+  std::uintptr_t last{ 0 };
+};
+
+inline HugePageHeap &
+MarkedHugePageHeap()
+{
+  static HugePageHeap heap;
+  return heap;
+}
+
+/** Keeps freed memory for reuse and reserves in huge pages the heap below which the allocator serves requests
+ * rather than from separate mappings: 1 GiB less 64 MiB. The reservation is address space only, never touched: a
+ * run faults in just what it uses, 2 MiB at a time. It does not follow the image's size, because a model's memory
+ * does not: the T1 volume's run (1 M pixels) peaks at 232 MiB, and the 128 bytes per pixel once reserved left
+ * 18 000 of its evolution's page faults in 4 KiB pages (150 ms of 900). Call once, early. */
 inline void
-PrepareProcessMemory(std::size_t pixels)
+PrepareProcessMemory()
 {
 #if defined(__GLIBC__)
   constexpr std::size_t heapLimit = std::size_t{ 1 } << 30;
@@ -63,11 +79,8 @@ PrepareProcessMemory(std::size_t pixels)
   // window: 46 -> 31 ms on 2 threads).
   mallopt(M_ARENA_MAX, 1);
 #  if defined(MADV_HUGEPAGE)
-  // At least 64 MiB: small images pay for page faults too (a 2D slice's first force images took 5 ms, of
-  // which 0.6 ms arithmetic), and untouched reserved memory costs nothing.
   constexpr std::uintptr_t hugePage = std::uintptr_t{ 2 } << 20;
-  const std::size_t        bytes =
-    std::min(std::max(128 * pixels, std::size_t{ 64 } << 20), heapLimit - (std::size_t{ 64 } << 20));
+  constexpr std::size_t    bytes = heapLimit - (std::size_t{ 64 } << 20);
   // The block is never touched: marking it costs no memory, and once freed it stays at the top of the heap,
   // where the run's allocations then take it.
   void * block = std::malloc(bytes);
@@ -78,7 +91,10 @@ PrepareProcessMemory(std::size_t pixels)
   const auto start = reinterpret_cast<std::uintptr_t>(block);
   const auto first = (start + hugePage - 1) & ~(hugePage - 1);
   const auto last = (start + bytes) & ~(hugePage - 1);
-  madvise(reinterpret_cast<void *>(first), last - first, MADV_HUGEPAGE);
+  if (madvise(reinterpret_cast<void *>(first), last - first, MADV_HUGEPAGE) == 0)
+  {
+    MarkedHugePageHeap() = HugePageHeap{ first, last };
+  }
   std::free(block);
   // The part of the block below the first huge-page boundary (up to 2 MiB, wherever the heap happened to
   // start) stays in small pages; left free, the run's first buffers would land there and fault page by page
@@ -89,8 +105,32 @@ PrepareProcessMemory(std::size_t pixels)
     smallPageHead = std::malloc(first - start - 32); // less two chunk headers: the next chunk starts at `first`
   }
 #  endif
-#else
-  (void)pixels;
+#endif
+}
+
+/** Call after a child process forked from this one has ended. While the child lived, the huge pages this process
+ * had touched were shared with it, copy-on-write; each one this process wrote to meanwhile (the buffer that receives
+ * the image the child reads) was split into 4 KiB pages that fault one by one when next written (a 2D slice's force
+ * images: 282 faults, 3.5 ms instead of 0.4). Joining the heap's used part back into huge pages copies 2 MiB per
+ * split page (0.4 ms) and leaves the others as they are (Linux 6.1's MADV_COLLAPSE; elsewhere nothing happens). */
+inline void
+RejoinHugePagesAfterChild()
+{
+#if defined(__GLIBC__) && defined(__linux__)
+  constexpr int            collapse = 25; // MADV_COLLAPSE, absent from older system headers
+  constexpr std::uintptr_t hugePage = std::uintptr_t{ 2 } << 20;
+  const HugePageHeap &     heap = MarkedHugePageHeap();
+  if (heap.first == heap.last)
+  {
+    return;
+  }
+  // The heap is used from its start up to its top chunk, which ends at the program break.
+  const auto topStart = reinterpret_cast<std::uintptr_t>(sbrk(0)) - mallinfo2().keepcost;
+  const auto usedEnd = std::min(heap.last, (topStart + hugePage - 1) & ~(hugePage - 1));
+  if (usedEnd > heap.first)
+  {
+    madvise(reinterpret_cast<void *>(heap.first), usedEnd - heap.first, collapse);
+  }
 #endif
 }
 

@@ -1334,7 +1334,7 @@ main(int argc, char * argv[])
                                          : 0.0) -
       (NeedsOwnLabelImage(options, kept == itk::IOComponentEnum::UCHAR) ? 0.0 : static_cast<double>(shape.pixels));
     budget.Require(fixedBytes, "a run on the " + std::to_string(shape.pixels) + " pixels of " + options.input);
-    PrepareProcessMemory(shape.pixels);
+    PrepareProcessMemory();
     StartThreadPool();
     const unsigned int dimension = shape.dimension;
     if (dimension == 2)
