@@ -21,8 +21,9 @@
 // How the command-line programs (the tool and the benchmark programs, so that every method of the comparison
 // runs alike) set up the process before they time anything.
 //
-// Memory: touching a fresh 4 KiB page costs about 11 us on the virtual machines measured here (0.3 us per
-// 4 KiB inside a 2 MiB huge page), so a 96^3 float image costs 10 ms of page faults before any arithmetic.
+// Memory: touching a fresh 4 KiB page costs 8-11 us on the virtual machines measured here; inside a 2 MiB huge
+// page 0.2 us per 4 KiB when the memory is recycled, about 5 us when the host has not backed it yet. So a 96^3
+// float image costs 10 ms of page faults before any arithmetic, in small pages.
 // Freed buffers stay in the process and are reused instead of being returned and faulted in again, and the
 // heap the allocator serves requests from is reserved once and marked for transparent huge pages (glibc-specific,
 // harmless elsewhere); after a child process that shared them, split huge pages are joined again.
@@ -116,7 +117,7 @@ PrepareProcessMemory()
 inline void
 RejoinHugePagesAfterChild()
 {
-#if defined(__GLIBC__) && defined(__linux__)
+#if defined(__GLIBC__) && defined(__linux__) && (__GLIBC__ > 2 || __GLIBC_MINOR__ >= 33) // mallinfo2
   constexpr int            collapse = 25; // MADV_COLLAPSE, absent from older system headers
   constexpr std::uintptr_t hugePage = std::uintptr_t{ 2 } << 20;
   const HugePageHeap &     heap = MarkedHugePageHeap();
