@@ -146,17 +146,17 @@ private:
     {
       throw std::bad_alloc();
     }
+#if TSURFACES_ZEROED_ARRAY_MAPS_PAGES
     if (Mapped(count))
     {
-#if TSURFACES_ZEROED_ARRAY_MAPS_PAGES
       void * pages = mmap(nullptr, count * sizeof(T), PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
       if (pages == MAP_FAILED)
       {
         throw std::bad_alloc();
       }
       return static_cast<T *>(pages);
-#endif
     }
+#endif
     void * memory = std::calloc(count, sizeof(T));
     if (memory == nullptr)
     {

@@ -63,6 +63,22 @@ MarkedHugePageHeap()
   return heap;
 }
 
+/** Linux's transparent huge page. */
+constexpr std::uintptr_t HugePageBytes = std::uintptr_t{ 2 } << 20;
+
+/** `address` rounded down (or up) to a huge-page boundary. */
+constexpr std::uintptr_t
+HugePageBelow(std::uintptr_t address)
+{
+  return address & ~(HugePageBytes - 1);
+}
+
+constexpr std::uintptr_t
+HugePageAbove(std::uintptr_t address)
+{
+  return HugePageBelow(address + HugePageBytes - 1);
+}
+
 /** Keeps freed memory for reuse and reserves in huge pages the heap below which the allocator serves requests
  * rather than from separate mappings: 1 GiB less 64 MiB. The reservation is address space only, never touched: a
  * run faults in just what it uses, 2 MiB at a time. It does not follow the image's size, because a model's memory
@@ -80,8 +96,7 @@ PrepareProcessMemory()
   // window: 46 -> 31 ms on 2 threads).
   mallopt(M_ARENA_MAX, 1);
 #  if defined(MADV_HUGEPAGE)
-  constexpr std::uintptr_t hugePage = std::uintptr_t{ 2 } << 20;
-  constexpr std::size_t    bytes = heapLimit - (std::size_t{ 64 } << 20);
+  constexpr std::size_t bytes = heapLimit - (std::size_t{ 64 } << 20);
   // The block is never touched: marking it costs no memory, and once freed it stays at the top of the heap,
   // where the run's allocations then take it.
   void * block = std::malloc(bytes);
@@ -90,8 +105,8 @@ PrepareProcessMemory()
     return;
   }
   const auto start = reinterpret_cast<std::uintptr_t>(block);
-  const auto first = (start + hugePage - 1) & ~(hugePage - 1);
-  const auto last = (start + bytes) & ~(hugePage - 1);
+  const auto first = HugePageAbove(start);
+  const auto last = HugePageBelow(start + bytes);
   if (madvise(reinterpret_cast<void *>(first), last - first, MADV_HUGEPAGE) == 0)
   {
     MarkedHugePageHeap() = HugePageHeap{ first, last };
@@ -118,16 +133,15 @@ inline void
 RejoinHugePagesAfterChild()
 {
 #if defined(__GLIBC__) && defined(__linux__) && (__GLIBC__ > 2 || __GLIBC_MINOR__ >= 33) // mallinfo2
-  constexpr int            collapse = 25; // MADV_COLLAPSE, absent from older system headers
-  constexpr std::uintptr_t hugePage = std::uintptr_t{ 2 } << 20;
-  const HugePageHeap &     heap = MarkedHugePageHeap();
+  constexpr int        collapse = 25; // MADV_COLLAPSE, absent from older system headers
+  const HugePageHeap & heap = MarkedHugePageHeap();
   if (heap.first == heap.last)
   {
     return;
   }
   // The heap is used from its start up to its top chunk, which ends at the program break.
   const auto topStart = reinterpret_cast<std::uintptr_t>(sbrk(0)) - mallinfo2().keepcost;
-  const auto usedEnd = std::min(heap.last, (topStart + hugePage - 1) & ~(hugePage - 1));
+  const auto usedEnd = std::min(heap.last, HugePageAbove(topStart));
   if (usedEnd > heap.first)
   {
     madvise(reinterpret_cast<void *>(heap.first), usedEnd - heap.first, collapse);
