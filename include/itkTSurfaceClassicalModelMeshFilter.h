@@ -22,6 +22,7 @@
 #include "itkImage.h"
 #include "itkMesh.h"
 #include "itkMeshToMeshFilter.h"
+#include "itkTSurfaceForceSource.h"
 #include "itkTSurfaceParameters.h"
 #include "itkTSurfacesCompatibility.h"
 
@@ -140,6 +141,11 @@ public:
   /** q: weight of the inflation q F n (used with a speed image). Range [0, 10]; default 1. */
   itkSetMacro(InflationWeight, double);
   itkGetConstMacro(InflationWeight, double);
+  /** m: with an edge potential P, a retreating node (F < 0) is pushed back with q F (1 + P)^m, as in
+   * TSurfaceImageToMeshFilter, so that a T-surface's result converted here stays where its edge force held it.
+   * Range [0, 16]; default 3. */
+  itkSetMacro(RetreatFadingPower, double);
+  itkGetConstMacro(RetreatFadingPower, double);
   /** gamma: damping; a node's velocity is the sum of its forces divided by gamma. Range (0, 100]; default 1. */
   itkSetMacro(Damping, double);
   itkGetConstMacro(Damping, double);
@@ -215,6 +221,7 @@ private:
   double       m_Rigidity{ TSurfaceParameters::Default(TSurfaceParameters::Id::ClassicalRigidity) };
   double       m_EdgeWeight{ TSurfaceParameters::Default(TSurfaceParameters::Id::ClassicalEdgeWeight) };
   double       m_InflationWeight{ TSurfaceParameters::Default(TSurfaceParameters::Id::ClassicalInflationWeight) };
+  double       m_RetreatFadingPower{ TSurfaceParameters::Default(TSurfaceParameters::Id::ClassicalRetreatFadingPower) };
   double       m_Damping{ TSurfaceParameters::Default(TSurfaceParameters::Id::ClassicalDamping) };
   double       m_TimeStep{ TSurfaceParameters::Default(TSurfaceParameters::Id::ClassicalTimeStep) };
   unsigned int m_NumberOfTimeSteps{ TSurfaceParameters::DefaultWholeNumber(

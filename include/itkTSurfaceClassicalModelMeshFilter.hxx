@@ -92,6 +92,7 @@ TSurfaceClassicalModelMeshFilter<TMesh, TSpeedImage, TForceImage>::VerifyParamet
     { Id::ClassicalRigidity, m_Rigidity },
     { Id::ClassicalEdgeWeight, m_EdgeWeight },
     { Id::ClassicalInflationWeight, m_InflationWeight },
+    { Id::ClassicalRetreatFadingPower, m_RetreatFadingPower },
     { Id::ClassicalDamping, m_Damping },
     { Id::ClassicalTimeStep, m_TimeStep },
     { Id::ClassicalNumberOfTimeSteps, static_cast<double>(m_NumberOfTimeSteps) },
@@ -498,7 +499,8 @@ TSurfaceClassicalModelMeshFilter<TMesh, TSpeedImage, TForceImage>::AddImageForce
       double value = onSpeed->Locate(at) ? onSpeed->Scalar(speed->GetBufferPointer()) : -1.0;
       if (value < 0.0 && onPotential && onPotential->Locate(at))
       {
-        value *= 1.0 + onPotential->Scalar(potential->GetBufferPointer());
+        value *= TSurfaceForceSource<Dimension>::RetreatFading(onPotential->Scalar(potential->GetBufferPointer()),
+                                                               m_RetreatFadingPower);
       }
       push += m_InflationWeight * value;
     }
@@ -534,6 +536,7 @@ TSurfaceClassicalModelMeshFilter<TMesh, TSpeedImage, TForceImage>::PrintSelf(std
   os << indent << "Rigidity: " << m_Rigidity << std::endl;
   os << indent << "EdgeWeight: " << m_EdgeWeight << std::endl;
   os << indent << "InflationWeight: " << m_InflationWeight << std::endl;
+  os << indent << "RetreatFadingPower: " << m_RetreatFadingPower << std::endl;
   os << indent << "Damping: " << m_Damping << std::endl;
   os << indent << "TimeStep: " << m_TimeStep << std::endl;
   os << indent << "NumberOfTimeSteps: " << m_NumberOfTimeSteps << std::endl;

@@ -24,6 +24,9 @@
 #include "itkTSurfacesCompatibility.h"
 #include "itkVector.h"
 
+#include <algorithm>
+#include <cmath>
+
 namespace itk
 {
 
@@ -77,6 +80,26 @@ public:
   /** F at `point` and, when asked, P and -grad P there. Safe to call from several threads at once. */
   virtual Sample
   SampleAt(const PointType & point, bool potential, bool edgeForce) const = 0;
+
+  /** The factor (1 + P)^m that scales a retreat (F < 0) at a point of potential P: the mesh filters'
+   * RetreatFadingPower m. */
+  static double
+  RetreatFading(double potential, double power)
+  {
+    // P lies in [-1, 0]; rounding must not make the base negative, which an odd power would turn into a push.
+    const double closeness = std::max(0.0, 1.0 + potential);
+    // A whole power, the default among them, by products: a few multiplications where std::pow costs tens.
+    if (power == std::floor(power))
+    {
+      double fading = 1.0;
+      for (int factor = 0; factor < static_cast<int>(power); ++factor)
+      {
+        fading *= closeness;
+      }
+      return fading;
+    }
+    return std::pow(closeness, power);
+  }
 
 protected:
   TSurfaceForceSource() = default;

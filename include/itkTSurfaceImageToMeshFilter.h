@@ -96,7 +96,7 @@ public:
   const ForceImageType *
   GetEdgeForceImage() const;
   /** The edge potential P in [-1, 0] (optional; TSurfaceEdgePotentialImageFilter::GetPotential()). With it a
-   * retreating node (F < 0) is pushed back with q F (1 + P) instead of q F (see EdgeStoppedRetreat). */
+   * retreating node (F < 0) is pushed back with q F (1 + P)^m instead of q F (see EdgeStoppedRetreat). */
   using PotentialImageType = Image<float, ImageDimension>;
   void
   SetEdgePotentialImage(const PotentialImageType * potential);
@@ -291,6 +291,12 @@ public:
   itkSetMacro(EdgeStoppedRetreat, bool);
   itkGetConstMacro(EdgeStoppedRetreat, bool);
   itkBooleanMacro(EdgeStoppedRetreat);
+  /** m: the retreat fades as (1 + P)^m. With m = 1 a node stops where q (1 + P) meets the edge force, short of
+   * the gradient maximum wherever the edge is weaker than the strongest one (P > -1): the phantoms' surfaces lay
+   * 0.2 voxel inside their edges. With the default 3 they lie within 0.1 voxel, and noise far from edges (P near
+   * 0) still turns a node back. Range [0, 16]; default 3 (docs/engine.md). */
+  itkSetMacro(RetreatFadingPower, double);
+  itkGetConstMacro(RetreatFadingPower, double);
   /** Where the edge force -p grad P opposes the inflation q F n (its component along n has the sign opposite to
    * F's), only that component along n acts and the tangential rest is dropped; where it helps the inflation it
    * acts whole. Noise inside a thin structure makes edge forces of a third to a half of the largest one, in every
@@ -345,7 +351,7 @@ public:
   itkGetConstMacro(FreezingMotion, double);
   /** F: deformation steps after which an unchanged boundary element freezes (thesis 4.3.4); 0 never freezes.
    * The front crosses a cell in about one step, so a few unchanged steps show that it has stopped.
-   * Range [0, 1e6]; default 3. */
+   * Range [0, 1e6]; default 4. */
   itkSetMacro(FreezingTemperature, unsigned int);
   itkGetConstMacro(FreezingTemperature, unsigned int);
   /** M: the most deformation steps run; the result is reported as not converged when reached. Range [1, 1e7];
@@ -581,6 +587,7 @@ private:
   double       m_Rigidity{ Parameters::Default(ParameterId::Rigidity) };
   bool         m_ScaleInvariantRigidity{ Parameters::DefaultSwitch(ParameterId::ScaleInvariantRigidity) };
   bool         m_EdgeStoppedRetreat{ Parameters::DefaultSwitch(ParameterId::EdgeStoppedRetreat) };
+  double       m_RetreatFadingPower{ Parameters::Default(ParameterId::RetreatFadingPower) };
   bool         m_OpposingEdgeForceAlongNormal{ Parameters::DefaultSwitch(ParameterId::OpposingEdgeForceAlongNormal) };
   double       m_Damping{ Parameters::Default(ParameterId::Damping) };
   double       m_TimeStep{ Parameters::Default(ParameterId::TimeStep) };

@@ -316,6 +316,7 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::VerifyParameters() const
     { Id::RefinedFreezingTemperature, m_RefinedFreezingTemperature },
     { Id::FreezingMotion, m_FreezingMotion },
     { Id::MaximumDeformations, m_MaximumDeformations },
+    { Id::RetreatFadingPower, m_RetreatFadingPower },
   };
   for (const auto & [id, value] : values)
   {
@@ -917,7 +918,7 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SampledForce(const typename
   {
     if (m_EdgeStoppedRetreat && inflation < 0.0)
     {
-      inflation *= 1.0 + sample.Potential;
+      inflation *= ForceSourceType::RetreatFading(sample.Potential, m_RetreatFadingPower);
     }
     if (edgeWanted)
     {
@@ -994,12 +995,13 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::ComputeVelocities(const typ
     };
     double                    inflation = inside ? stencil.Scalar(speed->GetBufferPointer()) : -1.0;
     std::optional<VectorType> edge;
-    // Near a strong edge the retreat fades with 1 + P, so the edge force can pull a node that crossed the
+    // Near a strong edge the retreat fades with (1 + P)^m, so the edge force can pull a node that crossed the
     // intensity threshold on to the gradient maximum rather than leave it where the threshold falls.
     if (potential != nullptr && inflation < 0.0)
     {
       sampleAt(potential, potentialFits, [&](const Stencil & located) {
-        inflation *= 1.0 + located.Scalar(potential->GetBufferPointer());
+        inflation *=
+          ForceSourceType::RetreatFading(located.Scalar(potential->GetBufferPointer()), m_RetreatFadingPower);
       });
     }
     if (edgeForce != nullptr)
@@ -1386,6 +1388,7 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::PrintSelf(std::ostream & os
   os << indent << "Tension (a): " << m_Tension << std::endl;
   os << indent << "Rigidity (b): " << m_Rigidity << std::endl;
   os << indent << "EdgeStoppedRetreat: " << (m_EdgeStoppedRetreat ? "On" : "Off") << std::endl;
+  os << indent << "RetreatFadingPower: " << m_RetreatFadingPower << std::endl;
   os << indent << "OpposingEdgeForceAlongNormal: " << (m_OpposingEdgeForceAlongNormal ? "On" : "Off") << std::endl;
   os << indent << "ScaleInvariantRigidity: " << (m_ScaleInvariantRigidity ? "On" : "Off") << std::endl;
   os << indent << "Damping (gamma): " << m_Damping << std::endl;

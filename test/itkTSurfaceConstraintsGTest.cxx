@@ -728,27 +728,31 @@ TEST(TSurfaceConstraints, AFixedPointOffTheEdgeIsAVertexOfTheResult3D)
 TEST(TSurfaceConstraints, ImpossibleFixedPointsAreErrors)
 {
   const auto picture = Draw<2>(Ball<2>({ 40.0, 40.0 }, 15.0), 80);
-  auto       expectError = [&picture](const std::vector<Point<2>> & fixedPoints, const std::string & fragment) {
-    auto pipeline = MakePipeline<2>(picture.image, { MakePoint<2>({ 40.0, 40.0 }) });
-    for (const auto & point : fixedPoints)
-    {
-      pipeline.evolution->AddFixedPoint(point);
-    }
-    try
-    {
-      pipeline.evolution->Update();
-      ADD_FAILURE() << "no error for " << fragment;
-    }
-    catch (const itk::ExceptionObject & error)
-    {
-      EXPECT_NE(std::string(error.GetDescription()).find(fragment), std::string::npos) << error.GetDescription();
-    }
-    EXPECT_TRUE(pipeline.evolution->GetSprings().empty());
-  };
+  auto       expectError =
+    [&picture](const std::vector<Point<2>> & fixedPoints, const std::string & fragment, double stiffness = 2.0) {
+      auto pipeline = MakePipeline<2>(picture.image, { MakePoint<2>({ 40.0, 40.0 }) });
+      pipeline.evolution->SetFixedPointStiffness(stiffness);
+      for (const auto & point : fixedPoints)
+      {
+        pipeline.evolution->AddFixedPoint(point);
+      }
+      try
+      {
+        pipeline.evolution->Update();
+        ADD_FAILURE() << "no error for " << fragment;
+      }
+      catch (const itk::ExceptionObject & error)
+      {
+        EXPECT_NE(std::string(error.GetDescription()).find(fragment), std::string::npos) << error.GetDescription();
+      }
+      EXPECT_TRUE(pipeline.evolution->GetSprings().empty());
+    };
   expectError({ MakePoint<2>({ 140.0, 40.0 }) }, "lies outside the image");
   expectError({ MakePoint<2>({ 55.0, 40.0 }), MakePoint<2>({ 55.3, 40.2 }) }, "closer than a cell");
-  // The spring reaches three cells; the model stops at the disk's edge, 34 units away.
-  expectError({ MakePoint<2>({ 75.0, 75.0 }) }, "from the fixed point [75, 75]");
+  // The spring pulls the node nearest the point, 34 units away, with k times that distance: at k = 0.02 less
+  // than the retreat outside the disk, so the model stops at the disk's edge. (At the default k = 2 it draws a
+  // thread of the model out to the point.)
+  expectError({ MakePoint<2>({ 75.0, 75.0 }) }, "from the fixed point [75, 75]", 0.02);
 }
 
 namespace

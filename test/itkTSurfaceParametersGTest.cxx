@@ -93,6 +93,7 @@ MeshFilterAccessors()
            TSURFACES_ACCESSOR(MeshFilter, MaximumDeformations, unsigned int),
            TSURFACES_ACCESSOR(MeshFilter, PreserveTopology, bool),
            TSURFACES_ACCESSOR(MeshFilter, EdgeStoppedRetreat, bool),
+           TSURFACES_ACCESSOR(MeshFilter, RetreatFadingPower, double),
            TSURFACES_ACCESSOR(MeshFilter, OpposingEdgeForceAlongNormal, bool),
            TSURFACES_ACCESSOR(MeshFilter, ScaleInvariantRigidity, bool) };
 }

@@ -425,15 +425,16 @@ tsurfaces_add_cli_test(NAME tsurfaces.PinStiffnessOutOfRangeIsAUsageError EXIT 2
 tsurfaces_add_cli_test(NAME tsurfaces.PinOfTheWrongDimensionIsAUsageError EXIT 2
   ERROR "--pin takes 3 numbers for a 2D image, got 4"
   ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seed 24,24 --threshold 100 --pin 24,44,1,1)
-# A square inside the disk: the model starts from it (no seed) and its mesh file has the four corners as vertices.
-set(_cli_square --fixed-point 18,18 --fixed-point 30,18 --fixed-point 30,30 --fixed-point 18,30)
+# A square inside the disk, its corners 1.6 pixels inside the disk's edge (the spring holds the model within two cells
+# of them): the model starts from it (no seed) and its mesh file has the four corners as vertices.
+set(_cli_square --fixed-point 17,17 --fixed-point 31,17 --fixed-point 31,31 --fixed-point 17,31)
 tsurfaces_add_cli_test(NAME tsurfaces.FixedPolygonStartsTheModelWithoutASeed EXIT 0 PRESENT ${_cli_outputs}
   ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --mean 200 --stddev 10 ${_cli_square} --fixed-polygon)
 string(REPLACE ";" "|" _cli_square_command
   "$<TARGET_FILE:tsurfaces>;segment;${_cli_in}/Disk2D.mha;-o;${_cli_dir}/polygon.vtk;--quiet;--mean;200;--stddev;10;${_cli_square};--fixed-polygon")
 add_test(NAME tsurfaces.FixedPolygonMeshHoldsItsCorners
   COMMAND ${CMAKE_COMMAND} -DCOMMAND=${_cli_square_command} -DMESH=${_cli_dir}/polygon.vtk
-    "-DVERTICES=18 18 0|30 18 0|30 30 0|18 30 0" -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/CheckMeshVertices.cmake)
+    "-DVERTICES=17 17 0|31 17 0|31 31 0|17 31 0" -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/CheckMeshVertices.cmake)
 set_tests_properties(tsurfaces.FixedPolygonMeshHoldsItsCorners PROPERTIES LABELS cli RUN_SERIAL TRUE)
 tsurfaces_add_cli_test(NAME tsurfaces.FixedPolygonThatCrossesItselfFails EXIT 1
   ERROR "the polygon of fixed points crosses itself: its edges P2 .* and P4 .* meet" ABSENT ${_cli_outputs}

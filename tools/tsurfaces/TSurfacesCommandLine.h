@@ -109,6 +109,7 @@ struct Options
   std::optional<double> intensitySigma;
   unsigned int          maxDeformations{ Parameters::DefaultWholeNumber(ParameterId::MaximumDeformations) };
   unsigned int          freeze{ Parameters::DefaultWholeNumber(ParameterId::FreezingTemperature) };
+  double                retreatPower{ Parameters::Default(ParameterId::RetreatFadingPower) };
   unsigned int          levels{ Parameters::DefaultWholeNumber(ParameterId::NumberOfResolutionLevels) };
   unsigned int          refinedFreeze{ Parameters::DefaultWholeNumber(ParameterId::RefinedFreezingTemperature) };
   double                freezeMotion{ Parameters::Default(ParameterId::FreezingMotion) };
@@ -146,6 +147,7 @@ ForEachTableOption(TOptions & options, TVisit visit)
   visit(ParameterId::RefinedFreezingTemperature, options.refinedFreeze);
   visit(ParameterId::FreezingMotion, options.freezeMotion);
   visit(ParameterId::MaximumDeformations, options.maxDeformations);
+  visit(ParameterId::RetreatFadingPower, options.retreatPower);
   visit(ParameterId::Sigma, options.edgeSigma);
   visit(ParameterId::Mean, options.mean);
   visit(ParameterId::StandardDeviation, options.stddev);
@@ -217,6 +219,8 @@ UsageText()
          "              --topology free|preserve --opposing-edge-force normal|full (" +
          (Parameters::DefaultSwitch(ParameterId::OpposingEdgeForceAlongNormal) ? "normal" : "full") +
          ": where the edge force opposes the inflation, its normal part or all of it)\n" +
+         "              --retreat-power M (" + defaultOf(ParameterId::RetreatFadingPower) +
+         ": a retreating node near an edge is pushed back with q F (1 + P)^M)\n" +
          "              --threads T --quiet --memory-limit SIZE (e.g. 2G; default: the memory available; a run "
          "that\n"
          "              would need more is refused before it starts or stopped when its model outgrows it)\n" +

@@ -858,6 +858,7 @@ private:
     m_Evolution->SetSeparateModels(m_Options.models == "separate");
     PrepareConstraints();
     m_Evolution->SetOpposingEdgeForceAlongNormal(m_Options.opposingEdgeForce == "normal");
+    m_Evolution->SetRetreatFadingPower(m_Options.retreatPower);
     m_Evolution->SetGenerateLabelImage(NeedsOwnLabelImage(m_Options, std::is_same<ImageType, LabelImageType>::value));
   }
 
@@ -1035,7 +1036,8 @@ private:
          << ", \"fixed_polygon\": " << (m_Options.fixedPolygon ? "true" : "false")
          << ", \"fixed_points\": " << m_Options.fixedPoints.size() << ", \"models\": \"" << m_Options.models
          << "\", \"opposing_edge_force\": \"" << m_Options.opposingEdgeForce
-         << "\", \"shrink\": " << (m_Options.shrink ? "true" : "false") << ", \"seeds\": " << m_Seeds.size() << " },\n";
+         << "\", \"retreat_power\": " << JsonNumber(m_Options.retreatPower)
+         << ", \"shrink\": " << (m_Options.shrink ? "true" : "false") << ", \"seeds\": " << m_Seeds.size() << " },\n";
     if (!m_Options.fixedPoints.empty())
     {
       // Each point and the result's distance from it before it became a vertex.
