@@ -592,6 +592,34 @@ TEST(TSurfaceImageToMeshFilter, SegmentsNoisy3DPhantomsWithTheirTopology)
   }
 }
 
+TEST(TSurfaceImageToMeshFilter, TheSurfaceSettlesOnTheBlurredEdgeNotInsideIt)
+{
+  // A ball of radius 0.3 of the box, blurred by a voxel: mu - k sigma = 150 lies 0.4 voxel inside its edge. The
+  // edge force must carry the surface on to the edge; with the plain edge stop (1 + P) the retreat held it short.
+  const double noise = 20.0;
+  const auto   phantom = MakePhantom<3>("Sphere", 64, noise);
+  const double radius = 0.3 * 63.0;
+  auto         offsetWith = [&](std::optional<double> power) {
+    auto pipeline = MakePipeline<3>(phantom, noise);
+    pipeline.evolution->SetSeedMask(ErodedSeed<3>(phantom.truth, 3));
+    if (power)
+    {
+      pipeline.evolution->SetRetreatFadingPower(*power);
+    }
+    pipeline.evolution->Update();
+    const auto measures = itk::TSurfacesMeshMeasures<3>::Compute(pipeline.evolution->GetOutput());
+    EXPECT_TRUE(measures.closed && measures.manifold && measures.oriented);
+    // The radius of the ball of the surface's volume, less the truth's.
+    return std::cbrt(3.0 * measures.measure / (4.0 * itk::Math::pi)) - radius;
+  };
+  const double faded = offsetWith(std::nullopt);
+  const double plain = offsetWith(1.0);
+  std::cout << "[ figure ] sphere: the surface lies " << faded << " voxel from the edge (default), " << plain
+            << " with the plain edge stop" << std::endl;
+  EXPECT_LT(std::abs(faded), 0.12);
+  EXPECT_LT(plain, faded - 0.05);
+}
+
 TEST(TSurfaceImageToMeshFilter, ShrinkWrapsFromTheDomain)
 {
   const double noise = 20.0;
