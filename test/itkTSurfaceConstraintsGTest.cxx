@@ -121,6 +121,24 @@ MakePipeline(const FloatImage<D> * image, const std::vector<Point<D>> & seeds)
   return pipeline;
 }
 
+/** Runs the filter and expects one ExceptionObject whose description holds `fragment`; the filter's own springs
+ * (those of its fixed points) are gone afterwards. */
+template <unsigned int D>
+void
+ExpectUpdateFails(Filter<D> * filter, const std::string & fragment)
+{
+  try
+  {
+    filter->Update();
+    ADD_FAILURE() << "no error for " << fragment;
+  }
+  catch (const itk::ExceptionObject & error)
+  {
+    EXPECT_NE(std::string(error.GetDescription()).find(fragment), std::string::npos) << error.GetDescription();
+  }
+  EXPECT_TRUE(filter->GetSprings().empty());
+}
+
 /** How many voxels carry each label value. */
 template <unsigned int D>
 std::array<std::size_t, 256>
@@ -736,16 +754,7 @@ TEST(TSurfaceConstraints, ImpossibleFixedPointsAreErrors)
       {
         pipeline.evolution->AddFixedPoint(point);
       }
-      try
-      {
-        pipeline.evolution->Update();
-        ADD_FAILURE() << "no error for " << fragment;
-      }
-      catch (const itk::ExceptionObject & error)
-      {
-        EXPECT_NE(std::string(error.GetDescription()).find(fragment), std::string::npos) << error.GetDescription();
-      }
-      EXPECT_TRUE(pipeline.evolution->GetSprings().empty());
+      ExpectUpdateFails<2>(pipeline.evolution, fragment);
     };
   expectError({ MakePoint<2>({ 140.0, 40.0 }) }, "lies outside the image");
   expectError({ MakePoint<2>({ 55.0, 40.0 }), MakePoint<2>({ 55.3, 40.2 }) }, "closer than a cell");
@@ -993,16 +1002,7 @@ TEST(TSurfaceConstraints, ImpossiblePolygonsOfFixedPointsAreErrors)
       }
       AddFixedPoints<2>(pipeline.evolution, points);
       pipeline.evolution->InitialModelFromFixedPointsOn();
-      try
-      {
-        pipeline.evolution->Update();
-        ADD_FAILURE() << "no error for " << fragment;
-      }
-      catch (const itk::ExceptionObject & error)
-      {
-        EXPECT_NE(std::string(error.GetDescription()).find(fragment), std::string::npos) << error.GetDescription();
-      }
-      EXPECT_TRUE(pipeline.evolution->GetSprings().empty());
+      ExpectUpdateFails<2>(pipeline.evolution, fragment);
     };
   const std::vector<Point<2>> square{ MakePoint<2>({ 32.0, 32.0 }),
                                       MakePoint<2>({ 48.0, 32.0 }),
