@@ -592,6 +592,19 @@ TEST(TSurfaceImageToMeshFilter, SegmentsNoisy3DPhantomsWithTheirTopology)
   }
 }
 
+TEST(TSurfaceForceSource, TheRetreatFadesAsAPowerOfOnePlusThePotential)
+{
+  using Source = itk::TSurfaceForceSource<3>;
+  EXPECT_EQ(Source::RetreatFading(-0.5, 3.0), 0.125);
+  EXPECT_EQ(Source::RetreatFading(-0.5, 1.0), 0.5);
+  EXPECT_EQ(Source::RetreatFading(-0.5, 0.0), 1.0);
+  EXPECT_EQ(Source::RetreatFading(-0.25, 2.5), std::pow(0.75, 2.5));
+  EXPECT_EQ(Source::RetreatFading(0.0, 3.0), 1.0);
+  // At the strongest edge (and a rounding past it) the retreat vanishes; it never turns into a push.
+  EXPECT_EQ(Source::RetreatFading(-1.0, 3.0), 0.0);
+  EXPECT_EQ(Source::RetreatFading(-1.0000001, 3.0), 0.0);
+}
+
 TEST(TSurfaceImageToMeshFilter, TheSurfaceSettlesOnTheBlurredEdgeNotInsideIt)
 {
   // A ball of radius 0.3 of the box, blurred by a voxel: mu - k sigma = 150 lies 0.4 voxel inside its edge. The
