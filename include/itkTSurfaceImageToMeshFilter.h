@@ -523,6 +523,13 @@ private:
   /** The image forces at moving node i, from the force source. */
   VectorType
   SampledForce(const typename ModelType::ActiveFront & front, SizeValueType i) const;
+  /** Whether a retreat fades near edges: EdgeStoppedRetreat on and a power above 0 (power 0 is the switch off, and
+   * needs no potential sampled). */
+  bool
+  RetreatFades() const
+  {
+    return m_EdgeStoppedRetreat && m_RetreatFadingPower > 0.0;
+  }
   /** Adds the springs', pins', volcanoes' and skin's pull at x to `force`. */
   void
   AddConstraintForces(const PointType & x, VectorType & force) const;

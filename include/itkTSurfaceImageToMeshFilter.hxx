@@ -911,12 +911,12 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SampledForce(const typename
                                                                   SizeValueType i) const -> VectorType
 {
   const bool                edgeWanted = m_EdgeWeight > 0.0;
-  const auto                sample = m_ForceSource->SampleAt(front.Positions[i], m_EdgeStoppedRetreat, edgeWanted);
+  const auto                sample = m_ForceSource->SampleAt(front.Positions[i], RetreatFades(), edgeWanted);
   double                    inflation = sample.Inside ? sample.Speed : -1.0;
   std::optional<VectorType> edge;
   if (sample.Inside)
   {
-    if (m_EdgeStoppedRetreat && inflation < 0.0)
+    if (RetreatFades() && inflation < 0.0)
     {
       inflation *= ForceSourceType::RetreatFading(sample.Potential, m_RetreatFadingPower);
     }
@@ -951,9 +951,8 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::ComputeVelocities(const typ
   // With a force source the images are not read.
   const SpeedImageType *     speed = m_ForceSource ? nullptr : SpeedImage();
   const ForceImageType *     edgeForce = m_ForceSource || m_EdgeWeight == 0.0 ? nullptr : this->GetEdgeForceImage();
-  const PotentialImageType * potential =
-    m_ForceSource || !m_EdgeStoppedRetreat ? nullptr : this->GetEdgePotentialImage();
-  const double inverseDamping = 1.0 / m_Damping;
+  const PotentialImageType * potential = m_ForceSource || !RetreatFades() ? nullptr : this->GetEdgePotentialImage();
+  const double               inverseDamping = 1.0 / m_Damping;
   // One stencil per node serves the three images when they share a grid (the usual pipeline).
   const Stencil grid(Geometry());
   const bool    potentialFits = potential == nullptr || grid.Fits(potential);

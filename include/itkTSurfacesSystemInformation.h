@@ -39,11 +39,22 @@ class TSurfaces_EXPORT TSurfacesSystemInformation
 public:
   TSurfacesSystemInformation() = delete;
 
+  /** Linux's transparent huge page. */
+  static constexpr std::uintptr_t LargePageBytes = std::uintptr_t{ 2 } << 20;
+
+  /** The whole large pages of a buffer, addresses [First, Last); empty when none was marked. */
+  struct LargePageRange
+  {
+    std::uintptr_t First{ 0 };
+    std::uintptr_t Last{ 0 };
+  };
+
   /** Asks the system to back the 2 MiB-aligned part of a buffer not yet touched with large pages, where it can
    * (Linux's transparent huge pages in madvise mode): a buffer written whole then takes one page fault per 2 MiB
    * instead of per 4 KiB. A buffer of more than 1 GiB comes from its own mapping, which the process set-up's
-   * prepared heap does not cover; on this virtual machine its 4 KiB faults took 10 s for a 4 GiB float image. */
-  static void
+   * prepared heap does not cover; on this virtual machine its 4 KiB faults took 10 s for a 4 GiB float image.
+   * Returns the range marked: empty when the buffer holds no whole large page or the system refused. */
+  static LargePageRange
   PreferLargePages(void * buffer, std::size_t bytes);
 
   /** Bytes of physical memory of the machine, or 0 when the system does not say. */

@@ -52,22 +52,22 @@ TSurfacesSystemInformation::GetPhysicalMemoryBytes()
 #endif
 }
 
-void
-TSurfacesSystemInformation::PreferLargePages(void * buffer, std::size_t bytes)
+auto
+TSurfacesSystemInformation::PreferLargePages(void * buffer, std::size_t bytes) -> LargePageRange
 {
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
-  constexpr std::uintptr_t largePage = std::uintptr_t{ 2 } << 20;
-  const auto               start = reinterpret_cast<std::uintptr_t>(buffer);
-  const std::uintptr_t     first = (start + largePage - 1) & ~(largePage - 1);
-  const std::uintptr_t     last = (start + bytes) & ~(largePage - 1);
-  if (last > first)
+  const auto           start = reinterpret_cast<std::uintptr_t>(buffer);
+  const std::uintptr_t first = (start + LargePageBytes - 1) & ~(LargePageBytes - 1);
+  const std::uintptr_t last = (start + bytes) & ~(LargePageBytes - 1);
+  if (last > first && madvise(reinterpret_cast<void *>(first), last - first, MADV_HUGEPAGE) == 0)
   {
-    madvise(reinterpret_cast<void *>(first), last - first, MADV_HUGEPAGE);
+    return { first, last };
   }
 #else
   (void)buffer;
   (void)bytes;
 #endif
+  return {};
 }
 
 } // namespace itk

@@ -33,6 +33,7 @@
 // for the worker team of the deformation steps.
 
 #include "itkMultiThreaderBase.h"
+#include "itkTSurfacesSystemInformation.h"
 #include "itkTSurfacesWorkerTeam.h"
 
 #include <algorithm>
@@ -49,34 +50,12 @@
 namespace tsurfaces
 {
 
-/** The part of the heap PrepareProcessMemory marked for transparent huge pages, [first, last); empty when none. */
-struct HugePageHeap
-{
-  std::uintptr_t first{ 0 };
-  std::uintptr_t last{ 0 };
-};
-
-inline HugePageHeap &
+/** The part of the heap PrepareProcessMemory marked for transparent huge pages; empty when none. */
+inline itk::TSurfacesSystemInformation::LargePageRange &
 MarkedHugePageHeap()
 {
-  static HugePageHeap heap;
+  static itk::TSurfacesSystemInformation::LargePageRange heap;
   return heap;
-}
-
-/** Linux's transparent huge page. */
-constexpr std::uintptr_t HugePageBytes = std::uintptr_t{ 2 } << 20;
-
-/** `address` rounded down (or up) to a huge-page boundary. */
-constexpr std::uintptr_t
-HugePageBelow(std::uintptr_t address)
-{
-  return address & ~(HugePageBytes - 1);
-}
-
-constexpr std::uintptr_t
-HugePageAbove(std::uintptr_t address)
-{
-  return HugePageBelow(address + HugePageBytes - 1);
 }
 
 /** Keeps freed memory for reuse and reserves in huge pages the heap below which the allocator serves requests
@@ -95,7 +74,6 @@ PrepareProcessMemory()
   // prepared heap below instead of a fresh arena of their own, page fault by page fault (force tiles of a 128^3
   // window: 46 -> 31 ms on 2 threads).
   mallopt(M_ARENA_MAX, 1);
-#  if defined(MADV_HUGEPAGE)
   constexpr std::size_t bytes = heapLimit - (std::size_t{ 64 } << 20);
   // The block is never touched: marking it costs no memory, and once freed it stays at the top of the heap,
   // where the run's allocations then take it.
@@ -105,22 +83,22 @@ PrepareProcessMemory()
     return;
   }
   const auto start = reinterpret_cast<std::uintptr_t>(block);
-  const auto first = HugePageAbove(start);
-  const auto last = HugePageBelow(start + bytes);
-  if (madvise(reinterpret_cast<void *>(first), last - first, MADV_HUGEPAGE) == 0)
-  {
-    MarkedHugePageHeap() = HugePageHeap{ first, last };
-  }
+  const auto marked = itk::TSurfacesSystemInformation::PreferLargePages(block, bytes);
   std::free(block);
+  if (marked.First == marked.Last)
+  {
+    return;
+  }
+  MarkedHugePageHeap() = marked;
   // The part of the block below the first huge-page boundary (up to 2 MiB, wherever the heap happened to
   // start) stays in small pages; left free, the run's first buffers would land there and fault page by page
   // (a 2D slice's force images then took 3.3 ms instead of 1.3). It is taken, never touched, and kept.
   static void * smallPageHead = nullptr;
-  if (smallPageHead == nullptr && first - start > 64)
+  if (smallPageHead == nullptr && marked.First - start > 64)
   {
-    smallPageHead = std::malloc(first - start - 32); // less two chunk headers: the next chunk starts at `first`
+    // Less two chunk headers: the next chunk starts at the first huge page.
+    smallPageHead = std::malloc(marked.First - start - 32);
   }
-#  endif
 #endif
 }
 
@@ -133,18 +111,19 @@ inline void
 RejoinHugePagesAfterChild()
 {
 #if defined(__GLIBC__) && defined(__linux__) && (__GLIBC__ > 2 || __GLIBC_MINOR__ >= 33) // mallinfo2
-  constexpr int        collapse = 25; // MADV_COLLAPSE, absent from older system headers
-  const HugePageHeap & heap = MarkedHugePageHeap();
-  if (heap.first == heap.last)
+  constexpr int            collapse = 25; // MADV_COLLAPSE, absent from older system headers
+  constexpr std::uintptr_t page = itk::TSurfacesSystemInformation::LargePageBytes;
+  const auto &             heap = MarkedHugePageHeap();
+  if (heap.First == heap.Last)
   {
     return;
   }
   // The heap is used from its start up to its top chunk, which ends at the program break.
   const auto topStart = reinterpret_cast<std::uintptr_t>(sbrk(0)) - mallinfo2().keepcost;
-  const auto usedEnd = std::min(heap.last, HugePageAbove(topStart));
-  if (usedEnd > heap.first)
+  const auto usedEnd = std::min(heap.Last, (topStart + page - 1) & ~(page - 1));
+  if (usedEnd > heap.First)
   {
-    madvise(reinterpret_cast<void *>(heap.first), usedEnd - heap.first, collapse);
+    madvise(reinterpret_cast<void *>(heap.First), usedEnd - heap.First, collapse);
   }
 #endif
 }
