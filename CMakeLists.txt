@@ -340,6 +340,11 @@ if(TSurfaces_BUILD_TESTING OR TSurfaces_BUILD_BENCHMARKS OR TSurfaces_BUILD_EXAM
   add_subdirectory(test/support)
 endif()
 
+# The DICOM module that the tool, the tests and the fuzz targets load for DICOM files (tools/dicom).
+if(TSurfaces_BUILD_TOOLS OR TSurfaces_BUILD_TESTING)
+  add_subdirectory(tools/dicom)
+endif()
+
 # The command-line tool comes first: tests run it.
 if(TSurfaces_BUILD_TOOLS)
   add_subdirectory(tools/tsurfaces)

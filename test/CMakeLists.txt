@@ -157,6 +157,13 @@ endif()
 
 file(MAKE_DIRECTORY "${TSurfaces_TEST_OUTPUT_DIR}")
 
+# The tool's readers, which the tests share, load GDCM from the DICOM module (tools/dicom).
+if(NOT TARGET tsurfaces-dicom)
+  add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../tools/dicom ${CMAKE_CURRENT_BINARY_DIR}/dicom)
+endif()
+target_link_libraries(TSurfacesGTestDriver PRIVATE TSurfacesDicomModuleAccess)
+add_dependencies(TSurfacesGTestDriver tsurfaces-dicom)
+
 # Paths the test code can use (string literals).
 foreach(_ts_driver TSurfacesGTestDriver TSurfacesTestDriver)
   target_compile_definitions(${_ts_driver} PRIVATE

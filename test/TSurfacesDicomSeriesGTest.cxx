@@ -18,10 +18,12 @@
 
 // A DICOM series directory as the tool's INPUT (tools/common/TSurfacesDicomSeries.h, issue 18): the test writes a
 // volume with an oblique direction as a series of slices (and a shorter second series beside it), reads it back as
-// the tool does, and runs the tool on the directory and on the volume.
+// the tool does, and runs the tool on the directory and on the volume. The tool does not link GDCM: it loads the
+// DICOM module (tools/dicom) for these runs, and for a single DICOM file in or out.
 
 #include "TSurfacesIsolatedReading.h"
 
+#include "itkGDCMImageIO.h"
 #include "itkGDCMImageIOFactory.h"
 #include "itkImageFileReader.h"
 #include "itkImageFileWriter.h"
@@ -85,6 +87,42 @@ BallVolume()
   return volume;
 }
 
+/** Slice `z` of `volume`, with the tags of an MR slice of the series `seriesUid`. */
+ShortVolume::Pointer
+DicomSlice(const ShortVolume * volume, const char * seriesUid, unsigned int z)
+{
+  auto                    extract = itk::RegionOfInterestImageFilter<ShortVolume, ShortVolume>::New();
+  ShortVolume::RegionType region = volume->GetLargestPossibleRegion();
+  region.SetIndex(2, z);
+  region.SetSize(2, 1);
+  extract->SetInput(volume);
+  extract->SetRegionOfInterest(region);
+  extract->Update();
+  ShortVolume::Pointer slice = extract->GetOutput();
+  slice->DisconnectPipeline();
+  auto & tags = slice->GetMetaDataDictionary();
+  itk::EncapsulateMetaData<std::string>(tags, "0008|0060", "MR");
+  itk::EncapsulateMetaData<std::string>(tags, "0028|0004", "MONOCHROME2");
+  itk::EncapsulateMetaData<std::string>(tags, "0020|000d", StudyUid);
+  itk::EncapsulateMetaData<std::string>(tags, "0020|000e", seriesUid);
+  itk::EncapsulateMetaData<std::string>(tags, "0008|0018", std::string(seriesUid) + "." + std::to_string(z + 1));
+  itk::EncapsulateMetaData<std::string>(tags, "0020|0013", std::to_string(z + 1));
+  return slice;
+}
+
+/** Writes `slice` as the DICOM file `file`, keeping its UIDs. */
+void
+WriteDicomFile(const ShortVolume * slice, const std::string & file)
+{
+  auto io = itk::GDCMImageIO::New();
+  io->KeepOriginalUIDOn();
+  auto writer = itk::ImageFileWriter<ShortVolume>::New();
+  writer->SetImageIO(io);
+  writer->SetInput(slice);
+  writer->SetFileName(file);
+  writer->Update();
+}
+
 /** Writes `slices` slices of `volume` from its first as the DICOM series `seriesUid` into `directory`, one file a
  * slice, named so that their order on disk is not their order in space. */
 void
@@ -92,29 +130,8 @@ WriteSeries(const ShortVolume * volume, const std::string & directory, const cha
 {
   for (unsigned int z = 0; z < slices; ++z)
   {
-    auto                    extract = itk::RegionOfInterestImageFilter<ShortVolume, ShortVolume>::New();
-    ShortVolume::RegionType region = volume->GetLargestPossibleRegion();
-    region.SetIndex(2, z);
-    region.SetSize(2, 1);
-    extract->SetInput(volume);
-    extract->SetRegionOfInterest(region);
-    extract->Update();
-    ShortVolume::Pointer slice = extract->GetOutput();
-    slice->DisconnectPipeline();
-    auto & tags = slice->GetMetaDataDictionary();
-    itk::EncapsulateMetaData<std::string>(tags, "0008|0060", "MR");
-    itk::EncapsulateMetaData<std::string>(tags, "0028|0004", "MONOCHROME2");
-    itk::EncapsulateMetaData<std::string>(tags, "0020|000d", StudyUid);
-    itk::EncapsulateMetaData<std::string>(tags, "0020|000e", seriesUid);
-    itk::EncapsulateMetaData<std::string>(tags, "0008|0018", std::string(seriesUid) + "." + std::to_string(z + 1));
-    itk::EncapsulateMetaData<std::string>(tags, "0020|0013", std::to_string(z + 1));
-    auto io = itk::GDCMImageIO::New();
-    io->KeepOriginalUIDOn();
-    auto writer = itk::ImageFileWriter<ShortVolume>::New();
-    writer->SetImageIO(io);
-    writer->SetInput(slice);
-    writer->SetFileName(directory + "/" + seriesUid + "-" + std::to_string((z * 7) % slices) + ".dcm");
-    writer->Update();
+    WriteDicomFile(DicomSlice(volume, seriesUid, z),
+                   directory + "/" + seriesUid + "-" + std::to_string((z * 7) % slices) + ".dcm");
   }
 }
 
@@ -273,5 +290,60 @@ TEST(TSurfacesDicomSeries, TheToolSegmentsASeriesAsTheVolumeItWasWrittenFrom)
                          "/x.vtk --series " + VolumeUid + " --seed " + seed + " --threshold 60 2>/dev/null")
                           .c_str()),
             0);
+}
+
+/** Whether two label images have the same size and the same labels; `inside` counts the labelled pixels. */
+template <typename TLabels>
+bool
+SameLabels(const TLabels * a, const TLabels * b, std::size_t & inside)
+{
+  if (a->GetLargestPossibleRegion() != b->GetLargestPossibleRegion())
+  {
+    return false;
+  }
+  inside = 0;
+  itk::ImageRegionConstIterator<TLabels> first(a, a->GetBufferedRegion());
+  itk::ImageRegionConstIterator<TLabels> second(b, b->GetBufferedRegion());
+  for (; !first.IsAtEnd(); ++first, ++second)
+  {
+    if (first.Get() != second.Get())
+    {
+      return false;
+    }
+    inside += first.Get() != 0 ? 1 : 0;
+  }
+  return true;
+}
+
+TEST(TSurfacesDicomSeries, TheToolReadsAndWritesASingleDicomFile)
+{
+  // One slice in a DICOM file in (a 2D image), the labels as a DICOM file out: both go through ITK's file reader and
+  // writer, with GDCM's IO registered from the module when no format of the tool's takes the file.
+  itk::GDCMImageIOFactory::RegisterOneFactory();
+  itk::MetaImageIOFactory::RegisterOneFactory();
+  auto                       volume = BallVolume();
+  ShortVolume::DirectionType identity;
+  identity.SetIdentity();
+  volume->SetDirection(identity);
+  const std::string directory = FreshDirectory("dicom-file");
+  const auto        slice = DicomSlice(volume, VolumeUid, 10);
+  WriteDicomFile(slice, directory + "/slice.dcm");
+  itk::WriteImage(slice, directory + "/slice.mha");
+  ShortVolume::PointType centre;
+  volume->TransformIndexToPhysicalPoint({ { 20, 18, 10 } }, centre);
+  const std::string seed = std::to_string(centre[0]) + "," + std::to_string(centre[1]);
+  using Labels = itk::Image<unsigned char, 2>;
+  const auto run = [&](const std::string & input, const std::string & labels) {
+    const std::string command = std::string(TSurfaces_TOOL_PATH) + " segment " + directory + "/" + input + " -o " +
+                                directory + "/" + labels + ".vtk --label " + directory + "/" + labels + " --seed " +
+                                seed + " --threshold 60 --quiet";
+    EXPECT_EQ(std::system(command.c_str()), 0) << command;
+    return itk::ReadImage<Labels>(directory + "/" + labels);
+  };
+  const auto  fromDicom = run("slice.dcm", "from-dicom.dcm");
+  const auto  fromVolume = run("slice.mha", "from-volume.mha");
+  std::size_t inside = 0;
+  EXPECT_TRUE(SameLabels<Labels>(fromDicom, fromVolume, inside));
+  EXPECT_GT(inside, 100u); // the ball's middle section: about pi 7^2 / (0.8 0.7) = 275 pixels
 }
 #endif

@@ -13,6 +13,9 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
 endif()
 find_package(ZLIB REQUIRED)
 find_package(JPEG REQUIRED)
+if(NOT TARGET tsurfaces-dicom)
+  add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../../tools/dicom ${CMAKE_CURRENT_BINARY_DIR}/dicom)
+endif()
 
 set(_fuzz_sanitizers fuzzer)
 if(NOT TSurfaces_USE_SANITIZERS)
@@ -41,7 +44,9 @@ foreach(_fuzzer "InputFiles;input-files;10000;16384" "CommandLine;command-line;2
   target_link_options(${_target} PRIVATE -fsanitize=${_fuzz_sanitizers})
   target_include_directories(${_target} PRIVATE ${PROJECT_SOURCE_DIR}/tools/common ${PROJECT_SOURCE_DIR}/tools/tsurfaces)
   target_compile_definitions(${_target} PRIVATE TSURFACES_VERSION="${PROJECT_VERSION}")
-  target_link_libraries(${_target} PRIVATE TSurfaces::TSurfaces ${ITK_LIBRARIES} ZLIB::ZLIB JPEG::JPEG)
+  target_link_libraries(${_target} PRIVATE TSurfaces::TSurfaces ${ITK_LIBRARIES} ZLIB::ZLIB JPEG::JPEG
+    TSurfacesDicomModuleAccess)
+  add_dependencies(${_target} tsurfaces-dicom)
   if(TSurfaces_CORPUS_PYTHON)
     # New inputs go to the first folder; the made corpus is only read.
     add_test(NAME fuzz.${_name}

@@ -23,11 +23,10 @@
 // slices' normal; ITK's series reader stacks them into a volume with the origin, spacing and direction of the
 // DICOM tags.
 
+#include "TSurfacesDicomModule.h"
 #include "TSurfacesInputValidation.h"
 #include "TSurfacesProgram.h"
 
-#include "itkGDCMImageIO.h"
-#include "itkGDCMSeriesFileNames.h"
 #include "itkImage.h"
 #include "itkImageSeriesReader.h"
 #include "itkMetaDataObject.h"
@@ -50,12 +49,7 @@ namespace tsurfaces
 inline std::vector<std::string>
 DicomSeriesFiles(const std::string & directory, const std::string & uid)
 {
-  auto names = itk::GDCMSeriesFileNames::New();
-  // The plain SeriesInstanceUID names a series, as Slicer and the DICOM tags show it.
-  names->SetUseSeriesDetails(false);
-  names->SetGlobalWarningDisplay(false);
-  names->SetDirectory(directory);
-  const std::vector<std::string> & series = names->GetSeriesUIDs();
+  const TSurfacesDicomSeriesList series = DicomSeriesOf(directory);
   if (series.empty())
   {
     throw std::runtime_error("the directory " + directory + " holds no DICOM series");
@@ -64,26 +58,25 @@ DicomSeriesFiles(const std::string & directory, const std::string & uid)
   {
     for (const auto & candidate : series)
     {
-      if (candidate == uid)
+      if (candidate.first == uid)
       {
-        return names->GetFileNames(candidate);
+        return candidate.second;
       }
     }
     std::string known;
     for (const auto & candidate : series)
     {
-      known += (known.empty() ? "" : ", ") + candidate + " (" + std::to_string(names->GetFileNames(candidate).size()) +
-               " files)";
+      known +=
+        (known.empty() ? "" : ", ") + candidate.first + " (" + std::to_string(candidate.second.size()) + " files)";
     }
     throw std::runtime_error("the directory " + directory + " holds no DICOM series " + uid + "; its series: " + known);
   }
   std::vector<std::string> largest;
   for (const auto & candidate : series)
   {
-    const std::vector<std::string> & files = names->GetFileNames(candidate);
-    if (files.size() > largest.size())
+    if (candidate.second.size() > largest.size())
     {
-      largest = files;
+      largest = candidate.second;
     }
   }
   return largest;
@@ -217,7 +210,7 @@ CheckDicomSlicesAlike(const std::vector<std::string> & files)
   std::string firstSize;
   for (const auto & file : files)
   {
-    auto io = itk::GDCMImageIO::New();
+    auto io = NewDicomImageIO();
     io->SetFileName(file);
     io->ReadImageInformation();
     const std::string size = std::to_string(io->GetDimensions(0)) + " x " + std::to_string(io->GetDimensions(1)) +
@@ -236,7 +229,7 @@ typename itk::ImageSeriesReader<TImage>::Pointer
 DicomSeriesReader(const std::string & directory, const std::string & uid)
 {
   auto reader = itk::ImageSeriesReader<TImage>::New();
-  reader->SetImageIO(itk::GDCMImageIO::New());
+  reader->SetImageIO(NewDicomImageIO());
   const std::vector<std::string> files = DicomSeriesFiles(directory, uid);
   CheckDicomSlicesAlike(files);
   reader->SetFileNames(files);

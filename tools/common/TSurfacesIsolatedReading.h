@@ -716,6 +716,7 @@ ReadImageInChildProcess(const std::string & path, const std::string & series = {
         answer.requested = reader->GetOutput();
         return answer;
       }
+      RegisterDicomImageIOWhenNeeded(path, itk::ImageIOFactory::IOFileModeEnum::ReadMode);
       // Floats from any narrow integer file, and a narrow integer type from a file of that type, go slab by slab.
       answer.pixel = NarrowFilePixel(path, D);
       if (!std::is_same<Pixel, float>::value && answer.pixel != FilePixelOf<Pixel>())
@@ -789,7 +790,14 @@ ImageShapeInChildProcess(const std::string & path, const std::string & series = 
   }
   return RunInChildProcess(
     path,
-    [&path, &series] { return IsSeriesDirectory(path) ? DicomSeriesShape(path, series) : ImageShapeOf(path); },
+    [&path, &series] {
+      if (IsSeriesDirectory(path))
+      {
+        return DicomSeriesShape(path, series);
+      }
+      RegisterDicomImageIOWhenNeeded(path, itk::ImageIOFactory::IOFileModeEnum::ReadMode);
+      return ImageShapeOf(path);
+    },
     [](PipeWriter & writer, const ImageShape & shape) {
       writer.Write(shape.dimension);
       writer.Write(shape.pixels);

@@ -27,6 +27,7 @@
 #include "itkRGBPixel.h"
 #include "itkTSurfacesWorkerTeam.h"
 
+#include "TSurfacesDicomModule.h"
 #include "TSurfacesInterruptCleanup.h"
 #include "TSurfacesNumberText.h"
 
@@ -468,6 +469,7 @@ using RGBImage = itk::Image<RGBPixel, 2>;
 inline void
 WritePicture(const RGBImage * picture, const std::string & path)
 {
+  RegisterDicomImageIOWhenNeeded(path, itk::ImageIOFactory::IOFileModeEnum::WriteMode);
   auto writer = itk::ImageFileWriter<RGBImage>::New();
   writer->SetInput(picture);
   writer->SetFileName(path);

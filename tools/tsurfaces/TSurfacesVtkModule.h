@@ -23,6 +23,7 @@
 
 #include "TSurfacesImageViews.h"
 #include "TSurfacesIsolatedReading.h"
+#include "TSurfacesLoadableModule.h"
 #include "TSurfacesOutputs.h"
 #include "TSurfacesVtkModuleInterface.h"
 
@@ -33,11 +34,6 @@
 #include <string>
 #include <type_traits>
 #include <vector>
-
-#if defined(TSurfaces_HAS_VTK)
-#  include <dlfcn.h>
-#  include <unistd.h>
-#endif
 
 namespace tsurfaces
 {
@@ -77,25 +73,6 @@ struct VtkModule
   TSurfacesVtkReadPoints readPoints{ nullptr };
 };
 
-#if defined(TSurfaces_HAS_VTK)
-/** Where the module may be: beside the tool (the build tree), then in the install's library folder. */
-inline std::vector<std::string>
-VtkModuleCandidates()
-{
-  std::vector<std::string> candidates;
-  std::array<char, 4096>   executable{};
-  const ssize_t            length = readlink("/proc/self/exe", executable.data(), executable.size() - 1);
-  if (length > 0)
-  {
-    std::string folder(executable.data(), static_cast<std::size_t>(length));
-    folder = folder.substr(0, folder.find_last_of('/'));
-    candidates.push_back(folder + "/" TSURFACES_VTK_MODULE_FILE);
-    candidates.push_back(folder + "/../" TSURFACES_VTK_MODULE_INSTALL_DIR "/" TSURFACES_VTK_MODULE_FILE);
-  }
-  return candidates;
-}
-#endif
-
 /** The loaded module; a failure naming where it was looked for when it cannot be loaded (or the tool was built without
  * VTK). */
 inline const VtkModule &
@@ -103,29 +80,17 @@ LoadVtkModule()
 {
   static const VtkModule module = []() -> VtkModule {
 #if defined(TSurfaces_HAS_VTK)
-    std::string reasons;
-    for (const auto & candidate : VtkModuleCandidates())
-    {
-      void * handle = dlopen(candidate.c_str(), RTLD_NOW | RTLD_LOCAL);
-      if (handle == nullptr)
-      {
-        reasons += std::string(reasons.empty() ? "" : "; ") + dlerror();
-        continue;
-      }
-      VtkModule loaded;
-      loaded.writeMesh = reinterpret_cast<TSurfacesVtkWriteMesh>(dlsym(handle, TSURFACES_VTK_WRITE_MESH));
-      loaded.render = reinterpret_cast<TSurfacesVtkRender>(dlsym(handle, TSURFACES_VTK_RENDER));
-      loaded.version = reinterpret_cast<TSurfacesVtkVersion>(dlsym(handle, TSURFACES_VTK_VERSION));
-      loaded.readPoints = reinterpret_cast<TSurfacesVtkReadPoints>(dlsym(handle, TSURFACES_VTK_READ_POINTS));
-      if (loaded.writeMesh != nullptr && loaded.render != nullptr && loaded.version != nullptr &&
-          loaded.readPoints != nullptr)
-      {
-        return loaded; // kept loaded for the rest of the run
-      }
-      reasons += (reasons.empty() ? "" : "; ") + candidate + " lacks the module's functions";
-      dlclose(handle);
-    }
-    throw std::runtime_error("cannot load the tool's VTK module (" TSURFACES_VTK_MODULE_FILE "): " + reasons);
+    const auto addresses =
+      OpenModule(ModuleCandidates(TSURFACES_VTK_MODULE_FILE, TSURFACES_VTK_MODULE_INSTALL_DIR),
+                 std::array<const char *, 4>{
+                   TSURFACES_VTK_WRITE_MESH, TSURFACES_VTK_RENDER, TSURFACES_VTK_VERSION, TSURFACES_VTK_READ_POINTS },
+                 "the tool's VTK module (" TSURFACES_VTK_MODULE_FILE ")");
+    VtkModule loaded;
+    loaded.writeMesh = reinterpret_cast<TSurfacesVtkWriteMesh>(addresses[0]);
+    loaded.render = reinterpret_cast<TSurfacesVtkRender>(addresses[1]);
+    loaded.version = reinterpret_cast<TSurfacesVtkVersion>(addresses[2]);
+    loaded.readPoints = reinterpret_cast<TSurfacesVtkReadPoints>(addresses[3]);
+    return loaded;
 #else
     throw std::runtime_error(
       "this needs the tool built with VTK (configure with VTK found, e.g. Debian's libvtk9-dev)");

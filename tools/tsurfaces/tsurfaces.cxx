@@ -26,6 +26,7 @@
 #include "TSurfacesApproximateCommand.h"
 #include "TSurfacesCellsCommand.h"
 #include "TSurfacesCommandLine.h"
+#include "TSurfacesFileFormats.h"
 #include "TSurfacesInputValidation.h"
 #include "TSurfacesImageViews.h"
 #include "TSurfacesSlicerDescription.h"
@@ -880,9 +881,11 @@ private:
     }
     if (!m_Options.label.empty())
     {
+      const std::string labelPath = pending.Reserve(m_Options.label);
+      RegisterDicomImageIOWhenNeeded(labelPath, itk::ImageIOFactory::IOFileModeEnum::WriteMode);
       auto writer = itk::ImageFileWriter<LabelImageType>::New();
       writer->SetInput(Labels());
-      writer->SetFileName(pending.Reserve(m_Options.label));
+      writer->SetFileName(labelPath);
       writer->UseCompressionOn();
       writer->Update();
     }
@@ -1271,6 +1274,7 @@ main(int argc, char * argv[])
 {
   using namespace tsurfaces;
   InterruptCleanup::Install();
+  RegisterFileFormats();
   // The cells and approximate commands answer their own --help (TSurfacesCellsCommand.h,
   // TSurfacesApproximateCommand.h).
   if (argc >= 2 && std::string(argv[1]) == "cells")
