@@ -328,6 +328,7 @@ RunInChildProcess(const std::string & path, TCompute && compute, TSend && send, 
     throw std::runtime_error("cannot read " + path + ": no pipe to a reading process (" + std::strerror(errno) + ")");
   }
   std::fflush(nullptr);
+  StartHeapTopOnLargePage();
   const pid_t child = fork();
   if (child < 0)
   {

@@ -40,6 +40,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
+#include <vector>
 
 #if defined(__GLIBC__)
 #  include <malloc.h>
@@ -125,6 +126,36 @@ RejoinHugePagesAfterChild()
   {
     madvise(reinterpret_cast<void *>(heap.First), usedEnd - heap.First, collapse);
   }
+#endif
+}
+
+/** Call just before fork(): moves the start of the heap's unused top to a huge-page boundary. After the fork every
+ * page this process had touched is shared with the child, copy on write, and the first write to a shared huge page
+ * splits it into 4 KiB pages that fault one by one. The big buffers both processes allocate next (the child's image,
+ * the image this process receives) come from the heap's top; when the allocations before the fork had reached into
+ * a huge page (the worker team's threads start there), those buffers began in it: the T1 volume read on 2 threads
+ * took 1 040 more faults and 34 ms instead of 17. A block up to the boundary, kept and never written, leaves the top's
+ * headers in the page below and its space in pages nobody has touched. */
+inline void
+StartHeapTopOnLargePage()
+{
+#if defined(__GLIBC__) && defined(__linux__) && (__GLIBC__ > 2 || __GLIBC_MINOR__ >= 33) // mallinfo2
+  constexpr std::uintptr_t page = itk::TSurfacesSystemInformation::LargePageBytes;
+  constexpr std::uintptr_t header = 16; // a chunk's size words, before the memory malloc returns
+  const auto &             heap = MarkedHugePageHeap();
+  if (heap.First == heap.Last)
+  {
+    return;
+  }
+  const auto           topStart = reinterpret_cast<std::uintptr_t>(sbrk(0)) - mallinfo2().keepcost;
+  const std::uintptr_t boundary = (topStart + 2 * header + page - 1) & ~(page - 1);
+  if (boundary >= heap.Last || boundary - topStart < 4 * header)
+  {
+    return;
+  }
+  // A chunk of boundary - header - topStart bytes: malloc's request of that size less one size word.
+  static std::vector<void *> fences;
+  fences.push_back(std::malloc(boundary - header - topStart - sizeof(std::size_t)));
 #endif
 }
 

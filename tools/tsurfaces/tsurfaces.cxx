@@ -1244,7 +1244,6 @@ KeptPixelBytes(itk::IOComponentEnum kept)
   return kept == IOComponent::UCHAR ? 1.0 : (kept == IOComponent::SHORT || kept == IOComponent::USHORT ? 2.0 : 4.0);
 }
 
-/** A segmentation of the image's dimension with its pixels kept as `kept` (KeptPixelType()). */
 /** Runs a segmentation whose outputs are written, and keeps its objects when it succeeds: the process ends next,
  * and the system takes their memory back at once, where destroying them freed the mesh's cells one by one (the T1
  * volume's 322 000 triangles: 14 ms; the 96^3 sphere's 93 000: 3 ms). They stay reachable from here, so the
@@ -1259,6 +1258,7 @@ RunAndKeep(const Options & options, const MemoryBudget & budget, double fixedByt
   kept = segmentation.release();
 }
 
+/** A segmentation of the image's dimension with its pixels kept as `kept` (KeptPixelType()). */
 template <unsigned int D>
 void
 RunSegmentation(const Options & options, const MemoryBudget & budget, double fixedBytes, itk::IOComponentEnum kept)
