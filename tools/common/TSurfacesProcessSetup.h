@@ -149,7 +149,8 @@ StartHeapTopOnLargePage()
   }
   const auto           topStart = reinterpret_cast<std::uintptr_t>(sbrk(0)) - mallinfo2().keepcost;
   const std::uintptr_t boundary = (topStart + 2 * header + page - 1) & ~(page - 1);
-  if (boundary >= heap.Last || boundary - topStart < 4 * header)
+  // A top outside the marked heap (a sanitizer's allocator) is left alone, as is one already at a boundary.
+  if (topStart < heap.First || boundary >= heap.Last || boundary - topStart < 4 * header)
   {
     return;
   }
