@@ -42,6 +42,18 @@ public:
   /** Linux's transparent huge page. */
   static constexpr std::uintptr_t LargePageBytes = std::uintptr_t{ 2 } << 20;
 
+  /** `address` rounded down (or up) to a large-page boundary. */
+  static constexpr std::uintptr_t
+  LargePageBelow(std::uintptr_t address)
+  {
+    return address & ~(LargePageBytes - 1);
+  }
+  static constexpr std::uintptr_t
+  LargePageAbove(std::uintptr_t address)
+  {
+    return LargePageBelow(address + LargePageBytes - 1);
+  }
+
   /** The whole large pages of a buffer, addresses [First, Last); empty when none was marked. */
   struct LargePageRange
   {

@@ -57,8 +57,8 @@ TSurfacesSystemInformation::PreferLargePages(void * buffer, std::size_t bytes) -
 {
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
   const auto           start = reinterpret_cast<std::uintptr_t>(buffer);
-  const std::uintptr_t first = (start + LargePageBytes - 1) & ~(LargePageBytes - 1);
-  const std::uintptr_t last = (start + bytes) & ~(LargePageBytes - 1);
+  const std::uintptr_t first = LargePageAbove(start);
+  const std::uintptr_t last = LargePageBelow(start + bytes);
   if (last > first && madvise(reinterpret_cast<void *>(first), last - first, MADV_HUGEPAGE) == 0)
   {
     return { first, last };

@@ -249,49 +249,6 @@ TEST(TSurfacesDicomSeries, ASliceCutShortOrMissingIsRefused)
 }
 
 #if defined(TSurfaces_TOOL_PATH)
-TEST(TSurfacesDicomSeries, TheToolSegmentsASeriesAsTheVolumeItWasWrittenFrom)
-{
-  itk::GDCMImageIOFactory::RegisterOneFactory();
-  itk::MetaImageIOFactory::RegisterOneFactory();
-  const auto        volume = BallVolume();
-  const std::string directory = FreshDirectory("dicom-tool");
-  const std::string series = directory + "/series";
-  std::filesystem::create_directories(series);
-  WriteSeries(volume, series, VolumeUid, 20);
-  WriteSeries(volume, series, ShortUid, 3);
-  itk::WriteImage(volume, directory + "/volume.mha");
-
-  // The ball's centre in physical space.
-  ShortVolume::PointType centre;
-  volume->TransformIndexToPhysicalPoint({ { 20, 18, 10 } }, centre);
-  const std::string seed =
-    std::to_string(centre[0]) + "," + std::to_string(centre[1]) + "," + std::to_string(centre[2]);
-  const auto run = [&](const std::string & input, const std::string & name) {
-    const std::string command = std::string(TSurfaces_TOOL_PATH) + " segment " + input + " -o " + directory + "/" +
-                                name + ".vtk --label " + directory + "/" + name + ".mha --seed " + seed +
-                                " --threshold 60 --quiet";
-    EXPECT_EQ(std::system(command.c_str()), 0) << command;
-    return itk::ReadImage<itk::Image<unsigned char, 3>>(directory + "/" + name + ".mha");
-  };
-  const auto fromSeries = run(series, "from-series");
-  const auto fromVolume = run(directory + "/volume.mha", "from-volume");
-  ASSERT_EQ(fromSeries->GetLargestPossibleRegion(), fromVolume->GetLargestPossibleRegion());
-  std::size_t                                                 differing = 0, inside = 0;
-  itk::ImageRegionConstIterator<itk::Image<unsigned char, 3>> a(fromSeries, fromSeries->GetBufferedRegion());
-  itk::ImageRegionConstIterator<itk::Image<unsigned char, 3>> b(fromVolume, fromVolume->GetBufferedRegion());
-  for (; !a.IsAtEnd(); ++a, ++b)
-  {
-    differing += a.Get() != b.Get() ? 1 : 0;
-    inside += b.Get() != 0 ? 1 : 0;
-  }
-  EXPECT_GT(inside, 500u); // the ball: about 4/3 pi 7^3 / (0.8 0.7 2.5) = 1026 voxels
-  EXPECT_EQ(differing, 0u);
-  EXPECT_NE(std::system((std::string(TSurfaces_TOOL_PATH) + " segment " + directory + "/volume.mha -o " + directory +
-                         "/x.vtk --series " + VolumeUid + " --seed " + seed + " --threshold 60 2>/dev/null")
-                          .c_str()),
-            0);
-}
-
 /** Whether two label images have the same size and the same labels; `inside` counts the labelled pixels. */
 template <typename TLabels>
 bool
@@ -315,6 +272,52 @@ SameLabels(const TLabels * a, const TLabels * b, std::size_t & inside)
   return true;
 }
 
+/** Runs `tsurfaces segment` on `input` from `seed` with the threshold 60, its labels written to `labels`, and reads
+ * them back. */
+template <unsigned int VDimension>
+typename itk::Image<unsigned char, VDimension>::Pointer
+LabelsOfTheTool(const std::string & input, const std::string & labels, const ShortVolume::PointType & seed)
+{
+  std::string seedText;
+  for (unsigned int axis = 0; axis < VDimension; ++axis)
+  {
+    seedText += (axis > 0 ? "," : "") + std::to_string(seed[axis]);
+  }
+  const std::string command = std::string(TSurfaces_TOOL_PATH) + " segment " + input + " -o " + labels +
+                              ".vtk --label " + labels + " --seed " + seedText + " --threshold 60 --quiet";
+  EXPECT_EQ(std::system(command.c_str()), 0) << command;
+  return itk::ReadImage<itk::Image<unsigned char, VDimension>>(labels);
+}
+
+TEST(TSurfacesDicomSeries, TheToolSegmentsASeriesAsTheVolumeItWasWrittenFrom)
+{
+  itk::GDCMImageIOFactory::RegisterOneFactory();
+  itk::MetaImageIOFactory::RegisterOneFactory();
+  const auto        volume = BallVolume();
+  const std::string directory = FreshDirectory("dicom-tool");
+  const std::string series = directory + "/series";
+  std::filesystem::create_directories(series);
+  WriteSeries(volume, series, VolumeUid, 20);
+  WriteSeries(volume, series, ShortUid, 3);
+  itk::WriteImage(volume, directory + "/volume.mha");
+
+  // The ball's centre in physical space.
+  ShortVolume::PointType centre;
+  volume->TransformIndexToPhysicalPoint({ { 20, 18, 10 } }, centre);
+  const std::string seed =
+    std::to_string(centre[0]) + "," + std::to_string(centre[1]) + "," + std::to_string(centre[2]);
+  const auto fromSeries = LabelsOfTheTool<3>(series, directory + "/from-series.mha", centre);
+  const auto fromVolume = LabelsOfTheTool<3>(directory + "/volume.mha", directory + "/from-volume.mha", centre);
+  ASSERT_EQ(fromSeries->GetLargestPossibleRegion(), fromVolume->GetLargestPossibleRegion());
+  std::size_t inside = 0;
+  EXPECT_TRUE(SameLabels(fromSeries.GetPointer(), fromVolume.GetPointer(), inside));
+  EXPECT_GT(inside, 500u); // the ball: about 4/3 pi 7^3 / (0.8 0.7 2.5) = 1026 voxels
+  EXPECT_NE(std::system((std::string(TSurfaces_TOOL_PATH) + " segment " + directory + "/volume.mha -o " + directory +
+                         "/x.vtk --series " + VolumeUid + " --seed " + seed + " --threshold 60 2>/dev/null")
+                          .c_str()),
+            0);
+}
+
 TEST(TSurfacesDicomSeries, TheToolReadsAndWritesASingleDicomFile)
 {
   // One slice in a DICOM file in (a 2D image), the labels as a DICOM file out: both go through ITK's file reader and
@@ -331,19 +334,10 @@ TEST(TSurfacesDicomSeries, TheToolReadsAndWritesASingleDicomFile)
   itk::WriteImage(slice, directory + "/slice.mha");
   ShortVolume::PointType centre;
   volume->TransformIndexToPhysicalPoint({ { 20, 18, 10 } }, centre);
-  const std::string seed = std::to_string(centre[0]) + "," + std::to_string(centre[1]);
-  using Labels = itk::Image<unsigned char, 2>;
-  const auto run = [&](const std::string & input, const std::string & labels) {
-    const std::string command = std::string(TSurfaces_TOOL_PATH) + " segment " + directory + "/" + input + " -o " +
-                                directory + "/" + labels + ".vtk --label " + directory + "/" + labels + " --seed " +
-                                seed + " --threshold 60 --quiet";
-    EXPECT_EQ(std::system(command.c_str()), 0) << command;
-    return itk::ReadImage<Labels>(directory + "/" + labels);
-  };
-  const auto  fromDicom = run("slice.dcm", "from-dicom.dcm");
-  const auto  fromVolume = run("slice.mha", "from-volume.mha");
+  const auto  fromDicom = LabelsOfTheTool<2>(directory + "/slice.dcm", directory + "/from-dicom.dcm", centre);
+  const auto  fromVolume = LabelsOfTheTool<2>(directory + "/slice.mha", directory + "/from-volume.mha", centre);
   std::size_t inside = 0;
-  EXPECT_TRUE(SameLabels<Labels>(fromDicom, fromVolume, inside));
+  EXPECT_TRUE(SameLabels(fromDicom.GetPointer(), fromVolume.GetPointer(), inside));
   EXPECT_GT(inside, 100u); // the ball's middle section: about pi 7^2 / (0.8 0.7) = 275 pixels
 }
 #endif

@@ -22,15 +22,16 @@
 // loaded the first time a run reads or writes DICOM.
 
 #include "TSurfacesDicomModuleInterface.h"
+#include "TSurfacesInputValidation.h"
 #include "TSurfacesLoadableModule.h"
 
 #include "itkImageIOBase.h"
 #include "itkImageIOFactory.h"
 
 #include <array>
-#include <fstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #ifndef TSURFACES_DICOM_MODULE_BUILD_PATH
 #  define TSURFACES_DICOM_MODULE_BUILD_PATH ""
@@ -90,13 +91,11 @@ DicomSeriesOf(const std::string & directory)
   return series;
 }
 
-/** Whether the file `path` has the DICOM Part 10 mark ("DICM" after the 128-byte preamble). */
+/** Whether a file's first bytes carry the DICOM Part 10 mark ("DICM" after the 128-byte preamble). */
 inline bool
-HasDicomMark(const std::string & path)
+HasDicomMark(const std::vector<unsigned char> & bytes)
 {
-  std::ifstream         file(path, std::ios::binary);
-  std::array<char, 132> head{};
-  return file.read(head.data(), head.size()) && std::string(head.data() + 128, 4) == "DICM";
+  return bytes.size() >= 132 && std::string(bytes.begin() + 128, bytes.begin() + 132) == "DICM";
 }
 
 /** Makes `path` readable (or writable) through ITK's image IO factories when none of the formats the program
@@ -116,7 +115,7 @@ RegisterDicomImageIOWhenNeeded(const std::string & path, itk::ImageIOFactory::IO
   catch (const std::runtime_error & failure)
   {
     // Without the module a file that is not DICOM gets ITK's own error; a DICOM file gets the module's.
-    if (mode == itk::ImageIOFactory::IOFileModeEnum::ReadMode && HasDicomMark(path))
+    if (mode == itk::ImageIOFactory::IOFileModeEnum::ReadMode && HasDicomMark(ReadFileBytes(path, 132)))
     {
       throw std::runtime_error("cannot read the DICOM file " + path + ": " + failure.what());
     }

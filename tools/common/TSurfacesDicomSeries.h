@@ -195,7 +195,7 @@ CheckDicomFilesInDirectory(const std::string & directory)
     }
     const std::string                file = entry.path().string();
     const std::vector<unsigned char> bytes = ReadFileBytes(file);
-    if (bytes.size() >= 132 && std::string(bytes.begin() + 128, bytes.begin() + 132) == "DICM")
+    if (HasDicomMark(bytes))
     {
       CheckDicomElements(bytes, file);
     }

@@ -103,6 +103,17 @@ PrepareProcessMemory()
 #endif
 }
 
+#if defined(__GLIBC__) && defined(__linux__) && (__GLIBC__ > 2 || __GLIBC_MINOR__ >= 33) // mallinfo2
+#  define TSURFACES_KNOWS_HEAP_TOP 1
+/** Where the heap's unused top chunk starts: the heap is used from its start up to there, and the top ends at the
+ * program break. */
+inline std::uintptr_t
+HeapTopStart()
+{
+  return reinterpret_cast<std::uintptr_t>(sbrk(0)) - mallinfo2().keepcost;
+}
+#endif
+
 /** Call after a child process forked from this one has ended. While the child lived, the huge pages this process
  * had touched were shared with it, copy-on-write; each one this process wrote to meanwhile (the buffer that receives
  * the image the child reads) was split into 4 KiB pages that fault one by one when next written (a 2D slice's force
@@ -111,17 +122,14 @@ PrepareProcessMemory()
 inline void
 RejoinHugePagesAfterChild()
 {
-#if defined(__GLIBC__) && defined(__linux__) && (__GLIBC__ > 2 || __GLIBC_MINOR__ >= 33) // mallinfo2
-  constexpr int            collapse = 25; // MADV_COLLAPSE, absent from older system headers
-  constexpr std::uintptr_t page = itk::TSurfacesSystemInformation::LargePageBytes;
-  const auto &             heap = MarkedHugePageHeap();
+#if defined(TSURFACES_KNOWS_HEAP_TOP)
+  constexpr int collapse = 25; // MADV_COLLAPSE, absent from older system headers
+  const auto &  heap = MarkedHugePageHeap();
   if (heap.First == heap.Last)
   {
     return;
   }
-  // The heap is used from its start up to its top chunk, which ends at the program break.
-  const auto topStart = reinterpret_cast<std::uintptr_t>(sbrk(0)) - mallinfo2().keepcost;
-  const auto usedEnd = std::min(heap.Last, (topStart + page - 1) & ~(page - 1));
+  const auto usedEnd = std::min(heap.Last, itk::TSurfacesSystemInformation::LargePageAbove(HeapTopStart()));
   if (usedEnd > heap.First)
   {
     madvise(reinterpret_cast<void *>(heap.First), usedEnd - heap.First, collapse);
@@ -139,16 +147,15 @@ RejoinHugePagesAfterChild()
 inline void
 StartHeapTopOnLargePage()
 {
-#if defined(__GLIBC__) && defined(__linux__) && (__GLIBC__ > 2 || __GLIBC_MINOR__ >= 33) // mallinfo2
-  constexpr std::uintptr_t page = itk::TSurfacesSystemInformation::LargePageBytes;
+#if defined(TSURFACES_KNOWS_HEAP_TOP)
   constexpr std::uintptr_t header = 16; // a chunk's size words, before the memory malloc returns
   const auto &             heap = MarkedHugePageHeap();
   if (heap.First == heap.Last)
   {
     return;
   }
-  const auto           topStart = reinterpret_cast<std::uintptr_t>(sbrk(0)) - mallinfo2().keepcost;
-  const std::uintptr_t boundary = (topStart + 2 * header + page - 1) & ~(page - 1);
+  const auto topStart = HeapTopStart();
+  const auto boundary = itk::TSurfacesSystemInformation::LargePageAbove(topStart + 2 * header);
   // A top outside the marked heap (a sanitizer's allocator) is left alone, as is one already at a boundary.
   if (topStart < heap.First || boundary >= heap.Last || boundary - topStart < 4 * header)
   {
