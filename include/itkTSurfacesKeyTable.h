@@ -94,6 +94,23 @@ public:
     return slot == NotFound ? nullptr : &m_Values[slot];
   }
 
+  /** Asks the processor for the cache lines of `key`'s first slot, ahead of a lookup that would miss them. */
+  void
+  Prefetch(std::uint64_t key) const
+  {
+#if defined(__GNUC__) || defined(__clang__)
+    if (!m_Keys.empty())
+    {
+      const std::size_t slot = Slot(key);
+      __builtin_prefetch(m_Keys.data() + slot);
+      __builtin_prefetch(m_Values.data() + slot);
+      __builtin_prefetch(m_Live.data() + slot);
+    }
+#else
+    (void)key;
+#endif
+  }
+
   void
   Erase(std::uint64_t key)
   {

@@ -405,9 +405,47 @@ public:
   {
     return m_SimplexRecords[record];
   }
-  /** Builds the elements of a simplex that no record holds yet, when it is a boundary simplex. */
+  /** New boundary simplices, their elements and their nodes, planned apart from the model's tables so that a copy
+   * to a finer grid plans its pieces on the threads (PlanNewSimplex), then builds them in order
+   * (BuildPlannedSimplices). */
+  struct SimplexPlan
+  {
+    struct PlannedSimplex
+    {
+      SimplexKey   key{ 0 };
+      std::uint8_t numberOfElements{ 0 };
+    };
+    struct PlannedElement
+    {
+      ModelIdentifier                       model{ 0 };
+      std::array<std::uint32_t, VDimension> nodes{}; // positions in `nodes`
+    };
+    struct PlannedNode
+    {
+      NodeKey         key{ 0 };
+      ModelIdentifier model{ 0 };
+    };
+    std::vector<PlannedSimplex> simplices;
+    std::vector<PlannedElement> elements;
+    /** Each node of the plan's elements once, in the order first met. */
+    std::vector<PlannedNode> nodes;
+    /** Position in `nodes` + 1 by node key. */
+    TSurfacesKeyTable<std::uint32_t> positionOfKey;
+    /** Filled by the build: the model's identifier of each of `nodes`, and whether this plan created it. */
+    std::vector<NodeIdentifier> identifiers;
+    std::vector<std::uint8_t>   createdHere;
+    /** Filled by the build: the plan's elements on nodes an earlier plan created, appended to those nodes last. */
+    std::vector<std::pair<NodeIdentifier, ElementIdentifier>> laterIncidences;
+  };
+  /** Adds to `plan` the elements of a simplex that no record holds yet, when it is a boundary simplex. Reads the
+   * model only, so plans of different simplices can be made at once. */
   void
-  BuildNewSimplex(const GridIndexType & corner, unsigned int permutation, std::vector<NodeIdentifier> & newNodes);
+  PlanNewSimplex(const GridIndexType & corner, unsigned int permutation, SimplexPlan & plan) const;
+  /** Builds the planned simplices of the plans, taken in order, as building each simplex in turn would: the same
+   * identifiers, the same tables. Needs no freed slots (a model still being built); the records, elements and
+   * nodes are written on the threads. Appends the nodes it creates to `newNodes`. */
+  void
+  BuildPlannedSimplices(std::vector<SimplexPlan> & plans, std::vector<NodeIdentifier> & newNodes);
   /** Makes a boundary simplex active again with age 0, as if just built (for constraints that change while a
    * model evolves); false when it is not a boundary simplex. */
   bool
@@ -469,6 +507,12 @@ private:
    * simplex. */
   void
   RebuildSimplex(SimplexKey simplex, std::vector<NodeIdentifier> & newNodes);
+  /** visit(model, localEdges) for each element of each model's piece of a simplex with these vertex labels
+   * (marching triangles or tetrahedra), a model's elements consecutive; localEdges holds, node by node, the
+   * simplex edge the node lies on. */
+  template <typename TVisit>
+  static void
+  ForEachPieceElement(unsigned int permutation, const VertexLabels & labels, TVisit && visit);
   /** The elements of each model's piece of the simplex (marching triangles or tetrahedra), with their nodes. */
   SimplexRecord
   BuildElements(SimplexKey                    simplex,
@@ -482,6 +526,9 @@ private:
   /** Frees the record of a simplex that is no longer a boundary simplex. */
   void
   ReleaseRecord(SimplexKey simplex, RecordIdentifier record);
+  /** A node created by BuildPlannedSimplices, in the middle of its edge as FindOrCreateNode() leaves it. */
+  void
+  InitializePlannedNode(Node & node, const typename SimplexPlan::PlannedNode & planned) const;
   NodeIdentifier
   FindOrCreateNode(const GridIndexType &         inside,
                    const GridIndexType &         outside,

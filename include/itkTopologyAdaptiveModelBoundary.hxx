@@ -18,6 +18,8 @@
 #ifndef itkTopologyAdaptiveModelBoundary_hxx
 #define itkTopologyAdaptiveModelBoundary_hxx
 
+#include "itkTSurfacesWorkerTeam.h"
+
 #include <algorithm>
 #include <cmath>
 #include <new>
@@ -191,9 +193,9 @@ TopologyAdaptiveModelBoundary<VDimension>::RebuildSimplex(SimplexKey simplex, st
 
 template <unsigned int VDimension>
 void
-TopologyAdaptiveModelBoundary<VDimension>::BuildNewSimplex(const GridIndexType &         corner,
-                                                           unsigned int                  permutation,
-                                                           std::vector<NodeIdentifier> & newNodes)
+TopologyAdaptiveModelBoundary<VDimension>::PlanNewSimplex(const GridIndexType & corner,
+                                                          unsigned int          permutation,
+                                                          SimplexPlan &         plan) const
 {
   // No record holds the simplex yet, and one with a single label on its vertices has no elements: both are
   // known without a lookup in the tables, which most simplices of a copy to a finer grid then never reach.
@@ -204,19 +206,169 @@ TopologyAdaptiveModelBoundary<VDimension>::BuildNewSimplex(const GridIndexType &
     return;
   }
   // Two labels on its vertices give the simplex at least one element (marching simplices).
-  const SimplexKey simplex = m_Grid.SimplexKeyOf(corner, permutation);
-  StoreActiveRecord(simplex, NotInFront, BuildElements(simplex, permutation, vertices, labels, newNodes));
+  typename SimplexPlan::PlannedSimplex planned{ m_Grid.SimplexKeyOf(corner, permutation), 0 };
+  ForEachPieceElement(permutation, labels, [&](ModelIdentifier model, const auto & localEdges) {
+    typename SimplexPlan::PlannedElement element{ model, {} };
+    for (unsigned int n = 0; n < VDimension; ++n)
+    {
+      const GridIndexType & inside = vertices[localEdges[n].inside];
+      const GridIndexType & outside = vertices[localEdges[n].outside];
+      const NodeKey         key = NodeKeyOf(m_Grid.EdgeKeyOf(inside, outside), GridType::IsLowerEnd(inside, outside));
+      std::uint32_t &       position = plan.positionOfKey[key];
+      if (position == 0)
+      {
+        plan.nodes.push_back({ key, model });
+        position = static_cast<std::uint32_t>(plan.nodes.size());
+      }
+      element.nodes[n] = position - 1;
+    }
+    plan.elements.push_back(element);
+    ++planned.numberOfElements;
+  });
+  plan.simplices.push_back(planned);
 }
 
 template <unsigned int VDimension>
-auto
-TopologyAdaptiveModelBoundary<VDimension>::BuildElements(SimplexKey                    simplex,
-                                                         unsigned int                  permutation,
-                                                         const SimplexVertices &       vertices,
-                                                         const VertexLabels &          labels,
-                                                         std::vector<NodeIdentifier> & newNodes) -> SimplexRecord
+void
+TopologyAdaptiveModelBoundary<VDimension>::BuildPlannedSimplices(std::vector<SimplexPlan> &    plans,
+                                                                 std::vector<NodeIdentifier> & newNodes)
 {
-  SimplexRecord record;
+  itkAssertOrThrowMacro(m_FreeNodes.empty() && m_FreeElements.empty() && m_FreeSimplexRecords.empty(),
+                        "planned simplices are built into a model without freed slots");
+  // In order, as a build simplex by simplex would: each node's identifier where it is first met, and the keys
+  // into the tables in that order (their insertion order is the order ForEach visits). The table slots are
+  // prefetched a few keys ahead: these lookups miss the cache.
+  constexpr std::size_t    lookahead = 8;
+  const auto               firstNode = static_cast<NodeIdentifier>(m_Nodes.size());
+  auto                     nextNode = firstNode;
+  auto                     nextRecord = static_cast<RecordIdentifier>(m_SimplexRecords.size());
+  std::vector<std::size_t> firstElementOfPlan(plans.size() + 1, m_Elements.size());
+  std::vector<std::size_t> firstRecordOfPlan(plans.size() + 1, m_SimplexRecords.size());
+  for (std::size_t k = 0; k < plans.size(); ++k)
+  {
+    SimplexPlan & plan = plans[k];
+    plan.identifiers.resize(plan.nodes.size());
+    plan.createdHere.assign(plan.nodes.size(), 0);
+    for (std::size_t j = 0; j < plan.nodes.size(); ++j)
+    {
+      if (j + lookahead < plan.nodes.size())
+      {
+        m_NodeOfKey.Prefetch(plan.nodes[j + lookahead].key);
+      }
+      const std::size_t before = m_NodeOfKey.Size();
+      NodeIdentifier &  identifier = m_NodeOfKey[plan.nodes[j].key];
+      if (m_NodeOfKey.Size() != before)
+      {
+        identifier = nextNode++;
+        plan.createdHere[j] = 1;
+      }
+      plan.identifiers[j] = identifier;
+    }
+    for (std::size_t s = 0; s < plan.simplices.size(); ++s)
+    {
+      if (s + lookahead < plan.simplices.size())
+      {
+        m_Simplices.Prefetch(plan.simplices[s + lookahead].key);
+      }
+      m_Simplices[plan.simplices[s].key] = nextRecord++;
+    }
+    firstElementOfPlan[k + 1] = firstElementOfPlan[k] + plan.elements.size();
+    firstRecordOfPlan[k + 1] = firstRecordOfPlan[k] + plan.simplices.size();
+  }
+  const std::size_t firstActiveSlot = m_ActiveSimplices.size();
+  const auto        firstRecord = static_cast<RecordIdentifier>(firstRecordOfPlan.front());
+  m_Nodes.resize(nextNode);
+  m_Elements.resize(firstElementOfPlan.back());
+  m_SimplexRecords.resize(firstRecordOfPlan.back());
+  m_ActiveSimplices.resize(firstActiveSlot + (firstRecordOfPlan.back() - firstRecord));
+  // Each plan writes its own nodes, elements and records; an element on a node an earlier plan created is
+  // appended to that node's list afterwards, plan after plan, so every list holds its elements in order.
+  TSurfacesDetail::ForEachIndex(
+    plans.size(), plans.size() > 1 && m_Elements.size() >= TSurfacesDetail::MinimumItemsForThreads, [&](std::size_t k) {
+      SimplexPlan & plan = plans[k];
+      for (std::size_t j = 0; j < plan.nodes.size(); ++j)
+      {
+        if (plan.createdHere[j] != 0)
+        {
+          InitializePlannedNode(m_Nodes[plan.identifiers[j]], plan.nodes[j]);
+        }
+      }
+      plan.laterIncidences.clear();
+      auto element = static_cast<ElementIdentifier>(firstElementOfPlan[k]);
+      auto record = static_cast<RecordIdentifier>(firstRecordOfPlan[k]);
+      auto planned = plan.elements.cbegin();
+      for (const auto & simplex : plan.simplices)
+      {
+        SimplexRecord & stored = m_SimplexRecords[record];
+        for (unsigned int e = 0; e < simplex.numberOfElements; ++e, ++planned, ++element)
+        {
+          Element & built = m_Elements[element];
+          built.simplex = simplex.key;
+          built.model = planned->model;
+          built.alive = true;
+          for (unsigned int n = 0; n < VDimension; ++n)
+          {
+            const std::uint32_t position = planned->nodes[n];
+            built.nodes[n] = plan.identifiers[position];
+            if (plan.createdHere[position] != 0)
+            {
+              m_Nodes[built.nodes[n]].elements.push_back(element);
+            }
+            else
+            {
+              plan.laterIncidences.emplace_back(built.nodes[n], element);
+            }
+          }
+          stored.elements[e] = element;
+        }
+        stored.numberOfElements = simplex.numberOfElements;
+        stored.age = 0;
+        stored.builtInStep = m_DeformationStep;
+        stored.activeSlot = static_cast<std::uint32_t>(firstActiveSlot + (record - firstRecord));
+        m_ActiveSimplices[stored.activeSlot] = record;
+        ++record;
+      }
+    });
+  for (const SimplexPlan & plan : plans)
+  {
+    for (const auto & [node, element] : plan.laterIncidences)
+    {
+      m_Nodes[node].elements.push_back(element);
+    }
+  }
+  for (NodeIdentifier node = firstNode; node < nextNode; ++node)
+  {
+    newNodes.push_back(node);
+  }
+}
+
+template <unsigned int VDimension>
+void
+TopologyAdaptiveModelBoundary<VDimension>::InitializePlannedNode(
+  Node &                                    node,
+  const typename SimplexPlan::PlannedNode & planned) const
+{
+  // The key packs the edge and the side of its inside end (NodeKeyOf).
+  node.edge = planned.key >> 1;
+  node.insideEndIsLower = (planned.key & 1u) != 0;
+  node.model = planned.model;
+  node.elements.clear();
+  node.frontIndex = NotInFront;
+  node.alive = true;
+  const auto ends = m_Grid.EdgeVertices(node.edge);
+  for (unsigned int axis = 0; axis < VDimension; ++axis)
+  {
+    node.position[axis] = 0.5 * static_cast<double>(ends.first[axis] + ends.second[axis]);
+  }
+}
+
+template <unsigned int VDimension>
+template <typename TVisit>
+void
+TopologyAdaptiveModelBoundary<VDimension>::ForEachPieceElement(unsigned int         permutation,
+                                                               const VertexLabels & labels,
+                                                               TVisit &&            visit)
+{
   for (unsigned int v = 0; v <= VDimension; ++v)
   {
     const ModelIdentifier model = labels[v];
@@ -241,15 +393,28 @@ TopologyAdaptiveModelBoundary<VDimension>::BuildElements(SimplexKey             
     const auto & piece = IsoContourType::GetPiece(permutation, insideMask);
     for (unsigned int e = 0; e < piece.numberOfElements; ++e)
     {
-      std::array<NodeIdentifier, VDimension> nodes{};
-      for (unsigned int n = 0; n < VDimension; ++n)
-      {
-        const auto & localEdge = piece.elements[e][n];
-        nodes[n] = FindOrCreateNode(vertices[localEdge.inside], vertices[localEdge.outside], model, newNodes);
-      }
-      record.elements[record.numberOfElements++] = CreateElement(simplex, model, nodes);
+      visit(model, piece.elements[e]);
     }
   }
+}
+
+template <unsigned int VDimension>
+auto
+TopologyAdaptiveModelBoundary<VDimension>::BuildElements(SimplexKey                    simplex,
+                                                         unsigned int                  permutation,
+                                                         const SimplexVertices &       vertices,
+                                                         const VertexLabels &          labels,
+                                                         std::vector<NodeIdentifier> & newNodes) -> SimplexRecord
+{
+  SimplexRecord record;
+  ForEachPieceElement(permutation, labels, [&](ModelIdentifier model, const auto & localEdges) {
+    std::array<NodeIdentifier, VDimension> nodes{};
+    for (unsigned int n = 0; n < VDimension; ++n)
+    {
+      nodes[n] = FindOrCreateNode(vertices[localEdges[n].inside], vertices[localEdges[n].outside], model, newNodes);
+    }
+    record.elements[record.numberOfElements++] = CreateElement(simplex, model, nodes);
+  });
   return record;
 }
 

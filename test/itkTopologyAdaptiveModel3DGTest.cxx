@@ -22,7 +22,9 @@
 #include "itkMultiThreaderBase.h"
 #include "itkTopologyAdaptiveModelTestUtilities.h"
 
+#include <memory>
 #include <random>
+#include <set>
 
 using namespace TopologyAdaptiveTest;
 using Model3 = Model<3>;
@@ -527,6 +529,117 @@ TEST(TopologyAdaptiveModel3D, OneTwoAndThreeThreadsGiveTheSameModel)
       ASSERT_EQ(threaded.second[i], serial.second[i]) << "element " << i << " on " << threads << " threads";
     }
   }
+}
+
+namespace
+{
+using Boundary3 = itk::TopologyAdaptiveModelBoundary<3>;
+
+/** Every simplex of a 12^3-vertex grid whose vertices carry three models' labels (two overlapping balls and
+ * scattered single vertices), built from plans cut at `cuts` (positions in the simplices' order), on `threads`. */
+std::unique_ptr<Boundary3>
+BuildFromPlans(const std::vector<std::size_t> & cuts, unsigned int threads)
+{
+  const unsigned int before = itk::MultiThreaderBase::GetGlobalDefaultNumberOfThreads();
+  itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(threads);
+  auto boundary = std::make_unique<Boundary3>();
+  EXPECT_TRUE(boundary->Allocate(MakeGrid<3>(12)));
+  const auto & grid = boundary->GetGrid();
+  std::mt19937 random(7);
+  const auto   distance2 = [](const Boundary3::GridIndexType & v, double x, double y, double z) {
+    return (v[0] - x) * (v[0] - x) + (v[1] - y) * (v[1] - y) + (v[2] - z) * (v[2] - z);
+  };
+  std::vector<std::pair<Boundary3::GridIndexType, unsigned int>> simplices;
+  for (std::int64_t z = 0; z < 12; ++z)
+  {
+    for (std::int64_t y = 0; y < 12; ++y)
+    {
+      for (std::int64_t x = 0; x < 12; ++x)
+      {
+        const Boundary3::GridIndexType vertex{ x, y, z };
+        Boundary3::ModelIdentifier     label = 0;
+        if (distance2(vertex, 4.2, 5.1, 5.3) < 10.0)
+        {
+          label = 1;
+        }
+        else if (distance2(vertex, 7.4, 6.2, 5.8) < 9.0)
+        {
+          label = 2;
+        }
+        else if (random() % 9 == 0)
+        {
+          label = 3;
+        }
+        boundary->GetVertexLabels()[grid.VertexKeyOf(vertex)] = label;
+        for (unsigned int permutation = 0; x < 11 && y < 11 && z < 11 && permutation < 6; ++permutation)
+        {
+          simplices.emplace_back(vertex, permutation);
+        }
+      }
+    }
+  }
+  std::vector<Boundary3::SimplexPlan> plans(cuts.size() + 1);
+  for (std::size_t i = 0, plan = 0; i < simplices.size(); ++i)
+  {
+    plan += plan < cuts.size() && i == cuts[plan] ? 1 : 0;
+    boundary->PlanNewSimplex(simplices[i].first, simplices[i].second, plans[plan]);
+  }
+  std::vector<Boundary3::NodeIdentifier> newNodes;
+  boundary->BuildPlannedSimplices(plans, newNodes);
+  EXPECT_EQ(newNodes.size(), boundary->GetNodes().size());
+  itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(before);
+  return boundary;
+}
+} // namespace
+
+TEST(TopologyAdaptiveModel3D, PlannedSimplicesBuildTheSameModelHoweverThePlansAreCut)
+{
+  // One plan is a build simplex by simplex in the same order; cut anywhere and built on threads, the model must
+  // be the same to the identifier: nodes, their incident elements in order, elements, records and the tables.
+  const auto whole = BuildFromPlans({}, 1);
+  ASSERT_GT(whole->GetElements().size(), 2 * itk::TSurfacesDetail::MinimumItemsForThreads);
+  const auto cut = BuildFromPlans({ 1, 2, 500, 501, 3000, 3001, 3002, 4100, 7000 }, 3);
+  ASSERT_EQ(cut->GetNodes().size(), whole->GetNodes().size());
+  ASSERT_EQ(cut->GetElements().size(), whole->GetElements().size());
+  ASSERT_EQ(cut->GetActiveSimplices(), whole->GetActiveSimplices());
+  std::set<Boundary3::ModelIdentifier> models;
+  for (std::size_t i = 0; i < whole->GetNodes().size(); ++i)
+  {
+    const auto & expected = whole->GetNodes()[i];
+    const auto & node = cut->GetNodes()[i];
+    ASSERT_EQ(node.edge, expected.edge) << "node " << i;
+    ASSERT_EQ(node.insideEndIsLower, expected.insideEndIsLower) << "node " << i;
+    ASSERT_EQ(node.model, expected.model) << "node " << i;
+    ASSERT_EQ(node.position, expected.position) << "node " << i;
+    ASSERT_TRUE(
+      std::equal(node.elements.begin(), node.elements.end(), expected.elements.begin(), expected.elements.end()))
+      << "node " << i;
+    ASSERT_TRUE(std::is_sorted(node.elements.begin(), node.elements.end())) << "node " << i;
+    const auto * found = cut->FindNode(node.edge, node.insideEndIsLower);
+    ASSERT_TRUE(found != nullptr && *found == i) << "node " << i;
+    models.insert(node.model);
+  }
+  EXPECT_EQ(models.size(), 3u);
+  for (std::size_t i = 0; i < whole->GetElements().size(); ++i)
+  {
+    const auto & expected = whole->GetElements()[i];
+    const auto & element = cut->GetElements()[i];
+    ASSERT_TRUE(element.alive) << "element " << i;
+    ASSERT_EQ(element.simplex, expected.simplex) << "element " << i;
+    ASSERT_EQ(element.model, expected.model) << "element " << i;
+    ASSERT_EQ(element.nodes, expected.nodes) << "element " << i;
+  }
+  for (const auto record : whole->GetActiveSimplices())
+  {
+    const auto & expected = whole->GetRecord(record);
+    const auto & stored = cut->GetRecord(record);
+    ASSERT_EQ(stored.numberOfElements, expected.numberOfElements) << "record " << record;
+    ASSERT_TRUE(
+      std::equal(stored.elements.begin(), stored.elements.begin() + stored.numberOfElements, expected.elements.begin()))
+      << "record " << record;
+    ASSERT_EQ(stored.activeSlot, expected.activeSlot) << "record " << record;
+  }
+  EXPECT_EQ(cut->GetSortedBoundarySimplices(), whole->GetSortedBoundarySimplices());
 }
 
 namespace
