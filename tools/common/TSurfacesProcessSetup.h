@@ -40,10 +40,12 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
+#include <utility>
 #include <vector>
 
 #if defined(__GLIBC__)
 #  include <malloc.h>
+#  include <poll.h>
 #  include <sys/mman.h>
 #  include <unistd.h>
 #endif
@@ -164,6 +166,50 @@ StartHeapTopOnLargePage()
   // A chunk of boundary - header - topStart bytes: malloc's request of that size less one size word.
   static std::vector<void *> fences;
   fences.push_back(std::malloc(boundary - header - topStart - sizeof(std::size_t)));
+#endif
+}
+
+/** The bytes of heap the run is about to write (its image-sized buffers), which the next wait for a reading child may
+ * fault in beforehand (PrefaultHeapWhileChildWorks); 0: none. */
+inline std::size_t &
+HeapBytesToPrefault()
+{
+  static std::size_t bytes = 0;
+  return bytes;
+}
+
+/** Call in this process after fork(), before it waits for the child's answer on `descriptor`: faults in, a huge page
+ * at a time, the heap's top up to HeapBytesToPrefault() bytes (once: it then resets them), and stops as soon as the
+ * child's answer, or its end, can be read. The run's next buffers (the image it receives, the force images) come
+ * from there; their page faults, which this machine's hypervisor makes slow, then happen while this process would
+ * only wait. The pages are this process's alone (faulted after the fork, no copy on write), and
+ * MADV_POPULATE_WRITE (Linux 5.14) writes nothing into them; elsewhere nothing happens. */
+inline void
+PrefaultHeapWhileChildWorks(int descriptor)
+{
+#if defined(TSURFACES_KNOWS_HEAP_TOP)
+  constexpr int  populateWrite = 23; // MADV_POPULATE_WRITE, absent from older system headers
+  const auto &   heap = MarkedHugePageHeap();
+  const auto     bytes = std::exchange(HeapBytesToPrefault(), std::size_t{ 0 });
+  const auto     topStart = HeapTopStart();
+  constexpr auto pageBytes = itk::TSurfacesSystemInformation::LargePageBytes;
+  if (heap.First == heap.Last || bytes == 0 || topStart < heap.First)
+  {
+    return;
+  }
+  const auto last = std::min(heap.Last, itk::TSurfacesSystemInformation::LargePageAbove(topStart + bytes));
+  pollfd     answer{ descriptor, POLLIN, 0 };
+  // From the first whole page of the top: the page it starts in was touched before the fork and is shared with the
+  // child, where a populating write would split it into 4 KiB pages.
+  for (auto page = itk::TSurfacesSystemInformation::LargePageAbove(topStart); page < last; page += pageBytes)
+  {
+    if (poll(&answer, 1, 0) != 0 || madvise(reinterpret_cast<void *>(page), pageBytes, populateWrite) != 0)
+    {
+      return;
+    }
+  }
+#else
+  (void)descriptor;
 #endif
 }
 

@@ -1355,6 +1355,10 @@ main(int argc, char * argv[])
       (NeedsOwnLabelImage(options, kept == itk::IOComponentEnum::UCHAR) ? 0.0 : static_cast<double>(shape.pixels));
     budget.Require(fixedBytes, "a run on the " + std::to_string(shape.pixels) + " pixels of " + options.input);
     PrepareProcessMemory();
+    // The image-sized buffers are written first: the wait for the reading child faults their pages in, at most
+    // 64 MiB of them (with force tiles the estimate is a bound that most runs stay far below).
+    HeapBytesToPrefault() =
+      static_cast<std::size_t>(std::min(std::max(fixedBytes - MemoryCosts::BaseBytes, 0.0), 64.0 * BytesPerMebibyte));
     StartThreadPool();
     const unsigned int dimension = shape.dimension;
     if (dimension == 2)
