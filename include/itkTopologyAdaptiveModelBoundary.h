@@ -526,6 +526,24 @@ private:
   /** Frees the record of a simplex that is no longer a boundary simplex. */
   void
   ReleaseRecord(SimplexKey simplex, RecordIdentifier record);
+  /** Where BuildPlannedSimplices() puts each plan: the nodes it creates [firstNode, endNode), and per plan (one past
+   * the last too) its first element and record; the records' active slots start at firstActiveSlot. */
+  struct PlannedLayout
+  {
+    NodeIdentifier           firstNode{ 0 };
+    NodeIdentifier           endNode{ 0 };
+    std::vector<std::size_t> firstElementOfPlan;
+    std::vector<std::size_t> firstRecordOfPlan;
+    std::size_t              firstActiveSlot{ 0 };
+  };
+  /** The ordered step of BuildPlannedSimplices(): the plans' nodes get their identifiers (those first met in a plan
+   * are created there) and the node and simplex tables their keys, plan after plan. */
+  PlannedLayout
+  NumberPlannedSimplices(std::vector<SimplexPlan> & plans);
+  /** The threaded step of BuildPlannedSimplices(): plan `k`'s nodes, elements and records written in their slots;
+   * its elements on nodes an earlier plan created are left in its laterIncidences. */
+  void
+  WritePlan(SimplexPlan & plan, std::size_t k, const PlannedLayout & layout);
   /** A node created by BuildPlannedSimplices, in the middle of its edge as FindOrCreateNode() leaves it. */
   void
   InitializePlannedNode(Node & node, const typename SimplexPlan::PlannedNode & planned) const;

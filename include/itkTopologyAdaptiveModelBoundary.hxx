@@ -235,15 +235,44 @@ TopologyAdaptiveModelBoundary<VDimension>::BuildPlannedSimplices(std::vector<Sim
 {
   itkAssertOrThrowMacro(m_FreeNodes.empty() && m_FreeElements.empty() && m_FreeSimplexRecords.empty(),
                         "planned simplices are built into a model without freed slots");
+  const PlannedLayout layout = NumberPlannedSimplices(plans);
+  m_Nodes.resize(layout.endNode);
+  m_Elements.resize(layout.firstElementOfPlan.back());
+  m_SimplexRecords.resize(layout.firstRecordOfPlan.back());
+  m_ActiveSimplices.resize(layout.firstActiveSlot + (layout.firstRecordOfPlan.back() - layout.firstRecordOfPlan[0]));
+  TSurfacesDetail::ForEachIndex(plans.size(),
+                                plans.size() > 1 && m_Elements.size() >= TSurfacesDetail::MinimumItemsForThreads,
+                                [this, &plans, &layout](std::size_t k) { WritePlan(plans[k], k, layout); });
+  // An element on a node an earlier plan created joins that node's list last, plan after plan, so that every
+  // list holds its elements in order.
+  for (const SimplexPlan & plan : plans)
+  {
+    for (const auto & [node, element] : plan.laterIncidences)
+    {
+      m_Nodes[node].elements.push_back(element);
+    }
+  }
+  for (NodeIdentifier node = layout.firstNode; node < layout.endNode; ++node)
+  {
+    newNodes.push_back(node);
+  }
+}
+
+template <unsigned int VDimension>
+auto
+TopologyAdaptiveModelBoundary<VDimension>::NumberPlannedSimplices(std::vector<SimplexPlan> & plans) -> PlannedLayout
+{
   // In order, as a build simplex by simplex would: each node's identifier where it is first met, and the keys
   // into the tables in that order (their insertion order is the order ForEach visits). The table slots are
   // prefetched a few keys ahead: these lookups miss the cache.
-  constexpr std::size_t    lookahead = 8;
-  const auto               firstNode = static_cast<NodeIdentifier>(m_Nodes.size());
-  auto                     nextNode = firstNode;
-  auto                     nextRecord = static_cast<RecordIdentifier>(m_SimplexRecords.size());
-  std::vector<std::size_t> firstElementOfPlan(plans.size() + 1, m_Elements.size());
-  std::vector<std::size_t> firstRecordOfPlan(plans.size() + 1, m_SimplexRecords.size());
+  constexpr std::size_t lookahead = 8;
+  PlannedLayout         layout;
+  layout.firstNode = static_cast<NodeIdentifier>(m_Nodes.size());
+  layout.endNode = layout.firstNode;
+  layout.firstElementOfPlan.assign(plans.size() + 1, m_Elements.size());
+  layout.firstRecordOfPlan.assign(plans.size() + 1, m_SimplexRecords.size());
+  layout.firstActiveSlot = m_ActiveSimplices.size();
+  auto nextRecord = static_cast<RecordIdentifier>(m_SimplexRecords.size());
   for (std::size_t k = 0; k < plans.size(); ++k)
   {
     SimplexPlan & plan = plans[k];
@@ -259,7 +288,7 @@ TopologyAdaptiveModelBoundary<VDimension>::BuildPlannedSimplices(std::vector<Sim
       NodeIdentifier &  identifier = m_NodeOfKey[plan.nodes[j].key];
       if (m_NodeOfKey.Size() != before)
       {
-        identifier = nextNode++;
+        identifier = layout.endNode++;
         plan.createdHere[j] = 1;
       }
       plan.identifiers[j] = identifier;
@@ -272,73 +301,58 @@ TopologyAdaptiveModelBoundary<VDimension>::BuildPlannedSimplices(std::vector<Sim
       }
       m_Simplices[plan.simplices[s].key] = nextRecord++;
     }
-    firstElementOfPlan[k + 1] = firstElementOfPlan[k] + plan.elements.size();
-    firstRecordOfPlan[k + 1] = firstRecordOfPlan[k] + plan.simplices.size();
+    layout.firstElementOfPlan[k + 1] = layout.firstElementOfPlan[k] + plan.elements.size();
+    layout.firstRecordOfPlan[k + 1] = layout.firstRecordOfPlan[k] + plan.simplices.size();
   }
-  const std::size_t firstActiveSlot = m_ActiveSimplices.size();
-  const auto        firstRecord = static_cast<RecordIdentifier>(firstRecordOfPlan.front());
-  m_Nodes.resize(nextNode);
-  m_Elements.resize(firstElementOfPlan.back());
-  m_SimplexRecords.resize(firstRecordOfPlan.back());
-  m_ActiveSimplices.resize(firstActiveSlot + (firstRecordOfPlan.back() - firstRecord));
-  // Each plan writes its own nodes, elements and records; an element on a node an earlier plan created is
-  // appended to that node's list afterwards, plan after plan, so every list holds its elements in order.
-  TSurfacesDetail::ForEachIndex(
-    plans.size(), plans.size() > 1 && m_Elements.size() >= TSurfacesDetail::MinimumItemsForThreads, [&](std::size_t k) {
-      SimplexPlan & plan = plans[k];
-      for (std::size_t j = 0; j < plan.nodes.size(); ++j)
-      {
-        if (plan.createdHere[j] != 0)
-        {
-          InitializePlannedNode(m_Nodes[plan.identifiers[j]], plan.nodes[j]);
-        }
-      }
-      plan.laterIncidences.clear();
-      auto element = static_cast<ElementIdentifier>(firstElementOfPlan[k]);
-      auto record = static_cast<RecordIdentifier>(firstRecordOfPlan[k]);
-      auto planned = plan.elements.cbegin();
-      for (const auto & simplex : plan.simplices)
-      {
-        SimplexRecord & stored = m_SimplexRecords[record];
-        for (unsigned int e = 0; e < simplex.numberOfElements; ++e, ++planned, ++element)
-        {
-          Element & built = m_Elements[element];
-          built.simplex = simplex.key;
-          built.model = planned->model;
-          built.alive = true;
-          for (unsigned int n = 0; n < VDimension; ++n)
-          {
-            const std::uint32_t position = planned->nodes[n];
-            built.nodes[n] = plan.identifiers[position];
-            if (plan.createdHere[position] != 0)
-            {
-              m_Nodes[built.nodes[n]].elements.push_back(element);
-            }
-            else
-            {
-              plan.laterIncidences.emplace_back(built.nodes[n], element);
-            }
-          }
-          stored.elements[e] = element;
-        }
-        stored.numberOfElements = simplex.numberOfElements;
-        stored.age = 0;
-        stored.builtInStep = m_DeformationStep;
-        stored.activeSlot = static_cast<std::uint32_t>(firstActiveSlot + (record - firstRecord));
-        m_ActiveSimplices[stored.activeSlot] = record;
-        ++record;
-      }
-    });
-  for (const SimplexPlan & plan : plans)
+  return layout;
+}
+
+template <unsigned int VDimension>
+void
+TopologyAdaptiveModelBoundary<VDimension>::WritePlan(SimplexPlan & plan, std::size_t k, const PlannedLayout & layout)
+{
+  for (std::size_t j = 0; j < plan.nodes.size(); ++j)
   {
-    for (const auto & [node, element] : plan.laterIncidences)
+    if (plan.createdHere[j] != 0)
     {
-      m_Nodes[node].elements.push_back(element);
+      InitializePlannedNode(m_Nodes[plan.identifiers[j]], plan.nodes[j]);
     }
   }
-  for (NodeIdentifier node = firstNode; node < nextNode; ++node)
+  plan.laterIncidences.clear();
+  auto       element = static_cast<ElementIdentifier>(layout.firstElementOfPlan[k]);
+  auto       record = static_cast<RecordIdentifier>(layout.firstRecordOfPlan[k]);
+  const auto firstRecord = static_cast<RecordIdentifier>(layout.firstRecordOfPlan[0]);
+  auto       planned = plan.elements.cbegin();
+  for (const auto & simplex : plan.simplices)
   {
-    newNodes.push_back(node);
+    SimplexRecord & stored = m_SimplexRecords[record];
+    for (unsigned int e = 0; e < simplex.numberOfElements; ++e, ++planned, ++element)
+    {
+      Element & built = m_Elements[element];
+      built.simplex = simplex.key;
+      built.model = planned->model;
+      built.alive = true;
+      for (unsigned int n = 0; n < VDimension; ++n)
+      {
+        const std::uint32_t position = planned->nodes[n];
+        built.nodes[n] = plan.identifiers[position];
+        if (plan.createdHere[position] != 0)
+        {
+          m_Nodes[built.nodes[n]].elements.push_back(element);
+        }
+        else
+        {
+          plan.laterIncidences.emplace_back(built.nodes[n], element);
+        }
+      }
+      stored.elements[e] = element;
+    }
+    stored.numberOfElements = simplex.numberOfElements;
+    stored.age = 0;
+    stored.builtInStep = m_DeformationStep;
+    stored.activeSlot = static_cast<std::uint32_t>(layout.firstActiveSlot + (record - firstRecord));
+    m_ActiveSimplices[stored.activeSlot] = record;
+    ++record;
   }
 }
 

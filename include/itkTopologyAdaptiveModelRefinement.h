@@ -117,6 +117,12 @@ private:
   /** Step 2: the fine simplices inside the coarse boundary simplices, in the coarse keys' order. */
   void
   BuildFineSimplices(const std::vector<SimplexKey> & coarseSimplices, std::vector<NodeIdentifier> & newNodes);
+  /** Plans the fine boundary simplices inside coarse simplices [first, end) of `coarseSimplices`. */
+  void
+  PlanFineSimplices(const std::vector<SimplexKey> &      coarseSimplices,
+                    std::size_t                          first,
+                    std::size_t                          end,
+                    typename BoundaryType::SimplexPlan & plan) const;
   /** Step 3: each new node where its edge meets the coarse model. */
   void
   PlaceNodes(const std::vector<NodeIdentifier> & newNodes);

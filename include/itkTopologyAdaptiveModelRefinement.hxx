@@ -337,29 +337,40 @@ TopologyAdaptiveModelRefinement<VDimension>::BuildFineSimplices(const std::vecto
   // Boundary simplices of the fine grid lie in coarse boundary simplices; build those only. Contiguous runs of
   // the sorted coarse simplices are planned on the threads, and the plans built in order: the model is the one a
   // build simplex by simplex would make, whatever the number of threads.
-  const auto & children = TopologyAdaptiveModelDetail::FineSimplicesOfCoarseSimplex<VDimension>();
   std::vector<typename BoundaryType::SimplexPlan> plans(
     std::min(coarseSimplices.size(), TSurfacesDetail::RangesPerPass));
-  TSurfacesDetail::ForEachRange(coarseSimplices.size(),
-                                coarseSimplices.size() >= TSurfacesDetail::MinimumItemsForThreads,
-                                [&](std::size_t range, std::size_t first, std::size_t end) {
-                                  for (std::size_t i = first; i < end; ++i)
-                                  {
-                                    GridIndexType corner{};
-                                    unsigned int  permutation = 0;
-                                    m_Coarse.GetGrid().DecodeSimplex(coarseSimplices[i], corner, permutation);
-                                    for (const auto & child : children[permutation])
-                                    {
-                                      GridIndexType fineCorner{};
-                                      for (unsigned int axis = 0; axis < VDimension; ++axis)
-                                      {
-                                        fineCorner[axis] = 2 * corner[axis] + child.first[axis];
-                                      }
-                                      m_Fine.PlanNewSimplex(fineCorner, child.second, plans[range]);
-                                    }
-                                  }
-                                });
+  TSurfacesDetail::ForEachRange(
+    coarseSimplices.size(),
+    coarseSimplices.size() >= TSurfacesDetail::MinimumItemsForThreads,
+    [this, &coarseSimplices, &plans](std::size_t range, std::size_t first, std::size_t end) {
+      PlanFineSimplices(coarseSimplices, first, end, plans[range]);
+    });
   m_Fine.BuildPlannedSimplices(plans, newNodes);
+}
+
+template <unsigned int VDimension>
+void
+TopologyAdaptiveModelRefinement<VDimension>::PlanFineSimplices(const std::vector<SimplexKey> &      coarseSimplices,
+                                                               std::size_t                          first,
+                                                               std::size_t                          end,
+                                                               typename BoundaryType::SimplexPlan & plan) const
+{
+  const auto & children = TopologyAdaptiveModelDetail::FineSimplicesOfCoarseSimplex<VDimension>();
+  for (std::size_t i = first; i < end; ++i)
+  {
+    GridIndexType corner{};
+    unsigned int  permutation = 0;
+    m_Coarse.GetGrid().DecodeSimplex(coarseSimplices[i], corner, permutation);
+    for (const auto & child : children[permutation])
+    {
+      GridIndexType fineCorner{};
+      for (unsigned int axis = 0; axis < VDimension; ++axis)
+      {
+        fineCorner[axis] = 2 * corner[axis] + child.first[axis];
+      }
+      m_Fine.PlanNewSimplex(fineCorner, child.second, plan);
+    }
+  }
 }
 
 template <unsigned int VDimension>
