@@ -181,8 +181,8 @@ HeapBytesToPrefault()
 /** Call in this process after fork(), before it waits for the child's answer on `descriptor`: faults in, a huge page
  * at a time, the heap's top up to HeapBytesToPrefault() bytes (once: it then resets them), and stops as soon as the
  * child's answer, or its end, can be read. The run's next buffers (the image it receives, the force images) come
- * from there; their page faults, which this machine's hypervisor makes slow, then happen while this process would
- * only wait. The pages are this process's alone (faulted after the fork, no copy on write), and
+ * from there; their page faults, slow on virtual machines (the hypervisor backs each fresh page), then happen while
+ * this process would only wait. The pages are this process's alone (faulted after the fork, no copy on write), and
  * MADV_POPULATE_WRITE (Linux 5.14) writes nothing into them; elsewhere nothing happens. */
 inline void
 PrefaultHeapWhileChildWorks(int descriptor)
