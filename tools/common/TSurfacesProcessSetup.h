@@ -189,11 +189,16 @@ PrefaultHeapWhileChildWorks(int descriptor)
 {
 #if defined(TSURFACES_KNOWS_HEAP_TOP)
   constexpr int  populateWrite = 23; // MADV_POPULATE_WRITE, absent from older system headers
+  constexpr auto pageBytes = itk::TSurfacesSystemInformation::LargePageBytes;
   const auto &   heap = MarkedHugePageHeap();
   const auto     bytes = std::exchange(HeapBytesToPrefault(), std::size_t{ 0 });
-  const auto     topStart = HeapTopStart();
-  constexpr auto pageBytes = itk::TSurfacesSystemInformation::LargePageBytes;
-  if (heap.First == heap.Last || bytes == 0 || topStart < heap.First)
+  // Most forks have nothing to fault in: they return before asking the allocator where its top is.
+  if (heap.First == heap.Last || bytes == 0)
+  {
+    return;
+  }
+  const auto topStart = HeapTopStart();
+  if (topStart < heap.First)
   {
     return;
   }
