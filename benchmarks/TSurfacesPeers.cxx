@@ -1351,6 +1351,8 @@ main(int argc, char * argv[])
     const tsurfaces::ImageShape shape = tsurfaces::ImageShapeOf(arguments.positional[0]);
     // The same allocator set-up as the tool's, so that the comparison measures the methods, not the allocator.
     tsurfaces::PrepareProcessMemory();
+    // The tool maps its machine code while its reading child works; the peers map theirs here, before any clock.
+    tsurfaces::PrefaultCode();
     const unsigned int dimension = shape.dimension;
     if (dimension == 2)
     {

@@ -343,6 +343,7 @@ RunInChildProcess(const std::string & path, TCompute && compute, TSend && send, 
   }
   close(ends[1]);
   PrefaultHeapWhileChildWorks(ends[0]);
+  PrefaultCode(ends[0]);
   PipeReader reader(ends[0]);
   struct CloseAndWait
   {

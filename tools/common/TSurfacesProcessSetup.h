@@ -39,12 +39,16 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <utility>
 #include <vector>
 
 #if defined(__GLIBC__)
 #  include <malloc.h>
+#endif
+#if defined(__linux__)
 #  include <poll.h>
 #  include <sys/mman.h>
 #  include <unistd.h>
@@ -212,6 +216,98 @@ PrefaultHeapWhileChildWorks(int descriptor)
     {
       return;
     }
+  }
+#else
+  (void)descriptor;
+#endif
+}
+
+/** The program's machine code and its libraries', in the order PrefaultCode() maps them in: the program's own
+ * first (the segmentation runs there), then the libraries by address. */
+struct CodeToPrefault
+{
+  std::vector<std::pair<std::uintptr_t, std::uintptr_t>> ranges; // [first, end)
+  std::size_t                                            next{ 0 };
+  std::uintptr_t                                         nextByte{ 0 };
+  bool                                                   listed{ false };
+};
+
+inline CodeToPrefault &
+CodeStillToPrefault()
+{
+  static CodeToPrefault code;
+  return code;
+}
+
+#if defined(__linux__)
+/** The executable file mappings of this process (/proc/self/maps: r-xp with a path), the one holding this function
+ * first. */
+inline std::vector<std::pair<std::uintptr_t, std::uintptr_t>>
+ExecutableFileMappings()
+{
+  std::vector<std::pair<std::uintptr_t, std::uintptr_t>> ranges;
+  std::FILE *                                            maps = std::fopen("/proc/self/maps", "r");
+  if (maps == nullptr)
+  {
+    return ranges;
+  }
+  char line[4096];
+  while (std::fgets(line, sizeof line, maps) != nullptr)
+  {
+    unsigned long first = 0, end = 0;
+    char          permissions[8] = "";
+    char          path[2] = "";
+    // The path's first character only: a file's starts with '/', [vdso] and anonymous mappings do not.
+    if (std::sscanf(line, "%lx-%lx %7s %*s %*s %*s %1s", &first, &end, permissions, path) == 4 &&
+        std::strcmp(permissions, "r-xp") == 0 && path[0] == '/')
+    {
+      ranges.emplace_back(first, end);
+    }
+  }
+  std::fclose(maps);
+  const auto here = reinterpret_cast<std::uintptr_t>(&ExecutableFileMappings);
+  std::stable_partition(
+    ranges.begin(), ranges.end(), [here](const auto & range) { return range.first <= here && here < range.second; });
+  return ranges;
+}
+#endif
+
+/** Maps this process's machine code into its page tables, 1 MiB at a time, from where the previous call stopped;
+ * with a `descriptor` (>= 0) it stops as soon as that can be read (a reading child's answer or its end). Code runs
+ * from file pages the system already caches, but each first call into a page not yet mapped faults, 5-25 us on
+ * the virtual machines measured here: a 2D slice's segmentation ran into about 40 such faults (seeding, the
+ * first steps, each grid's copy), a tenth of its time. MADV_POPULATE_READ (Linux 5.14) maps them beforehand, about
+ * 0.1 ms per MiB (the tool and its libraries: 15 MiB); elsewhere nothing happens. */
+inline void
+PrefaultCode(int descriptor = -1)
+{
+#if defined(__linux__)
+  constexpr int         populateRead = 22; // MADV_POPULATE_READ, absent from older system headers
+  constexpr std::size_t chunkBytes = std::size_t{ 1 } << 20;
+  CodeToPrefault &      code = CodeStillToPrefault();
+  if (!code.listed)
+  {
+    code.ranges = ExecutableFileMappings();
+    code.listed = true;
+  }
+  pollfd answer{ descriptor, POLLIN, 0 };
+  while (code.next < code.ranges.size())
+  {
+    if (descriptor >= 0 && poll(&answer, 1, 0) != 0)
+    {
+      return;
+    }
+    const auto & [first, end] = code.ranges[code.next];
+    const auto from = std::max(first, code.nextByte);
+    const auto to = std::min(end, from + chunkBytes);
+    // A range the system refuses (gone, or an older kernel) is skipped whole.
+    if (madvise(reinterpret_cast<void *>(from), to - from, populateRead) != 0 || to == end)
+    {
+      ++code.next;
+      code.nextByte = 0;
+      continue;
+    }
+    code.nextByte = to;
   }
 #else
   (void)descriptor;
