@@ -30,8 +30,11 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <string>
+#include <sys/mman.h>
 #include <unistd.h>
+#include <utility>
 
 namespace
 {
@@ -88,6 +91,41 @@ SlantedVolume()
   image->SetDirection(direction);
   return image;
 }
+
+/** The kB of the mapping holding `address` that this process's page tables map, and its size (/proc/self/smaps:
+ * Rss and Size); {0, 0} when no mapping holds it. */
+std::pair<long, long>
+ResidentAndSizeOfMappingAt(std::uintptr_t address)
+{
+  std::FILE * smaps = std::fopen("/proc/self/smaps", "r");
+  if (smaps == nullptr)
+  {
+    return { 0, 0 };
+  }
+  char line[4096];
+  bool inside = false;
+  long size = 0, resident = 0;
+  while (std::fgets(line, sizeof line, smaps) != nullptr)
+  {
+    unsigned long first = 0, end = 0;
+    long          kilobytes = 0;
+    if (std::sscanf(line, "Size: %ld kB", &kilobytes) == 1 && inside)
+    {
+      size = kilobytes;
+    }
+    else if (std::sscanf(line, "Rss: %ld kB", &kilobytes) == 1 && inside)
+    {
+      resident = kilobytes;
+      break;
+    }
+    else if (std::sscanf(line, "%lx-%lx ", &first, &end) == 2)
+    {
+      inside = first <= address && address < end;
+    }
+  }
+  std::fclose(smaps);
+  return { resident, size };
+}
 } // namespace
 
 TEST(TSurfacesIsolatedReading, AnImageComesBackWithItsGeometryAndEveryPixel)
@@ -132,6 +170,31 @@ TEST(TSurfacesIsolatedReading, AChildsErrorComesBackAsItsMessage)
                 __FILE__, __LINE__, "ITK ERROR: ImageFileReader(0x5555): File cannot be read", ITK_LOCATION);
             }),
             "File cannot be read");
+}
+
+TEST(TSurfacesIsolatedReading, TheWaitForTheChildMapsTheProgramsMachineCode)
+{
+  // This function's own code page: the program's executable mapping, which the wait maps first.
+  const auto    here = reinterpret_cast<std::uintptr_t>(&ResidentAndSizeOfMappingAt);
+  constexpr int populateRead = 22; // MADV_POPULATE_READ (Linux 5.14)
+  if (madvise(reinterpret_cast<void *>(here & ~std::uintptr_t{ 4095 }), 4096, populateRead) != 0)
+  {
+    GTEST_SKIP() << "this kernel cannot populate a mapping (MADV_POPULATE_READ)";
+  }
+  // The child waits long enough for the whole program (tens of MiB at about 0.1 ms per MiB).
+  EXPECT_EQ(tsurfaces::RunInChildProcess(
+              "test.file",
+              [] {
+                usleep(200000);
+                return 5;
+              },
+              [](tsurfaces::PipeWriter & writer, int value) { writer.Write(value); },
+              [](tsurfaces::PipeReader & reader) { return reader.Read<int>(); }),
+            5);
+  const auto [resident, size] = ResidentAndSizeOfMappingAt(here);
+  ASSERT_GT(size, 0);
+  // Every page of it is mapped, not only those the tests ran through.
+  EXPECT_EQ(resident, size);
 }
 
 TEST(TSurfacesIsolatedReading, AReaderThatAbortsTakesOnlyTheChildDown)

@@ -275,8 +275,8 @@ ExecutableFileMappings()
 /** Maps this process's machine code into its page tables, 1 MiB at a time, from where the previous call stopped;
  * with a `descriptor` (>= 0) it stops as soon as that can be read (a reading child's answer or its end). Code runs
  * from file pages the system already caches, but each first call into a page not yet mapped faults, 5-25 us on
- * the virtual machines measured here: a 2D slice's segmentation ran into about 40 such faults (seeding, the
- * first steps, each grid's copy), a tenth of its time. MADV_POPULATE_READ (Linux 5.14) maps them beforehand, about
+ * the virtual machines measured here: a 2D slice's segmentation ran into about 30 of them (seeding, the first
+ * steps, each grid's copy), 0.15 ms of its 2.6. MADV_POPULATE_READ (Linux 5.14) maps them beforehand, about
  * 0.1 ms per MiB (the tool and its libraries: 15 MiB); elsewhere nothing happens. */
 inline void
 PrefaultCode(int descriptor = -1)
