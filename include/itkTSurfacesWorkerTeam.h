@@ -244,14 +244,24 @@ LineStart(std::size_t line, const TSize & size)
 /** Contiguous ranges per pass of ForEachRange. */
 constexpr std::size_t RangesPerPass = 64;
 
-/** visit(range, first, end) for at most RangesPerPass contiguous ranges covering [0, count), range numbered from
- * 0: for passes over voxels too cheap for one call each (sums, maxima, scalings of a whole image). `alongside` as
- * for ForEachIndex. */
+/** The ranges ForEachRange cuts `count` items into: up to RangesPerPass on the threads, one on one thread. */
+inline std::size_t
+NumberOfRanges(std::size_t count, bool onThreads)
+{
+  const bool split = onThreads && MultiThreaderBase::GetGlobalDefaultNumberOfThreads() > 1;
+  return std::min(count, split ? RangesPerPass : std::size_t{ 1 });
+}
+
+/** visit(range, first, end) for NumberOfRanges(count, onThreads) contiguous ranges covering [0, count), range numbered
+ * from 0: for passes over voxels too cheap for one call each (sums, maxima, scalings of a whole image). A pass that
+ * runs on one thread is one range: ranges are for the threads, and a range may cost the visit tables of its own
+ * (a 2D slice's copies to a finer grid took 0.13-0.22 ms in 64 plans, 0.06 ms in one). The callers combine the
+ * ranges in order, so their results do not depend on the cut. `alongside` as for ForEachIndex. */
 template <typename TVisit, typename TAlongside = NothingAlongside>
 void
 ForEachRange(std::size_t count, bool onThreads, TVisit && visit, TAlongside && alongside = {})
 {
-  const std::size_t ranges = std::min(count, RangesPerPass);
+  const std::size_t ranges = NumberOfRanges(count, onThreads);
   ForEachIndex(
     ranges,
     onThreads,

@@ -337,25 +337,15 @@ TopologyAdaptiveModelRefinement<VDimension>::BuildFineSimplices(const std::vecto
   // Boundary simplices of the fine grid lie in coarse boundary simplices; build those only. Contiguous runs of
   // the sorted coarse simplices are planned on the threads, and the plans built in order: the model is the one a
   // build simplex by simplex would make, whatever the number of threads.
-  // A copy too small for the threads, or a run on one thread, makes one plan: each plan costs its own tables (a
-  // 2D slice's copies of 100-250 coarse simplices took 0.13-0.22 ms in 64 plans, 0.06 in one).
-  const bool onThreads = coarseSimplices.size() >= TSurfacesDetail::MinimumItemsForThreads &&
-                         MultiThreaderBase::GetGlobalDefaultNumberOfThreads() > 1;
+  const bool onThreads = coarseSimplices.size() >= TSurfacesDetail::MinimumItemsForThreads;
   std::vector<typename BoundaryType::SimplexPlan> plans(
-    onThreads ? std::min(coarseSimplices.size(), TSurfacesDetail::RangesPerPass) : 1);
-  if (onThreads)
-  {
-    TSurfacesDetail::ForEachRange(
-      coarseSimplices.size(),
-      true,
-      [this, &coarseSimplices, &plans](std::size_t range, std::size_t first, std::size_t end) {
-        PlanFineSimplices(coarseSimplices, first, end, plans[range]);
-      });
-  }
-  else
-  {
-    PlanFineSimplices(coarseSimplices, 0, coarseSimplices.size(), plans[0]);
-  }
+    TSurfacesDetail::NumberOfRanges(coarseSimplices.size(), onThreads));
+  TSurfacesDetail::ForEachRange(
+    coarseSimplices.size(),
+    onThreads,
+    [this, &coarseSimplices, &plans](std::size_t range, std::size_t first, std::size_t end) {
+      PlanFineSimplices(coarseSimplices, first, end, plans[range]);
+    });
   m_Fine.BuildPlannedSimplices(plans, newNodes);
 }
 

@@ -342,8 +342,7 @@ RunInChildProcess(const std::string & path, TCompute && compute, TSend && send, 
     AnswerInChild(ends[1], compute, send);
   }
   close(ends[1]);
-  PrefaultHeapWhileChildWorks(ends[0]);
-  PrefaultCode(ends[0]);
+  PrefaultWhileChildWorks(ends[0]);
   PipeReader reader(ends[0]);
   struct CloseAndWait
   {

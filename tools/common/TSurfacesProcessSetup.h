@@ -173,6 +173,29 @@ StartHeapTopOnLargePage()
 #endif
 }
 
+#if defined(__linux__)
+/** madvise(`advice`) over [first, end) a chunk at a time, until `descriptor` (when >= 0) can be read: a reading
+ * child's answer, or its end. Returns where it stopped: `end` when done or when the system refuses a chunk (an
+ * older kernel), else the first chunk not advised. */
+inline std::uintptr_t
+AdviseUntilAnswered(int descriptor, std::uintptr_t first, std::uintptr_t end, std::size_t chunkBytes, int advice)
+{
+  pollfd answer{ descriptor, POLLIN, 0 };
+  for (auto chunk = first; chunk < end; chunk += chunkBytes)
+  {
+    if (descriptor >= 0 && poll(&answer, 1, 0) != 0)
+    {
+      return chunk;
+    }
+    if (madvise(reinterpret_cast<void *>(chunk), std::min<std::uintptr_t>(chunkBytes, end - chunk), advice) != 0)
+    {
+      return end;
+    }
+  }
+  return end;
+}
+#endif
+
 /** The bytes of heap the run is about to write (its image-sized buffers), which the next wait for a reading child may
  * fault in beforehand (PrefaultHeapWhileChildWorks); 0: none. */
 inline std::size_t &
@@ -207,36 +230,13 @@ PrefaultHeapWhileChildWorks(int descriptor)
     return;
   }
   const auto last = std::min(heap.Last, itk::TSurfacesSystemInformation::LargePageAbove(topStart + bytes));
-  pollfd     answer{ descriptor, POLLIN, 0 };
   // From the first whole page of the top: the page it starts in was touched before the fork and is shared with the
   // child, where a populating write would split it into 4 KiB pages.
-  for (auto page = itk::TSurfacesSystemInformation::LargePageAbove(topStart); page < last; page += pageBytes)
-  {
-    if (poll(&answer, 1, 0) != 0 || madvise(reinterpret_cast<void *>(page), pageBytes, populateWrite) != 0)
-    {
-      return;
-    }
-  }
+  AdviseUntilAnswered(
+    descriptor, itk::TSurfacesSystemInformation::LargePageAbove(topStart), last, pageBytes, populateWrite);
 #else
   (void)descriptor;
 #endif
-}
-
-/** The program's machine code and its libraries', in the order PrefaultCode() maps them in: the program's own
- * first (the segmentation runs there), then the libraries by address. */
-struct CodeToPrefault
-{
-  std::vector<std::pair<std::uintptr_t, std::uintptr_t>> ranges; // [first, end)
-  std::size_t                                            next{ 0 };
-  std::uintptr_t                                         nextByte{ 0 };
-  bool                                                   listed{ false };
-};
-
-inline CodeToPrefault &
-CodeStillToPrefault()
-{
-  static CodeToPrefault code;
-  return code;
 }
 
 #if defined(__linux__)
@@ -284,34 +284,30 @@ PrefaultCode(int descriptor = -1)
 #if defined(__linux__)
   constexpr int         populateRead = 22; // MADV_POPULATE_READ, absent from older system headers
   constexpr std::size_t chunkBytes = std::size_t{ 1 } << 20;
-  CodeToPrefault &      code = CodeStillToPrefault();
-  if (!code.listed)
+  // What is still to map: each range's start moves on as it is mapped.
+  static std::vector<std::pair<std::uintptr_t, std::uintptr_t>> ranges = ExecutableFileMappings();
+  static std::size_t                                            next = 0;
+  for (; next < ranges.size(); ++next)
   {
-    code.ranges = ExecutableFileMappings();
-    code.listed = true;
-  }
-  pollfd answer{ descriptor, POLLIN, 0 };
-  while (code.next < code.ranges.size())
-  {
-    if (descriptor >= 0 && poll(&answer, 1, 0) != 0)
+    auto & [first, end] = ranges[next];
+    first = AdviseUntilAnswered(descriptor, first, end, chunkBytes, populateRead);
+    if (first < end)
     {
       return;
     }
-    const auto & [first, end] = code.ranges[code.next];
-    const auto from = std::max(first, code.nextByte);
-    const auto to = std::min(end, from + chunkBytes);
-    // A range the system refuses (gone, or an older kernel) is skipped whole.
-    if (madvise(reinterpret_cast<void *>(from), to - from, populateRead) != 0 || to == end)
-    {
-      ++code.next;
-      code.nextByte = 0;
-      continue;
-    }
-    code.nextByte = to;
   }
 #else
   (void)descriptor;
 #endif
+}
+
+/** Call in this process after fork(), before it waits for the child's answer on `descriptor`: the wait faults in
+ * the heap the run writes next, then maps the code, until the answer can be read. */
+inline void
+PrefaultWhileChildWorks(int descriptor)
+{
+  PrefaultHeapWhileChildWorks(descriptor);
+  PrefaultCode(descriptor);
 }
 
 /** Starts the threads of ITK's pool and of the TSurfaces worker team (with the global default number of
