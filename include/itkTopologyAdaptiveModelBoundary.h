@@ -431,9 +431,9 @@ public:
     std::vector<PlannedNode> nodes;
     /** Position in `nodes` + 1 by node key. */
     TSurfacesKeyTable<std::uint32_t> positionOfKey;
-    /** Filled by the build: the model's identifier of each of `nodes`, and whether this plan created it. */
+    /** Filled by the build: the model's identifier of each of `nodes` (those this plan created are numbered from
+     * its PlannedLayout::firstNodeOfPlan on). */
     std::vector<NodeIdentifier> identifiers;
-    std::vector<std::uint8_t>   createdHere;
     /** Filled by the build: the plan's elements on nodes an earlier plan created, appended to those nodes last. */
     std::vector<std::pair<NodeIdentifier, ElementIdentifier>> laterIncidences;
   };
@@ -526,15 +526,17 @@ private:
   /** Frees the record of a simplex that is no longer a boundary simplex. */
   void
   ReleaseRecord(SimplexKey simplex, RecordIdentifier record);
-  /** Where BuildPlannedSimplices() puts each plan: the nodes it creates [firstNode, endNode), and per plan (one past
+  /** Where BuildPlannedSimplices() puts each plan: the nodes it creates [firstNode, endNode), per plan its first
+   * created node (a node of plan k was created by it when its identifier is at least that), and per plan (one past
    * the last too) its first element and record; the records' active slots start at firstActiveSlot. */
   struct PlannedLayout
   {
-    NodeIdentifier           firstNode{ 0 };
-    NodeIdentifier           endNode{ 0 };
-    std::vector<std::size_t> firstElementOfPlan;
-    std::vector<std::size_t> firstRecordOfPlan;
-    std::size_t              firstActiveSlot{ 0 };
+    NodeIdentifier              firstNode{ 0 };
+    NodeIdentifier              endNode{ 0 };
+    std::vector<NodeIdentifier> firstNodeOfPlan;
+    std::vector<std::size_t>    firstElementOfPlan;
+    std::vector<std::size_t>    firstRecordOfPlan;
+    std::size_t                 firstActiveSlot{ 0 };
   };
   /** The ordered step of BuildPlannedSimplices(): the plans' nodes get their identifiers (those first met in a plan
    * are created there) and the node and simplex tables their keys, plan after plan. */

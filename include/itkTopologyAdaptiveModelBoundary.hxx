@@ -269,6 +269,7 @@ TopologyAdaptiveModelBoundary<VDimension>::NumberPlannedSimplices(std::vector<Si
   PlannedLayout         layout;
   layout.firstNode = static_cast<NodeIdentifier>(m_Nodes.size());
   layout.endNode = layout.firstNode;
+  layout.firstNodeOfPlan.assign(plans.size(), layout.firstNode);
   layout.firstElementOfPlan.assign(plans.size() + 1, m_Elements.size());
   layout.firstRecordOfPlan.assign(plans.size() + 1, m_SimplexRecords.size());
   layout.firstActiveSlot = m_ActiveSimplices.size();
@@ -277,7 +278,7 @@ TopologyAdaptiveModelBoundary<VDimension>::NumberPlannedSimplices(std::vector<Si
   {
     SimplexPlan & plan = plans[k];
     plan.identifiers.resize(plan.nodes.size());
-    plan.createdHere.assign(plan.nodes.size(), 0);
+    layout.firstNodeOfPlan[k] = layout.endNode;
     for (std::size_t j = 0; j < plan.nodes.size(); ++j)
     {
       if (j + lookahead < plan.nodes.size())
@@ -289,7 +290,6 @@ TopologyAdaptiveModelBoundary<VDimension>::NumberPlannedSimplices(std::vector<Si
       if (m_NodeOfKey.Size() != before)
       {
         identifier = layout.endNode++;
-        plan.createdHere[j] = 1;
       }
       plan.identifiers[j] = identifier;
     }
@@ -311,9 +311,10 @@ template <unsigned int VDimension>
 void
 TopologyAdaptiveModelBoundary<VDimension>::WritePlan(SimplexPlan & plan, std::size_t k, const PlannedLayout & layout)
 {
+  const NodeIdentifier firstCreated = layout.firstNodeOfPlan[k];
   for (std::size_t j = 0; j < plan.nodes.size(); ++j)
   {
-    if (plan.createdHere[j] != 0)
+    if (plan.identifiers[j] >= firstCreated)
     {
       InitializePlannedNode(m_Nodes[plan.identifiers[j]], plan.nodes[j]);
     }
@@ -336,7 +337,7 @@ TopologyAdaptiveModelBoundary<VDimension>::WritePlan(SimplexPlan & plan, std::si
       {
         const std::uint32_t position = planned->nodes[n];
         built.nodes[n] = plan.identifiers[position];
-        if (plan.createdHere[position] != 0)
+        if (built.nodes[n] >= firstCreated)
         {
           m_Nodes[built.nodes[n]].elements.push_back(element);
         }
