@@ -30,6 +30,7 @@ set(TSurfaces_GTESTS
   TSurfacesNumberTextGTest.cxx
   TSurfacesSeedFilesGTest.cxx
   TSurfacesIsolatedReadingGTest.cxx
+  TSurfacesPendingFilesGTest.cxx
   TSurfacesDicomSeriesGTest.cxx
   itkSuperquadricCellGTest.cxx
   itkSuperquadricCellFitterGTest.cxx

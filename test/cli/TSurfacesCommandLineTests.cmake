@@ -91,6 +91,10 @@ tsurfaces_add_cli_test(NAME tsurfaces.NaNPixelsFail EXIT 1 ERROR "NaN" ABSENT ${
   ARGS segment ${_cli_in}/NaNPixels.mha ${_cli_write} --seed 8,8 --threshold 100)
 tsurfaces_add_cli_test(NAME tsurfaces.SeedOutsideTheImageFails EXIT 1 ERROR "lies outside the image" ABSENT ${_cli_outputs}
   ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seed 240,24 --threshold 100)
+tsurfaces_add_cli_test(NAME tsurfaces.SeedWithAnEmptyCoordinateIsAUsageError EXIT 2 ERROR "--seed has an empty number in '24,,3'"
+  ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seed 24,,3 --threshold 100)
+tsurfaces_add_cli_test(NAME tsurfaces.SeedWithATrailingCommaIsAUsageError EXIT 2 ERROR "--seed has an empty number in '24,24,'"
+  ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seed 24,24, --threshold 100)
 tsurfaces_add_cli_test(NAME tsurfaces.SeedOfTheWrongDimensionIsAUsageError EXIT 2 ERROR "3 coordinates; the image is 2D"
   ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seed 24,24,3 --threshold 100)
 tsurfaces_add_cli_test(NAME tsurfaces.RetreatingSeedReportsTheModelVanished EXIT 1 ERROR "vanished" ABSENT ${_cli_outputs}
@@ -319,6 +323,14 @@ if(TSurfaces_FUZZ_PYTHON)
     COMMAND ${TSurfaces_FUZZ_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_cell_statistics.py
       --tool $<TARGET_FILE:tsurfaces> --workdir ${_cli_dir}/cell_statistics)
   set_tests_properties(tsurfaces.AdaptedCellStatisticsFollowADriftingVessel PROPERTIES LABELS "cli" TIMEOUT 300)
+
+  # Files other than the outputs stay as they were (a named pipe written into, not replaced; the other inputs
+  # refused as outputs), outputs that cannot be written fail before the run, and damaged or NaN .nii.gz files and
+  # complex images are refused (test/cli/check_file_safety.py).
+  add_test(NAME tsurfaces.FilesOtherThanTheOutputsAreSafe
+    COMMAND ${TSurfaces_FUZZ_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_file_safety.py
+      --tool $<TARGET_FILE:tsurfaces> --workdir ${_cli_dir}/file_safety)
+  set_tests_properties(tsurfaces.FilesOtherThanTheOutputsAreSafe PROPERTIES LABELS "cli" TIMEOUT 300)
 
   # An interrupted run (SIGINT, SIGTERM, SIGHUP) leaves none of its files, also when interrupted while writing
   # (test/cli/check_interrupt_cleanup.py).

@@ -47,6 +47,7 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -545,6 +546,56 @@ CheckTiffDirectories(const std::vector<unsigned char> & bytes, const std::string
   }
 }
 
+/** Where a single-file NIfTI-1 header puts its pixels: the offset, the bytes and the datatype code, and whether the
+ * file's byte order is big-endian; none for another header. */
+struct NiftiPixelData
+{
+  std::uint64_t offset{ 352 };
+  double        bytes{ 0.0 };
+  int           datatype{ 0 };
+  bool          swapped{ false };
+};
+
+inline std::optional<NiftiPixelData>
+NiftiPixelDataOf(const std::vector<unsigned char> & header)
+{
+  if (header.size() < 348)
+  {
+    return std::nullopt;
+  }
+  const auto word = [&header](std::size_t at, bool swap) {
+    std::uint32_t value = 0;
+    for (unsigned int k = 0; k < 4; ++k)
+    {
+      value |= static_cast<std::uint32_t>(header[at + k]) << (8 * (swap ? 3 - k : k));
+    }
+    return value;
+  };
+  const bool swap = word(0, false) != 348;
+  const auto half = [&header, swap](std::size_t at) {
+    return static_cast<std::int16_t>(swap ? (header[at] << 8) | header[at + 1] : header[at] | (header[at + 1] << 8));
+  };
+  const int dimensions = half(40);
+  if (word(0, swap) != 348 || header[344] != 'n' || header[345] != '+' || header[346] != '1' || dimensions < 1 ||
+      dimensions > 7 || half(72) <= 0)
+  {
+    return std::nullopt;
+  }
+  NiftiPixelData data;
+  data.bytes = half(72) / 8.0;
+  for (int axis = 1; axis <= dimensions; ++axis)
+  {
+    data.bytes *= std::max<int>(1, half(40 + 2 * axis));
+  }
+  const std::uint32_t offsetBits = word(108, swap);
+  float               offset = 0.0f;
+  std::memcpy(&offset, &offsetBits, sizeof(offset));
+  data.offset = static_cast<std::uint64_t>(std::isfinite(offset) ? std::max(352.0f, offset) : 352.0f);
+  data.datatype = half(70);
+  data.swapped = swap;
+  return data;
+}
+
 /** A NIfTI-1 header (sizeof_hdr 348, either byte order): its voxel sizes and orientation (pixdim, the quaternion
  * and its offsets, the three sform rows) must be finite. ITK 5.2's reader takes an SVD of the orientation, and VNL
  * calls abort() on a matrix with NaN elements (found by TSurfacesInputFilesFuzzer). With `fileSize` (an uncompressed
@@ -587,26 +638,45 @@ CheckNiftiHeader(const std::vector<unsigned char> & bytes, const std::string & p
   const auto half = [&bytes, swap](std::size_t at) {
     return static_cast<std::int16_t>(swap ? (bytes[at] << 8) | bytes[at + 1] : bytes[at] | (bytes[at + 1] << 8));
   };
-  // dim[0..7] at 40, bitpix at 72, vox_offset (a float) at 108, magic "n+1" (pixels in this file) at 344.
-  const bool singleFile = bytes[344] == 'n' && bytes[345] == '+' && bytes[346] == '1';
-  const int  dimensions = half(40);
-  if (fileSize == 0 || !singleFile || dimensions < 1 || dimensions > 7 || half(72) <= 0)
+  // datatype at 70: complex pixels (NIFTI_TYPE_COMPLEX64, 128 and 256), which ITK reads as two components.
+  const int datatype = half(70);
+  if (datatype == 32 || datatype == 1792 || datatype == 2048)
+  {
+    throw std::runtime_error("the image " + path +
+                             " has complex pixels; tsurfaces segments scalar images (take their magnitude first)");
+  }
+  const std::optional<NiftiPixelData> pixels = NiftiPixelDataOf(bytes);
+  if (fileSize == 0 || !pixels)
   {
     return; // the reader refuses a header it cannot use
   }
-  double pixels = 1.0;
-  for (int axis = 1; axis <= dimensions; ++axis)
-  {
-    pixels *= std::max<int>(1, half(40 + 2 * axis));
-  }
-  const std::uint32_t offsetBits = word(108, swap);
-  float               offset = 0.0f;
-  std::memcpy(&offset, &offsetBits, sizeof(offset));
-  const double start = std::isfinite(offset) ? std::max(352.0, static_cast<double>(offset)) : 352.0;
-  CheckPixelDataComplete(static_cast<double>(fileSize) - start, pixels * half(72) / 8.0, path, "NIfTI");
+  CheckPixelDataComplete(
+    static_cast<double>(fileSize) - static_cast<double>(pixels->offset), pixels->bytes, path, "NIfTI");
 }
 
-/** The header of a gzip-compressed NIfTI-1 file (.nii.gz), read through zlib, gets CheckNiftiHeader's checks. */
+/** Whether the float32 (datatype 16) or float64 (64) pixels in `bytes` are all finite, in the file's byte order. */
+inline bool
+FloatPixelsAreFinite(const unsigned char * bytes, std::size_t count, int datatype, bool swapped)
+{
+  const std::size_t width = datatype == 16 ? 4 : 8;
+  for (std::size_t at = 0; at + width <= count; at += width)
+  {
+    // The exponent's bits, all set for NaN and infinity, lie in the value's two most significant bytes.
+    const unsigned char high = bytes[swapped ? at : at + width - 1];
+    const unsigned char next = bytes[swapped ? at + 1 : at + width - 2];
+    const bool          allSet =
+      width == 4 ? (high & 0x7f) == 0x7f && (next & 0x80) == 0x80 : (high & 0x7f) == 0x7f && (next & 0xf0) == 0xf0;
+    if (allSet)
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
+/** The header of a gzip-compressed NIfTI-1 file (.nii.gz), read through zlib, gets CheckNiftiHeader's checks; then
+ * the whole stream is read through: ITK 5.2's reader hands over a stream cut short without a word (the missing pixels
+ * 0) and NaN pixels as 0, so the stream must end whole, after all the pixels, and float pixels must be finite. */
 inline void
 CheckCompressedNiftiHeader(const std::string & path)
 {
@@ -615,12 +685,52 @@ CheckCompressedNiftiHeader(const std::string & path)
   {
     return; // ITK says it cannot open the file
   }
-  std::vector<unsigned char> header(348);
-  const int                  read = gzread(file, header.data(), static_cast<unsigned int>(header.size()));
-  gzclose(file);
-  if (read == static_cast<int>(header.size()))
+  struct Closer
   {
-    CheckNiftiHeader(header, path);
+    gzFile file;
+    ~Closer() { gzclose(file); }
+  } closer{ file };
+  std::vector<unsigned char> header(348);
+  if (gzread(file, header.data(), static_cast<unsigned int>(header.size())) != static_cast<int>(header.size()))
+  {
+    return; // ITK reports the short file
+  }
+  CheckNiftiHeader(header, path);
+  const std::optional<NiftiPixelData> pixels = NiftiPixelDataOf(header);
+  if (!pixels)
+  {
+    return;
+  }
+  const bool                 floats = pixels->datatype == 16 || pixels->datatype == 64;
+  constexpr unsigned int     chunk = 1u << 20; // a multiple of every pixel's size, so chunks hold whole pixels
+  std::vector<unsigned char> buffer(chunk);
+  double                     skip = static_cast<double>(pixels->offset) - 348.0, pixelBytes = 0.0;
+  bool                       finite = true;
+  int                        got = 0;
+  while (skip > 0.0 &&
+         (got = gzread(file, buffer.data(), static_cast<unsigned int>(std::min<double>(chunk, skip)))) > 0)
+  {
+    skip -= got;
+  }
+  while (skip <= 0.0 && (got = gzread(file, buffer.data(), chunk)) > 0)
+  {
+    const double wanted = std::max(0.0, std::min<double>(got, pixels->bytes - pixelBytes));
+    if (floats && finite)
+    {
+      finite = FloatPixelsAreFinite(buffer.data(), static_cast<std::size_t>(wanted), pixels->datatype, pixels->swapped);
+    }
+    pixelBytes += wanted;
+  }
+  int status = Z_OK;
+  gzerror(file, &status);
+  if (got < 0 || status != Z_OK)
+  {
+    RefuseDamagedImage(path, "NIfTI", "its compressed data end early or are damaged (the file is cut short)");
+  }
+  CheckPixelDataComplete(pixelBytes, pixels->bytes, path, "NIfTI");
+  if (!finite)
+  {
+    throw std::runtime_error("the image " + path + " has NaN or infinite pixels");
   }
 }
 

@@ -569,6 +569,8 @@ RunApproximateCommand(int argc, char * argv[])
 {
   return RunCommandWithOwnUsage(
     argc, argv, ApproximateUsageText(), ParseApproximateCommand, [](const ApproximateOptions & options) {
+      CheckOutputFolders(
+        { { "-o", options.output }, { "--report", options.report }, { "--overlay", options.overlay } });
       PointCloudFile cloud;
       if (IsImagePath(options.input))
       {

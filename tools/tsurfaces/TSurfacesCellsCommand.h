@@ -456,6 +456,7 @@ inline int
 RunCellsCommand(int argc, char * argv[])
 {
   return RunCommandWithOwnUsage(argc, argv, CellsUsageText(), ParseCellsCommand, [](const CellsOptions & options) {
+    CheckOutputFolders({ { "-o", options.output }, { "--overlay", options.overlay } });
     if (options.threads > 0)
     {
       itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(options.threads);

@@ -255,11 +255,34 @@ ParseNumber(const std::string & flag, const std::string & text)
   {
     used = 0;
   }
-  if (used != text.size() || !std::isfinite(value))
+  if (text.empty() || used != text.size() || !std::isfinite(value))
   {
     throw UsageError(flag + " expects a number, got '" + text + "'");
   }
   return value;
+}
+
+/** The comma-separated numbers of a flag's value; an empty field (",," or a comma at either end) is malformed, not
+ * a zero. */
+inline std::vector<double>
+ParseNumberList(const std::string & flag, const std::string & text)
+{
+  std::vector<double> numbers;
+  for (std::size_t start = 0;;)
+  {
+    const std::size_t comma = text.find(',', start);
+    const std::string field = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    if (field.empty())
+    {
+      throw UsageError(flag + " has an empty number in '" + text + "'");
+    }
+    numbers.push_back(ParseNumber(flag, field));
+    if (comma == std::string::npos)
+    {
+      return numbers;
+    }
+    start = comma + 1;
+  }
 }
 
 /** --memory-limit SIZE in bytes (TSurfacesMemoryBudget.h says which sizes). */
@@ -300,13 +323,7 @@ ParseCount(ParameterId id, const std::string & text)
 inline std::vector<double>
 ParsePoint(const std::string & text)
 {
-  std::vector<double> coordinates;
-  std::stringstream   stream(text);
-  std::string         part;
-  while (std::getline(stream, part, ','))
-  {
-    coordinates.push_back(ParseNumber("--seed", part));
-  }
+  const std::vector<double> coordinates = ParseNumberList("--seed", text);
   if (coordinates.size() < 2 || coordinates.size() > 3)
   {
     throw UsageError("--seed expects X,Y or X,Y,Z, got '" + text + "'");
@@ -318,13 +335,7 @@ ParsePoint(const std::string & text)
 inline std::vector<double>
 ParsePointAndValue(const std::string & flag, const std::string & text)
 {
-  std::vector<double> numbers;
-  std::stringstream   stream(text);
-  std::string         part;
-  while (std::getline(stream, part, ','))
-  {
-    numbers.push_back(ParseNumber(flag, part));
-  }
+  const std::vector<double> numbers = ParseNumberList(flag, text);
   if (numbers.size() < 3 || numbers.size() > 4)
   {
     throw UsageError(flag + " expects X,Y,V or X,Y,Z,V, got '" + text + "'");
@@ -485,11 +496,14 @@ CheckForceOptions(const Options & options)
   }
 }
 
-/** One usage error when two outputs, or an output and the input, name the same file (compared as the paths they
- * resolve to): the second writer would replace the first one's file. `outputs` are (flag, path); empty paths are
- * outputs not asked for. */
+/** One usage error when two outputs, or an output and an input, name the same file (compared as the paths they
+ * resolve to): the second writer would replace the first one's file, and an output would replace a file the run
+ * reads. `outputs` and `otherInputs` (the seed and forbidden masks, the seeds files) are (flag, path); empty paths
+ * are files not asked for. */
 inline void
-CheckOutputsAreDistinct(const std::vector<std::pair<std::string, std::string>> & outputs, const std::string & input)
+CheckOutputsAreDistinct(const std::vector<std::pair<std::string, std::string>> & outputs,
+                        const std::string &                                      input,
+                        const std::vector<std::pair<std::string, std::string>> & otherInputs = {})
 {
   auto resolved = [](const std::string & path) {
     std::error_code error;
@@ -509,6 +523,13 @@ CheckOutputsAreDistinct(const std::vector<std::pair<std::string, std::string>> &
     {
       throw UsageError(outputs[i].first + " " + outputs[i].second + " would overwrite the INPUT");
     }
+    for (const auto & [flag, other] : otherInputs)
+    {
+      if (!other.empty() && resolved(other) == path)
+      {
+        throw UsageError(outputs[i].first + " " + outputs[i].second + " would overwrite the " + flag + " input");
+      }
+    }
     for (std::size_t j = 0; j < i; ++j)
     {
       if (!outputs[j].second.empty() && resolved(outputs[j].second) == path)
@@ -517,6 +538,27 @@ CheckOutputsAreDistinct(const std::vector<std::pair<std::string, std::string>> &
       }
     }
   }
+}
+
+/** The files `segment` writes, as (flag, path); empty paths are outputs not asked for. */
+inline std::vector<std::pair<std::string, std::string>>
+SegmentOutputFiles(const Options & options)
+{
+  return { { "-o", options.mesh },           { "--label", options.label },   { "--report", options.report },
+           { "--overlay", options.overlay }, { "--render", options.render }, { "--cells-out", options.cellsOut } };
+}
+
+/** The files `segment` reads besides INPUT, as (flag, path). */
+inline std::vector<std::pair<std::string, std::string>>
+SegmentInputFiles(const Options & options)
+{
+  std::vector<std::pair<std::string, std::string>> files{ { "--seed-mask", options.seedMask },
+                                                          { "--forbid-mask", options.forbiddenMask } };
+  for (const auto & seeds : options.seedFiles)
+  {
+    files.emplace_back("--seeds", seeds);
+  }
+  return files;
 }
 
 /** The checks across options, after every option is read. */
@@ -531,13 +573,7 @@ CheckOptionsAgree(const Options & options)
   {
     throw UsageError("no output mesh: give -o MESH");
   }
-  CheckOutputsAreDistinct({ { "-o", options.mesh },
-                            { "--label", options.label },
-                            { "--report", options.report },
-                            { "--overlay", options.overlay },
-                            { "--render", options.render },
-                            { "--cells-out", options.cellsOut } },
-                          options.input);
+  CheckOutputsAreDistinct(SegmentOutputFiles(options), options.input, SegmentInputFiles(options));
   std::string renderExtension = std::filesystem::path(options.render).extension().string();
   std::transform(renderExtension.begin(), renderExtension.end(), renderExtension.begin(), [](unsigned char c) {
     return static_cast<char>(std::tolower(c));

@@ -18,7 +18,8 @@
 #ifndef TSurfacesOutputs_h
 #define TSurfacesOutputs_h
 
-// What `tsurfaces segment` writes: meshes by extension, pictures, and files that appear only whole.
+// What `tsurfaces segment` writes: meshes by extension and pictures, through the files of TSurfacesPendingFiles.h
+// that appear only whole.
 
 #include "itkImage.h"
 #include "itkImageFileWriter.h"
@@ -28,7 +29,7 @@
 #include "itkTSurfacesWorkerTeam.h"
 
 #include "TSurfacesDicomModule.h"
-#include "TSurfacesInterruptCleanup.h"
+#include "TSurfacesPendingFiles.h"
 #include "TSurfacesNumberText.h"
 
 #include <algorithm>
@@ -40,74 +41,9 @@
 #include <memory>
 #include <string>
 #include <vector>
-#if defined(_WIN32)
-#  include <process.h> // getpid
-#else
-#  include <unistd.h> // getpid
-#endif
 
 namespace tsurfaces
 {
-
-/** Output files are written under a temporary name and renamed into place only when every output
- * succeeded, so a failed run leaves no partial file; an interrupted one leaves none of them
- * (TSurfacesInterruptCleanup.h). */
-class PendingFiles
-{
-public:
-  PendingFiles() = default;
-  PendingFiles(const PendingFiles &) = delete;
-  PendingFiles &
-  operator=(const PendingFiles &) = delete;
-  ~PendingFiles()
-  {
-    for (const auto & file : m_Files)
-    {
-      InterruptCleanup::Forget(file.slot);
-      std::remove(file.temporary.c_str());
-    }
-  }
-
-  /** A temporary path in the destination's folder that keeps its extension (writers go by extension). */
-  std::string
-  Reserve(const std::string & destination)
-  {
-    const auto  slash = destination.find_last_of('/');
-    std::string folder = slash == std::string::npos ? std::string() : destination.substr(0, slash + 1);
-    std::string name = slash == std::string::npos ? destination : destination.substr(slash + 1);
-    std::string temporary = folder + ".tsurfaces-" + std::to_string(getpid()) + "-" + name;
-    m_Files.push_back({ temporary, destination, InterruptCleanup::Add(temporary) });
-    return temporary;
-  }
-
-  /** Renames every temporary file into place. Until the last is, a signal removes those already renamed too. */
-  void
-  Commit()
-  {
-    for (const auto & file : m_Files)
-    {
-      if (std::rename(file.temporary.c_str(), file.destination.c_str()) != 0)
-      {
-        throw std::runtime_error("cannot write " + file.destination);
-      }
-      InterruptCleanup::Move(file.slot, file.destination);
-    }
-    for (const auto & file : m_Files)
-    {
-      InterruptCleanup::Forget(file.slot);
-    }
-    m_Files.clear();
-  }
-
-private:
-  struct File
-  {
-    std::string temporary;
-    std::string destination;
-    std::size_t slot;
-  };
-  std::vector<File> m_Files;
-};
 
 /** The numbered frames of --movie in their folder (created when missing): frame_00000.png, … . A run that fails
  * removes the frames it wrote (and the folder, when it made it) unless Keep() was called. */

@@ -1335,6 +1335,7 @@ main(int argc, char * argv[])
   }
   // Usage errors found after parsing (a seed of the wrong dimension) do not repeat the usage text.
   return RunReportingErrors("tsurfaces", "", [&]() -> int {
+    CheckOutputFolders(SegmentOutputFiles(options));
     if (options.threads > 0)
     {
       itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(options.threads);
