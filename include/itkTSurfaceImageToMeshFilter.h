@@ -279,7 +279,9 @@ public:
   /** q: weight of the inflation q F n (thesis eq. 4.5). Range (0, 10]; default 1. */
   itkSetMacro(InflationWeight, double);
   itkGetConstMacro(InflationWeight, double);
-  /** a: spring constant of the tension (thesis eq. 4.2), per physical length. Range [0, 10]; default 0.2. */
+  /** a: spring constant of the tension (thesis eq. 4.2), per length in the image's smallest spacing: the stretch is
+   * measured in voxels, so that the same image in another unit (spacing 100 or 0.01) segments alike. Range [0, 10];
+   * default 0.2. */
   itkSetMacro(Tension, double);
   itkGetConstMacro(Tension, double);
   /** b: rigidity, the pull towards the neighbours' centroid (thesis eq. 4.3, 6.1). Range [0, 10]; default 0.4. */
@@ -533,8 +535,12 @@ private:
   /** Adds the springs', pins', volcanoes' and skin's pull at x to `force`. */
   void
   AddConstraintForces(const PointType & x, VectorType & force) const;
+  /** Tension and rigidity at `node`; `voxelLength` is the image's smallest spacing, the tension's unit of length. */
   VectorType
-  InternalForce(const typename ModelType::ActiveFront & front, std::size_t node) const;
+  InternalForce(const typename ModelType::ActiveFront & front, std::size_t node, double voxelLength) const;
+  /** The smallest spacing of the image the forces are sampled on. */
+  double
+  SmallestSpacing() const;
   /** The vertices each grid level freezes for the forbidden zones, finest first (TSurfaceConstraints). */
   void
   PrepareForbiddenVertices();

@@ -254,6 +254,14 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::Geometry() const -> const I
 }
 
 template <typename TSpeedImage, typename TForceImage>
+double
+TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SmallestSpacing() const
+{
+  const auto & spacing = Geometry()->GetSpacing();
+  return *std::min_element(spacing.Begin(), spacing.End());
+}
+
+template <typename TSpeedImage, typename TForceImage>
 void
 TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::SetForceSource(ForceSourceType * source)
 {
@@ -331,17 +339,7 @@ template <typename TSpeedImage, typename TForceImage>
 double
 TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::FinestCellSize() const
 {
-  if (m_CellSize > 0.0)
-  {
-    return m_CellSize;
-  }
-  const auto spacing = Geometry()->GetSpacing();
-  double     cell = spacing[0];
-  for (unsigned int axis = 1; axis < ImageDimension; ++axis)
-  {
-    cell = std::min(cell, spacing[axis]);
-  }
-  return cell;
+  return m_CellSize > 0.0 ? m_CellSize : SmallestSpacing();
 }
 
 template <typename TSpeedImage, typename TForceImage>
@@ -846,7 +844,8 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::TimeStepsPerDeformation(con
 template <typename TSpeedImage, typename TForceImage>
 auto
 TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::InternalForce(const typename ModelType::ActiveFront & front,
-                                                                   std::size_t node) const -> VectorType
+                                                                   std::size_t                             node,
+                                                                   double voxelLength) const -> VectorType
 {
   VectorType      force(0.0);
   const PointType x = front.Positions[node];
@@ -866,7 +865,7 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::InternalForce(const typenam
     const double restLength = front.NeighbourStartDistances[k];
     if (length > 0.0)
     {
-      force += r * (m_Tension * (length - restLength) / length);
+      force += r * (m_Tension * (length - restLength) / (length * voxelLength));
     }
     centroidOffset += r;
     distanceSum += length;
@@ -953,6 +952,7 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::ComputeVelocities(const typ
   const ForceImageType *     edgeForce = m_ForceSource || m_EdgeWeight == 0.0 ? nullptr : this->GetEdgeForceImage();
   const PotentialImageType * potential = m_ForceSource || !RetreatFades() ? nullptr : this->GetEdgePotentialImage();
   const double               inverseDamping = 1.0 / m_Damping;
+  const double               voxelLength = SmallestSpacing();
   // One stencil per node serves the three images when they share a grid (the usual pipeline).
   const Stencil grid(Geometry());
   const bool    potentialFits = potential == nullptr || grid.Fits(potential);
@@ -969,7 +969,7 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::ComputeVelocities(const typ
     if (m_ForceSource)
     {
       VectorType force = SampledForce(front, i);
-      force += InternalForce(front, i);
+      force += InternalForce(front, i, voxelLength);
       AddConstraintForces(x, force);
       velocities[i] = force * inverseDamping;
       return;
@@ -1010,7 +1010,7 @@ TSurfaceImageToMeshFilter<TSpeedImage, TForceImage>::ComputeVelocities(const typ
       });
     }
     VectorType force = ImageForce(front.Normals[i], inflation, edge);
-    force += InternalForce(front, i);
+    force += InternalForce(front, i, voxelLength);
     AddConstraintForces(x, force);
     velocities[i] = force * inverseDamping;
   };

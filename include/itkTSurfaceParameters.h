@@ -319,7 +319,7 @@ private:
       "weight of the inflation q F n (thesis eq. 4.5)" },
     { Id::Tension, MeshFilter, "Tension", "--tension", "a", Real,
       0.2, 0.0, Closed, 10.0, Closed, "", "",
-      "spring constant of the tension, per physical length (thesis eq. 4.2)" },
+      "spring constant of the tension, per length in the image's smallest spacing, so that it does not depend on the unit (thesis eq. 4.2)" },
     { Id::Rigidity, MeshFilter, "Rigidity", "--rigidity", "b", Real,
       0.4, 0.0, Closed, 10.0, Closed, "", "",
       "weight of the pull towards the neighbours' centroid (thesis eq. 4.3, 6.1)" },

@@ -563,6 +563,57 @@ TEST(TSurfaceImageToMeshFilter, RotatedAnisotropicImageGivesTheSameSegmentation)
   EXPECT_EQ(rotated.measures.holes, 1u);
 }
 
+/** A copy of `image` in another unit: spacing and origin times `scale`. */
+template <typename TImage>
+typename TImage::Pointer
+InOtherUnit(const TImage * image, double scale)
+{
+  auto copy = TImage::New();
+  copy->SetRegions(image->GetLargestPossibleRegion());
+  copy->Allocate();
+  std::copy_n(
+    image->GetBufferPointer(), image->GetLargestPossibleRegion().GetNumberOfPixels(), copy->GetBufferPointer());
+  auto spacing = image->GetSpacing();
+  auto origin = image->GetOrigin();
+  for (unsigned int axis = 0; axis < TImage::ImageDimension; ++axis)
+  {
+    spacing[axis] *= scale;
+    origin[axis] *= scale;
+  }
+  copy->SetSpacing(spacing);
+  copy->SetOrigin(origin);
+  copy->SetDirection(image->GetDirection());
+  return copy;
+}
+
+TEST(TSurfaceImageToMeshFilter, TheSameImageInAnotherUnitSegmentsAlike)
+{
+  // Powers of two scale every length exactly, so the segmentation must match, not just come close. With the tension
+  // in physical units the annulus leaked at spacing 64 and stayed at its seed at 1/64.
+  const double noise = 20.0;
+  const auto   phantom = MakePhantom<2>("Annulus", 96, noise);
+  const auto   plain = Segment<2>(phantom, noise);
+  for (const double scale : { 64.0, 1.0 / 64.0 })
+  {
+    Phantom<2> scaled = phantom;
+    scaled.image = InOtherUnit(phantom.image.GetPointer(), scale);
+    scaled.truth = InOtherUnit(phantom.truth.GetPointer(), scale);
+    auto pipeline = MakePipeline<2>(scaled, noise);
+    pipeline.speed->SetSmoothingSigma(scale);
+    pipeline.edge->SetSigma(scale);
+    pipeline.evolution->SetSeedMask(ErodedSeed<2>(scaled.truth, 3));
+    pipeline.evolution->Update();
+    const double dice = itk::LabelImageDice(pipeline.evolution->GetLabelImage(), plain.labels);
+    const auto   measures = itk::TSurfacesMeshMeasures<2>::Compute(pipeline.evolution->GetOutput());
+    std::cout << "[ figure ] 2D annulus at spacing " << scale << ": Dice " << dice
+              << " against spacing 1, area / scale^2 " << measures.measure / (scale * scale) << " vs "
+              << plain.measures.measure << std::endl;
+    EXPECT_EQ(dice, 1.0);
+    EXPECT_NEAR(measures.measure / (scale * scale), plain.measures.measure, 1e-9 * plain.measures.measure);
+    EXPECT_EQ(pipeline.evolution->GetDeformationSteps(), plain.steps);
+  }
+}
+
 TEST(TSurfaceImageToMeshFilter, SegmentsNoisy3DPhantomsWithTheirTopology)
 {
   const double noise = 20.0;
