@@ -91,6 +91,9 @@ tsurfaces_add_cli_test(NAME tsurfaces.NaNPixelsFail EXIT 1 ERROR "NaN" ABSENT ${
   ARGS segment ${_cli_in}/NaNPixels.mha ${_cli_write} --seed 8,8 --threshold 100)
 tsurfaces_add_cli_test(NAME tsurfaces.SeedOutsideTheImageFails EXIT 1 ERROR "lies outside the image" ABSENT ${_cli_outputs}
   ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seed 240,24 --threshold 100)
+tsurfaces_add_cli_test(NAME tsurfaces.ACellFarFinerThanTheVoxelsFails EXIT 1
+  ERROR "--cell-size 0.01 is finer than a tenth of the image's smallest spacing" ABSENT ${_cli_outputs}
+  ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seed 24,24 --threshold 100 --cell-size 0.01)
 tsurfaces_add_cli_test(NAME tsurfaces.SeedWithAnEmptyCoordinateIsAUsageError EXIT 2 ERROR "--seed has an empty number in '24,,3'"
   ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seed 24,,3 --threshold 100)
 tsurfaces_add_cli_test(NAME tsurfaces.SeedWithATrailingCommaIsAUsageError EXIT 2 ERROR "--seed has an empty number in '24,24,'"

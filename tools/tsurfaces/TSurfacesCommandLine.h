@@ -540,6 +540,23 @@ CheckOutputsAreDistinct(const std::vector<std::pair<std::string, std::string>> &
   }
 }
 
+/** Fails for a --cell-size finer than a tenth of the image's smallest spacing: the image holds nothing at that scale,
+ * and the grid's vertices, a thousand times the pixels in 3D, would take the run hours before the memory limit
+ * stopped it. */
+inline void
+CheckCellSizeAgainstSpacing(double cellSize, const ImageShape & shape)
+{
+  const double smallest = *std::min_element(shape.spacing.begin(), shape.spacing.end());
+  if (cellSize > 0.0 && cellSize < 0.1 * smallest)
+  {
+    std::ostringstream message;
+    message << "--cell-size " << cellSize << " is finer than a tenth of the image's smallest spacing (" << smallest
+            << "): its grid would have " << shape.GridVertices(cellSize) << " vertices for " << shape.pixels
+            << " pixels";
+    throw std::runtime_error(message.str());
+  }
+}
+
 /** The files `segment` writes, as (flag, path); empty paths are outputs not asked for. */
 inline std::vector<std::pair<std::string, std::string>>
 SegmentOutputFiles(const Options & options)

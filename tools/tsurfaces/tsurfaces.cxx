@@ -1341,6 +1341,7 @@ main(int argc, char * argv[])
       itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(options.threads);
     }
     const ImageShape shape = CheckedImageShape(options.input, options.series);
+    CheckCellSizeAgainstSpacing(options.cellSize, shape);
     CheckVtkOutputs(options, shape.dimension);
     const MemoryBudget budget(options.memoryLimit);
     // A file of 8- or 16-bit integers keeps its type where force tiles serve the run (see Segmentation).
