@@ -29,13 +29,7 @@ import threading
 
 import numpy as np
 
-FAILURES = []
-
-
-def check(condition, what):
-    print(("ok   " if condition else "FAIL ") + what)
-    if not condition:
-        FAILURES.append(what)
+from check_support import FAILURES, check  # beside this script
 
 
 def nifti_bytes(pixels, datatype, bitpix):

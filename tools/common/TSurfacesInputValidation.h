@@ -546,6 +546,50 @@ CheckTiffDirectories(const std::vector<unsigned char> & bytes, const std::string
   }
 }
 
+/** The fields of a NIfTI-1 header (sizeof_hdr 348) in either byte order; `valid` is false for a short or another
+ * header. */
+struct NiftiHeaderFields
+{
+  const std::vector<unsigned char> & bytes;
+  bool                               swapped{ false }; // the file's byte order is big-endian
+  bool                               valid{ false };
+
+  explicit NiftiHeaderFields(const std::vector<unsigned char> & header) : bytes(header)
+  {
+    if (bytes.size() >= 348)
+    {
+      swapped = Word(0) != 348;
+      valid = Word(0) == 348;
+    }
+  }
+
+  std::uint32_t
+  Word(std::size_t at) const
+  {
+    std::uint32_t value = 0;
+    for (unsigned int k = 0; k < 4; ++k)
+    {
+      value |= static_cast<std::uint32_t>(bytes[at + k]) << (8 * (swapped ? 3 - k : k));
+    }
+    return value;
+  }
+
+  std::int16_t
+  Half(std::size_t at) const
+  {
+    return static_cast<std::int16_t>(swapped ? (bytes[at] << 8) | bytes[at + 1] : bytes[at] | (bytes[at + 1] << 8));
+  }
+
+  float
+  Float(std::size_t at) const
+  {
+    const std::uint32_t bits = Word(at);
+    float               value = 0.0f;
+    std::memcpy(&value, &bits, sizeof(value));
+    return value;
+  }
+};
+
 /** Where a single-file NIfTI-1 header puts its pixels: the offset, the bytes and the datatype code, and whether the
  * file's byte order is big-endian; none for another header. */
 struct NiftiPixelData
@@ -557,68 +601,38 @@ struct NiftiPixelData
 };
 
 inline std::optional<NiftiPixelData>
-NiftiPixelDataOf(const std::vector<unsigned char> & header)
+NiftiPixelDataOf(const NiftiHeaderFields & header)
 {
-  if (header.size() < 348)
-  {
-    return std::nullopt;
-  }
-  const auto word = [&header](std::size_t at, bool swap) {
-    std::uint32_t value = 0;
-    for (unsigned int k = 0; k < 4; ++k)
-    {
-      value |= static_cast<std::uint32_t>(header[at + k]) << (8 * (swap ? 3 - k : k));
-    }
-    return value;
-  };
-  const bool swap = word(0, false) != 348;
-  const auto half = [&header, swap](std::size_t at) {
-    return static_cast<std::int16_t>(swap ? (header[at] << 8) | header[at + 1] : header[at] | (header[at + 1] << 8));
-  };
-  const int dimensions = half(40);
-  if (word(0, swap) != 348 || header[344] != 'n' || header[345] != '+' || header[346] != '1' || dimensions < 1 ||
-      dimensions > 7 || half(72) <= 0)
+  // dim[0..7] at 40, datatype at 70, bitpix at 72, vox_offset at 108, magic "n+1" (pixels in this file) at 344.
+  if (!header.valid || header.bytes[344] != 'n' || header.bytes[345] != '+' || header.bytes[346] != '1' ||
+      header.Half(40) < 1 || header.Half(40) > 7 || header.Half(72) <= 0)
   {
     return std::nullopt;
   }
   NiftiPixelData data;
-  data.bytes = half(72) / 8.0;
-  for (int axis = 1; axis <= dimensions; ++axis)
+  data.bytes = header.Half(72) / 8.0;
+  for (int axis = 1; axis <= header.Half(40); ++axis)
   {
-    data.bytes *= std::max<int>(1, half(40 + 2 * axis));
+    data.bytes *= std::max<int>(1, header.Half(40 + 2 * axis));
   }
-  const std::uint32_t offsetBits = word(108, swap);
-  float               offset = 0.0f;
-  std::memcpy(&offset, &offsetBits, sizeof(offset));
+  const float offset = header.Float(108);
   data.offset = static_cast<std::uint64_t>(std::isfinite(offset) ? std::max(352.0f, offset) : 352.0f);
-  data.datatype = half(70);
-  data.swapped = swap;
+  data.datatype = header.Half(70);
+  data.swapped = header.swapped;
   return data;
 }
 
 /** A NIfTI-1 header (sizeof_hdr 348, either byte order): its voxel sizes and orientation (pixdim, the quaternion
  * and its offsets, the three sform rows) must be finite. ITK 5.2's reader takes an SVD of the orientation, and VNL
- * calls abort() on a matrix with NaN elements (found by TSurfacesInputFilesFuzzer). With `fileSize` (an uncompressed
- * single-file .nii), the pixels after vox_offset must be all there. */
+ * calls abort() on a matrix with NaN elements (found by TSurfacesInputFilesFuzzer). Complex pixels are refused. With
+ * `fileSize` (an uncompressed single-file .nii), the pixels after vox_offset must be all there. */
 inline void
 CheckNiftiHeader(const std::vector<unsigned char> & bytes, const std::string & path, std::size_t fileSize = 0)
 {
-  const auto word = [&bytes](std::size_t at, bool swap) {
-    std::uint32_t value = 0;
-    for (unsigned int k = 0; k < 4; ++k)
-    {
-      value |= static_cast<std::uint32_t>(bytes[at + k]) << (8 * (swap ? 3 - k : k));
-    }
-    return value;
-  };
-  if (bytes.size() < 348)
+  const NiftiHeaderFields header(bytes);
+  if (!header.valid)
   {
-    return; // ITK reports the short file
-  }
-  const bool swap = word(0, false) != 348;
-  if (word(0, swap) != 348)
-  {
-    return; // not NIfTI-1
+    return; // ITK reports the short file, or it is not NIfTI-1
   }
   // pixdim[0..7] at 76, quatern_b/c/d and qoffset_x/y/z at 256, srow_x/y/z at 280: 8 + 6 + 12 floats.
   const std::array<std::pair<std::size_t, unsigned int>, 2> ranges{ { { 76, 8 }, { 256, 18 } } };
@@ -626,26 +640,20 @@ CheckNiftiHeader(const std::vector<unsigned char> & bytes, const std::string & p
   {
     for (unsigned int k = 0; k < count; ++k)
     {
-      const std::uint32_t bits = word(start + 4 * k, swap);
-      float               value = 0.0f;
-      std::memcpy(&value, &bits, sizeof(value));
-      if (!std::isfinite(value))
+      if (!std::isfinite(header.Float(start + 4 * k)))
       {
         RefuseDamagedImage(path, "NIfTI", "its header holds a NaN or infinite voxel size or orientation");
       }
     }
   }
-  const auto half = [&bytes, swap](std::size_t at) {
-    return static_cast<std::int16_t>(swap ? (bytes[at] << 8) | bytes[at + 1] : bytes[at] | (bytes[at + 1] << 8));
-  };
-  // datatype at 70: complex pixels (NIFTI_TYPE_COMPLEX64, 128 and 256), which ITK reads as two components.
-  const int datatype = half(70);
+  // Complex pixels (NIFTI_TYPE_COMPLEX64, 128 and 256), which ITK reads as two components.
+  const int datatype = header.Half(70);
   if (datatype == 32 || datatype == 1792 || datatype == 2048)
   {
     throw std::runtime_error("the image " + path +
                              " has complex pixels; tsurfaces segments scalar images (take their magnitude first)");
   }
-  const std::optional<NiftiPixelData> pixels = NiftiPixelDataOf(bytes);
+  const std::optional<NiftiPixelData> pixels = NiftiPixelDataOf(header);
   if (fileSize == 0 || !pixels)
   {
     return; // the reader refuses a header it cannot use
@@ -696,7 +704,7 @@ CheckCompressedNiftiHeader(const std::string & path)
     return; // ITK reports the short file
   }
   CheckNiftiHeader(header, path);
-  const std::optional<NiftiPixelData> pixels = NiftiPixelDataOf(header);
+  const std::optional<NiftiPixelData> pixels = NiftiPixelDataOf(NiftiHeaderFields(header));
   if (!pixels)
   {
     return;

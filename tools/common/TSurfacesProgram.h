@@ -187,16 +187,23 @@ struct ImageShape
    * (read as floats). */
   itk::IOComponentEnum pixelType{ itk::IOComponentEnum::UNKNOWNCOMPONENTTYPE };
 
-  /** The vertices of a simplicial grid of cell `cellSize` (the smallest spacing when 0) over the image. */
+  /** The smallest positive spacing; 0 without one. */
   double
-  GridVertices(double cellSize) const
+  SmallestSpacing() const
   {
     double smallest = 0.0;
     for (const double s : spacing)
     {
       smallest = smallest > 0.0 ? std::min(smallest, s) : s;
     }
-    const double cell = cellSize > 0.0 ? cellSize : smallest;
+    return smallest;
+  }
+
+  /** The vertices of a simplicial grid of cell `cellSize` (the smallest spacing when 0) over the image. */
+  double
+  GridVertices(double cellSize) const
+  {
+    const double cell = cellSize > 0.0 ? cellSize : SmallestSpacing();
     double       vertices = 1.0;
     for (unsigned int axis = 0; axis < dimension && cell > 0.0; ++axis)
     {

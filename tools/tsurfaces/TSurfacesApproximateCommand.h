@@ -149,6 +149,13 @@ PointCloudOfImage(const ApproximateOptions & options)
   return cloud;
 }
 
+/** The files `approximate` writes, as (flag, path); empty paths are outputs not asked for. */
+inline std::vector<std::pair<std::string, std::string>>
+ApproximateOutputFiles(const ApproximateOptions & options)
+{
+  return { { "-o", options.output }, { "--report", options.report }, { "--overlay", options.overlay } };
+}
+
 /** Parses `approximate POINTS ...`; throws UsageError for anything malformed or out of range, and an empty UsageError
  * for --help, -h or --version anywhere. */
 inline ApproximateOptions
@@ -225,8 +232,7 @@ ParseApproximateCommand(int argc, char * argv[])
   {
     throw UsageError("no output: give -o MESH");
   }
-  CheckOutputsAreDistinct(
-    { { "-o", options.output }, { "--report", options.report }, { "--overlay", options.overlay } }, options.input);
+  CheckOutputsAreDistinct(ApproximateOutputFiles(options), options.input);
   if (options.threshold && options.edges)
   {
     throw UsageError("--threshold and --edges exclude each other");
@@ -569,8 +575,7 @@ RunApproximateCommand(int argc, char * argv[])
 {
   return RunCommandWithOwnUsage(
     argc, argv, ApproximateUsageText(), ParseApproximateCommand, [](const ApproximateOptions & options) {
-      CheckOutputFolders(
-        { { "-o", options.output }, { "--report", options.report }, { "--overlay", options.overlay } });
+      CheckOutputFolders(ApproximateOutputFiles(options));
       PointCloudFile cloud;
       if (IsImagePath(options.input))
       {

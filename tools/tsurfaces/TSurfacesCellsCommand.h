@@ -89,6 +89,13 @@ CellsUsageText()
          "  (docs/superquadric-cells.md). The overlay shows the blended cells on the image.\n";
 }
 
+/** The files `cells` writes, as (flag, path); empty paths are outputs not asked for. */
+inline std::vector<std::pair<std::string, std::string>>
+CellsOutputFiles(const CellsOptions & options)
+{
+  return { { "-o", options.output }, { "--overlay", options.overlay } };
+}
+
 /** Parses `cells INPUT ...`; throws UsageError for anything malformed or out of range, and an empty UsageError for
  * --help, -h or --version anywhere. */
 inline CellsOptions
@@ -180,7 +187,7 @@ ParseCellsCommand(int argc, char * argv[])
   {
     throw UsageError("no output: give -o CELLS.json");
   }
-  CheckOutputsAreDistinct({ { "-o", options.output }, { "--overlay", options.overlay } }, options.input);
+  CheckOutputsAreDistinct(CellsOutputFiles(options), options.input);
   if (!options.series.empty() && !IsSeriesDirectory(options.input))
   {
     throw UsageError("--series chooses a DICOM series in an INPUT directory; " + options.input + " is not a directory");
@@ -456,7 +463,7 @@ inline int
 RunCellsCommand(int argc, char * argv[])
 {
   return RunCommandWithOwnUsage(argc, argv, CellsUsageText(), ParseCellsCommand, [](const CellsOptions & options) {
-    CheckOutputFolders({ { "-o", options.output }, { "--overlay", options.overlay } });
+    CheckOutputFolders(CellsOutputFiles(options));
     if (options.threads > 0)
     {
       itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(options.threads);

@@ -546,7 +546,7 @@ CheckOutputsAreDistinct(const std::vector<std::pair<std::string, std::string>> &
 inline void
 CheckCellSizeAgainstSpacing(double cellSize, const ImageShape & shape)
 {
-  const double smallest = *std::min_element(shape.spacing.begin(), shape.spacing.end());
+  const double smallest = shape.SmallestSpacing();
   if (cellSize > 0.0 && cellSize < 0.1 * smallest)
   {
     std::ostringstream message;
