@@ -31,6 +31,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <sys/mman.h>
 #include <unistd.h>
@@ -299,7 +301,8 @@ TEST(TSurfacesIsolatedReading, NiftiPixelsReadStraightFromTheFileAreItksPixels)
   EXPECT_TRUE(tsurfaces::RawNiftiPixelOffset<float>(floats, size));
   EXPECT_FALSE(tsurfaces::RawNiftiPixelOffset<float>(bytes, size)) << "another datatype";
   EXPECT_FALSE(tsurfaces::RawNiftiPixelOffset<unsigned char>(bytes, { 5, 4, 2 })) << "another size";
-  EXPECT_FALSE(tsurfaces::RawNiftiPixelOffset<unsigned char>(compressed, size)) << "compressed";
+  EXPECT_EQ(tsurfaces::RawNiftiPixelOffset<unsigned char>(compressed, size), std::uint64_t{ 352 }) << "compressed";
+  EXPECT_FALSE(tsurfaces::RawNiftiPixelOffset<float>(compressed, size)) << "compressed, another datatype";
   ExpectItksImage<itk::Image<unsigned char, 3>>(bytes);
   ExpectItksImage<FloatImage>(bytes);
   ExpectItksImage<itk::Image<short, 3>>(shorts);
@@ -307,6 +310,9 @@ TEST(TSurfacesIsolatedReading, NiftiPixelsReadStraightFromTheFileAreItksPixels)
   ExpectItksImage<itk::Image<unsigned short, 3>>(unsignedShorts);
   ExpectItksImage<FloatImage>(floats);
   ExpectItksImage<FloatImage>(compressed);
+  ExpectItksImage<itk::Image<unsigned char, 3>>(compressed);
+  ExpectItksImage<FloatImage>(WrittenAsNifti<float>(volume, "raw_floats.nii.gz"));
+  ExpectItksImage<FloatImage>(WrittenAsNifti<short>(volume, "raw_shorts.nii.gz"));
 
   // A file that scl_slope rescales is ITK's to read (as floats, rescaled).
   const auto scaled = WrittenAsNifti<unsigned char>(volume, "raw_scaled.nii");
@@ -320,4 +326,83 @@ TEST(TSurfacesIsolatedReading, NiftiPixelsReadStraightFromTheFileAreItksPixels)
   const auto truncated = WrittenAsNifti<short>(volume, "raw_truncated.nii");
   ASSERT_EQ(::truncate(truncated.c_str(), 352 + 2 * 50), 0);
   EXPECT_FALSE(tsurfaces::RawNiftiPixelOffset<short>(truncated, size));
+}
+
+namespace
+{
+/** The bytes of the file `path`. */
+std::string
+FileBytes(const std::string & path)
+{
+  std::ifstream stream(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(stream), std::istreambuf_iterator<char>());
+}
+
+/** Writes `bytes` as the file `path`, and returns the path. */
+std::string
+WrittenFile(const std::string & path, const std::string & bytes)
+{
+  std::ofstream(path, std::ios::binary) << bytes;
+  return path;
+}
+
+/** Writes `bytes` gzip-compressed as the file `path`, and returns the path. */
+std::string
+Gzipped(const std::string & bytes, const std::string & path)
+{
+  gzFile     file = gzopen(path.c_str(), "wb");
+  const bool written = file != nullptr && gzwrite(file, bytes.data(), static_cast<unsigned int>(bytes.size())) ==
+                                            static_cast<int>(bytes.size());
+  if (file == nullptr || gzclose(file) != Z_OK || !written)
+  {
+    ADD_FAILURE() << "cannot write " << path;
+  }
+  return path;
+}
+
+/** The message ReadImageInChildProcess<TImage> gives for `path`, or "read" when it reads the image. */
+template <typename TImage>
+std::string
+ReadingError(const std::string & path)
+{
+  try
+  {
+    tsurfaces::ReadImageInChildProcess<TImage>(path);
+    return "read";
+  }
+  catch (const std::runtime_error & error)
+  {
+    return error.what();
+  }
+}
+} // namespace
+
+TEST(TSurfacesIsolatedReading, ACompressedNiftiIsReadOnceAndMustEndWhole)
+{
+  // A .nii.gz read by the tool (its pixels as they are) or by ITK (rescaled) is refused when its stream is cut
+  // short, in its pixels or its trailer: ITK 5.2's reader hands the missing pixels over as 0.
+  itk::NiftiImageIOFactory::RegisterOneFactory();
+  using ByteImage = itk::Image<unsigned char, 3>;
+  const auto        volume = SlantedVolume();
+  const std::string whole = FileBytes(WrittenAsNifti<unsigned char>(volume, "cut.nii.gz"));
+  const std::string folder = testing::TempDir() + "/";
+  const auto        insidePixels = WrittenFile(folder + "cut_in_pixels.nii.gz", whole.substr(0, whole.size() - 12));
+  const auto        inTrailer = WrittenFile(folder + "cut_in_trailer.nii.gz", whole.substr(0, whole.size() - 4));
+  for (const std::string & path : { insidePixels, inTrailer })
+  {
+    EXPECT_NE(ReadingError<FloatImage>(path).find("(the file is cut short)"), std::string::npos)
+      << path << ": " << ReadingError<FloatImage>(path);
+    EXPECT_NE(ReadingError<ByteImage>(path).find("(the file is cut short)"), std::string::npos) << path;
+  }
+  const std::string scaledPath = WrittenAsNifti<unsigned char>(volume, "scaled.nii");
+  OverwriteFloat(scaledPath, 112, 2.0f);
+  const std::string compressedScaledPath = Gzipped(FileBytes(scaledPath), folder + "scaled.nii.gz");
+  const std::string compressedScaled = FileBytes(compressedScaledPath);
+  ASSERT_FALSE(tsurfaces::RawNiftiPixelOffset<unsigned char>(compressedScaledPath, { 5, 4, 3 })) << "ITK's to read";
+  ExpectItksImage<FloatImage>(compressedScaledPath);
+  const auto scaledCut =
+    WrittenFile(folder + "scaled_cut.nii.gz", compressedScaled.substr(0, compressedScaled.size() - 4));
+  EXPECT_NE(ReadingError<FloatImage>(scaledCut).find("(the file is cut short)"), std::string::npos)
+    << ReadingError<FloatImage>(scaledCut);
+  EXPECT_EQ(ReadingError<FloatImage>(WrittenAsNifti<unsigned char>(volume, "whole.nii.gz")), "read");
 }

@@ -682,59 +682,119 @@ FloatPixelsAreFinite(const unsigned char * bytes, std::size_t count, int datatyp
   return true;
 }
 
-/** The header of a gzip-compressed NIfTI-1 file (.nii.gz), read through zlib, gets CheckNiftiHeader's checks; then
- * the whole stream is read through: ITK 5.2's reader hands over a stream cut short without a word (the missing pixels
- * 0) and NaN pixels as 0, so the stream must end whole, after all the pixels, and float pixels must be finite. */
+/** An open gzip stream, closed when it goes out of scope. */
+struct GzipFile
+{
+  gzFile file{ nullptr };
+  explicit GzipFile(const std::string & path) : file(gzopen(path.c_str(), "rb")) {}
+  ~GzipFile()
+  {
+    if (file != nullptr)
+    {
+      gzclose(file);
+    }
+  }
+  GzipFile(const GzipFile &) = delete;
+  GzipFile &
+  operator=(const GzipFile &) = delete;
+};
+
+/** Reads up to `count` bytes of `gzip` into `target` in pieces gzread can take; the bytes read, short at the
+ * stream's end or at an error. */
+inline std::size_t
+ReadGzipBytes(gzFile gzip, void * target, std::size_t count)
+{
+  constexpr std::size_t piece = std::size_t{ 1 } << 30; // gzread takes an unsigned int and returns an int
+  auto *                bytes = static_cast<unsigned char *>(target);
+  std::size_t           done = 0;
+  while (done < count)
+  {
+    const int got = gzread(gzip, bytes + done, static_cast<unsigned int>(std::min(piece, count - done)));
+    if (got <= 0)
+    {
+      break;
+    }
+    done += static_cast<std::size_t>(got);
+  }
+  return done;
+}
+
+/** Refuses a gzip stream that ended at an error rather than after a whole stream: ITK 5.2's reader hands over a
+ * stream cut short without a word, the missing pixels 0. */
+inline void
+CheckGzipStreamEnded(gzFile gzip, const std::string & path)
+{
+  int status = Z_OK;
+  gzerror(gzip, &status);
+  if (status != Z_OK)
+  {
+    RefuseDamagedImage(path, "NIfTI", "its compressed data end early or are damaged (the file is cut short)");
+  }
+}
+
+/** Reads the rest of `gzip` to its end and refuses it unless it ends whole (a trailer cut short, a damaged block). */
+inline void
+CheckGzipStreamReadToItsEnd(gzFile gzip, const std::string & path)
+{
+  std::vector<unsigned char> rest(std::size_t{ 1 } << 16);
+  while (ReadGzipBytes(gzip, rest.data(), rest.size()) == rest.size())
+  {}
+  CheckGzipStreamEnded(gzip, path);
+}
+
+/** The header of a gzip-compressed NIfTI-1 file (.nii.gz), read through zlib, gets CheckNiftiHeader's checks. Its
+ * pixels are checked as they are read (CheckCompressedNiftiPixels, or the tool's own reading of them, ReadRawPixels),
+ * so that the stream is decompressed once. */
 inline void
 CheckCompressedNiftiHeader(const std::string & path)
 {
-  gzFile file = gzopen(path.c_str(), "rb");
-  if (file == nullptr)
-  {
-    return; // ITK says it cannot open the file
-  }
-  struct Closer
-  {
-    gzFile file;
-    ~Closer() { gzclose(file); }
-  } closer{ file };
+  const GzipFile             gzip(path);
   std::vector<unsigned char> header(348);
-  if (gzread(file, header.data(), static_cast<unsigned int>(header.size())) != static_cast<int>(header.size()))
+  if (gzip.file == nullptr || ReadGzipBytes(gzip.file, header.data(), header.size()) != header.size())
   {
-    return; // ITK reports the short file
+    return; // ITK says it cannot open the file, or reports the short file
   }
   CheckNiftiHeader(header, path);
+}
+
+/** The pixels of a .nii.gz that ITK's reader will read: ITK 5.2's reader hands over a stream cut short without a word
+ * (the missing pixels 0) and NaN pixels as 0, so the stream must end whole, after all the pixels, and float pixels
+ * must be finite. */
+inline void
+CheckCompressedNiftiPixels(const std::string & path)
+{
+  const GzipFile             gzip(path);
+  std::vector<unsigned char> header(348);
+  if (gzip.file == nullptr || ReadGzipBytes(gzip.file, header.data(), header.size()) != header.size())
+  {
+    return;
+  }
   const std::optional<NiftiPixelData> pixels = NiftiPixelDataOf(NiftiHeaderFields(header));
   if (!pixels)
   {
     return;
   }
   const bool                 floats = pixels->datatype == 16 || pixels->datatype == 64;
-  constexpr unsigned int     chunk = 1u << 20; // a multiple of every pixel's size, so chunks hold whole pixels
+  constexpr std::size_t      chunk = std::size_t{ 1 } << 20; // a multiple of every pixel's size: whole pixels
   std::vector<unsigned char> buffer(chunk);
   double                     skip = static_cast<double>(pixels->offset) - 348.0, pixelBytes = 0.0;
   bool                       finite = true;
-  int                        got = 0;
+  std::size_t                got = 0;
   while (skip > 0.0 &&
-         (got = gzread(file, buffer.data(), static_cast<unsigned int>(std::min<double>(chunk, skip)))) > 0)
+         (got = ReadGzipBytes(gzip.file, buffer.data(), static_cast<std::size_t>(std::min<double>(chunk, skip)))) > 0)
   {
-    skip -= got;
+    skip -= static_cast<double>(got);
   }
-  while (skip <= 0.0 && (got = gzread(file, buffer.data(), chunk)) > 0)
+  while (skip <= 0.0 && (got = ReadGzipBytes(gzip.file, buffer.data(), chunk)) > 0)
   {
-    const double wanted = std::max(0.0, std::min<double>(got, pixels->bytes - pixelBytes));
+    const double wanted = std::max(0.0, std::min<double>(static_cast<double>(got), pixels->bytes - pixelBytes));
     if (floats && finite)
     {
       finite = FloatPixelsAreFinite(buffer.data(), static_cast<std::size_t>(wanted), pixels->datatype, pixels->swapped);
     }
     pixelBytes += wanted;
   }
-  int status = Z_OK;
-  gzerror(file, &status);
-  if (got < 0 || status != Z_OK)
-  {
-    RefuseDamagedImage(path, "NIfTI", "its compressed data end early or are damaged (the file is cut short)");
-  }
+  CheckGzipStreamEnded(gzip.file, path);
   CheckPixelDataComplete(pixelBytes, pixels->bytes, path, "NIfTI");
   if (!finite)
   {

@@ -677,8 +677,9 @@ WithFilePixelType(FilePixel pixel, TAction && action)
   throw PipeReader::PipeEndedEarly{}; // no child sends another value: one whose memory was damaged
 }
 
-/** How the pixels reach the parent: through the pipe, or read by the parent straight from the file (an uncompressed
- * NIfTI file whose bytes are the pixels, RawNiftiPixelOffset), after the child sent the offset and the geometry. */
+/** How the pixels reach the parent: through the pipe, or read by the parent straight from the file (a NIfTI file,
+ * uncompressed or gzipped, whose bytes are the pixels, RawNiftiPixelOffset), after the child sent the offset and the
+ * geometry. */
 enum class PixelTransfer : std::uint8_t
 {
   Pipe,
@@ -732,6 +733,10 @@ ReadImageInChildProcess(const std::string & path, const std::string & series = {
       std::vector<std::size_t> size(extent.begin(), extent.end());
       answer.rawOffset = WithFilePixelType<Pixel>(
         answer.pixel, [&](auto stored) { return RawNiftiPixelOffset<decltype(stored)>(path, size); });
+      if (!answer.rawOffset && IsCompressedNifti(path))
+      {
+        CheckCompressedNiftiPixels(path); // ITK's reader takes damaged or NaN pixels without a word
+      }
       if (answer.rawOffset || answer.pixel == FilePixel::AsRequested)
       {
         if (!answer.rawOffset)
