@@ -353,7 +353,7 @@ public:
   itkGetConstMacro(FreezingMotion, double);
   /** F: deformation steps after which an unchanged boundary element freezes (thesis 4.3.4); 0 never freezes.
    * The front crosses a cell in about one step, so a few unchanged steps show that it has stopped.
-   * Range [0, 1e6]; default 4. */
+   * Range [0, 1e6]; default 3 (4 cost 2-12% more time and changed no Dice by more than 0.003: docs/engine.md). */
   itkSetMacro(FreezingTemperature, unsigned int);
   itkGetConstMacro(FreezingTemperature, unsigned int);
   /** M: the most deformation steps run; the result is reported as not converged when reached. Range [1, 1e7];

@@ -337,7 +337,7 @@ private:
       3.0, 1.0, Closed, 8.0, Closed, "", "",
       "grid resolutions, coarse to fine: the first grid has cells of 2^(L-1) CellSize (thesis 5.1.3, 6.2.2)" },
     { Id::FreezingTemperature, MeshFilter, "FreezingTemperature", "--freeze", "F", Whole,
-      4.0, 0.0, Closed, 1e6, Closed, "never freeze", "",
+      3.0, 0.0, Closed, 1e6, Closed, "never freeze", "",
       "deformation steps after which an unchanged boundary element freezes (thesis 4.3.4)" },
     { Id::RefinedFreezingTemperature, MeshFilter, "RefinedFreezingTemperature", "--refined-freeze", "", Whole,
       1.0, 1.0, Closed, 1e6, Closed, "", "",
