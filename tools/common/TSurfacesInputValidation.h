@@ -742,19 +742,30 @@ CheckGzipStreamReadToItsEnd(gzFile gzip, const std::string & path)
   CheckGzipStreamEnded(gzip, path);
 }
 
+/** The first 348 bytes of the stream `gzip` (a NIfTI-1 header's length), or none when it cannot be opened or is
+ * shorter: ITK then says it cannot open or read the file. */
+inline std::optional<std::vector<unsigned char>>
+GzipNiftiHeaderBytes(const GzipFile & gzip)
+{
+  std::vector<unsigned char> header(348);
+  if (gzip.file == nullptr || ReadGzipBytes(gzip.file, header.data(), header.size()) != header.size())
+  {
+    return std::nullopt;
+  }
+  return header;
+}
+
 /** The header of a gzip-compressed NIfTI-1 file (.nii.gz), read through zlib, gets CheckNiftiHeader's checks. Its
  * pixels are checked as they are read (CheckCompressedNiftiPixels, or the tool's own reading of them, ReadRawPixels),
  * so that the stream is decompressed once. */
 inline void
 CheckCompressedNiftiHeader(const std::string & path)
 {
-  const GzipFile             gzip(path);
-  std::vector<unsigned char> header(348);
-  if (gzip.file == nullptr || ReadGzipBytes(gzip.file, header.data(), header.size()) != header.size())
+  const GzipFile gzip(path);
+  if (const auto header = GzipNiftiHeaderBytes(gzip))
   {
-    return; // ITK says it cannot open the file, or reports the short file
+    CheckNiftiHeader(*header, path);
   }
-  CheckNiftiHeader(header, path);
 }
 
 /** The pixels of a .nii.gz that ITK's reader will read: ITK 5.2's reader hands over a stream cut short without a word
@@ -763,13 +774,13 @@ CheckCompressedNiftiHeader(const std::string & path)
 inline void
 CheckCompressedNiftiPixels(const std::string & path)
 {
-  const GzipFile             gzip(path);
-  std::vector<unsigned char> header(348);
-  if (gzip.file == nullptr || ReadGzipBytes(gzip.file, header.data(), header.size()) != header.size())
+  const GzipFile gzip(path);
+  const auto     header = GzipNiftiHeaderBytes(gzip);
+  if (!header)
   {
     return;
   }
-  const std::optional<NiftiPixelData> pixels = NiftiPixelDataOf(NiftiHeaderFields(header));
+  const std::optional<NiftiPixelData> pixels = NiftiPixelDataOf(NiftiHeaderFields(*header));
   if (!pixels)
   {
     return;

@@ -71,17 +71,17 @@ IsCompressedNifti(const std::string & path)
 inline std::optional<std::pair<std::vector<unsigned char>, std::uint64_t>>
 NiftiHeaderBytes(const std::string & path)
 {
-  std::vector<unsigned char> header(348);
   if (IsCompressedNifti(path))
   {
-    const GzipFile gzip(path);
-    if (gzip.file == nullptr || ReadGzipBytes(gzip.file, header.data(), header.size()) != header.size())
+    auto header = GzipNiftiHeaderBytes(GzipFile(path));
+    if (!header)
     {
       return std::nullopt;
     }
-    return std::make_pair(std::move(header), std::uint64_t{ 0 });
+    return std::make_pair(std::move(*header), std::uint64_t{ 0 });
   }
-  const int descriptor = ::open(path.c_str(), O_RDONLY);
+  std::vector<unsigned char> header(348);
+  const int                  descriptor = ::open(path.c_str(), O_RDONLY);
   if (descriptor < 0)
   {
     return std::nullopt;
