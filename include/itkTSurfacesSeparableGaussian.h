@@ -51,10 +51,15 @@ public:
 
   TSurfacesSeparableGaussian() = delete;
 
-  /** The kernel of G_sigma (order 0) or of its first derivative (order 1), sigma in voxels; taps from -r to r. */
+  /** The kernel of G_sigma (order 0) or of its first derivative (order 1), sigma in voxels; taps from -r to r.
+   * Below a tenth of a voxel every sigma samples to the same kernel, a unit tap or a central difference (the
+   * neighbours' weight exp(-50) is far below a float's precision), so sigma is taken as at least that: the square
+   * of a far smaller one underflows, and 0/0 at the centre tap had made every force of an edge sigma of 1e-300 NaN. */
   static std::vector<double>
   Kernel(double sigmaInVoxels, unsigned int order)
   {
+    constexpr double narrowest = 0.1;
+    sigmaInVoxels = std::max(sigmaInVoxels, narrowest);
     const int           radius = std::max(1, static_cast<int>(std::ceil(3.0 * sigmaInVoxels)));
     std::vector<double> taps(2 * radius + 1);
     double              sum = 0.0, moment = 0.0;

@@ -401,6 +401,40 @@ TEST(TSurfaceEdgePotentialImageFilter, ThirdOutputIsTheSmoothedImage)
   ExpectSmoothedOutputIsTheSpeedFiltersSmoothing<3>(MakePhantom<3>("Torus", 40, 20.0, 1.0, 1.5), 1.0);
 }
 
+TEST(TSurfaceEdgePotentialImageFilter, AnEdgeSigmaFarBelowAVoxelIsTheNarrowGaussiansLimit)
+{
+  // Below a tenth of a voxel every sigma samples to a unit tap and a central difference; an edge sigma of 1e-300
+  // had made every force NaN (its square underflows: 0/0 at the centre tap).
+  using Gaussian = itk::TSurfacesSeparableGaussian<2>;
+  for (const double sigma : { 1e-300, 1e-20, 0.05 })
+  {
+    const auto smoothing = Gaussian::Kernel(sigma, 0);
+    const auto derivative = Gaussian::Kernel(sigma, 1);
+    ASSERT_EQ(smoothing.size(), 3u) << sigma;
+    ASSERT_EQ(derivative.size(), 3u) << sigma;
+    EXPECT_NEAR(smoothing[1], 1.0, 1e-15) << sigma;
+    EXPECT_NEAR(smoothing[0] + smoothing[2], 0.0, 1e-15) << sigma;
+    EXPECT_NEAR(derivative[0], 0.5, 1e-15) << sigma;
+    EXPECT_EQ(derivative[1], 0.0) << sigma;
+    EXPECT_NEAR(derivative[2], -0.5, 1e-15) << sigma;
+  }
+  const auto phantom = MakePhantom<2>("Blobs", 64, 0.0, 1.0, 1.0);
+  auto       edge = itk::TSurfaceEdgePotentialImageFilter<FloatImage<2>>::New();
+  edge->SetInput(phantom.image);
+  edge->SetSigma(1e-300);
+  edge->Update();
+  double largestForce = 0.0;
+  for (itk::ImageRegionConstIterator<typename decltype(edge)::ObjectType::OutputImageType> it(
+         edge->GetOutput(), edge->GetOutput()->GetBufferedRegion());
+       !it.IsAtEnd();
+       ++it)
+  {
+    ASSERT_TRUE(std::isfinite(it.Get().GetNorm())) << "at " << it.GetIndex();
+    largestForce = std::max(largestForce, static_cast<double>(it.Get().GetNorm()));
+  }
+  EXPECT_NEAR(largestForce, 1.0, 1e-5);
+}
+
 TEST(TSurfaceImageToMeshFilter, SegmentsNoisy2DPhantomsWithTheirTopology)
 {
   const double noise = 25.0;

@@ -94,6 +94,24 @@ tsurfaces_add_cli_test(NAME tsurfaces.SeedOutsideTheImageFails EXIT 1 ERROR "lie
 tsurfaces_add_cli_test(NAME tsurfaces.ACellFarFinerThanTheVoxelsFails EXIT 1
   ERROR "--cell-size 0.01 is finer than a tenth of the image's smallest spacing" ABSENT ${_cli_outputs}
   ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seed 24,24 --threshold 100 --cell-size 0.01)
+tsurfaces_add_cli_test(NAME tsurfaces.ACellCoarserThanTheImageFailsBeforeTheRun EXIT 1
+  ERROR "--cell-size 1000000000 is too coarse for the image: its grid needs 2 cells along every axis, and axis 0 spans"
+  ABSENT ${_cli_outputs}
+  ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seed 24,24 --threshold 100 --cell-size 1e9)
+# Before the run: the seed outside the image, found when the image is read, is not what they report.
+tsurfaces_add_cli_test(NAME tsurfaces.AMeshExtensionTheToolCannotWriteFailsBeforeTheRun EXIT 1
+  ERROR "cannot write a contour mesh as '[.]abc'; use [.]vtk or [.]vtp"
+  ABSENT "${_cli_dir}/out.abc|${_cli_dir}/out.nii.gz|${_cli_dir}/out.json"
+  ARGS segment ${_cli_in}/Disk2D.mha -o ${_cli_dir}/out.abc --label ${_cli_dir}/out.nii.gz
+       --report ${_cli_dir}/out.json --seed 240,24 --threshold 100)
+tsurfaces_add_cli_test(NAME tsurfaces.ALabelExtensionITKCannotWriteFailsBeforeTheRun EXIT 1
+  ERROR "^tsurfaces: cannot write the label image .*out[.]xyz: ITK writes no image format with its extension"
+  ABSENT "${_cli_dir}/out.vtk|${_cli_dir}/out.xyz|${_cli_dir}/out.json"
+  ARGS segment ${_cli_in}/Disk2D.mha -o ${_cli_dir}/out.vtk --label ${_cli_dir}/out.xyz
+       --report ${_cli_dir}/out.json --seed 240,24 --threshold 100)
+tsurfaces_add_cli_test(NAME tsurfaces.ASeedOutsideTheImageIsPrintedInFull EXIT 1
+  ERROR "the seed [[]1234567[.]891, 24[]] lies outside the image" ABSENT ${_cli_outputs}
+  ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seed 1234567.891,24 --threshold 100)
 tsurfaces_add_cli_test(NAME tsurfaces.SeedWithAnEmptyCoordinateIsAUsageError EXIT 2 ERROR "--seed has an empty number in '24,,3'"
   ARGS segment ${_cli_in}/Disk2D.mha ${_cli_write} --seed 24,,3 --threshold 100)
 tsurfaces_add_cli_test(NAME tsurfaces.SeedWithATrailingCommaIsAUsageError EXIT 2 ERROR "--seed has an empty number in '24,24,'"

@@ -21,6 +21,7 @@
 // The arguments of `tsurfaces segment` (docs/command-line.md) and their parsing, and `tsurfaces parameters`,
 // which prints the parameter table. Defaults and ranges come from itk::TSurfaceParameters.
 
+#include "TSurfacesJson.h"
 #include "TSurfacesMemoryBudget.h"
 #include "TSurfacesProgram.h"
 #include "itkTSurfaceParameters.h"
@@ -542,10 +543,27 @@ CheckOutputsAreDistinct(const std::vector<std::pair<std::string, std::string>> &
 
 /** Fails for a --cell-size finer than a tenth of the image's smallest spacing: the image holds nothing at that scale,
  * and the grid's vertices, a thousand times the pixels in 3D, would take the run hours before the memory limit
- * stopped it. */
+ * stopped it. Fails too for one so coarse that the finest grid has fewer than 3 vertices along an axis of the image
+ * (its extent, from the first pixel's centre to the last one's, holds fewer than 2 cells). */
 inline void
-CheckCellSizeAgainstSpacing(double cellSize, const ImageShape & shape)
+CheckCellSizeAgainstImage(double cellSize, const ImageShape & shape)
 {
+  for (unsigned int axis = 0; axis < shape.dimension && cellSize > 0.0; ++axis)
+  {
+    if (shape.size[axis] < 2)
+    {
+      continue; // the image is refused as too small when it is read
+    }
+    const double extent = static_cast<double>(shape.size[axis] - 1) * shape.spacing[axis];
+    if (std::floor(extent / cellSize) < 2.0)
+    {
+      std::ostringstream message;
+      message << "--cell-size " << JsonNumber(cellSize) << " is too coarse for the image: its grid needs 2 cells "
+              << "along every axis, and axis " << axis << " spans " << JsonNumber(extent) << " (at most --cell-size "
+              << JsonNumber(extent / 2.0) << ")";
+      throw std::runtime_error(message.str());
+    }
+  }
   const double smallest = shape.SmallestSpacing();
   if (cellSize > 0.0 && cellSize < 0.1 * smallest)
   {

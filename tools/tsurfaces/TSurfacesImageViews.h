@@ -165,7 +165,12 @@ SeedPointsInImage(const TImage *                           image,
       if (!(index[axis] >= region.GetIndex(axis) && index[axis] <= region.GetIndex(axis) + region.GetSize(axis) - 1.0))
       {
         std::ostringstream message;
-        message << "the " << what << " " << point << " lies outside the image (physical extent of " << path << ")";
+        message << "the " << what << " [";
+        for (unsigned int k = 0; k < D; ++k)
+        {
+          message << (k ? ", " : "") << JsonNumber(point[k]);
+        }
+        message << "] lies outside the image (physical extent of " << path << ")";
         throw std::runtime_error(message.str());
       }
     }

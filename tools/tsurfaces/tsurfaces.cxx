@@ -158,6 +158,23 @@ private:
 
 using Clock = std::chrono::steady_clock;
 
+/** Refuses before the run a --label whose extension no image writer of ITK's (nor the DICOM module's) takes: ITK's
+ * own error came after the run and listed every image IO it had tried. */
+inline void
+CheckLabelImageFormat(const std::string & label)
+{
+  if (label.empty())
+  {
+    return;
+  }
+  RegisterDicomImageIOWhenNeeded(label, itk::ImageIOFactory::IOFileModeEnum::WriteMode);
+  if (!itk::ImageIOFactory::CreateImageIO(label.c_str(), itk::ImageIOFactory::IOFileModeEnum::WriteMode))
+  {
+    throw std::runtime_error("cannot write the label image " + label +
+                             ": ITK writes no image format with its extension (use e.g. .nii.gz, .nii, .nrrd or .mha)");
+  }
+}
+
 /** Refuses before the run what VTK cannot do here: --render with a tool built without VTK or of a 2D image (usage
  * errors), without an X display for VTK's window, or a VTK output whose module does not load (failures). */
 inline void
@@ -1341,8 +1358,10 @@ main(int argc, char * argv[])
       itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(options.threads);
     }
     const ImageShape shape = CheckedImageShape(options.input, options.series);
-    CheckCellSizeAgainstSpacing(options.cellSize, shape);
+    CheckCellSizeAgainstImage(options.cellSize, shape);
     CheckVtkOutputs(options, shape.dimension);
+    CheckMeshExtension(options.mesh, shape.dimension == 2);
+    CheckLabelImageFormat(options.label);
     const MemoryBudget budget(options.memoryLimit);
     // A file of 8- or 16-bit integers keeps its type where force tiles serve the run (see Segmentation).
     const auto   kept = KeptPixelType(shape, options);
