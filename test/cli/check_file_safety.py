@@ -12,6 +12,8 @@ outside robustness check, 2026-12-25).
   pixels do, or one with NaN or infinite float pixels is refused (exit 1); ITK 5.2's reader hands the first ones
   over with zeros for the missing pixels, and NaN pixels as 0.
 - A complex NIfTI image is refused (exit 1) instead of segmenting one of its components.
+- An image path (INPUT, a mask) that names a named pipe or a device is refused at once (exit 1): ITK's readers open
+  a file more than once, and a pipe without a writer had blocked the tool.
 
     /usr/bin/python3 check_file_safety.py --tool build/tools/tsurfaces/tsurfaces --workdir /tmp/file-safety
 """
@@ -78,6 +80,21 @@ def special_output(tool, work, image, seed):
     check(stat.S_ISFIFO(os.stat(fifo).st_mode), "the named pipe is still a named pipe")
     text = received[0].decode() if received else ""
     check(text.startswith("{") and json.loads(text)["dimension"] == 2, "the report came through the pipe")
+
+
+def special_inputs(tool, work, seed):
+    fifo = os.path.join(work, "input.fifo.nii")
+    os.mkfifo(fifo)
+    try:
+        code, line = run(tool, [fifo, "--seed", seed, "--threshold", "100", "-o", os.path.join(work, "fifo.vtk")])
+    except subprocess.TimeoutExpired:
+        code, line = None, "the tool was still waiting for a writer after 120 s"
+    check(code == 1 and "it is a named pipe, not an image file" in line,
+          "a named pipe as INPUT is refused at once (" + str(code) + ": " + line + ")")
+    code, line = run(tool, [os.path.join(work, "disk.nii"), "--seed-mask", "/dev/zero", "-o",
+                            os.path.join(work, "zero.vtk"), "--threshold", "100"])
+    check(code == 1 and "/dev/zero: it is a device" in line,
+          "a device as the seed mask is refused (" + str(code) + ": " + line + ")")
 
 
 def other_inputs(tool, work, image, seed):
@@ -165,6 +182,7 @@ def main():
         out.write(nifti_bytes(disk(), 16, 32))
     seed = "24,24"
     special_output(arguments.tool, work, image, seed)
+    special_inputs(arguments.tool, work, seed)
     other_inputs(arguments.tool, work, image, seed)
     unwritable_outputs(arguments.tool, work, image, seed)
     damaged_compressed_nifti(arguments.tool, work, seed)

@@ -38,10 +38,29 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <sys/stat.h>
 #include <vector>
 
 namespace tsurfaces
 {
+
+/** Refuses an image path that names a named pipe, a socket or a device: ITK's readers open a file more than once
+ * (the header, then the pixels), so a pipe blocked the tool until a writer came, and what a writer sent the first
+ * reading took. A directory (a DICOM series) and a missing file are left to the readers' own messages. */
+inline void
+RefuseSpecialImageFile(const std::string & path)
+{
+  struct stat status
+  {};
+  if (::stat(path.c_str(), &status) == 0 && !S_ISREG(status.st_mode) && !S_ISDIR(status.st_mode))
+  {
+    throw std::runtime_error("cannot read " + path + ": it is a " +
+                             (S_ISFIFO(status.st_mode)   ? "named pipe"
+                              : S_ISSOCK(status.st_mode) ? "socket"
+                                                         : "device") +
+                             ", not an image file (ITK's readers open a file more than once)");
+  }
+}
 
 /** The shape of the image at `path` (a file, or a directory's DICOM series `series`) from its header, once the file has
  * passed the checks of TSurfacesInputValidation.h (damage some of ITK 5.2's readers answer with abort() or a crash;
@@ -51,6 +70,7 @@ inline ImageShape
 CheckedImageShape(const std::string & path, const std::string & series = {})
 {
   return ReadWithLibraryMessagesCaptured(path, [&path, &series] {
+    RefuseSpecialImageFile(path);
     if (!IsSeriesDirectory(path))
     {
       ValidateImageFile(path); // a series' files are checked as ITK reads them
