@@ -41,6 +41,19 @@ JsonNumber(double value)
   return text.str();
 }
 
+/** The numbers from `first` to `last` as a JSON array of JsonNumber. */
+template <typename TIterator>
+std::string
+JsonNumberList(TIterator first, TIterator last)
+{
+  std::string text = "[";
+  for (TIterator at = first; at != last; ++at)
+  {
+    text += (at == first ? "" : ", ") + JsonNumber(static_cast<double>(*at));
+  }
+  return text + "]";
+}
+
 /** A string for JSON, quoted, with quotes, backslashes and control characters escaped. */
 inline std::string
 JsonString(const std::string & value)

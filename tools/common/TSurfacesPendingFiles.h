@@ -41,19 +41,31 @@
 namespace tsurfaces
 {
 
-/** Whether `path` names an existing file that is neither a regular file nor a directory: a device, a pipe or a
- * socket (/dev/null, /dev/stdout). A rename would replace it by a regular file, so outputs are written into it. */
-inline bool
-IsSpecialFile(const std::string & path)
+/** What `path` names when it is an existing file that is neither a regular file nor a directory: "named pipe",
+ * "socket" or "device" (/dev/null, /dev/stdout); empty otherwise. */
+inline std::string
+SpecialFileKind(const std::string & path)
 {
 #if defined(_WIN32)
   (void)path;
-  return false;
+  return {};
 #else
   struct stat status
   {};
-  return ::stat(path.c_str(), &status) == 0 && !S_ISREG(status.st_mode) && !S_ISDIR(status.st_mode);
+  if (::stat(path.c_str(), &status) != 0 || S_ISREG(status.st_mode) || S_ISDIR(status.st_mode))
+  {
+    return {};
+  }
+  return S_ISFIFO(status.st_mode) ? "named pipe" : S_ISSOCK(status.st_mode) ? "socket" : "device";
 #endif
+}
+
+/** Whether `path` names a device, a pipe or a socket (SpecialFileKind). A rename would replace it by a regular
+ * file, so outputs are written into it. */
+inline bool
+IsSpecialFile(const std::string & path)
+{
+  return !SpecialFileKind(path).empty();
 }
 
 /** Fails, before the run, for an output that names a directory or lies in a folder that does not exist or cannot

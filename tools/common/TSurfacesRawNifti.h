@@ -167,8 +167,8 @@ ReadCompressedPixels(const std::string & path, std::uint64_t offset, TPixel * pi
     throw std::runtime_error("cannot open " + path);
   }
   gzbuffer(gzip.file, 1u << 18); // zlib's 8 KiB input buffer makes a read per 8 KiB of the file
-  const auto              skipped = gzseek(gzip.file, static_cast<z_off_t>(offset), SEEK_SET); // reads forward, no seek
-  const bool              skippedAll = skipped == static_cast<z_off_t>(offset) && gzeof(gzip.file) == 0;
+  // Forward in a stream read: zlib skips the bytes as it reads; a stream shorter than that reads nothing below.
+  const bool skippedAll = gzseek(gzip.file, static_cast<z_off_t>(offset), SEEK_SET) == static_cast<z_off_t>(offset);
   constexpr std::size_t   block = std::size_t{ 1 } << 20; // pixels converted at a time
   std::vector<TFilePixel> converted;
   std::size_t             done = 0;

@@ -591,6 +591,7 @@ RunApproximateCommand(int argc, char * argv[])
       {
         cloud = ReadPointCloudOrVtp(options.input);
       }
+      CheckMeshExtension(options.output, cloud.dimension == 2); // before the fit, not after it
       if (cloud.dimension == 2)
       {
         PointCloudApproximation<2>(options, cloud).Run();

@@ -229,12 +229,7 @@ template <typename TVector>
 std::string
 JsonArray(const TVector & values)
 {
-  std::string text = "[";
-  for (Eigen::Index k = 0; k < values.size(); ++k)
-  {
-    text += (k == 0 ? "" : ", ") + JsonNumber(values[k]);
-  }
-  return text + "]";
+  return JsonNumberList(values.data(), values.data() + values.size());
 }
 
 /** The cells as the JSON list of CELLS.json (DESIGN.md section 4), physical space: `rotation` row by row, its

@@ -25,6 +25,7 @@
 #include "TSurfacesIsolatedReading.h"
 #include "TSurfacesJson.h"
 #include "TSurfacesOutputs.h"
+#include "TSurfacesPendingFiles.h"
 #include "TSurfacesProgram.h"
 
 #include "itkContinuousIndex.h"
@@ -38,7 +39,6 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
-#include <sys/stat.h>
 #include <vector>
 
 namespace tsurfaces
@@ -50,14 +50,10 @@ namespace tsurfaces
 inline void
 RefuseSpecialImageFile(const std::string & path)
 {
-  struct stat status
-  {};
-  if (::stat(path.c_str(), &status) == 0 && !S_ISREG(status.st_mode) && !S_ISDIR(status.st_mode))
+  const std::string kind = SpecialFileKind(path);
+  if (!kind.empty())
   {
-    throw std::runtime_error("cannot read " + path + ": it is a " +
-                             (S_ISFIFO(status.st_mode)   ? "named pipe"
-                              : S_ISSOCK(status.st_mode) ? "socket"
-                                                         : "device") +
+    throw std::runtime_error("cannot read " + path + ": it is a " + kind +
                              ", not an image file (ITK's readers open a file more than once)");
   }
 }
@@ -185,12 +181,8 @@ SeedPointsInImage(const TImage *                           image,
       if (!(index[axis] >= region.GetIndex(axis) && index[axis] <= region.GetIndex(axis) + region.GetSize(axis) - 1.0))
       {
         std::ostringstream message;
-        message << "the " << what << " [";
-        for (unsigned int k = 0; k < D; ++k)
-        {
-          message << (k ? ", " : "") << JsonNumber(point[k]);
-        }
-        message << "] lies outside the image (physical extent of " << path << ")";
+        message << "the " << what << " " << JsonNumberList(point.Begin(), point.End())
+                << " lies outside the image (physical extent of " << path << ")";
         throw std::runtime_error(message.str());
       }
     }
